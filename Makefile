@@ -1,0 +1,40 @@
+# Front door for eaae. Every target installs missing Debian packages first, so any of them works
+# first on a fresh Debian 12 machine.
+BUILD_DIR ?= build
+SAN_DIR ?= build-asan
+JOBS ?= $(shell nproc)
+CMAKE_FLAGS ?=
+
+.PHONY: deps configure build test test-release test-sanitizers demo bench format clean
+
+deps:
+	@bash scripts/install-deps.sh
+
+configure: deps
+	@cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS) > /dev/null
+
+build: configure
+	@cmake --build $(BUILD_DIR) -j $(JOBS)
+
+test-release: build
+	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+test-sanitizers: deps
+	@cmake -S . -B $(SAN_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEAAE_SANITIZE=ON \
+	  -DEAAE_BUILD_BENCHMARKS=OFF > /dev/null
+	@cmake --build $(SAN_DIR) -j $(JOBS)
+	@cd $(SAN_DIR) && ctest --output-on-failure -j $(JOBS) -L unit
+
+test: test-release test-sanitizers
+
+demo: build
+	@bash scripts/demo.sh $(BUILD_DIR)/bin/eaae
+
+bench: build
+	@$(BUILD_DIR)/bin/eaae_bench --benchmark_min_time=0.2
+
+format:
+	@clang-format -i $$(git ls-files '*.cpp' '*.hpp')
+
+clean:
+	@rm -rf $(BUILD_DIR) $(SAN_DIR)

@@ -1,0 +1,71 @@
+#include <fmt/format.h>
+
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "eaae/core/error.hpp"
+#include "eaae/core/trajectory_csv.hpp"
+#include "eaae/dynamics/energy_estimator.hpp"
+#include "eaae/io/quadrotor_yaml.hpp"
+
+namespace eaae::cli {
+
+Runner AddEnergyCommand(CLI::App& app) {
+  struct Options {
+    std::string trajectory;
+    std::string quad;
+    bool json{false};
+    double physics_hz{1000.0};
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "energy",
+      "Fly a reference trajectory offline with the quadrotor model and its geometric controller "
+      "and print the predicted energy");
+  cmd->add_option("--trajectory", o->trajectory, "trajectory CSV: t,x,y,z,vx,vy,vz,ax,ay,az,yaw")
+      ->required();
+  cmd->add_option("--quad", o->quad, "quadrotor YAML (default: the built-in 0.752 kg reference)");
+  cmd->add_flag("--json", o->json, "print one JSON object");
+  cmd->add_option("--physics-hz", o->physics_hz,
+                  "RK4 physics rate, at least the 300 Hz control rate (default 1000)")
+      ->check(CLI::Range(300.0, 100000.0));
+  return [o]() {
+    const QuadrotorParams quad = o->quad.empty() ? QuadrotorParams{} : io::LoadQuadrotorYaml(o->quad);
+    const auto samples = ReadTrajectoryCsv(o->trajectory);
+    Trajectory trajectory;
+    try {
+      trajectory = TrajectoryFromSamples(samples);
+    } catch (const ParameterError& e) {
+      throw InputError(o->trajectory, 0, e.what());
+    }
+    SimulationParams sim;
+    sim.physics_dt_s = 1.0 / o->physics_hz;
+    const EnergyEstimator estimator(quad, sim);
+    const EnergyEstimate e = estimator.Estimate(estimator.TrimmedStart(trajectory), trajectory);
+    if (o->json) {
+      nlohmann::json j;
+      j["energy_j"] = e.energy_j;
+      j["duration_s"] = e.duration_s;
+      j["mean_power_w"] = e.mean_power_w;
+      j["peak_power_w"] = e.peak_power_w;
+      j["max_position_error_m"] = e.max_position_error_m;
+      j["energy_exact_j"] = e.energy_exact_j;
+      j["rotor_saturated"] = e.rotor_saturated;
+      j["diverged"] = e.diverged;
+      fmt::print("{}\n", j.dump());
+    } else {
+      fmt::print("trajectory          {}\n", o->trajectory);
+      fmt::print("duration            {:.3f} s\n", e.duration_s);
+      fmt::print("predicted energy    {:.1f} J  (exact integral {:.1f} J)\n", e.energy_j,
+                 e.energy_exact_j);
+      fmt::print("mean / peak power   {:.1f} W / {:.1f} W\n", e.mean_power_w, e.peak_power_w);
+      fmt::print("max position error  {:.3f} m\n", e.max_position_error_m);
+      fmt::print("rotor saturated     {}\n", e.rotor_saturated ? "yes" : "no");
+      if (e.diverged) fmt::print("WARNING: the controller diverged; energy covers the flight until then\n");
+    }
+    return e.diverged ? 1 : 0;
+  };
+}
+
+}  // namespace eaae::cli

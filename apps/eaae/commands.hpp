@@ -1,0 +1,12 @@
+#pragma once
+// The eaae CLI: each command registers its options and returns its exit status.
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace eaae::cli {
+
+using Runner = std::function<int()>;
+
+Runner AddEnergyCommand(CLI::App& app);
+
+}  // namespace eaae::cli

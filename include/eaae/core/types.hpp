@@ -1,0 +1,28 @@
+#pragma once
+// Basic geometric types. Frames: W is the world (z up), B the body (x forward, y left, z up).
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace eaae {
+
+using Vec3 = Eigen::Vector3d;
+using Vec4 = Eigen::Vector4d;
+using Mat3 = Eigen::Matrix3d;
+using Quat = Eigen::Quaterniond;
+
+inline constexpr double kGravity_mps2 = 9.81;
+
+/// Wraps an angle to (-pi, pi].
+double WrapAngle(double angle_rad);
+
+/// Axis-aligned box in the world frame.
+struct Aabb {
+  Vec3 min_W{Vec3::Zero()};
+  Vec3 max_W{Vec3::Zero()};
+  bool Contains(const Vec3& p_W) const {
+    return (p_W.array() >= min_W.array()).all() && (p_W.array() <= max_W.array()).all();
+  }
+  Vec3 Size() const { return max_W - min_W; }
+};
+
+}  // namespace eaae

@@ -1,0 +1,83 @@
+#pragma once
+// Offline execution of a reference trajectory (paper, section III-C): the quadrotor model and its
+// controller fly it in simulation and the rotor speeds give power and energy.
+#include "eaae/core/trajectory.hpp"
+#include "eaae/dynamics/controller.hpp"
+#include "eaae/dynamics/models.hpp"
+
+namespace eaae {
+
+struct SimulationParams {
+  double physics_dt_s{0.001};      ///< RK4 step (1 kHz)
+  double control_rate_hz{300.0};   ///< controller update rate; commands held in between
+  double energy_dt_s{0.02};        ///< the paper's energy integration step
+  void Validate() const;
+};
+
+struct EnergyEstimate {
+  double energy_j{0.0};        ///< rotor power sampled every energy_dt_s, trapezoidal rule
+  double energy_exact_j{0.0};  ///< rotor power integrated inside the RK4 step
+  double duration_s{0.0};
+  double mean_power_w{0.0};
+  double peak_power_w{0.0};
+  double max_position_error_m{0.0};
+  bool rotor_saturated{false};
+  bool diverged{false};  ///< the state became non-finite or the error exceeded 10 m
+  QuadState final_state;
+};
+
+/// Physics plus controller stepped together: the simulator both the estimator and missions use.
+class QuadrotorSimulator {
+ public:
+  QuadrotorSimulator(const QuadrotorParams& quad, const SimulationParams& sim);
+  void Reset(const QuadState& state, double t_s);
+  /// Advances one physics step tracking `ref`; the controller runs when its period is due.
+  void Step(const Trajectory& reference);
+  /// Advances one physics step holding the given rotor command (no controller).
+  void StepOpenLoop(const Vec4& omega_cmd_radps);
+  const QuadState& state() const { return state_; }
+  double time_s() const { return t_s_; }
+  double energy_exact_j() const { return energy_j_; }
+  double power_w() const { return quad_.power.TotalPower_W(state_.omega_radps); }
+  bool saturated_since_reset() const { return saturated_; }
+  const ControlOutput& last_control() const { return control_; }
+  /// The reference sample the controller last used.
+  const FlatState& last_reference() const { return reference_; }
+  /// Position error against the reference at the last controller update (same instant), m.
+  double last_tracking_error_m() const { return tracking_error_m_; }
+  const QuadrotorParams& quad() const { return quad_; }
+
+ private:
+  QuadrotorParams quad_;
+  SimulationParams sim_;
+  QuadrotorModel model_;
+  GeometricController controller_;
+  QuadState state_;
+  ControlOutput control_;
+  FlatState reference_;
+  double tracking_error_m_{0.0};
+  double t0_s_{0.0};
+  long steps_{0};  // time is t0 + steps * dt, free of accumulated rounding
+  double t_s_{0.0};
+  double energy_j_{0.0};
+  double next_control_s_{0.0};
+  bool saturated_{false};
+};
+
+class EnergyEstimator {
+ public:
+  EnergyEstimator(const QuadrotorParams& quad, const SimulationParams& sim);
+  /// Flies `trajectory` from `start` (at the trajectory's start time) to its end time. Thread-safe
+  /// and allocation-free in its loop, so candidates can be estimated in parallel.
+  EnergyEstimate Estimate(const QuadState& start, const Trajectory& trajectory) const;
+  /// The state at the trajectory's first sample: its position, velocity and yaw, rotors trimmed
+  /// for its acceleration.
+  QuadState TrimmedStart(const Trajectory& trajectory) const;
+  const QuadrotorParams& quad() const { return quad_; }
+
+ private:
+  QuadrotorParams quad_;
+  SimulationParams sim_;
+};
+
+}  // namespace eaae

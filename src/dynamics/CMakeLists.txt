@@ -1,0 +1,3 @@
+eaae_module(dynamics
+  SOURCES quadrotor_params.cpp models.cpp controller.cpp energy_estimator.cpp
+  DEPS eaae_core)

@@ -1,0 +1,118 @@
+#include "eaae/dynamics/energy_estimator.hpp"
+
+#include <cmath>
+
+#include "eaae/core/error.hpp"
+
+namespace eaae {
+
+void SimulationParams::Validate() const {
+  Require(std::isfinite(physics_dt_s) && physics_dt_s > 0.0 && physics_dt_s <= 0.01,
+          "simulation.physics_dt_s", physics_dt_s, "in (0, 0.01]");
+  Require(std::isfinite(control_rate_hz) && control_rate_hz >= 10.0 && control_rate_hz <= 10000.0,
+          "simulation.control_rate_hz", control_rate_hz, "in [10, 10000]");
+  Require(std::isfinite(energy_dt_s) && energy_dt_s >= physics_dt_s && energy_dt_s <= 1.0,
+          "simulation.energy_dt_s", energy_dt_s, "in [physics_dt_s, 1]");
+}
+
+QuadrotorSimulator::QuadrotorSimulator(const QuadrotorParams& quad, const SimulationParams& sim)
+    : quad_(quad), sim_(sim), model_(quad), controller_(quad) {
+  quad_.Validate();
+  sim_.Validate();
+}
+
+void QuadrotorSimulator::Reset(const QuadState& state, double t_s) {
+  state_ = state;
+  t0_s_ = t_s;
+  steps_ = 0;
+  t_s_ = t_s;
+  energy_j_ = 0.0;
+  next_control_s_ = t_s;
+  saturated_ = false;
+  control_ = ControlOutput{};
+  tracking_error_m_ = 0.0;
+  control_.omega_cmd_radps = state.omega_radps;
+}
+
+void QuadrotorSimulator::StepOpenLoop(const Vec4& omega_cmd_radps) {
+  const auto f = [&](const QuadrotorModel::Vector& x) { return model_.Derivative(x, omega_cmd_radps); };
+  const QuadrotorModel::Vector x = Rk4Step(f, QuadrotorModel::Pack(state_, energy_j_), sim_.physics_dt_s);
+  state_ = QuadrotorModel::Unpack(x);
+  energy_j_ = x[17];
+  ++steps_;
+  t_s_ = t0_s_ + static_cast<double>(steps_) * sim_.physics_dt_s;
+}
+
+void QuadrotorSimulator::Step(const Trajectory& reference) {
+  // Half a physics step of slack so that rounding never skips a control update.
+  if (t_s_ >= next_control_s_ - 0.5 * sim_.physics_dt_s) {
+    reference_ = reference.Sample(t_s_);
+    tracking_error_m_ = (state_.p_WB - reference_.p_W).norm();
+    control_ = controller_.Compute(state_, reference_);
+    saturated_ = saturated_ || control_.saturated;
+    next_control_s_ += 1.0 / sim_.control_rate_hz;
+  }
+  StepOpenLoop(control_.omega_cmd_radps);
+}
+
+EnergyEstimator::EnergyEstimator(const QuadrotorParams& quad, const SimulationParams& sim)
+    : quad_(quad), sim_(sim) {
+  quad_.Validate();
+  sim_.Validate();
+}
+
+QuadState EnergyEstimator::TrimmedStart(const Trajectory& trajectory) const {
+  const FlatState ref = trajectory.Sample(trajectory.StartTime());
+  QuadState s;
+  s.p_WB = ref.p_W;
+  s.v_WB_W = ref.v_W;
+  GeometricController(quad_).Trim(ref, &s.q_WB, &s.omega_radps);
+  return s;
+}
+
+EnergyEstimate EnergyEstimator::Estimate(const QuadState& start, const Trajectory& trajectory) const {
+  EnergyEstimate out;
+  if (trajectory.empty()) {
+    out.final_state = start;
+    return out;
+  }
+  QuadrotorSimulator sim(quad_, sim_);
+  const double t0 = trajectory.StartTime();
+  sim.Reset(start, t0);
+  const double dt = sim_.physics_dt_s;
+  const auto steps = static_cast<long>(std::ceil(trajectory.Duration() / dt - 1e-9));
+  const long energy_every = std::max(1L, std::lround(sim_.energy_dt_s / dt));
+  double power_prev = sim.power_w();
+  double t_prev_sample = t0;
+  out.peak_power_w = power_prev;
+  double power = power_prev;
+  for (long k = 1; k <= steps; ++k) {
+    sim.Step(trajectory);
+    power = sim.power_w();
+    const QuadState& s = sim.state();
+    // Tracking error where the controller samples the reference: no extra evaluation.
+    const double err = sim.last_tracking_error_m();
+    if (!std::isfinite(power) || !s.p_WB.allFinite() || !(err < 10.0)) {
+      out.diverged = true;
+      break;
+    }
+    out.peak_power_w = std::max(out.peak_power_w, power);
+    out.max_position_error_m = std::max(out.max_position_error_m, err);
+    if (k % energy_every == 0) {
+      const double t = t0 + static_cast<double>(k) * dt;
+      out.energy_j += 0.5 * (power_prev + power) * (t - t_prev_sample);
+      power_prev = power;
+      t_prev_sample = t;
+    }
+  }
+  const double t_end = t0 + static_cast<double>(steps) * dt;
+  if (t_end - t_prev_sample > 1e-12) out.energy_j += 0.5 * (power_prev + power) * (t_end - t_prev_sample);
+  out.energy_exact_j = sim.energy_exact_j();
+  out.duration_s = sim.time_s() - t0;
+  out.mean_power_w = out.duration_s > 0.0 ? out.energy_j / out.duration_s : power;
+  out.rotor_saturated = sim.saturated_since_reset();
+  out.final_state = sim.state();
+  return out;
+}
+
+}  // namespace eaae

@@ -1,0 +1,67 @@
+#include "eaae/dynamics/models.hpp"
+
+#include <Eigen/LU>
+
+#include "eaae/core/error.hpp"
+
+namespace eaae {
+
+Allocation::Allocation(const QuadrotorParams& p) {
+  for (int i = 0; i < 4; ++i) {
+    const Vec3& r = p.rotor_positions_B[i];
+    // Thrust f along +z_B at r gives torque r x (0, 0, f) = (r_y f, -r_x f, 0).
+    B_(0, i) = 1.0;
+    B_(1, i) = r.y();
+    B_(2, i) = -r.x();
+    B_(3, i) = p.rotor_spin[i] * p.kappa_m;
+  }
+  const Eigen::FullPivLU<Eigen::Matrix4d> lu(B_);
+  if (!lu.isInvertible()) throw ParameterError("quadrotor rotor layout gives a singular allocation");
+  B_inv_ = lu.inverse();
+}
+
+RigidBody::State RigidBody::Pack(const Vec3& p, const Vec3& v, const Quat& q, const Vec3& w) {
+  State x;
+  x << p, v, q.w(), q.x(), q.y(), q.z(), w;
+  return x;
+}
+
+QuadrotorModel::QuadrotorModel(const QuadrotorParams& p)
+    : params_(p), motors_(p), allocation_(p), drag_(p), body_(p.mass_kg, p.inertia_kgm2) {}
+
+QuadrotorModel::Vector QuadrotorModel::Pack(const QuadState& s, double energy_j) {
+  Vector x;
+  x.head<13>() = RigidBody::Pack(s.p_WB, s.v_WB_W, s.q_WB, s.w_WB_B);
+  x.segment<4>(13) = s.omega_radps;
+  x[17] = energy_j;
+  return x;
+}
+
+QuadState QuadrotorModel::Unpack(const Vector& x) {
+  QuadState s;
+  s.p_WB = x.segment<3>(0);
+  s.v_WB_W = x.segment<3>(3);
+  s.q_WB = Quat(x[6], x[7], x[8], x[9]).normalized();
+  s.w_WB_B = x.segment<3>(10);
+  s.omega_radps = x.segment<4>(13);
+  return s;
+}
+
+QuadrotorModel::Vector QuadrotorModel::Derivative(const Vector& x, const Vec4& omega_cmd) const {
+  const Vec4 omega = x.segment<4>(13);
+  Vec4 thrusts;
+  for (int i = 0; i < 4; ++i) thrusts[i] = params_.ThrustForOmega(omega[i]);
+  const Vec4 wrench = allocation_.Wrench(thrusts);
+  // The quaternion drifts off unit length inside a step; normalise for the rotation only.
+  const Mat3 R = Quat(x[6], x[7], x[8], x[9]).normalized().toRotationMatrix();
+  const Vec3 v_W = x.segment<3>(3);
+  const Vec3 f_B = Vec3(0.0, 0.0, wrench[0]) + drag_.Force_B(R.transpose() * v_W);
+  const Vec3 f_W = R * f_B - Vec3(0.0, 0.0, params_.mass_kg * kGravity_mps2);
+  Vector dx;
+  dx.head<13>() = body_.Derivative(x.head<13>(), f_W, wrench.tail<3>());
+  dx.segment<4>(13) = motors_.Derivative(omega, omega_cmd);
+  dx[17] = params_.power.TotalPower_W(omega.cwiseMax(0.0));
+  return dx;
+}
+
+}  // namespace eaae

@@ -1,0 +1,23 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# eaae_test(NAME SOURCES ... DEPS ... [LABELS ...]): one GoogleTest executable per module.
+function(eaae_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    EAAE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    EAAE_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
+    EAAE_CLI="$<TARGET_FILE:eaae>")
+  if(NOT T_LABELS)
+    set(T_LABELS unit)
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+eaae_test(test_core SOURCES core/test_trajectory.cpp core/test_trajectory_csv.cpp DEPS eaae_core)
+eaae_test(test_dynamics SOURCES dynamics/test_models.cpp dynamics/test_energy.cpp
+          DEPS eaae_dynamics eaae_io)
+eaae_test(test_cli SOURCES cli/test_cli.cpp cli/cli_runner.cpp DEPS eaae_core LABELS cli)
+add_dependencies(test_cli eaae)

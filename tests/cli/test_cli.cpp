@@ -1,0 +1,103 @@
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.hpp"
+
+namespace eaae::test {
+namespace {
+
+const std::string kHeader = "t,x,y,z,vx,vy,vz,ax,ay,az,yaw\n";
+
+// Bad input: exit 2 with exactly one line on stderr that names the file (and the line).
+void ExpectBadInput(const CliResult& r, const std::string& must_contain) {
+  EXPECT_EQ(r.status, 2) << r.err;
+  ASSERT_FALSE(r.err.empty());
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "more than one line: " << r.err;
+  EXPECT_NE(r.err.find(must_contain), std::string::npos) << r.err;
+}
+
+TEST(Cli, HelpAndVersion) {
+  EXPECT_EQ(RunCli("--help").status, 0);
+  const CliResult v = RunCli("--version");
+  EXPECT_EQ(v.status, 0);
+  EXPECT_NE(v.out.find("eaae"), std::string::npos);
+  EXPECT_EQ(RunCli("energy --help").status, 0);
+  EXPECT_EQ(RunCli("").status, 2);
+  EXPECT_EQ(RunCli("no-such-command").status, 2);
+}
+
+TEST(CliEnergy, HoverJson) {
+  const std::string dir = TempDir("energy");
+  WriteFile(dir + "/hover.csv", kHeader + "0,0,0,1,0,0,0,0,0,0,0\n10,0,0,1,0,0,0,0,0,0,0\n");
+  const CliResult r = RunCli("energy --trajectory " + dir + "/hover.csv --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* k : {"energy_j", "duration_s", "mean_power_w", "peak_power_w", "max_position_error_m"}) {
+    EXPECT_TRUE(j.contains(k)) << k;
+  }
+  EXPECT_NEAR(j["energy_j"].get<double>(), 1231.0, 12.3);
+  EXPECT_NEAR(j["duration_s"].get<double>(), 10.0, 1e-9);
+}
+
+TEST(CliEnergy, ShippedExampleFlies) {
+  const CliResult r = RunCli("energy --trajectory " EAAE_SOURCE_DIR "/examples/figure8.csv --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_LT(j["max_position_error_m"].get<double>(), 0.15);
+}
+
+TEST(CliEnergy, BadTrajectoryFilesExit2NamingFileAndLine) {
+  const std::string dir = TempDir("energy_bad");
+  const std::string good_row = "0,0,0,1,0,0,0,0,0,0,0\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"missing_column.csv", "t,x,y,z,vx,vy,vz,ax,ay,az\n0,0,0,1,0,0,0,0,0,0\n1,0,0,1,0,0,0,0,0,0\n"},
+      {"time.csv", kHeader + good_row + good_row},
+      {"nan.csv", kHeader + good_row + "1,0,nan,1,0,0,0,0,0,0,0\n"},
+      {"empty.csv", ""},
+      {"one_row.csv", kHeader + good_row},
+      {"binary.csv", std::string("\x7f" "ELF\x02\x01\x01\0\0\0", 10)},
+  };
+  for (const auto& [name, content] : cases) {
+    WriteFile(dir + "/" + name, content);
+    SCOPED_TRACE(name);
+    ExpectBadInput(RunCli("energy --trajectory " + dir + "/" + name), name);
+  }
+  ExpectBadInput(RunCli("energy --trajectory " + dir + "/time.csv"), "time.csv:3:");
+  ExpectBadInput(RunCli("energy --trajectory " + dir + "/does_not_exist.csv"), "does_not_exist.csv");
+}
+
+TEST(CliEnergy, BadQuadrotorFilesExit2NamingFileAndLine) {
+  const std::string dir = TempDir("quad_bad");
+  WriteFile(dir + "/hover.csv", kHeader + "0,0,0,1,0,0,0,0,0,0,0\n1,0,0,1,0,0,0,0,0,0,0\n");
+  std::string quad = ReadFile(EAAE_SOURCE_DIR "/config/quadrotor.yaml");
+  ASSERT_FALSE(quad.empty());
+  // The shipped copy is accepted and gives the same answer as the built-in default.
+  const CliResult ok = RunCli("energy --json --trajectory " + dir + "/hover.csv --quad " EAAE_SOURCE_DIR "/config/quadrotor.yaml");
+  const CliResult builtin = RunCli("energy --json --trajectory " + dir + "/hover.csv");
+  ASSERT_EQ(ok.status, 0) << ok.err;
+  EXPECT_EQ(nlohmann::json::parse(ok.out)["energy_j"], nlohmann::json::parse(builtin.out)["energy_j"]);
+
+  const size_t mass_pos = quad.find("mass: 0.752");
+  ASSERT_NE(mass_pos, std::string::npos);
+  const int mass_line = 1 + static_cast<int>(std::count(quad.begin(), quad.begin() + mass_pos, '\n'));
+  std::string negative = quad;
+  negative.replace(mass_pos, 11, "mass: -0.752");
+  WriteFile(dir + "/negative_mass.yaml", negative);
+  ExpectBadInput(RunCli("energy --trajectory " + dir + "/hover.csv --quad " + dir + "/negative_mass.yaml"),
+                 "negative_mass.yaml:" + std::to_string(mass_line) + ":");
+  std::string missing = quad;
+  missing.replace(mass_pos, 11, "# no mass");
+  WriteFile(dir + "/missing.yaml", missing);
+  ExpectBadInput(RunCli("energy --trajectory " + dir + "/hover.csv --quad " + dir + "/missing.yaml"),
+                 "missing key 'mass'");
+  WriteFile(dir + "/garbage.yaml", "mass: [1, 2\n  inertia: {");
+  ExpectBadInput(RunCli("energy --trajectory " + dir + "/hover.csv --quad " + dir + "/garbage.yaml"),
+                 "garbage.yaml:");
+  WriteFile(dir + "/unknown.yaml", quad + "\nwingspan: 3\n");
+  ExpectBadInput(RunCli("energy --trajectory " + dir + "/hover.csv --quad " + dir + "/unknown.yaml"),
+                 "unknown key 'wingspan'");
+}
+
+}  // namespace
+}  // namespace eaae::test

@@ -1,0 +1,132 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "eaae/core/error.hpp"
+#include "eaae/core/random.hpp"
+#include "eaae/core/trajectory.hpp"
+
+namespace eaae {
+namespace {
+
+TEST(TrajectoryFromSamples, MatchesSamplesExactly) {
+  std::vector<TrajectorySample> s(3);
+  s[0] = {0.0, Vec3(0, 0, 1), Vec3(1, 0, 0), Vec3(0, 0, 0), 0.0};
+  s[1] = {1.0, Vec3(1, 0.5, 1), Vec3(1, 1, 0), Vec3(0, 1, 0), 0.5};
+  s[2] = {2.5, Vec3(2, 2, 1.5), Vec3(0, 0, 0), Vec3(0, 0, 0), 1.0};
+  const Trajectory t = TrajectoryFromSamples(s);
+  EXPECT_DOUBLE_EQ(t.StartTime(), 0.0);
+  EXPECT_DOUBLE_EQ(t.EndTime(), 2.5);
+  for (const auto& x : s) {
+    const FlatState f = t.Sample(x.t_s);
+    EXPECT_NEAR((f.p_W - x.p_W).norm(), 0.0, 1e-9);
+    EXPECT_NEAR((f.v_W - x.v_W).norm(), 0.0, 1e-9);
+    EXPECT_NEAR((f.a_W - x.a_W).norm(), 0.0, 1e-9);
+    EXPECT_NEAR(f.yaw_rad, x.yaw_rad, 1e-9);
+  }
+}
+
+TEST(TrajectoryFromSamples, ContinuousAcrossKnots) {
+  std::vector<TrajectorySample> s(4);
+  for (int i = 0; i < 4; ++i) {
+    s[i] = {0.7 * i, Vec3(std::sin(i), std::cos(i), 1.0), Vec3(i, -i, 0.1), Vec3(0.5, 0, -0.2), 0.1 * i};
+  }
+  const Trajectory t = TrajectoryFromSamples(s);
+  for (int i = 1; i < 3; ++i) {
+    const FlatState a = t.Sample(0.7 * i - 1e-9), b = t.Sample(0.7 * i + 1e-9);
+    EXPECT_NEAR((a.p_W - b.p_W).norm(), 0.0, 1e-6);
+    EXPECT_NEAR((a.v_W - b.v_W).norm(), 0.0, 1e-6);
+    EXPECT_NEAR((a.a_W - b.a_W).norm(), 0.0, 1e-5);
+    EXPECT_NEAR(a.yaw_rad, b.yaw_rad, 1e-6);
+  }
+}
+
+TEST(TrajectoryFromSamples, UnwrapsYawAcrossPi) {
+  std::vector<TrajectorySample> s(2);
+  s[0] = {0.0, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), 3.0};
+  s[1] = {1.0, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), -3.0};
+  const Trajectory t = TrajectoryFromSamples(s);
+  // The short way round is through pi, not back through zero.
+  EXPECT_GT(t.Sample(0.5).yaw_rad, 3.0);
+}
+
+TEST(TrajectoryFromSamples, RejectsBadInput) {
+  std::vector<TrajectorySample> one(1);
+  EXPECT_THROW(TrajectoryFromSamples(one), ParameterError);
+  std::vector<TrajectorySample> s(2);
+  s[1].t_s = 0.0;
+  EXPECT_THROW(TrajectoryFromSamples(s), ParameterError);
+  s[1].t_s = 1.0;
+  s[1].p_W.x() = std::nan("");
+  EXPECT_THROW(TrajectoryFromSamples(s), ParameterError);
+}
+
+TEST(Trajectory, ClampsOutsideItsSpan) {
+  std::vector<TrajectorySample> s(2);
+  s[0] = {1.0, Vec3(0, 0, 1), Vec3(1, 0, 0), Vec3::Zero(), 0.0};
+  s[1] = {2.0, Vec3(1, 0, 1), Vec3(1, 0, 0), Vec3::Zero(), 0.0};
+  const Trajectory t = TrajectoryFromSamples(s);
+  EXPECT_NEAR(t.Sample(0.0).p_W.x(), 0.0, 1e-12);
+  EXPECT_NEAR(t.Sample(5.0).p_W.x(), 1.0, 1e-12);
+  EXPECT_NEAR(t.Sample(5.0).v_W.norm(), 0.0, 1e-12);  // held at rest after the end
+  EXPECT_EQ(t.SampleUniform(0.3).size(), 5u);       // 1.0 1.3 1.6 1.9 and the end 2.0
+}
+
+TEST(MinimumSnap, PassesWaypointsRestToRestAndIsSmooth) {
+  const std::vector<Vec3> wp = {Vec3(0, 0, 1), Vec3(2, 1, 1.5), Vec3(4, -1, 1), Vec3(5, 0, 2)};
+  const std::vector<double> yaw = {0.0, 0.5, 1.0, 0.0};
+  const std::vector<double> T = {1.5, 1.0, 2.0};
+  const Trajectory t = MinimumSnapThrough(wp, yaw, T);
+  EXPECT_NEAR(t.Duration(), 4.5, 1e-12);
+  double knot = 0.0;
+  for (size_t i = 0; i < wp.size(); ++i) {
+    EXPECT_NEAR((t.Sample(knot).p_W - wp[i]).norm(), 0.0, 1e-8) << i;
+    if (i < T.size()) knot += T[i];
+  }
+  EXPECT_NEAR(t.Sample(0.0).v_W.norm() + t.Sample(0.0).a_W.norm() + t.Sample(0.0).j_W.norm(), 0, 1e-8);
+  EXPECT_NEAR(t.Sample(4.5).v_W.norm() + t.Sample(4.5).a_W.norm(), 0.0, 1e-8);
+  for (double k : {1.5, 2.5}) {
+    const FlatState a = t.Sample(k - 1e-7), b = t.Sample(k + 1e-7);
+    EXPECT_NEAR((a.j_W - b.j_W).norm(), 0.0, 1e-4);
+  }
+}
+
+TEST(MinimumSnap, HasLessSnapThanAnotherSplineThroughTheSameWaypoints) {
+  const std::vector<Vec3> wp = {Vec3(0, 0, 0), Vec3(1, 2, 0), Vec3(3, 2, 0), Vec3(4, 0, 0)};
+  const std::vector<double> yaw(4, 0.0), T = {1.0, 1.0, 1.0};
+  const Trajectory snap = MinimumSnapThrough(wp, yaw, T);
+  std::vector<TrajectorySample> s(4);
+  for (int i = 0; i < 4; ++i) {
+    const FlatState f = snap.Sample(i * 1.0);
+    s[i] = {i * 1.0, wp[i], f.v_W * 1.1, f.a_W * 0.9, 0.0};  // perturbed knot derivatives
+  }
+  const Trajectory other = TrajectoryFromSamples(s);
+  auto snap_cost = [](const Trajectory& t) {
+    double c = 0.0;
+    const double h = 1e-3;
+    for (double x = h; x < t.Duration() - h; x += 0.01) {
+      const Vec3 jm = t.Sample(x - h).j_W, jp = t.Sample(x + h).j_W;
+      c += ((jp - jm) / (2 * h)).squaredNorm() * 0.01;
+    }
+    return c;
+  };
+  EXPECT_LT(snap_cost(snap), snap_cost(other));
+}
+
+TEST(RandomStream, SeededAndIndependentByName) {
+  RandomStream a(7, "sensor"), b(7, "sensor"), c(7, "clustering"), d(8, "sensor");
+  const double va = a.Uniform(0, 1);
+  EXPECT_EQ(va, b.Uniform(0, 1));
+  EXPECT_NE(va, c.Uniform(0, 1));
+  EXPECT_NE(va, d.Uniform(0, 1));
+}
+
+TEST(WrapAngle, IntoHalfOpenInterval) {
+  EXPECT_NEAR(WrapAngle(3 * std::numbers::pi), std::numbers::pi, 1e-12);
+  EXPECT_NEAR(WrapAngle(-std::numbers::pi), std::numbers::pi, 1e-12);
+  EXPECT_NEAR(WrapAngle(0.5 + 4 * std::numbers::pi), 0.5, 1e-12);
+}
+
+}  // namespace
+}  // namespace eaae
