@@ -1,2 +1,4 @@
-add_executable(eaae eaae/main.cpp eaae/cmd_energy.cpp)
-target_link_libraries(eaae PRIVATE eaae_io eaae_dynamics CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_executable(eaae eaae/main.cpp eaae/parse_util.cpp eaae/cmd_worlds.cpp eaae/cmd_energy.cpp
+                    eaae/cmd_scan.cpp)
+target_link_libraries(eaae PRIVATE eaae_io eaae_dynamics eaae_sensing eaae_mapping CLI11::CLI11
+                      nlohmann_json::nlohmann_json)

@@ -19,5 +19,9 @@ endfunction()
 eaae_test(test_core SOURCES core/test_trajectory.cpp core/test_trajectory_csv.cpp DEPS eaae_core)
 eaae_test(test_dynamics SOURCES dynamics/test_models.cpp dynamics/test_energy.cpp
           DEPS eaae_dynamics eaae_io)
-eaae_test(test_cli SOURCES cli/test_cli.cpp cli/cli_runner.cpp DEPS eaae_core LABELS cli)
+eaae_test(test_cli SOURCES cli/test_cli.cpp cli/test_cli_world.cpp cli/cli_runner.cpp
+          DEPS eaae_core eaae_mapping LABELS cli)
 add_dependencies(test_cli eaae)
+eaae_test(test_world SOURCES world/test_world.cpp DEPS eaae_world eaae_sensing)
+eaae_test(test_mapping SOURCES mapping/test_mapping.cpp DEPS eaae_mapping eaae_io eaae_sensing)
+eaae_test(test_io SOURCES io/test_world_io.cpp DEPS eaae_io eaae_sensing)

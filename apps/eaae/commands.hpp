@@ -7,6 +7,8 @@ namespace eaae::cli {
 
 using Runner = std::function<int()>;
 
+Runner AddWorldsCommand(CLI::App& app);
 Runner AddEnergyCommand(CLI::App& app);
+Runner AddScanCommand(CLI::App& app);
 
 }  // namespace eaae::cli

@@ -19,7 +19,9 @@ int main(int argc, char** argv) {
     eaae::cli::Runner r = adder(app);
     runners[app.get_subcommands({})[before]] = std::move(r);
   };
+  add(&eaae::cli::AddWorldsCommand);
   add(&eaae::cli::AddEnergyCommand);
+  add(&eaae::cli::AddScanCommand);
 
   try {
     app.parse(argc, argv);

@@ -1,3 +1,16 @@
+# Embed worlds/*.yaml as string literals.
+file(GLOB world_files ${CMAKE_SOURCE_DIR}/worlds/*.yaml)
+list(SORT world_files)
+set(EAAE_BUILTIN_WORLDS "")
+foreach(f ${world_files})
+  get_filename_component(n ${f} NAME_WE)
+  file(READ ${f} content)
+  string(APPEND EAAE_BUILTIN_WORLDS "      {\"${n}\", R\"eaae_world(${content})eaae_world\"},\n")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${f})
+endforeach()
+configure_file(builtin_worlds.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_worlds.cpp @ONLY)
+
 eaae_module(io
-  SOURCES yaml_reader.cpp quadrotor_yaml.cpp
-  DEPS eaae_core eaae_dynamics yaml-cpp)
+  SOURCES yaml_reader.cpp quadrotor_yaml.cpp world_io.cpp pcd.cpp map_io.cpp
+          ${CMAKE_CURRENT_BINARY_DIR}/builtin_worlds.cpp
+  DEPS eaae_core eaae_dynamics eaae_world eaae_mapping yaml-cpp)

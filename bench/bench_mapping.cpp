@@ -1,0 +1,101 @@
+// Map integration, frontier and ESDF updates per 160 x 120 frame, native against liboctomap,
+// on the same frames: a flight through `pillars`.
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+#include "eaae/io/world_io.hpp"
+#include "eaae/mapping/esdf.hpp"
+#include "eaae/mapping/frontiers.hpp"
+#include "eaae/sensing/depth_camera.hpp"
+
+namespace eaae {
+namespace {
+
+struct Flight {
+  std::unique_ptr<World> world;
+  std::vector<DepthFrame> frames;
+};
+
+// 100 frames along a loop around the start, turning as it goes.
+const Flight& PillarsFlight() {
+  static const Flight flight = [] {
+    Flight f;
+    f.world = std::make_unique<World>(io::LoadWorldSpec("pillars"));
+    const DepthCamera camera{CameraParams{}};
+    RandomStream rng(1, "sensor");
+    for (int k = 0; k < 100; ++k) {
+      const double a = 2.0 * M_PI * k / 100.0;
+      const Vec3 p(4.0 * std::cos(a) - 4.0, 4.0 * std::sin(a) * 0.5, 1.0 + 0.3 * std::sin(3 * a));
+      f.frames.push_back(camera.Capture(*f.world, p, YawAttitude(a + M_PI / 2), rng));
+    }
+    return f;
+  }();
+  return flight;
+}
+
+void IntegrateFrames(benchmark::State& state, MapBackend backend) {
+  const Flight& f = PillarsFlight();
+  MapParams params;
+  params.backend = backend;
+  auto map = MakeOccupancyMap(params, f.world->bounds());
+  size_t k = 0;
+  ScanUpdate update;
+  for (auto _ : state) {
+    const DepthFrame& frame = f.frames[k++ % f.frames.size()];
+    update.changed.clear();
+    map->Integrate(frame.origin_W, frame.hits_W, frame.free_ends_W, &update);
+    benchmark::DoNotOptimize(update.updated_voxels);
+  }
+  state.counters["rays"] = benchmark::Counter(static_cast<double>(f.frames[0].hits_W.size() + f.frames[0].free_ends_W.size()));
+}
+
+void BM_IntegrateFrame_Native(benchmark::State& state) { IntegrateFrames(state, MapBackend::kNative); }
+void BM_IntegrateFrame_Octomap(benchmark::State& state) { IntegrateFrames(state, MapBackend::kOctomap); }
+BENCHMARK(BM_IntegrateFrame_Native)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_IntegrateFrame_Octomap)->Unit(benchmark::kMillisecond);
+
+// Frontier and ESDF updates after each frame, on the native map.
+void BM_FrontierAndEsdfUpdate(benchmark::State& state) {
+  const Flight& f = PillarsFlight();
+  auto map = MakeOccupancyMap(MapParams{}, f.world->bounds());
+  FrontierSet frontiers(map->geometry());
+  Esdf esdf(map->geometry(), EsdfParams{});
+  std::vector<ScanUpdate> updates(f.frames.size());
+  double frontier_ms = 0.0, esdf_ms = 0.0;
+  size_t k = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    const DepthFrame& frame = f.frames[k % f.frames.size()];
+    ScanUpdate u;
+    map->Integrate(frame.origin_W, frame.hits_W, frame.free_ends_W, &u);
+    state.ResumeTiming();
+    const auto t0 = std::chrono::steady_clock::now();
+    frontiers.Update(*map, u.changed);
+    const auto t1 = std::chrono::steady_clock::now();
+    esdf.Update(*map, u);
+    const auto t2 = std::chrono::steady_clock::now();
+    frontier_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
+    esdf_ms += std::chrono::duration<double, std::milli>(t2 - t1).count();
+    ++k;
+  }
+  state.counters["frontier_ms"] = benchmark::Counter(frontier_ms / static_cast<double>(k));
+  state.counters["esdf_ms"] = benchmark::Counter(esdf_ms / static_cast<double>(k));
+}
+BENCHMARK(BM_FrontierAndEsdfUpdate)->Unit(benchmark::kMillisecond);
+
+void BM_DepthFrameCapture(benchmark::State& state) {
+  const Flight& f = PillarsFlight();
+  const DepthCamera camera{CameraParams{}};
+  RandomStream rng(2, "sensor");
+  for (auto _ : state) {
+    DepthFrame frame = camera.Capture(*f.world, Vec3(0, 0, 1), YawAttitude(0.3), rng);
+    benchmark::DoNotOptimize(frame.hits_W.data());
+  }
+}
+BENCHMARK(BM_DepthFrameCapture)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace eaae

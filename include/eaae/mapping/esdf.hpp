@@ -1,0 +1,49 @@
+#pragma once
+// Euclidean distance field: distance from each voxel centre to the nearest occupied voxel centre
+// (optionally counting unknown as occupied), capped at max_distance_m. Updated per frame in the
+// region the frame touched, by exact separable distance transforms (Felzenszwalb & Huttenlocher).
+#include <vector>
+
+#include "eaae/mapping/occupancy_map.hpp"
+
+namespace eaae {
+
+struct EsdfParams {
+  double max_distance_m{1.0};
+  bool unknown_is_occupied{false};
+  void Validate() const;
+};
+
+class Esdf {
+ public:
+  Esdf(const GridGeometry& geometry, const EsdfParams& params);
+  const EsdfParams& params() const { return params_; }
+  /// Recomputes the voxels within max_distance of the voxels whose obstacle status (occupied, or
+  /// unknown when that counts) the frame flipped: a frame that only clears free space costs
+  /// nothing. Returns the number of voxels recomputed.
+  std::int64_t Update(const OccupancyMap& map, const ScanUpdate& update);
+  /// Recomputes every voxel.
+  void Recompute(const OccupancyMap& map);
+  /// Distance at a voxel, m.
+  float Distance(std::int64_t index) const { return dist_[static_cast<size_t>(index)]; }
+  /// Distance at the voxel holding p; 0 outside the grid (the outside is not free space).
+  double DistanceAt(const Vec3& p_W) const;
+  /// Trilinear interpolation of the distance and its gradient (for optimisers).
+  double Interpolate(const Vec3& p_W, Vec3* gradient_W) const;
+
+ private:
+  std::int64_t ComputeBox(const OccupancyMap& map, const Index3& lo, const Index3& hi);
+  bool IsObstacle(VoxelState s) const {
+    return s == VoxelState::kOccupied || (params_.unknown_is_occupied && s == VoxelState::kUnknown);
+  }
+  GridGeometry geometry_;
+  EsdfParams params_;
+  std::vector<float> dist_;
+  std::vector<std::uint8_t> obstacle_;  // obstacle status the field was last computed for
+  // Scratch buffers reused between updates.
+  std::vector<float> work_;
+  std::vector<float> f_, d_, z_;
+  std::vector<int> v_;
+};
+
+}  // namespace eaae

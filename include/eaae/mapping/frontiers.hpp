@@ -1,0 +1,32 @@
+#pragma once
+// Frontier voxels: free, with at least one unknown 6-neighbour inside the grid (a neighbour
+// outside the bounds never counts as unknown). Maintained incrementally from ScanUpdate.
+#include <span>
+#include <vector>
+
+#include "eaae/mapping/occupancy_map.hpp"
+
+namespace eaae {
+
+class FrontierSet {
+ public:
+  explicit FrontierSet(const GridGeometry& geometry);
+  /// Re-evaluates the changed voxels and their neighbours.
+  void Update(const OccupancyMap& map, std::span<const std::int64_t> changed);
+  /// Full recomputation over the grid.
+  void Recompute(const OccupancyMap& map);
+  bool Contains(std::int64_t index) const { return slot_[static_cast<size_t>(index)] >= 0; }
+  size_t size() const { return voxels_.size(); }
+  /// Frontier voxel indices, in no particular order.
+  const std::vector<std::int64_t>& voxels() const { return voxels_; }
+  /// True when the voxel is a frontier voxel of `map` (the definition, evaluated afresh).
+  static bool IsFrontier(const OccupancyMap& map, std::int64_t index);
+
+ private:
+  void Set(std::int64_t index, bool frontier);
+  GridGeometry geometry_;
+  std::vector<std::int32_t> slot_;  // position in voxels_, or -1
+  std::vector<std::int64_t> voxels_;
+};
+
+}  // namespace eaae

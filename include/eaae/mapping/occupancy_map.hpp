@@ -1,0 +1,122 @@
+#pragma once
+// Probabilistic occupancy map with OctoMap semantics (Hornung et al. 2013): log-odds per voxel,
+// max-range insertion, each voxel updated once per frame with occupied taking precedence,
+// clamping. Two backends answer alike: a dense native grid built for speed and liboctomap's OcTree.
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "eaae/mapping/grid.hpp"
+
+namespace eaae {
+
+enum class VoxelState : std::uint8_t { kUnknown = 0, kFree = 1, kOccupied = 2 };
+
+/// OctoMap's default sensor model.
+struct SensorModel {
+  double prob_hit{0.7};
+  double prob_miss{0.4};
+  double clamp_min{0.1192};
+  double clamp_max{0.971};
+  double occupancy_threshold{0.5};
+  void Validate() const;
+};
+
+enum class MapBackend { kNative, kOctomap };
+
+struct MapParams {
+  double resolution_m{0.1};
+  MapBackend backend{MapBackend::kNative};
+  double max_voxels{2e9};
+  SensorModel sensor_model;
+  void Validate() const;
+};
+
+/// What one frame changed, for incremental consumers (frontiers, ESDF).
+struct ScanUpdate {
+  std::vector<std::int64_t> changed;  ///< voxels whose state (unknown/free/occupied) changed
+  Index3 touched_min{Index3::Zero()};  ///< grid-coordinate box of every voxel updated
+  Index3 touched_max{Index3::Constant(-1)};
+  std::int64_t updated_voxels{0};
+  bool Touched() const { return (touched_max.array() >= touched_min.array()).all(); }
+};
+
+struct MapCounts {
+  std::int64_t free{0};
+  std::int64_t occupied{0};
+  std::int64_t unknown{0};
+  std::int64_t total() const { return free + occupied + unknown; }
+  double known_fraction() const {
+    return total() > 0 ? static_cast<double>(free + occupied) / static_cast<double>(total()) : 0.0;
+  }
+};
+
+class OccupancyMap {
+ public:
+  OccupancyMap(const GridGeometry& geometry, const SensorModel& model);
+  virtual ~OccupancyMap();
+
+  virtual std::string backend_name() const = 0;
+  const GridGeometry& geometry() const { return geometry_; }
+  const SensorModel& model() const { return model_; }
+
+  /// Log-odds of a voxel, NaN when unknown.
+  virtual float LogOdds(std::int64_t index) const = 0;
+  VoxelState State(std::int64_t index) const {
+    const float l = LogOdds(index);
+    if (l != l) return VoxelState::kUnknown;
+    return l >= occupied_log_ ? VoxelState::kOccupied : VoxelState::kFree;
+  }
+  /// State of the voxel holding p; a point outside the grid is unknown.
+  VoxelState StateAt(const Vec3& p_W) const;
+  /// Integrates one frame: rays from origin to each hit (the hit voxel occupied, the rest free)
+  /// and to each free end (all free). Only voxels inside the grid are touched. Endpoints are
+  /// discretised first, as OctoMap's insertPointCloud(..., discretize = true) does: one ray per
+  /// end voxel, to its centre, a voxel with any hit counting as hit.
+  virtual void Integrate(const Vec3& origin_W, std::span<const Vec3> hits_W,
+                         std::span<const Vec3> free_ends_W, ScanUpdate* update) = 0;
+  /// Calls f(index, log_odds) for every known voxel, in no particular order.
+  virtual void ForEachKnown(const std::function<void(std::int64_t, float)>& f) const = 0;
+  /// Sets a voxel's log-odds directly (NaN makes it unknown): for tests and map loading.
+  virtual void SetLogOdds(std::int64_t index, float log_odds) = 0;
+
+  MapCounts Counts() const;
+  float hit_log() const { return hit_log_; }
+  float miss_log() const { return miss_log_; }
+  float clamp_min_log() const { return clamp_min_log_; }
+  float clamp_max_log() const { return clamp_max_log_; }
+
+ protected:
+  GridGeometry geometry_;
+  SensorModel model_;
+  /// Fills hit_centers_ and free_centers_ with one voxel centre per distinct end voxel.
+  void Discretize(std::span<const Vec3> hits_W, std::span<const Vec3> free_ends_W);
+
+  float hit_log_, miss_log_, clamp_min_log_, clamp_max_log_, occupied_log_;
+  std::vector<Vec3> hit_centers_, free_centers_;
+
+ private:
+  std::unique_ptr<class KeySet64> end_keys_;
+  std::vector<std::uint8_t> end_stamp_;
+  std::uint8_t end_frame_{0};
+};
+
+std::unique_ptr<OccupancyMap> MakeOccupancyMap(const MapParams& params, const Aabb& bounds);
+
+/// Traverses the voxels from origin to end as OctoMap's computeRayKeys does (Amanatides-Woo):
+/// the origin's voxel included, the end's voxel excluded. Calls f(key) with global keys.
+template <typename F>
+void TraverseRay(const Vec3& origin_W, const Vec3& end_W, double resolution_m, F&& f);
+
+double ProbabilityToLogOdds(double probability);
+/// Binary entropy in bits of the occupancy probability of a log-odds value (NaN: 1 bit).
+double EntropyBits(float log_odds);
+/// SPEC map metrics over all voxels inside the bounds.
+double ExploredFraction(const OccupancyMap& map);
+double EntropyBitsPerCell(const OccupancyMap& map);
+
+}  // namespace eaae
+
+#include "eaae/mapping/traverse_ray_impl.hpp"

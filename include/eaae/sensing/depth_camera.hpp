@@ -1,0 +1,62 @@
+#pragma once
+// Pinhole depth camera ray-cast against the ground-truth world, with the faults a real one has.
+// Camera frame C: x along the optical axis, y left, z up (the body convention), mounted on the
+// body at offset_B with a pitch (positive pitches the optical axis down).
+#include <vector>
+
+#include "eaae/core/random.hpp"
+#include "eaae/core/types.hpp"
+#include "eaae/world/world.hpp"
+
+namespace eaae {
+
+struct CameraParams {
+  int width{160};
+  int height{120};
+  double hfov_rad{1.0};
+  double range_min_m{0.5};
+  double range_max_m{5.0};
+  double rate_hz{30.0};
+  double depth_noise_k{0.0};           ///< depth noise sigma = k * d^2 (m)
+  double dropout_probability{0.0};     ///< probability that a whole frame is lost
+  int spurious_points_per_frame{0};    ///< false returns at random pixels and depths
+  Vec3 offset_B{Vec3::Zero()};         ///< camera position in the body frame, m
+  double pitch_rad{0.0};               ///< camera pitch down from the body x axis
+  void Validate() const;
+  /// Vertical field of view from the pixel aspect: 2 atan(tan(hfov/2) * height / width).
+  double VfovRad() const;
+};
+
+/// One frame turned into what an occupancy map takes: the sensor origin, the returns (hits) and
+/// the rays with no return in range, ended at the maximum range (free space only).
+struct DepthFrame {
+  Vec3 origin_W{Vec3::Zero()};
+  std::vector<Vec3> hits_W;
+  std::vector<Vec3> free_ends_W;
+  bool dropped{false};
+  double max_range_m{5.0};
+};
+
+class DepthCamera {
+ public:
+  explicit DepthCamera(const CameraParams& params);
+  const CameraParams& params() const { return params_; }
+  /// Camera pose in W for a body at p_WB with yaw (level flight) or full attitude.
+  void CameraPose(const Vec3& p_WB, const Quat& q_WB, Vec3* p_WC, Mat3* R_WC) const;
+  /// Unit ray direction of pixel (u, v) in the camera frame.
+  Vec3 PixelRay_C(int u, int v) const { return rays_C_[static_cast<size_t>(v) * params_.width + u]; }
+  /// Z-depth image (along the optical axis), NaN for no return; row-major, no noise.
+  std::vector<float> RenderDepth(const World& world, const Vec3& p_WB, const Quat& q_WB) const;
+  /// A frame for the map, with noise, dropout and spurious points drawn from `rng`.
+  DepthFrame Capture(const World& world, const Vec3& p_WB, const Quat& q_WB, RandomStream& rng) const;
+
+ private:
+  CameraParams params_;
+  std::vector<Vec3> rays_C_;
+  Quat q_BC_;
+};
+
+/// Level attitude with the given yaw.
+Quat YawAttitude(double yaw_rad);
+
+}  // namespace eaae

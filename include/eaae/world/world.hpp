@@ -1,0 +1,121 @@
+#pragma once
+// Ground-truth worlds: the volume to explore and the obstacles in it (boxes, vertical cylinders,
+// an enclosure, a voxelised point cloud). Obstacles may reach past the bounds and still count.
+// All queries are const and thread-safe.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "eaae/core/types.hpp"
+
+namespace eaae {
+
+/// Box with a yaw about +z around its centre.
+struct Box {
+  Vec3 center_W{Vec3::Zero()};
+  Vec3 size_m{Vec3::Ones()};
+  double yaw_rad{0.0};
+};
+
+/// Cylinder with a vertical axis; center_W is the middle of the axis.
+struct Cylinder {
+  Vec3 center_W{Vec3::Zero()};
+  double radius_m{0.5};
+  double height_m{1.0};
+};
+
+/// Everything that defines a world, as read from a world file or built in.
+struct WorldSpec {
+  std::string name{"world"};
+  Aabb bounds;
+  bool enclosed{false};  ///< walls, floor and ceiling on the bounds (outside them)
+  Vec3 start_p_W{0.0, 0.0, 1.0};
+  double start_yaw_rad{0.0};
+  std::vector<Box> boxes;
+  std::vector<Cylinder> cylinders;
+  std::vector<Vec3> points_W;          ///< each marks its voxel occupied
+  double point_resolution_m{0.1};      ///< voxel size of the point cloud
+  double start_clearance_m{0.3};       ///< the start must be this far from any obstacle
+  /// Throws ParameterError naming the offending value (bounds, sizes, start placement).
+  void Validate() const;
+};
+
+/// Occupied voxels of a point cloud on the global lattice floor(x / resolution).
+class VoxelSet {
+ public:
+  VoxelSet() = default;
+  VoxelSet(const std::vector<Vec3>& points_W, double resolution_m);
+  bool empty() const { return count_ == 0; }
+  size_t count() const { return count_; }
+  double resolution_m() const { return res_; }
+  bool Occupied(const Eigen::Vector3i& key) const;
+  Eigen::Vector3i KeyOf(const Vec3& p_W) const;
+  const Aabb& box() const { return box_; }
+  /// First voxel hit along the ray within max_range_m; distance to its entry face.
+  std::optional<double> Raycast(const Vec3& origin_W, const Vec3& dir_W, double max_range_m) const;
+  /// Distance to the nearest occupied voxel (box distance), capped at max_m.
+  double Distance(const Vec3& p_W, double max_m) const;
+
+ private:
+  double res_{0.1};
+  Eigen::Vector3i lo_{Eigen::Vector3i::Zero()};
+  Eigen::Vector3i dims_{Eigen::Vector3i::Zero()};
+  std::vector<std::uint8_t> bits_;
+  size_t count_{0};
+  Aabb box_;
+};
+
+class World {
+ public:
+  /// Validates the spec (ParameterError) and prepares the obstacles.
+  explicit World(WorldSpec spec);
+
+  const std::string& name() const { return spec_.name; }
+  const Aabb& bounds() const { return spec_.bounds; }
+  const WorldSpec& spec() const { return spec_; }
+  Vec3 start_p_W() const { return spec_.start_p_W; }
+  double start_yaw_rad() const { return spec_.start_yaw_rad; }
+  size_t ObstacleCount() const;
+
+  /// Distance along the unit direction to the first obstacle surface, if within max_range_m.
+  std::optional<double> Raycast(const Vec3& origin_W, const Vec3& dir_W, double max_range_m) const;
+  /// Distance from p to the nearest obstacle surface (0 inside one), capped at max_m.
+  double Distance(const Vec3& p_W, double max_m) const;
+  /// True when a sphere of the radius at p touches an obstacle.
+  bool InCollision(const Vec3& p_W, double radius_m) const { return Distance(p_W, radius_m) < radius_m; }
+
+  /// A view of the obstacles that can matter within radius of a point: cheaper ray casts for a
+  /// whole sensor frame. Valid while the world lives.
+  class Local {
+   public:
+    std::optional<double> Raycast(const Vec3& origin_W, const Vec3& dir_W, double max_range_m) const;
+
+   private:
+    friend class World;
+    const World* world_{nullptr};
+    std::vector<int> boxes_;
+    std::vector<int> cylinders_;
+  };
+  Local Near(const Vec3& p_W, double radius_m) const;
+
+ private:
+  struct OrientedBox {
+    Vec3 center_W;
+    Vec3 half_m;
+    double c, s;  // cos and sin of yaw
+    Aabb aabb;
+  };
+  static std::optional<double> RayBox(const OrientedBox& b, const Vec3& o, const Vec3& d, double max);
+  static std::optional<double> RayCylinder(const Cylinder& c, const Vec3& o, const Vec3& d, double max);
+  static double BoxDistance(const OrientedBox& b, const Vec3& p);
+  static double CylinderDistance(const Cylinder& c, const Vec3& p);
+
+  WorldSpec spec_;
+  std::vector<OrientedBox> boxes_;  // user boxes, then the enclosure
+  std::vector<Cylinder> cylinders_;
+  std::vector<Aabb> cylinder_aabbs_;
+  VoxelSet cloud_;
+};
+
+}  // namespace eaae

@@ -1,0 +1,116 @@
+#include <filesystem>
+#include <fmt/format.h>
+#include <regex>
+
+#include "eaae/core/error.hpp"
+#include "eaae/io/world_io.hpp"
+#include "eaae/io/yaml_reader.hpp"
+#include "eaae/mapping/grid.hpp"
+
+namespace eaae::io {
+namespace {
+
+// The line a ParameterError from WorldSpec/World validation refers to.
+int LineForWorldError(const YamlMap& root, const std::vector<YAML::Node>& obstacles,
+                      const std::string& message) {
+  static const std::regex obstacle(R"(^world\.obstacles\[(\d+)\])");
+  std::smatch m;
+  if (std::regex_search(message, m, obstacle)) {
+    const size_t i = std::stoul(m[1]);
+    if (i < obstacles.size()) return obstacles[i].Mark().line + 1;
+  }
+  if (message.rfind("world.start", 0) == 0) return root.LineOf("start");
+  if (message.rfind("world.bounds", 0) == 0 || message.rfind("world bounds", 0) == 0) {
+    return root.LineOf("bounds");
+  }
+  if (message.rfind("world.pointcloud", 0) == 0 || message.rfind("point cloud", 0) == 0) {
+    return root.LineOf("pointcloud");
+  }
+  return root.Line();
+}
+
+}  // namespace
+
+WorldSpec ParseWorldYaml(const std::string& text, const std::string& file, const std::string& base_dir,
+                         double map_resolution_m, double max_voxels) {
+  const YAML::Node node = ParseYaml(text, file);
+  const YamlMap root(node, file, "");
+  root.AllowOnly({"name", "bounds", "enclosed", "start", "obstacles", "pointcloud"});
+  WorldSpec spec;
+  spec.name = root.String("name", std::filesystem::path(file).stem().string());
+  const YamlMap bounds = root.Map("bounds");
+  bounds.AllowOnly({"min", "max"});
+  spec.bounds.min_W = bounds.Vector3("min");
+  spec.bounds.max_W = bounds.Vector3("max");
+  spec.enclosed = root.Bool("enclosed", false);
+  const YamlMap start = root.Map("start");
+  start.AllowOnly({"position", "yaw"});
+  spec.start_p_W = start.Vector3("position");
+  spec.start_yaw_rad = start.Double("yaw", 0.0);
+
+  std::vector<YAML::Node> obstacles;
+  if (root.Has("obstacles") && !root.node()["obstacles"].IsNull()) obstacles = root.Sequence("obstacles");
+  // Boxes first, then cylinders, as WorldSpec stores them; keep each one's node for messages.
+  std::vector<YAML::Node> box_nodes, cylinder_nodes;
+  for (size_t i = 0; i < obstacles.size(); ++i) {
+    const YamlMap o(obstacles[i], file, fmt::format("obstacles[{}]", i));
+    const std::string type = o.String("type");
+    if (type == "box") {
+      o.AllowOnly({"type", "center", "size", "yaw"});
+      spec.boxes.push_back(Box{o.Vector3("center"), o.Vector3("size"), o.Double("yaw", 0.0)});
+      box_nodes.push_back(obstacles[i]);
+    } else if (type == "cylinder") {
+      o.AllowOnly({"type", "center", "radius", "height"});
+      spec.cylinders.push_back(Cylinder{o.Vector3("center"), o.Double("radius"), o.Double("height")});
+      cylinder_nodes.push_back(obstacles[i]);
+    } else {
+      o.Fail("type", fmt::format("unknown obstacle type '{}' (box or cylinder)", type.substr(0, 40)));
+    }
+  }
+  std::vector<YAML::Node> ordered = box_nodes;
+  ordered.insert(ordered.end(), cylinder_nodes.begin(), cylinder_nodes.end());
+
+  spec.point_resolution_m = map_resolution_m;
+  if (root.Has("pointcloud")) {
+    const YamlMap pc = root.Map("pointcloud");
+    pc.AllowOnly({"file"});
+    std::filesystem::path p = pc.String("file");
+    if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
+    try {
+      spec.points_W = LoadPcd(p.string());
+    } catch (const InputError& e) {
+      // The PCD's own message already names its file and line; say which world wanted it.
+      throw InputError(file, pc.LineOf("file"), e.what());
+    }
+  }
+
+  auto validate = [&] {
+    (void)GridGeometry(spec.bounds, map_resolution_m, max_voxels);
+    World world(spec);  // checks the start's clearance too
+  };
+  try {
+    spec.Validate();
+    validate();
+  } catch (const ParameterError& e) {
+    throw InputError(file, LineForWorldError(root, ordered, e.what()), e.what());
+  }
+  return spec;
+}
+
+WorldSpec LoadWorldSpec(const std::string& name_or_path, double map_resolution_m, double max_voxels) {
+  for (const BuiltinWorld& w : BuiltinWorlds()) {
+    if (name_or_path == w.name) {
+      return ParseWorldYaml(w.yaml, std::string("builtin:") + w.name, ".", map_resolution_m, max_voxels);
+    }
+  }
+  if (!std::filesystem::exists(name_or_path)) {
+    std::string names;
+    for (const BuiltinWorld& w : BuiltinWorlds()) names += (names.empty() ? "" : ", ") + std::string(w.name);
+    throw InputError(name_or_path, 0, fmt::format("no such world file or built-in world ({})", names));
+  }
+  const std::string text = ReadTextFile(name_or_path);
+  const std::string dir = std::filesystem::path(name_or_path).parent_path().string();
+  return ParseWorldYaml(text, name_or_path, dir.empty() ? "." : dir, map_resolution_m, max_voxels);
+}
+
+}  // namespace eaae::io

@@ -1,0 +1,171 @@
+#include "eaae/mapping/esdf.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "eaae/core/error.hpp"
+
+namespace eaae {
+namespace {
+constexpr float kFar = 1e20f;
+}
+
+void EsdfParams::Validate() const {
+  Require(std::isfinite(max_distance_m) && max_distance_m > 0.0 && max_distance_m <= 20.0,
+          "esdf.max_distance_m", max_distance_m, "in (0, 20]");
+}
+
+Esdf::Esdf(const GridGeometry& geometry, const EsdfParams& params)
+    : geometry_(geometry), params_(params) {
+  params_.Validate();
+  const float init = params_.unknown_is_occupied ? 0.0f : static_cast<float>(params_.max_distance_m);
+  dist_.assign(static_cast<size_t>(geometry.size()), init);
+  obstacle_.assign(static_cast<size_t>(geometry.size()), params_.unknown_is_occupied ? 1 : 0);
+}
+
+std::int64_t Esdf::Update(const OccupancyMap& map, const ScanUpdate& update) {
+  Index3 lo = geometry_.dims(), hi = Index3::Constant(-1);
+  for (std::int64_t i : update.changed) {
+    const std::uint8_t now = IsObstacle(map.State(i)) ? 1 : 0;
+    if (now == obstacle_[static_cast<size_t>(i)]) continue;
+    const Index3 c = geometry_.Coord(i);
+    lo = lo.cwiseMin(c);
+    hi = hi.cwiseMax(c);
+  }
+  if ((hi.array() < lo.array()).any()) return 0;
+  const int margin = static_cast<int>(std::ceil(params_.max_distance_m / geometry_.resolution_m()));
+  lo = (lo.array() - margin).max(0).matrix();
+  hi = (hi.array() + margin).min(geometry_.dims().array() - 1).matrix();
+  return ComputeBox(map, lo, hi);
+}
+
+void Esdf::Recompute(const OccupancyMap& map) {
+  ComputeBox(map, Index3::Zero(), geometry_.dims() - Index3::Ones());
+}
+
+std::int64_t Esdf::ComputeBox(const OccupancyMap& map, const Index3& lo, const Index3& hi) {
+  // Exact inside [lo, hi] up to max_distance: obstacles within max_distance of the box lie in
+  // the box grown by the same margin, so the transform runs over that larger box.
+  const int margin = static_cast<int>(std::ceil(params_.max_distance_m / geometry_.resolution_m()));
+  const Index3 glo = (lo.array() - margin).max(0).matrix();
+  const Index3 ghi = (hi.array() + margin).min(geometry_.dims().array() - 1).matrix();
+  const Index3 n = ghi - glo + Index3::Ones();
+  const size_t total = static_cast<size_t>(n.x()) * n.y() * n.z();
+  work_.resize(total);
+  auto at = [&](int x, int y, int z) -> float& {
+    return work_[(static_cast<size_t>(z) * n.y() + y) * n.x() + x];
+  };
+  for (int z = 0; z < n.z(); ++z) {
+    for (int y = 0; y < n.y(); ++y) {
+      for (int x = 0; x < n.x(); ++x) {
+        const std::int64_t i = geometry_.Linear(glo + Index3(x, y, z));
+        const bool obstacle = IsObstacle(map.State(i));
+        obstacle_[static_cast<size_t>(i)] = obstacle ? 1 : 0;
+        at(x, y, z) = obstacle ? 0.0f : kFar;
+      }
+    }
+  }
+  // One-dimensional squared distance transform along each axis in turn.
+  const int longest = n.maxCoeff();
+  f_.resize(longest);
+  d_.resize(longest);
+  z_.resize(longest + 1);
+  v_.resize(longest);
+  auto transform = [&](int len, auto&& get) {
+    for (int q = 0; q < len; ++q) f_[q] = get(q);
+    int k = 0;
+    v_[0] = 0;
+    z_[0] = -kFar;
+    z_[1] = kFar;
+    for (int q = 1; q < len; ++q) {
+      if (f_[q] >= kFar) continue;
+      while (true) {
+        const int p = v_[k];
+        if (f_[p] >= kFar) {  // the envelope so far holds only 'no obstacle'
+          v_[k] = q;
+          z_[k] = -kFar;
+          z_[k + 1] = kFar;
+          break;
+        }
+        const float s = ((f_[q] + static_cast<float>(q) * q) - (f_[p] + static_cast<float>(p) * p)) /
+                        (2.0f * static_cast<float>(q - p));
+        if (s <= z_[k] && k > 0) {
+          --k;
+          continue;
+        }
+        ++k;
+        v_[k] = q;
+        z_[k] = s;
+        z_[k + 1] = kFar;
+        break;
+      }
+    }
+    k = 0;
+    for (int q = 0; q < len; ++q) {
+      while (z_[k + 1] < static_cast<float>(q)) ++k;
+      const int p = v_[k];
+      d_[q] = f_[p] >= kFar ? kFar : static_cast<float>((q - p) * (q - p)) + f_[p];
+    }
+    for (int q = 0; q < len; ++q) get(q) = d_[q];
+  };
+  for (int z = 0; z < n.z(); ++z) {
+    for (int y = 0; y < n.y(); ++y) transform(n.x(), [&](int q) -> float& { return at(q, y, z); });
+  }
+  for (int z = 0; z < n.z(); ++z) {
+    for (int x = 0; x < n.x(); ++x) transform(n.y(), [&](int q) -> float& { return at(x, q, z); });
+  }
+  for (int y = 0; y < n.y(); ++y) {
+    for (int x = 0; x < n.x(); ++x) transform(n.z(), [&](int q) -> float& { return at(x, y, q); });
+  }
+  const float res = static_cast<float>(geometry_.resolution_m());
+  const float cap = static_cast<float>(params_.max_distance_m);
+  for (int z = lo.z(); z <= hi.z(); ++z) {
+    for (int y = lo.y(); y <= hi.y(); ++y) {
+      for (int x = lo.x(); x <= hi.x(); ++x) {
+        const float sq = at(x - glo.x(), y - glo.y(), z - glo.z());
+        const float d = sq >= kFar ? cap : std::min(cap, std::sqrt(sq) * res);
+        dist_[static_cast<size_t>(geometry_.Linear(Index3(x, y, z)))] = d;
+      }
+    }
+  }
+  return static_cast<std::int64_t>(hi.x() - lo.x() + 1) * (hi.y() - lo.y() + 1) * (hi.z() - lo.z() + 1);
+}
+
+double Esdf::DistanceAt(const Vec3& p_W) const {
+  const auto i = geometry_.IndexOf(p_W);
+  return i ? static_cast<double>(dist_[static_cast<size_t>(*i)]) : 0.0;
+}
+
+double Esdf::Interpolate(const Vec3& p_W, Vec3* gradient_W) const {
+  const double res = geometry_.resolution_m();
+  // Coordinates relative to voxel centres.
+  const Vec3 u = p_W / res - geometry_.key_lo().cast<double>() - Vec3::Constant(0.5);
+  const Index3 c0 = u.array().floor().cast<int>();
+  const Vec3 t = u - c0.cast<double>();
+  double v[2][2][2];
+  for (int dz = 0; dz < 2; ++dz) {
+    for (int dy = 0; dy < 2; ++dy) {
+      for (int dx = 0; dx < 2; ++dx) {
+        const Index3 c = (c0 + Index3(dx, dy, dz)).cwiseMax(Index3::Zero()).cwiseMin(geometry_.dims() - Index3::Ones());
+        v[dz][dy][dx] = dist_[static_cast<size_t>(geometry_.Linear(c))];
+      }
+    }
+  }
+  auto lerp = [](double a, double b, double s) { return a + (b - a) * s; };
+  const double x00 = lerp(v[0][0][0], v[0][0][1], t.x()), x10 = lerp(v[0][1][0], v[0][1][1], t.x());
+  const double x01 = lerp(v[1][0][0], v[1][0][1], t.x()), x11 = lerp(v[1][1][0], v[1][1][1], t.x());
+  const double y0 = lerp(x00, x10, t.y()), y1 = lerp(x01, x11, t.y());
+  const double d = lerp(y0, y1, t.z());
+  if (gradient_W != nullptr) {
+    const double gz = (y1 - y0) / res;
+    const double gy = (lerp(x10, x11, t.z()) - lerp(x00, x01, t.z())) / res;
+    const double gx0 = lerp(lerp(v[0][0][1] - v[0][0][0], v[0][1][1] - v[0][1][0], t.y()),
+                            lerp(v[1][0][1] - v[1][0][0], v[1][1][1] - v[1][1][0], t.y()), t.z());
+    *gradient_W = Vec3(gx0 / res, gy, gz);
+  }
+  if (!geometry_.InGrid(geometry_.CoordOf(p_W))) return 0.0;
+  return d;
+}
+
+}  // namespace eaae

@@ -1,0 +1,183 @@
+#include "native_map.hpp"
+
+#include <algorithm>
+#include <limits>
+
+namespace eaae {
+
+NativeMap::NativeMap(const GridGeometry& geometry, const SensorModel& model)
+    : OccupancyMap(geometry, model),
+      log_odds_(static_cast<size_t>(geometry.size()), std::numeric_limits<float>::quiet_NaN()),
+      stamp_(static_cast<size_t>(geometry.size()), 0) {}
+
+void NativeMap::Apply(std::int64_t index, float delta, ScanUpdate* update) {
+  float& l = log_odds_[static_cast<size_t>(index)];
+  const VoxelState before = State(index);
+  const float base = l != l ? 0.0f : l;
+  l = std::clamp(base + delta, clamp_min_log_, clamp_max_log_);
+  if (update != nullptr) {
+    ++update->updated_voxels;
+    if (State(index) != before) update->changed.push_back(index);
+  }
+}
+
+namespace {
+
+// OctoMap's computeRayKeys over the grid's linear indices: the origin's voxel included, the
+// end's excluded, stopping where the ray leaves the grid (the grid is convex, so it never
+// re-enters). Written for the optimiser: register state, selects, values rather than
+// std::min references (measured 2.1 ms -> 1.25 ms per frame; integer masks were slower).
+struct RayWalker {
+  double tx, ty, tz, dx, dy, dz, length;
+  std::int64_t index, sx, sy, sz;
+  int cx, cy, cz, ex, ey, ez, stx, sty, stz;
+  bool alive{false};
+
+  // Returns the origin voxel's index, or -1 when the ray has no voxel to visit.
+  std::int64_t Start(const GridGeometry& g, const Vec3& origin_W, const Vec3& end_W) {
+    alive = false;
+    const Index3 key0 = g.KeyOf(origin_W), key_end = g.KeyOf(end_W);
+    if (key0 == key_end) return -1;
+    const Index3 c = key0 - g.key_lo(), ce = key_end - g.key_lo();
+    const double res = g.resolution_m();
+    Vec3 dir = end_W - origin_W;
+    length = dir.norm();
+    dir /= length;
+    const std::int64_t stride[3] = {1, g.dims().x(), static_cast<std::int64_t>(g.dims().x()) * g.dims().y()};
+    int step[3];
+    double t_max[3], t_delta[3];
+    for (int i = 0; i < 3; ++i) {
+      step[i] = dir[i] > 0.0 ? 1 : (dir[i] < 0.0 ? -1 : 0);
+      if (step[i] != 0) {
+        const double border = (key0[i] + 0.5) * res + step[i] * res * 0.5;
+        t_max[i] = (border - origin_W[i]) / dir[i];
+        t_delta[i] = res / std::abs(dir[i]);
+      } else {
+        t_max[i] = std::numeric_limits<double>::max();
+        t_delta[i] = 0.0;
+      }
+    }
+    tx = t_max[0], ty = t_max[1], tz = t_max[2];
+    dx = t_delta[0], dy = t_delta[1], dz = t_delta[2];
+    stx = step[0], sty = step[1], stz = step[2];
+    sx = step[0] * stride[0], sy = step[1] * stride[1], sz = step[2] * stride[2];
+    cx = c.x(), cy = c.y(), cz = c.z();
+    ex = ce.x(), ey = ce.y(), ez = ce.z();
+    index = g.Linear(c);
+    alive = true;
+    return index;
+  }
+
+  // Advances one voxel; returns its index, or -1 (and stops) at the end.
+  std::int64_t Step(const int* dims) {
+    const bool bx = tx < ty && tx < tz;
+    const bool by = !bx && ty < tz;
+    const bool bz = !bx && !by;
+    cx += bx ? stx : 0;
+    cy += by ? sty : 0;
+    cz += bz ? stz : 0;
+    tx += bx ? dx : 0.0;
+    ty += by ? dy : 0.0;
+    tz += bz ? dz : 0.0;
+    index += bx ? sx : (by ? sy : sz);
+    const bool outside = static_cast<unsigned>(cx) >= static_cast<unsigned>(dims[0]) ||
+                         static_cast<unsigned>(cy) >= static_cast<unsigned>(dims[1]) ||
+                         static_cast<unsigned>(cz) >= static_cast<unsigned>(dims[2]);
+    const bool at_end = cx == ex && cy == ey && cz == ez;
+    // By value: std::min returns a reference, which made the compiler spill t to the stack.
+    const double txy = tx < ty ? tx : ty;
+    const double t_next = txy < tz ? txy : tz;
+    if (outside || at_end || t_next > length) {
+      alive = false;
+      return -1;
+    }
+    return index;
+  }
+};
+
+}  // namespace
+
+template <typename F>
+void NativeMap::TraverseAll(const Vec3& origin_W, std::span<const Vec3> ends_W, F&& visit) const {
+  const GridGeometry& g = geometry_;
+  if (!g.InGrid(g.CoordOf(origin_W))) {
+    // Origin outside the grid (not the case for a UAV inside its bounds): the generic walk.
+    for (const Vec3& end : ends_W) {
+      TraverseRay(origin_W, end, g.resolution_m(), [&](const Index3& key) {
+        const Index3 c = key - g.key_lo();
+        if (g.InGrid(c)) visit(g.Linear(c));
+      });
+    }
+    return;
+  }
+  const int dims[3] = {g.dims().x(), g.dims().y(), g.dims().z()};
+  RayWalker w;
+  for (const Vec3& end : ends_W) {
+    std::int64_t i = w.Start(g, origin_W, end);
+    while (i >= 0) {
+      visit(i);
+      i = w.Step(dims);
+    }
+  }
+}
+
+void NativeMap::Integrate(const Vec3& origin_W, std::span<const Vec3> hits_W,
+                          std::span<const Vec3> free_ends_W, ScanUpdate* update) {
+  if (frame_ >= 127) {
+    std::fill(stamp_.begin(), stamp_.end(), std::uint8_t{0});
+    frame_ = 0;
+  }
+  ++frame_;
+  const auto occ_mark = static_cast<std::uint8_t>(2 * frame_);
+  const auto free_mark = static_cast<std::uint8_t>(2 * frame_ + 1);
+  Discretize(hits_W, free_ends_W);
+  occupied_.clear();
+  free_.clear();
+  // Occupied first, so that a voxel both hit and passed through in this frame counts as hit.
+  for (const Vec3& p : hit_centers_) {
+    const auto i = geometry_.IndexOf(p);
+    if (!i) continue;
+    auto& s = stamp_[static_cast<size_t>(*i)];
+    if (s != occ_mark) {
+      s = occ_mark;
+      occupied_.push_back(*i);
+    }
+  }
+  auto visit = [&](std::int64_t i) {
+    auto& s = stamp_[static_cast<size_t>(i)];
+    if (s == occ_mark || s == free_mark) return;
+    s = free_mark;
+    free_.push_back(i);
+  };
+  TraverseAll(origin_W, hit_centers_, visit);
+  TraverseAll(origin_W, free_centers_, visit);
+  for (std::int64_t i : free_) Apply(i, miss_log_, update);
+  for (std::int64_t i : occupied_) Apply(i, hit_log_, update);
+  if (update != nullptr) {
+    // Every updated voxel lies in the box of the origin and the ray ends.
+    Vec3 lo = origin_W, hi = origin_W;
+    for (const auto* list : {&hit_centers_, &free_centers_}) {
+      for (const Vec3& p : *list) {
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+      }
+    }
+    const Index3 last = geometry_.dims() - Index3::Ones();
+    update->touched_min = geometry_.CoordOf(lo).cwiseMax(Index3::Zero()).cwiseMin(last);
+    update->touched_max = geometry_.CoordOf(hi).cwiseMax(Index3::Zero()).cwiseMin(last);
+    if (free_.empty() && occupied_.empty()) {
+      update->touched_min = geometry_.dims();
+      update->touched_max = Index3::Constant(-1);
+    }
+  }
+}
+
+void NativeMap::ForEachKnown(const std::function<void(std::int64_t, float)>& f) const {
+  const auto n = static_cast<std::int64_t>(log_odds_.size());
+  for (std::int64_t i = 0; i < n; ++i) {
+    const float l = log_odds_[static_cast<size_t>(i)];
+    if (l == l) f(i, l);
+  }
+}
+
+}  // namespace eaae

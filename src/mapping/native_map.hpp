@@ -1,0 +1,32 @@
+#pragma once
+// Dense native backend: one float of log-odds per voxel inside the bounds (NaN unknown) and a
+// per-voxel frame stamp so that each voxel is updated once per frame.
+#include <vector>
+
+#include "eaae/mapping/occupancy_map.hpp"
+
+namespace eaae {
+
+class NativeMap final : public OccupancyMap {
+ public:
+  NativeMap(const GridGeometry& geometry, const SensorModel& model);
+  std::string backend_name() const override { return "native"; }
+  float LogOdds(std::int64_t index) const override { return log_odds_[static_cast<size_t>(index)]; }
+  void Integrate(const Vec3& origin_W, std::span<const Vec3> hits_W, std::span<const Vec3> free_ends_W,
+                 ScanUpdate* update) override;
+  void ForEachKnown(const std::function<void(std::int64_t, float)>& f) const override;
+  void SetLogOdds(std::int64_t index, float log_odds) override { log_odds_[static_cast<size_t>(index)] = log_odds; }
+
+ private:
+  void Apply(std::int64_t index, float delta, ScanUpdate* update);
+  template <typename F>
+  void TraverseAll(const Vec3& origin_W, std::span<const Vec3> ends_W, F&& visit) const;
+  std::vector<float> log_odds_;
+  // One byte per voxel keeps the stamps cache-resident during ray traversal; they cycle and are
+  // cleared once every 127 frames.
+  std::vector<std::uint8_t> stamp_;
+  std::uint8_t frame_{0};
+  std::vector<std::int64_t> occupied_, free_;  // scratch, reused
+};
+
+}  // namespace eaae

@@ -1,0 +1,118 @@
+#include "eaae/mapping/occupancy_map.hpp"
+
+#include <cmath>
+
+#include "eaae/core/error.hpp"
+#include "key_set.hpp"
+#include "native_map.hpp"
+#include "octomap_map.hpp"
+
+namespace eaae {
+
+void SensorModel::Validate() const {
+  Require(prob_hit > 0.5 && prob_hit < 1.0, "map.prob_hit", prob_hit, "in (0.5, 1)");
+  Require(prob_miss > 0.0 && prob_miss < 0.5, "map.prob_miss", prob_miss, "in (0, 0.5)");
+  Require(clamp_min > 0.0 && clamp_min < 0.5, "map.clamp_min", clamp_min, "in (0, 0.5)");
+  Require(clamp_max > 0.5 && clamp_max < 1.0, "map.clamp_max", clamp_max, "in (0.5, 1)");
+  Require(occupancy_threshold > clamp_min && occupancy_threshold < clamp_max,
+          "map.occupancy_threshold", occupancy_threshold, "between the clamping thresholds");
+}
+
+void MapParams::Validate() const {
+  Require(std::isfinite(resolution_m) && resolution_m >= 0.01 && resolution_m <= 10.0,
+          "map.resolution_m", resolution_m, "in [0.01, 10]");
+  Require(std::isfinite(max_voxels) && max_voxels >= 1.0, "map.max_voxels", max_voxels, ">= 1");
+  sensor_model.Validate();
+}
+
+double ProbabilityToLogOdds(double p) { return std::log(p / (1.0 - p)); }
+
+double EntropyBits(float log_odds) {
+  if (log_odds != log_odds) return 1.0;
+  const double p = 1.0 / (1.0 + std::exp(-static_cast<double>(log_odds)));
+  if (p <= 0.0 || p >= 1.0) return 0.0;
+  return -(p * std::log2(p) + (1.0 - p) * std::log2(1.0 - p));
+}
+
+OccupancyMap::OccupancyMap(const GridGeometry& geometry, const SensorModel& model)
+    : geometry_(geometry), model_(model), end_keys_(std::make_unique<KeySet64>()) {
+  model_.Validate();
+  hit_log_ = static_cast<float>(ProbabilityToLogOdds(model_.prob_hit));
+  miss_log_ = static_cast<float>(ProbabilityToLogOdds(model_.prob_miss));
+  clamp_min_log_ = static_cast<float>(ProbabilityToLogOdds(model_.clamp_min));
+  clamp_max_log_ = static_cast<float>(ProbabilityToLogOdds(model_.clamp_max));
+  occupied_log_ = static_cast<float>(ProbabilityToLogOdds(model_.occupancy_threshold));
+}
+
+OccupancyMap::~OccupancyMap() = default;
+
+void OccupancyMap::Discretize(std::span<const Vec3> hits_W, std::span<const Vec3> free_ends_W) {
+  // End voxels inside the grid are merged with a byte stamp per voxel; the few outside it (an
+  // enclosure's walls lie just past the bounds) with a hash set.
+  if (end_stamp_.empty()) end_stamp_.assign(static_cast<size_t>(geometry_.size()), 0);
+  if (++end_frame_ == 0) {
+    std::fill(end_stamp_.begin(), end_stamp_.end(), std::uint8_t{0});
+    end_frame_ = 1;
+  }
+  end_keys_->Reset(256);
+  size_t outside = 0;
+  hit_centers_.clear();
+  free_centers_.clear();
+  const double res = geometry_.resolution_m();
+  const double inv = 1.0 / res;
+  const Index3& lo = geometry_.key_lo();
+  auto add = [&](const Vec3& p, std::vector<Vec3>* out) {
+    // floor(x / res) as OctoMap computes it: a multiply by the inverse resolution.
+    const Index3 k(static_cast<int>(std::floor(p.x() * inv)), static_cast<int>(std::floor(p.y() * inv)),
+                   static_cast<int>(std::floor(p.z() * inv)));
+    const Index3 c = k - lo;
+    bool fresh;
+    if (geometry_.InGrid(c)) {
+      std::uint8_t& s = end_stamp_[static_cast<size_t>(geometry_.Linear(c))];
+      fresh = s != end_frame_;
+      s = end_frame_;
+    } else {
+      if (++outside > 128) {
+        end_keys_->Reserve(2 * outside);
+      }
+      fresh = end_keys_->Insert(PackKey(k.x(), k.y(), k.z()));
+    }
+    if (fresh) out->push_back((k.cast<double>().array() + 0.5) * res);
+  };
+  for (const Vec3& p : hits_W) add(p, &hit_centers_);
+  for (const Vec3& p : free_ends_W) add(p, &free_centers_);
+}
+
+VoxelState OccupancyMap::StateAt(const Vec3& p_W) const {
+  const auto i = geometry_.IndexOf(p_W);
+  return i ? State(*i) : VoxelState::kUnknown;
+}
+
+MapCounts OccupancyMap::Counts() const {
+  MapCounts c;
+  ForEachKnown([&](std::int64_t, float l) { (l >= occupied_log_ ? c.occupied : c.free)++; });
+  c.unknown = geometry_.size() - c.free - c.occupied;
+  return c;
+}
+
+double ExploredFraction(const OccupancyMap& map) { return map.Counts().known_fraction(); }
+
+double EntropyBitsPerCell(const OccupancyMap& map) {
+  double sum = 0.0;
+  std::int64_t known = 0;
+  map.ForEachKnown([&](std::int64_t, float l) {
+    sum += EntropyBits(l);
+    ++known;
+  });
+  const std::int64_t n = map.geometry().size();
+  return n > 0 ? (sum + static_cast<double>(n - known)) / static_cast<double>(n) : 0.0;
+}
+
+std::unique_ptr<OccupancyMap> MakeOccupancyMap(const MapParams& params, const Aabb& bounds) {
+  params.Validate();
+  const GridGeometry g(bounds, params.resolution_m, params.max_voxels);
+  if (params.backend == MapBackend::kOctomap) return std::make_unique<OctomapMap>(g, params.sensor_model);
+  return std::make_unique<NativeMap>(g, params.sensor_model);
+}
+
+}  // namespace eaae

@@ -1,0 +1,1 @@
+eaae_module(sensing SOURCES depth_camera.cpp DEPS eaae_world)

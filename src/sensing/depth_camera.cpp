@@ -1,0 +1,110 @@
+#include "eaae/sensing/depth_camera.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "eaae/core/error.hpp"
+
+namespace eaae {
+
+void CameraParams::Validate() const {
+  Require(width >= 2 && width <= 4096, "sensor.width", width, "in [2, 4096]");
+  Require(height >= 2 && height <= 4096, "sensor.height", height, "in [2, 4096]");
+  Require(std::isfinite(hfov_rad) && hfov_rad > 0.05 && hfov_rad < 3.0, "sensor.hfov_rad", hfov_rad,
+          "in (0.05, 3)");
+  Require(std::isfinite(range_min_m) && range_min_m >= 0.0, "sensor.range_min_m", range_min_m, ">= 0");
+  Require(std::isfinite(range_max_m) && range_max_m > range_min_m && range_max_m <= 100.0,
+          "sensor.range_max_m", range_max_m, "in (range_min_m, 100]");
+  Require(std::isfinite(rate_hz) && rate_hz > 0.0 && rate_hz <= 1000.0, "sensor.rate_hz", rate_hz,
+          "in (0, 1000]");
+  Require(std::isfinite(depth_noise_k) && depth_noise_k >= 0.0 && depth_noise_k <= 1.0,
+          "sensor.depth_noise_k", depth_noise_k, "in [0, 1]");
+  Require(std::isfinite(dropout_probability) && dropout_probability >= 0.0 && dropout_probability < 1.0,
+          "sensor.dropout_probability", dropout_probability, "in [0, 1)");
+  Require(spurious_points_per_frame >= 0 && spurious_points_per_frame <= width * height,
+          "sensor.spurious_points_per_frame", spurious_points_per_frame, "in [0, width * height]");
+  Require(offset_B.allFinite() && offset_B.norm() < 1.0, "sensor.offset_m", offset_B.norm(), "< 1 m");
+  Require(std::isfinite(pitch_rad) && std::abs(pitch_rad) < 1.5, "sensor.pitch_rad", pitch_rad,
+          "in (-1.5, 1.5)");
+}
+
+double CameraParams::VfovRad() const {
+  return 2.0 * std::atan(std::tan(0.5 * hfov_rad) * static_cast<double>(height) / width);
+}
+
+Quat YawAttitude(double yaw_rad) { return Quat(Eigen::AngleAxisd(yaw_rad, Vec3::UnitZ())); }
+
+DepthCamera::DepthCamera(const CameraParams& params) : params_(params) {
+  params_.Validate();
+  const double f = 0.5 * params_.width / std::tan(0.5 * params_.hfov_rad);
+  rays_C_.reserve(static_cast<size_t>(params_.width) * params_.height);
+  for (int v = 0; v < params_.height; ++v) {
+    for (int u = 0; u < params_.width; ++u) {
+      // Pixel centres; u grows to the right (-y), v grows downwards (-z).
+      const double y = -(u + 0.5 - 0.5 * params_.width) / f;
+      const double z = -(v + 0.5 - 0.5 * params_.height) / f;
+      rays_C_.push_back(Vec3(1.0, y, z).normalized());
+    }
+  }
+  q_BC_ = Quat(Eigen::AngleAxisd(params_.pitch_rad, Vec3::UnitY()));
+}
+
+void DepthCamera::CameraPose(const Vec3& p_WB, const Quat& q_WB, Vec3* p_WC, Mat3* R_WC) const {
+  *p_WC = p_WB + q_WB * params_.offset_B;
+  *R_WC = (q_WB * q_BC_).toRotationMatrix();
+}
+
+std::vector<float> DepthCamera::RenderDepth(const World& world, const Vec3& p_WB, const Quat& q_WB) const {
+  Vec3 o;
+  Mat3 R;
+  CameraPose(p_WB, q_WB, &o, &R);
+  const World::Local local = world.Near(o, params_.range_max_m);
+  std::vector<float> depth(rays_C_.size(), std::numeric_limits<float>::quiet_NaN());
+  for (size_t i = 0; i < rays_C_.size(); ++i) {
+    const auto t = local.Raycast(o, R * rays_C_[i], params_.range_max_m);
+    if (t && *t >= params_.range_min_m) depth[i] = static_cast<float>(*t * rays_C_[i].x());
+  }
+  return depth;
+}
+
+DepthFrame DepthCamera::Capture(const World& world, const Vec3& p_WB, const Quat& q_WB,
+                                RandomStream& rng) const {
+  DepthFrame frame;
+  frame.max_range_m = params_.range_max_m;
+  Mat3 R;
+  CameraPose(p_WB, q_WB, &frame.origin_W, &R);
+  if (params_.dropout_probability > 0.0 && rng.Bernoulli(params_.dropout_probability)) {
+    frame.dropped = true;
+    return frame;
+  }
+  const World::Local local = world.Near(frame.origin_W, params_.range_max_m);
+  frame.hits_W.reserve(rays_C_.size());
+  for (const Vec3& ray_C : rays_C_) {
+    const Vec3 d = R * ray_C;
+    const auto t = local.Raycast(frame.origin_W, d, params_.range_max_m);
+    if (!t) {
+      frame.free_ends_W.push_back(frame.origin_W + d * params_.range_max_m);
+      continue;
+    }
+    if (*t < params_.range_min_m) continue;  // too close to measure: the ray carries nothing
+    double range = *t;
+    if (params_.depth_noise_k > 0.0) {
+      const double z = range * ray_C.x();
+      const double z_noisy = z + rng.Normal(0.0, params_.depth_noise_k * z * z);
+      range = z_noisy / ray_C.x();
+    }
+    if (range > params_.range_max_m) {
+      frame.free_ends_W.push_back(frame.origin_W + d * params_.range_max_m);
+    } else if (range >= params_.range_min_m) {
+      frame.hits_W.push_back(frame.origin_W + d * range);
+    }
+  }
+  for (int k = 0; k < params_.spurious_points_per_frame; ++k) {
+    const int u = rng.UniformInt(0, params_.width - 1), v = rng.UniformInt(0, params_.height - 1);
+    const double range = rng.Uniform(params_.range_min_m, params_.range_max_m);
+    frame.hits_W.push_back(frame.origin_W + R * PixelRay_C(u, v) * range);
+  }
+  return frame;
+}
+
+}  // namespace eaae

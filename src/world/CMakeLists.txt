@@ -1,0 +1,1 @@
+eaae_module(world SOURCES world.cpp DEPS eaae_core)

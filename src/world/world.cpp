@@ -1,0 +1,326 @@
+#include "eaae/world/world.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <limits>
+
+#include "eaae/core/error.hpp"
+
+namespace eaae {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kEnclosureThickness_m = 0.5;
+constexpr double kMaxCloudCells = 1.0e9;
+
+// Distance from p to an axis-aligned box (0 inside).
+double AabbDistance(const Aabb& b, const Vec3& p) {
+  const Vec3 q = (b.min_W - p).cwiseMax(p - b.max_W).cwiseMax(0.0);
+  return q.norm();
+}
+
+bool AabbSphere(const Aabb& b, const Vec3& p, double r) { return AabbDistance(b, p) <= r; }
+
+}  // namespace
+
+void WorldSpec::Validate() const {
+  const Vec3 size = bounds.Size();
+  for (int i = 0; i < 3; ++i) {
+    Require(bounds.min_W.allFinite() && bounds.max_W.allFinite() && size[i] > 0.0,
+            fmt::format("world.bounds size[{}]", i), size[i], "finite and > 0");
+  }
+  for (size_t i = 0; i < boxes.size(); ++i) {
+    const Box& b = boxes[i];
+    for (int k = 0; k < 3; ++k) {
+      Require(std::isfinite(b.size_m[k]) && b.size_m[k] > 0.0,
+              fmt::format("world.obstacles[{}].size[{}]", i, k), b.size_m[k], "> 0");
+    }
+    Require(b.center_W.allFinite() && std::isfinite(b.yaw_rad),
+            fmt::format("world.obstacles[{}].center", i), b.center_W.norm(), "finite");
+  }
+  for (size_t i = 0; i < cylinders.size(); ++i) {
+    const Cylinder& c = cylinders[i];
+    Require(std::isfinite(c.radius_m) && c.radius_m > 0.0,
+            fmt::format("world.obstacles[{}].radius", boxes.size() + i), c.radius_m, "> 0");
+    Require(std::isfinite(c.height_m) && c.height_m > 0.0,
+            fmt::format("world.obstacles[{}].height", boxes.size() + i), c.height_m, "> 0");
+  }
+  Require(std::isfinite(point_resolution_m) && point_resolution_m >= 0.01,
+          "world.pointcloud.resolution", point_resolution_m, ">= 0.01");
+  Require(start_p_W.allFinite() && std::isfinite(start_yaw_rad), "world.start.position",
+          start_p_W.norm(), "finite");
+  if (!bounds.Contains(start_p_W)) {
+    throw ParameterError(fmt::format("world.start.position ({}, {}, {}) is outside the bounds",
+                                     start_p_W.x(), start_p_W.y(), start_p_W.z()));
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+VoxelSet::VoxelSet(const std::vector<Vec3>& points_W, double resolution_m) : res_(resolution_m) {
+  if (points_W.empty()) return;
+  Eigen::Vector3i lo = Eigen::Vector3i::Constant(std::numeric_limits<int>::max());
+  Eigen::Vector3i hi = Eigen::Vector3i::Constant(std::numeric_limits<int>::min());
+  for (const Vec3& p : points_W) {
+    if (!p.allFinite() || p.cwiseAbs().maxCoeff() > 1e6) {
+      throw ParameterError(fmt::format("point cloud point ({}, {}, {}) is not finite or beyond 1e6 m",
+                                       p.x(), p.y(), p.z()));
+    }
+    const Eigen::Vector3i k = KeyOf(p);
+    lo = lo.cwiseMin(k);
+    hi = hi.cwiseMax(k);
+  }
+  lo_ = lo;
+  dims_ = hi - lo + Eigen::Vector3i::Ones();
+  const double cells = static_cast<double>(dims_.x()) * dims_.y() * dims_.z();
+  if (cells > kMaxCloudCells) {
+    throw ParameterError(fmt::format("point cloud spans {:.3g} voxels at {} m, more than {:.0e}",
+                                     cells, res_, kMaxCloudCells));
+  }
+  bits_.assign(static_cast<size_t>(cells), 0);
+  for (const Vec3& p : points_W) {
+    const Eigen::Vector3i k = KeyOf(p) - lo_;
+    auto& b = bits_[(static_cast<size_t>(k.z()) * dims_.y() + k.y()) * dims_.x() + k.x()];
+    count_ += b == 0 ? 1 : 0;
+    b = 1;
+  }
+  box_.min_W = lo_.cast<double>() * res_;
+  box_.max_W = (lo_ + dims_).cast<double>() * res_;
+}
+
+Eigen::Vector3i VoxelSet::KeyOf(const Vec3& p_W) const {
+  return (p_W / res_).array().floor().cast<int>();
+}
+
+bool VoxelSet::Occupied(const Eigen::Vector3i& key) const {
+  const Eigen::Vector3i k = key - lo_;
+  if ((k.array() < 0).any() || (k.array() >= dims_.array()).any()) return false;
+  return bits_[(static_cast<size_t>(k.z()) * dims_.y() + k.y()) * dims_.x() + k.x()] != 0;
+}
+
+std::optional<double> VoxelSet::Raycast(const Vec3& o, const Vec3& d, double max_range) const {
+  if (count_ == 0) return std::nullopt;
+  // Clip the ray to the grid's box.
+  double t0 = 0.0, t1 = max_range;
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(d[i]) < 1e-12) {
+      if (o[i] < box_.min_W[i] || o[i] > box_.max_W[i]) return std::nullopt;
+      continue;
+    }
+    double ta = (box_.min_W[i] - o[i]) / d[i], tb = (box_.max_W[i] - o[i]) / d[i];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    if (t0 > t1) return std::nullopt;
+  }
+  // Amanatides-Woo traversal from the entry point.
+  const Vec3 entry = o + d * (t0 + 1e-9);
+  Eigen::Vector3i key = KeyOf(entry);
+  Eigen::Vector3i step;
+  Vec3 t_max, t_delta;
+  for (int i = 0; i < 3; ++i) {
+    if (d[i] > 0) {
+      step[i] = 1;
+      t_max[i] = ((key[i] + 1) * res_ - o[i]) / d[i];
+      t_delta[i] = res_ / d[i];
+    } else if (d[i] < 0) {
+      step[i] = -1;
+      t_max[i] = (key[i] * res_ - o[i]) / d[i];
+      t_delta[i] = -res_ / d[i];
+    } else {
+      step[i] = 0;
+      t_max[i] = kInf;
+      t_delta[i] = kInf;
+    }
+  }
+  double t = t0;
+  while (t <= t1) {
+    if (Occupied(key)) return t;
+    int axis = 0;
+    if (t_max[1] < t_max[axis]) axis = 1;
+    if (t_max[2] < t_max[axis]) axis = 2;
+    t = t_max[axis];
+    key[axis] += step[axis];
+    t_max[axis] += t_delta[axis];
+  }
+  return std::nullopt;
+}
+
+double VoxelSet::Distance(const Vec3& p, double max_m) const {
+  if (count_ == 0 || AabbDistance(box_, p) >= max_m) return max_m;
+  const Eigen::Vector3i lo = KeyOf(p - Vec3::Constant(max_m));
+  const Eigen::Vector3i hi = KeyOf(p + Vec3::Constant(max_m));
+  double best = max_m;
+  for (int z = lo.z(); z <= hi.z(); ++z) {
+    for (int y = lo.y(); y <= hi.y(); ++y) {
+      for (int x = lo.x(); x <= hi.x(); ++x) {
+        const Eigen::Vector3i k(x, y, z);
+        if (!Occupied(k)) continue;
+        Aabb cell{k.cast<double>() * res_, (k + Eigen::Vector3i::Ones()).cast<double>() * res_};
+        best = std::min(best, AabbDistance(cell, p));
+      }
+    }
+  }
+  return best;
+}
+
+// ---------------------------------------------------------------------------------------------
+World::World(WorldSpec spec) : spec_(std::move(spec)) {
+  spec_.Validate();
+  auto add_box = [&](const Box& b) {
+    OrientedBox ob;
+    ob.center_W = b.center_W;
+    ob.half_m = 0.5 * b.size_m;
+    ob.c = std::cos(b.yaw_rad);
+    ob.s = std::sin(b.yaw_rad);
+    const double ex = std::abs(ob.c) * ob.half_m.x() + std::abs(ob.s) * ob.half_m.y();
+    const double ey = std::abs(ob.s) * ob.half_m.x() + std::abs(ob.c) * ob.half_m.y();
+    ob.aabb.min_W = b.center_W - Vec3(ex, ey, ob.half_m.z());
+    ob.aabb.max_W = b.center_W + Vec3(ex, ey, ob.half_m.z());
+    boxes_.push_back(ob);
+  };
+  for (const Box& b : spec_.boxes) add_box(b);
+  if (spec_.enclosed) {
+    // Slabs just outside the bounds, so every voxel inside stays observable free space.
+    const double T = kEnclosureThickness_m;
+    const Vec3 lo = spec_.bounds.min_W - Vec3::Constant(T), hi = spec_.bounds.max_W + Vec3::Constant(T);
+    const Vec3 c = 0.5 * (lo + hi), s = hi - lo;
+    for (int axis = 0; axis < 3; ++axis) {
+      for (int side = 0; side < 2; ++side) {
+        Box b;
+        b.size_m = s;
+        b.size_m[axis] = T;
+        b.center_W = c;
+        b.center_W[axis] = side == 0 ? spec_.bounds.min_W[axis] - 0.5 * T : spec_.bounds.max_W[axis] + 0.5 * T;
+        add_box(b);
+      }
+    }
+  }
+  cylinders_ = spec_.cylinders;
+  for (const Cylinder& c : cylinders_) {
+    const Vec3 e(c.radius_m, c.radius_m, 0.5 * c.height_m);
+    cylinder_aabbs_.push_back(Aabb{c.center_W - e, c.center_W + e});
+  }
+  cloud_ = VoxelSet(spec_.points_W, spec_.point_resolution_m);
+  const double d = Distance(spec_.start_p_W, spec_.start_clearance_m);
+  if (d < spec_.start_clearance_m) {
+    throw ParameterError(fmt::format(
+        "world.start.position ({}, {}, {}) is {:.3f} m from an obstacle, closer than {} m",
+        spec_.start_p_W.x(), spec_.start_p_W.y(), spec_.start_p_W.z(), d, spec_.start_clearance_m));
+  }
+}
+
+size_t World::ObstacleCount() const {
+  return spec_.boxes.size() + spec_.cylinders.size() + (cloud_.empty() ? 0 : 1);
+}
+
+std::optional<double> World::RayBox(const OrientedBox& b, const Vec3& o, const Vec3& d, double max) {
+  const Vec3 r = o - b.center_W;
+  const Vec3 lo(b.c * r.x() + b.s * r.y(), -b.s * r.x() + b.c * r.y(), r.z());
+  const Vec3 ld(b.c * d.x() + b.s * d.y(), -b.s * d.x() + b.c * d.y(), d.z());
+  double t0 = 0.0, t1 = max;
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(ld[i]) < 1e-15) {
+      if (std::abs(lo[i]) > b.half_m[i]) return std::nullopt;
+      continue;
+    }
+    const double inv = 1.0 / ld[i];
+    double ta = (-b.half_m[i] - lo[i]) * inv, tb = (b.half_m[i] - lo[i]) * inv;
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    if (t0 > t1) return std::nullopt;
+  }
+  return t0;
+}
+
+std::optional<double> World::RayCylinder(const Cylinder& c, const Vec3& o, const Vec3& d, double max) {
+  const Vec3 r = o - c.center_W;
+  const double h = 0.5 * c.height_m, rr = c.radius_m * c.radius_m;
+  const double radial0 = r.x() * r.x() + r.y() * r.y() - rr;
+  if (radial0 <= 0.0 && std::abs(r.z()) <= h) return 0.0;
+  double best = kInf;
+  const double a = d.x() * d.x() + d.y() * d.y();
+  if (a > 1e-15) {
+    const double b = 2.0 * (r.x() * d.x() + r.y() * d.y());
+    const double disc = b * b - 4.0 * a * radial0;
+    if (disc >= 0.0) {
+      const double t = (-b - std::sqrt(disc)) / (2.0 * a);
+      if (t >= 0.0 && std::abs(r.z() + t * d.z()) <= h) best = t;
+    }
+  }
+  if (std::abs(d.z()) > 1e-15) {
+    for (double zc : {-h, h}) {
+      const double t = (zc - r.z()) / d.z();
+      if (t < 0.0 || t >= best) continue;
+      const double x = r.x() + t * d.x(), y = r.y() + t * d.y();
+      if (x * x + y * y <= rr) best = t;
+    }
+  }
+  if (best <= max) return best;
+  return std::nullopt;
+}
+
+double World::BoxDistance(const OrientedBox& b, const Vec3& p) {
+  const Vec3 r = p - b.center_W;
+  const Vec3 l(std::abs(b.c * r.x() + b.s * r.y()), std::abs(-b.s * r.x() + b.c * r.y()), std::abs(r.z()));
+  return (l - b.half_m).cwiseMax(0.0).norm();
+}
+
+double World::CylinderDistance(const Cylinder& c, const Vec3& p) {
+  const Vec3 r = p - c.center_W;
+  const double dr = std::max(0.0, std::hypot(r.x(), r.y()) - c.radius_m);
+  const double dz = std::max(0.0, std::abs(r.z()) - 0.5 * c.height_m);
+  return std::hypot(dr, dz);
+}
+
+std::optional<double> World::Raycast(const Vec3& o, const Vec3& d, double max_range) const {
+  double best = kInf;
+  for (const auto& b : boxes_) {
+    if (auto t = RayBox(b, o, d, std::min(max_range, best))) best = std::min(best, *t);
+  }
+  for (const auto& c : cylinders_) {
+    if (auto t = RayCylinder(c, o, d, std::min(max_range, best))) best = std::min(best, *t);
+  }
+  if (auto t = cloud_.Raycast(o, d, std::min(max_range, best))) best = std::min(best, *t);
+  if (best <= max_range) return best;
+  return std::nullopt;
+}
+
+double World::Distance(const Vec3& p, double max_m) const {
+  double best = max_m;
+  for (const auto& b : boxes_) {
+    if (AabbDistance(b.aabb, p) < best) best = std::min(best, BoxDistance(b, p));
+  }
+  for (size_t i = 0; i < cylinders_.size(); ++i) {
+    if (AabbDistance(cylinder_aabbs_[i], p) < best) best = std::min(best, CylinderDistance(cylinders_[i], p));
+  }
+  return std::min(best, cloud_.Distance(p, best));
+}
+
+World::Local World::Near(const Vec3& p, double radius) const {
+  Local l;
+  l.world_ = this;
+  for (size_t i = 0; i < boxes_.size(); ++i) {
+    if (AabbSphere(boxes_[i].aabb, p, radius)) l.boxes_.push_back(static_cast<int>(i));
+  }
+  for (size_t i = 0; i < cylinders_.size(); ++i) {
+    if (AabbSphere(cylinder_aabbs_[i], p, radius)) l.cylinders_.push_back(static_cast<int>(i));
+  }
+  return l;
+}
+
+std::optional<double> World::Local::Raycast(const Vec3& o, const Vec3& d, double max_range) const {
+  double best = kInf;
+  for (int i : boxes_) {
+    if (auto t = RayBox(world_->boxes_[i], o, d, std::min(max_range, best))) best = std::min(best, *t);
+  }
+  for (int i : cylinders_) {
+    if (auto t = RayCylinder(world_->cylinders_[i], o, d, std::min(max_range, best))) best = std::min(best, *t);
+  }
+  if (auto t = world_->cloud_.Raycast(o, d, std::min(max_range, best))) best = std::min(best, *t);
+  if (best <= max_range) return best;
+  return std::nullopt;
+}
+
+}  // namespace eaae

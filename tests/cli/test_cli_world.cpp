@@ -1,0 +1,92 @@
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <octomap/OcTree.h>
+
+#include "cli_runner.hpp"
+
+namespace eaae::test {
+namespace {
+
+void ExpectBadInput(const CliResult& r, const std::string& must_contain) {
+  EXPECT_EQ(r.status, 2) << r.err << r.out;
+  ASSERT_FALSE(r.err.empty());
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "more than one line: " << r.err;
+  EXPECT_NE(r.err.find(must_contain), std::string::npos) << r.err;
+}
+
+TEST(CliWorlds, ListsBuiltinsWithBoundsAndObstacles) {
+  const CliResult r = RunCli("worlds");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("simple "), std::string::npos);
+  EXPECT_NE(r.out.find("pillars "), std::string::npos);
+  EXPECT_NE(r.out.find("obstacles 20"), std::string::npos) << r.out;
+}
+
+TEST(CliScan, JsonCountsAddUpAndBtReadsBack) {
+  const std::string dir = TempDir("scan");
+  const CliResult r = RunCli("scan --world pillars --pose 0,0,1,0 --json --out " + dir + "/m.bt");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const std::int64_t free = j["free_voxels"], occ = j["occupied_voxels"], unk = j["unknown_voxels"];
+  EXPECT_EQ(free + occ + unk, 220 * 220 * 25);
+  EXPECT_NEAR(j["known_fraction"].get<double>(), static_cast<double>(free + occ) / (free + occ + unk), 1e-12);
+  EXPECT_GT(j["frontier_voxels"].get<int>(), 100);
+  EXPECT_GT(occ, 100);  // the cylinder at (5, 0) is in view
+  octomap::OcTree tree(0.1);
+  ASSERT_TRUE(tree.readBinary(dir + "/m.bt"));
+  std::int64_t occupied = 0, free_leaves = 0;
+  for (auto it = tree.begin_leafs(); it != tree.end_leafs(); ++it) {
+    const double s = it.getSize() / 0.1;
+    const auto n = static_cast<std::int64_t>(s * s * s + 0.5);
+    (tree.isNodeOccupied(*it) ? occupied : free_leaves) += n;
+  }
+  EXPECT_EQ(occupied, occ);
+  EXPECT_EQ(free_leaves, free);
+  // The liboctomap backend gives nearly the same counts.
+  const auto o = nlohmann::json::parse(RunCli("scan --world pillars --pose 0,0,1,0 --json --backend octomap").out);
+  EXPECT_NEAR(o["free_voxels"].get<double>(), static_cast<double>(free), 0.002 * free);
+}
+
+TEST(CliScan, BadPoseAndWorld) {
+  ExpectBadInput(RunCli("scan --world pillars --pose 0,0,1"), "--pose");
+  ExpectBadInput(RunCli("scan --world pillars --pose 0,0,x,0"), "--pose");
+  ExpectBadInput(RunCli("scan --world nowhere --pose 0,0,1,0"), "nowhere");
+}
+
+TEST(CliScan, BadWorldFilesExit2NamingFileAndLine) {
+  const std::string dir = TempDir("bad_worlds");
+  const std::string head = "name: w\nbounds: {min: [-5, -5, 0], max: [5, 5, 3]}\nstart: {position: [0, 0, 1], yaw: 0}\n";
+  struct Case {
+    std::string file, text, expect;
+  };
+  const std::vector<Case> cases = {
+      {"malformed.yaml", "name: w\nbounds: {min: [-5, -5, 0], max: [5, 5\n", "malformed.yaml:"},
+      {"wrong_type.yaml", "name: w\nbounds: {min: [-5, -5, 0], max: hello}\nstart: {position: [0, 0, 1]}\n",
+       "wrong_type.yaml:2:"},
+      {"unknown_key.yaml", head + "colour: red\n", "unknown_key.yaml:4: unknown key 'colour'"},
+      {"negative.yaml", head + "obstacles:\n  - {type: box, center: [2, 2, 1], size: [1, -1, 1]}\n",
+       "negative.yaml:5:"},
+      {"start_inside.yaml", head + "obstacles:\n  - {type: cylinder, center: [0, 0, 1], radius: 0.5, height: 2}\n",
+       "start_inside.yaml:3:"},
+      {"start_outside.yaml", "bounds: {min: [-5, -5, 0], max: [5, 5, 3]}\nstart: {position: [9, 0, 1]}\n",
+       "start_outside.yaml:2:"},
+      {"bad_type.yaml", head + "obstacles:\n  - {type: sphere, center: [2, 2, 1]}\n", "unknown obstacle type"},
+      {"missing_pcd.yaml", head + "pointcloud: {file: nothere.pcd}\n", "missing_pcd.yaml:4:"},
+      {"too_big.yaml", "bounds: {min: [-1e4, -1e4, 0], max: [1e4, 1e4, 100]}\nstart: {position: [0, 0, 1]}\n",
+       "too_big.yaml:1:"},
+      {"empty.yaml", "", "empty.yaml"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.file);
+    WriteFile(dir + "/" + c.file, c.text);
+    ExpectBadInput(RunCli("scan --world " + dir + "/" + c.file + " --pose 0,0,1,0"), c.expect);
+  }
+  // A truncated PCD: the world file's line, and the PCD's own complaint.
+  WriteFile(dir + "/cut.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 5\nHEIGHT 1\nPOINTS 5\nDATA ascii\n1 1 1\n");
+  WriteFile(dir + "/cut.yaml", head + "pointcloud: {file: cut.pcd}\n");
+  ExpectBadInput(RunCli("scan --world " + dir + "/cut.yaml --pose 0,0,1,0"), "truncated");
+}
+
+}  // namespace
+}  // namespace eaae::test

@@ -1,0 +1,277 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <octomap/OcTree.h>
+
+#include "eaae/core/error.hpp"
+#include "eaae/core/random.hpp"
+#include "eaae/io/map_io.hpp"
+#include "eaae/io/world_io.hpp"
+#include "eaae/mapping/esdf.hpp"
+#include "eaae/mapping/frontiers.hpp"
+#include "eaae/sensing/depth_camera.hpp"
+
+namespace eaae {
+namespace {
+
+const Aabb kBox{Vec3(-5, -5, 0), Vec3(5, 5, 3)};
+
+std::unique_ptr<OccupancyMap> Map(MapBackend b = MapBackend::kNative, const Aabb& box = kBox) {
+  MapParams p;
+  p.backend = b;
+  return MakeOccupancyMap(p, box);
+}
+
+// 100 frames along a flight through pillars: a loop with turns and altitude changes.
+std::vector<DepthFrame> PillarsFlight(const World& w) {
+  const DepthCamera cam{CameraParams{}};
+  RandomStream rng(3, "sensor");
+  std::vector<DepthFrame> frames;
+  for (int k = 0; k < 100; ++k) {
+    const double a = 2.0 * M_PI * k / 100.0;
+    const Vec3 p(4.0 * std::cos(a) - 4.0, 2.0 * std::sin(a), 1.0 + 0.3 * std::sin(3 * a));
+    frames.push_back(cam.Capture(w, p, YawAttitude(a + M_PI / 2), rng));
+  }
+  return frames;
+}
+
+TEST(GridGeometry, CoversVoxelCentresInsideTheBounds) {
+  const GridGeometry g(Aabb{Vec3(-11, -11, 0), Vec3(11, 11, 2.5)}, 0.1);
+  EXPECT_EQ(g.dims(), Index3(220, 220, 25));
+  EXPECT_EQ(g.key_lo(), Index3(-110, -110, 0));
+  EXPECT_NEAR((g.Center(Index3(0, 0, 0)) - Vec3(-10.95, -10.95, 0.05)).norm(), 0.0, 1e-12);
+  const std::int64_t i = g.Linear(Index3(3, 4, 5));
+  EXPECT_EQ(g.Coord(i), Index3(3, 4, 5));
+  EXPECT_THROW(GridGeometry(Aabb{Vec3(-1e4, -1e4, 0), Vec3(1e4, 1e4, 10)}, 0.1, 2e9), ParameterError);
+}
+
+TEST(TraverseRay, SameKeysAsOctomapComputeRayKeys) {
+  octomap::OcTree tree(0.1);
+  RandomStream rng(11, "rays");
+  octomap::KeyRay ray;
+  for (int k = 0; k < 500; ++k) {
+    const Vec3 o(rng.Uniform(-2, 2), rng.Uniform(-2, 2), rng.Uniform(0, 2));
+    const Vec3 e = o + Vec3(rng.Uniform(-4, 4), rng.Uniform(-4, 4), rng.Uniform(-1, 1));
+    // Float-representable points so both walk the same numbers.
+    const Vec3 of = o.cast<float>().cast<double>(), ef = e.cast<float>().cast<double>();
+    std::vector<Index3> ours;
+    TraverseRay(of, ef, 0.1, [&](const Index3& key) { ours.push_back(key); });
+    ASSERT_TRUE(tree.computeRayKeys(octomap::point3d(of.x(), of.y(), of.z()),
+                                    octomap::point3d(ef.x(), ef.y(), ef.z()), ray));
+    std::vector<Index3> theirs;
+    for (const auto& key : ray) theirs.emplace_back(key[0] - 32768, key[1] - 32768, key[2] - 32768);
+    // OctoMap works in float; allow a rare tie broken the other way.
+    size_t same = 0;
+    for (size_t i = 0; i < std::min(ours.size(), theirs.size()); ++i) same += ours[i] == theirs[i] ? 1 : 0;
+    EXPECT_GE(same + 2, std::max(ours.size(), theirs.size())) << k;
+  }
+}
+
+TEST(OccupancyMap, OneFrameFacingAWall) {
+  WorldSpec s;
+  s.bounds = kBox;
+  s.boxes.push_back(Box{Vec3(3.5, 0, 1.5), Vec3(1, 10, 3), 0.0});  // face at x = 3
+  const World w(s);
+  const DepthCamera cam{CameraParams{}};
+  RandomStream rng(1, "sensor");
+  const DepthFrame f = cam.Capture(w, Vec3(0, 0, 1.5), YawAttitude(0.0), rng);
+  for (MapBackend b : {MapBackend::kNative, MapBackend::kOctomap}) {
+    auto map = Map(b);
+    map->Integrate(f.origin_W, f.hits_W, f.free_ends_W, nullptr);
+    EXPECT_EQ(map->StateAt(Vec3(3.05, 0.05, 1.55)), VoxelState::kOccupied) << map->backend_name();
+    EXPECT_EQ(map->StateAt(Vec3(3.05, 0.55, 1.25)), VoxelState::kOccupied);
+    EXPECT_EQ(map->StateAt(Vec3(1.55, 0.05, 1.55)), VoxelState::kFree);
+    EXPECT_EQ(map->StateAt(Vec3(2.85, 0.05, 1.55)), VoxelState::kFree);
+    EXPECT_EQ(map->StateAt(Vec3(3.25, 0.05, 1.55)), VoxelState::kUnknown);  // behind the wall
+    EXPECT_EQ(map->StateAt(Vec3(-1.05, 0.05, 1.55)), VoxelState::kUnknown);  // behind the camera
+    const MapCounts c = map->Counts();
+    EXPECT_EQ(c.total(), map->geometry().size());
+    EXPECT_GT(c.occupied, 1000);
+    // One update: a hit voxel holds the hit log-odds exactly.
+    const float l = map->LogOdds(*map->geometry().IndexOf(Vec3(3.05, 0.05, 1.55)));
+    EXPECT_NEAR(l, std::log(0.7 / 0.3), 1e-6);
+  }
+}
+
+TEST(OccupancyMap, ClampsAndFollowsTheSensorModel) {
+  auto map = Map();
+  const Vec3 o(0.05, 0.05, 1.05), hit(2.05, 0.05, 1.05);
+  for (int k = 0; k < 20; ++k) map->Integrate(o, std::span<const Vec3>(&hit, 1), {}, nullptr);
+  const auto i_hit = *map->geometry().IndexOf(hit), i_free = *map->geometry().IndexOf(Vec3(1.05, 0.05, 1.05));
+  EXPECT_NEAR(map->LogOdds(i_hit), std::log(0.971 / 0.029), 1e-5);
+  EXPECT_NEAR(map->LogOdds(i_free), std::log(0.1192 / 0.8808), 1e-5);
+}
+
+TEST(OccupancyMap, BackendsAgreeAlongAFlightThroughPillars) {
+  const World w(io::LoadWorldSpec("pillars"));
+  const auto frames = PillarsFlight(w);
+  auto native = Map(MapBackend::kNative, w.bounds());
+  auto octo = Map(MapBackend::kOctomap, w.bounds());
+  for (const DepthFrame& f : frames) {
+    native->Integrate(f.origin_W, f.hits_W, f.free_ends_W, nullptr);
+    octo->Integrate(f.origin_W, f.hits_W, f.free_ends_W, nullptr);
+  }
+  std::int64_t same = 0, known = 0;
+  const std::int64_t n = native->geometry().size();
+  for (std::int64_t i = 0; i < n; ++i) {
+    const VoxelState a = native->State(i);
+    same += a == octo->State(i) ? 1 : 0;
+    known += a != VoxelState::kUnknown ? 1 : 0;
+  }
+  EXPECT_GT(known, 50000);
+  EXPECT_GE(static_cast<double>(same) / static_cast<double>(n), 0.999);
+  EXPECT_NEAR(ExploredFraction(*native), ExploredFraction(*octo), 1e-3);
+  EXPECT_NEAR(EntropyBitsPerCell(*native), EntropyBitsPerCell(*octo), 1e-3);
+}
+
+TEST(MapMetrics, ExploredFractionAndEntropy) {
+  auto map = Map();
+  EXPECT_EQ(ExploredFraction(*map), 0.0);
+  EXPECT_DOUBLE_EQ(EntropyBitsPerCell(*map), 1.0);
+  const std::int64_t n = map->geometry().size();
+  for (std::int64_t i = 0; i < n / 2; ++i) map->SetLogOdds(i, 0.0f);  // p = 0.5: 1 bit, known
+  EXPECT_NEAR(ExploredFraction(*map), 0.5, 1.0 / n);
+  EXPECT_NEAR(EntropyBitsPerCell(*map), 1.0, 1e-9);
+  const float l = static_cast<float>(std::log(0.9 / 0.1));
+  for (std::int64_t i = 0; i < n; ++i) map->SetLogOdds(i, l);
+  const double h = -(0.9 * std::log2(0.9) + 0.1 * std::log2(0.1));
+  EXPECT_NEAR(EntropyBitsPerCell(*map), h, 1e-6);
+  EXPECT_DOUBLE_EQ(ExploredFraction(*map), 1.0);
+}
+
+// ---------------------------------------------------------------------------------------------
+TEST(Frontiers, HandBuiltMap) {
+  auto map = Map(MapBackend::kNative, Aabb{Vec3(0, 0, 0), Vec3(1, 1, 1)});  // 10 x 10 x 10
+  const GridGeometry& g = map->geometry();
+  const float free_l = -1.0f, occ_l = 2.0f;
+  // A free slab z = 0..4; above it unknown.
+  for (int z = 0; z < 5; ++z)
+    for (int y = 0; y < 10; ++y)
+      for (int x = 0; x < 10; ++x) map->SetLogOdds(g.Linear(Index3(x, y, z)), free_l);
+  FrontierSet f(g);
+  f.Recompute(*map);
+  EXPECT_EQ(f.size(), 100u);  // the top layer of the slab
+  EXPECT_TRUE(f.Contains(g.Linear(Index3(3, 3, 4))));
+  EXPECT_FALSE(f.Contains(g.Linear(Index3(3, 3, 3))));
+  // Cover one column's unknown neighbour with an obstacle: that voxel stops being a frontier.
+  map->SetLogOdds(g.Linear(Index3(3, 3, 5)), occ_l);
+  const std::int64_t changed = g.Linear(Index3(3, 3, 5));
+  f.Update(*map, std::span<const std::int64_t>(&changed, 1));
+  EXPECT_FALSE(f.Contains(g.Linear(Index3(3, 3, 4))));
+  EXPECT_EQ(f.size(), 99u);
+  // The grid's edges are not unknown: a fully free map has no frontier.
+  for (std::int64_t i = 0; i < g.size(); ++i) map->SetLogOdds(i, free_l);
+  f.Recompute(*map);
+  EXPECT_EQ(f.size(), 0u);
+}
+
+TEST(Frontiers, IncrementalEqualsRecomputationAfterEveryFrame) {
+  const World w(io::LoadWorldSpec("pillars"));
+  const auto frames = PillarsFlight(w);
+  auto map = Map(MapBackend::kNative, w.bounds());
+  FrontierSet inc(map->geometry()), full(map->geometry());
+  for (size_t k = 0; k < frames.size(); k += 1) {
+    ScanUpdate u;
+    map->Integrate(frames[k].origin_W, frames[k].hits_W, frames[k].free_ends_W, &u);
+    inc.Update(*map, u.changed);
+    if (k % 10 != 9 && k > 3) continue;  // a full recomputation is slow: check every 10th frame
+    full.Recompute(*map);
+    ASSERT_EQ(inc.size(), full.size()) << "frame " << k;
+    for (std::int64_t i : full.voxels()) ASSERT_TRUE(inc.Contains(i)) << "frame " << k;
+  }
+  EXPECT_GT(inc.size(), 1000u);
+}
+
+// ---------------------------------------------------------------------------------------------
+double BruteDistance(const OccupancyMap& map, std::int64_t i, double cap, bool unknown_occ) {
+  const GridGeometry& g = map.geometry();
+  const Vec3 p = g.Center(i);
+  double best = cap;
+  for (std::int64_t j = 0; j < g.size(); ++j) {
+    const VoxelState s = map.State(j);
+    if (s == VoxelState::kOccupied || (unknown_occ && s == VoxelState::kUnknown)) {
+      best = std::min(best, (g.Center(j) - p).norm());
+    }
+  }
+  return best;
+}
+
+TEST(Esdf, MatchesBruteForceAndIncrementalMatchesFull) {
+  const Aabb box{Vec3(0, 0, 0), Vec3(3, 3, 1)};
+  auto map = Map(MapBackend::kNative, box);
+  const GridGeometry& g = map->geometry();
+  RandomStream rng(4, "esdf");
+  EsdfParams params;
+  params.max_distance_m = 0.8;
+  Esdf inc(g, params);
+  for (int round = 0; round < 3; ++round) {
+    ScanUpdate u;
+    for (int k = 0; k < 15; ++k) {
+      const std::int64_t i = rng.UniformInt(0, static_cast<int>(g.size() - 1));
+      map->SetLogOdds(i, rng.Bernoulli(0.5) ? 2.0f : -1.0f);
+      u.changed.push_back(i);
+    }
+    inc.Update(*map, u);
+  }
+  Esdf full(g, params);
+  full.Recompute(*map);
+  for (std::int64_t i = 0; i < g.size(); i += 7) {
+    const double expected = BruteDistance(*map, i, params.max_distance_m, false);
+    ASSERT_NEAR(full.Distance(i), expected, 1e-5) << i;
+    ASSERT_NEAR(inc.Distance(i), expected, 1e-5) << i;
+  }
+  // Unknown counted as occupied: an all-unknown map is at distance 0 everywhere.
+  params.unknown_is_occupied = true;
+  auto empty = Map(MapBackend::kNative, box);
+  Esdf u(g, params);
+  u.Recompute(*empty);
+  EXPECT_EQ(u.Distance(0), 0.0f);
+}
+
+TEST(Esdf, InterpolatesWithAGradientPointingAway) {
+  const Aabb box{Vec3(0, 0, 0), Vec3(3, 3, 1)};
+  auto map = Map(MapBackend::kNative, box);
+  const GridGeometry& g = map->geometry();
+  for (std::int64_t i = 0; i < g.size(); ++i) map->SetLogOdds(i, -1.0f);
+  map->SetLogOdds(*g.IndexOf(Vec3(1.55, 1.55, 0.55)), 2.0f);
+  Esdf e(g, EsdfParams{});
+  e.Recompute(*map);
+  Vec3 grad;
+  EXPECT_NEAR(e.Interpolate(Vec3(2.05, 1.55, 0.55), &grad), 0.5, 1e-5);  // at a voxel centre
+  // Between centres the gradient is the derivative of the interpolant and points away.
+  const Vec3 p(2.02, 1.58, 0.57);
+  const double d = e.Interpolate(p, &grad);
+  for (int k = 0; k < 3; ++k) {
+    Vec3 h = Vec3::Zero();
+    h[k] = 1e-6;
+    EXPECT_NEAR(grad[k], (e.Interpolate(p + h, nullptr) - e.Interpolate(p - h, nullptr)) / 2e-6, 1e-4);
+  }
+  EXPECT_GT(d, 0.4);
+  EXPECT_GT(grad.x(), 0.5);
+  EXPECT_LT(std::abs(grad.y()), 0.5 * grad.x());
+}
+
+// ---------------------------------------------------------------------------------------------
+TEST(MapIo, BtRoundTripsThroughLiboctomap) {
+  const World w(io::LoadWorldSpec("pillars"));
+  const auto frames = PillarsFlight(w);
+  for (MapBackend b : {MapBackend::kNative, MapBackend::kOctomap}) {
+    auto map = Map(b, w.bounds());
+    for (size_t k = 0; k < 10; ++k) map->Integrate(frames[k].origin_W, frames[k].hits_W, frames[k].free_ends_W, nullptr);
+    const std::string path = ::testing::TempDir() + "/map_" + map->backend_name() + ".bt";
+    io::WriteBt(*map, path);
+    const auto tree = io::ReadBt(path);
+    std::int64_t checked = 0;
+    map->ForEachKnown([&](std::int64_t i, float l) {
+      const Vec3 c = map->geometry().Center(i);
+      const octomap::OcTreeNode* n = tree->search(c.x(), c.y(), c.z());
+      ASSERT_NE(n, nullptr);
+      ASSERT_EQ(tree->isNodeOccupied(n), l >= 0.0f);
+      ++checked;
+    });
+    EXPECT_GT(checked, 10000);
+  }
+}
+
+}  // namespace
+}  // namespace eaae

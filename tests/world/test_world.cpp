@@ -1,0 +1,169 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "eaae/core/error.hpp"
+#include "eaae/sensing/depth_camera.hpp"
+#include "eaae/world/world.hpp"
+
+namespace eaae {
+namespace {
+
+WorldSpec Room() {
+  WorldSpec s;
+  s.bounds = Aabb{Vec3(-5, -5, 0), Vec3(5, 5, 3)};
+  s.start_p_W = Vec3(0, 0, 1);
+  return s;
+}
+
+TEST(World, RayHitsRotatedBoxAndCylinderExactly) {
+  WorldSpec s = Room();
+  s.boxes.push_back(Box{Vec3(3, 0, 1), Vec3(1, 1, 2), M_PI / 4});
+  s.cylinders.push_back(Cylinder{Vec3(0, 3, 1), 0.5, 2.0});
+  const World w(s);
+  // Box rotated 45 degrees: its corner points at the origin, at x = 3 - sqrt(0.5).
+  EXPECT_NEAR(*w.Raycast(Vec3(0, 0, 1), Vec3::UnitX(), 10.0), 3.0 - std::sqrt(0.5), 1e-9);
+  EXPECT_NEAR(*w.Raycast(Vec3(0, 0, 1), Vec3::UnitY(), 10.0), 2.5, 1e-9);
+  // Over the cylinder's top cap, then down onto it.
+  EXPECT_NEAR(*w.Raycast(Vec3(0, 3, 2.5), -Vec3::UnitZ(), 10.0), 0.5, 1e-9);
+  EXPECT_FALSE(w.Raycast(Vec3(0, 0, 1), -Vec3::UnitX(), 10.0).has_value());
+  EXPECT_FALSE(w.Raycast(Vec3(0, 0, 1), Vec3::UnitY(), 2.4).has_value());  // beyond max range
+}
+
+TEST(World, DistanceAndCollision) {
+  WorldSpec s = Room();
+  s.boxes.push_back(Box{Vec3(3, 0, 1), Vec3(1, 1, 2), 0.0});
+  s.cylinders.push_back(Cylinder{Vec3(0, 3, 1), 0.5, 2.0});
+  const World w(s);
+  EXPECT_NEAR(w.Distance(Vec3(1.5, 0, 1), 5.0), 1.0, 1e-12);
+  EXPECT_NEAR(w.Distance(Vec3(0, 1.5, 1), 5.0), 1.0, 1e-12);
+  EXPECT_NEAR(w.Distance(Vec3(0, 3, 2.5), 5.0), 0.5, 1e-12);
+  EXPECT_EQ(w.Distance(Vec3(3, 0, 1), 5.0), 0.0);
+  EXPECT_NEAR(w.Distance(Vec3(0, 0, 1), 0.3), 0.3, 1e-12);  // capped
+  EXPECT_TRUE(w.InCollision(Vec3(2.3, 0, 1), 0.25));
+  EXPECT_FALSE(w.InCollision(Vec3(2.2, 0, 1), 0.25));
+}
+
+TEST(World, EnclosureBlocksRaysAtTheBoundsAndCounts) {
+  WorldSpec s = Room();
+  s.enclosed = true;
+  const World w(s);
+  EXPECT_NEAR(*w.Raycast(Vec3(0, 0, 1), Vec3::UnitX(), 10.0), 5.0, 1e-9);
+  EXPECT_NEAR(*w.Raycast(Vec3(0, 0, 1), -Vec3::UnitZ(), 10.0), 1.0, 1e-9);
+  EXPECT_NEAR(*w.Raycast(Vec3(0, 0, 1), Vec3::UnitZ(), 10.0), 2.0, 1e-9);
+  EXPECT_TRUE(w.InCollision(Vec3(0, 0, 0.2), 0.25));
+}
+
+TEST(World, ObstaclesOutsideTheBoundsStillCount) {
+  WorldSpec s = Room();
+  s.boxes.push_back(Box{Vec3(0, 0, -0.5), Vec3(20, 20, 1.0), 0.0});  // ground slab below z = 0
+  const World w(s);
+  EXPECT_NEAR(*w.Raycast(Vec3(0, 0, 1), -Vec3::UnitZ(), 10.0), 1.0, 1e-9);
+}
+
+TEST(World, RejectsBadStarts) {
+  WorldSpec s = Room();
+  s.boxes.push_back(Box{Vec3(0.2, 0, 1), Vec3(0.1, 0.1, 0.1), 0.0});
+  EXPECT_THROW(World{s}, ParameterError);  // within 0.3 m of an obstacle
+  s = Room();
+  s.start_p_W = Vec3(6, 0, 1);
+  EXPECT_THROW(World{s}, ParameterError);  // outside the bounds
+  s = Room();
+  s.boxes.push_back(Box{Vec3(2, 0, 1), Vec3(-1, 1, 1), 0.0});
+  EXPECT_THROW(World{s}, ParameterError);  // negative size
+}
+
+TEST(VoxelSet, RaycastAndDistanceOnTheLattice) {
+  const VoxelSet v({Vec3(2.05, 0.05, 1.05), Vec3(2.06, 0.04, 1.01)}, 0.1);  // same voxel twice
+  EXPECT_EQ(v.count(), 1u);
+  EXPECT_NEAR(*v.Raycast(Vec3(0.05, 0.05, 1.05), Vec3::UnitX(), 5.0), 1.95, 1e-9);
+  EXPECT_FALSE(v.Raycast(Vec3(0.05, 0.05, 1.05), Vec3::UnitX(), 1.9).has_value());
+  EXPECT_FALSE(v.Raycast(Vec3(0.05, 0.25, 1.05), Vec3::UnitX(), 5.0).has_value());
+  EXPECT_NEAR(v.Distance(Vec3(1.5, 0.05, 1.05), 1.0), 0.5, 1e-9);
+}
+
+// ---------------------------------------------------------------------------------------------
+TEST(DepthCamera, CentrePixelsReadTheWallDistance) {
+  WorldSpec s = Room();
+  s.boxes.push_back(Box{Vec3(3.5, 0, 1.5), Vec3(1, 8, 3), 0.0});  // wall face at x = 3
+  const World w(s);
+  const DepthCamera cam{CameraParams{}};
+  const auto depth = cam.RenderDepth(w, Vec3(0, 0, 1), YawAttitude(0.0));
+  const int W = cam.params().width, H = cam.params().height;
+  // Z-depth to a wall square to the optical axis is the wall distance at every pixel.
+  for (int v : {H / 2 - 1, H / 2}) {
+    for (int u : {W / 2 - 1, W / 2}) EXPECT_NEAR(depth[v * W + u], 3.0, 1e-6);
+  }
+  EXPECT_NEAR(depth[0], 3.0, 1e-5);  // a corner pixel too
+}
+
+TEST(DepthCamera, FovEdgesAndVerticalFov) {
+  const CameraParams p;
+  EXPECT_NEAR(p.VfovRad(), 2.0 * std::atan(0.75 * std::tan(0.5)), 1e-12);
+  const DepthCamera cam{p};
+  // The outer pixel edges lie on the FoV: the outermost centres are half a pixel inside.
+  const double f = 0.5 * p.width / std::tan(0.5 * p.hfov_rad);
+  const Vec3 left = cam.PixelRay_C(0, p.height / 2);
+  EXPECT_NEAR(std::atan2(left.y(), left.x()), std::atan((0.5 * p.width - 0.5) / f), 1e-12);
+  const Vec3 top = cam.PixelRay_C(p.width / 2, 0);
+  EXPECT_NEAR(std::atan2(top.z(), top.x()), std::atan((0.5 * p.height - 0.5) / f), 1e-12);
+}
+
+TEST(DepthCamera, CylinderSilhouetteWidth) {
+  WorldSpec s = Room();
+  s.cylinders.push_back(Cylinder{Vec3(3, 0, 1.5), 0.5, 3.0});
+  const World w(s);
+  const DepthCamera cam{CameraParams{}};
+  const auto depth = cam.RenderDepth(w, Vec3(0, 0, 1), YawAttitude(0.0));
+  const int W = cam.params().width, H = cam.params().height;
+  int hit = 0;
+  for (int u = 0; u < W; ++u) hit += std::isnan(depth[(H / 2) * W + u]) ? 0 : 1;
+  // Tangent half-angle asin(r / d); pixels whose centre ray falls inside it.
+  const double half = std::asin(0.5 / 3.0);
+  const double f = 0.5 * W / std::tan(0.5);
+  int expected = 0;
+  for (int u = 0; u < W; ++u) expected += std::abs(std::atan((u + 0.5 - 0.5 * W) / f)) < half ? 1 : 0;
+  EXPECT_EQ(hit, expected);
+}
+
+TEST(DepthCamera, NoReturnPastMaxRangeAndFreeEndsAtIt) {
+  WorldSpec s = Room();
+  s.bounds = Aabb{Vec3(-20, -20, 0), Vec3(20, 20, 3)};
+  s.boxes.push_back(Box{Vec3(6, 0, 1.5), Vec3(1, 8, 3), 0.0});  // face at 5.5 m
+  const World w(s);
+  const DepthCamera cam{CameraParams{}};
+  RandomStream rng(1, "sensor");
+  const DepthFrame f = cam.Capture(w, Vec3(0, 0, 1), YawAttitude(0.0), rng);
+  const double n = static_cast<double>(cam.params().width * cam.params().height);
+  // Near the centre the wall is past 5 m: those rays are free-only, ending at 5 m.
+  EXPECT_GT(f.free_ends_W.size(), 0.3 * n);
+  for (const Vec3& e : f.free_ends_W) EXPECT_NEAR((e - f.origin_W).norm(), 5.0, 1e-9);
+  for (const Vec3& h : f.hits_W) EXPECT_LE((h - f.origin_W).norm(), 5.0 + 1e-9);
+}
+
+TEST(DepthCamera, FaultsAreSeededAndAtTheirRates) {
+  WorldSpec s = Room();
+  s.enclosed = true;
+  const World w(s);
+  CameraParams p;
+  p.depth_noise_k = 0.01;
+  p.dropout_probability = 0.25;
+  p.spurious_points_per_frame = 7;
+  const DepthCamera cam{p};
+  RandomStream a(5, "sensor"), b(5, "sensor");
+  int dropped = 0;
+  for (int k = 0; k < 200; ++k) {
+    const DepthFrame fa = cam.Capture(w, Vec3(0, 0, 1), YawAttitude(0.1 * k), a);
+    const DepthFrame fb = cam.Capture(w, Vec3(0, 0, 1), YawAttitude(0.1 * k), b);
+    ASSERT_EQ(fa.hits_W.size(), fb.hits_W.size());
+    if (!fa.hits_W.empty()) {
+      ASSERT_EQ(fa.hits_W.back(), fb.hits_W.back());
+    }
+    dropped += fa.dropped ? 1 : 0;
+  }
+  EXPECT_NEAR(dropped / 200.0, 0.25, 0.08);
+}
+
+}  // namespace
+}  // namespace eaae
