@@ -10,5 +10,6 @@ using Runner = std::function<int()>;
 Runner AddWorldsCommand(CLI::App& app);
 Runner AddEnergyCommand(CLI::App& app);
 Runner AddScanCommand(CLI::App& app);
+Runner AddDecideCommand(CLI::App& app);
 
 }  // namespace eaae::cli

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   add(&eaae::cli::AddWorldsCommand);
   add(&eaae::cli::AddEnergyCommand);
   add(&eaae::cli::AddScanCommand);
+  add(&eaae::cli::AddDecideCommand);
 
   try {
     app.parse(argc, argv);

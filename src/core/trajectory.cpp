@@ -184,7 +184,7 @@ Trajectory TrajectoryFromSamples(std::span<const TrajectorySample> samples) {
 }
 
 Trajectory MinimumSnapThrough(std::span<const Vec3> waypoints_W, std::span<const double> yaws_rad,
-                              std::span<const double> durations_s) {
+                              std::span<const double> durations_s, const StartDerivatives& start) {
   const size_t m = waypoints_W.size();
   if (m < 2 || yaws_rad.size() != m || durations_s.size() + 1 != m) {
     throw ParameterError(fmt::format(
@@ -192,6 +192,13 @@ Trajectory MinimumSnapThrough(std::span<const Vec3> waypoints_W, std::span<const
         m, yaws_rad.size(), durations_s.size()));
   }
   for (double T : durations_s) Require(std::isfinite(T) && T > 0.0, "durations_s", T, "> 0");
+  if (!start.v_W.allFinite() || !start.a_W.allFinite() || !start.j_W.allFinite() ||
+      !std::isfinite(start.yaw_rate_radps)) {
+    throw ParameterError("minimum snap start derivatives must be finite");
+  }
+  for (const Vec3& w : waypoints_W) {
+    if (!w.allFinite()) throw ParameterError("minimum snap waypoints must be finite");
+  }
   const std::vector<double> yaw = Unwrap(yaws_rad);
   const int N = static_cast<int>(m - 1);
   const int n = kCoeffs * N;
@@ -220,8 +227,10 @@ Trajectory MinimumSnapThrough(std::span<const Vec3> waypoints_W, std::span<const
     auto value = [&](size_t k) { return r < 3 ? waypoints_W[k][r] : yaw[k]; };
     Eigen::VectorXd b = Eigen::VectorXd::Zero(n);
     int i = 0;
-    b[i] = value(0);
-    i += 4;
+    b[i++] = value(0);
+    b[i++] = r < 3 ? start.v_W[r] : start.yaw_rate_radps;
+    b[i++] = r < 3 ? start.a_W[r] : 0.0;
+    b[i++] = r < 3 ? start.j_W[r] : 0.0;
     for (int j = 1; j < N; ++j) {
       b[i++] = value(j);
       b[i++] = value(j);

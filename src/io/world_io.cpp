@@ -1,6 +1,6 @@
+#include <cctype>
 #include <filesystem>
 #include <fmt/format.h>
-#include <regex>
 
 #include "eaae/core/error.hpp"
 #include "eaae/io/world_io.hpp"
@@ -13,10 +13,12 @@ namespace {
 // The line a ParameterError from WorldSpec/World validation refers to.
 int LineForWorldError(const YamlMap& root, const std::vector<YAML::Node>& obstacles,
                       const std::string& message) {
-  static const std::regex obstacle(R"(^world\.obstacles\[(\d+)\])");
-  std::smatch m;
-  if (std::regex_search(message, m, obstacle)) {
-    const size_t i = std::stoul(m[1]);
+  const std::string prefix = "world.obstacles[";
+  if (message.rfind(prefix, 0) == 0) {
+    size_t i = 0, pos = prefix.size();
+    while (pos < message.size() && std::isdigit(static_cast<unsigned char>(message[pos]))) {
+      i = i * 10 + static_cast<size_t>(message[pos++] - '0');
+    }
     if (i < obstacles.size()) return obstacles[i].Mark().line + 1;
   }
   if (message.rfind("world.start", 0) == 0) return root.LineOf("start");

@@ -90,3 +90,50 @@ TEST(CliScan, BadWorldFilesExit2NamingFileAndLine) {
 
 }  // namespace
 }  // namespace eaae::test
+
+namespace eaae::test {
+namespace {
+
+TEST(CliDecide, SimpleAndPillarsGiveAtLeastThreeCandidatesAndRuleChoices) {
+  for (const std::string world : {"simple", "pillars"}) {
+    for (const std::string policy : {"eaae", "nearest", "classic"}) {
+      SCOPED_TRACE(world + " " + policy);
+      const CliResult r = RunCli("decide --world " + world + " --policy " + policy + " --json");
+      ASSERT_EQ(r.status, 0) << r.err;
+      const auto j = nlohmann::json::parse(r.out);
+      EXPECT_EQ(j["policy"], policy);
+      const auto& c = j["candidates"];
+      ASSERT_GE(c.size(), 3u);
+      ASSERT_TRUE(j["chosen"].is_number());
+      const size_t chosen = j["chosen"];
+      EXPECT_EQ(j["choices"][policy], chosen);
+      for (const auto& k : {"frontiers", "clustering", "trajectory_generation", "energy_estimation", "total"}) {
+        EXPECT_TRUE(j["timing_ms"].contains(k)) << k;
+      }
+      for (size_t i = 0; i < c.size(); ++i) {
+        for (const auto& k : {"cluster_size", "centroid", "radius_m", "viewpoint", "yaw", "status", "duration_s",
+                              "path_length_m", "max_speed_mps", "max_acc_mps2", "predicted_energy_j"}) {
+          ASSERT_TRUE(c[i].contains(k)) << k;
+        }
+        if (c[i]["status"] != "ok") {
+          EXPECT_TRUE(c[i]["predicted_energy_j"].is_null());
+          continue;
+        }
+        EXPECT_LE(c[i]["max_speed_mps"].get<double>(), 5.0 + 1e-6);
+        EXPECT_LE(c[i]["max_acc_mps2"].get<double>(), 4.0 + 1e-6);
+        EXPECT_LE(c[i]["radius_m"].get<double>(), 2.7315);
+        if (policy == "eaae") {
+          EXPECT_LE(c[chosen]["predicted_energy_j"].get<double>(), c[i]["predicted_energy_j"].get<double>());
+        }
+        if (policy == "classic") {
+          EXPECT_GE(c[chosen]["cluster_size"].get<int>(), c[i]["cluster_size"].get<int>());
+        }
+      }
+    }
+  }
+  EXPECT_EQ(RunCli("decide --world simple --policy random").status, 2);
+  EXPECT_EQ(RunCli("decide --world simple --pose 50,0,1,0").status, 2);
+}
+
+}  // namespace
+}  // namespace eaae::test

@@ -92,6 +92,19 @@ TEST(MinimumSnap, PassesWaypointsRestToRestAndIsSmooth) {
   }
 }
 
+TEST(MinimumSnap, StartsWithTheGivenDerivatives) {
+  const std::vector<Vec3> wp = {Vec3(0, 0, 1), Vec3(3, 1, 1)};
+  const std::vector<double> yaw = {0.0, 1.0}, T = {2.0};
+  StartDerivatives d;
+  d.v_W = Vec3(1.5, -0.5, 0.2);
+  d.a_W = Vec3(0.5, 1.0, 0.0);
+  d.yaw_rate_radps = 0.4;
+  const FlatState s = MinimumSnapThrough(wp, yaw, T, d).Sample(0.0);
+  EXPECT_NEAR((s.v_W - d.v_W).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((s.a_W - d.a_W).norm(), 0.0, 1e-9);
+  EXPECT_NEAR(s.yaw_rate_radps, 0.4, 1e-9);
+}
+
 TEST(MinimumSnap, HasLessSnapThanAnotherSplineThroughTheSameWaypoints) {
   const std::vector<Vec3> wp = {Vec3(0, 0, 0), Vec3(1, 2, 0), Vec3(3, 2, 0), Vec3(4, 0, 0)};
   const std::vector<double> yaw(4, 0.0), T = {1.0, 1.0, 1.0};

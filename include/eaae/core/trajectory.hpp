@@ -79,11 +79,20 @@ struct TrajectorySample {
 /// Throws ParameterError on fewer than two samples, non-increasing time or non-finite values.
 Trajectory TrajectoryFromSamples(std::span<const TrajectorySample> samples);
 
-/// Rest-to-rest minimum-snap trajectory through waypoints (at least two) with the given segment
-/// durations (one fewer than waypoints): degree-7 pieces, continuous to the 6th derivative at
-/// interior waypoints, zero velocity, acceleration and jerk at both ends. Yaw follows the
-/// same construction on the unwrapped yaw values.
+/// Velocity, acceleration, jerk and yaw rate at a trajectory's start (zero: at rest).
+struct StartDerivatives {
+  Vec3 v_W{Vec3::Zero()};
+  Vec3 a_W{Vec3::Zero()};
+  Vec3 j_W{Vec3::Zero()};
+  double yaw_rate_radps{0.0};
+};
+
+/// Minimum-snap trajectory through waypoints (at least two) with the given segment durations
+/// (one fewer than waypoints): degree-7 pieces, continuous to the 6th derivative at interior
+/// waypoints, starting with the given derivatives and ending at rest (zero velocity,
+/// acceleration and jerk). Yaw follows the same construction on the unwrapped yaw values.
 Trajectory MinimumSnapThrough(std::span<const Vec3> waypoints_W, std::span<const double> yaws_rad,
-                              std::span<const double> durations_s);
+                              std::span<const double> durations_s,
+                              const StartDerivatives& start = StartDerivatives{});
 
 }  // namespace eaae

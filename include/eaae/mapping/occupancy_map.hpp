@@ -82,6 +82,10 @@ class OccupancyMap {
   /// Sets a voxel's log-odds directly (NaN makes it unknown): for tests and map loading.
   virtual void SetLogOdds(std::int64_t index, float log_odds) = 0;
 
+  /// Marks the unknown voxels within radius of a point free (one miss update): the space the
+  /// vehicle itself occupies at start-up, which its camera cannot see (blind below 0.5 m).
+  void MarkFree(const Vec3& center_W, double radius_m, ScanUpdate* update);
+
   MapCounts Counts() const;
   float hit_log() const { return hit_log_; }
   float miss_log() const { return miss_log_; }

@@ -1,0 +1,166 @@
+#include <fmt/format.h>
+
+#include <cmath>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "eaae/core/error.hpp"
+#include "eaae/core/timing.hpp"
+#include "eaae/exploration/decision.hpp"
+#include "eaae/io/world_io.hpp"
+#include "eaae/sensing/depth_camera.hpp"
+#include "parse_util.hpp"
+
+namespace eaae::cli {
+namespace {
+
+// The vehicle's own volume at start-up: free, though its camera cannot see it.
+constexpr double kVehicleFreeRadius_m = 0.6;
+
+nlohmann::json Nullable(bool ok, double v) { return ok ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+}  // namespace
+
+Runner AddDecideCommand(CLI::App& app) {
+  struct Options {
+    std::string world;
+    std::string pose;
+    std::string policy{"eaae"};
+    std::string backend{"native"};
+    std::uint64_t seed{1};
+    int top_k{5};
+    bool json{false};
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "decide", "Map a full yaw sweep at a pose, then run one EAAE decision cycle and show the candidates");
+  cmd->add_option("--world", o->world, "built-in world name or world YAML file")->required();
+  cmd->add_option("--pose", o->pose, "X,Y,Z,YAW (default: the world's start)");
+  cmd->add_option("--policy", o->policy, "eaae, nearest, classic or eaae-gain")
+      ->check(CLI::IsMember(PolicyNames()));
+  cmd->add_option("--backend", o->backend, "map backend: native or octomap")
+      ->check(CLI::IsMember({"native", "octomap"}));
+  cmd->add_option("--seed", o->seed, "seed of the clustering stream");
+  cmd->add_option("--top-k", o->top_k, "candidates planned (exploration.top_k)")->check(CLI::Range(1, 100));
+  cmd->add_flag("--json", o->json, "print one JSON object");
+  return [o]() {
+    MapParams map_params;
+    map_params.backend = o->backend == "octomap" ? MapBackend::kOctomap : MapBackend::kNative;
+    const World world(io::LoadWorldSpec(o->world, map_params.resolution_m, map_params.max_voxels));
+    Vec3 p = world.start_p_W();
+    double yaw = world.start_yaw_rad();
+    if (!o->pose.empty()) {
+      const auto v = ParseNumberList(o->pose, 4, "--pose");
+      p = Vec3(v[0], v[1], v[2]);
+      yaw = v[3];
+    }
+    const QuadrotorParams quad;
+    if (!world.bounds().Contains(p) || world.InCollision(p, quad.collision_radius_m)) {
+      throw InputError("--pose", 0, "the pose is outside the bounds or in collision");
+    }
+    // A full yaw sweep in place: 72 frames, 5 degrees apart.
+    auto map = MakeOccupancyMap(map_params, world.bounds());
+    FrontierSet frontiers(map->geometry());
+    Esdf esdf(map->geometry(), EsdfParams{});
+    const DepthCamera camera{CameraParams{}};
+    RandomStream sensor_rng(o->seed, "sensor");
+    const Stopwatch mapping;
+    {
+      ScanUpdate u;
+      map->MarkFree(p, kVehicleFreeRadius_m, &u);
+      frontiers.Update(*map, u.changed);
+      esdf.Update(*map, u);
+    }
+    for (int k = 0; k < 72; ++k) {
+      const DepthFrame f = camera.Capture(world, p, YawAttitude(yaw + 2.0 * M_PI * k / 72.0), sensor_rng);
+      ScanUpdate u;
+      map->Integrate(f.origin_W, f.hits_W, f.free_ends_W, &u);
+      frontiers.Update(*map, u.changed);
+      esdf.Update(*map, u);
+    }
+    const double mapping_ms = mapping.ElapsedMs();
+
+    DecisionParams params;
+    params.top_k = o->top_k;
+    const CameraParams& cam = camera.params();
+    params.clustering.max_radius_m = ClusteringParams::CutoffFor(cam.hfov_rad, cam.range_max_m);
+    params.viewpoints.hfov_rad = cam.hfov_rad;
+    params.viewpoints.vfov_rad = cam.VfovRad();
+    params.viewpoints.range_max_m = cam.range_max_m;
+    const DecisionMaker maker(params, quad);
+    QuadState uav;
+    uav.p_WB = p;
+    uav.q_WB = YawAttitude(yaw);
+    uav.omega_radps.setConstant(quad.HoverOmega());
+    FlatState ref;
+    ref.p_W = p;
+    ref.yaw_rad = yaw;
+    const auto policy = MakePolicy(o->policy);
+    RandomStream rng(o->seed, "clustering");
+    const Decision d = maker.Decide(*map, frontiers, esdf, uav, ref, *policy, rng);
+
+    nlohmann::json j;
+    j["policy"] = o->policy;
+    j["status"] = ToString(d.status);
+    j["chosen"] = d.chosen ? nlohmann::json(*d.chosen) : nlohmann::json(nullptr);
+    j["candidates"] = nlohmann::json::array();
+    std::vector<CandidateSummary> summaries;
+    for (const Candidate& c : d.candidates) {
+      const bool ok = c.status == PlanStatus::kOk;
+      j["candidates"].push_back({{"cluster_size", c.cluster_size},
+                                 {"centroid", {c.centroid_W.x(), c.centroid_W.y(), c.centroid_W.z()}},
+                                 {"radius_m", c.radius_m},
+                                 {"viewpoint", {c.viewpoint.p_W.x(), c.viewpoint.p_W.y(), c.viewpoint.p_W.z()}},
+                                 {"yaw", c.viewpoint.yaw_rad},
+                                 {"status", ToString(c.status)},
+                                 {"duration_s", Nullable(ok, c.trajectory.Duration())},
+                                 {"path_length_m", Nullable(ok, c.path_length_m)},
+                                 {"max_speed_mps", Nullable(ok, c.max_speed_mps)},
+                                 {"max_acc_mps2", Nullable(ok, c.max_acc_mps2)},
+                                 {"predicted_energy_j", Nullable(ok, c.energy.energy_j)}});
+      summaries.push_back({c.centroid_W, c.cluster_size, c.energy.energy_j, c.energy.duration_s,
+                           ok && !c.energy.diverged});
+    }
+    // What each rule would pick among these same candidates.
+    for (const std::string& name : PolicyNames()) {
+      const auto choice = MakePolicy(name)->Choose(summaries, p);
+      j["choices"][name] = choice ? nlohmann::json(*choice) : nlohmann::json(nullptr);
+    }
+    const DecisionTimings& t = d.timings;
+    j["timing_ms"] = {{"frontiers", t.frontiers_ms},
+                      {"clustering", t.clustering_ms},
+                      {"viewpoints", t.viewpoints_ms},
+                      {"trajectory_generation", t.trajectory_generation_ms},
+                      {"energy_estimation", t.energy_estimation_ms},
+                      {"total", t.total_ms}};
+    j["frontier_voxels"] = d.frontier_voxels;
+    j["clusters"] = d.clusters;
+    j["feasible_clusters"] = d.feasible_clusters;
+    j["sweep_mapping_ms"] = mapping_ms;
+    if (o->json) {
+      fmt::print("{}\n", j.dump());
+      return 0;
+    }
+    fmt::print("world {}  pose ({:.2f}, {:.2f}, {:.2f}) yaw {:.2f}  policy {}  -> {}\n", world.name(), p.x(),
+               p.y(), p.z(), yaw, o->policy, ToString(d.status));
+    fmt::print("{} frontier voxels, {} clusters, {} feasible with viewpoints\n", d.frontier_voxels, d.clusters,
+               d.feasible_clusters);
+    fmt::print("  #  size  centroid               viewpoint              status      T [s]  L [m]  E [J]\n");
+    for (size_t i = 0; i < d.candidates.size(); ++i) {
+      const Candidate& c = d.candidates[i];
+      const bool ok = c.status == PlanStatus::kOk;
+      fmt::print("{} {:2d} {:5d}  ({:6.2f},{:6.2f},{:5.2f})  ({:6.2f},{:6.2f},{:5.2f})  {:<10} {:6.2f} {:6.2f} {:6.1f}\n",
+                 d.chosen && *d.chosen == i ? '*' : ' ', i, c.cluster_size, c.centroid_W.x(), c.centroid_W.y(),
+                 c.centroid_W.z(), c.viewpoint.p_W.x(), c.viewpoint.p_W.y(), c.viewpoint.p_W.z(), ToString(c.status),
+                 ok ? c.trajectory.Duration() : 0.0, ok ? c.path_length_m : 0.0, ok ? c.energy.energy_j : 0.0);
+    }
+    fmt::print("timing [ms]: frontiers {:.2f}, clustering {:.2f}, viewpoints {:.2f}, trajectories {:.2f}, "
+               "energy {:.2f}, total {:.2f}\n",
+               t.frontiers_ms, t.clustering_ms, t.viewpoints_ms, t.trajectory_generation_ms, t.energy_estimation_ms,
+               t.total_ms);
+    return 0;
+  };
+}
+
+}  // namespace eaae::cli

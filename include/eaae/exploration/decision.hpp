@@ -1,0 +1,88 @@
+#pragma once
+// One EAAE decision cycle (paper, Fig. 5): frontiers -> divisive k-means -> feasibility ->
+// viewpoints -> top-k by information gain -> kinodynamic candidates -> offline energy ->
+// the policy's choice. Every candidate is planned and estimated whatever the policy, so choices
+// can be compared side by side.
+#include <optional>
+#include <vector>
+
+#include "eaae/dynamics/energy_estimator.hpp"
+#include "eaae/exploration/clustering.hpp"
+#include "eaae/exploration/policies.hpp"
+#include "eaae/exploration/viewpoints.hpp"
+#include "eaae/mapping/esdf.hpp"
+#include "eaae/mapping/frontiers.hpp"
+#include "eaae/planning/kinodynamic_planner.hpp"
+
+namespace eaae {
+
+struct DecisionParams {
+  ClusteringParams clustering;
+  ViewpointParams viewpoints;
+  PlannerParams planner;
+  /// The estimator steps physics once per 300 Hz control period (agrees with 1 kHz to 0.2%).
+  SimulationParams estimator{1.0 / 300.0, 300.0, 0.02};
+  int top_k{5};
+  int min_cluster_size{10};       ///< clusters smaller than this are noise, not goals
+  int viewpoints_per_candidate{3};  ///< tried in order when planning to the best one fails
+  int threads{2};
+  void Validate() const;
+};
+
+struct Candidate {
+  size_t cluster_size{0};
+  Vec3 centroid_W{Vec3::Zero()};
+  double radius_m{0.0};
+  Viewpoint viewpoint;
+  PlanStatus status{PlanStatus::kNoPath};
+  Trajectory trajectory;     ///< empty unless status is kOk
+  EnergyEstimate energy;     ///< valid when status is kOk
+  double path_length_m{0.0};
+  double max_speed_mps{0.0};
+  double max_acc_mps2{0.0};
+  std::vector<std::int64_t> voxels;  ///< the cluster's frontier voxels
+};
+
+struct DecisionTimings {
+  double frontiers_ms{0.0};
+  double clustering_ms{0.0};
+  double viewpoints_ms{0.0};
+  double trajectory_generation_ms{0.0};
+  double energy_estimation_ms{0.0};
+  double total_ms{0.0};
+};
+
+enum class DecisionStatus { kOk, kNoFrontier, kNoFeasibleCluster, kNoPlan };
+const char* ToString(DecisionStatus s);
+
+struct Decision {
+  DecisionStatus status{DecisionStatus::kNoFrontier};
+  std::vector<Candidate> candidates;
+  std::optional<size_t> chosen;
+  size_t frontier_voxels{0};
+  size_t clusters{0};
+  size_t feasible_clusters{0};
+  DecisionTimings timings;
+};
+
+class DecisionMaker {
+ public:
+  DecisionMaker(const DecisionParams& params, const QuadrotorParams& quad);
+  const DecisionParams& params() const { return params_; }
+  /// Runs one cycle from the UAV's full state and its current reference (the planner starts
+  /// from the reference's position, velocity, acceleration and yaw).
+  Decision Decide(const OccupancyMap& map, const FrontierSet& frontiers, const Esdf& esdf,
+                  const QuadState& uav, const FlatState& reference, const SelectionPolicy& policy,
+                  RandomStream& rng) const;
+
+ private:
+  DecisionParams params_;
+  QuadrotorParams quad_;
+  KinodynamicPlanner planner_;
+  EnergyEstimator estimator_;
+};
+
+/// Runs f(i) for i in [0, n) on up to `threads` threads.
+void ParallelFor(int n, int threads, const std::function<void(int)>& f);
+
+}  // namespace eaae

@@ -1,0 +1,40 @@
+#pragma once
+// The narrow, const, thread-safe view of the map that planners use.
+#include "eaae/core/types.hpp"
+#include "eaae/mapping/esdf.hpp"
+#include "eaae/mapping/occupancy_map.hpp"
+
+namespace eaae {
+
+class CollisionChecker {
+ public:
+  virtual ~CollisionChecker() = default;
+  /// True when the UAV's sphere at p lies inside the bounds, in known free space, clear of
+  /// occupied voxels.
+  virtual bool IsFree(const Vec3& p_W) const = 0;
+  /// Distance from p to the nearest occupied voxel (capped by the ESDF), m.
+  virtual double Clearance(const Vec3& p_W) const = 0;
+  /// Share (0..1) of unknown voxels among a few probes around p: the risk of unseen obstacles.
+  virtual double UnknownShare(const Vec3& p_W) const = 0;
+  virtual const Aabb& bounds() const = 0;
+  virtual double radius_m() const = 0;
+};
+
+/// A CollisionChecker over an occupancy map and its ESDF (both must outlive it and stay
+/// unchanged while planners run).
+class MapCollisionChecker final : public CollisionChecker {
+ public:
+  MapCollisionChecker(const OccupancyMap& map, const Esdf& esdf, double radius_m);
+  bool IsFree(const Vec3& p_W) const override;
+  double Clearance(const Vec3& p_W) const override { return esdf_.DistanceAt(p_W); }
+  double UnknownShare(const Vec3& p_W) const override;
+  const Aabb& bounds() const override { return map_.geometry().bounds(); }
+  double radius_m() const override { return radius_; }
+
+ private:
+  const OccupancyMap& map_;
+  const Esdf& esdf_;
+  double radius_;
+};
+
+}  // namespace eaae

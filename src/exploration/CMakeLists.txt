@@ -1,0 +1,3 @@
+eaae_module(exploration
+  SOURCES clustering.cpp viewpoints.cpp policies.cpp decision.cpp
+  DEPS eaae_planning eaae_dynamics Threads::Threads)

@@ -1,0 +1,104 @@
+#include "eaae/exploration/clustering.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "eaae/core/error.hpp"
+
+namespace eaae {
+
+void ClusteringParams::Validate() const {
+  Require(std::isfinite(max_radius_m) && max_radius_m > 0.05, "exploration.cluster_max_radius_m",
+          max_radius_m, "> 0.05");
+  Require(lloyd_iterations >= 1 && lloyd_iterations <= 100, "exploration.lloyd_iterations",
+          lloyd_iterations, "in [1, 100]");
+}
+
+double ClusteringParams::CutoffFor(double hfov_rad, double range_max_m) {
+  return std::tan(0.5 * hfov_rad) * range_max_m;
+}
+
+namespace {
+
+void Describe(const std::vector<Vec3>& pts, const std::vector<int>& idx, Vec3* centroid, double* radius) {
+  Vec3 c = Vec3::Zero();
+  for (int i : idx) c += pts[static_cast<size_t>(i)];
+  c /= static_cast<double>(idx.size());
+  double r2 = 0.0;
+  for (int i : idx) r2 = std::max(r2, (pts[static_cast<size_t>(i)] - c).squaredNorm());
+  *centroid = c;
+  *radius = std::sqrt(r2);
+}
+
+}  // namespace
+
+std::vector<FrontierCluster> DivisiveKMeans(const std::vector<Vec3>& pts, const std::vector<std::int64_t>& voxels,
+                                            const ClusteringParams& params, RandomStream& rng) {
+  params.Validate();
+  if (pts.size() != voxels.size()) throw ParameterError("clustering: points and voxels differ in number");
+  std::vector<FrontierCluster> out;
+  if (pts.empty()) return out;
+  std::vector<std::vector<int>> stack(1);
+  stack[0].resize(pts.size());
+  for (size_t i = 0; i < pts.size(); ++i) stack[0][i] = static_cast<int>(i);
+  std::vector<char> side;
+  while (!stack.empty()) {
+    std::vector<int> set = std::move(stack.back());
+    stack.pop_back();
+    Vec3 centroid;
+    double radius;
+    Describe(pts, set, &centroid, &radius);
+    if (radius <= params.max_radius_m || set.size() < 2) {
+      FrontierCluster c;
+      c.centroid_W = centroid;
+      c.radius_m = radius;
+      for (int i : set) {
+        c.voxels.push_back(voxels[static_cast<size_t>(i)]);
+        c.points_W.push_back(pts[static_cast<size_t>(i)]);
+      }
+      out.push_back(std::move(c));
+      continue;
+    }
+    // 2-means seeded with a random point and the point farthest from it.
+    const Vec3 a0 = pts[static_cast<size_t>(set[static_cast<size_t>(rng.UniformInt(0, static_cast<int>(set.size()) - 1))])];
+    Vec3 c1 = a0, c2 = a0;
+    double far = -1.0;
+    for (int i : set) {
+      const double d = (pts[static_cast<size_t>(i)] - a0).squaredNorm();
+      if (d > far) far = d, c2 = pts[static_cast<size_t>(i)];
+    }
+    side.assign(set.size(), 0);
+    for (int it = 0; it < params.lloyd_iterations; ++it) {
+      bool changed = false;
+      Vec3 s1 = Vec3::Zero(), s2 = Vec3::Zero();
+      size_t n1 = 0, n2 = 0;
+      for (size_t k = 0; k < set.size(); ++k) {
+        const Vec3& p = pts[static_cast<size_t>(set[k])];
+        const char s = (p - c2).squaredNorm() < (p - c1).squaredNorm() ? 1 : 0;
+        changed = changed || s != side[k] || it == 0;
+        side[k] = s;
+        if (s == 0) s1 += p, ++n1; else s2 += p, ++n2;
+      }
+      if (n1 == 0 || n2 == 0) break;
+      c1 = s1 / static_cast<double>(n1);
+      c2 = s2 / static_cast<double>(n2);
+      if (!changed) break;
+    }
+    std::vector<int> a, b;
+    for (size_t k = 0; k < set.size(); ++k) (side[k] == 0 ? a : b).push_back(set[k]);
+    if (a.empty() || b.empty()) {
+      // Degenerate split (cannot happen for points farther apart than the cut-off): halve.
+      a.assign(set.begin(), set.begin() + static_cast<long>(set.size() / 2));
+      b.assign(set.begin() + static_cast<long>(set.size() / 2), set.end());
+    }
+    stack.push_back(std::move(a));
+    stack.push_back(std::move(b));
+  }
+  std::sort(out.begin(), out.end(), [](const FrontierCluster& x, const FrontierCluster& y) {
+    if (x.size() != y.size()) return x.size() > y.size();
+    return x.voxels.front() < y.voxels.front();
+  });
+  return out;
+}
+
+}  // namespace eaae

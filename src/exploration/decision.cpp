@@ -1,0 +1,146 @@
+#include "eaae/exploration/decision.hpp"
+
+#include <atomic>
+#include <thread>
+
+#include "eaae/core/error.hpp"
+#include "eaae/core/timing.hpp"
+
+namespace eaae {
+
+void DecisionParams::Validate() const {
+  clustering.Validate();
+  viewpoints.Validate();
+  planner.Validate();
+  estimator.Validate();
+  Require(top_k >= 1 && top_k <= 100, "exploration.top_k", top_k, "in [1, 100]");
+  Require(min_cluster_size >= 1, "exploration.min_cluster_size", min_cluster_size, ">= 1");
+  Require(viewpoints_per_candidate >= 1, "exploration.viewpoints_per_candidate", viewpoints_per_candidate, ">= 1");
+  Require(threads >= 1 && threads <= 64, "exploration.threads", threads, "in [1, 64]");
+}
+
+const char* ToString(DecisionStatus s) {
+  switch (s) {
+    case DecisionStatus::kOk: return "ok";
+    case DecisionStatus::kNoFrontier: return "no_frontier";
+    case DecisionStatus::kNoFeasibleCluster: return "no_feasible_cluster";
+    case DecisionStatus::kNoPlan: return "no_plan";
+  }
+  return "unknown";
+}
+
+void ParallelFor(int n, int threads, const std::function<void(int)>& f) {
+  const int workers = std::max(1, std::min(threads, n));
+  if (workers == 1) {
+    for (int i = 0; i < n; ++i) f(i);
+    return;
+  }
+  std::atomic<int> next{0};
+  std::vector<std::thread> pool;
+  for (int w = 0; w < workers; ++w) {
+    pool.emplace_back([&] {
+      for (int i = next++; i < n; i = next++) f(i);
+    });
+  }
+  for (auto& t : pool) t.join();
+}
+
+DecisionMaker::DecisionMaker(const DecisionParams& params, const QuadrotorParams& quad)
+    : params_(params), quad_(quad), planner_(params.planner), estimator_(quad, params.estimator) {
+  params_.Validate();
+}
+
+Decision DecisionMaker::Decide(const OccupancyMap& map, const FrontierSet& frontiers, const Esdf& esdf,
+                               const QuadState& uav, const FlatState& reference,
+                               const SelectionPolicy& policy, RandomStream& rng) const {
+  Decision d;
+  const Stopwatch total;
+  // Frontier voxels (kept incrementally by the map's consumer) to points.
+  Stopwatch sw;
+  const std::vector<std::int64_t> voxels = frontiers.voxels();
+  std::vector<Vec3> points;
+  points.reserve(voxels.size());
+  for (std::int64_t i : voxels) points.push_back(map.geometry().Center(i));
+  d.frontier_voxels = voxels.size();
+  d.timings.frontiers_ms = sw.ElapsedMs();
+  if (voxels.empty()) {
+    d.status = DecisionStatus::kNoFrontier;
+    d.timings.total_ms = total.ElapsedMs();
+    return d;
+  }
+  sw.Reset();
+  std::vector<FrontierCluster> clusters = DivisiveKMeans(points, voxels, params_.clustering, rng);
+  d.clusters = clusters.size();
+  d.timings.clustering_ms = sw.ElapsedMs();
+
+  // Feasible clusters with viewpoints, largest first, until top_k are found.
+  sw.Reset();
+  const MapCollisionChecker free_space(map, esdf, quad_.collision_radius_m);
+  std::vector<std::pair<const FrontierCluster*, std::vector<Viewpoint>>> chosen;
+  for (const FrontierCluster& c : clusters) {
+    if (static_cast<int>(chosen.size()) >= params_.top_k) break;
+    if (static_cast<int>(c.size()) < params_.min_cluster_size) break;  // sorted by size
+    if (!ClusterFeasible(map, c, params_.viewpoints.feasibility_radius_m)) continue;
+    std::vector<Viewpoint> vps = SampleViewpoints(map, free_space, c, uav.p_WB, params_.viewpoints);
+    if (vps.empty()) continue;
+    ++d.feasible_clusters;
+    chosen.emplace_back(&c, std::move(vps));
+  }
+  d.timings.viewpoints_ms = sw.ElapsedMs();
+  if (chosen.empty()) {
+    d.status = DecisionStatus::kNoFeasibleCluster;
+    d.timings.total_ms = total.ElapsedMs();
+    return d;
+  }
+
+  d.candidates.resize(chosen.size());
+  sw.Reset();
+  ParallelFor(static_cast<int>(chosen.size()), params_.threads, [&](int i) {
+    Candidate& cand = d.candidates[static_cast<size_t>(i)];
+    const FrontierCluster& c = *chosen[static_cast<size_t>(i)].first;
+    const auto& vps = chosen[static_cast<size_t>(i)].second;
+    cand.cluster_size = c.size();
+    cand.centroid_W = c.centroid_W;
+    cand.radius_m = c.radius_m;
+    cand.voxels = c.voxels;
+    const int tries = std::min<int>(params_.viewpoints_per_candidate, static_cast<int>(vps.size()));
+    for (int k = 0; k < tries; ++k) {
+      cand.viewpoint = vps[static_cast<size_t>(k)];
+      const PlanResult r = planner_.Plan(free_space, reference, cand.viewpoint.p_W, cand.viewpoint.yaw_rad);
+      cand.status = r.status;
+      if (r.status != PlanStatus::kOk) continue;
+      cand.trajectory = r.trajectory;
+      for (const FlatState& f : r.trajectory.SampleUniform(0.01)) {
+        cand.max_speed_mps = std::max(cand.max_speed_mps, f.v_W.norm());
+        cand.max_acc_mps2 = std::max(cand.max_acc_mps2, f.a_W.norm());
+      }
+      cand.path_length_m = r.trajectory.PathLength();
+      break;
+    }
+  });
+  d.timings.trajectory_generation_ms = sw.ElapsedMs();
+
+  sw.Reset();
+  ParallelFor(static_cast<int>(d.candidates.size()), params_.threads, [&](int i) {
+    Candidate& cand = d.candidates[static_cast<size_t>(i)];
+    if (cand.status == PlanStatus::kOk) cand.energy = estimator_.Estimate(uav, cand.trajectory);
+  });
+  d.timings.energy_estimation_ms = sw.ElapsedMs();
+
+  std::vector<CandidateSummary> summaries;
+  for (const Candidate& c : d.candidates) {
+    CandidateSummary s;
+    s.centroid_W = c.centroid_W;
+    s.cluster_size = c.cluster_size;
+    s.planned = c.status == PlanStatus::kOk && !c.energy.diverged;
+    s.predicted_energy_j = c.energy.energy_j;
+    s.duration_s = c.energy.duration_s;
+    summaries.push_back(s);
+  }
+  d.chosen = policy.Choose(summaries, uav.p_WB);
+  d.status = d.chosen ? DecisionStatus::kOk : DecisionStatus::kNoPlan;
+  d.timings.total_ms = total.ElapsedMs();
+  return d;
+}
+
+}  // namespace eaae

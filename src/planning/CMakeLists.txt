@@ -1,0 +1,1 @@
+eaae_module(planning SOURCES collision_checker.cpp kinodynamic_planner.cpp DEPS eaae_mapping)

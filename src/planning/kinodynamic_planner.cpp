@@ -1,0 +1,310 @@
+#include "eaae/planning/kinodynamic_planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <queue>
+#include <unordered_map>
+
+#include "eaae/core/error.hpp"
+#include "eaae/core/timing.hpp"
+
+namespace eaae {
+namespace {
+
+struct Node {
+  Vec3 p, v;
+  double g;
+  int parent;
+};
+
+std::uint64_t CellKey(const Vec3& p, double res) {
+  const Eigen::Vector3i k = (p / res).array().floor().cast<int>();
+  constexpr std::int64_t kOff = 1 << 20;
+  return (static_cast<std::uint64_t>(k.x() + kOff) << 42) |
+         (static_cast<std::uint64_t>(k.y() + kOff) << 21) | static_cast<std::uint64_t>(k.z() + kOff);
+}
+
+// Straight segment free at 0.1 m steps.
+bool SegmentFree(const CollisionChecker& map, const Vec3& a, const Vec3& b) {
+  const double len = (b - a).norm();
+  const int n = std::max(1, static_cast<int>(std::ceil(len / 0.1)));
+  for (int i = 0; i <= n; ++i) {
+    if (!map.IsFree(a + (b - a) * (static_cast<double>(i) / n))) return false;
+  }
+  return true;
+}
+
+struct Peaks {
+  double speed{0.0}, acc{0.0}, yaw_rate{0.0};
+};
+
+Peaks PeaksOf(const Trajectory& t) {
+  Peaks pk;
+  for (double s = t.StartTime(); s <= t.EndTime() + 1e-9; s += 0.01) {
+    const FlatState f = t.Sample(std::min(s, t.EndTime()));
+    pk.speed = std::max(pk.speed, f.v_W.norm());
+    pk.acc = std::max(pk.acc, f.a_W.norm());
+    pk.yaw_rate = std::max(pk.yaw_rate, std::abs(f.yaw_rate_radps));
+  }
+  return pk;
+}
+
+}  // namespace
+
+void PlannerParams::Validate() const {
+  Require(std::isfinite(max_speed_mps) && max_speed_mps > 0.1 && max_speed_mps <= 30.0,
+          "planner.max_speed_mps", max_speed_mps, "in (0.1, 30]");
+  Require(std::isfinite(max_acc_mps2) && max_acc_mps2 > 0.1 && max_acc_mps2 <= 30.0,
+          "planner.max_acc_mps2", max_acc_mps2, "in (0.1, 30]");
+  Require(std::isfinite(max_yaw_rate_radps) && max_yaw_rate_radps > 0.05 && max_yaw_rate_radps <= 4.0,
+          "planner.max_yaw_rate_radps", max_yaw_rate_radps, "in (0.05, 4]");
+  Require(std::isfinite(primitive_duration_s) && primitive_duration_s >= 0.05 && primitive_duration_s <= 2.0,
+          "planner.primitive_duration_s", primitive_duration_s, "in [0.05, 2]");
+  Require(std::isfinite(time_weight) && time_weight > 0.0, "planner.time_weight", time_weight, "> 0");
+  Require(std::isfinite(risk_weight) && risk_weight >= 0.0, "planner.risk_weight", risk_weight, ">= 0");
+  Require(std::isfinite(heuristic_weight) && heuristic_weight >= 1.0 && heuristic_weight <= 20.0,
+          "planner.heuristic_weight", heuristic_weight, "in [1, 20]");
+  Require(std::isfinite(safe_distance_m) && safe_distance_m > 0.0, "planner.safe_distance_m",
+          safe_distance_m, "> 0");
+  Require(std::isfinite(closed_set_resolution_m) && closed_set_resolution_m >= 0.05,
+          "planner.closed_set_resolution_m", closed_set_resolution_m, ">= 0.05");
+  Require(std::isfinite(goal_tolerance_m) && goal_tolerance_m > 0.0, "planner.goal_tolerance_m",
+          goal_tolerance_m, "> 0");
+  Require(max_expansions >= 10, "planner.max_expansions", max_expansions, ">= 10");
+  Require(std::isfinite(timeout_ms) && timeout_ms > 0.0, "planner.timeout_ms", timeout_ms, "> 0");
+  Require(std::isfinite(check_dt_s) && check_dt_s > 0.0 && check_dt_s <= 0.2, "planner.check_dt_s",
+          check_dt_s, "in (0, 0.2]");
+  Require(max_refinements >= 1, "planner.max_refinements", max_refinements, ">= 1");
+}
+
+const char* ToString(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::kOk: return "ok";
+    case PlanStatus::kNoPath: return "no_path";
+    case PlanStatus::kStartInCollision: return "start_in_collision";
+    case PlanStatus::kGoalInCollision: return "goal_in_collision";
+    case PlanStatus::kTimedOut: return "timed_out";
+    case PlanStatus::kOptimizationFailed: return "optimization_failed";
+  }
+  return "unknown";
+}
+
+KinodynamicPlanner::KinodynamicPlanner(const PlannerParams& params) : params_(params) {
+  params_.Validate();
+}
+
+bool KinodynamicPlanner::IsValid(const CollisionChecker& map, const Trajectory& t) const {
+  if (t.empty() || !t.IsFinite()) return false;
+  const Peaks pk = PeaksOf(t);
+  if (pk.speed > params_.max_speed_mps * 1.001 || pk.acc > params_.max_acc_mps2 * 1.001 ||
+      pk.yaw_rate > params_.max_yaw_rate_radps * 1.001) {
+    return false;
+  }
+  for (double s = t.StartTime(); s <= t.EndTime() + 1e-9; s += params_.check_dt_s) {
+    if (!map.IsFree(t.Sample(std::min(s, t.EndTime())).p_W)) return false;
+  }
+  return map.IsFree(t.Sample(t.EndTime()).p_W);
+}
+
+PlanResult KinodynamicPlanner::Plan(const CollisionChecker& map, const FlatState& start,
+                                    const Vec3& goal, double goal_yaw) const {
+  PlanResult result;
+  const Stopwatch clock;
+  if (!start.p_W.allFinite() || !start.v_W.allFinite() || !start.a_W.allFinite() ||
+      !goal.allFinite() || !std::isfinite(goal_yaw) || !std::isfinite(start.yaw_rad)) {
+    result.status = PlanStatus::kNoPath;
+    return result;
+  }
+  if (!map.IsFree(start.p_W)) {
+    result.status = PlanStatus::kStartInCollision;
+    return result;
+  }
+  if (!map.IsFree(goal)) {
+    result.status = PlanStatus::kGoalInCollision;
+    return result;
+  }
+  const PlannerParams& P = params_;
+  const double tau = P.primitive_duration_s;
+
+  // ---- Kinodynamic A* over constant-acceleration primitives -------------------------------
+  std::vector<Vec3> inputs;
+  const double axy = 0.7 * P.max_acc_mps2, az = 0.5 * P.max_acc_mps2;
+  for (int i = -1; i <= 1; ++i)
+    for (int j = -1; j <= 1; ++j)
+      for (int k = -1; k <= 1; ++k) {
+        const Vec3 u(i * axy, j * axy, k * az);
+        if (u.norm() <= P.max_acc_mps2 + 1e-9) inputs.push_back(u);
+      }
+  std::vector<Node> nodes;
+  nodes.reserve(4096);
+  using Entry = std::pair<double, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  std::unordered_map<std::uint64_t, int> best;  // cell -> node with the least cost so far
+  std::unordered_map<std::uint64_t, bool> closed;
+  auto heuristic = [&](const Vec3& p) {
+    return P.heuristic_weight * P.time_weight * (goal - p).norm() / P.max_speed_mps;
+  };
+  nodes.push_back(Node{start.p_W, start.v_W, 0.0, -1});
+  open.emplace(heuristic(start.p_W), 0);
+  const int samples = std::max(2, static_cast<int>(std::ceil(tau / P.check_dt_s)));
+  int reached = -1;
+  while (!open.empty()) {
+    const auto [f, idx] = open.top();
+    open.pop();
+    const Node cur = nodes[static_cast<size_t>(idx)];
+    const std::uint64_t key = CellKey(cur.p, P.closed_set_resolution_m);
+    if (closed.count(key) != 0 && idx != 0) continue;
+    closed[key] = true;
+    // Close enough for a straight, free final approach: stop searching.
+    const double dg = (goal - cur.p).norm();
+    if (dg < P.goal_tolerance_m || (dg < 2.0 && SegmentFree(map, cur.p, goal))) {
+      reached = idx;
+      break;
+    }
+    if (++result.expansions > P.max_expansions || ((result.expansions & 127) == 0 && clock.ElapsedMs() > P.timeout_ms)) {
+      result.status = PlanStatus::kTimedOut;
+      result.search_ms = clock.ElapsedMs();
+      return result;
+    }
+    for (const Vec3& u : inputs) {
+      const Vec3 v1 = cur.v + u * tau;
+      if (v1.norm() > P.max_speed_mps) continue;
+      const Vec3 p1 = cur.p + cur.v * tau + 0.5 * u * tau * tau;
+      const std::uint64_t k1 = CellKey(p1, P.closed_set_resolution_m);
+      if (closed.count(k1) != 0) continue;
+      bool free = true;
+      double risk = 0.0;
+      for (int s = 1; s <= samples && free; ++s) {
+        const double t = tau * s / samples;
+        const Vec3 q = cur.p + cur.v * t + 0.5 * u * t * t;
+        if (!map.IsFree(q)) {
+          free = false;
+          break;
+        }
+        const double c = map.Clearance(q);
+        const double near = std::max(0.0, (P.safe_distance_m - c) / P.safe_distance_m);
+        risk += (near * near + map.UnknownShare(q)) * (tau / samples);
+      }
+      if (!free) continue;
+      const double g = cur.g + (u.squaredNorm() + P.time_weight) * tau + P.risk_weight * P.time_weight * risk;
+      auto it = best.find(k1);
+      if (it != best.end() && nodes[static_cast<size_t>(it->second)].g <= g) continue;
+      nodes.push_back(Node{p1, v1, g, idx});
+      const int ni = static_cast<int>(nodes.size()) - 1;
+      best[k1] = ni;
+      open.emplace(g + heuristic(p1), ni);
+    }
+  }
+  result.search_ms = clock.ElapsedMs();
+  if (reached < 0) {
+    result.status = PlanStatus::kNoPath;
+    return result;
+  }
+  std::vector<Vec3> path;
+  for (int i = reached; i >= 0; i = nodes[static_cast<size_t>(i)].parent) path.push_back(nodes[static_cast<size_t>(i)].p);
+  std::reverse(path.begin(), path.end());
+  if ((path.back() - goal).norm() > 1e-6) path.push_back(goal);
+
+  // ---- Smooth trajectory through the pruned path --------------------------------------------
+  const Stopwatch opt_clock;
+  // Line-of-sight pruning, remembering where each kept point sits on the dense path.
+  std::vector<size_t> kept = {0};
+  while (kept.back() + 1 < path.size()) {
+    size_t j = path.size() - 1;
+    while (j > kept.back() + 1 && !SegmentFree(map, path[kept.back()], path[j])) --j;
+    kept.push_back(j);
+  }
+  std::vector<Vec3> wp;
+  for (size_t i : kept) wp.push_back(path[i]);
+  auto build = [&](const std::vector<Vec3>& points, const std::vector<double>& durations) {
+    // Yaw turns from the start's to the goal's the short way, in proportion to distance.
+    std::vector<double> yaws(points.size());
+    double total = 0.0;
+    std::vector<double> cum(points.size(), 0.0);
+    for (size_t i = 1; i < points.size(); ++i) cum[i] = (total += (points[i] - points[i - 1]).norm());
+    const double dyaw = WrapAngle(goal_yaw - start.yaw_rad);
+    for (size_t i = 0; i < points.size(); ++i) {
+      yaws[i] = start.yaw_rad + dyaw * (total > 1e-9 ? cum[i] / total : 1.0);
+    }
+    StartDerivatives d;
+    d.v_W = start.v_W;
+    d.a_W = start.a_W;
+    d.yaw_rate_radps = std::clamp(start.yaw_rate_radps, -P.max_yaw_rate_radps, P.max_yaw_rate_radps);
+    return MinimumSnapThrough(points, yaws, durations, d).Retimed(start.t_s);
+  };
+  auto allocate = [&](const std::vector<Vec3>& points) {
+    std::vector<double> T;
+    const double cruise = 0.6 * P.max_speed_mps;
+    for (size_t i = 1; i < points.size(); ++i) {
+      double d = (points[i] - points[i - 1]).norm() / cruise;
+      if (i == 1 || i + 1 == points.size()) d += 0.5 * cruise / P.max_acc_mps2;
+      T.push_back(std::max(0.3, d));
+    }
+    // Enough time for the heading change at the yaw-rate limit.
+    const double yaw_time = std::abs(WrapAngle(goal_yaw - start.yaw_rad)) / (0.6 * P.max_yaw_rate_radps);
+    double sum = 0.0;
+    for (double t : T) sum += t;
+    if (yaw_time > sum) {
+      for (double& t : T) t *= yaw_time / sum;
+    }
+    return T;
+  };
+  std::vector<double> T = allocate(wp);
+  bool tightened = false;
+  for (int it = 0; it < P.max_refinements; ++it) {
+    const Trajectory traj = build(wp, T);
+    const Peaks pk = PeaksOf(traj);
+    const double ratio = std::max({pk.speed / P.max_speed_mps, std::sqrt(pk.acc / P.max_acc_mps2),
+                                   pk.yaw_rate / P.max_yaw_rate_radps});
+    if (ratio > 1.0) {
+      for (double& t : T) t *= std::max(1.05, ratio * 1.02);
+      continue;
+    }
+    // First collision, if any: route through the dense path point between its waypoints.
+    double t_hit = -1.0;
+    for (double s = traj.StartTime(); s <= traj.EndTime() + 1e-9; s += P.check_dt_s) {
+      if (!map.IsFree(traj.Sample(std::min(s, traj.EndTime())).p_W)) {
+        t_hit = s - traj.StartTime();
+        break;
+      }
+    }
+    if (t_hit < 0.0) {
+      if (!tightened && ratio < 0.8) {
+        // Comfortably inside the limits: try once to fly it faster.
+        tightened = true;
+        std::vector<double> faster = T;
+        for (double& t : faster) t *= std::max(0.5, ratio / 0.95);
+        const Trajectory quick = build(wp, faster);
+        if (IsValid(map, quick)) {
+          result.trajectory = quick;
+          break;
+        }
+      }
+      result.trajectory = traj;
+      break;
+    }
+    size_t seg = 0;
+    double acc = 0.0;
+    while (seg + 1 < T.size() && acc + T[seg] < t_hit) acc += T[seg++];
+    const size_t a = kept[seg], b = kept[seg + 1];
+    Vec3 extra;
+    size_t dense = a;
+    if (b > a + 1) {
+      dense = (a + b) / 2;
+      extra = path[dense];
+    } else {
+      extra = 0.5 * (path[a] + path[b]);  // on the free straight segment between them
+    }
+    wp.insert(wp.begin() + static_cast<long>(seg) + 1, extra);
+    kept.insert(kept.begin() + static_cast<long>(seg) + 1, dense);
+    const double half = 0.5 * T[seg];
+    T[seg] = half;
+    T.insert(T.begin() + static_cast<long>(seg) + 1, half);
+    for (double& t : T) t = std::max(t, 0.2);
+  }
+  result.optimisation_ms = opt_clock.ElapsedMs();
+  result.status = result.trajectory.empty() ? PlanStatus::kOptimizationFailed : PlanStatus::kOk;
+  return result;
+}
+
+}  // namespace eaae

@@ -1,0 +1,157 @@
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "eaae/core/error.hpp"
+#include "eaae/exploration/clustering.hpp"
+#include "eaae/exploration/decision.hpp"
+#include "eaae/exploration/policies.hpp"
+#include "eaae/io/world_io.hpp"
+#include "eaae/sensing/depth_camera.hpp"
+
+namespace eaae {
+namespace {
+
+std::vector<Vec3> Blob(RandomStream& rng, const Vec3& c, double r, int n) {
+  std::vector<Vec3> out;
+  for (int i = 0; i < n; ++i) out.push_back(c + Vec3(rng.Uniform(-r, r), rng.Uniform(-r, r), rng.Uniform(-r, r)));
+  return out;
+}
+
+TEST(DivisiveKMeans, EveryClusterWithinTheCutoffNoPointLostOrDuplicated) {
+  RandomStream rng(3, "points");
+  std::vector<Vec3> pts;
+  for (int b = 0; b < 6; ++b) {
+    const auto blob = Blob(rng, Vec3(4.0 * b, (b % 2) * 3.0, 1.0), 1.5, 300);
+    pts.insert(pts.end(), blob.begin(), blob.end());
+  }
+  // and a long line of frontier, as along a wall
+  for (int i = 0; i < 400; ++i) pts.emplace_back(-5.0, -10.0 + 0.05 * i, 1.0);
+  std::vector<std::int64_t> ids(pts.size());
+  for (size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<std::int64_t>(i);
+  ClusteringParams p;
+  ASSERT_NEAR(ClusteringParams::CutoffFor(1.0, 5.0), 2.7315, 1e-4);
+  RandomStream crng(1, "clustering");
+  const auto clusters = DivisiveKMeans(pts, ids, p, crng);
+  std::set<std::int64_t> seen;
+  size_t total = 0;
+  for (const auto& c : clusters) {
+    EXPECT_LE(c.radius_m, p.max_radius_m + 1e-12);
+    double r = 0.0;
+    for (const Vec3& q : c.points_W) r = std::max(r, (q - c.centroid_W).norm());
+    EXPECT_NEAR(r, c.radius_m, 1e-9);
+    for (std::int64_t v : c.voxels) seen.insert(v);
+    total += c.size();
+  }
+  EXPECT_EQ(total, pts.size());
+  EXPECT_EQ(seen.size(), pts.size());
+  for (size_t i = 1; i < clusters.size(); ++i) EXPECT_GE(clusters[i - 1].size(), clusters[i].size());
+  // Deterministic for a seed.
+  RandomStream again(1, "clustering");
+  const auto clusters2 = DivisiveKMeans(pts, ids, p, again);
+  ASSERT_EQ(clusters2.size(), clusters.size());
+  for (size_t i = 0; i < clusters.size(); ++i) EXPECT_EQ(clusters2[i].voxels, clusters[i].voxels);
+}
+
+TEST(DivisiveKMeans, ASetThatFitsOneViewIsNotSplit) {
+  RandomStream rng(4, "points");
+  const auto pts = Blob(rng, Vec3(1, 2, 1), 1.5, 500);  // radius at most 1.5 * sqrt(3) = 2.6 < 2.73
+  std::vector<std::int64_t> ids(pts.size(), 0);
+  for (size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<std::int64_t>(i);
+  RandomStream crng(1, "clustering");
+  EXPECT_EQ(DivisiveKMeans(pts, ids, ClusteringParams{}, crng).size(), 1u);
+  EXPECT_TRUE(DivisiveKMeans({}, {}, ClusteringParams{}, crng).empty());
+}
+
+TEST(Policies, EachChoosesByItsRuleAmongPlannedCandidates) {
+  std::vector<CandidateSummary> c(4);
+  c[0] = {Vec3(5, 0, 1), 900, 400.0, 4.0, true};
+  c[1] = {Vec3(1, 0, 1), 300, 350.0, 3.0, true};  // nearest
+  c[2] = {Vec3(3, 3, 1), 500, 200.0, 2.5, true};  // least energy
+  c[3] = {Vec3(0.5, 0, 1), 2000, 10.0, 1.0, false};  // not planned: never chosen
+  const Vec3 uav(0, 0, 1);
+  EXPECT_EQ(MakePolicy("eaae")->Choose(c, uav), 2u);
+  EXPECT_EQ(MakePolicy("nearest")->Choose(c, uav), 1u);
+  EXPECT_EQ(MakePolicy("classic")->Choose(c, uav), 0u);
+  EXPECT_EQ(MakePolicy("eaae-gain")->Choose(c, uav), 2u);  // 2.5 voxels/J against 2.25 and 0.86
+  for (auto& x : c) x.planned = false;
+  EXPECT_FALSE(MakePolicy("eaae")->Choose(c, uav).has_value());
+  EXPECT_THROW(MakePolicy("random"), ParameterError);
+}
+
+TEST(Viewpoints, FeasibilityFilterAndYawTowardTheCentroid) {
+  auto map = MakeOccupancyMap(MapParams{}, Aabb{Vec3(-5, -5, 0), Vec3(5, 5, 3)});
+  const GridGeometry& g = map->geometry();
+  for (std::int64_t i = 0; i < g.size(); ++i) map->SetLogOdds(i, -2.0f);
+  FrontierCluster c;
+  c.centroid_W = Vec3(2.0, 0.0, 1.5);
+  for (int i = 0; i < 20; ++i) c.points_W.push_back(c.centroid_W + Vec3(0, 0.05 * i - 0.5, 0));
+  c.voxels.assign(20, 0);
+  EXPECT_TRUE(ClusterFeasible(*map, c, 0.3));
+  map->SetLogOdds(*g.IndexOf(Vec3(2.15, 0.05, 1.55)), 2.0f);
+  EXPECT_FALSE(ClusterFeasible(*map, c, 0.3));
+  Esdf esdf(g, EsdfParams{});
+  esdf.Recompute(*map);
+  const MapCollisionChecker free_space(*map, esdf, 0.25);
+  const auto vps = SampleViewpoints(*map, free_space, c, Vec3(0, 0, 1.5), ViewpointParams{});
+  ASSERT_FALSE(vps.empty());
+  for (const Viewpoint& v : vps) {
+    EXPECT_TRUE(free_space.IsFree(v.p_W));
+    const Vec3 d = c.centroid_W - v.p_W;
+    EXPECT_NEAR(WrapAngle(v.yaw_rad - std::atan2(d.y(), d.x())), 0.0, 1e-9);
+    EXPECT_GT(v.visible, 0);
+  }
+  for (size_t i = 1; i < vps.size(); ++i) EXPECT_GE(vps[i - 1].visible, vps[i].visible);
+}
+
+TEST(DecisionMaker, PillarsStartGivesPlannedCandidatesAndEachPolicyItsOwnChoice) {
+  const World world(io::LoadWorldSpec("pillars"));
+  auto map = MakeOccupancyMap(MapParams{}, world.bounds());
+  FrontierSet frontiers(map->geometry());
+  Esdf esdf(map->geometry(), EsdfParams{});
+  const DepthCamera cam{CameraParams{}};
+  RandomStream srng(1, "sensor");
+  ScanUpdate u0;
+  map->MarkFree(world.start_p_W(), 0.6, &u0);
+  frontiers.Update(*map, u0.changed);
+  esdf.Update(*map, u0);
+  for (int k = 0; k < 72; ++k) {
+    const DepthFrame f = cam.Capture(world, world.start_p_W(), YawAttitude(2 * M_PI * k / 72), srng);
+    ScanUpdate u;
+    map->Integrate(f.origin_W, f.hits_W, f.free_ends_W, &u);
+    frontiers.Update(*map, u.changed);
+    esdf.Update(*map, u);
+  }
+  const QuadrotorParams quad;
+  const DecisionMaker maker(DecisionParams{}, quad);
+  QuadState uav;
+  uav.p_WB = world.start_p_W();
+  uav.omega_radps.setConstant(quad.HoverOmega());
+  FlatState ref;
+  ref.p_W = uav.p_WB;
+  for (const std::string name : {"eaae", "nearest", "classic"}) {
+    RandomStream rng(1, "clustering");
+    const auto policy = MakePolicy(name);
+    const Decision d = maker.Decide(*map, frontiers, esdf, uav, ref, *policy, rng);
+    ASSERT_EQ(d.status, DecisionStatus::kOk) << ToString(d.status);
+    ASSERT_GE(d.candidates.size(), 3u);
+    ASSERT_TRUE(d.chosen.has_value());
+    const Candidate& chosen = d.candidates[*d.chosen];
+    for (const Candidate& c : d.candidates) {
+      if (c.status != PlanStatus::kOk) continue;
+      EXPECT_GT(c.energy.energy_j, 0.0);
+      if (name == "eaae") {
+        EXPECT_LE(chosen.energy.energy_j, c.energy.energy_j);
+      }
+      if (name == "nearest") {
+        EXPECT_LE((chosen.centroid_W - uav.p_WB).norm(), (c.centroid_W - uav.p_WB).norm());
+      }
+      if (name == "classic") {
+        EXPECT_GE(chosen.cluster_size, c.cluster_size);
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace eaae
