@@ -6,4 +6,5 @@ add_subdirectory(mapping)
 
 add_subdirectory(planning)
 add_subdirectory(exploration)
+add_subdirectory(mission)
 add_subdirectory(io)

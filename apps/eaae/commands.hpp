@@ -11,5 +11,6 @@ Runner AddWorldsCommand(CLI::App& app);
 Runner AddEnergyCommand(CLI::App& app);
 Runner AddScanCommand(CLI::App& app);
 Runner AddDecideCommand(CLI::App& app);
+Runner AddRunCommand(CLI::App& app);
 
 }  // namespace eaae::cli

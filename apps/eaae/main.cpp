@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   add(&eaae::cli::AddEnergyCommand);
   add(&eaae::cli::AddScanCommand);
   add(&eaae::cli::AddDecideCommand);
+  add(&eaae::cli::AddRunCommand);
 
   try {
     app.parse(argc, argv);

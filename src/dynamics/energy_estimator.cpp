@@ -70,7 +70,8 @@ QuadState EnergyEstimator::TrimmedStart(const Trajectory& trajectory) const {
   return s;
 }
 
-EnergyEstimate EnergyEstimator::Estimate(const QuadState& start, const Trajectory& trajectory) const {
+EnergyEstimate EnergyEstimator::Estimate(const QuadState& start, const Trajectory& trajectory,
+                                         double until_s) const {
   EnergyEstimate out;
   if (trajectory.empty()) {
     out.final_state = start;
@@ -80,7 +81,8 @@ EnergyEstimate EnergyEstimator::Estimate(const QuadState& start, const Trajector
   const double t0 = trajectory.StartTime();
   sim.Reset(start, t0);
   const double dt = sim_.physics_dt_s;
-  const auto steps = static_cast<long>(std::ceil(trajectory.Duration() / dt - 1e-9));
+  const double duration = std::max(0.0, std::min(trajectory.EndTime(), until_s) - t0);
+  const auto steps = static_cast<long>(std::ceil(duration / dt - 1e-9));
   const long energy_every = std::max(1L, std::lround(sim_.energy_dt_s / dt));
   double power_prev = sim.power_w();
   double t_prev_sample = t0;

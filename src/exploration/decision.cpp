@@ -1,6 +1,7 @@
 #include "eaae/exploration/decision.hpp"
 
 #include <atomic>
+#include <cmath>
 #include <thread>
 
 #include "eaae/core/error.hpp"
@@ -17,6 +18,8 @@ void DecisionParams::Validate() const {
   Require(min_cluster_size >= 1, "exploration.min_cluster_size", min_cluster_size, ">= 1");
   Require(viewpoints_per_candidate >= 1, "exploration.viewpoints_per_candidate", viewpoints_per_candidate, ">= 1");
   Require(threads >= 1 && threads <= 64, "exploration.threads", threads, "in [1, 64]");
+  Require(std::isfinite(clearance_margin_m) && clearance_margin_m >= 0.0 && clearance_margin_m < 2.0,
+          "exploration.clearance_margin_m", clearance_margin_m, "in [0, 2)");
 }
 
 const char* ToString(DecisionStatus s) {
@@ -75,7 +78,7 @@ Decision DecisionMaker::Decide(const OccupancyMap& map, const FrontierSet& front
 
   // Feasible clusters with viewpoints, largest first, until top_k are found.
   sw.Reset();
-  const MapCollisionChecker free_space(map, esdf, quad_.collision_radius_m);
+  const MapCollisionChecker free_space(map, esdf, quad_.collision_radius_m, params_.clearance_margin_m);
   std::vector<std::pair<const FrontierCluster*, std::vector<Viewpoint>>> chosen;
   for (const FrontierCluster& c : clusters) {
     if (static_cast<int>(chosen.size()) >= params_.top_k) break;

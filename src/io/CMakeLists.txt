@@ -11,6 +11,6 @@ endforeach()
 configure_file(builtin_worlds.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_worlds.cpp @ONLY)
 
 eaae_module(io
-  SOURCES yaml_reader.cpp quadrotor_yaml.cpp world_io.cpp pcd.cpp map_io.cpp
+  SOURCES yaml_reader.cpp quadrotor_yaml.cpp world_io.cpp pcd.cpp map_io.cpp config_yaml.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/builtin_worlds.cpp
-  DEPS eaae_core eaae_dynamics eaae_world eaae_mapping yaml-cpp)
+  DEPS eaae_core eaae_dynamics eaae_world eaae_mapping eaae_mission yaml-cpp)

@@ -18,6 +18,7 @@ void NativeMap::Apply(std::int64_t index, float delta, ScanUpdate* update) {
   if (update != nullptr) {
     ++update->updated_voxels;
     if (State(index) != before) update->changed.push_back(index);
+    if (before == VoxelState::kUnknown) ++update->newly_known;
   }
 }
 

@@ -101,6 +101,7 @@ void OccupancyMap::MarkFree(const Vec3& center, double radius, ScanUpdate* updat
         SetLogOdds(i, miss_log_);
         if (update != nullptr) {
           update->changed.push_back(i);
+          ++update->newly_known;
           update->touched_min = update->touched_min.cwiseMin(c);
           update->touched_max = update->touched_max.cwiseMax(c);
         }

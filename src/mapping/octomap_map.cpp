@@ -89,6 +89,7 @@ void OctomapMap::Integrate(const Vec3& origin_W, std::span<const Vec3> hits_W,
     if (update == nullptr) return;
     ++update->updated_voxels;
     if (State(index) != before) update->changed.push_back(index);
+    if (before == VoxelState::kUnknown) ++update->newly_known;
     const Index3 c = geometry_.Coord(index);
     update->touched_min = update->touched_min.cwiseMin(c);
     update->touched_max = update->touched_max.cwiseMax(c);

@@ -2,15 +2,17 @@
 
 namespace eaae {
 
-MapCollisionChecker::MapCollisionChecker(const OccupancyMap& map, const Esdf& esdf, double radius_m)
-    : map_(map), esdf_(esdf), radius_(radius_m) {}
+MapCollisionChecker::MapCollisionChecker(const OccupancyMap& map, const Esdf& esdf, double radius_m,
+                                         double margin_m)
+    : map_(map), esdf_(esdf), radius_(radius_m), clearance_(radius_m + margin_m) {}
 
 bool MapCollisionChecker::IsFree(const Vec3& p) const {
   const Aabb& b = map_.geometry().bounds();
+  // The bounds may be walls the map cannot hold (an enclosure lies just outside them).
   for (int i = 0; i < 3; ++i) {
-    if (p[i] < b.min_W[i] + radius_ || p[i] > b.max_W[i] - radius_) return false;
+    if (p[i] < b.min_W[i] + clearance_ || p[i] > b.max_W[i] - clearance_) return false;
   }
-  if (esdf_.DistanceAt(p) < radius_) return false;
+  if (esdf_.DistanceAt(p) < clearance_) return false;
   // Known free at the centre and at the sphere's six extreme points: no unseen obstacle there.
   if (map_.StateAt(p) != VoxelState::kFree) return false;
   for (int i = 0; i < 3; ++i) {

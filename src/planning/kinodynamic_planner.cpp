@@ -38,9 +38,12 @@ struct Peaks {
   double speed{0.0}, acc{0.0}, yaw_rate{0.0};
 };
 
+constexpr double kMaxDuration_s = 120.0;  // longer candidates are re-timing gone wrong
+
 Peaks PeaksOf(const Trajectory& t) {
   Peaks pk;
-  for (double s = t.StartTime(); s <= t.EndTime() + 1e-9; s += 0.01) {
+  const double step = std::max(0.01, t.Duration() / 4000.0);
+  for (double s = t.StartTime(); s <= t.EndTime() + 1e-9; s += step) {
     const FlatState f = t.Sample(std::min(s, t.EndTime()));
     pk.speed = std::max(pk.speed, f.v_W.norm());
     pk.acc = std::max(pk.acc, f.a_W.norm());
@@ -94,7 +97,7 @@ KinodynamicPlanner::KinodynamicPlanner(const PlannerParams& params) : params_(pa
 }
 
 bool KinodynamicPlanner::IsValid(const CollisionChecker& map, const Trajectory& t) const {
-  if (t.empty() || !t.IsFinite()) return false;
+  if (t.empty() || !t.IsFinite() || t.Duration() > kMaxDuration_s) return false;
   const Peaks pk = PeaksOf(t);
   if (pk.speed > params_.max_speed_mps * 1.001 || pk.acc > params_.max_acc_mps2 * 1.001 ||
       pk.yaw_rate > params_.max_yaw_rate_radps * 1.001) {
@@ -252,7 +255,11 @@ PlanResult KinodynamicPlanner::Plan(const CollisionChecker& map, const FlatState
   std::vector<double> T = allocate(wp);
   bool tightened = false;
   for (int it = 0; it < P.max_refinements; ++it) {
+    double total = 0.0;
+    for (double t : T) total += t;
+    if (!(total <= kMaxDuration_s)) break;
     const Trajectory traj = build(wp, T);
+    if (!traj.IsFinite()) break;
     const Peaks pk = PeaksOf(traj);
     const double ratio = std::max({pk.speed / P.max_speed_mps, std::sqrt(pk.acc / P.max_acc_mps2),
                                    pk.yaw_rate / P.max_yaw_rate_radps});

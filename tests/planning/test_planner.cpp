@@ -27,6 +27,14 @@ struct KnownMap {
   }
 };
 
+// Expansions, not wall time, bound the search here, so results do not depend on machine speed
+// (or on a sanitizer build).
+PlannerParams TestParams() {
+  PlannerParams p;
+  p.timeout_ms = 60000.0;
+  return p;
+}
+
 void ExpectGoodTrajectory(const KinodynamicPlanner& planner, const CollisionChecker& map,
                           const Trajectory& t, const FlatState& start, const Vec3& goal, double goal_yaw) {
   ASSERT_FALSE(t.empty());
@@ -49,7 +57,7 @@ void ExpectGoodTrajectory(const KinodynamicPlanner& planner, const CollisionChec
 
 TEST(KinodynamicPlanner, GoesAroundAWallWithinTheLimits) {
   const KnownMap m({Aabb{Vec3(3, -4, 0), Vec3(3.4, 2.5, 3)}});
-  const KinodynamicPlanner planner{PlannerParams{}};
+  const KinodynamicPlanner planner{TestParams()};
   FlatState start;
   start.p_W = Vec3(0, -2, 1);
   const Vec3 goal(7, -2, 1.2);
@@ -61,7 +69,7 @@ TEST(KinodynamicPlanner, GoesAroundAWallWithinTheLimits) {
 
 TEST(KinodynamicPlanner, StartsFromAMovingState) {
   const KnownMap m({});
-  const KinodynamicPlanner planner{PlannerParams{}};
+  const KinodynamicPlanner planner{TestParams()};
   FlatState start;
   start.t_s = 12.5;
   start.p_W = Vec3(0, 0, 1);
@@ -80,7 +88,7 @@ TEST(KinodynamicPlanner, FailuresAreStatusesAndQuick) {
   const KnownMap m({Aabb{Vec3(5, -1.5, 0), Vec3(8, 1.5, 3)}}, {});
   KnownMap enclosed({Aabb{Vec3(5, -1.5, 0), Vec3(5.3, 1.5, 3)}, Aabb{Vec3(7.7, -1.5, 0), Vec3(8, 1.5, 3)},
                      Aabb{Vec3(5, -1.5, 0), Vec3(8, -1.2, 3)}, Aabb{Vec3(5, 1.2, 0), Vec3(8, 1.5, 3)}});
-  const KinodynamicPlanner planner{PlannerParams{}};
+  const KinodynamicPlanner planner{TestParams()};
   FlatState start;
   start.p_W = Vec3(0, 0, 1);
   const Stopwatch sw;
@@ -100,7 +108,7 @@ TEST(KinodynamicPlanner, FailuresAreStatusesAndQuick) {
 TEST(KinodynamicPlanner, StaysInKnownSpace) {
   // A block of unknown space in the straight line: the trajectory keeps out of it.
   const KnownMap m({}, {Aabb{Vec3(2, -1.5, 0), Vec3(4, 1.5, 3)}});
-  const KinodynamicPlanner planner{PlannerParams{}};
+  const KinodynamicPlanner planner{TestParams()};
   FlatState start;
   start.p_W = Vec3(0, 0, 1);
   const PlanResult r = planner.Plan(*m.checker, start, Vec3(6, 0, 1), 0.0);

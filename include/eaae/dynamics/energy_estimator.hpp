@@ -1,6 +1,8 @@
 #pragma once
 // Offline execution of a reference trajectory (paper, section III-C): the quadrotor model and its
 // controller fly it in simulation and the rotor speeds give power and energy.
+#include <limits>
+
 #include "eaae/core/trajectory.hpp"
 #include "eaae/dynamics/controller.hpp"
 #include "eaae/dynamics/models.hpp"
@@ -69,7 +71,9 @@ class EnergyEstimator {
   EnergyEstimator(const QuadrotorParams& quad, const SimulationParams& sim);
   /// Flies `trajectory` from `start` (at the trajectory's start time) to its end time. Thread-safe
   /// and allocation-free in its loop, so candidates can be estimated in parallel.
-  EnergyEstimate Estimate(const QuadState& start, const Trajectory& trajectory) const;
+  /// `until_s` (absolute time) cuts the flight short: the energy of the part up to it.
+  EnergyEstimate Estimate(const QuadState& start, const Trajectory& trajectory,
+                          double until_s = std::numeric_limits<double>::infinity()) const;
   /// The state at the trajectory's first sample: its position, velocity and yaw, rotors trimmed
   /// for its acceleration.
   QuadState TrimmedStart(const Trajectory& trajectory) const;

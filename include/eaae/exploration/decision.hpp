@@ -26,6 +26,9 @@ struct DecisionParams {
   int min_cluster_size{10};       ///< clusters smaller than this are noise, not goals
   int viewpoints_per_candidate{3};  ///< tried in order when planning to the best one fails
   int threads{2};
+  /// Added to the collision radius for planning: half a voxel diagonal of map discretisation
+  /// (the ESDF measures between voxel centres) plus the controller's tracking error.
+  double clearance_margin_m{0.15};
   void Validate() const;
 };
 

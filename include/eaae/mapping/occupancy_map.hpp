@@ -40,6 +40,7 @@ struct ScanUpdate {
   Index3 touched_min{Index3::Zero()};  ///< grid-coordinate box of every voxel updated
   Index3 touched_max{Index3::Constant(-1)};
   std::int64_t updated_voxels{0};
+  std::int64_t newly_known{0};  ///< voxels that were unknown before this frame
   bool Touched() const { return (touched_max.array() >= touched_min.array()).all(); }
 };
 

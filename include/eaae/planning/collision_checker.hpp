@@ -24,7 +24,9 @@ class CollisionChecker {
 /// unchanged while planners run).
 class MapCollisionChecker final : public CollisionChecker {
  public:
-  MapCollisionChecker(const OccupancyMap& map, const Esdf& esdf, double radius_m);
+  /// The body sphere (radius_m) must lie in known free space; the distance to occupied voxels
+  /// must be at least radius_m + margin_m.
+  MapCollisionChecker(const OccupancyMap& map, const Esdf& esdf, double radius_m, double margin_m = 0.0);
   bool IsFree(const Vec3& p_W) const override;
   double Clearance(const Vec3& p_W) const override { return esdf_.DistanceAt(p_W); }
   double UnknownShare(const Vec3& p_W) const override;
@@ -35,6 +37,7 @@ class MapCollisionChecker final : public CollisionChecker {
   const OccupancyMap& map_;
   const Esdf& esdf_;
   double radius_;
+  double clearance_;
 };
 
 }  // namespace eaae

@@ -22,7 +22,7 @@ struct PlannerParams {
   double closed_set_resolution_m{0.2};
   double goal_tolerance_m{0.3};
   int max_expansions{30000};
-  double timeout_ms{100.0};
+  double timeout_ms{1000.0};       ///< wall-clock guard only: max_expansions is the limit that keeps runs repeatable
   double check_dt_s{0.05};         ///< collision sampling step along trajectories
   int max_refinements{15};
   void Validate() const;

@@ -1,0 +1,111 @@
+// The whole EAAE decision cycle on `pillars` (paper: 1.9-3.3 s of trajectory generation alone
+// per cycle on an i7-13700H): at the start after a yaw sweep, and on a half-explored map.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <memory>
+
+#include "eaae/exploration/decision.hpp"
+#include "eaae/io/world_io.hpp"
+#include "eaae/sensing/depth_camera.hpp"
+
+namespace eaae {
+namespace {
+
+struct Scene {
+  std::unique_ptr<World> world;
+  std::unique_ptr<OccupancyMap> map;
+  std::unique_ptr<FrontierSet> frontiers;
+  std::unique_ptr<Esdf> esdf;
+  Vec3 uav;
+  double explored{0.0};
+};
+
+void Sweep(Scene& s, const DepthCamera& cam, RandomStream& rng, const Vec3& p) {
+  for (int k = 0; k < 72; ++k) {
+    const DepthFrame f = cam.Capture(*s.world, p, YawAttitude(2 * M_PI * k / 72), rng);
+    ScanUpdate u;
+    s.map->Integrate(f.origin_W, f.hits_W, f.free_ends_W, &u);
+    s.frontiers->Update(*s.map, u.changed);
+    s.esdf->Update(*s.map, u);
+  }
+}
+
+// Yaw sweeps at the start, then (half_explored) at lattice points between the pillars until
+// half the volume is known.
+Scene MakeScene(bool half_explored) {
+  Scene s;
+  s.world = std::make_unique<World>(io::LoadWorldSpec("pillars"));
+  s.map = MakeOccupancyMap(MapParams{}, s.world->bounds());
+  s.frontiers = std::make_unique<FrontierSet>(s.map->geometry());
+  s.esdf = std::make_unique<Esdf>(s.map->geometry(), EsdfParams{});
+  const DepthCamera cam{CameraParams{}};
+  RandomStream rng(1, "sensor");
+  s.uav = s.world->start_p_W();
+  ScanUpdate u;
+  s.map->MarkFree(s.uav, 0.6, &u);
+  s.frontiers->Update(*s.map, u.changed);
+  s.esdf->Update(*s.map, u);
+  Sweep(s, cam, rng, s.uav);
+  if (half_explored) {
+    for (double x : {0.0, -5.0, 5.0}) {
+      for (double y : {-5.0, 0.0, 5.0}) {
+        if (ExploredFraction(*s.map) >= 0.5) break;
+        const Vec3 p(x + 2.5, y + 2.5, 1.0);
+        s.map->MarkFree(p, 0.6, nullptr);
+        Sweep(s, cam, rng, p);
+        s.uav = p;
+      }
+    }
+  }
+  s.explored = ExploredFraction(*s.map);
+  return s;
+}
+
+void BM_DecisionCycle(benchmark::State& state) {
+  static const Scene start = MakeScene(false);
+  static const Scene half = MakeScene(true);
+  const Scene& s = state.range(0) == 0 ? start : half;
+  DecisionParams params;
+  params.threads = static_cast<int>(state.range(1));
+  const QuadrotorParams quad;
+  const DecisionMaker maker(params, quad);
+  QuadState uav;
+  uav.p_WB = s.uav;
+  uav.omega_radps.setConstant(quad.HoverOmega());
+  FlatState ref;
+  ref.p_W = s.uav;
+  const auto policy = MakePolicy("eaae");
+  std::vector<double> fr, cl, vp, tg, ee;
+  size_t candidates = 0, planned = 0;
+  for (auto _ : state) {
+    RandomStream rng(1, "clustering");
+    const Decision d = maker.Decide(*s.map, *s.frontiers, *s.esdf, uav, ref, *policy, rng);
+    fr.push_back(d.timings.frontiers_ms);
+    cl.push_back(d.timings.clustering_ms);
+    vp.push_back(d.timings.viewpoints_ms);
+    tg.push_back(d.timings.trajectory_generation_ms);
+    ee.push_back(d.timings.energy_estimation_ms);
+    candidates = d.candidates.size();
+    planned = 0;
+    for (const Candidate& c : d.candidates) planned += c.status == PlanStatus::kOk ? 1 : 0;
+  }
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  state.counters["explored"] = benchmark::Counter(s.explored);
+  state.counters["candidates"] = benchmark::Counter(static_cast<double>(candidates));
+  state.counters["planned"] = benchmark::Counter(static_cast<double>(planned));
+  state.counters["frontiers_ms"] = benchmark::Counter(median(fr));
+  state.counters["clustering_ms"] = benchmark::Counter(median(cl));
+  state.counters["viewpoints_ms"] = benchmark::Counter(median(vp));
+  state.counters["trajgen_ms"] = benchmark::Counter(median(tg));
+  state.counters["energy_ms"] = benchmark::Counter(median(ee));
+}
+// Args: {0 = start, 1 = half explored}, {threads}
+BENCHMARK(BM_DecisionCycle)->Args({0, 1})->Args({1, 1})->Args({0, 2})->Args({1, 2})
+    ->Unit(benchmark::kMillisecond)->Iterations(30);
+
+}  // namespace
+}  // namespace eaae

@@ -1,0 +1,17 @@
+#pragma once
+// The run configuration file (--config) and the DIR/config.yaml a run writes: sections by
+// module (quadrotor, sensor, map, exploration, planner, mission). Every key is optional but
+// `quadrotor`, which when present is a whole quadrotor file; unknown keys and out-of-range
+// values are errors naming the key and line.
+#include <string>
+
+#include "eaae/mission/mission.hpp"
+
+namespace eaae::io {
+
+/// Applies the file's overrides to `config` (then validated by the caller's Finalize()).
+void ApplyConfigYaml(const std::string& text, const std::string& file, MissionConfig* config);
+/// Every parameter of the configuration, in the format ApplyConfigYaml reads back.
+std::string ConfigToYaml(const MissionConfig& config);
+
+}  // namespace eaae::io

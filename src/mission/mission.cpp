@@ -1,0 +1,341 @@
+#include "eaae/mission/mission.hpp"
+
+#include <cmath>
+
+#include "eaae/core/error.hpp"
+#include "eaae/core/timing.hpp"
+
+namespace eaae {
+namespace {
+
+// At rest at p with the yaw; held for ever (a trajectory holds its end).
+Trajectory Hold(const Vec3& p, double yaw, double t0) {
+  PolynomialSegment s;
+  s.duration_s = 0.1;
+  s.coeffs.col(0) << p, yaw;
+  return Trajectory({s}, t0);
+}
+
+// A full turn in place from the reference state, at the planner's yaw-rate limit.
+Trajectory YawScan(const FlatState& from, double max_yaw_rate) {
+  const std::vector<Vec3> wp = {from.p_W, from.p_W};
+  const std::vector<double> yaw = {from.yaw_rad, from.yaw_rad + 2.0 * M_PI};
+  // Rest-to-rest degree-7 profiles peak at about 2.2 times their mean rate.
+  const std::vector<double> T = {2.3 * 2.0 * M_PI / max_yaw_rate};
+  return MinimumSnapThrough(wp, yaw, T).Retimed(from.t_s);
+}
+
+struct Mean {
+  double sum{0.0};
+  int n{0};
+  void Add(double v) { sum += v, ++n; }
+  double Get() const { return n > 0 ? sum / n : 0.0; }
+};
+
+}  // namespace
+
+void MissionParams::Validate() const {
+  Require(std::isfinite(max_time_s) && max_time_s > 0.0 && max_time_s <= 1e6, "mission.max_time_s",
+          max_time_s, "in (0, 1e6]");
+  Require(std::isfinite(stuck_time_s) && stuck_time_s > 0.0, "mission.stuck_time_s", stuck_time_s, "> 0");
+  Require(std::isfinite(stuck_min_gain) && stuck_min_gain >= 0.0, "mission.stuck_min_gain", stuck_min_gain, ">= 0");
+  Require(std::isfinite(goal_tolerance_m) && goal_tolerance_m > 0.0, "mission.goal_tolerance_m",
+          goal_tolerance_m, "> 0");
+  Require(std::isfinite(cluster_seen_fraction) && cluster_seen_fraction > 0.0 && cluster_seen_fraction <= 1.0,
+          "mission.cluster_seen_fraction", cluster_seen_fraction, "in (0, 1]");
+  Require(std::isfinite(safety_check_period_s) && safety_check_period_s > 0.0, "mission.safety_check_period_s",
+          safety_check_period_s, "> 0");
+  Require(std::isfinite(decision_latency_s) && decision_latency_s <= 10.0, "mission.decision_latency_s",
+          decision_latency_s, "<= 10 (negative: measured)");
+  Require(max_replans_per_goal >= 0, "mission.max_replans_per_goal", max_replans_per_goal, ">= 0");
+  Require(max_failed_decisions >= 1, "mission.max_failed_decisions", max_failed_decisions, ">= 1");
+  Require(std::isfinite(vehicle_free_radius_m) && vehicle_free_radius_m >= 0.0 && vehicle_free_radius_m < 3.0,
+          "mission.vehicle_free_radius_m", vehicle_free_radius_m, "in [0, 3)");
+  Require(std::isfinite(timeline_dt_s) && timeline_dt_s >= 0.001, "mission.timeline_dt_s", timeline_dt_s, ">= 0.001");
+}
+
+void MissionConfig::Finalize() {
+  decision.clustering.max_radius_m = ClusteringParams::CutoffFor(sensor.hfov_rad, sensor.range_max_m);
+  decision.viewpoints.hfov_rad = sensor.hfov_rad;
+  decision.viewpoints.vfov_rad = sensor.VfovRad();
+  decision.viewpoints.range_max_m = sensor.range_max_m;
+  quad.Validate();
+  sim.Validate();
+  sensor.Validate();
+  map.Validate();
+  esdf.Validate();
+  decision.Validate();
+  mission.Validate();
+  (void)MakePolicy(policy);
+}
+
+Mission::Mission(const World& world, const MissionConfig& config) : world_(world), config_(config) {
+  config_.Finalize();
+  map_ = MakeOccupancyMap(config_.map, world_.bounds());
+}
+
+Mission::~Mission() = default;
+
+MissionResult Mission::Run(const std::atomic<bool>* interrupt,
+                           const std::function<void(double, double, double)>& progress) {
+  const Stopwatch wall;
+  const MissionConfig& C = config_;
+  const MissionParams& M = C.mission;
+  MissionResult out;
+  OccupancyMap& map = *map_;
+  const GridGeometry& g = map.geometry();
+  FrontierSet frontiers(g);
+  Esdf esdf(g, C.esdf);
+  const DepthCamera camera(C.sensor);
+  RandomStream sensor_rng(C.seed, "sensor"), cluster_rng(C.seed, "clustering");
+  const DecisionMaker maker(C.decision, C.quad);
+  const KinodynamicPlanner planner(C.decision.planner);
+  const auto policy = MakePolicy(C.policy);
+  QuadrotorSimulator sim(C.quad, C.sim);
+
+  QuadState s0;
+  s0.p_WB = world_.start_p_W();
+  s0.q_WB = YawAttitude(world_.start_yaw_rad());
+  s0.omega_radps.setConstant(C.quad.HoverOmega());
+  sim.Reset(s0, 0.0);
+  Trajectory reference = Hold(s0.p_WB, world_.start_yaw_rad(), 0.0);
+
+  std::int64_t known = 0;
+  Mean mapping_ms, frontier_ms, cluster_ms, traj_ms, energy_ms, local_ms, decision_ms;
+  auto integrate = [&](const ScanUpdate& u) {
+    frontiers.Update(map, u.changed);
+    esdf.Update(map, u);
+    known += u.newly_known;
+  };
+  {
+    ScanUpdate u;
+    map.MarkFree(s0.p_WB, M.vehicle_free_radius_m, &u);
+    integrate(u);
+  }
+
+  // The goal being flown, if any.
+  bool have_goal = false, goal_is_scan = false;
+  GoalRecord goal;
+  std::vector<std::int64_t> goal_voxels;
+  int replans = 0, failed_decisions = 0;
+  double energy_at_goal_start = 0.0;
+  // A trajectory decided but not yet usable: its computation is charged to the UAV.
+  bool pending = false;
+  Trajectory pending_traj;
+  double pending_switch_t = 0.0;
+  GoalRecord pending_goal;
+  std::vector<std::int64_t> pending_voxels;
+  bool pending_is_scan = false;
+  double latency_estimate = M.decision_latency_s >= 0.0 ? M.decision_latency_s : 0.02;
+
+  const double frame_dt = 1.0 / C.sensor.rate_hz;
+  double next_frame = 0.0, next_check = 0.0, next_row = 0.0, next_progress = 1.0, next_seen_check = 0.0;
+  double last_gain_t = 0.0, last_explored = 0.0;
+  Vec3 p_prev = s0.p_WB;
+  const double n_voxels = static_cast<double>(g.size());
+  const MapCollisionChecker checker(map, esdf, C.quad.collision_radius_m, C.decision.clearance_margin_m);
+
+  auto finish_goal = [&](bool reached, double t) {
+    if (!have_goal) return;
+    goal.t_end_s = t;
+    goal.executed_j = sim.energy_exact_j() - energy_at_goal_start;
+    goal.reached = reached;
+    if (!goal_is_scan) out.goals.push_back(goal);
+    have_goal = false;
+  };
+  auto schedule = [&](const Trajectory& traj, double switch_t, const GoalRecord& rec,
+                      const std::vector<std::int64_t>& voxels, bool scan) {
+    pending = true;
+    pending_traj = traj;
+    pending_switch_t = switch_t;
+    pending_goal = rec;
+    pending_voxels = voxels;
+    pending_is_scan = scan;
+  };
+
+  while (true) {
+    const double t = sim.time_s();
+    const QuadState& s = sim.state();
+    if (interrupt != nullptr && interrupt->load()) {
+      out.termination = "interrupted";
+      break;
+    }
+    if (t >= M.max_time_s) {
+      out.termination = "time_limit";
+      break;
+    }
+    if (!s.p_WB.allFinite() || world_.InCollision(s.p_WB, C.quad.collision_radius_m)) {
+      out.collisions = 1;
+      out.termination = "collision";
+      break;
+    }
+    if (t + 1e-9 >= next_frame) {
+      next_frame += frame_dt;
+      const Stopwatch sw;
+      const DepthFrame f = camera.Capture(world_, s.p_WB, s.q_WB, sensor_rng);
+      if (!f.dropped) {
+        ScanUpdate u;
+        map.Integrate(f.origin_W, f.hits_W, f.free_ends_W, &u);
+        const Stopwatch fw;
+        frontiers.Update(map, u.changed);
+        frontier_ms.Add(fw.ElapsedMs());
+        esdf.Update(map, u);
+        known += u.newly_known;
+      }
+      mapping_ms.Add(sw.ElapsedMs());
+    }
+    if (pending && t + 1e-9 >= pending_switch_t) {
+      reference = pending_traj;
+      pending = false;
+      if (!have_goal || pending_goal.t_start_s != goal.t_start_s) {
+        finish_goal(false, t);
+        goal = pending_goal;
+        goal_voxels = pending_voxels;
+        goal_is_scan = pending_is_scan;
+        energy_at_goal_start = sim.energy_exact_j();
+        have_goal = true;
+        replans = 0;
+      }
+    }
+    const double explored = static_cast<double>(known) / n_voxels;
+    if (explored > last_explored + M.stuck_min_gain) {
+      last_explored = explored;
+      last_gain_t = t;
+    }
+    if (t - last_gain_t > M.stuck_time_s) {
+      out.termination = "stuck";
+      break;
+    }
+
+    bool decide = false;
+    if (!pending) {
+      if (!have_goal) {
+        decide = true;
+      } else if (t >= reference.EndTime()) {
+        const bool there = goal_is_scan || (s.p_WB - goal.viewpoint_W).norm() < M.goal_tolerance_m;
+        if (there || t > reference.EndTime() + 2.0) {
+          finish_goal(there, t);
+          decide = true;
+        }
+      } else if (!goal_is_scan && t >= next_seen_check) {
+        next_seen_check = t + 0.5;
+        size_t seen = 0;
+        for (std::int64_t i : goal_voxels) seen += frontiers.Contains(i) ? 0 : 1;
+        if (!goal_voxels.empty() && static_cast<double>(seen) >= M.cluster_seen_fraction * goal_voxels.size()) {
+          finish_goal(false, t);
+          decide = true;
+        }
+      }
+      if (have_goal && !decide && !goal_is_scan && t >= next_check) {
+        // Newly seen obstacles on the rest of the trajectory: re-plan to the same goal.
+        next_check = t + M.safety_check_period_s;
+        bool blocked = false;
+        for (double x = t; x <= reference.EndTime() && !blocked; x += 0.05) {
+          blocked = !checker.IsFree(reference.Sample(x).p_W);
+        }
+        if (blocked) {
+          const Stopwatch lw;
+          FlatState from = reference.Sample(t + latency_estimate);
+          from.t_s = t + latency_estimate;
+          PlanResult r;
+          if (replans < M.max_replans_per_goal) {
+            ++replans;
+            r = planner.Plan(checker, from, goal.viewpoint_W, reference.Sample(reference.EndTime()).yaw_rad);
+          }
+          local_ms.Add(lw.ElapsedMs());
+          if (r.status == PlanStatus::kOk) {
+            pending = true;
+            pending_traj = r.trajectory;
+            pending_switch_t = from.t_s;
+            pending_goal = goal;
+            pending_voxels = goal_voxels;
+            pending_is_scan = false;
+          } else {
+            finish_goal(false, t);
+            decide = true;
+          }
+        }
+      }
+    }
+    if (decide) {
+      FlatState from = reference.Sample(t + latency_estimate);
+      from.t_s = t + latency_estimate;
+      const Stopwatch dw;
+      const Decision d = maker.Decide(map, frontiers, esdf, sim.state(), from, *policy, cluster_rng);
+      const double latency = M.decision_latency_s >= 0.0 ? M.decision_latency_s : dw.ElapsedS();
+      if (M.decision_latency_s < 0.0) latency_estimate = latency;
+      ++out.decisions;
+      cluster_ms.Add(d.timings.clustering_ms);
+      traj_ms.Add(d.timings.trajectory_generation_ms);
+      energy_ms.Add(d.timings.energy_estimation_ms);
+      decision_ms.Add(d.timings.total_ms);
+      if (d.status == DecisionStatus::kNoFrontier || d.status == DecisionStatus::kNoFeasibleCluster) {
+        out.termination = "complete";
+        break;
+      }
+      const double switch_t = std::max(from.t_s, t + latency);
+      if (d.status == DecisionStatus::kNoPlan) {
+        // Nothing reachable now: look around in place (it often reveals a way), then retry.
+        if (++failed_decisions > M.max_failed_decisions) {
+          out.termination = "stuck";
+          break;
+        }
+        GoalRecord scan;
+        scan.t_start_s = switch_t;
+        scan.viewpoint_W = from.p_W;
+        schedule(YawScan(from, C.decision.planner.max_yaw_rate_radps), switch_t, scan, {}, true);
+      } else {
+        failed_decisions = 0;
+        const Candidate& c = d.candidates[*d.chosen];
+        GoalRecord rec;
+        rec.t_start_s = switch_t;
+        rec.viewpoint_W = c.viewpoint.p_W;
+        rec.predicted_j = c.energy.energy_j;
+        rec.start_state = sim.state();
+        rec.trajectory = c.trajectory;
+        schedule(c.trajectory, switch_t, rec, c.voxels, false);
+      }
+    }
+
+    sim.Step(reference);
+    const QuadState& s1 = sim.state();
+    out.distance_m += (s1.p_WB - p_prev).norm();
+    p_prev = s1.p_WB;
+    if (sim.time_s() + 1e-9 >= next_row) {
+      next_row += M.timeline_dt_s;
+      const Mat3 R = s1.q_WB.toRotationMatrix();
+      out.timeline.push_back(TimelineRow{sim.time_s(), s1.p_WB, s1.v_WB_W, std::atan2(R(1, 0), R(0, 0)),
+                                         sim.power_w(), sim.energy_exact_j(), static_cast<double>(known) / n_voxels});
+    }
+    if (progress && sim.time_s() >= next_progress) {
+      next_progress += 1.0;
+      progress(sim.time_s(), static_cast<double>(known) / n_voxels, sim.energy_exact_j());
+    }
+  }
+  finish_goal(false, sim.time_s());
+
+  out.explore_time_s = sim.time_s();
+  out.energy_j = sim.energy_exact_j();
+  out.mean_power_w = out.explore_time_s > 0.0 ? out.energy_j / out.explore_time_s : 0.0;
+  out.explored_fraction = ExploredFraction(map);
+  out.entropy_bits_per_cell = EntropyBitsPerCell(map);
+  out.timing_ms = MissionTimings{frontier_ms.Get(), cluster_ms.Get(), traj_ms.Get(), energy_ms.Get(),
+                                 local_ms.Get(), mapping_ms.Get(), decision_ms.Get()};
+  Mean err;
+  const EnergyEstimator estimator(C.quad, C.decision.estimator);
+  for (GoalRecord& r : out.goals) {
+    if (r.t_end_s - r.t_start_s < 1.0 || r.executed_j <= 0.0) continue;
+    r.predicted_flown_j = estimator.Estimate(r.start_state, r.trajectory, r.t_end_s).energy_j;
+    out.predicted_j += r.predicted_flown_j;
+    out.executed_j += r.executed_j;
+    err.Add(std::abs(r.predicted_flown_j - r.executed_j) / r.executed_j);
+    r.trajectory = Trajectory();
+  }
+  out.mean_abs_rel_error = err.Get();
+  out.goals_compared = err.n;
+  out.wall_time_s = wall.ElapsedS();
+  out.real_time_factor = out.wall_time_s > 0.0 ? out.explore_time_s / out.wall_time_s : 0.0;
+  return out;
+}
+
+}  // namespace eaae
