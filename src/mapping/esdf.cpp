@@ -25,18 +25,27 @@ Esdf::Esdf(const GridGeometry& geometry, const EsdfParams& params)
 }
 
 std::int64_t Esdf::Update(const OccupancyMap& map, const ScanUpdate& update) {
-  Index3 lo = geometry_.dims(), hi = Index3::Constant(-1);
+  MarkDirty(map, update);
+  return Flush(map);
+}
+
+void Esdf::MarkDirty(const OccupancyMap& map, const ScanUpdate& update) {
   for (std::int64_t i : update.changed) {
     const std::uint8_t now = IsObstacle(map.State(i)) ? 1 : 0;
     if (now == obstacle_[static_cast<size_t>(i)]) continue;
     const Index3 c = geometry_.Coord(i);
-    lo = lo.cwiseMin(c);
-    hi = hi.cwiseMax(c);
+    dirty_lo_ = dirty_lo_.cwiseMin(c);
+    dirty_hi_ = dirty_hi_.cwiseMax(c);
   }
-  if ((hi.array() < lo.array()).any()) return 0;
+}
+
+std::int64_t Esdf::Flush(const OccupancyMap& map) {
+  if (!dirty()) return 0;
   const int margin = static_cast<int>(std::ceil(params_.max_distance_m / geometry_.resolution_m()));
-  lo = (lo.array() - margin).max(0).matrix();
-  hi = (hi.array() + margin).min(geometry_.dims().array() - 1).matrix();
+  const Index3 lo = (dirty_lo_.array() - margin).max(0).matrix();
+  const Index3 hi = (dirty_hi_.array() + margin).min(geometry_.dims().array() - 1).matrix();
+  dirty_lo_ = Index3::Constant(1 << 30);
+  dirty_hi_ = Index3::Constant(-1);
   return ComputeBox(map, lo, hi);
 }
 

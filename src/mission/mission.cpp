@@ -179,7 +179,7 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
         const Stopwatch fw;
         frontiers.Update(map, u.changed);
         frontier_ms.Add(fw.ElapsedMs());
-        esdf.Update(map, u);
+        esdf.MarkDirty(map, u);  // recomputed when next read
         known += u.newly_known;
       }
       mapping_ms.Add(sw.ElapsedMs());
@@ -229,6 +229,7 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
       if (have_goal && !decide && !goal_is_scan && t >= next_check) {
         // Newly seen obstacles on the rest of the trajectory: re-plan to the same goal.
         next_check = t + M.safety_check_period_s;
+        esdf.Flush(map);
         bool blocked = false;
         for (double x = t; x <= reference.EndTime() && !blocked; x += 0.05) {
           blocked = !checker.IsFree(reference.Sample(x).p_W);
@@ -261,6 +262,7 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
       FlatState from = reference.Sample(t + latency_estimate);
       from.t_s = t + latency_estimate;
       const Stopwatch dw;
+      esdf.Flush(map);
       const Decision d = maker.Decide(map, frontiers, esdf, sim.state(), from, *policy, cluster_rng);
       const double latency = M.decision_latency_s >= 0.0 ? M.decision_latency_s : dw.ElapsedS();
       if (M.decision_latency_s < 0.0) latency_estimate = latency;

@@ -58,7 +58,7 @@ std::vector<float> DepthCamera::RenderDepth(const World& world, const Vec3& p_WB
   Vec3 o;
   Mat3 R;
   CameraPose(p_WB, q_WB, &o, &R);
-  const World::Local local = world.Near(o, params_.range_max_m);
+  const World::Local local = world.InFrustum(o, R, params_.hfov_rad, params_.VfovRad(), params_.range_max_m);
   std::vector<float> depth(rays_C_.size(), std::numeric_limits<float>::quiet_NaN());
   for (size_t i = 0; i < rays_C_.size(); ++i) {
     const auto t = local.Raycast(o, R * rays_C_[i], params_.range_max_m);
@@ -77,7 +77,8 @@ DepthFrame DepthCamera::Capture(const World& world, const Vec3& p_WB, const Quat
     frame.dropped = true;
     return frame;
   }
-  const World::Local local = world.Near(frame.origin_W, params_.range_max_m);
+  const World::Local local =
+      world.InFrustum(frame.origin_W, R, params_.hfov_rad, params_.VfovRad(), params_.range_max_m);
   frame.hits_W.reserve(rays_C_.size());
   for (const Vec3& ray_C : rays_C_) {
     const Vec3 d = R * ray_C;

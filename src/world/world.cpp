@@ -180,6 +180,7 @@ World::World(WorldSpec spec) : spec_(std::move(spec)) {
     boxes_.push_back(ob);
   };
   for (const Box& b : spec_.boxes) add_box(b);
+  user_boxes_ = boxes_.size();
   if (spec_.enclosed) {
     // Slabs just outside the bounds, so every voxel inside stays observable free space.
     const double T = kEnclosureThickness_m;
@@ -274,6 +275,17 @@ double World::CylinderDistance(const Cylinder& c, const Vec3& p) {
   return std::hypot(dr, dz);
 }
 
+std::optional<double> World::EnclosureHit(const Vec3& o, const Vec3& d, double max) const {
+  const Aabb& b = spec_.bounds;
+  double t_exit = max;
+  for (int i = 0; i < 3; ++i) {
+    if (d[i] > 1e-15) t_exit = std::min(t_exit, (b.max_W[i] - o[i]) / d[i]);
+    if (d[i] < -1e-15) t_exit = std::min(t_exit, (b.min_W[i] - o[i]) / d[i]);
+  }
+  if (t_exit < max) return std::max(0.0, t_exit);
+  return std::nullopt;
+}
+
 std::optional<double> World::Raycast(const Vec3& o, const Vec3& d, double max_range) const {
   double best = kInf;
   for (const auto& b : boxes_) {
@@ -301,7 +313,9 @@ double World::Distance(const Vec3& p, double max_m) const {
 World::Local World::Near(const Vec3& p, double radius) const {
   Local l;
   l.world_ = this;
-  for (size_t i = 0; i < boxes_.size(); ++i) {
+  l.enclosure_ = spec_.enclosed && spec_.bounds.Contains(p);
+  const size_t n = l.enclosure_ ? user_boxes_ : boxes_.size();
+  for (size_t i = 0; i < n; ++i) {
     if (AabbSphere(boxes_[i].aabb, p, radius)) l.boxes_.push_back(static_cast<int>(i));
   }
   for (size_t i = 0; i < cylinders_.size(); ++i) {
@@ -310,8 +324,41 @@ World::Local World::Near(const Vec3& p, double radius) const {
   return l;
 }
 
+World::Local World::InFrustum(const Vec3& p, const Mat3& R, double hfov, double vfov, double range) const {
+  // Outward normals of the four side planes through the apex (a little wider than the view).
+  const double h = 0.5 * hfov + 0.02, v = 0.5 * vfov + 0.02;
+  const Vec3 x = R.col(0), y = R.col(1), z = R.col(2);
+  const Vec3 normals[4] = {(-std::sin(h) * x + std::cos(h) * y), (-std::sin(h) * x - std::cos(h) * y),
+                           (-std::sin(v) * x + std::cos(v) * z), (-std::sin(v) * x - std::cos(v) * z)};
+  auto outside = [&](const Aabb& b) {
+    for (const Vec3& n : normals) {
+      // The box corner farthest against the normal: if even it is outside, the whole box is.
+      Vec3 q;
+      for (int i = 0; i < 3; ++i) q[i] = n[i] > 0.0 ? b.min_W[i] : b.max_W[i];
+      if (n.dot(q - p) > 0.0) return true;
+    }
+    return false;
+  };
+  Local l;
+  l.world_ = this;
+  l.enclosure_ = spec_.enclosed && spec_.bounds.Contains(p);
+  const size_t n = l.enclosure_ ? user_boxes_ : boxes_.size();
+  for (size_t i = 0; i < n; ++i) {
+    if (AabbSphere(boxes_[i].aabb, p, range) && !outside(boxes_[i].aabb)) l.boxes_.push_back(static_cast<int>(i));
+  }
+  for (size_t i = 0; i < cylinders_.size(); ++i) {
+    if (AabbSphere(cylinder_aabbs_[i], p, range) && !outside(cylinder_aabbs_[i])) {
+      l.cylinders_.push_back(static_cast<int>(i));
+    }
+  }
+  return l;
+}
+
 std::optional<double> World::Local::Raycast(const Vec3& o, const Vec3& d, double max_range) const {
   double best = kInf;
+  if (enclosure_) {
+    if (auto t = world_->EnclosureHit(o, d, max_range)) best = *t;
+  }
   for (int i : boxes_) {
     if (auto t = RayBox(world_->boxes_[i], o, d, std::min(max_range, best))) best = std::min(best, *t);
   }

@@ -167,3 +167,37 @@ TEST(DepthCamera, FaultsAreSeededAndAtTheirRates) {
 
 }  // namespace
 }  // namespace eaae
+
+namespace eaae {
+namespace {
+
+TEST(World, FrustumViewAgreesWithTheFullRaycast) {
+  WorldSpec s;
+  s.bounds = Aabb{Vec3(-11, -11, 0), Vec3(11, 11, 2.5)};
+  s.enclosed = true;
+  for (double x : {-7.5, -2.5, 2.5, 7.5})
+    for (double y : {-7.5, -2.5, 2.5, 7.5}) s.boxes.push_back(Box{Vec3(x, y, 1.25), Vec3(0.8, 0.8, 2.5), 0.3});
+  s.cylinders.push_back(Cylinder{Vec3(0, 5, 1.25), 0.4, 2.5});
+  const World w(s);
+  const DepthCamera cam{CameraParams{}};
+  RandomStream rng(9, "poses");
+  for (int k = 0; k < 20; ++k) {
+    const Vec3 p(rng.Uniform(-10, 10), rng.Uniform(-10, 10), rng.Uniform(0.5, 2.0));
+    const Quat q = YawAttitude(rng.Uniform(-3, 3)) * Quat(Eigen::AngleAxisd(rng.Uniform(-0.3, 0.3), Vec3::UnitY()));
+    Vec3 o;
+    Mat3 R;
+    cam.CameraPose(p, q, &o, &R);
+    const World::Local local = w.InFrustum(o, R, 1.0, cam.params().VfovRad(), 5.0);
+    for (int v = 0; v < cam.params().height; v += 7) {
+      for (int u = 0; u < cam.params().width; u += 7) {
+        const Vec3 d = R * cam.PixelRay_C(u, v);
+        const auto a = w.Raycast(o, d, 5.0), b = local.Raycast(o, d, 5.0);
+        ASSERT_EQ(a.has_value(), b.has_value());
+        if (a) ASSERT_NEAR(*a, *b, 1e-9);
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace eaae

@@ -22,6 +22,11 @@ class Esdf {
   /// unknown when that counts) the frame flipped: a frame that only clears free space costs
   /// nothing. Returns the number of voxels recomputed.
   std::int64_t Update(const OccupancyMap& map, const ScanUpdate& update);
+  /// The same in two steps, so that several frames share one recomputation: MarkDirty after
+  /// each frame, Flush before the field is read. Returns what Flush recomputed.
+  void MarkDirty(const OccupancyMap& map, const ScanUpdate& update);
+  std::int64_t Flush(const OccupancyMap& map);
+  bool dirty() const { return (dirty_hi_.array() >= dirty_lo_.array()).all(); }
   /// Recomputes every voxel.
   void Recompute(const OccupancyMap& map);
   /// Distance at a voxel, m.
@@ -40,6 +45,7 @@ class Esdf {
   EsdfParams params_;
   std::vector<float> dist_;
   std::vector<std::uint8_t> obstacle_;  // obstacle status the field was last computed for
+  Index3 dirty_lo_{Index3::Constant(1 << 30)}, dirty_hi_{Index3::Constant(-1)};
   // Scratch buffers reused between updates.
   std::vector<float> work_;
   std::vector<float> f_, d_, z_;

@@ -94,10 +94,14 @@ class World {
    private:
     friend class World;
     const World* world_{nullptr};
+    bool enclosure_{false};  // the ray starts inside an enclosure: its exit from the bounds is a hit
     std::vector<int> boxes_;
     std::vector<int> cylinders_;
   };
   Local Near(const Vec3& p_W, double radius_m) const;
+  /// Only the obstacles that can intersect a view frustum: apex at p, axis the first column of
+  /// R_WC, the given full angles, out to range_m.
+  Local InFrustum(const Vec3& p_W, const Mat3& R_WC, double hfov_rad, double vfov_rad, double range_m) const;
 
  private:
   struct OrientedBox {
@@ -112,7 +116,11 @@ class World {
   static double CylinderDistance(const Cylinder& c, const Vec3& p);
 
   WorldSpec spec_;
-  std::vector<OrientedBox> boxes_;  // user boxes, then the enclosure
+  // Inside the bounds the enclosure's nearest hit is where the ray leaves the bounds box: one
+  // slab test instead of six box tests per ray.
+  std::optional<double> EnclosureHit(const Vec3& o, const Vec3& d, double max) const;
+  std::vector<OrientedBox> boxes_;  // user boxes, then the enclosure's six slabs
+  size_t user_boxes_{0};
   std::vector<Cylinder> cylinders_;
   std::vector<Aabb> cylinder_aabbs_;
   VoxelSet cloud_;
