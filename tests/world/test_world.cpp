@@ -193,7 +193,9 @@ TEST(World, FrustumViewAgreesWithTheFullRaycast) {
         const Vec3 d = R * cam.PixelRay_C(u, v);
         const auto a = w.Raycast(o, d, 5.0), b = local.Raycast(o, d, 5.0);
         ASSERT_EQ(a.has_value(), b.has_value());
-        if (a) ASSERT_NEAR(*a, *b, 1e-9);
+        if (a) {
+          ASSERT_NEAR(*a, *b, 1e-9);
+        }
       }
     }
   }
