@@ -27,3 +27,6 @@ eaae_test(test_mapping SOURCES mapping/test_mapping.cpp DEPS eaae_mapping eaae_i
 eaae_test(test_io SOURCES io/test_world_io.cpp DEPS eaae_io eaae_sensing)
 eaae_test(test_planning SOURCES planning/test_planner.cpp DEPS eaae_planning)
 eaae_test(test_exploration SOURCES exploration/test_exploration.cpp DEPS eaae_exploration eaae_io eaae_sensing)
+# Whole missions: minutes of simulated flight each, run in the Release build only.
+eaae_test(test_missions SOURCES cli/test_cli_run.cpp cli/cli_runner.cpp DEPS eaae_core LABELS integration)
+add_dependencies(test_missions eaae)
