@@ -31,7 +31,7 @@ void Sweep(Scene& s, const DepthCamera& cam, RandomStream& rng, const Vec3& p) {
   }
 }
 
-// Yaw sweeps at the start, then (half_explored) at lattice points between the pillars until
+// Yaw sweeps at the start, then (half_explored) at open spots between the pillars until
 // half the volume is known.
 Scene MakeScene(bool half_explored) {
   Scene s;
@@ -43,16 +43,17 @@ Scene MakeScene(bool half_explored) {
   RandomStream rng(1, "sensor");
   s.uav = s.world->start_p_W();
   ScanUpdate u;
-  s.map->MarkFree(s.uav, 0.6, &u);
+  s.map->MarkFree(s.uav, 1.0, &u);
   s.frontiers->Update(*s.map, u.changed);
   s.esdf->Update(*s.map, u);
   Sweep(s, cam, rng, s.uav);
   if (half_explored) {
-    for (double x : {0.0, -5.0, 5.0}) {
-      for (double y : {-5.0, 0.0, 5.0}) {
+    // Open spots between the pillars.
+    for (const Vec3& p : {Vec3(5, 5, 1), Vec3(-5, 5, 1), Vec3(-5, -5, 1), Vec3(5, -5, 1), Vec3(0, 7.5, 1),
+                         Vec3(0, -7.5, 1), Vec3(7.5, 0, 1), Vec3(-7.5, 0, 1)}) {
+      {
         if (ExploredFraction(*s.map) >= 0.5) break;
-        const Vec3 p(x + 2.5, y + 2.5, 1.0);
-        s.map->MarkFree(p, 0.6, nullptr);
+        s.map->MarkFree(p, 1.0, nullptr);
         Sweep(s, cam, rng, p);
         s.uav = p;
       }
@@ -80,7 +81,7 @@ void BM_DecisionCycle(benchmark::State& state) {
   size_t candidates = 0, planned = 0;
   for (auto _ : state) {
     RandomStream rng(1, "clustering");
-    const Decision d = maker.Decide(*s.map, *s.frontiers, *s.esdf, uav, ref, *policy, rng);
+    const Decision d = maker.Decide(*s.map, s.frontiers->voxels(), *s.esdf, uav, ref, *policy, rng);
     fr.push_back(d.timings.frontiers_ms);
     cl.push_back(d.timings.clustering_ms);
     vp.push_back(d.timings.viewpoints_ms);

@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# make demo: the best end-to-end showcase the project has so far.
+# make demo: one EAAE mission on the built-in 'pillars' world, then its summary.
 set -euo pipefail
 eaae=${1:-build/bin/eaae}
 cd "$(dirname "$0")/.."
-echo "== eaae energy: a two-lap figure eight (examples/figure8.csv) flown offline =="
-"$eaae" energy --trajectory examples/figure8.csv
+out=out/demo
+echo "== eaae run --world pillars --policy eaae --seed 1 --out $out =="
+"$eaae" run --world pillars --policy eaae --seed 1 --out "$out"
 echo
-echo "== eaae scan: one depth frame from the start of 'pillars' =="
-"$eaae" scan --world pillars --pose 0,0,1,0
+echo "== $out/summary.json =="
+cat "$out/summary.json"

@@ -16,7 +16,7 @@ namespace eaae::cli {
 namespace {
 
 // The vehicle's own volume at start-up: free, though its camera cannot see it.
-constexpr double kVehicleFreeRadius_m = 0.6;
+constexpr double kVehicleFreeRadius_m = 1.0;
 
 nlohmann::json Nullable(bool ok, double v) { return ok ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
@@ -98,7 +98,7 @@ Runner AddDecideCommand(CLI::App& app) {
     ref.yaw_rad = yaw;
     const auto policy = MakePolicy(o->policy);
     RandomStream rng(o->seed, "clustering");
-    const Decision d = maker.Decide(*map, frontiers, esdf, uav, ref, *policy, rng);
+    const Decision d = maker.Decide(*map, frontiers.voxels(), esdf, uav, ref, *policy, rng);
 
     nlohmann::json j;
     j["policy"] = o->policy;

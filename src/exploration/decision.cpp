@@ -53,14 +53,14 @@ DecisionMaker::DecisionMaker(const DecisionParams& params, const QuadrotorParams
   params_.Validate();
 }
 
-Decision DecisionMaker::Decide(const OccupancyMap& map, const FrontierSet& frontiers, const Esdf& esdf,
+Decision DecisionMaker::Decide(const OccupancyMap& map, std::span<const std::int64_t> frontier_voxels, const Esdf& esdf,
                                const QuadState& uav, const FlatState& reference,
                                const SelectionPolicy& policy, RandomStream& rng) const {
   Decision d;
   const Stopwatch total;
   // Frontier voxels (kept incrementally by the map's consumer) to points.
   Stopwatch sw;
-  const std::vector<std::int64_t> voxels = frontiers.voxels();
+  const std::vector<std::int64_t> voxels(frontier_voxels.begin(), frontier_voxels.end());
   std::vector<Vec3> points;
   points.reserve(voxels.size());
   for (std::int64_t i : voxels) points.push_back(map.geometry().Center(i));

@@ -135,8 +135,19 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
   const double n_voxels = static_cast<double>(g.size());
   const MapCollisionChecker checker(map, esdf, C.quad.collision_radius_m, C.decision.clearance_margin_m);
 
+  // Frontier voxels still unseen after two goals aimed at them were reached are not observable
+  // (occlusions, sensor blind spots): they are left out of later decisions.
+  constexpr std::uint8_t kIgnoreAfterVisits = 2;
+  std::vector<std::uint8_t> visits(static_cast<size_t>(g.size()), 0);
+  std::vector<std::int64_t> candidates_voxels;
   auto finish_goal = [&](bool reached, double t) {
     if (!have_goal) return;
+    if (reached && !goal_is_scan) {
+      for (std::int64_t i : goal_voxels) {
+        auto& v = visits[static_cast<size_t>(i)];
+        if (frontiers.Contains(i) && v < kIgnoreAfterVisits) ++v;
+      }
+    }
     goal.t_end_s = t;
     goal.executed_j = sim.energy_exact_j() - energy_at_goal_start;
     goal.reached = reached;
@@ -244,6 +255,12 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
             r = planner.Plan(checker, from, goal.viewpoint_W, reference.Sample(reference.EndTime()).yaw_rad);
           }
           local_ms.Add(lw.ElapsedMs());
+          if (M.decision_latency_s < 0.0 && lw.ElapsedS() > latency_estimate && r.status == PlanStatus::kOk) {
+            // Charged like a decision: a slow re-plan starts late, not part-way.
+            const double late = lw.ElapsedS() - latency_estimate;
+            r.trajectory = r.trajectory.Retimed(r.trajectory.StartTime() + late);
+            from.t_s += late;
+          }
           if (r.status == PlanStatus::kOk) {
             pending = true;
             pending_traj = r.trajectory;
@@ -263,9 +280,15 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
       from.t_s = t + latency_estimate;
       const Stopwatch dw;
       esdf.Flush(map);
-      const Decision d = maker.Decide(map, frontiers, esdf, sim.state(), from, *policy, cluster_rng);
+      candidates_voxels.clear();
+      for (std::int64_t i : frontiers.voxels()) {
+        if (visits[static_cast<size_t>(i)] < kIgnoreAfterVisits) candidates_voxels.push_back(i);
+      }
+      const Decision d = maker.Decide(map, candidates_voxels, esdf, sim.state(), from, *policy, cluster_rng);
       const double latency = M.decision_latency_s >= 0.0 ? M.decision_latency_s : dw.ElapsedS();
-      if (M.decision_latency_s < 0.0) latency_estimate = latency;
+      // Planned for the estimate; a decision slower than that starts its trajectory late rather
+      // than jumping into it part-way (the UAV kept the old reference meanwhile).
+      if (M.decision_latency_s < 0.0) latency_estimate = 1.25 * latency + 0.005;
       ++out.decisions;
       cluster_ms.Add(d.timings.clustering_ms);
       traj_ms.Add(d.timings.trajectory_generation_ms);
@@ -276,6 +299,7 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
         break;
       }
       const double switch_t = std::max(from.t_s, t + latency);
+      const double late_s = switch_t - from.t_s;
       if (d.status == DecisionStatus::kNoPlan) {
         // Nothing reachable now: look around in place (it often reveals a way), then retry.
         if (++failed_decisions > M.max_failed_decisions) {
@@ -285,7 +309,9 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
         GoalRecord scan;
         scan.t_start_s = switch_t;
         scan.viewpoint_W = from.p_W;
-        schedule(YawScan(from, C.decision.planner.max_yaw_rate_radps), switch_t, scan, {}, true);
+        FlatState scan_from = from;
+        scan_from.t_s = switch_t;
+        schedule(YawScan(scan_from, C.decision.planner.max_yaw_rate_radps), switch_t, scan, {}, true);
       } else {
         failed_decisions = 0;
         const Candidate& c = d.candidates[*d.chosen];
@@ -294,8 +320,8 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
         rec.viewpoint_W = c.viewpoint.p_W;
         rec.predicted_j = c.energy.energy_j;
         rec.start_state = sim.state();
-        rec.trajectory = c.trajectory;
-        schedule(c.trajectory, switch_t, rec, c.voxels, false);
+        rec.trajectory = c.trajectory.Retimed(c.trajectory.StartTime() + late_s);
+        schedule(c.trajectory.Retimed(c.trajectory.StartTime() + late_s), switch_t, rec, c.voxels, false);
       }
     }
 

@@ -1,5 +1,7 @@
 #include "eaae/planning/collision_checker.hpp"
 
+#include <cmath>
+
 namespace eaae {
 
 MapCollisionChecker::MapCollisionChecker(const OccupancyMap& map, const Esdf& esdf, double radius_m,
@@ -13,14 +15,19 @@ bool MapCollisionChecker::IsFree(const Vec3& p) const {
     if (p[i] < b.min_W[i] + clearance_ || p[i] > b.max_W[i] - clearance_) return false;
   }
   if (esdf_.DistanceAt(p) < clearance_) return false;
-  // Known free at the centre and at the sphere's six extreme points: no unseen obstacle there.
+  // Known free at the centre and at 14 points around it (axes and diagonals) a little outside
+  // the body: the ESDF only sees occupied voxels, so this is what keeps unseen obstacles (a
+  // thin tree beside the path) off the body.
   if (map_.StateAt(p) != VoxelState::kFree) return false;
-  for (int i = 0; i < 3; ++i) {
-    for (double s : {-radius_, radius_}) {
-      Vec3 q = p;
-      q[i] += s;
-      if (map_.StateAt(q) != VoxelState::kFree) return false;
-    }
+  const double r = radius_ + 0.5 * (clearance_ - radius_);
+  const double d = r / std::sqrt(3.0);
+  static const double kDirs[14][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1},
+                                      {0, 0, -1}, {1, 1, 1}, {1, 1, -1}, {1, -1, 1}, {1, -1, -1},
+                                      {-1, 1, 1}, {-1, 1, -1}, {-1, -1, 1}, {-1, -1, -1}};
+  for (int k = 0; k < 14; ++k) {
+    const double s = k < 6 ? r : d;
+    const Vec3 q = p + s * Vec3(kDirs[k][0], kDirs[k][1], kDirs[k][2]);
+    if (map_.StateAt(q) != VoxelState::kFree) return false;
   }
   return true;
 }

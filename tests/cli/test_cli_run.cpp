@@ -49,6 +49,37 @@ INSTANTIATE_TEST_SUITE_P(PaperWorlds, MissionCompletes,
                          ::testing::Combine(::testing::Values("simple", "pillars"),
                                             ::testing::Values("eaae", "nearest", "classic")));
 
+// Worlds unlike the paper's: doorways, a mezzanine over 5 m of height, an open forest without
+// walls or ceiling.
+class OtherWorldsComplete : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(OtherWorldsComplete, WithoutCollisionAndMostOfTheVolumeExplored) {
+  const std::string world = GetParam();
+  const std::string dir = TempDir("run_other_" + world);
+  const CliResult r = RunCli("run --world " + world + " --seed 1 --out " + dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto s = Summary(dir);
+  EXPECT_EQ(s["termination"], "complete") << s.dump();
+  EXPECT_EQ(s["collisions"], 0);
+  EXPECT_GE(s["explored_fraction"].get<double>(), 0.85);
+}
+
+INSTANTIATE_TEST_SUITE_P(Builtin, OtherWorldsComplete, ::testing::Values("office", "warehouse", "forest"));
+
+TEST(CliRun, PcdSceneCompletes) {
+  // FUEL's pillar scene (shared/scenes) inside its box: a point-cloud world, no walls.
+  const std::string dir = TempDir("run_pcd");
+  WriteFile(dir + "/fuel.yaml", "name: fuel_pillar\nbounds: {min: [-10, -15, 0], max: [10, 15, 2]}\n"
+                                "start: {position: [0, 0, 1], yaw: 0}\npointcloud: {file: " EAAE_SHARED_DIR
+                                "/scenes/fuel_pillar.pcd}\n");
+  const CliResult r = RunCli("run --world " + dir + "/fuel.yaml --seed 1 --out " + dir + "/out");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto s = Summary(dir + "/out");
+  EXPECT_EQ(s["termination"], "complete") << s.dump();
+  EXPECT_EQ(s["collisions"], 0);
+  EXPECT_GE(s["explored_fraction"].get<double>(), 0.85);
+}
+
 TEST(CliRun, FixedLatencyIsRepeatableAndConfigRoundTrips) {
   const std::string dir = TempDir("run_repeat");
   WriteFile(dir + "/fixed.yaml", "mission: {decision_latency_s: 0.05, max_time_s: 40}\n");

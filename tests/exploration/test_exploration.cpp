@@ -112,7 +112,7 @@ TEST(DecisionMaker, PillarsStartGivesPlannedCandidatesAndEachPolicyItsOwnChoice)
   const DepthCamera cam{CameraParams{}};
   RandomStream srng(1, "sensor");
   ScanUpdate u0;
-  map->MarkFree(world.start_p_W(), 0.6, &u0);
+  map->MarkFree(world.start_p_W(), 1.0, &u0);
   frontiers.Update(*map, u0.changed);
   esdf.Update(*map, u0);
   for (int k = 0; k < 72; ++k) {
@@ -132,7 +132,7 @@ TEST(DecisionMaker, PillarsStartGivesPlannedCandidatesAndEachPolicyItsOwnChoice)
   for (const std::string name : {"eaae", "nearest", "classic"}) {
     RandomStream rng(1, "clustering");
     const auto policy = MakePolicy(name);
-    const Decision d = maker.Decide(*map, frontiers, esdf, uav, ref, *policy, rng);
+    const Decision d = maker.Decide(*map, frontiers.voxels(), esdf, uav, ref, *policy, rng);
     ASSERT_EQ(d.status, DecisionStatus::kOk) << ToString(d.status);
     ASSERT_GE(d.candidates.size(), 3u);
     ASSERT_TRUE(d.chosen.has_value());

@@ -4,6 +4,7 @@
 // the policy's choice. Every candidate is planned and estimated whatever the policy, so choices
 // can be compared side by side.
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "eaae/dynamics/energy_estimator.hpp"
@@ -74,7 +75,8 @@ class DecisionMaker {
   const DecisionParams& params() const { return params_; }
   /// Runs one cycle from the UAV's full state and its current reference (the planner starts
   /// from the reference's position, velocity, acceleration and yaw).
-  Decision Decide(const OccupancyMap& map, const FrontierSet& frontiers, const Esdf& esdf,
+  /// `frontier_voxels`: the frontier voxels to consider (FrontierSet::voxels(), or a subset).
+  Decision Decide(const OccupancyMap& map, std::span<const std::int64_t> frontier_voxels, const Esdf& esdf,
                   const QuadState& uav, const FlatState& reference, const SelectionPolicy& policy,
                   RandomStream& rng) const;
 

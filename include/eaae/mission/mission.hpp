@@ -24,7 +24,7 @@ struct MissionParams {
   double decision_latency_s{-1.0};    ///< < 0: the measured compute time; >= 0: fixed (repeatable)
   int max_replans_per_goal{3};
   int max_failed_decisions{6};        ///< then stuck, after in-place yaw scans
-  double vehicle_free_radius_m{0.6};  ///< the vehicle's own volume at start, free though unseen
+  double vehicle_free_radius_m{1.0};  ///< around the start: free (it took off through it) though unseen
   double timeline_dt_s{0.1};
   void Validate() const;
 };
