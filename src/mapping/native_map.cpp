@@ -47,17 +47,7 @@ struct RayWalker {
     const std::int64_t stride[3] = {1, g.dims().x(), static_cast<std::int64_t>(g.dims().x()) * g.dims().y()};
     int step[3];
     double t_max[3], t_delta[3];
-    for (int i = 0; i < 3; ++i) {
-      step[i] = dir[i] > 0.0 ? 1 : (dir[i] < 0.0 ? -1 : 0);
-      if (step[i] != 0) {
-        const double border = (key0[i] + 0.5) * res + step[i] * res * 0.5;
-        t_max[i] = (border - origin_W[i]) / dir[i];
-        t_delta[i] = res / std::abs(dir[i]);
-      } else {
-        t_max[i] = std::numeric_limits<double>::max();
-        t_delta[i] = 0.0;
-      }
-    }
+    InitDda(origin_W, dir, key0, res, step, t_max, t_delta);
     tx = t_max[0], ty = t_max[1], tz = t_max[2];
     dx = t_delta[0], dy = t_delta[1], dz = t_delta[2];
     stx = step[0], sty = step[1], stz = step[2];

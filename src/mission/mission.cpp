@@ -135,18 +135,23 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
   const double n_voxels = static_cast<double>(g.size());
   const MapCollisionChecker checker(map, esdf, C.quad.collision_radius_m, C.decision.clearance_margin_m);
 
-  // Frontier voxels still unseen after two goals aimed at them were reached are not observable
-  // (occlusions, sensor blind spots): they are left out of later decisions.
+  // Frontier voxels still unseen after two goals aimed at them ended near their viewpoint, or
+  // in clusters that twice could not be planned to, are not observable or not reachable
+  // (occlusions, blind spots, gaps too narrow): they are left out of later decisions.
   constexpr std::uint8_t kIgnoreAfterVisits = 2;
+  constexpr double kNearViewpoint_m = 1.0;
   std::vector<std::uint8_t> visits(static_cast<size_t>(g.size()), 0);
   std::vector<std::int64_t> candidates_voxels;
+  auto count_visit = [&](const std::vector<std::int64_t>& voxels) {
+    for (std::int64_t i : voxels) {
+      auto& v = visits[static_cast<size_t>(i)];
+      if (frontiers.Contains(i) && v < kIgnoreAfterVisits) ++v;
+    }
+  };
   auto finish_goal = [&](bool reached, double t) {
     if (!have_goal) return;
-    if (reached && !goal_is_scan) {
-      for (std::int64_t i : goal_voxels) {
-        auto& v = visits[static_cast<size_t>(i)];
-        if (frontiers.Contains(i) && v < kIgnoreAfterVisits) ++v;
-      }
+    if (!goal_is_scan && (reached || (sim.state().p_WB - goal.viewpoint_W).norm() < kNearViewpoint_m)) {
+      count_visit(goal_voxels);
     }
     goal.t_end_s = t;
     goal.executed_j = sim.energy_exact_j() - energy_at_goal_start;
@@ -301,6 +306,7 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
       const double switch_t = std::max(from.t_s, t + latency);
       const double late_s = switch_t - from.t_s;
       if (d.status == DecisionStatus::kNoPlan) {
+        for (const Candidate& c : d.candidates) count_visit(c.voxels);
         // Nothing reachable now: look around in place (it often reveals a way), then retry.
         if (++failed_decisions > M.max_failed_decisions) {
           out.termination = "stuck";

@@ -15,6 +15,13 @@ namespace {
 
 nlohmann::json Summary(const std::string& dir) { return nlohmann::json::parse(ReadFile(dir + "/summary.json")); }
 
+// A fixed decision latency, so that a mission's course does not depend on how loaded the test
+// machine is (measured latency is exercised by the signal tests and `make demo`).
+std::string FixedLatency(const std::string& dir) {
+  WriteFile(dir + "/fixed_latency.yaml", "mission: {decision_latency_s: 0.03}\n");
+  return " --config " + dir + "/fixed_latency.yaml";
+}
+
 void ExpectOutputs(const std::string& dir) {
   for (const char* f : {"summary.json", "timeline.csv", "config.yaml", "map.bt"}) {
     EXPECT_TRUE(std::filesystem::exists(dir + "/" + f)) << f;
@@ -31,7 +38,7 @@ class MissionCompletes : public ::testing::TestWithParam<std::tuple<std::string,
 TEST_P(MissionCompletes, WithoutCollisionAndMostOfTheVolumeExplored) {
   const auto& [world, policy] = GetParam();
   const std::string dir = TempDir("run_" + world + "_" + policy);
-  const CliResult r = RunCli("run --world " + world + " --policy " + policy + " --seed 1 --out " + dir);
+  const CliResult r = RunCli("run --world " + world + " --policy " + policy + " --seed 1 --out " + dir + FixedLatency(dir));
   ASSERT_EQ(r.status, 0) << r.err;
   ExpectOutputs(dir);
   const auto s = Summary(dir);
@@ -56,7 +63,7 @@ class OtherWorldsComplete : public ::testing::TestWithParam<std::string> {};
 TEST_P(OtherWorldsComplete, WithoutCollisionAndMostOfTheVolumeExplored) {
   const std::string world = GetParam();
   const std::string dir = TempDir("run_other_" + world);
-  const CliResult r = RunCli("run --world " + world + " --seed 1 --out " + dir);
+  const CliResult r = RunCli("run --world " + world + " --seed 1 --out " + dir + FixedLatency(dir));
   ASSERT_EQ(r.status, 0) << r.err;
   const auto s = Summary(dir);
   EXPECT_EQ(s["termination"], "complete") << s.dump();
@@ -72,7 +79,7 @@ TEST(CliRun, PcdSceneCompletes) {
   WriteFile(dir + "/fuel.yaml", "name: fuel_pillar\nbounds: {min: [-10, -15, 0], max: [10, 15, 2]}\n"
                                 "start: {position: [0, 0, 1], yaw: 0}\npointcloud: {file: " EAAE_SHARED_DIR
                                 "/scenes/fuel_pillar.pcd}\n");
-  const CliResult r = RunCli("run --world " + dir + "/fuel.yaml --seed 1 --out " + dir + "/out");
+  const CliResult r = RunCli("run --world " + dir + "/fuel.yaml --seed 1 --out " + dir + "/out" + FixedLatency(dir));
   ASSERT_EQ(r.status, 0) << r.err;
   const auto s = Summary(dir + "/out");
   EXPECT_EQ(s["termination"], "complete") << s.dump();

@@ -4,6 +4,23 @@
 
 namespace eaae {
 
+/// Amanatides-Woo set-up as OctoMap's computeRayKeys does it: per axis the step, the ray
+/// length to the first voxel border and the length between borders.
+inline void InitDda(const Vec3& origin_W, const Vec3& dir, const Index3& key, double res, int step[3],
+                    double t_max[3], double t_delta[3]) {
+  for (int i = 0; i < 3; ++i) {
+    step[i] = dir[i] > 0.0 ? 1 : (dir[i] < 0.0 ? -1 : 0);
+    if (step[i] != 0) {
+      const double border = (key[i] + 0.5) * res + step[i] * res * 0.5;
+      t_max[i] = (border - origin_W[i]) / dir[i];
+      t_delta[i] = res / std::abs(dir[i]);
+    } else {
+      t_max[i] = std::numeric_limits<double>::max();
+      t_delta[i] = std::numeric_limits<double>::max();
+    }
+  }
+}
+
 template <typename F>
 void TraverseRay(const Vec3& origin_W, const Vec3& end_W, double resolution_m, F&& f) {
   const double inv = 1.0 / resolution_m;
@@ -16,23 +33,7 @@ void TraverseRay(const Vec3& origin_W, const Vec3& end_W, double resolution_m, F
   dir /= length;
   int step[3];
   double t_max[3], t_delta[3];
-  for (int i = 0; i < 3; ++i) {
-    if (dir[i] > 0.0) {
-      step[i] = 1;
-    } else if (dir[i] < 0.0) {
-      step[i] = -1;
-    } else {
-      step[i] = 0;
-    }
-    if (step[i] != 0) {
-      const double border = (key[i] + 0.5) * resolution_m + step[i] * resolution_m * 0.5;
-      t_max[i] = (border - origin_W[i]) / dir[i];
-      t_delta[i] = resolution_m / std::abs(dir[i]);
-    } else {
-      t_max[i] = std::numeric_limits<double>::max();
-      t_delta[i] = std::numeric_limits<double>::max();
-    }
-  }
+  InitDda(origin_W, dir, key, resolution_m, step, t_max, t_delta);
   while (true) {
     int dim;
     if (t_max[0] < t_max[1]) {
