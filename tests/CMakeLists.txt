@@ -19,14 +19,19 @@ endfunction()
 eaae_test(test_core SOURCES core/test_trajectory.cpp core/test_trajectory_csv.cpp DEPS eaae_core)
 eaae_test(test_dynamics SOURCES dynamics/test_models.cpp dynamics/test_energy.cpp
           DEPS eaae_dynamics eaae_io)
-eaae_test(test_cli SOURCES cli/test_cli.cpp cli/test_cli_world.cpp cli/cli_runner.cpp
-          DEPS eaae_core eaae_mapping LABELS cli)
-add_dependencies(test_cli eaae)
+# The CLI and mission tests run the Release binary; the sanitizer build runs the unit tests only.
+if(NOT EAAE_SANITIZE)
+  eaae_test(test_cli SOURCES cli/test_cli.cpp cli/test_cli_world.cpp cli/cli_runner.cpp
+            DEPS eaae_core eaae_mapping LABELS cli)
+  add_dependencies(test_cli eaae)
+endif()
 eaae_test(test_world SOURCES world/test_world.cpp DEPS eaae_world eaae_sensing)
 eaae_test(test_mapping SOURCES mapping/test_mapping.cpp DEPS eaae_mapping eaae_io eaae_sensing)
 eaae_test(test_io SOURCES io/test_world_io.cpp DEPS eaae_io eaae_sensing)
 eaae_test(test_planning SOURCES planning/test_planner.cpp DEPS eaae_planning)
 eaae_test(test_exploration SOURCES exploration/test_exploration.cpp DEPS eaae_exploration eaae_io eaae_sensing)
 # Whole missions: minutes of simulated flight each, run in the Release build only.
-eaae_test(test_missions SOURCES cli/test_cli_run.cpp cli/cli_runner.cpp DEPS eaae_core LABELS integration)
-add_dependencies(test_missions eaae)
+if(NOT EAAE_SANITIZE)
+  eaae_test(test_missions SOURCES cli/test_cli_run.cpp cli/cli_runner.cpp DEPS eaae_core LABELS integration)
+  add_dependencies(test_missions eaae)
+endif()

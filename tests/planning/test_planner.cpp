@@ -1,6 +1,5 @@
 #include <gtest/gtest.h>
 
-#include "eaae/core/timing.hpp"
 #include "eaae/planning/kinodynamic_planner.hpp"
 
 namespace eaae {
@@ -91,11 +90,11 @@ TEST(KinodynamicPlanner, FailuresAreStatusesAndQuick) {
   const KinodynamicPlanner planner{TestParams()};
   FlatState start;
   start.p_W = Vec3(0, 0, 1);
-  const Stopwatch sw;
   const PlanResult r = planner.Plan(*enclosed.checker, start, Vec3(6.5, 0, 1.5), 0.0);
   EXPECT_TRUE(r.status == PlanStatus::kNoPath || r.status == PlanStatus::kTimedOut) << ToString(r.status);
   EXPECT_TRUE(r.trajectory.empty());
-  EXPECT_LT(sw.ElapsedMs(), 2000.0);
+  // Bounded work: the search gives up at its expansion cap (speed itself is benchmarked).
+  EXPECT_LE(r.expansions, planner.params().max_expansions + 1);
   EXPECT_EQ(planner.Plan(*m.checker, start, Vec3(6.5, 0, 1.5), 0.0).status, PlanStatus::kGoalInCollision);
   FlatState inside = start;
   inside.p_W = Vec3(6.5, 0, 1.5);
