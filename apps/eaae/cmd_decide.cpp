@@ -8,15 +8,13 @@
 #include "eaae/core/error.hpp"
 #include "eaae/core/timing.hpp"
 #include "eaae/exploration/decision.hpp"
+#include "eaae/mission/mission.hpp"
 #include "eaae/io/world_io.hpp"
 #include "eaae/sensing/depth_camera.hpp"
 #include "parse_util.hpp"
 
 namespace eaae::cli {
 namespace {
-
-// The vehicle's own volume at start-up: free, though its camera cannot see it.
-constexpr double kVehicleFreeRadius_m = 1.0;
 
 nlohmann::json Nullable(bool ok, double v) { return ok ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
@@ -45,8 +43,13 @@ Runner AddDecideCommand(CLI::App& app) {
   cmd->add_option("--top-k", o->top_k, "candidates planned (exploration.top_k)")->check(CLI::Range(1, 100));
   cmd->add_flag("--json", o->json, "print one JSON object");
   return [o]() {
-    MapParams map_params;
-    map_params.backend = o->backend == "octomap" ? MapBackend::kOctomap : MapBackend::kNative;
+    // The same derived parameters a mission uses (clustering cut-off and viewpoint FoV from the
+    // camera), so that `decide` shows the decision `run` would take.
+    MissionConfig config;
+    config.map.backend = o->backend == "octomap" ? MapBackend::kOctomap : MapBackend::kNative;
+    config.decision.top_k = o->top_k;
+    config.Finalize();
+    const MapParams& map_params = config.map;
     const World world(io::LoadWorldSpec(o->world, map_params.resolution_m, map_params.max_voxels));
     Vec3 p = world.start_p_W();
     double yaw = world.start_yaw_rad();
@@ -55,7 +58,7 @@ Runner AddDecideCommand(CLI::App& app) {
       p = Vec3(v[0], v[1], v[2]);
       yaw = v[3];
     }
-    const QuadrotorParams quad;
+    const QuadrotorParams& quad = config.quad;
     if (!world.bounds().Contains(p) || world.InCollision(p, quad.collision_radius_m)) {
       throw InputError("--pose", 0, "the pose is outside the bounds or in collision");
     }
@@ -63,12 +66,12 @@ Runner AddDecideCommand(CLI::App& app) {
     auto map = MakeOccupancyMap(map_params, world.bounds());
     FrontierSet frontiers(map->geometry());
     Esdf esdf(map->geometry(), EsdfParams{});
-    const DepthCamera camera{CameraParams{}};
+    const DepthCamera camera{config.sensor};
     RandomStream sensor_rng(o->seed, "sensor");
     const Stopwatch mapping;
     {
       ScanUpdate u;
-      map->MarkFree(p, kVehicleFreeRadius_m, &u);
+      map->MarkFree(p, config.mission.vehicle_free_radius_m, &u);
       frontiers.Update(*map, u.changed);
       esdf.Update(*map, u);
     }
@@ -81,14 +84,7 @@ Runner AddDecideCommand(CLI::App& app) {
     }
     const double mapping_ms = mapping.ElapsedMs();
 
-    DecisionParams params;
-    params.top_k = o->top_k;
-    const CameraParams& cam = camera.params();
-    params.clustering.max_radius_m = ClusteringParams::CutoffFor(cam.hfov_rad, cam.range_max_m);
-    params.viewpoints.hfov_rad = cam.hfov_rad;
-    params.viewpoints.vfov_rad = cam.VfovRad();
-    params.viewpoints.range_max_m = cam.range_max_m;
-    const DecisionMaker maker(params, quad);
+    const DecisionMaker maker(config.decision, quad);
     QuadState uav;
     uav.p_WB = p;
     uav.q_WB = YawAttitude(yaw);

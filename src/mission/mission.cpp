@@ -267,12 +267,7 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
             from.t_s += late;
           }
           if (r.status == PlanStatus::kOk) {
-            pending = true;
-            pending_traj = r.trajectory;
-            pending_switch_t = from.t_s;
-            pending_goal = goal;
-            pending_voxels = goal_voxels;
-            pending_is_scan = false;
+            schedule(r.trajectory, from.t_s, goal, goal_voxels, false);
           } else {
             finish_goal(false, t);
             decide = true;

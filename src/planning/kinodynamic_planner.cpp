@@ -4,6 +4,7 @@
 #include <cmath>
 #include <queue>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "eaae/core/error.hpp"
 #include "eaae/core/timing.hpp"
@@ -143,7 +144,7 @@ PlanResult KinodynamicPlanner::Plan(const CollisionChecker& map, const FlatState
   using Entry = std::pair<double, int>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
   std::unordered_map<std::uint64_t, int> best;  // cell -> node with the least cost so far
-  std::unordered_map<std::uint64_t, bool> closed;
+  std::unordered_set<std::uint64_t> closed;
   auto heuristic = [&](const Vec3& p) {
     return P.heuristic_weight * P.time_weight * (goal - p).norm() / P.max_speed_mps;
   };
@@ -157,7 +158,7 @@ PlanResult KinodynamicPlanner::Plan(const CollisionChecker& map, const FlatState
     const Node cur = nodes[static_cast<size_t>(idx)];
     const std::uint64_t key = CellKey(cur.p, P.closed_set_resolution_m);
     if (closed.count(key) != 0 && idx != 0) continue;
-    closed[key] = true;
+    closed.insert(key);
     // Close enough for a straight, free final approach: stop searching.
     const double dg = (goal - cur.p).norm();
     if (dg < P.goal_tolerance_m || (dg < 2.0 && SegmentFree(map, cur.p, goal))) {
