@@ -14,6 +14,8 @@
 #include "eaae/io/map_io.hpp"
 #include "eaae/io/world_io.hpp"
 #include "eaae/io/yaml_reader.hpp"
+#include "eaae/experiments/plots.hpp"
+#include "eaae/experiments/results.hpp"
 #include "eaae/mission/mission.hpp"
 
 namespace eaae::cli {
@@ -21,59 +23,6 @@ namespace {
 
 std::atomic<bool> g_interrupted{false};
 extern "C" void OnSignal(int) { g_interrupted.store(true); }
-
-// Whole files only: write beside the target, then rename over it.
-void WriteAtomically(const std::filesystem::path& path, const std::string& content) {
-  const std::filesystem::path tmp = path.string() + fmt::format(".tmp.{}", ::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << content;
-    out.flush();
-    if (!out) throw std::runtime_error(fmt::format("cannot write {}", path.string()));
-  }
-  std::filesystem::rename(tmp, path);
-}
-
-std::string SummaryJson(const World& world, const MissionConfig& c, const MissionResult& r) {
-  nlohmann::json j;
-  j["world"] = world.name();
-  j["policy"] = c.policy;
-  j["seed"] = c.seed;
-  j["termination"] = r.termination;
-  j["explore_time_s"] = r.explore_time_s;
-  j["energy_j"] = r.energy_j;
-  j["mean_power_w"] = r.mean_power_w;
-  j["distance_m"] = r.distance_m;
-  j["explored_fraction"] = r.explored_fraction;
-  j["entropy_bits_per_cell"] = r.entropy_bits_per_cell;
-  j["collisions"] = r.collisions;
-  j["decisions"] = r.decisions;
-  j["timing_ms"] = {{"frontiers", r.timing_ms.frontiers},
-                    {"clustering", r.timing_ms.clustering},
-                    {"trajectory_generation", r.timing_ms.trajectory_generation},
-                    {"energy_estimation", r.timing_ms.energy_estimation},
-                    {"local_planning", r.timing_ms.local_planning},
-                    {"mapping", r.timing_ms.mapping},
-                    {"decision_total", r.timing_ms.decision_total}};
-  j["energy_prediction"] = {{"predicted_j", r.predicted_j},
-                            {"executed_j", r.executed_j},
-                            {"mean_abs_rel_error", r.mean_abs_rel_error},
-                            {"goals_compared", r.goals_compared},
-                            {"goals", r.goals.size()}};
-  j["wall_time_s"] = r.wall_time_s;
-  j["real_time_factor"] = r.real_time_factor;
-  return j.dump(2) + "\n";
-}
-
-std::string TimelineCsv(const MissionResult& r) {
-  std::string s = "t,x,y,z,yaw,vx,vy,vz,power_w,energy_j,explored_fraction\n";
-  for (const TimelineRow& row : r.timeline) {
-    s += fmt::format("{:.3f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},{:.6f}\n", row.t_s,
-                     row.p_W.x(), row.p_W.y(), row.p_W.z(), row.yaw_rad, row.v_W.x(), row.v_W.y(), row.v_W.z(),
-                     row.power_w, row.energy_j, row.explored_fraction);
-  }
-  return s;
-}
 
 }  // namespace
 
@@ -85,7 +34,7 @@ Runner AddRunCommand(CLI::App& app) {
     std::string out{"out"};
     std::uint64_t seed{1};
     double max_time{-1.0};
-    bool seed_given{false};
+    bool picture{true};
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("run", "Fly one full exploration mission in closed loop");
@@ -95,6 +44,7 @@ Runner AddRunCommand(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "seed of every random stream (sensor faults, clustering)");
   cmd->add_option("--config", o->config, "YAML overrides by module; DIR/config.yaml is accepted back");
   cmd->add_option("--out", o->out, "output folder (created; the run replaces its own files there)");
+  cmd->add_flag("!--no-picture", o->picture, "do not draw DIR/map.png (it takes matplotlib about a second)");
   cmd->add_option("--max-time", o->max_time, "mission time limit, s (mission.max_time_s)")
       ->check(CLI::Range(0.001, 1e6));
   return [o, cmd]() {
@@ -126,15 +76,33 @@ Runner AddRunCommand(CLI::App& app) {
       if (tty) std::fflush(stdout);
     });
     if (tty) fmt::print("\n");
-    WriteAtomically(dir / "timeline.csv", TimelineCsv(r));
-    WriteAtomically(dir / "config.yaml", io::ConfigToYaml(config));
+    // summary.json last: a batch takes a run as finished once it is there.
+    WriteFileAtomically(dir / "timeline.csv", TimelineCsv(r));
+    WriteFileAtomically(dir / "goals.csv", GoalsCsv(r));
+    WriteFileAtomically(dir / "config.yaml", io::ConfigToYaml(config));
     io::WriteBt(mission.map(), (dir / "map.bt").string());
-    WriteAtomically(dir / "summary.json", SummaryJson(world, config, r));
+    std::string files = "summary.json timeline.csv goals.csv config.yaml map.bt";
+    if (o->picture) {
+      const std::string title =
+          fmt::format("{} / {} / seed {}: {}, explored {:.1f} %, {:.1f} kJ in {:.0f} s", world.name(), config.policy,
+                      config.seed, r.termination, 100.0 * r.explored_fraction, 1e-3 * r.energy_j, r.explore_time_s);
+      const PlotOutcome png = RenderMapPicture(MapPictureJson(mission.map(), r, title), dir / "map.png");
+      if (png.ok) {
+        files += " map.png";
+      } else {
+        fmt::print(stderr, "eaae: warning: no map.png: {}\n", png.message);
+      }
+    }
+    if (files.find("map.png") == std::string::npos) {
+      std::error_code ec;
+      std::filesystem::remove(dir / "map.png", ec);  // not this run's
+    }
+    WriteFileAtomically(dir / "summary.json", SummaryJson(world.name(), config, r));
     fmt::print("{} / {}: {} after {:.1f} s, explored {:.1f} %, energy {:.1f} J ({:.1f} W mean), {} decisions, "
                "{:.1f}x real time\n",
                world.name(), config.policy, r.termination, r.explore_time_s, 100.0 * r.explored_fraction, r.energy_j,
                r.mean_power_w, r.decisions, r.real_time_factor);
-    fmt::print("files in {}: summary.json timeline.csv config.yaml map.bt\n", dir.string());
+    fmt::print("files in {}: {}\n", dir.string(), files);
     return 0;
   };
 }

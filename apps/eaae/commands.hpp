@@ -12,5 +12,7 @@ Runner AddEnergyCommand(CLI::App& app);
 Runner AddScanCommand(CLI::App& app);
 Runner AddDecideCommand(CLI::App& app);
 Runner AddRunCommand(CLI::App& app);
+Runner AddBatchCommand(CLI::App& app);
+Runner AddReportCommand(CLI::App& app);
 
 }  // namespace eaae::cli

@@ -24,6 +24,8 @@ int main(int argc, char** argv) {
   add(&eaae::cli::AddScanCommand);
   add(&eaae::cli::AddDecideCommand);
   add(&eaae::cli::AddRunCommand);
+  add(&eaae::cli::AddBatchCommand);
+  add(&eaae::cli::AddReportCommand);
 
   try {
     app.parse(argc, argv);

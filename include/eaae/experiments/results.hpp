@@ -1,0 +1,42 @@
+#pragma once
+// One mission's files (summary.json, timeline.csv, goals.csv, config.yaml, map.bt, map.png) and
+// the one-row-per-run results.csv of a batch (SPEC "results.csv").
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "eaae/mission/mission.hpp"
+
+namespace eaae {
+
+/// A row of results.csv; `seed` with world and policy is the run's key.
+struct ResultRow {
+  std::string world, policy;
+  std::uint64_t seed{0};
+  std::string termination;
+  double explore_time_s{0.0}, energy_j{0.0}, mean_power_w{0.0}, distance_m{0.0};
+  double explored_fraction{0.0}, entropy_bits_per_cell{0.0};
+  int collisions{0}, decisions{0};
+  double wall_time_s{0.0};
+};
+
+/// The SPEC's header line of results.csv, without the newline.
+const std::string& ResultsHeader();
+/// One CSV line (newline included). World and policy names never hold commas (checked).
+std::string FormatResultRow(const ResultRow& row);
+/// Parses a results.csv text: the header, then whole rows. InputError names file and line.
+std::vector<ResultRow> ParseResultsCsv(const std::string& text, const std::string& file);
+
+/// Run outputs.
+std::string SummaryJson(const std::string& world_name, const MissionConfig& config, const MissionResult& result);
+std::string TimelineCsv(const MissionResult& result);
+/// One line per goal flown: when it was decided, where from, where to, energy predicted and spent.
+std::string GoalsCsv(const MissionResult& result);
+/// The results.csv row of a run from its summary.json text (InputError on a malformed file).
+ResultRow RowFromSummaryJson(const std::string& text, const std::string& file);
+
+/// Writes content to path whole or not at all: a temporary file beside it, then a rename.
+void WriteFileAtomically(const std::filesystem::path& path, const std::string& content);
+
+}  // namespace eaae

@@ -1,0 +1,373 @@
+#include "eaae/experiments/report.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "eaae/core/error.hpp"
+#include "eaae/core/version.hpp"
+#include "eaae/experiments/paper_results.hpp"
+#include "eaae/experiments/plots.hpp"
+
+namespace eaae {
+namespace fs = std::filesystem;
+namespace {
+
+std::optional<std::string> ReadWhole(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string Key(const ResultRow& r) { return fmt::format("{}\n{}\n{}", r.world, r.policy, r.seed); }
+
+// The timeline every 0.5 s (every fifth row at the default 0.1 s); a malformed file gives none.
+void ReadTimeline(const fs::path& file, RunRecord* rec) {
+  std::ifstream in(file);
+  std::string line;
+  if (!std::getline(in, line)) return;
+  double next_t = 0.0;
+  while (std::getline(in, line)) {
+    std::vector<double> f;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) f.push_back(std::strtod(cell.c_str(), nullptr));
+    if (f.size() < 11) return;
+    if (f[0] + 1e-9 < next_t) continue;
+    rec->t_s.push_back(f[0]);
+    rec->power_w.push_back(f[8]);
+    rec->explored.push_back(f[10]);
+    next_t = f[0] + 0.5;
+  }
+}
+
+void ReadSummaryDetails(const std::string& text, RunRecord* rec) {
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  if (!j.is_object()) return;
+  rec->has_summary = true;
+  if (const auto t = j.find("timing_ms"); t != j.end() && t->is_object()) {
+    rec->clustering_ms = t->value("clustering", 0.0);
+    rec->trajectory_ms = t->value("trajectory_generation", 0.0);
+    rec->energy_ms = t->value("energy_estimation", 0.0);
+    rec->decision_ms = t->value("decision_total", 0.0);
+  }
+  if (const auto e = j.find("energy_prediction"); e != j.end() && e->is_object()) {
+    rec->prediction_error = e->value("mean_abs_rel_error", 0.0);
+    rec->goals_compared = e->value("goals_compared", 0);
+  }
+  rec->real_time_factor = j.value("real_time_factor", 0.0);
+}
+
+std::vector<std::string> Ordered(const std::vector<RunRecord>& runs, bool policies) {
+  std::vector<std::string> out;
+  if (policies) {
+    for (const char* p : {"eaae", "nearest", "classic"}) {
+      for (const RunRecord& r : runs) {
+        if (r.row.policy == p) {
+          out.emplace_back(p);
+          break;
+        }
+      }
+    }
+  }
+  for (const RunRecord& r : runs) {
+    const std::string& v = policies ? r.row.policy : r.row.world;
+    if (std::find(out.begin(), out.end(), v) == out.end()) out.push_back(v);
+  }
+  return out;
+}
+
+std::string Fmt(const Stats& s, double scale, int digits) {
+  if (s.n == 0) return "–";
+  if (s.n == 1) return fmt::format("{:.{}f}", s.mean * scale, digits);
+  return fmt::format("{:.{}f} ± {:.{}f} ({:.{}f})", s.mean * scale, digits, s.std * scale, digits, s.median * scale,
+                     digits);
+}
+
+std::string Paper(std::optional<double> v, int digits) {
+  return v ? fmt::format("{:.{}f}", *v, digits) : std::string("–");
+}
+
+std::string MachineLine() {
+  std::string cpu = "unknown CPU";
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("model name", 0) == 0) {
+      cpu = line.substr(line.find(':') + 2);
+      break;
+    }
+  }
+  const long cores = ::sysconf(_SC_NPROCESSORS_ONLN);
+  return fmt::format("{}, {} cores", cpu, cores);
+}
+
+}  // namespace
+
+Stats ComputeStats(std::vector<double> v) {
+  Stats s;
+  s.n = static_cast<int>(v.size());
+  if (v.empty()) return s;
+  double sum = 0.0;
+  for (double x : v) sum += x;
+  s.mean = sum / s.n;
+  double ss = 0.0;
+  for (double x : v) ss += (x - s.mean) * (x - s.mean);
+  s.std = s.n > 1 ? std::sqrt(ss / (s.n - 1)) : 0.0;
+  std::sort(v.begin(), v.end());
+  s.median = s.n % 2 == 1 ? v[s.n / 2] : 0.5 * (v[s.n / 2 - 1] + v[s.n / 2]);
+  return s;
+}
+
+std::vector<RunRecord> CollectRuns(const std::vector<fs::path>& dirs, int* duplicates) {
+  std::vector<RunRecord> out;
+  std::set<std::string> seen;
+  int dups = 0;
+  for (const fs::path& dir : dirs) {
+    if (!fs::is_directory(dir)) throw InputError(dir.string(), 0, "not a folder");
+    std::vector<RunRecord> here;
+    std::set<std::string> here_keys;
+    // Run folders first: their summaries carry timings and timelines.
+    std::vector<fs::path> summaries;
+    std::error_code ec;
+    for (auto it = fs::recursive_directory_iterator(dir, ec); it != fs::recursive_directory_iterator(); ++it) {
+      if (it.depth() > 3) it.disable_recursion_pending();
+      if (it->is_regular_file() && it->path().filename() == "summary.json" && it.depth() == 3) {
+        summaries.push_back(it->path());
+      }
+    }
+    std::sort(summaries.begin(), summaries.end());
+    for (const fs::path& s : summaries) {
+      const std::optional<std::string> text = ReadWhole(s);
+      if (!text) continue;
+      RunRecord rec;
+      try {
+        rec.row = RowFromSummaryJson(*text, s.string());
+      } catch (const InputError&) {
+        continue;  // a run still being written or broken: not finished
+      }
+      if (rec.row.termination == "interrupted") continue;
+      rec.dir = s.parent_path();
+      ReadSummaryDetails(*text, &rec);
+      ReadTimeline(rec.dir / "timeline.csv", &rec);
+      if (here_keys.insert(Key(rec.row)).second) here.push_back(std::move(rec));
+    }
+    const fs::path csv = dir / "results.csv";
+    if (const std::optional<std::string> text = ReadWhole(csv)) {
+      for (ResultRow& row : ParseResultsCsv(*text, csv.string())) {
+        if (!here_keys.insert(Key(row)).second) continue;
+        RunRecord rec;
+        rec.row = std::move(row);
+        here.push_back(std::move(rec));
+      }
+    }
+    for (RunRecord& rec : here) {
+      if (seen.insert(Key(rec.row)).second) {
+        out.push_back(std::move(rec));
+      } else {
+        ++dups;
+      }
+    }
+  }
+  if (duplicates != nullptr) *duplicates = dups;
+  return out;
+}
+
+ReportOutcome WriteReport(const std::vector<fs::path>& dirs, const std::string& command) {
+  if (dirs.empty()) throw std::invalid_argument("WriteReport: no folder");
+  ReportOutcome outcome;
+  std::vector<RunRecord> runs = CollectRuns(dirs, &outcome.duplicates);
+  if (runs.empty()) {
+    throw InputError(dirs.front().string(), 0, "no finished runs (neither results.csv rows nor run folders)");
+  }
+  outcome.runs = static_cast<int>(runs.size());
+  const std::vector<std::string> worlds = Ordered(runs, false), policies = Ordered(runs, true);
+  auto group = [&](const std::string& w, const std::string& p) {
+    std::vector<const RunRecord*> g;
+    for (const RunRecord& r : runs) {
+      if (r.row.world == w && r.row.policy == p) g.push_back(&r);
+    }
+    return g;
+  };
+  auto stat = [](const std::vector<const RunRecord*>& g, auto field) {
+    std::vector<double> v;
+    for (const RunRecord* r : g) v.push_back(field(*r));
+    return ComputeStats(std::move(v));
+  };
+
+  const fs::path out_dir = dirs.front();
+  const fs::path fig_dir = out_dir / "figures";
+  std::string md;
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  char date[64];
+  std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
+  double wall = 0.0;
+  for (const RunRecord& r : runs) wall += r.row.wall_time_s;
+  md += "# eaae experiment report\n\n";
+  md += fmt::format("- command: `{}`\n- eaae {} (commit {}), {}\n- machine: {}\n", command, Version(), GitCommit(),
+                    date, MachineLine());
+  md += fmt::format("- runs: {} finished", outcome.runs);
+  if (outcome.duplicates > 0) md += fmt::format(" ({} found again in a later folder, counted once)", outcome.duplicates);
+  md += fmt::format("; sum of run wall times {:.0f} s\n", wall);
+  md += "- cells read `mean ± std (median)` over the runs; `–` where there is nothing to show. The paper's "
+        "values are its means over five runs.\n\n";
+
+  md += "## Performance: exploration time, energy, map entropy\n\n";
+  md += "| world | policy | runs | complete | collisions | explored % | time (s) | paper | energy (kJ) | paper | "
+        "entropy (bits/cell) | paper |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const std::string& w : worlds) {
+    for (const std::string& p : policies) {
+      const auto g = group(w, p);
+      if (g.empty()) continue;
+      int complete = 0, collisions = 0;
+      for (const RunRecord* r : g) {
+        complete += r->row.termination == "complete" ? 1 : 0;
+        collisions += r->row.collisions;
+      }
+      const std::optional<PaperPerformance> pp = PaperPerformanceOf(w, p);
+      md += fmt::format(
+          "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", w, p, g.size(), complete, collisions,
+          Fmt(stat(g, [](const RunRecord& r) { return r.row.explored_fraction; }), 100.0, 1),
+          Fmt(stat(g, [](const RunRecord& r) { return r.row.explore_time_s; }), 1.0, 1),
+          Paper(pp ? std::optional(pp->explore_time_s) : std::nullopt, 1),
+          Fmt(stat(g, [](const RunRecord& r) { return r.row.energy_j; }), 1e-3, 2),
+          Paper(pp ? std::optional(pp->energy_kj) : std::nullopt, 1),
+          Fmt(stat(g, [](const RunRecord& r) { return r.row.entropy_bits_per_cell; }), 1.0, 3),
+          Paper(pp ? std::optional(pp->entropy_bits_per_cell) : std::nullopt, 3));
+    }
+  }
+
+  md += "\n## Energy of EAAE against the baselines (mean energy, change relative to the baseline)\n\n";
+  md += "| world | baseline | ours | paper |\n|---|---|---|---|\n";
+  for (const std::string& w : worlds) {
+    const auto ge = group(w, "eaae");
+    if (ge.empty()) continue;
+    const double ours_e = stat(ge, [](const RunRecord& r) { return r.row.energy_j; }).mean;
+    for (const std::string& p : policies) {
+      if (p == "eaae") continue;
+      const auto gb = group(w, p);
+      if (gb.empty()) continue;
+      const double base = stat(gb, [](const RunRecord& r) { return r.row.energy_j; }).mean;
+      const auto pe = PaperPerformanceOf(w, "eaae"), pb = PaperPerformanceOf(w, p);
+      md += fmt::format("| {} | {} | {:+.1f} % | {} |\n", w, p, 100.0 * (ours_e - base) / base,
+                        pe && pb ? fmt::format("{:+.1f} %", 100.0 * (pe->energy_kj - pb->energy_kj) / pb->energy_kj)
+                                 : std::string("–"));
+    }
+  }
+
+  md += "\n## Mean power (W)\n\n| world | policy | ours | paper |\n|---|---|---|---|\n";
+  for (const std::string& w : worlds) {
+    for (const std::string& p : policies) {
+      const auto g = group(w, p);
+      if (g.empty()) continue;
+      const auto pp = PaperPerformanceOf(w, p);
+      md += fmt::format("| {} | {} | {} | {} |\n", w, p,
+                        Fmt(stat(g, [](const RunRecord& r) { return r.row.mean_power_w; }), 1.0, 2),
+                        Paper(pp ? std::optional(pp->mean_power_w) : std::nullopt, 2));
+    }
+  }
+
+  md += fmt::format("\n## Computation per exploration cycle (ms; ours here, the paper's on {})\n\n", PaperHardware());
+  md += "| world | policy | clustering | paper | trajectory generation | paper | energy estimation | paper | whole "
+        "decision |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const std::string& w : worlds) {
+    for (const std::string& p : policies) {
+      auto g = group(w, p);
+      std::erase_if(g, [](const RunRecord* r) { return !r->has_summary; });
+      if (g.empty()) continue;
+      const auto pt = p == "eaae" ? PaperTimingOf(w) : std::nullopt;
+      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", w, p,
+                        Fmt(stat(g, [](const RunRecord& r) { return r.clustering_ms; }), 1.0, 2),
+                        Paper(pt ? std::optional(pt->clustering) : std::nullopt, 1),
+                        Fmt(stat(g, [](const RunRecord& r) { return r.trajectory_ms; }), 1.0, 2),
+                        Paper(pt ? std::optional(pt->trajectory_generation) : std::nullopt, 1),
+                        Fmt(stat(g, [](const RunRecord& r) { return r.energy_ms; }), 1.0, 2),
+                        Paper(pt ? std::optional(pt->energy_estimation) : std::nullopt, 1),
+                        Fmt(stat(g, [](const RunRecord& r) { return r.decision_ms; }), 1.0, 2));
+    }
+  }
+
+  md += "\n## Predicted against flown energy, per goal\n\n";
+  md += "| world | policy | goals compared | mean absolute relative error % | real-time factor |\n|---|---|---|---|---|\n";
+  for (const std::string& w : worlds) {
+    for (const std::string& p : policies) {
+      auto g = group(w, p);
+      std::erase_if(g, [](const RunRecord* r) { return !r->has_summary; });
+      if (g.empty()) continue;
+      int goals = 0;
+      for (const RunRecord* r : g) goals += r->goals_compared;
+      md += fmt::format("| {} | {} | {} | {} | {} |\n", w, p, goals,
+                        Fmt(stat(g, [](const RunRecord& r) { return r.prediction_error; }), 100.0, 2),
+                        Fmt(stat(g, [](const RunRecord& r) { return r.real_time_factor; }), 1.0, 1));
+    }
+  }
+
+  // Figures.
+  nlohmann::json data;
+  data["worlds"] = worlds;
+  data["policies"] = policies;
+  nlohmann::json box = nlohmann::json::object();
+  for (const std::string& w : worlds) {
+    for (const std::string& p : policies) {
+      if (const auto b = PaperBoxOf(w, p)) {
+        box[w][p] = {{"lower_whisker", b->lower_whisker}, {"lower_quartile", b->lower_quartile},
+                     {"median", b->median}, {"upper_quartile", b->upper_quartile},
+                     {"upper_whisker", b->upper_whisker}};
+      }
+    }
+  }
+  data["paper_boxplot"] = box;
+  data["runs"] = nlohmann::json::array();
+  for (const RunRecord& r : runs) {
+    data["runs"].push_back({{"world", r.row.world}, {"policy", r.row.policy}, {"seed", r.row.seed},
+                            {"energy_j", r.row.energy_j}, {"t", r.t_s}, {"explored", r.explored},
+                            {"power_w", r.power_w}});
+  }
+  const PlotOutcome plots = RenderReportFigures(data.dump(), fig_dir);
+  md += "\n## Figures\n\n";
+  if (!plots.ok) {
+    outcome.figure_warning = plots.message;
+    md += fmt::format("Figures could not be drawn: {}\n", plots.message);
+  } else {
+    md += "Energy per run (ours filled, the paper's hatched):\n\n![energy box plots](figures/energy_boxplot.png)\n\n";
+    outcome.figures.push_back(fig_dir / "energy_boxplot.png");
+    for (const std::string& w : worlds) {
+      md += fmt::format("![explored over time, {0}](figures/explored_{0}.png)\n![power over time, {0}](figures/power_{0}.png)\n\n", w);
+      outcome.figures.push_back(fig_dir / fmt::format("explored_{}.png", w));
+      outcome.figures.push_back(fig_dir / fmt::format("power_{}.png", w));
+    }
+  }
+  // Each run's own top-down picture, gathered beside the figures.
+  std::string maps;
+  for (const RunRecord& r : runs) {
+    if (r.dir.empty() || !fs::exists(r.dir / "map.png")) continue;
+    const std::string name = fmt::format("map_{}_{}_{}.png", r.row.world, r.row.policy, r.row.seed);
+    fs::create_directories(fig_dir / "maps");
+    std::error_code ec;
+    fs::copy_file(r.dir / "map.png", fig_dir / "maps" / name, fs::copy_options::overwrite_existing, ec);
+    if (ec) continue;
+    outcome.figures.push_back(fig_dir / "maps" / name);
+    maps += fmt::format("| {} | {} | {} | {} | {:.1f} kJ | [map](figures/maps/{}) |\n", r.row.world, r.row.policy,
+                        r.row.seed, r.row.termination, r.row.energy_j * 1e-3, name);
+  }
+  if (!maps.empty()) {
+    md += "\n### Each run's final map (top-down; path coloured by power, decision points marked)\n\n";
+    md += "| world | policy | seed | termination | energy | picture |\n|---|---|---|---|---|---|\n" + maps;
+  }
+  outcome.report_md = out_dir / "report.md";
+  WriteFileAtomically(outcome.report_md, md);
+  return outcome;
+}
+
+}  // namespace eaae

@@ -1,0 +1,197 @@
+#include "eaae/experiments/results.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "eaae/core/error.hpp"
+#include "eaae/io/config_yaml.hpp"
+
+namespace eaae {
+namespace {
+
+std::vector<std::string> SplitCommas(const std::string& line) {
+  std::vector<std::string> out;
+  std::string field;
+  std::istringstream in(line);
+  while (std::getline(in, field, ',')) out.push_back(field);
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+double ParseNumber(const std::string& s, const std::string& file, int line, const char* name) {
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v)) {
+    throw InputError(file, line, fmt::format("{} '{}' is not a finite number", name, s));
+  }
+  return v;
+}
+
+template <typename T>
+T JsonField(const nlohmann::json& j, const char* key, const std::string& file) {
+  const auto it = j.find(key);
+  if (it == j.end()) throw InputError(file, 0, fmt::format("no field '{}'", key));
+  try {
+    return it->get<T>();
+  } catch (const nlohmann::json::exception&) {
+    throw InputError(file, 0, fmt::format("field '{}' has the wrong type", key));
+  }
+}
+
+}  // namespace
+
+const std::string& ResultsHeader() {
+  static const std::string kHeader =
+      "world,policy,seed,termination,explore_time_s,energy_j,mean_power_w,distance_m,explored_fraction,"
+      "entropy_bits_per_cell,collisions,decisions,wall_time_s";
+  return kHeader;
+}
+
+std::string FormatResultRow(const ResultRow& r) {
+  for (const std::string* s : {&r.world, &r.policy, &r.termination}) {
+    if (s->find_first_of(",\n\r\"") != std::string::npos) {
+      throw std::invalid_argument(fmt::format("'{}' cannot be a results.csv field", *s));
+    }
+  }
+  return fmt::format("{},{},{},{},{:.3f},{:.3f},{:.4f},{:.3f},{:.6f},{:.6f},{},{},{:.3f}\n", r.world, r.policy,
+                     r.seed, r.termination, r.explore_time_s, r.energy_j, r.mean_power_w, r.distance_m,
+                     r.explored_fraction, r.entropy_bits_per_cell, r.collisions, r.decisions, r.wall_time_s);
+}
+
+std::vector<ResultRow> ParseResultsCsv(const std::string& text, const std::string& file) {
+  std::vector<ResultRow> rows;
+  std::istringstream in(text);
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (n == 1) {
+      if (line != ResultsHeader()) throw InputError(file, 1, "not a results.csv header");
+      continue;
+    }
+    if (line.empty()) continue;
+    const std::vector<std::string> f = SplitCommas(line);
+    if (f.size() != 13) throw InputError(file, n, fmt::format("{} fields, expected 13", f.size()));
+    ResultRow r;
+    r.world = f[0];
+    r.policy = f[1];
+    const double seed = ParseNumber(f[2], file, n, "seed");
+    if (seed < 0 || seed != std::floor(seed) || seed > 1e15) throw InputError(file, n, "seed is not a whole number");
+    r.seed = static_cast<std::uint64_t>(seed);
+    r.termination = f[3];
+    r.explore_time_s = ParseNumber(f[4], file, n, "explore_time_s");
+    r.energy_j = ParseNumber(f[5], file, n, "energy_j");
+    r.mean_power_w = ParseNumber(f[6], file, n, "mean_power_w");
+    r.distance_m = ParseNumber(f[7], file, n, "distance_m");
+    r.explored_fraction = ParseNumber(f[8], file, n, "explored_fraction");
+    r.entropy_bits_per_cell = ParseNumber(f[9], file, n, "entropy_bits_per_cell");
+    r.collisions = static_cast<int>(ParseNumber(f[10], file, n, "collisions"));
+    r.decisions = static_cast<int>(ParseNumber(f[11], file, n, "decisions"));
+    r.wall_time_s = ParseNumber(f[12], file, n, "wall_time_s");
+    if (r.world.empty() || r.policy.empty()) throw InputError(file, n, "empty world or policy");
+    rows.push_back(std::move(r));
+  }
+  if (n == 0) throw InputError(file, 0, "empty file, expected the results.csv header");
+  return rows;
+}
+
+std::string SummaryJson(const std::string& world_name, const MissionConfig& c, const MissionResult& r) {
+  nlohmann::json j;
+  j["world"] = world_name;
+  j["policy"] = c.policy;
+  j["seed"] = c.seed;
+  j["termination"] = r.termination;
+  j["explore_time_s"] = r.explore_time_s;
+  j["energy_j"] = r.energy_j;
+  j["mean_power_w"] = r.mean_power_w;
+  j["distance_m"] = r.distance_m;
+  j["explored_fraction"] = r.explored_fraction;
+  j["entropy_bits_per_cell"] = r.entropy_bits_per_cell;
+  j["collisions"] = r.collisions;
+  j["decisions"] = r.decisions;
+  j["timing_ms"] = {{"frontiers", r.timing_ms.frontiers},
+                    {"clustering", r.timing_ms.clustering},
+                    {"trajectory_generation", r.timing_ms.trajectory_generation},
+                    {"energy_estimation", r.timing_ms.energy_estimation},
+                    {"local_planning", r.timing_ms.local_planning},
+                    {"mapping", r.timing_ms.mapping},
+                    {"decision_total", r.timing_ms.decision_total}};
+  j["energy_prediction"] = {{"predicted_j", r.predicted_j},
+                            {"executed_j", r.executed_j},
+                            {"mean_abs_rel_error", r.mean_abs_rel_error},
+                            {"goals_compared", r.goals_compared},
+                            {"goals", r.goals.size()}};
+  j["wall_time_s"] = r.wall_time_s;
+  j["real_time_factor"] = r.real_time_factor;
+  return j.dump(2) + "\n";
+}
+
+std::string TimelineCsv(const MissionResult& r) {
+  std::string s = "t,x,y,z,yaw,vx,vy,vz,power_w,energy_j,explored_fraction\n";
+  for (const TimelineRow& row : r.timeline) {
+    s += fmt::format("{:.3f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},{:.6f}\n", row.t_s,
+                     row.p_W.x(), row.p_W.y(), row.p_W.z(), row.yaw_rad, row.v_W.x(), row.v_W.y(), row.v_W.z(),
+                     row.power_w, row.energy_j, row.explored_fraction);
+  }
+  return s;
+}
+
+std::string GoalsCsv(const MissionResult& r) {
+  std::string s = "t_start,t_end,x,y,z,viewpoint_x,viewpoint_y,viewpoint_z,predicted_j,executed_j,"
+                  "predicted_flown_j,reached\n";
+  for (const GoalRecord& g : r.goals) {
+    const Vec3& p = g.start_state.p_WB;
+    s += fmt::format("{:.3f},{:.3f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},{:.3f},{}\n", g.t_start_s,
+                     g.t_end_s, p.x(), p.y(), p.z(), g.viewpoint_W.x(), g.viewpoint_W.y(), g.viewpoint_W.z(),
+                     g.predicted_j, g.executed_j, g.predicted_flown_j, g.reached ? 1 : 0);
+  }
+  return s;
+}
+
+ResultRow RowFromSummaryJson(const std::string& text, const std::string& file) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(file, 0, fmt::format("not JSON (byte {})", e.byte));
+  }
+  if (!j.is_object()) throw InputError(file, 0, "not a JSON object");
+  ResultRow r;
+  r.world = JsonField<std::string>(j, "world", file);
+  r.policy = JsonField<std::string>(j, "policy", file);
+  r.seed = JsonField<std::uint64_t>(j, "seed", file);
+  r.termination = JsonField<std::string>(j, "termination", file);
+  r.explore_time_s = JsonField<double>(j, "explore_time_s", file);
+  r.energy_j = JsonField<double>(j, "energy_j", file);
+  r.mean_power_w = JsonField<double>(j, "mean_power_w", file);
+  r.distance_m = JsonField<double>(j, "distance_m", file);
+  r.explored_fraction = JsonField<double>(j, "explored_fraction", file);
+  r.entropy_bits_per_cell = JsonField<double>(j, "entropy_bits_per_cell", file);
+  r.collisions = JsonField<int>(j, "collisions", file);
+  r.decisions = JsonField<int>(j, "decisions", file);
+  r.wall_time_s = JsonField<double>(j, "wall_time_s", file);
+  return r;
+}
+
+void WriteFileAtomically(const std::filesystem::path& path, const std::string& content) {
+  const std::filesystem::path tmp = path.string() + fmt::format(".tmp.{}", ::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << content;
+    out.flush();
+    if (!out) {
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw std::runtime_error(fmt::format("cannot write {}", path.string()));
+    }
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+}  // namespace eaae
