@@ -2,10 +2,12 @@
 # first on a fresh Debian 12 machine.
 BUILD_DIR ?= build
 SAN_DIR ?= build-asan
+FUZZ_DIR ?= build-fuzz
+FUZZ_SECONDS ?= 60
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: deps configure build test test-release test-sanitizers demo bench format clean
+.PHONY: deps configure build test test-release test-sanitizers demo bench reproduce fuzz format clean
 
 deps:
 	@bash scripts/install-deps.sh
@@ -30,6 +32,18 @@ test: test-release test-sanitizers
 demo: build
 	@bash scripts/demo.sh $(BUILD_DIR)/bin/eaae
 
+# The paper's evaluation: 30 missions, then docs/results.md and docs/figures/.
+reproduce: build
+	@bash scripts/reproduce.sh $(BUILD_DIR)/bin/eaae
+
+# libFuzzer on every parser, FUZZ_SECONDS each (clang, ASan, UBSan).
+fuzz: deps
+	@cmake -S . -B $(FUZZ_DIR) -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEAAE_FUZZ=ON \
+	  -DEAAE_BUILD_TESTS=OFF -DEAAE_BUILD_BENCHMARKS=OFF > /dev/null
+	@cmake --build $(FUZZ_DIR) -j $(JOBS) --target fuzz_world_yaml fuzz_pcd fuzz_trajectory_csv fuzz_config_yaml \
+	  fuzz_quadrotor_yaml fuzz_results_csv
+	@bash scripts/fuzz.sh $(FUZZ_DIR) $(FUZZ_SECONDS)
+
 bench: build
 	@$(BUILD_DIR)/bin/eaae_bench --benchmark_min_time=0.2
 
@@ -37,4 +51,4 @@ format:
 	@clang-format -i $$(git ls-files '*.cpp' '*.hpp')
 
 clean:
-	@rm -rf $(BUILD_DIR) $(SAN_DIR)
+	@rm -rf $(BUILD_DIR) $(SAN_DIR) $(FUZZ_DIR)

@@ -15,6 +15,11 @@ namespace {
 
 constexpr std::string_view kHeader = "t,x,y,z,vx,vy,vz,ax,ay,az,yaw";
 constexpr int kColumns = 11;
+// Limits past which a file is taken for a mistake rather than flown: a day of flight, samples
+// 1 us apart, positions, speeds and accelerations within 1e6 (m, m/s, m/s^2, rad).
+constexpr double kMaxDuration_s = 86400.0;
+constexpr double kMinStep_s = 1e-6;
+constexpr double kMaxMagnitude = 1e6;
 
 std::string_view Trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
@@ -74,6 +79,9 @@ std::vector<TrajectorySample> ParseTrajectoryCsv(const std::string& text, const 
       if (!std::isfinite(v[col])) {
         throw InputError(name, line_no, fmt::format("column {} is not finite", col + 1));
       }
+      if (std::abs(v[col]) > kMaxMagnitude) {
+        throw InputError(name, line_no, fmt::format("column {} = {} is beyond +-{:g}", col + 1, v[col], kMaxMagnitude));
+      }
       ++col;
       if (comma == std::string_view::npos) break;
       start = comma + 1;
@@ -91,6 +99,14 @@ std::vector<TrajectorySample> ParseTrajectoryCsv(const std::string& text, const 
       throw InputError(name, line_no,
                        fmt::format("time {} does not increase (previous {})", s.t_s,
                                    samples.back().t_s));
+    }
+    if (!samples.empty() && s.t_s - samples.back().t_s < kMinStep_s) {
+      throw InputError(name, line_no, fmt::format("time {} is less than {:g} s after the previous sample", s.t_s,
+                                                  kMinStep_s));
+    }
+    if (!samples.empty() && s.t_s - samples.front().t_s > kMaxDuration_s) {
+      throw InputError(name, line_no, fmt::format("time {} is more than {:g} s (a day) after the first sample",
+                                                  s.t_s, kMaxDuration_s));
     }
     samples.push_back(s);
   }

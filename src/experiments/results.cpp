@@ -32,6 +32,15 @@ double ParseNumber(const std::string& s, const std::string& file, int line, cons
   return v;
 }
 
+// A count: a whole number in [0, 1e9] (a row's collisions, decisions).
+int ParseCount(const std::string& s, const std::string& file, int line, const char* name) {
+  const double v = ParseNumber(s, file, line, name);
+  if (v < 0.0 || v > 1e9 || v != std::floor(v)) {
+    throw InputError(file, line, fmt::format("{} '{}' is not a whole number in [0, 1e9]", name, s));
+  }
+  return static_cast<int>(v);
+}
+
 template <typename T>
 T JsonField(const nlohmann::json& j, const char* key, const std::string& file) {
   const auto it = j.find(key);
@@ -91,8 +100,8 @@ std::vector<ResultRow> ParseResultsCsv(const std::string& text, const std::strin
     r.distance_m = ParseNumber(f[7], file, n, "distance_m");
     r.explored_fraction = ParseNumber(f[8], file, n, "explored_fraction");
     r.entropy_bits_per_cell = ParseNumber(f[9], file, n, "entropy_bits_per_cell");
-    r.collisions = static_cast<int>(ParseNumber(f[10], file, n, "collisions"));
-    r.decisions = static_cast<int>(ParseNumber(f[11], file, n, "decisions"));
+    r.collisions = ParseCount(f[10], file, n, "collisions");
+    r.decisions = ParseCount(f[11], file, n, "decisions");
     r.wall_time_s = ParseNumber(f[12], file, n, "wall_time_s");
     if (r.world.empty() || r.policy.empty()) throw InputError(file, n, "empty world or policy");
     rows.push_back(std::move(r));

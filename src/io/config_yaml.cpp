@@ -101,7 +101,8 @@ void ReadMission(const YamlMap& m, MissionParams* p) {
 
 void ApplyConfigYaml(const std::string& text, const std::string& file, MissionConfig* c) {
   const YAML::Node root_node = ParseYaml(text, file);
-  if (root_node.IsNull()) return;  // an empty file overrides nothing
+  // An empty file is more likely a truncated or wrong one than a wish for the defaults.
+  if (root_node.IsNull()) throw InputError(file, 0, "empty file: no sections (write {} to override nothing)");
   const YamlMap root(root_node, file, "");
   root.AllowOnly({"quadrotor", "sensor", "map", "exploration", "planner", "mission", "policy", "seed"});
   if (root.Has("quadrotor")) c->quad = ReadQuadrotor(root.Map("quadrotor"));

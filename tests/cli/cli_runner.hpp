@@ -10,7 +10,7 @@ struct CliResult {
   std::string err;
 };
 
-/// Runs `EAAE_CLI args` through the shell.
+/// Runs `EAAE_CLI args` through the shell, killed after 600 s (status 124).
 CliResult RunCli(const std::string& args);
 /// A fresh temporary directory for one test.
 std::string TempDir(const std::string& name);

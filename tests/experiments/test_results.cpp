@@ -47,7 +47,10 @@ TEST(ResultsCsv, MalformedRowsNameFileAndLine) {
   const std::string head = ResultsHeader() + "\n" + FormatResultRow(Row("simple", "eaae", 1, 1.0));
   for (const std::string& bad : {std::string("simple,eaae,2,complete\n"),
                                  std::string("simple,eaae,2,complete,1,nan,3,4,5,6,0,1,2\n"),
-                                 std::string("simple,eaae,x,complete,1,2,3,4,5,6,0,1,2\n")}) {
+                                 std::string("simple,eaae,x,complete,1,2,3,4,5,6,0,1,2\n"),
+                                 // found by fuzz_results_csv: a count past int's range was converted
+                                 std::string("simple,eaae,2,complete,1,2,3,4,5,6,66e82,1,2\n"),
+                                 std::string("simple,eaae,2,complete,1,2,3,4,5,6,0,-1,2\n")}) {
     try {
       ParseResultsCsv(head + bad, "r.csv");
       ADD_FAILURE() << "accepted " << bad;
