@@ -81,8 +81,8 @@ void ReadPlanner(const YamlMap& m, PlannerParams* p) {
 
 void ReadMission(const YamlMap& m, MissionParams* p) {
   m.AllowOnly({"max_time_s", "stuck_time_s", "stuck_min_gain", "goal_tolerance_m", "cluster_seen_fraction",
-               "safety_check_period_s", "decision_latency_s", "max_replans_per_goal", "max_failed_decisions",
-               "vehicle_free_radius_m", "timeline_dt_s"});
+               "safety_check_period_s", "decision_latency_s", "latency_spike_probability", "latency_spike_s",
+               "max_replans_per_goal", "max_failed_decisions", "vehicle_free_radius_m", "timeline_dt_s"});
   p->max_time_s = m.Double("max_time_s", p->max_time_s);
   p->stuck_time_s = m.Double("stuck_time_s", p->stuck_time_s);
   p->stuck_min_gain = m.Double("stuck_min_gain", p->stuck_min_gain);
@@ -90,6 +90,8 @@ void ReadMission(const YamlMap& m, MissionParams* p) {
   p->cluster_seen_fraction = m.Double("cluster_seen_fraction", p->cluster_seen_fraction);
   p->safety_check_period_s = m.Double("safety_check_period_s", p->safety_check_period_s);
   p->decision_latency_s = m.Double("decision_latency_s", p->decision_latency_s);
+  p->latency_spike_probability = m.Double("latency_spike_probability", p->latency_spike_probability);
+  p->latency_spike_s = m.Double("latency_spike_s", p->latency_spike_s);
   p->max_replans_per_goal = m.Int("max_replans_per_goal", p->max_replans_per_goal);
   p->max_failed_decisions = m.Int("max_failed_decisions", p->max_failed_decisions);
   p->vehicle_free_radius_m = m.Double("vehicle_free_radius_m", p->vehicle_free_radius_m);
@@ -165,7 +167,9 @@ std::string ConfigToYaml(const MissionConfig& c) {
     << YAML::Value << m.stuck_min_gain << YAML::Key << "goal_tolerance_m" << YAML::Value << m.goal_tolerance_m
     << YAML::Key << "cluster_seen_fraction" << YAML::Value << m.cluster_seen_fraction << YAML::Key
     << "safety_check_period_s" << YAML::Value << m.safety_check_period_s << YAML::Key << "decision_latency_s"
-    << YAML::Value << m.decision_latency_s << YAML::Key << "max_replans_per_goal" << YAML::Value
+    << YAML::Value << m.decision_latency_s << YAML::Key << "latency_spike_probability" << YAML::Value
+    << m.latency_spike_probability << YAML::Key << "latency_spike_s" << YAML::Value << m.latency_spike_s
+    << YAML::Key << "max_replans_per_goal" << YAML::Value
     << m.max_replans_per_goal << YAML::Key << "max_failed_decisions" << YAML::Value << m.max_failed_decisions
     << YAML::Key << "vehicle_free_radius_m" << YAML::Value << m.vehicle_free_radius_m << YAML::Key
     << "timeline_dt_s" << YAML::Value << m.timeline_dt_s << YAML::EndMap;

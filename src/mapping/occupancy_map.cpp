@@ -110,6 +110,27 @@ void OccupancyMap::MarkFree(const Vec3& center, double radius, ScanUpdate* updat
   }
 }
 
+void OccupancyMap::ClearOccupied(const Vec3& center, double radius, ScanUpdate* update) {
+  const Index3 lo = geometry_.CoordOf(center - Vec3::Constant(radius));
+  const Index3 hi = geometry_.CoordOf(center + Vec3::Constant(radius));
+  for (int z = lo.z(); z <= hi.z(); ++z) {
+    for (int y = lo.y(); y <= hi.y(); ++y) {
+      for (int x = lo.x(); x <= hi.x(); ++x) {
+        const Index3 c(x, y, z);
+        if (!geometry_.InGrid(c) || (geometry_.Center(c) - center).norm() > radius) continue;
+        const std::int64_t i = geometry_.Linear(c);
+        if (State(i) != VoxelState::kOccupied) continue;
+        SetLogOdds(i, miss_log_);
+        if (update != nullptr) {
+          update->changed.push_back(i);
+          update->touched_min = update->touched_min.cwiseMin(c);
+          update->touched_max = update->touched_max.cwiseMax(c);
+        }
+      }
+    }
+  }
+}
+
 MapCounts OccupancyMap::Counts() const {
   MapCounts c;
   ForEachKnown([&](std::int64_t, float l) { (l >= occupied_log_ ? c.occupied : c.free)++; });

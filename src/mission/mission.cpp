@@ -48,6 +48,10 @@ void MissionParams::Validate() const {
   Require(std::isfinite(decision_latency_s) && decision_latency_s <= 10.0, "mission.decision_latency_s",
           decision_latency_s, "<= 10 (negative: measured)");
   Require(max_replans_per_goal >= 0, "mission.max_replans_per_goal", max_replans_per_goal, ">= 0");
+  Require(latency_spike_probability >= 0.0 && latency_spike_probability <= 1.0, "mission.latency_spike_probability",
+          latency_spike_probability, "in [0, 1]");
+  Require(latency_spike_s >= 0.0 && latency_spike_s <= 10.0, "mission.latency_spike_s", latency_spike_s,
+          "in [0, 10]");
   Require(max_failed_decisions >= 1, "mission.max_failed_decisions", max_failed_decisions, ">= 1");
   Require(std::isfinite(vehicle_free_radius_m) && vehicle_free_radius_m >= 0.0 && vehicle_free_radius_m < 3.0,
           "mission.vehicle_free_radius_m", vehicle_free_radius_m, "in [0, 3)");
@@ -87,7 +91,7 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
   FrontierSet frontiers(g);
   Esdf esdf(g, C.esdf);
   const DepthCamera camera(C.sensor);
-  RandomStream sensor_rng(C.seed, "sensor"), cluster_rng(C.seed, "clustering");
+  RandomStream sensor_rng(C.seed, "sensor"), cluster_rng(C.seed, "clustering"), latency_rng(C.seed, "latency");
   const DecisionMaker maker(C.decision, C.quad);
   const KinodynamicPlanner planner(C.decision.planner);
   const auto policy = MakePolicy(C.policy);
@@ -169,6 +173,17 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
     pending_is_scan = scan;
   };
 
+  // A plan made for from_t but ready only at switch_t (a slow decision): either start it late,
+  // from its first state, or join it part-way at switch_t, whichever lies nearer to where the old
+  // reference has the UAV by then (late for a hovering UAV, part-way for a moving one).
+  auto arriving_late = [&](const Trajectory& traj, double from_t, double switch_t) {
+    if (switch_t <= from_t + 1e-9) return traj;
+    const Vec3 p_old = reference.Sample(switch_t).p_W;
+    const double join = (traj.Sample(switch_t).p_W - p_old).norm();
+    const double late = (traj.Sample(from_t).p_W - p_old).norm();
+    return join <= late ? traj : traj.Retimed(traj.StartTime() + (switch_t - from_t));
+  };
+
   while (true) {
     const double t = sim.time_s();
     const QuadState& s = sim.state();
@@ -197,6 +212,13 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
         frontier_ms.Add(fw.ElapsedMs());
         esdf.MarkDirty(map, u);  // recomputed when next read
         known += u.newly_known;
+        // Whatever the frame marked occupied inside the body is false: the vehicle is there.
+        ScanUpdate body;
+        map.ClearOccupied(s.p_WB, C.quad.collision_radius_m, &body);
+        if (!body.changed.empty()) {
+          frontiers.Update(map, body.changed);
+          esdf.MarkDirty(map, body);
+        }
       }
       mapping_ms.Add(sw.ElapsedMs());
     }
@@ -260,14 +282,10 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
             r = planner.Plan(checker, from, goal.viewpoint_W, reference.Sample(reference.EndTime()).yaw_rad);
           }
           local_ms.Add(lw.ElapsedMs());
-          if (M.decision_latency_s < 0.0 && lw.ElapsedS() > latency_estimate && r.status == PlanStatus::kOk) {
-            // Charged like a decision: a slow re-plan starts late, not part-way.
-            const double late = lw.ElapsedS() - latency_estimate;
-            r.trajectory = r.trajectory.Retimed(r.trajectory.StartTime() + late);
-            from.t_s += late;
-          }
           if (r.status == PlanStatus::kOk) {
-            schedule(r.trajectory, from.t_s, goal, goal_voxels, false);
+            // Charged like a decision.
+            const double ready_t = M.decision_latency_s < 0.0 ? std::max(from.t_s, t + lw.ElapsedS()) : from.t_s;
+            schedule(arriving_late(r.trajectory, from.t_s, ready_t), ready_t, goal, goal_voxels, false);
           } else {
             finish_goal(false, t);
             decide = true;
@@ -285,9 +303,12 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
         if (visits[static_cast<size_t>(i)] < kIgnoreAfterVisits) candidates_voxels.push_back(i);
       }
       const Decision d = maker.Decide(map, candidates_voxels, esdf, sim.state(), from, *policy, cluster_rng);
-      const double latency = M.decision_latency_s >= 0.0 ? M.decision_latency_s : dw.ElapsedS();
-      // Planned for the estimate; a decision slower than that starts its trajectory late rather
-      // than jumping into it part-way (the UAV kept the old reference meanwhile).
+      double latency = M.decision_latency_s >= 0.0 ? M.decision_latency_s : dw.ElapsedS();
+      if (M.latency_spike_probability > 0.0 && latency_rng.Bernoulli(M.latency_spike_probability)) {
+        latency += M.latency_spike_s;
+      }
+      // Planned for the estimate; a slower decision arrives late (arriving_late), the UAV flying
+      // its old reference meanwhile.
       if (M.decision_latency_s < 0.0) latency_estimate = 1.25 * latency + 0.005;
       ++out.decisions;
       cluster_ms.Add(d.timings.clustering_ms);
@@ -299,9 +320,12 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
         break;
       }
       const double switch_t = std::max(from.t_s, t + latency);
-      const double late_s = switch_t - from.t_s;
       if (d.status == DecisionStatus::kNoPlan) {
-        for (const Candidate& c : d.candidates) count_visit(c.voxels);
+        // A start inside inflated obstacles (a false return beside the UAV) says nothing about
+        // the clusters: the yaw scan below re-observes the surroundings and clears it.
+        for (const Candidate& c : d.candidates) {
+          if (c.status != PlanStatus::kStartInCollision) count_visit(c.voxels);
+        }
         // Nothing reachable now: look around in place (it often reveals a way), then retry.
         if (++failed_decisions > M.max_failed_decisions) {
           out.termination = "stuck";
@@ -321,8 +345,8 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
         rec.viewpoint_W = c.viewpoint.p_W;
         rec.predicted_j = c.energy.energy_j;
         rec.start_state = sim.state();
-        rec.trajectory = c.trajectory.Retimed(c.trajectory.StartTime() + late_s);
-        schedule(c.trajectory.Retimed(c.trajectory.StartTime() + late_s), switch_t, rec, c.voxels, false);
+        rec.trajectory = arriving_late(c.trajectory, from.t_s, switch_t);
+        schedule(rec.trajectory, switch_t, rec, c.voxels, false);
       }
     }
 

@@ -80,9 +80,22 @@ DepthFrame DepthCamera::Capture(const World& world, const Vec3& p_WB, const Quat
   const World::Local local =
       world.InFrustum(frame.origin_W, R, params_.hfov_rad, params_.VfovRad(), params_.range_max_m);
   frame.hits_W.reserve(rays_C_.size());
-  for (const Vec3& ray_C : rays_C_) {
+  // False returns as a stereo camera gives them: a pixel reads a random depth short of what it
+  // sees (or of its range), so a false point never carves free space through a wall.
+  std::vector<std::uint8_t> spurious;
+  if (params_.spurious_points_per_frame > 0) spurious.assign(rays_C_.size(), 0);
+  for (int k = 0; k < params_.spurious_points_per_frame; ++k) {
+    spurious[static_cast<size_t>(rng.UniformInt(0, static_cast<int>(rays_C_.size()) - 1))] = 1;
+  }
+  for (size_t i = 0; i < rays_C_.size(); ++i) {
+    const Vec3& ray_C = rays_C_[i];
     const Vec3 d = R * ray_C;
     const auto t = local.Raycast(frame.origin_W, d, params_.range_max_m);
+    if (!spurious.empty() && spurious[i] != 0) {
+      const double limit = t ? std::max(*t, params_.range_min_m) : params_.range_max_m;
+      frame.hits_W.push_back(frame.origin_W + d * rng.Uniform(params_.range_min_m, limit));
+      continue;
+    }
     if (!t) {
       frame.free_ends_W.push_back(frame.origin_W + d * params_.range_max_m);
       continue;
@@ -99,11 +112,6 @@ DepthFrame DepthCamera::Capture(const World& world, const Vec3& p_WB, const Quat
     } else if (range >= params_.range_min_m) {
       frame.hits_W.push_back(frame.origin_W + d * range);
     }
-  }
-  for (int k = 0; k < params_.spurious_points_per_frame; ++k) {
-    const int u = rng.UniformInt(0, params_.width - 1), v = rng.UniformInt(0, params_.height - 1);
-    const double range = rng.Uniform(params_.range_min_m, params_.range_max_m);
-    frame.hits_W.push_back(frame.origin_W + R * PixelRay_C(u, v) * range);
   }
   return frame;
 }

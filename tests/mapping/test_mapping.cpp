@@ -93,6 +93,23 @@ TEST(OccupancyMap, OneFrameFacingAWall) {
   }
 }
 
+TEST(OccupancyMap, ClearOccupiedFreesTheBodyAndReportsIt) {
+  auto map = Map();
+  const GridGeometry& g = map->geometry();
+  const Vec3 body(1.05, 1.05, 1.05);
+  const std::int64_t inside = *g.IndexOf(body + Vec3(0.1, 0, 0)), outside = *g.IndexOf(body + Vec3(0.5, 0, 0));
+  map->SetLogOdds(inside, map->clamp_max_log());
+  map->SetLogOdds(outside, map->clamp_max_log());
+  ScanUpdate u;
+  map->ClearOccupied(body, 0.25, &u);
+  EXPECT_EQ(map->State(inside), VoxelState::kFree);
+  EXPECT_EQ(map->State(outside), VoxelState::kOccupied);
+  ASSERT_EQ(u.changed.size(), 1u);
+  EXPECT_EQ(u.changed[0], inside);
+  EXPECT_EQ(u.newly_known, 0);
+  EXPECT_EQ(map->State(*g.IndexOf(body)), VoxelState::kUnknown);  // unknown stays unknown
+}
+
 TEST(OccupancyMap, ClampsAndFollowsTheSensorModel) {
   auto map = Map();
   const Vec3 o(0.05, 0.05, 1.05), hit(2.05, 0.05, 1.05);

@@ -171,6 +171,27 @@ TEST(DepthCamera, FaultsAreSeededAndAtTheirRates) {
 namespace eaae {
 namespace {
 
+TEST(DepthCamera, SpuriousReturnsLieShortOfTheTrueSurface) {
+  // Facing a wall 3 m away: every return, false or true, is at most 3 m deep, so no false
+  // return carves free space through the wall.
+  WorldSpec s = Room();
+  s.boxes.push_back(Box{Vec3(3.5, 0, 1.5), Vec3(1, 10, 10), 0.0});  // fills the whole view
+  const World w(s);
+  CameraParams p;
+  p.spurious_points_per_frame = 200;
+  const DepthCamera cam{p};
+  RandomStream rng(3, "sensor");
+  int short_of_wall = 0;
+  for (int k = 0; k < 20; ++k) {
+    const DepthFrame f = cam.Capture(w, Vec3(0, 0, 1), YawAttitude(0.0), rng);
+    for (const Vec3& h : f.hits_W) {
+      EXPECT_LE(h.x(), 3.0 + 1e-9);
+      if (h.x() < 2.9) ++short_of_wall;
+    }
+  }
+  EXPECT_GT(short_of_wall, 20 * 150);  // most false returns are well short of it
+}
+
 TEST(World, FrustumViewAgreesWithTheFullRaycast) {
   WorldSpec s;
   s.bounds = Aabb{Vec3(-11, -11, 0), Vec3(11, 11, 2.5)};

@@ -86,6 +86,9 @@ class OccupancyMap {
   /// Marks the unknown voxels within radius of a point free (one miss update): the space the
   /// vehicle itself occupies at start-up, which its camera cannot see (blind below 0.5 m).
   void MarkFree(const Vec3& center_W, double radius_m, ScanUpdate* update);
+  /// Makes the occupied voxels within radius of a point free (one miss from the clamp): the
+  /// space the vehicle's body fills now, which false returns (sensor faults) may have marked.
+  void ClearOccupied(const Vec3& center_W, double radius_m, ScanUpdate* update);
 
   MapCounts Counts() const;
   float hit_log() const { return hit_log_; }

@@ -22,6 +22,10 @@ struct MissionParams {
   double cluster_seen_fraction{0.7};  ///< goal abandoned (decide again) once this share is seen
   double safety_check_period_s{0.1};  ///< the remaining trajectory is re-checked at this period
   double decision_latency_s{-1.0};    ///< < 0: the measured compute time; >= 0: fixed (repeatable)
+  /// Fault injection, a slow decision: with this probability per decision (seeded stream
+  /// "latency") the decision takes latency_spike_s longer, while the UAV flies on its old plan.
+  double latency_spike_probability{0.0};
+  double latency_spike_s{0.0};
   int max_replans_per_goal{3};
   int max_failed_decisions{6};        ///< then stuck, after in-place yaw scans
   double vehicle_free_radius_m{1.0};  ///< around the start: free (it took off through it) though unseen
