@@ -88,7 +88,7 @@ VoxelState OccupancyMap::StateAt(const Vec3& p_W) const {
   return i ? State(*i) : VoxelState::kUnknown;
 }
 
-void OccupancyMap::MarkFree(const Vec3& center, double radius, ScanUpdate* update) {
+void OccupancyMap::SetInBall(const Vec3& center, double radius, VoxelState from, ScanUpdate* update) {
   const Index3 lo = geometry_.CoordOf(center - Vec3::Constant(radius));
   const Index3 hi = geometry_.CoordOf(center + Vec3::Constant(radius));
   for (int z = lo.z(); z <= hi.z(); ++z) {
@@ -97,11 +97,11 @@ void OccupancyMap::MarkFree(const Vec3& center, double radius, ScanUpdate* updat
         const Index3 c(x, y, z);
         if (!geometry_.InGrid(c) || (geometry_.Center(c) - center).norm() > radius) continue;
         const std::int64_t i = geometry_.Linear(c);
-        if (State(i) != VoxelState::kUnknown) continue;
+        if (State(i) != from) continue;
         SetLogOdds(i, miss_log_);
         if (update != nullptr) {
           update->changed.push_back(i);
-          ++update->newly_known;
+          if (from == VoxelState::kUnknown) ++update->newly_known;
           update->touched_min = update->touched_min.cwiseMin(c);
           update->touched_max = update->touched_max.cwiseMax(c);
         }
@@ -110,25 +110,12 @@ void OccupancyMap::MarkFree(const Vec3& center, double radius, ScanUpdate* updat
   }
 }
 
+void OccupancyMap::MarkFree(const Vec3& center, double radius, ScanUpdate* update) {
+  SetInBall(center, radius, VoxelState::kUnknown, update);
+}
+
 void OccupancyMap::ClearOccupied(const Vec3& center, double radius, ScanUpdate* update) {
-  const Index3 lo = geometry_.CoordOf(center - Vec3::Constant(radius));
-  const Index3 hi = geometry_.CoordOf(center + Vec3::Constant(radius));
-  for (int z = lo.z(); z <= hi.z(); ++z) {
-    for (int y = lo.y(); y <= hi.y(); ++y) {
-      for (int x = lo.x(); x <= hi.x(); ++x) {
-        const Index3 c(x, y, z);
-        if (!geometry_.InGrid(c) || (geometry_.Center(c) - center).norm() > radius) continue;
-        const std::int64_t i = geometry_.Linear(c);
-        if (State(i) != VoxelState::kOccupied) continue;
-        SetLogOdds(i, miss_log_);
-        if (update != nullptr) {
-          update->changed.push_back(i);
-          update->touched_min = update->touched_min.cwiseMin(c);
-          update->touched_max = update->touched_max.cwiseMax(c);
-        }
-      }
-    }
-  }
+  SetInBall(center, radius, VoxelState::kOccupied, update);
 }
 
 MapCounts OccupancyMap::Counts() const {

@@ -86,7 +86,7 @@ class OccupancyMap {
   /// Marks the unknown voxels within radius of a point free (one miss update): the space the
   /// vehicle itself occupies at start-up, which its camera cannot see (blind below 0.5 m).
   void MarkFree(const Vec3& center_W, double radius_m, ScanUpdate* update);
-  /// Makes the occupied voxels within radius of a point free (one miss from the clamp): the
+  /// Makes the occupied voxels within radius of a point free (as after one miss): the
   /// space the vehicle's body fills now, which false returns (sensor faults) may have marked.
   void ClearOccupied(const Vec3& center_W, double radius_m, ScanUpdate* update);
 
@@ -99,6 +99,8 @@ class OccupancyMap {
  protected:
   GridGeometry geometry_;
   SensorModel model_;
+  /// Sets every voxel in state `from` within radius of center to one miss (free).
+  void SetInBall(const Vec3& center_W, double radius_m, VoxelState from, ScanUpdate* update);
   /// Fills hit_centers_ and free_centers_ with one voxel centre per distinct end voxel.
   void Discretize(std::span<const Vec3> hits_W, std::span<const Vec3> free_ends_W);
 
