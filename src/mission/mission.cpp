@@ -18,10 +18,13 @@ Trajectory Hold(const Vec3& p, double yaw, double t0) {
 
 // A full turn in place from the reference state, at the planner's yaw-rate limit.
 Trajectory YawScan(const FlatState& from, double max_yaw_rate) {
-  const std::vector<Vec3> wp = {from.p_W, from.p_W};
-  const std::vector<double> yaw = {from.yaw_rad, from.yaw_rad + 2.0 * M_PI};
+  // A full turn in quarter turns: waypoint yaws are unwrapped to the nearest equivalent, so a
+  // single 2*pi step would be no turn at all.
+  const std::vector<Vec3> wp(5, from.p_W);
+  std::vector<double> yaw;
+  for (int k = 0; k <= 4; ++k) yaw.push_back(from.yaw_rad + 0.5 * M_PI * k);
   // Rest-to-rest degree-7 profiles peak at about 2.2 times their mean rate.
-  const std::vector<double> T = {2.3 * 2.0 * M_PI / max_yaw_rate};
+  const std::vector<double> T(4, 2.3 * 0.5 * M_PI / max_yaw_rate);
   return MinimumSnapThrough(wp, yaw, T).Retimed(from.t_s);
 }
 
@@ -145,6 +148,7 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
   constexpr std::uint8_t kIgnoreAfterVisits = 2;
   constexpr double kNearViewpoint_m = 1.0;
   std::vector<std::uint8_t> visits(static_cast<size_t>(g.size()), 0);
+  bool any_goal_chosen = false, start_scan_done = false;
   std::vector<std::int64_t> candidates_voxels;
   auto count_visit = [&](const std::vector<std::int64_t>& voxels) {
     for (std::int64_t i : voxels) {
@@ -315,19 +319,25 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
       traj_ms.Add(d.timings.trajectory_generation_ms);
       energy_ms.Add(d.timings.energy_estimation_ms);
       decision_ms.Add(d.timings.total_ms);
-      if (d.status == DecisionStatus::kNoFrontier || d.status == DecisionStatus::kNoFeasibleCluster) {
+      // Nothing to go to before any goal was flown: the camera has seen little more than what
+      // was in front of it at take-off (an obstacle closer than its 0.5 m minimum range blinds
+      // it), so look around once before calling the mission complete.
+      const bool nothing = d.status == DecisionStatus::kNoFrontier || d.status == DecisionStatus::kNoFeasibleCluster;
+      const bool look_around = nothing && !any_goal_chosen && !start_scan_done;
+      if (nothing && !look_around) {
         out.termination = "complete";
         break;
       }
+      if (look_around) start_scan_done = true;
       const double switch_t = std::max(from.t_s, t + latency);
-      if (d.status == DecisionStatus::kNoPlan) {
+      if (d.status == DecisionStatus::kNoPlan || look_around) {
         // A start inside inflated obstacles (a false return beside the UAV) says nothing about
         // the clusters: the yaw scan below re-observes the surroundings and clears it.
         for (const Candidate& c : d.candidates) {
           if (c.status != PlanStatus::kStartInCollision) count_visit(c.voxels);
         }
         // Nothing reachable now: look around in place (it often reveals a way), then retry.
-        if (++failed_decisions > M.max_failed_decisions) {
+        if (!look_around && ++failed_decisions > M.max_failed_decisions) {
           out.termination = "stuck";
           break;
         }
@@ -339,6 +349,7 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
         schedule(YawScan(scan_from, C.decision.planner.max_yaw_rate_radps), switch_t, scan, {}, true);
       } else {
         failed_decisions = 0;
+        any_goal_chosen = true;
         const Candidate& c = d.candidates[*d.chosen];
         GoalRecord rec;
         rec.t_start_s = switch_t;

@@ -12,6 +12,34 @@
 namespace eaae {
 namespace {
 
+// A start inside the inflated obstacles (the body clear, the margin not; a false return beside
+// the UAV): within escape_m of the start, a point that keeps the body clear and comes no nearer
+// to obstacles than the start is taken as free, so the plan can lead out instead of failing.
+class EscapeChecker final : public CollisionChecker {
+ public:
+  EscapeChecker(const CollisionChecker& base, const Vec3& start_W, double escape_m)
+      : base_(base), start_W_(start_W), escape_m_(escape_m), start_clearance_(base.Clearance(start_W)) {}
+  bool IsFree(const Vec3& p_W) const override {
+    if (base_.IsFree(p_W)) return true;
+    if ((p_W - start_W_).norm() > escape_m_) return false;
+    const Aabb& b = base_.bounds();
+    const double r = base_.radius_m();
+    if ((p_W.array() - r < b.min_W.array()).any() || (p_W.array() + r > b.max_W.array()).any()) return false;
+    const double c = base_.Clearance(p_W);
+    return c >= base_.radius_m() && c >= start_clearance_ - 1e-3;
+  }
+  double Clearance(const Vec3& p_W) const override { return base_.Clearance(p_W); }
+  double UnknownShare(const Vec3& p_W) const override { return base_.UnknownShare(p_W); }
+  const Aabb& bounds() const override { return base_.bounds(); }
+  double radius_m() const override { return base_.radius_m(); }
+
+ private:
+  const CollisionChecker& base_;
+  Vec3 start_W_;
+  double escape_m_, start_clearance_;
+};
+constexpr double kEscape_m = 0.6;
+
 struct Node {
   Vec3 p, v;
   double g;
@@ -110,16 +138,20 @@ bool KinodynamicPlanner::IsValid(const CollisionChecker& map, const Trajectory& 
   return map.IsFree(t.Sample(t.EndTime()).p_W);
 }
 
-PlanResult KinodynamicPlanner::Plan(const CollisionChecker& map, const FlatState& start,
+PlanResult KinodynamicPlanner::Plan(const CollisionChecker& checker, const FlatState& start,
                                     const Vec3& goal, double goal_yaw) const {
   PlanResult result;
+  const EscapeChecker escape(checker, start.p_W, kEscape_m);
+  const bool start_free = !start.p_W.allFinite() || checker.IsFree(start.p_W);
+  const CollisionChecker& map = start_free ? checker : static_cast<const CollisionChecker&>(escape);
   const Stopwatch clock;
   if (!start.p_W.allFinite() || !start.v_W.allFinite() || !start.a_W.allFinite() ||
       !goal.allFinite() || !std::isfinite(goal_yaw) || !std::isfinite(start.yaw_rad)) {
     result.status = PlanStatus::kNoPath;
     return result;
   }
-  if (!map.IsFree(start.p_W)) {
+  // Escaping needs the body itself clear of every occupied voxel.
+  if (!start_free && checker.Clearance(start.p_W) < checker.radius_m()) {
     result.status = PlanStatus::kStartInCollision;
     return result;
   }

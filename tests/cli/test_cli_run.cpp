@@ -6,6 +6,8 @@
 #include <chrono>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <cstdio>
+#include <sstream>
 #include <thread>
 
 #include "cli_runner.hpp"
@@ -50,6 +52,20 @@ TEST_P(MissionCompletes, WithoutCollisionAndMostOfTheVolumeExplored) {
   EXPECT_GT(s["energy_j"].get<double>(), 100.0 * s["explore_time_s"].get<double>());  // above hover power
   EXPECT_LT(s["energy_prediction"]["mean_abs_rel_error"].get<double>(), 0.1);
   EXPECT_GT(s["energy_prediction"]["goals_compared"].get<int>(), 5);
+  // Never out of the volume to explore (both paper worlds: |x|, |y| <= 10 or 11, z in [0, 2.5]),
+  // keeping the collision radius from its faces.
+  const double half = world == "simple" ? 10.0 : 11.0;
+  std::istringstream timeline(ReadFile(dir + "/timeline.csv"));
+  std::string line;
+  std::getline(timeline, line);
+  int rows = 0;
+  while (std::getline(timeline, line)) {
+    double t, x, y, z;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf", &t, &x, &y, &z), 4) << line;
+    ASSERT_TRUE(std::abs(x) <= half - 0.25 && std::abs(y) <= half - 0.25 && z >= 0.25 && z <= 2.25) << line;
+    ++rows;
+  }
+  EXPECT_GT(rows, 100);
 }
 
 INSTANTIATE_TEST_SUITE_P(PaperWorlds, MissionCompletes,

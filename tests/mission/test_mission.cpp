@@ -1,0 +1,83 @@
+// The failures exploration stacks are known for, each on a world built for it: nothing to
+// explore, a start beside an obstacle, frontiers seen through a gap too narrow to fly.
+#include <gtest/gtest.h>
+
+#include "eaae/mission/mission.hpp"
+
+namespace eaae {
+namespace {
+
+MissionConfig Config(double max_time_s) {
+  MissionConfig c;
+  c.mission.decision_latency_s = 0.05;  // repeatable
+  c.mission.max_time_s = max_time_s;
+  c.Finalize();
+  return c;
+}
+
+void ExpectSafeEnd(const MissionResult& r, double max_time_s) {
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_NE(r.termination, "collision");
+  EXPECT_NE(r.termination, "time_limit") << "a livelock runs into the time limit";
+  EXPECT_LT(r.explore_time_s, max_time_s);
+  for (const TimelineRow& row : r.timeline) {
+    ASSERT_TRUE(row.p_W.allFinite() && row.v_W.allFinite() && std::isfinite(row.power_w)) << row.t_s;
+  }
+}
+
+TEST(MissionFailures, NothingToExploreCompletesAtOnce) {
+  // A closed box barely larger than the start's free sphere: no frontier worth a goal.
+  WorldSpec s;
+  s.bounds = Aabb{Vec3(-1, -1, 0), Vec3(1, 1, 2)};
+  s.enclosed = true;
+  s.start_p_W = Vec3(0, 0, 1);
+  const World w(s);
+  Mission m(w, Config(120.0));
+  const MissionResult r = m.Run(nullptr, {});
+  ExpectSafeEnd(r, 120.0);
+  EXPECT_EQ(r.termination, "complete");
+  EXPECT_LT(r.explore_time_s, 60.0);
+}
+
+TEST(MissionFailures, StartBesideAnObstacleFliesOutSafely) {
+  // The start is 0.32 m from a pillar: inside the planner's inflated obstacle (0.25 m radius
+  // plus 0.15 m margin), though allowed by the world (>= 0.3 m).
+  WorldSpec s;
+  s.bounds = Aabb{Vec3(-4, -4, 0), Vec3(4, 4, 2.5)};
+  s.enclosed = true;
+  s.start_p_W = Vec3(0, 0, 1);
+  s.cylinders.push_back(Cylinder{Vec3(0.52, 0, 1.25), 0.2, 2.5});
+  const World w(s);
+  ASSERT_LT(w.Distance(s.start_p_W, 1.0), 0.4);
+  Mission m(w, Config(300.0));
+  const MissionResult r = m.Run(nullptr, {});
+  ExpectSafeEnd(r, 300.0);
+  EXPECT_EQ(r.termination, "complete");
+  EXPECT_GE(r.explored_fraction, 0.85) << r.termination << " after " << r.explore_time_s << " s, " << r.decisions
+                                       << " decisions";
+}
+
+TEST(MissionFailures, FrontiersBehindATooNarrowGapEndWithoutLivelock) {
+  // Two rooms; the wall between them has a 0.3 m window the 0.5 m vehicle cannot pass. The far
+  // room's frontiers are seen and planned for, fail, are tried a bounded number of times, and
+  // the mission ends: no endless re-planning, no flight through the window.
+  WorldSpec s;
+  s.bounds = Aabb{Vec3(-4, -3, 0), Vec3(4, 3, 2.5)};
+  s.enclosed = true;
+  s.start_p_W = Vec3(-2, 0, 1);
+  // The wall at x = 0 in four parts around a window y in [-0.15, 0.15], z in [0.85, 1.15].
+  s.boxes.push_back(Box{Vec3(0, -1.575, 1.25), Vec3(0.2, 2.85, 2.5), 0.0});
+  s.boxes.push_back(Box{Vec3(0, 1.575, 1.25), Vec3(0.2, 2.85, 2.5), 0.0});
+  s.boxes.push_back(Box{Vec3(0, 0, 0.425), Vec3(0.2, 0.3, 0.85), 0.0});
+  s.boxes.push_back(Box{Vec3(0, 0, 1.825), Vec3(0.2, 0.3, 1.35), 0.0});
+  const World w(s);
+  Mission m(w, Config(600.0));
+  const MissionResult r = m.Run(nullptr, {});
+  ExpectSafeEnd(r, 600.0);
+  EXPECT_TRUE(r.termination == "complete" || r.termination == "stuck") << r.termination;
+  EXPECT_LT(r.decisions, 300);
+  for (const TimelineRow& row : r.timeline) ASSERT_LT(row.p_W.x(), -0.1) << "through the window at " << row.t_s;
+}
+
+}  // namespace
+}  // namespace eaae
