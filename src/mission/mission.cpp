@@ -216,9 +216,11 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
         frontier_ms.Add(fw.ElapsedMs());
         esdf.MarkDirty(map, u);  // recomputed when next read
         known += u.newly_known;
-        // Whatever the frame marked occupied inside the body is false: the vehicle is there.
+        // Whatever the frame marked occupied wholly inside the body is false: the vehicle is
+        // there (a voxel merely touching the body sphere may be a real surface beside it).
         ScanUpdate body;
-        map.ClearOccupied(s.p_WB, C.quad.collision_radius_m, &body);
+        const double inside_m = C.quad.collision_radius_m - 0.5 * std::sqrt(3.0) * g.resolution_m();
+        if (inside_m > 0.0) map.ClearOccupied(s.p_WB, inside_m, &body);
         if (!body.changed.empty()) {
           frontiers.Update(map, body.changed);
           esdf.MarkDirty(map, body);
