@@ -17,14 +17,6 @@
 namespace eaae {
 namespace {
 
-std::optional<std::string> ReadWhole(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 bool SafeName(const std::string& s) {
   if (s.empty() || s == "." || s == "..") return false;
   for (char c : s) {
@@ -73,7 +65,7 @@ std::filesystem::path Batch::RunDir(const RunSpec& r) const {
 
 std::optional<ResultRow> Batch::FinishedRow(const RunSpec& r) const {
   const std::filesystem::path summary = RunDir(r) / "summary.json";
-  const std::optional<std::string> text = ReadWhole(summary);
+  const std::optional<std::string> text = ReadFileIfPresent(summary);
   if (!text) return std::nullopt;
   ResultRow row;
   try {
@@ -125,10 +117,10 @@ BatchOutcome Batch::Execute(const std::atomic<bool>* interrupt,
 
   // A batch folder keeps to the settings it was made with: mixing configurations would mix rows.
   nlohmann::json settings;
-  settings["config"] = params_.config_file.empty() ? std::string() : ReadWhole(params_.config_file).value_or("");
+  settings["config"] = params_.config_file.empty() ? std::string() : ReadFileIfPresent(params_.config_file).value_or("");
   settings["max_time_s"] = params_.max_time_s;
   const std::filesystem::path settings_file = params_.out_dir / "batch.json";
-  if (const std::optional<std::string> old = ReadWhole(settings_file)) {
+  if (const std::optional<std::string> old = ReadFileIfPresent(settings_file)) {
     nlohmann::json prev = nlohmann::json::parse(*old, nullptr, false);
     if (prev.is_discarded() || prev.value("config", std::string("?")) != settings["config"] ||
         prev.value("max_time_s", -2.0) != params_.max_time_s) {
@@ -141,7 +133,7 @@ BatchOutcome Batch::Execute(const std::atomic<bool>* interrupt,
 
   rows_.clear();
   const std::filesystem::path results = params_.out_dir / "results.csv";
-  if (const std::optional<std::string> text = ReadWhole(results)) rows_ = ParseResultsCsv(*text, results.string());
+  if (const std::optional<std::string> text = ReadFileIfPresent(results)) rows_ = ParseResultsCsv(*text, results.string());
 
   BatchOutcome outcome;
   outcome.total = static_cast<int>(runs_.size());

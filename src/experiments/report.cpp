@@ -22,14 +22,6 @@ namespace eaae {
 namespace fs = std::filesystem;
 namespace {
 
-std::optional<std::string> ReadWhole(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 std::string Key(const ResultRow& r) { return fmt::format("{}\n{}\n{}", r.world, r.policy, r.seed); }
 
 // The timeline every 0.5 s (every fifth row at the default 0.1 s); a malformed file gives none.
@@ -149,7 +141,7 @@ std::vector<RunRecord> CollectRuns(const std::vector<fs::path>& dirs, int* dupli
     }
     std::sort(summaries.begin(), summaries.end());
     for (const fs::path& s : summaries) {
-      const std::optional<std::string> text = ReadWhole(s);
+      const std::optional<std::string> text = ReadFileIfPresent(s);
       if (!text) continue;
       RunRecord rec;
       try {
@@ -164,7 +156,7 @@ std::vector<RunRecord> CollectRuns(const std::vector<fs::path>& dirs, int* dupli
       if (here_keys.insert(Key(rec.row)).second) here.push_back(std::move(rec));
     }
     const fs::path csv = dir / "results.csv";
-    if (const std::optional<std::string> text = ReadWhole(csv)) {
+    if (const std::optional<std::string> text = ReadFileIfPresent(csv)) {
       for (ResultRow& row : ParseResultsCsv(*text, csv.string())) {
         if (!here_keys.insert(Key(row)).second) continue;
         RunRecord rec;

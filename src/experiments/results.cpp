@@ -188,6 +188,14 @@ ResultRow RowFromSummaryJson(const std::string& text, const std::string& file) {
   return r;
 }
 
+std::optional<std::string> ReadFileIfPresent(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
 void WriteFileAtomically(const std::filesystem::path& path, const std::string& content) {
   const std::filesystem::path tmp = path.string() + fmt::format(".tmp.{}", ::getpid());
   {

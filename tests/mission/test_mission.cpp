@@ -57,6 +57,27 @@ TEST(MissionFailures, StartBesideAnObstacleFliesOutSafely) {
                                        << " decisions";
 }
 
+TEST(MissionFailures, SlowDecisionsCostTimeButNotSafety) {
+  // Every decision a second late (mission.latency_spike_*): the UAV keeps its old plan meanwhile,
+  // so the mission takes longer but still completes without collision.
+  WorldSpec s;
+  s.bounds = Aabb{Vec3(-4, -4, 0), Vec3(4, 4, 2.5)};
+  s.enclosed = true;
+  s.start_p_W = Vec3(0, 0, 1);
+  s.cylinders.push_back(Cylinder{Vec3(2, 1, 1.25), 0.3, 2.5});
+  const World w(s);
+  MissionConfig prompt = Config(300.0), slow = Config(300.0);
+  slow.mission.latency_spike_probability = 1.0;
+  slow.mission.latency_spike_s = 1.0;
+  const MissionResult a = Mission(w, prompt).Run(nullptr, {});
+  const MissionResult b = Mission(w, slow).Run(nullptr, {});
+  ExpectSafeEnd(a, 300.0);
+  ExpectSafeEnd(b, 300.0);
+  EXPECT_EQ(a.termination, "complete");
+  EXPECT_EQ(b.termination, "complete");
+  EXPECT_GT(b.explore_time_s, a.explore_time_s + 0.5 * b.decisions);
+}
+
 TEST(MissionFailures, FrontiersBehindATooNarrowGapEndWithoutLivelock) {
   // Two rooms; the wall between them has a 0.3 m window the 0.5 m vehicle cannot pass. The far
   // room's frontiers are seen and planned for, fail, are tried a bounded number of times, and

@@ -36,6 +36,8 @@ std::string GoalsCsv(const MissionResult& result);
 /// The results.csv row of a run from its summary.json text (InputError on a malformed file).
 ResultRow RowFromSummaryJson(const std::string& text, const std::string& file);
 
+/// The whole content of a file, or nullopt when it cannot be opened (not there yet).
+std::optional<std::string> ReadFileIfPresent(const std::filesystem::path& path);
 /// Writes content to path whole or not at all: a temporary file beside it, then a rename.
 void WriteFileAtomically(const std::filesystem::path& path, const std::string& content);
 
