@@ -22,6 +22,12 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
+# libLBFGS (Debian's liblbfgs-dev) ships no CMake or pkg-config file.
+find_library(LBFGS_LIBRARY NAMES lbfgs REQUIRED)
+find_path(LBFGS_INCLUDE_DIR lbfgs.h REQUIRED)
+add_library(lbfgs::lbfgs UNKNOWN IMPORTED)
+set_target_properties(lbfgs::lbfgs PROPERTIES IMPORTED_LOCATION ${LBFGS_LIBRARY}
+                      INTERFACE_INCLUDE_DIRECTORIES ${LBFGS_INCLUDE_DIR})
 
 add_compile_options(-Wall -Wextra -Werror)
 if(EAAE_FUZZ)
@@ -45,10 +51,10 @@ endif()
 
 # eaae_module(NAME SOURCES ... DEPS ...): one library target per module, public headers in include/.
 function(eaae_module name)
-  cmake_parse_arguments(M "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(M "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(eaae_${name} ${M_SOURCES})
   target_include_directories(eaae_${name} PUBLIC ${CMAKE_SOURCE_DIR}/include)
-  target_link_libraries(eaae_${name} PUBLIC ${M_DEPS})
+  target_link_libraries(eaae_${name} PUBLIC ${M_DEPS} PRIVATE ${M_PRIVATE_DEPS})
 endfunction()
 
 add_subdirectory(src)

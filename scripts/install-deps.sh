@@ -5,7 +5,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libeigen3-dev liboctomap-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
-  libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev liblbfgs-dev
   python3 python3-matplotlib
   clang libclang-rt-14-dev
 )

@@ -1,10 +1,10 @@
 #include "eaae/core/trajectory.hpp"
 
+#include <fmt/format.h>
 #include <Eigen/LU>
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <fmt/format.h>
 
 #include "eaae/core/error.hpp"
 
@@ -82,7 +82,8 @@ FlatState Trajectory::Sample(double t_s) const {
     tau = segments_[i].duration_s;
     after_end = rel > ends_s_.back();
   } else {
-    i = static_cast<size_t>(std::upper_bound(ends_s_.begin(), ends_s_.end(), rel) - ends_s_.begin());
+    i = static_cast<size_t>(std::upper_bound(ends_s_.begin(), ends_s_.end(), rel) -
+                            ends_s_.begin());
     i = std::min(i, segments_.size() - 1);
     tau = rel - (i == 0 ? 0.0 : ends_s_[i - 1]);
   }
@@ -114,7 +115,8 @@ std::vector<FlatState> Trajectory::SampleUniform(double dt_s) const {
 double Trajectory::PathLength(double dt_s) const {
   double length = 0.0;
   const auto samples = SampleUniform(dt_s);
-  for (size_t k = 1; k < samples.size(); ++k) length += (samples[k].p_W - samples[k - 1].p_W).norm();
+  for (size_t k = 1; k < samples.size(); ++k)
+    length += (samples[k].p_W - samples[k - 1].p_W).norm();
   return length;
 }
 
@@ -125,9 +127,45 @@ bool Trajectory::IsFinite() const {
                      [](const PolynomialSegment& s) { return s.coeffs.allFinite(); });
 }
 
+Trajectory Trajectory::Slice(double from_s, double to_s) const {
+  const double a = std::max(from_s, t0_s_) - t0_s_, b = std::min(to_s, EndTime()) - t0_s_;
+  std::vector<PolynomialSegment> out;
+  if (segments_.empty() || !(b - a > 1e-6)) return Trajectory();
+  double begin = 0.0;
+  for (size_t i = 0; i < segments_.size(); ++i) {
+    const double end = ends_s_[i];
+    const double lo = std::max(a, begin), hi = std::min(b, end);
+    if (hi - lo > 1e-9) {
+      // p(tau) = sum c_k tau^k; the piece from shift = lo - begin is q(s) = p(s + shift).
+      const double shift = lo - begin;
+      PolynomialSegment q;
+      q.duration_s = hi - lo;
+      const auto& c = segments_[i].coeffs;
+      for (int k = 0; k < kCoeffs; ++k) {
+        double binom = 1.0;  // C(k, j), built up over j
+        for (int j = 0; j <= k; ++j) {
+          q.coeffs.col(j) += c.col(k) * binom * std::pow(shift, k - j);
+          binom = binom * static_cast<double>(k - j) / static_cast<double>(j + 1);
+        }
+      }
+      out.push_back(q);
+    }
+    begin = end;
+  }
+  return out.empty() ? Trajectory() : Trajectory(std::move(out), t0_s_ + a);
+}
+
+Trajectory Trajectory::FollowedBy(const Trajectory& next) const {
+  if (empty()) return next;
+  std::vector<PolynomialSegment> all = segments_;
+  all.insert(all.end(), next.segments().begin(), next.segments().end());
+  return Trajectory(std::move(all), t0_s_);
+}
+
 Trajectory TrajectoryFromSamples(std::span<const TrajectorySample> samples) {
   if (samples.size() < 2) {
-    throw ParameterError(fmt::format("a trajectory needs at least 2 samples, got {}", samples.size()));
+    throw ParameterError(
+        fmt::format("a trajectory needs at least 2 samples, got {}", samples.size()));
   }
   std::vector<double> yaws;
   yaws.reserve(samples.size());
@@ -138,7 +176,8 @@ Trajectory TrajectoryFromSamples(std::span<const TrajectorySample> samples) {
       throw ParameterError(fmt::format("trajectory sample {} has a non-finite value", i));
     }
     if (i > 0 && !(s.t_s > samples[i - 1].t_s)) {
-      throw ParameterError(fmt::format("trajectory sample {}: time {} does not increase", i, s.t_s));
+      throw ParameterError(
+          fmt::format("trajectory sample {}: time {} does not increase", i, s.t_s));
     }
     yaws.push_back(s.yaw_rad);
   }

@@ -124,6 +124,7 @@ std::string SummaryJson(const std::string& world_name, const MissionConfig& c, c
   j["entropy_bits_per_cell"] = r.entropy_bits_per_cell;
   j["collisions"] = r.collisions;
   j["decisions"] = r.decisions;
+  j["local_plans"] = {{"calls", r.local_plans}, {"flown", r.local_plans_used}};
   j["timing_ms"] = {{"frontiers", r.timing_ms.frontiers},
                     {"clustering", r.timing_ms.clustering},
                     {"trajectory_generation", r.timing_ms.trajectory_generation},

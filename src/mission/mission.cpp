@@ -40,38 +40,52 @@ struct Mean {
 void MissionParams::Validate() const {
   Require(std::isfinite(max_time_s) && max_time_s > 0.0 && max_time_s <= 1e6, "mission.max_time_s",
           max_time_s, "in (0, 1e6]");
-  Require(std::isfinite(stuck_time_s) && stuck_time_s > 0.0, "mission.stuck_time_s", stuck_time_s, "> 0");
-  Require(std::isfinite(stuck_min_gain) && stuck_min_gain >= 0.0, "mission.stuck_min_gain", stuck_min_gain, ">= 0");
+  Require(std::isfinite(stuck_time_s) && stuck_time_s > 0.0, "mission.stuck_time_s", stuck_time_s,
+          "> 0");
+  Require(std::isfinite(stuck_min_gain) && stuck_min_gain >= 0.0, "mission.stuck_min_gain",
+          stuck_min_gain, ">= 0");
   Require(std::isfinite(goal_tolerance_m) && goal_tolerance_m > 0.0, "mission.goal_tolerance_m",
           goal_tolerance_m, "> 0");
-  Require(std::isfinite(cluster_seen_fraction) && cluster_seen_fraction > 0.0 && cluster_seen_fraction <= 1.0,
+  Require(std::isfinite(cluster_seen_fraction) && cluster_seen_fraction > 0.0 &&
+              cluster_seen_fraction <= 1.0,
           "mission.cluster_seen_fraction", cluster_seen_fraction, "in (0, 1]");
-  Require(std::isfinite(safety_check_period_s) && safety_check_period_s > 0.0, "mission.safety_check_period_s",
-          safety_check_period_s, "> 0");
-  Require(std::isfinite(decision_latency_s) && decision_latency_s <= 10.0, "mission.decision_latency_s",
-          decision_latency_s, "<= 10 (negative: measured)");
+  Require(std::isfinite(safety_check_period_s) && safety_check_period_s > 0.0,
+          "mission.safety_check_period_s", safety_check_period_s, "> 0");
+  Require(std::isfinite(decision_latency_s) && decision_latency_s <= 10.0,
+          "mission.decision_latency_s", decision_latency_s, "<= 10 (negative: measured)");
+  Require(std::isfinite(local_replan_period_s) && local_replan_period_s >= 0.02 &&
+              local_replan_period_s <= 10.0,
+          "mission.local_replan_period_s", local_replan_period_s, "in [0.02, 10]");
   Require(max_replans_per_goal >= 0, "mission.max_replans_per_goal", max_replans_per_goal, ">= 0");
-  Require(latency_spike_probability >= 0.0 && latency_spike_probability <= 1.0, "mission.latency_spike_probability",
-          latency_spike_probability, "in [0, 1]");
-  Require(latency_spike_s >= 0.0 && latency_spike_s <= 10.0, "mission.latency_spike_s", latency_spike_s,
-          "in [0, 10]");
+  Require(latency_spike_probability >= 0.0 && latency_spike_probability <= 1.0,
+          "mission.latency_spike_probability", latency_spike_probability, "in [0, 1]");
+  Require(latency_spike_s >= 0.0 && latency_spike_s <= 10.0, "mission.latency_spike_s",
+          latency_spike_s, "in [0, 10]");
   Require(max_failed_decisions >= 1, "mission.max_failed_decisions", max_failed_decisions, ">= 1");
-  Require(std::isfinite(vehicle_free_radius_m) && vehicle_free_radius_m >= 0.0 && vehicle_free_radius_m < 3.0,
+  Require(std::isfinite(vehicle_free_radius_m) && vehicle_free_radius_m >= 0.0 &&
+              vehicle_free_radius_m < 3.0,
           "mission.vehicle_free_radius_m", vehicle_free_radius_m, "in [0, 3)");
-  Require(std::isfinite(timeline_dt_s) && timeline_dt_s >= 0.001, "mission.timeline_dt_s", timeline_dt_s, ">= 0.001");
+  Require(std::isfinite(timeline_dt_s) && timeline_dt_s >= 0.001, "mission.timeline_dt_s",
+          timeline_dt_s, ">= 0.001");
 }
 
 void MissionConfig::Finalize() {
-  decision.clustering.max_radius_m = ClusteringParams::CutoffFor(sensor.hfov_rad, sensor.range_max_m);
+  decision.clustering.max_radius_m =
+      ClusteringParams::CutoffFor(sensor.hfov_rad, sensor.range_max_m);
   decision.viewpoints.hfov_rad = sensor.hfov_rad;
   decision.viewpoints.vfov_rad = sensor.VfovRad();
   decision.viewpoints.range_max_m = sensor.range_max_m;
+  local.max_speed_mps = decision.planner.max_speed_mps;
+  local.max_acc_mps2 = decision.planner.max_acc_mps2;
+  local.safe_distance_m =
+      std::max(local.safe_distance_m, quad.collision_radius_m + decision.clearance_margin_m);
   quad.Validate();
   sim.Validate();
   sensor.Validate();
   map.Validate();
   esdf.Validate();
   decision.Validate();
+  local.Validate();
   mission.Validate();
   (void)MakePolicy(policy);
 }
@@ -94,9 +108,11 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
   FrontierSet frontiers(g);
   Esdf esdf(g, C.esdf);
   const DepthCamera camera(C.sensor);
-  RandomStream sensor_rng(C.seed, "sensor"), cluster_rng(C.seed, "clustering"), latency_rng(C.seed, "latency");
+  RandomStream sensor_rng(C.seed, "sensor"), cluster_rng(C.seed, "clustering"),
+      latency_rng(C.seed, "latency");
   const DecisionMaker maker(C.decision, C.quad);
   const KinodynamicPlanner planner(C.decision.planner);
+  const LocalPlanner local_planner(C.local);
   const auto policy = MakePolicy(C.policy);
   QuadrotorSimulator sim(C.quad, C.sim);
 
@@ -136,17 +152,32 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
   double latency_estimate = M.decision_latency_s >= 0.0 ? M.decision_latency_s : 0.02;
 
   const double frame_dt = 1.0 / C.sensor.rate_hz;
-  double next_frame = 0.0, next_check = 0.0, next_row = 0.0, next_progress = 1.0, next_seen_check = 0.0;
+  double next_frame = 0.0, next_check = 0.0, next_row = 0.0, next_progress = 1.0,
+         next_seen_check = 0.0;
+  double next_local = 0.0;
   double last_gain_t = 0.0, last_explored = 0.0;
   Vec3 p_prev = s0.p_WB;
   const double n_voxels = static_cast<double>(g.size());
-  const MapCollisionChecker checker(map, esdf, C.quad.collision_radius_m, C.decision.clearance_margin_m);
+  const MapCollisionChecker checker(map, esdf, C.quad.collision_radius_m,
+                                    C.decision.clearance_margin_m);
 
   // Frontier voxels still unseen after two goals aimed at them ended near their viewpoint, or
   // in clusters that twice could not be planned to, are not observable or not reachable
   // (occlusions, blind spots, gaps too narrow): they are left out of later decisions.
   constexpr std::uint8_t kIgnoreAfterVisits = 2;
   constexpr double kNearViewpoint_m = 1.0;
+  constexpr double kBodyZone_m = 0.5;
+  constexpr double kLocalLatency_s = 0.01;  // the local planner's result is used this much later
+  // The trajectory from t on is free. Where the body is (p_body), only obstacles count: unknown
+  // voxels beside it (a frontier next to a viewpoint) have been beside it all along.
+  auto free_from = [&](const Trajectory& traj, double from_t, const Vec3& p_body) {
+    for (double x = from_t; x <= traj.EndTime(); x += 0.05) {
+      const Vec3 p = traj.Sample(x).p_W;
+      if (!((p - p_body).norm() < kBodyZone_m ? checker.IsLikelyFree(p) : checker.IsFree(p)))
+        return false;
+    }
+    return true;
+  };
   std::vector<std::uint8_t> visits(static_cast<size_t>(g.size()), 0);
   bool any_goal_chosen = false, start_scan_done = false;
   std::vector<std::int64_t> candidates_voxels;
@@ -158,7 +189,8 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
   };
   auto finish_goal = [&](bool reached, double t) {
     if (!have_goal) return;
-    if (!goal_is_scan && (reached || (sim.state().p_WB - goal.viewpoint_W).norm() < kNearViewpoint_m)) {
+    if (!goal_is_scan &&
+        (reached || (sim.state().p_WB - goal.viewpoint_W).norm() < kNearViewpoint_m)) {
       count_visit(goal_voxels);
     }
     goal.t_end_s = t;
@@ -265,37 +297,70 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
         next_seen_check = t + 0.5;
         size_t seen = 0;
         for (std::int64_t i : goal_voxels) seen += frontiers.Contains(i) ? 0 : 1;
-        if (!goal_voxels.empty() && static_cast<double>(seen) >= M.cluster_seen_fraction * goal_voxels.size()) {
+        if (!goal_voxels.empty() &&
+            static_cast<double>(seen) >= M.cluster_seen_fraction * goal_voxels.size()) {
           finish_goal(false, t);
           decide = true;
         }
       }
       if (have_goal && !decide && !goal_is_scan && t >= next_check) {
-        // Newly seen obstacles on the rest of the trajectory: re-plan to the same goal.
+        // Newly seen obstacles on the rest of the trajectory: the local planner bends the
+        // horizon around them; when it cannot, the global planner re-plans to the same goal.
         next_check = t + M.safety_check_period_s;
         esdf.Flush(map);
-        bool blocked = false;
-        for (double x = t; x <= reference.EndTime() && !blocked; x += 0.05) {
-          blocked = !checker.IsFree(reference.Sample(x).p_W);
-        }
-        if (blocked) {
+        if (!free_from(reference, t, s.p_WB)) {
           const Stopwatch lw;
           FlatState from = reference.Sample(t + latency_estimate);
           from.t_s = t + latency_estimate;
-          PlanResult r;
-          if (replans < M.max_replans_per_goal) {
+          // Charged like a decision.
+          auto ready_at = [&] {
+            return M.decision_latency_s < 0.0 ? std::max(from.t_s, t + lw.ElapsedS()) : from.t_s;
+          };
+          bool replanned = false;
+          if (M.use_local_planner) {
+            next_local = t + M.local_replan_period_s;
+            const LocalPlanResult lr = local_planner.Plan(checker, reference, from.t_s);
+            ++out.local_plans;
+            if (lr.status == LocalPlanStatus::kOk && free_from(lr.trajectory, from.t_s, from.p_W)) {
+              const double ready_t = ready_at();
+              schedule(arriving_late(lr.trajectory, from.t_s, ready_t), ready_t, goal, goal_voxels,
+                       false);
+              ++out.local_plans_used;
+              replanned = true;
+            }
+          }
+          if (!replanned && replans < M.max_replans_per_goal) {
             ++replans;
-            r = planner.Plan(checker, from, goal.viewpoint_W, reference.Sample(reference.EndTime()).yaw_rad);
+            const PlanResult r = planner.Plan(checker, from, goal.viewpoint_W,
+                                              reference.Sample(reference.EndTime()).yaw_rad);
+            if (r.status == PlanStatus::kOk) {
+              const double ready_t = ready_at();
+              schedule(arriving_late(r.trajectory, from.t_s, ready_t), ready_t, goal, goal_voxels,
+                       false);
+              replanned = true;
+            }
           }
           local_ms.Add(lw.ElapsedMs());
-          if (r.status == PlanStatus::kOk) {
-            // Charged like a decision.
-            const double ready_t = M.decision_latency_s < 0.0 ? std::max(from.t_s, t + lw.ElapsedS()) : from.t_s;
-            schedule(arriving_late(r.trajectory, from.t_s, ready_t), ready_t, goal, goal_voxels, false);
-          } else {
+          if (!replanned) {
             finish_goal(false, t);
             decide = true;
           }
+        } else if (M.use_local_planner && t >= next_local) {
+          // The fixed-rate re-plan of the horizon (smoother, clear of what the map now shows).
+          next_local = t + M.local_replan_period_s;
+          const Stopwatch lw;
+          const double from_t = t + kLocalLatency_s;
+          const LocalPlanResult lr = local_planner.Plan(checker, reference, from_t);
+          ++out.local_plans;
+          if (lr.status == LocalPlanStatus::kOk &&
+              free_from(lr.trajectory, from_t, reference.Sample(from_t).p_W)) {
+            const double ready_t =
+                M.decision_latency_s < 0.0 ? std::max(from_t, t + lw.ElapsedS()) : from_t;
+            schedule(arriving_late(lr.trajectory, from_t, ready_t), ready_t, goal, goal_voxels,
+                     false);
+            ++out.local_plans_used;
+          }
+          local_ms.Add(lw.ElapsedMs());
         }
       }
     }
@@ -308,7 +373,8 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
       for (std::int64_t i : frontiers.voxels()) {
         if (visits[static_cast<size_t>(i)] < kIgnoreAfterVisits) candidates_voxels.push_back(i);
       }
-      const Decision d = maker.Decide(map, candidates_voxels, esdf, sim.state(), from, *policy, cluster_rng);
+      const Decision d =
+          maker.Decide(map, candidates_voxels, esdf, sim.state(), from, *policy, cluster_rng);
       double latency = M.decision_latency_s >= 0.0 ? M.decision_latency_s : dw.ElapsedS();
       if (M.latency_spike_probability > 0.0 && latency_rng.Bernoulli(M.latency_spike_probability)) {
         latency += M.latency_spike_s;
@@ -324,7 +390,8 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
       // Nothing to go to before any goal was flown: the camera has seen little more than what
       // was in front of it at take-off (an obstacle closer than its 0.5 m minimum range blinds
       // it), so look around once before calling the mission complete.
-      const bool nothing = d.status == DecisionStatus::kNoFrontier || d.status == DecisionStatus::kNoFeasibleCluster;
+      const bool nothing =
+          d.status == DecisionStatus::kNoFrontier || d.status == DecisionStatus::kNoFeasibleCluster;
       const bool look_around = nothing && !any_goal_chosen && !start_scan_done;
       if (nothing && !look_around) {
         out.termination = "complete";
@@ -348,7 +415,8 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
         scan.viewpoint_W = from.p_W;
         FlatState scan_from = from;
         scan_from.t_s = switch_t;
-        schedule(YawScan(scan_from, C.decision.planner.max_yaw_rate_radps), switch_t, scan, {}, true);
+        schedule(YawScan(scan_from, C.decision.planner.max_yaw_rate_radps), switch_t, scan, {},
+                 true);
       } else {
         failed_decisions = 0;
         any_goal_chosen = true;
@@ -370,8 +438,9 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
     if (sim.time_s() + 1e-9 >= next_row) {
       next_row += M.timeline_dt_s;
       const Mat3 R = s1.q_WB.toRotationMatrix();
-      out.timeline.push_back(TimelineRow{sim.time_s(), s1.p_WB, s1.v_WB_W, std::atan2(R(1, 0), R(0, 0)),
-                                         sim.power_w(), sim.energy_exact_j(), static_cast<double>(known) / n_voxels});
+      out.timeline.push_back(
+          TimelineRow{sim.time_s(), s1.p_WB, s1.v_WB_W, std::atan2(R(1, 0), R(0, 0)), sim.power_w(),
+                      sim.energy_exact_j(), static_cast<double>(known) / n_voxels});
     }
     if (progress && sim.time_s() >= next_progress) {
       next_progress += 1.0;
@@ -385,8 +454,9 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
   out.mean_power_w = out.explore_time_s > 0.0 ? out.energy_j / out.explore_time_s : 0.0;
   out.explored_fraction = ExploredFraction(map);
   out.entropy_bits_per_cell = EntropyBitsPerCell(map);
-  out.timing_ms = MissionTimings{frontier_ms.Get(), cluster_ms.Get(), traj_ms.Get(), energy_ms.Get(),
-                                 local_ms.Get(), mapping_ms.Get(), decision_ms.Get()};
+  out.timing_ms =
+      MissionTimings{frontier_ms.Get(), cluster_ms.Get(), traj_ms.Get(),    energy_ms.Get(),
+                     local_ms.Get(),    mapping_ms.Get(), decision_ms.Get()};
   Mean err;
   const EnergyEstimator estimator(C.quad, C.decision.estimator);
   for (GoalRecord& r : out.goals) {

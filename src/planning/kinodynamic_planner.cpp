@@ -19,8 +19,18 @@ class EscapeChecker final : public CollisionChecker {
  public:
   EscapeChecker(const CollisionChecker& base, const Vec3& start_W, double escape_m)
       : base_(base), start_W_(start_W), escape_m_(escape_m), start_clearance_(base.Clearance(start_W)) {}
-  bool IsFree(const Vec3& p_W) const override {
-    if (base_.IsFree(p_W)) return true;
+  bool IsFree(const Vec3& p_W) const override { return base_.IsFree(p_W) || Escapes(p_W); }
+  bool IsLikelyFree(const Vec3& p_W) const override { return base_.IsLikelyFree(p_W) || Escapes(p_W); }
+  double Clearance(const Vec3& p_W) const override { return base_.Clearance(p_W); }
+  double ClearanceAndGradient(const Vec3& p_W, Vec3* gradient_W) const override {
+    return base_.ClearanceAndGradient(p_W, gradient_W);
+  }
+  double UnknownShare(const Vec3& p_W) const override { return base_.UnknownShare(p_W); }
+  const Aabb& bounds() const override { return base_.bounds(); }
+  double radius_m() const override { return base_.radius_m(); }
+
+ private:
+  bool Escapes(const Vec3& p_W) const {
     if ((p_W - start_W_).norm() > escape_m_) return false;
     const Aabb& b = base_.bounds();
     const double r = base_.radius_m();
@@ -28,12 +38,6 @@ class EscapeChecker final : public CollisionChecker {
     const double c = base_.Clearance(p_W);
     return c >= base_.radius_m() && c >= start_clearance_ - 1e-3;
   }
-  double Clearance(const Vec3& p_W) const override { return base_.Clearance(p_W); }
-  double UnknownShare(const Vec3& p_W) const override { return base_.UnknownShare(p_W); }
-  const Aabb& bounds() const override { return base_.bounds(); }
-  double radius_m() const override { return base_.radius_m(); }
-
- private:
   const CollisionChecker& base_;
   Vec3 start_W_;
   double escape_m_, start_clearance_;
@@ -53,12 +57,12 @@ std::uint64_t CellKey(const Vec3& p, double res) {
          (static_cast<std::uint64_t>(k.y() + kOff) << 21) | static_cast<std::uint64_t>(k.z() + kOff);
 }
 
-// Straight segment free at 0.1 m steps.
+// Straight segment likely free at 0.1 m steps (the trajectory through it is checked exactly).
 bool SegmentFree(const CollisionChecker& map, const Vec3& a, const Vec3& b) {
   const double len = (b - a).norm();
   const int n = std::max(1, static_cast<int>(std::ceil(len / 0.1)));
   for (int i = 0; i <= n; ++i) {
-    if (!map.IsFree(a + (b - a) * (static_cast<double>(i) / n))) return false;
+    if (!map.IsLikelyFree(a + (b - a) * (static_cast<double>(i) / n))) return false;
   }
   return true;
 }
@@ -213,7 +217,7 @@ PlanResult KinodynamicPlanner::Plan(const CollisionChecker& checker, const FlatS
       for (int s = 1; s <= samples && free; ++s) {
         const double t = tau * s / samples;
         const Vec3 q = cur.p + cur.v * t + 0.5 * u * t * t;
-        if (!map.IsFree(q)) {
+        if (!map.IsLikelyFree(q)) {
           free = false;
           break;
         }

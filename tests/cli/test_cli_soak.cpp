@@ -11,10 +11,12 @@ namespace {
 
 TEST(Soak, FaultyMissionsCompleteWithoutCollision) {
   const std::string out = TempDir("soak") + "/b";
-  const CliResult r = RunCli("batch --worlds simple,pillars --policies eaae --runs 2 --jobs 2 --config " +
-                             std::string(EAAE_SOURCE_DIR) + "/config/soak.yaml --out " + out);
+  const CliResult r =
+      RunCli("batch --worlds simple,pillars --policies eaae --runs 2 --jobs 2 --config " +
+             std::string(EAAE_SOURCE_DIR) + "/config/soak.yaml --out " + out);
   ASSERT_EQ(r.status, 0) << r.out << r.err;
-  const std::vector<ResultRow> rows = ParseResultsCsv(ReadFile(out + "/results.csv"), "results.csv");
+  const std::vector<ResultRow> rows =
+      ParseResultsCsv(ReadFile(out + "/results.csv"), "results.csv");
   ASSERT_EQ(rows.size(), 4u);
   for (const ResultRow& row : rows) {
     SCOPED_TRACE(row.world + "/" + std::to_string(row.seed));
@@ -22,6 +24,20 @@ TEST(Soak, FaultyMissionsCompleteWithoutCollision) {
     EXPECT_EQ(row.collisions, 0);
     EXPECT_GE(row.explored_fraction, 0.9);
   }
+}
+
+TEST(Soak, NoFlightIntoAThinTreeNeverSeen) {
+  // The full soak's one collision (forest, nearest, seed 5): the goal lay 0.23 m from a tree of
+  // radius 0.23 m the camera had never seen, and the known-free test's probes passed between its
+  // voxels. Every voxel the body's sphere touches must now be known free.
+  const std::string out = TempDir("soak_tree") + "/r";
+  const CliResult r = RunCli("run --world forest --policy nearest --seed 5 --no-picture --config " +
+                             std::string(EAAE_SOURCE_DIR) + "/config/soak.yaml --out " + out);
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  const ResultRow row = RowFromSummaryJson(ReadFile(out + "/summary.json"), "summary.json");
+  EXPECT_EQ(row.collisions, 0);
+  EXPECT_EQ(row.termination, "complete");
+  EXPECT_GE(row.explored_fraction, 0.95);
 }
 
 }  // namespace

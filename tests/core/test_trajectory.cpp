@@ -30,7 +30,8 @@ TEST(TrajectoryFromSamples, MatchesSamplesExactly) {
 TEST(TrajectoryFromSamples, ContinuousAcrossKnots) {
   std::vector<TrajectorySample> s(4);
   for (int i = 0; i < 4; ++i) {
-    s[i] = {0.7 * i, Vec3(std::sin(i), std::cos(i), 1.0), Vec3(i, -i, 0.1), Vec3(0.5, 0, -0.2), 0.1 * i};
+    s[i] = {0.7 * i, Vec3(std::sin(i), std::cos(i), 1.0), Vec3(i, -i, 0.1), Vec3(0.5, 0, -0.2),
+            0.1 * i};
   }
   const Trajectory t = TrajectoryFromSamples(s);
   for (int i = 1; i < 3; ++i) {
@@ -70,7 +71,7 @@ TEST(Trajectory, ClampsOutsideItsSpan) {
   EXPECT_NEAR(t.Sample(0.0).p_W.x(), 0.0, 1e-12);
   EXPECT_NEAR(t.Sample(5.0).p_W.x(), 1.0, 1e-12);
   EXPECT_NEAR(t.Sample(5.0).v_W.norm(), 0.0, 1e-12);  // held at rest after the end
-  EXPECT_EQ(t.SampleUniform(0.3).size(), 5u);       // 1.0 1.3 1.6 1.9 and the end 2.0
+  EXPECT_EQ(t.SampleUniform(0.3).size(), 5u);         // 1.0 1.3 1.6 1.9 and the end 2.0
 }
 
 TEST(MinimumSnap, PassesWaypointsRestToRestAndIsSmooth) {
@@ -84,7 +85,8 @@ TEST(MinimumSnap, PassesWaypointsRestToRestAndIsSmooth) {
     EXPECT_NEAR((t.Sample(knot).p_W - wp[i]).norm(), 0.0, 1e-8) << i;
     if (i < T.size()) knot += T[i];
   }
-  EXPECT_NEAR(t.Sample(0.0).v_W.norm() + t.Sample(0.0).a_W.norm() + t.Sample(0.0).j_W.norm(), 0, 1e-8);
+  EXPECT_NEAR(t.Sample(0.0).v_W.norm() + t.Sample(0.0).a_W.norm() + t.Sample(0.0).j_W.norm(), 0,
+              1e-8);
   EXPECT_NEAR(t.Sample(4.5).v_W.norm() + t.Sample(4.5).a_W.norm(), 0.0, 1e-8);
   for (double k : {1.5, 2.5}) {
     const FlatState a = t.Sample(k - 1e-7), b = t.Sample(k + 1e-7);
@@ -125,6 +127,33 @@ TEST(MinimumSnap, HasLessSnapThanAnotherSplineThroughTheSameWaypoints) {
     return c;
   };
   EXPECT_LT(snap_cost(snap), snap_cost(other));
+}
+
+TEST(Trajectory, SliceIsExactAndFollowedByJoinsInTime) {
+  const std::vector<Vec3> wp = {Vec3(0, 0, 1), Vec3(2, 1, 1.5), Vec3(3, -1, 1), Vec3(5, 0, 2)};
+  const std::vector<double> yaw = {0.0, 0.5, 1.0, -0.5};
+  const std::vector<double> T = {1.2, 0.9, 1.5};
+  const Trajectory t = MinimumSnapThrough(wp, yaw, T).Retimed(10.0);
+  const Trajectory s = t.Slice(10.5, 12.8);  // cuts inside the first and the third piece
+  EXPECT_NEAR(s.StartTime(), 10.5, 1e-12);
+  EXPECT_NEAR(s.EndTime(), 12.8, 1e-12);
+  EXPECT_EQ(s.segments().size(), 3u);
+  for (double x = 10.5; x <= 12.8; x += 0.013) {
+    const FlatState a = t.Sample(x), b = s.Sample(x);
+    EXPECT_NEAR((a.p_W - b.p_W).norm(), 0.0, 1e-9) << x;
+    EXPECT_NEAR((a.v_W - b.v_W).norm(), 0.0, 1e-9) << x;
+    EXPECT_NEAR((a.a_W - b.a_W).norm(), 0.0, 1e-8) << x;
+    EXPECT_NEAR((a.j_W - b.j_W).norm(), 0.0, 1e-7) << x;
+    EXPECT_NEAR(a.yaw_rad - b.yaw_rad, 0.0, 1e-9) << x;
+  }
+  EXPECT_NEAR(t.Slice(-5.0, 100.0).Duration(), t.Duration(), 1e-12);  // clamped
+  EXPECT_TRUE(t.Slice(11.0, 11.0).empty());
+  // The two halves joined give back the whole.
+  const Trajectory joined = t.Slice(10.0, 11.7).FollowedBy(t.Slice(11.7, 20.0).Retimed(0.0));
+  EXPECT_NEAR(joined.Duration(), t.Duration(), 1e-12);
+  for (double x = 10.0; x <= t.EndTime(); x += 0.05) {
+    EXPECT_NEAR((joined.Sample(x).p_W - t.Sample(x).p_W).norm(), 0.0, 1e-9) << x;
+  }
 }
 
 TEST(RandomStream, SeededAndIndependentByName) {

@@ -1,30 +1,12 @@
 #include <gtest/gtest.h>
 
 #include "eaae/planning/kinodynamic_planner.hpp"
+#include "known_map.hpp"
 
 namespace eaae {
 namespace {
 
-// A known map: free everywhere in a 12 x 8 x 3 m box but for the given occupied boxes.
-struct KnownMap {
-  std::unique_ptr<OccupancyMap> map;
-  std::unique_ptr<Esdf> esdf;
-  std::unique_ptr<MapCollisionChecker> checker;
-  explicit KnownMap(const std::vector<Aabb>& obstacles, const std::vector<Aabb>& unknown = {}) {
-    map = MakeOccupancyMap(MapParams{}, Aabb{Vec3(-2, -4, 0), Vec3(10, 4, 3)});
-    const GridGeometry& g = map->geometry();
-    for (std::int64_t i = 0; i < g.size(); ++i) {
-      const Vec3 c = g.Center(i);
-      float l = -2.0f;
-      for (const Aabb& b : obstacles) l = b.Contains(c) ? 3.5f : l;
-      for (const Aabb& b : unknown) l = b.Contains(c) ? std::numeric_limits<float>::quiet_NaN() : l;
-      map->SetLogOdds(i, l);
-    }
-    esdf = std::make_unique<Esdf>(g, EsdfParams{});
-    esdf->Recompute(*map);
-    checker = std::make_unique<MapCollisionChecker>(*map, *esdf, 0.25);
-  }
-};
+using testing::KnownMap;
 
 // Expansions, not wall time, bound the search here, so results do not depend on machine speed
 // (or on a sanitizer build).
@@ -35,7 +17,8 @@ PlannerParams TestParams() {
 }
 
 void ExpectGoodTrajectory(const KinodynamicPlanner& planner, const CollisionChecker& map,
-                          const Trajectory& t, const FlatState& start, const Vec3& goal, double goal_yaw) {
+                          const Trajectory& t, const FlatState& start, const Vec3& goal,
+                          double goal_yaw) {
   ASSERT_FALSE(t.empty());
   const FlatState s0 = t.Sample(t.StartTime());
   EXPECT_NEAR((s0.p_W - start.p_W).norm(), 0.0, 1e-6);
@@ -51,6 +34,26 @@ void ExpectGoodTrajectory(const KinodynamicPlanner& planner, const CollisionChec
     ASSERT_LE(f.v_W.norm(), P.max_speed_mps * 1.001) << x;
     ASSERT_LE(f.a_W.norm(), P.max_acc_mps2 * 1.001) << x;
     ASSERT_TRUE(map.IsFree(f.p_W)) << "collision at t = " << x << " p = " << f.p_W.transpose();
+  }
+}
+
+TEST(MapCollisionChecker, RejectsAnUnknownVoxelTheProbesMiss) {
+  // One unknown voxel touching the known-free sphere (radius 0.25 m) at a place none of the 14
+  // probes falls in: a thin unseen obstacle beside the body.
+  const Vec3 p(2.05, 0.05, 1.55);
+  const KnownMap m({}, {Aabb{Vec3(2.21, 0.11, 1.51), Vec3(2.29, 0.19, 1.59)}});
+  EXPECT_TRUE(m.checker->IsLikelyFree(p));
+  EXPECT_FALSE(m.checker->IsFree(p));
+  // Moved 0.1 m away from it, the sphere no longer touches it.
+  EXPECT_TRUE(m.checker->IsFree(p - Vec3(0.1, 0.1, 0.0)));
+  // IsLikelyFree is a necessary condition of IsFree.
+  const KnownMap clutter({Aabb{Vec3(4, -1, 0), Vec3(4.3, 1, 3)}},
+                         {Aabb{Vec3(5, -1, 0), Vec3(5.2, 1, 3)}});
+  for (double x = 3.0; x <= 6.0; x += 0.037) {
+    const Vec3 q(x, 0.3, 1.5);
+    if (clutter.checker->IsFree(q)) {
+      EXPECT_TRUE(clutter.checker->IsLikelyFree(q)) << x;
+    }
   }
 }
 
@@ -85,20 +88,24 @@ TEST(KinodynamicPlanner, StartsFromAMovingState) {
 TEST(KinodynamicPlanner, FailuresAreStatusesAndQuick) {
   // Goal inside a closed box of obstacles: no path, reported quickly.
   const KnownMap m({Aabb{Vec3(5, -1.5, 0), Vec3(8, 1.5, 3)}}, {});
-  KnownMap enclosed({Aabb{Vec3(5, -1.5, 0), Vec3(5.3, 1.5, 3)}, Aabb{Vec3(7.7, -1.5, 0), Vec3(8, 1.5, 3)},
-                     Aabb{Vec3(5, -1.5, 0), Vec3(8, -1.2, 3)}, Aabb{Vec3(5, 1.2, 0), Vec3(8, 1.5, 3)}});
+  KnownMap enclosed(
+      {Aabb{Vec3(5, -1.5, 0), Vec3(5.3, 1.5, 3)}, Aabb{Vec3(7.7, -1.5, 0), Vec3(8, 1.5, 3)},
+       Aabb{Vec3(5, -1.5, 0), Vec3(8, -1.2, 3)}, Aabb{Vec3(5, 1.2, 0), Vec3(8, 1.5, 3)}});
   const KinodynamicPlanner planner{TestParams()};
   FlatState start;
   start.p_W = Vec3(0, 0, 1);
   const PlanResult r = planner.Plan(*enclosed.checker, start, Vec3(6.5, 0, 1.5), 0.0);
-  EXPECT_TRUE(r.status == PlanStatus::kNoPath || r.status == PlanStatus::kTimedOut) << ToString(r.status);
+  EXPECT_TRUE(r.status == PlanStatus::kNoPath || r.status == PlanStatus::kTimedOut)
+      << ToString(r.status);
   EXPECT_TRUE(r.trajectory.empty());
   // Bounded work: the search gives up at its expansion cap (speed itself is benchmarked).
   EXPECT_LE(r.expansions, planner.params().max_expansions + 1);
-  EXPECT_EQ(planner.Plan(*m.checker, start, Vec3(6.5, 0, 1.5), 0.0).status, PlanStatus::kGoalInCollision);
+  EXPECT_EQ(planner.Plan(*m.checker, start, Vec3(6.5, 0, 1.5), 0.0).status,
+            PlanStatus::kGoalInCollision);
   FlatState inside = start;
   inside.p_W = Vec3(6.5, 0, 1.5);
-  EXPECT_EQ(planner.Plan(*m.checker, inside, Vec3(0, 0, 1), 0.0).status, PlanStatus::kStartInCollision);
+  EXPECT_EQ(planner.Plan(*m.checker, inside, Vec3(0, 0, 1), 0.0).status,
+            PlanStatus::kStartInCollision);
   FlatState nan = start;
   nan.v_W.x() = std::nan("");
   EXPECT_EQ(planner.Plan(*m.checker, nan, Vec3(0, 2, 1), 0.0).status, PlanStatus::kNoPath);

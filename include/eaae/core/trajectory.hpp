@@ -57,6 +57,11 @@ class Trajectory {
   Trajectory Retimed(double t0_s) const;
   /// True when every coefficient is finite (guards the controller against NaN references).
   bool IsFinite() const;
+  /// The part over [from_s, to_s] (clamped to the span), exactly: the pieces cut there are
+  /// re-expanded about the cut. Empty when the clamped interval is shorter than 1 us.
+  Trajectory Slice(double from_s, double to_s) const;
+  /// This trajectory followed by `next` shifted to start at this one's end.
+  Trajectory FollowedBy(const Trajectory& next) const;
 
  private:
   std::vector<PolynomialSegment> segments_;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "eaae/exploration/decision.hpp"
+#include "eaae/planning/local_planner.hpp"
 #include "eaae/sensing/depth_camera.hpp"
 #include "eaae/world/world.hpp"
 
@@ -26,6 +27,11 @@ struct MissionParams {
   /// "latency") the decision takes latency_spike_s longer, while the UAV flies on its old plan.
   double latency_spike_probability{0.0};
   double latency_spike_s{0.0};
+  /// The reactive local planner re-plans the next horizon of the flown trajectory at this
+  /// period, and first of all when newly seen obstacles block it (then the global planner, if
+  /// it cannot). false: the global trajectory is flown as planned, re-planned only when blocked.
+  bool use_local_planner{true};
+  double local_replan_period_s{0.25};
   int max_replans_per_goal{3};
   int max_failed_decisions{6};        ///< then stuck, after in-place yaw scans
   double vehicle_free_radius_m{1.0};  ///< around the start: free (it took off through it) though unseen
@@ -40,6 +46,7 @@ struct MissionConfig {
   MapParams map;
   EsdfParams esdf;
   DecisionParams decision;
+  LocalPlannerParams local;  ///< speed and acceleration limits are the global planner's
   MissionParams mission;
   std::string policy{"eaae"};
   std::uint64_t seed{1};
@@ -82,6 +89,8 @@ struct MissionResult {
   double entropy_bits_per_cell{1.0};
   int collisions{0};
   int decisions{0};
+  int local_plans{0};       ///< local planner calls
+  int local_plans_used{0};  ///< of them, flown
   MissionTimings timing_ms;
   /// Prediction against execution over the goals flown for at least a second: the offline
   /// estimate of the part flown against the energy the closed loop spent on it.

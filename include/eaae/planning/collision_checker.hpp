@@ -10,10 +10,15 @@ class CollisionChecker {
  public:
   virtual ~CollisionChecker() = default;
   /// True when the UAV's sphere at p lies inside the bounds, in known free space, clear of
-  /// occupied voxels.
+  /// occupied voxels: every voxel it touches is known free.
   virtual bool IsFree(const Vec3& p_W) const = 0;
+  /// A cheaper test for searches: true whenever IsFree is (it may also pass points IsFree
+  /// rejects, so whatever it admits is checked with IsFree before it is flown).
+  virtual bool IsLikelyFree(const Vec3& p_W) const = 0;
   /// Distance from p to the nearest occupied voxel (capped by the ESDF), m.
   virtual double Clearance(const Vec3& p_W) const = 0;
+  /// The same, interpolated between voxel centres, with its gradient (for optimisers).
+  virtual double ClearanceAndGradient(const Vec3& p_W, Vec3* gradient_W) const = 0;
   /// Share (0..1) of unknown voxels among a few probes around p: the risk of unseen obstacles.
   virtual double UnknownShare(const Vec3& p_W) const = 0;
   virtual const Aabb& bounds() const = 0;
@@ -24,11 +29,15 @@ class CollisionChecker {
 /// unchanged while planners run).
 class MapCollisionChecker final : public CollisionChecker {
  public:
-  /// The body sphere (radius_m) must lie in known free space; the distance to occupied voxels
-  /// must be at least radius_m + margin_m.
+  /// The body sphere and half the margin (radius_m + margin_m / 2) must lie in known free
+  /// space; the distance to occupied voxels must be at least radius_m + margin_m.
   MapCollisionChecker(const OccupancyMap& map, const Esdf& esdf, double radius_m, double margin_m = 0.0);
   bool IsFree(const Vec3& p_W) const override;
+  bool IsLikelyFree(const Vec3& p_W) const override;
   double Clearance(const Vec3& p_W) const override { return esdf_.DistanceAt(p_W); }
+  double ClearanceAndGradient(const Vec3& p_W, Vec3* gradient_W) const override {
+    return esdf_.Interpolate(p_W, gradient_W);
+  }
   double UnknownShare(const Vec3& p_W) const override;
   const Aabb& bounds() const override { return map_.geometry().bounds(); }
   double radius_m() const override { return radius_; }
@@ -38,6 +47,7 @@ class MapCollisionChecker final : public CollisionChecker {
   const Esdf& esdf_;
   double radius_;
   double clearance_;
+  double known_radius_;  // the sphere that must be known free: the body and half the margin
 };
 
 }  // namespace eaae

@@ -1,0 +1,143 @@
+#include <gtest/gtest.h>
+
+#include "eaae/core/error.hpp"
+#include "eaae/planning/local_planner.hpp"
+#include "known_map.hpp"
+
+namespace eaae {
+namespace {
+
+using testing::KnownMap;
+
+// Rest to rest through the waypoints at the yaw, in the given durations.
+Trajectory Reference(const std::vector<Vec3>& wp, const std::vector<double>& T, double yaw = 0.0) {
+  const std::vector<double> yaws(wp.size(), yaw);
+  return MinimumSnapThrough(wp, yaws, T);
+}
+
+struct Extremes {
+  double speed{0.0}, acc{0.0}, min_clearance{1e9}, max_deviation{0.0};
+};
+Extremes Measure(const Trajectory& t, const CollisionChecker& map,
+                 const Trajectory* reference = nullptr) {
+  Extremes e;
+  for (double s = t.StartTime(); s <= t.EndTime(); s += 0.001) {
+    const FlatState f = t.Sample(s);
+    e.speed = std::max(e.speed, f.v_W.norm());
+    e.acc = std::max(e.acc, f.a_W.norm());
+    e.min_clearance = std::min(e.min_clearance, map.ClearanceAndGradient(f.p_W, nullptr));
+    if (reference != nullptr) {
+      double best = 1e9;  // distance to the reference's path
+      for (double r = reference->StartTime(); r <= reference->EndTime(); r += 0.01) {
+        best = std::min(best, (reference->Sample(r).p_W - f.p_W).norm());
+      }
+      e.max_deviation = std::max(e.max_deviation, best);
+    }
+  }
+  return e;
+}
+
+void ExpectSameState(const FlatState& a, const FlatState& b, double tol) {
+  EXPECT_NEAR((a.p_W - b.p_W).norm(), 0.0, tol);
+  EXPECT_NEAR((a.v_W - b.v_W).norm(), 0.0, tol);
+  EXPECT_NEAR((a.a_W - b.a_W).norm(), 0.0, tol);
+  EXPECT_NEAR(a.yaw_rad - b.yaw_rad, 0.0, tol);
+}
+
+TEST(LocalPlanner, FollowsAFreeReferenceAndJoinsItsRest) {
+  const KnownMap m({});
+  const Trajectory ref =
+      Reference({Vec3(0, 0, 1.5), Vec3(6, 1, 1.5), Vec3(9, -2, 1.5)}, {3.0, 2.5}, 0.3);
+  const LocalPlanner planner{LocalPlannerParams{}};
+  const double t0 = 0.7;
+  const LocalPlanResult r = planner.Plan(*m.checker, ref, t0);
+  ASSERT_EQ(r.status, LocalPlanStatus::kOk) << ToString(r.status);
+  // Starts in the reference's state (C2), ends where the reference ends, at rest.
+  ExpectSameState(r.trajectory.Sample(t0), ref.Sample(t0), 1e-9);
+  EXPECT_NEAR((r.trajectory.Sample(r.trajectory.EndTime()).p_W - Vec3(9, -2, 1.5)).norm(), 0.0,
+              1e-9);
+  // The horizon is about 7 m of path, and the rest of the reference joins it continuously.
+  EXPECT_NEAR(r.horizon.PathLength(), 7.0, 0.5);
+  EXPECT_LT(r.horizon.EndTime(), r.trajectory.EndTime());
+  const double join = r.horizon.EndTime();
+  ExpectSameState(r.trajectory.Sample(join - 1e-7), r.trajectory.Sample(join + 1e-7), 1e-4);
+  const Extremes e = Measure(r.horizon, *m.checker, &ref);
+  EXPECT_LE(e.speed, 5.0 * 1.001);
+  EXPECT_LE(e.acc, 4.0 * 1.001);
+  EXPECT_LT(e.max_deviation, 0.1);  // nothing to avoid: it stays on the reference
+  EXPECT_GE(r.iterations, 0);
+}
+
+TEST(LocalPlanner, PushesAwayFromAnObstacleTheReferenceGrazes) {
+  // A pillar 0.3 m beside the straight reference: free for the checker (radius 0.25 m), closer
+  // than the optimiser's safe distance of 0.5 m.
+  const KnownMap m({Aabb{Vec3(3.0, 0.3, 0), Vec3(3.4, 0.7, 3)}});
+  const Trajectory ref = Reference({Vec3(0, 0, 1.5), Vec3(6, 0, 1.5)}, {3.5});
+  const double ref_clearance = Measure(ref, *m.checker).min_clearance;
+  ASSERT_LT(ref_clearance, 0.4);
+  const LocalPlanner planner{LocalPlannerParams{}};
+  const LocalPlanResult r = planner.Plan(*m.checker, ref, 0.0);
+  ASSERT_EQ(r.status, LocalPlanStatus::kOk) << ToString(r.status);
+  EXPECT_LT(r.final_cost, r.initial_cost);
+  const Extremes e = Measure(r.trajectory, *m.checker);
+  EXPECT_GT(e.min_clearance, ref_clearance + 0.05);
+  EXPECT_LE(e.speed, 5.0 * 1.001);
+  EXPECT_LE(e.acc, 4.0 * 1.001);
+  for (double s = r.trajectory.StartTime(); s <= r.trajectory.EndTime(); s += 0.01) {
+    ASSERT_TRUE(m.checker->IsFree(r.trajectory.Sample(s).p_W)) << s;
+  }
+}
+
+TEST(LocalPlanner, BendsABlockedReferenceAroundANewlySeenObstacle) {
+  // The pillar newly seen 0.3 m beside the reference, with a 0.15 m margin on the 0.25 m body:
+  // the reference is blocked (clearance 0.4 m needed), the bent horizon is not.
+  const KnownMap m({Aabb{Vec3(3.0, 0.3, 0), Vec3(3.4, 0.7, 3)}}, {}, 0.15);
+  const Trajectory ref = Reference({Vec3(0, 0, 1.5), Vec3(6, 0, 1.5)}, {3.5});
+  bool blocked = false;
+  for (double s = ref.StartTime(); s <= ref.EndTime(); s += 0.05)
+    blocked |= !m.checker->IsFree(ref.Sample(s).p_W);
+  ASSERT_TRUE(blocked);
+  const LocalPlanResult r = LocalPlanner{LocalPlannerParams{}}.Plan(*m.checker, ref, 0.0);
+  ASSERT_EQ(r.status, LocalPlanStatus::kOk) << ToString(r.status);
+  for (double s = r.trajectory.StartTime(); s <= r.trajectory.EndTime(); s += 0.01) {
+    ASSERT_TRUE(m.checker->IsFree(r.trajectory.Sample(s).p_W)) << s;
+  }
+}
+
+TEST(LocalPlanner, ReallocatesTimeWhenALimitIsBroken) {
+  const KnownMap m({});
+  // About 4.4 m/s at its peak; the local planner is held to 3 m/s.
+  const Trajectory ref = Reference({Vec3(0, 0, 1.5), Vec3(6, 0, 1.5)}, {2.5});
+  LocalPlannerParams p;
+  p.max_speed_mps = 3.0;
+  p.max_reallocations = 6;
+  const LocalPlanner planner{p};
+  const LocalPlanResult r = planner.Plan(*m.checker, ref, 0.0);
+  ASSERT_EQ(r.status, LocalPlanStatus::kOk) << ToString(r.status);
+  EXPECT_GE(r.reallocations, 1);
+  EXPECT_GT(r.trajectory.Duration(), ref.Duration());
+  EXPECT_LE(Measure(r.trajectory, *m.checker).speed, 3.0 * 1.001);
+  // Limits it cannot reach: the reference starts faster than the limit.
+  LocalPlannerParams tight = p;
+  tight.max_speed_mps = 1.0;
+  tight.max_reallocations = 1;
+  const LocalPlanResult fail = LocalPlanner{tight}.Plan(*m.checker, ref, 1.0);
+  EXPECT_EQ(fail.status, LocalPlanStatus::kInfeasible);
+  EXPECT_TRUE(fail.trajectory.empty());
+}
+
+TEST(LocalPlanner, RefusesWhatItCannotMakeFreeAndWhatIsTooShort) {
+  // A wall across the whole box: no spline near the reference is free.
+  const KnownMap m({Aabb{Vec3(3.0, -4, 0), Vec3(3.3, 4, 3)}});
+  const Trajectory ref = Reference({Vec3(0, 0, 1.5), Vec3(6, 0, 1.5)}, {3.5});
+  const LocalPlanner planner{LocalPlannerParams{}};
+  const LocalPlanResult r = planner.Plan(*m.checker, ref, 0.0);
+  EXPECT_EQ(r.status, LocalPlanStatus::kInCollision);
+  EXPECT_TRUE(r.trajectory.empty());
+  const LocalPlanResult s = planner.Plan(*m.checker, ref, ref.EndTime() - 0.3);
+  EXPECT_EQ(s.status, LocalPlanStatus::kTooShort);
+  EXPECT_THROW(LocalPlanner(LocalPlannerParams{.horizon_m = -1.0}), ParameterError);
+}
+
+}  // namespace
+}  // namespace eaae
