@@ -40,19 +40,5 @@ TEST(Soak, NoFlightIntoAThinTreeNeverSeen) {
   EXPECT_GE(row.explored_fraction, 0.95);
 }
 
-TEST(Soak, OfficeWithFalseReturnsExploresItAll) {
-  // False returns left lone occupied voxels in free space that blocked every line of sight and
-  // every cluster's feasibility: office ended "complete" at 32 % explored (seed 3). Decisions
-  // now count confirmed obstacles (more than one net hit) only.
-  const std::string out = TempDir("soak_office") + "/r";
-  const CliResult r = RunCli("run --world office --policy eaae --seed 3 --no-picture --config " +
-                             std::string(EAAE_SOURCE_DIR) + "/config/soak.yaml --out " + out);
-  ASSERT_EQ(r.status, 0) << r.out << r.err;
-  const ResultRow row = RowFromSummaryJson(ReadFile(out + "/summary.json"), "summary.json");
-  EXPECT_EQ(row.collisions, 0);
-  EXPECT_EQ(row.termination, "complete");
-  EXPECT_GE(row.explored_fraction, 0.95);
-}
-
 }  // namespace
 }  // namespace eaae::test

@@ -14,8 +14,7 @@ namespace {
 
 std::vector<Vec3> Blob(RandomStream& rng, const Vec3& c, double r, int n) {
   std::vector<Vec3> out;
-  for (int i = 0; i < n; ++i)
-    out.push_back(c + Vec3(rng.Uniform(-r, r), rng.Uniform(-r, r), rng.Uniform(-r, r)));
+  for (int i = 0; i < n; ++i) out.push_back(c + Vec3(rng.Uniform(-r, r), rng.Uniform(-r, r), rng.Uniform(-r, r)));
   return out;
 }
 
@@ -46,8 +45,7 @@ TEST(DivisiveKMeans, EveryClusterWithinTheCutoffNoPointLostOrDuplicated) {
   }
   EXPECT_EQ(total, pts.size());
   EXPECT_EQ(seen.size(), pts.size());
-  for (size_t i = 1; i < clusters.size(); ++i)
-    EXPECT_GE(clusters[i - 1].size(), clusters[i].size());
+  for (size_t i = 1; i < clusters.size(); ++i) EXPECT_GE(clusters[i - 1].size(), clusters[i].size());
   // Deterministic for a seed.
   RandomStream again(1, "clustering");
   const auto clusters2 = DivisiveKMeans(pts, ids, p, again);
@@ -68,8 +66,8 @@ TEST(DivisiveKMeans, ASetThatFitsOneViewIsNotSplit) {
 TEST(Policies, EachChoosesByItsRuleAmongPlannedCandidates) {
   std::vector<CandidateSummary> c(4);
   c[0] = {Vec3(5, 0, 1), 900, 400.0, 4.0, true};
-  c[1] = {Vec3(1, 0, 1), 300, 350.0, 3.0, true};     // nearest
-  c[2] = {Vec3(3, 3, 1), 500, 200.0, 2.5, true};     // least energy
+  c[1] = {Vec3(1, 0, 1), 300, 350.0, 3.0, true};  // nearest
+  c[2] = {Vec3(3, 3, 1), 500, 200.0, 2.5, true};  // least energy
   c[3] = {Vec3(0.5, 0, 1), 2000, 10.0, 1.0, false};  // not planned: never chosen
   const Vec3 uav(0, 0, 1);
   EXPECT_EQ(MakePolicy("eaae")->Choose(c, uav), 2u);
@@ -90,12 +88,7 @@ TEST(Viewpoints, FeasibilityFilterAndYawTowardTheCentroid) {
   for (int i = 0; i < 20; ++i) c.points_W.push_back(c.centroid_W + Vec3(0, 0.05 * i - 0.5, 0));
   c.voxels.assign(20, 0);
   EXPECT_TRUE(ClusterFeasible(*map, c, 0.3));
-  // A lone false return (one hit from unknown) does not count; a confirmed obstacle does.
-  const std::int64_t beside = *g.IndexOf(Vec3(2.15, 0.05, 1.55));
-  map->SetLogOdds(beside, map->hit_log());
-  EXPECT_EQ(map->State(beside), VoxelState::kOccupied);
-  EXPECT_TRUE(ClusterFeasible(*map, c, 0.3));
-  map->SetLogOdds(beside, 2.0f);
+  map->SetLogOdds(*g.IndexOf(Vec3(2.15, 0.05, 1.55)), 2.0f);
   EXPECT_FALSE(ClusterFeasible(*map, c, 0.3));
   Esdf esdf(g, EsdfParams{});
   esdf.Recompute(*map);
@@ -109,15 +102,6 @@ TEST(Viewpoints, FeasibilityFilterAndYawTowardTheCentroid) {
     EXPECT_GT(v.visible, 0);
   }
   for (size_t i = 1; i < vps.size(); ++i) EXPECT_GE(vps[i - 1].visible, vps[i].visible);
-  // Line of sight: a lone false return between does not block it, a confirmed obstacle does.
-  ViewpointParams vp;
-  const Vec3 eye(0.05, 0.05, 1.55), target(2.05, 0.05, 1.55);
-  const std::int64_t between = *g.IndexOf(Vec3(1.05, 0.05, 1.55));
-  EXPECT_TRUE(Sees(*map, eye, 0.0, target, vp));
-  map->SetLogOdds(between, map->hit_log());
-  EXPECT_TRUE(Sees(*map, eye, 0.0, target, vp));
-  map->SetLogOdds(between, 2 * map->hit_log());
-  EXPECT_FALSE(Sees(*map, eye, 0.0, target, vp));
 }
 
 TEST(DecisionMaker, PillarsStartGivesPlannedCandidatesAndEachPolicyItsOwnChoice) {
@@ -132,8 +116,7 @@ TEST(DecisionMaker, PillarsStartGivesPlannedCandidatesAndEachPolicyItsOwnChoice)
   frontiers.Update(*map, u0.changed);
   esdf.Update(*map, u0);
   for (int k = 0; k < 72; ++k) {
-    const DepthFrame f =
-        cam.Capture(world, world.start_p_W(), YawAttitude(2 * M_PI * k / 72), srng);
+    const DepthFrame f = cam.Capture(world, world.start_p_W(), YawAttitude(2 * M_PI * k / 72), srng);
     ScanUpdate u;
     map->Integrate(f.origin_W, f.hits_W, f.free_ends_W, &u);
     frontiers.Update(*map, u.changed);

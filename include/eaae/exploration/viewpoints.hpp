@@ -13,28 +13,25 @@
 namespace eaae {
 
 struct ViewpointParams {
-  double feasibility_radius_m{0.3};  ///< centroid neighbourhood that must hold no occupied voxel
+  double feasibility_radius_m{0.3};       ///< centroid neighbourhood that must hold no occupied voxel
   std::vector<double> ring_radii_m{1.0, 1.75, 2.5, 3.25};
   std::vector<double> ring_heights_m{0.0, -0.5, 0.5};  ///< relative to the centroid
   int samples_per_ring{8};
   double hfov_rad{1.0};
   double vfov_rad{0.7752};
   double range_max_m{5.0};
-  int max_scored_points{40};  ///< frontier voxels sampled to score visibility
+  int max_scored_points{40};              ///< frontier voxels sampled to score visibility
   void Validate() const;
 };
 
 struct Viewpoint {
   Vec3 p_W{Vec3::Zero()};
   double yaw_rad{0.0};
-  int visible{0};     ///< of the scored frontier voxels, how many it sees
-  double score{0.0};  ///< visible share of the scored voxels
+  int visible{0};        ///< of the scored frontier voxels, how many it sees
+  double score{0.0};     ///< visible share of the scored voxels
 };
 
-/// The paper's filter: no known occupied voxel within the radius of the centroid. Occupied
-/// means confirmed (more than one net hit) here and in Sees: lone false returns would otherwise
-/// leave whole regions without a feasible cluster or a line of sight. Safety (the collision
-/// checker) counts every occupied voxel.
+/// The paper's filter: no known occupied voxel within the radius of the centroid.
 bool ClusterFeasible(const OccupancyMap& map, const FrontierCluster& c, double radius_m);
 
 /// Viewpoints of a cluster, best first (most visible frontier voxels, then nearest the UAV).
@@ -43,7 +40,7 @@ std::vector<Viewpoint> SampleViewpoints(const OccupancyMap& map, const Collision
                                         const ViewpointParams& params);
 
 /// True when the voxel centre `target` is in the camera's view from (p, yaw) with nothing
-/// confirmed occupied in between (unknown does not block: the frontier borders it).
+/// occupied in between (unknown does not block: the frontier borders it).
 bool Sees(const OccupancyMap& map, const Vec3& p_W, double yaw_rad, const Vec3& target_W,
           const ViewpointParams& params);
 

@@ -36,7 +36,7 @@ struct MapParams {
 
 /// What one frame changed, for incremental consumers (frontiers, ESDF).
 struct ScanUpdate {
-  std::vector<std::int64_t> changed;   ///< voxels whose state (unknown/free/occupied) changed
+  std::vector<std::int64_t> changed;  ///< voxels whose state (unknown/free/occupied) changed
   Index3 touched_min{Index3::Zero()};  ///< grid-coordinate box of every voxel updated
   Index3 touched_max{Index3::Constant(-1)};
   std::int64_t updated_voxels{0};
@@ -69,12 +69,6 @@ class OccupancyMap {
     const float l = LogOdds(index);
     if (l != l) return VoxelState::kUnknown;
     return l >= occupied_log_ ? VoxelState::kOccupied : VoxelState::kFree;
-  }
-  /// Occupied by more than one net hit: a lone false return (a sensor fault) makes a voxel
-  /// occupied with a single hit; real surfaces are hit again frame after frame.
-  bool IsConfirmedOccupied(std::int64_t index) const {
-    const float l = LogOdds(index);
-    return l == l && l >= occupied_log_ && l > hit_log_ + 1e-3f;
   }
   /// State of the voxel holding p; a point outside the grid is unknown.
   VoxelState StateAt(const Vec3& p_W) const;
