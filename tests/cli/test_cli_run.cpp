@@ -137,6 +137,14 @@ TEST(CliRun, BadConfigExits2NamingKeyAndLine) {
   r = RunCli("run --world simple --config " + dir + "/range.yaml --out " + dir + "/o");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("sensor.range_max_m"), std::string::npos) << r.err;
+  WriteFile(dir + "/local.yaml", "local_planner:\n  horizon_m: 7\n  knot_interval_s: 0\n");
+  r = RunCli("run --world simple --config " + dir + "/local.yaml --out " + dir + "/o");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("local_planner.knot_interval_s"), std::string::npos) << r.err;
+  WriteFile(dir + "/flag.yaml", "mission: {use_local_planner: sometimes}\n");
+  r = RunCli("run --world simple --config " + dir + "/flag.yaml --out " + dir + "/o");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("use_local_planner"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir + "/o/summary.json"));
 }
 
