@@ -16,36 +16,26 @@ void DecisionParams::Validate() const {
   estimator.Validate();
   Require(top_k >= 1 && top_k <= 100, "exploration.top_k", top_k, "in [1, 100]");
   Require(min_cluster_size >= 1, "exploration.min_cluster_size", min_cluster_size, ">= 1");
-  Require(viewpoints_per_candidate >= 1, "exploration.viewpoints_per_candidate", viewpoints_per_candidate, ">= 1");
+  Require(viewpoints_per_candidate >= 1, "exploration.viewpoints_per_candidate",
+          viewpoints_per_candidate, ">= 1");
   Require(threads >= 1 && threads <= 64, "exploration.threads", threads, "in [1, 64]");
-  Require(std::isfinite(clearance_margin_m) && clearance_margin_m >= 0.0 && clearance_margin_m < 2.0,
-          "exploration.clearance_margin_m", clearance_margin_m, "in [0, 2)");
+  Require(
+      std::isfinite(clearance_margin_m) && clearance_margin_m >= 0.0 && clearance_margin_m < 2.0,
+      "exploration.clearance_margin_m", clearance_margin_m, "in [0, 2)");
 }
 
 const char* ToString(DecisionStatus s) {
   switch (s) {
-    case DecisionStatus::kOk: return "ok";
-    case DecisionStatus::kNoFrontier: return "no_frontier";
-    case DecisionStatus::kNoFeasibleCluster: return "no_feasible_cluster";
-    case DecisionStatus::kNoPlan: return "no_plan";
+    case DecisionStatus::kOk:
+      return "ok";
+    case DecisionStatus::kNoFrontier:
+      return "no_frontier";
+    case DecisionStatus::kNoFeasibleCluster:
+      return "no_feasible_cluster";
+    case DecisionStatus::kNoPlan:
+      return "no_plan";
   }
   return "unknown";
-}
-
-void ParallelFor(int n, int threads, const std::function<void(int)>& f) {
-  const int workers = std::max(1, std::min(threads, n));
-  if (workers == 1) {
-    for (int i = 0; i < n; ++i) f(i);
-    return;
-  }
-  std::atomic<int> next{0};
-  std::vector<std::thread> pool;
-  for (int w = 0; w < workers; ++w) {
-    pool.emplace_back([&] {
-      for (int i = next++; i < n; i = next++) f(i);
-    });
-  }
-  for (auto& t : pool) t.join();
 }
 
 DecisionMaker::DecisionMaker(const DecisionParams& params, const QuadrotorParams& quad)
@@ -53,7 +43,8 @@ DecisionMaker::DecisionMaker(const DecisionParams& params, const QuadrotorParams
   params_.Validate();
 }
 
-Decision DecisionMaker::Decide(const OccupancyMap& map, std::span<const std::int64_t> frontier_voxels, const Esdf& esdf,
+Decision DecisionMaker::Decide(const OccupancyMap& map,
+                               std::span<const std::int64_t> frontier_voxels, const Esdf& esdf,
                                const QuadState& uav, const FlatState& reference,
                                const SelectionPolicy& policy, RandomStream& rng) const {
   Decision d;
@@ -78,7 +69,8 @@ Decision DecisionMaker::Decide(const OccupancyMap& map, std::span<const std::int
 
   // Feasible clusters with viewpoints, largest first, until top_k are found.
   sw.Reset();
-  const MapCollisionChecker free_space(map, esdf, quad_.collision_radius_m, params_.clearance_margin_m);
+  const MapCollisionChecker free_space(map, esdf, quad_.collision_radius_m,
+                                       params_.clearance_margin_m);
   std::vector<std::pair<const FrontierCluster*, std::vector<Viewpoint>>> chosen;
   for (const FrontierCluster& c : clusters) {
     if (static_cast<int>(chosen.size()) >= params_.top_k) break;
@@ -109,7 +101,8 @@ Decision DecisionMaker::Decide(const OccupancyMap& map, std::span<const std::int
     const int tries = std::min<int>(params_.viewpoints_per_candidate, static_cast<int>(vps.size()));
     for (int k = 0; k < tries; ++k) {
       cand.viewpoint = vps[static_cast<size_t>(k)];
-      const PlanResult r = planner_.Plan(free_space, reference, cand.viewpoint.p_W, cand.viewpoint.yaw_rad);
+      const PlanResult r =
+          planner_.Plan(free_space, reference, cand.viewpoint.p_W, cand.viewpoint.yaw_rad);
       cand.status = r.status;
       if (r.status != PlanStatus::kOk) continue;
       cand.trajectory = r.trajectory;

@@ -12,7 +12,7 @@ namespace {
 void ReadSensor(const YamlMap& m, CameraParams* s) {
   m.AllowOnly({"width", "height", "hfov_rad", "range_min_m", "range_max_m", "rate_hz",
                "depth_noise_k", "dropout_probability", "spurious_points_per_frame", "offset_m",
-               "pitch_rad"});
+               "pitch_rad", "threads"});
   s->width = m.Int("width", s->width);
   s->height = m.Int("height", s->height);
   s->hfov_rad = m.Double("hfov_rad", s->hfov_rad);
@@ -24,12 +24,14 @@ void ReadSensor(const YamlMap& m, CameraParams* s) {
   s->spurious_points_per_frame = m.Int("spurious_points_per_frame", s->spurious_points_per_frame);
   if (m.Has("offset_m")) s->offset_B = m.Vector3("offset_m");
   s->pitch_rad = m.Double("pitch_rad", s->pitch_rad);
+  s->threads = m.Int("threads", s->threads);
   ValidateAt(m, "sensor", [&] { s->Validate(); });
 }
 
 void ReadMap(const YamlMap& m, MapParams* p) {
-  m.AllowOnly({"resolution_m", "backend", "max_voxels"});
+  m.AllowOnly({"resolution_m", "backend", "max_voxels", "threads"});
   p->resolution_m = m.Double("resolution_m", p->resolution_m);
+  p->threads = m.Int("threads", p->threads);
   p->max_voxels = m.Double("max_voxels", p->max_voxels);
   if (m.Has("backend")) {
     const std::string b = m.String("backend");
@@ -169,7 +171,8 @@ std::string ConfigToYaml(const MissionConfig& c) {
     << "spurious_points_per_frame" << YAML::Value << s.spurious_points_per_frame << YAML::Key
     << "offset_m" << YAML::Value << YAML::Flow
     << std::vector<double>{s.offset_B.x(), s.offset_B.y(), s.offset_B.z()} << YAML::Key
-    << "pitch_rad" << YAML::Value << s.pitch_rad << YAML::EndMap;
+    << "pitch_rad" << YAML::Value << s.pitch_rad << YAML::Key << "threads" << YAML::Value
+    << s.threads << YAML::EndMap;
   e << YAML::Key << "map" << YAML::Value << YAML::BeginMap << YAML::Key << "resolution_m"
     << YAML::Value << c.map.resolution_m << YAML::Key << "backend" << YAML::Value
     << (c.map.backend == MapBackend::kOctomap ? "octomap" : "native") << YAML::Key << "max_voxels"

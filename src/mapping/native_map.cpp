@@ -3,12 +3,17 @@
 #include <algorithm>
 #include <limits>
 
+#include "eaae/core/parallel.hpp"
+
 namespace eaae {
 
-NativeMap::NativeMap(const GridGeometry& geometry, const SensorModel& model)
+NativeMap::NativeMap(const GridGeometry& geometry, const SensorModel& model, int threads)
     : OccupancyMap(geometry, model),
       log_odds_(static_cast<size_t>(geometry.size()), std::numeric_limits<float>::quiet_NaN()),
-      stamp_(static_cast<size_t>(geometry.size()), 0) {}
+      stamp_(static_cast<size_t>(geometry.size()), 0),
+      walkers_(static_cast<size_t>(threads > 1 ? threads : 0)) {
+  for (Walker& w : walkers_) w.stamp.assign(stamp_.size(), 0);
+}
 
 void NativeMap::Apply(std::int64_t index, float delta, ScanUpdate* update) {
   float& l = log_odds_[static_cast<size_t>(index)];
@@ -44,7 +49,8 @@ struct RayWalker {
     Vec3 dir = end_W - origin_W;
     length = dir.norm();
     dir /= length;
-    const std::int64_t stride[3] = {1, g.dims().x(), static_cast<std::int64_t>(g.dims().x()) * g.dims().y()};
+    const std::int64_t stride[3] = {1, g.dims().x(),
+                                    static_cast<std::int64_t>(g.dims().x()) * g.dims().y()};
     int step[3];
     double t_max[3], t_delta[3];
     InitDda(origin_W, dir, key0, res, step, t_max, t_delta);
@@ -116,6 +122,7 @@ void NativeMap::Integrate(const Vec3& origin_W, std::span<const Vec3> hits_W,
                           std::span<const Vec3> free_ends_W, ScanUpdate* update) {
   if (frame_ >= 127) {
     std::fill(stamp_.begin(), stamp_.end(), std::uint8_t{0});
+    for (Walker& w : walkers_) std::fill(w.stamp.begin(), w.stamp.end(), std::uint8_t{0});
     frame_ = 0;
   }
   ++frame_;
@@ -140,8 +147,33 @@ void NativeMap::Integrate(const Vec3& origin_W, std::span<const Vec3> hits_W,
     s = free_mark;
     free_.push_back(i);
   };
-  TraverseAll(origin_W, hit_centers_, visit);
-  TraverseAll(origin_W, free_centers_, visit);
+  if (walkers_.size() <= 1) {
+    TraverseAll(origin_W, hit_centers_, visit);
+    TraverseAll(origin_W, free_centers_, visit);
+  } else {
+    // Contiguous shares of the rays, each walked with its own stamps; merging the first-visit
+    // lists in share order gives the voxels in the order one walk of every ray would.
+    ends_.assign(hit_centers_.begin(), hit_centers_.end());
+    ends_.insert(ends_.end(), free_centers_.begin(), free_centers_.end());
+    const auto shares = static_cast<int>(walkers_.size());
+    const size_t per = (ends_.size() + walkers_.size() - 1) / walkers_.size();
+    ParallelFor(shares, shares, [&](int k) {
+      Walker& w = walkers_[static_cast<size_t>(k)];
+      w.visited.clear();
+      const size_t begin = std::min(ends_.size(), static_cast<size_t>(k) * per);
+      const size_t end = std::min(ends_.size(), begin + per);
+      TraverseAll(origin_W, std::span<const Vec3>(ends_.data() + begin, end - begin),
+                  [&](std::int64_t i) {
+                    auto& st = w.stamp[static_cast<size_t>(i)];
+                    if (st == free_mark) return;
+                    st = free_mark;
+                    w.visited.push_back(i);
+                  });
+    });
+    for (const Walker& w : walkers_) {
+      for (std::int64_t i : w.visited) visit(i);
+    }
+  }
   for (std::int64_t i : free_) Apply(i, miss_log_, update);
   for (std::int64_t i : occupied_) Apply(i, hit_log_, update);
   if (update != nullptr) {

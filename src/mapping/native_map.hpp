@@ -9,13 +9,15 @@ namespace eaae {
 
 class NativeMap final : public OccupancyMap {
  public:
-  NativeMap(const GridGeometry& geometry, const SensorModel& model);
+  NativeMap(const GridGeometry& geometry, const SensorModel& model, int threads = 1);
   std::string backend_name() const override { return "native"; }
   float LogOdds(std::int64_t index) const override { return log_odds_[static_cast<size_t>(index)]; }
-  void Integrate(const Vec3& origin_W, std::span<const Vec3> hits_W, std::span<const Vec3> free_ends_W,
-                 ScanUpdate* update) override;
+  void Integrate(const Vec3& origin_W, std::span<const Vec3> hits_W,
+                 std::span<const Vec3> free_ends_W, ScanUpdate* update) override;
   void ForEachKnown(const std::function<void(std::int64_t, float)>& f) const override;
-  void SetLogOdds(std::int64_t index, float log_odds) override { log_odds_[static_cast<size_t>(index)] = log_odds; }
+  void SetLogOdds(std::int64_t index, float log_odds) override {
+    log_odds_[static_cast<size_t>(index)] = log_odds;
+  }
 
  private:
   void Apply(std::int64_t index, float delta, ScanUpdate* update);
@@ -27,6 +29,13 @@ class NativeMap final : public OccupancyMap {
   std::vector<std::uint8_t> stamp_;
   std::uint8_t frame_{0};
   std::vector<std::int64_t> occupied_, free_;  // scratch, reused
+  // Per extra traversal thread: its own stamps (same cycle as stamp_) and first-visit list.
+  struct Walker {
+    std::vector<std::uint8_t> stamp;
+    std::vector<std::int64_t> visited;
+  };
+  std::vector<Walker> walkers_;
+  std::vector<Vec3> ends_;  // scratch: hit centres then free ends
 };
 
 }  // namespace eaae

@@ -22,6 +22,7 @@ void MapParams::Validate() const {
   Require(std::isfinite(resolution_m) && resolution_m >= 0.01 && resolution_m <= 10.0,
           "map.resolution_m", resolution_m, "in [0.01, 10]");
   Require(std::isfinite(max_voxels) && max_voxels >= 1.0, "map.max_voxels", max_voxels, ">= 1");
+  Require(threads >= 1 && threads <= 64, "map.threads", threads, "in [1, 64]");
   sensor_model.Validate();
 }
 
@@ -142,7 +143,7 @@ std::unique_ptr<OccupancyMap> MakeOccupancyMap(const MapParams& params, const Aa
   params.Validate();
   const GridGeometry g(bounds, params.resolution_m, params.max_voxels);
   if (params.backend == MapBackend::kOctomap) return std::make_unique<OctomapMap>(g, params.sensor_model);
-  return std::make_unique<NativeMap>(g, params.sensor_model);
+  return std::make_unique<NativeMap>(g, params.sensor_model, params.threads);
 }
 
 }  // namespace eaae

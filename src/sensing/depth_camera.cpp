@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "eaae/core/error.hpp"
+#include "eaae/core/parallel.hpp"
 
 namespace eaae {
 
@@ -12,20 +13,24 @@ void CameraParams::Validate() const {
   Require(height >= 2 && height <= 4096, "sensor.height", height, "in [2, 4096]");
   Require(std::isfinite(hfov_rad) && hfov_rad > 0.05 && hfov_rad < 3.0, "sensor.hfov_rad", hfov_rad,
           "in (0.05, 3)");
-  Require(std::isfinite(range_min_m) && range_min_m >= 0.0, "sensor.range_min_m", range_min_m, ">= 0");
+  Require(std::isfinite(range_min_m) && range_min_m >= 0.0, "sensor.range_min_m", range_min_m,
+          ">= 0");
   Require(std::isfinite(range_max_m) && range_max_m > range_min_m && range_max_m <= 100.0,
           "sensor.range_max_m", range_max_m, "in (range_min_m, 100]");
   Require(std::isfinite(rate_hz) && rate_hz > 0.0 && rate_hz <= 1000.0, "sensor.rate_hz", rate_hz,
           "in (0, 1000]");
   Require(std::isfinite(depth_noise_k) && depth_noise_k >= 0.0 && depth_noise_k <= 1.0,
           "sensor.depth_noise_k", depth_noise_k, "in [0, 1]");
-  Require(std::isfinite(dropout_probability) && dropout_probability >= 0.0 && dropout_probability < 1.0,
-          "sensor.dropout_probability", dropout_probability, "in [0, 1)");
+  Require(
+      std::isfinite(dropout_probability) && dropout_probability >= 0.0 && dropout_probability < 1.0,
+      "sensor.dropout_probability", dropout_probability, "in [0, 1)");
   Require(spurious_points_per_frame >= 0 && spurious_points_per_frame <= width * height,
           "sensor.spurious_points_per_frame", spurious_points_per_frame, "in [0, width * height]");
-  Require(offset_B.allFinite() && offset_B.norm() < 1.0, "sensor.offset_m", offset_B.norm(), "< 1 m");
+  Require(offset_B.allFinite() && offset_B.norm() < 1.0, "sensor.offset_m", offset_B.norm(),
+          "< 1 m");
   Require(std::isfinite(pitch_rad) && std::abs(pitch_rad) < 1.5, "sensor.pitch_rad", pitch_rad,
           "in (-1.5, 1.5)");
+  Require(threads >= 1 && threads <= 64, "sensor.threads", threads, "in [1, 64]");
 }
 
 double CameraParams::VfovRad() const {
@@ -54,11 +59,13 @@ void DepthCamera::CameraPose(const Vec3& p_WB, const Quat& q_WB, Vec3* p_WC, Mat
   *R_WC = (q_WB * q_BC_).toRotationMatrix();
 }
 
-std::vector<float> DepthCamera::RenderDepth(const World& world, const Vec3& p_WB, const Quat& q_WB) const {
+std::vector<float> DepthCamera::RenderDepth(const World& world, const Vec3& p_WB,
+                                            const Quat& q_WB) const {
   Vec3 o;
   Mat3 R;
   CameraPose(p_WB, q_WB, &o, &R);
-  const World::Local local = world.InFrustum(o, R, params_.hfov_rad, params_.VfovRad(), params_.range_max_m);
+  const World::Local local =
+      world.InFrustum(o, R, params_.hfov_rad, params_.VfovRad(), params_.range_max_m);
   std::vector<float> depth(rays_C_.size(), std::numeric_limits<float>::quiet_NaN());
   for (size_t i = 0; i < rays_C_.size(); ++i) {
     const auto t = local.Raycast(o, R * rays_C_[i], params_.range_max_m);
@@ -87,10 +94,23 @@ DepthFrame DepthCamera::Capture(const World& world, const Vec3& p_WB, const Quat
   for (int k = 0; k < params_.spurious_points_per_frame; ++k) {
     spurious[static_cast<size_t>(rng.UniformInt(0, static_cast<int>(rays_C_.size()) - 1))] = 1;
   }
+  // The world is cast in parallel rows; what follows draws from rng, in pixel order.
+  std::vector<double> range(rays_C_.size());
+  const int rows = params_.height;
+  ParallelFor(params_.threads > 1 ? rows : 1, params_.threads, [&](int job) {
+    const size_t begin = params_.threads > 1 ? static_cast<size_t>(job) * params_.width : 0;
+    const size_t end =
+        params_.threads > 1 ? begin + static_cast<size_t>(params_.width) : rays_C_.size();
+    for (size_t i = begin; i < end; ++i) {
+      const auto t = local.Raycast(frame.origin_W, R * rays_C_[i], params_.range_max_m);
+      range[i] = t ? *t : -1.0;
+    }
+  });
   for (size_t i = 0; i < rays_C_.size(); ++i) {
     const Vec3& ray_C = rays_C_[i];
     const Vec3 d = R * ray_C;
-    const auto t = local.Raycast(frame.origin_W, d, params_.range_max_m);
+    const std::optional<double> t =
+        range[i] >= 0.0 ? std::optional<double>(range[i]) : std::nullopt;
     if (!spurious.empty() && spurious[i] != 0) {
       const double limit = t ? std::max(*t, params_.range_min_m) : params_.range_max_m;
       frame.hits_W.push_back(frame.origin_W + d * rng.Uniform(params_.range_min_m, limit));

@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <octomap/OcTree.h>
+#include <cmath>
 
 #include "eaae/core/error.hpp"
 #include "eaae/core/random.hpp"
@@ -42,7 +42,8 @@ TEST(GridGeometry, CoversVoxelCentresInsideTheBounds) {
   EXPECT_NEAR((g.Center(Index3(0, 0, 0)) - Vec3(-10.95, -10.95, 0.05)).norm(), 0.0, 1e-12);
   const std::int64_t i = g.Linear(Index3(3, 4, 5));
   EXPECT_EQ(g.Coord(i), Index3(3, 4, 5));
-  EXPECT_THROW(GridGeometry(Aabb{Vec3(-1e4, -1e4, 0), Vec3(1e4, 1e4, 10)}, 0.1, 2e9), ParameterError);
+  EXPECT_THROW(GridGeometry(Aabb{Vec3(-1e4, -1e4, 0), Vec3(1e4, 1e4, 10)}, 0.1, 2e9),
+               ParameterError);
 }
 
 TEST(TraverseRay, SameKeysAsOctomapComputeRayKeys) {
@@ -62,7 +63,8 @@ TEST(TraverseRay, SameKeysAsOctomapComputeRayKeys) {
     for (const auto& key : ray) theirs.emplace_back(key[0] - 32768, key[1] - 32768, key[2] - 32768);
     // OctoMap works in float; allow a rare tie broken the other way.
     size_t same = 0;
-    for (size_t i = 0; i < std::min(ours.size(), theirs.size()); ++i) same += ours[i] == theirs[i] ? 1 : 0;
+    for (size_t i = 0; i < std::min(ours.size(), theirs.size()); ++i)
+      same += ours[i] == theirs[i] ? 1 : 0;
     EXPECT_GE(same + 2, std::max(ours.size(), theirs.size())) << k;
   }
 }
@@ -82,7 +84,7 @@ TEST(OccupancyMap, OneFrameFacingAWall) {
     EXPECT_EQ(map->StateAt(Vec3(3.05, 0.55, 1.25)), VoxelState::kOccupied);
     EXPECT_EQ(map->StateAt(Vec3(1.55, 0.05, 1.55)), VoxelState::kFree);
     EXPECT_EQ(map->StateAt(Vec3(2.85, 0.05, 1.55)), VoxelState::kFree);
-    EXPECT_EQ(map->StateAt(Vec3(3.25, 0.05, 1.55)), VoxelState::kUnknown);  // behind the wall
+    EXPECT_EQ(map->StateAt(Vec3(3.25, 0.05, 1.55)), VoxelState::kUnknown);   // behind the wall
     EXPECT_EQ(map->StateAt(Vec3(-1.05, 0.05, 1.55)), VoxelState::kUnknown);  // behind the camera
     const MapCounts c = map->Counts();
     EXPECT_EQ(c.total(), map->geometry().size());
@@ -97,7 +99,8 @@ TEST(OccupancyMap, ClearOccupiedFreesTheBodyAndReportsIt) {
   auto map = Map();
   const GridGeometry& g = map->geometry();
   const Vec3 body(1.05, 1.05, 1.05);
-  const std::int64_t inside = *g.IndexOf(body + Vec3(0.1, 0, 0)), outside = *g.IndexOf(body + Vec3(0.5, 0, 0));
+  const std::int64_t inside = *g.IndexOf(body + Vec3(0.1, 0, 0)),
+                     outside = *g.IndexOf(body + Vec3(0.5, 0, 0));
   map->SetLogOdds(inside, map->clamp_max_log());
   map->SetLogOdds(outside, map->clamp_max_log());
   ScanUpdate u;
@@ -114,7 +117,8 @@ TEST(OccupancyMap, ClampsAndFollowsTheSensorModel) {
   auto map = Map();
   const Vec3 o(0.05, 0.05, 1.05), hit(2.05, 0.05, 1.05);
   for (int k = 0; k < 20; ++k) map->Integrate(o, std::span<const Vec3>(&hit, 1), {}, nullptr);
-  const auto i_hit = *map->geometry().IndexOf(hit), i_free = *map->geometry().IndexOf(Vec3(1.05, 0.05, 1.05));
+  const auto i_hit = *map->geometry().IndexOf(hit),
+             i_free = *map->geometry().IndexOf(Vec3(1.05, 0.05, 1.05));
   EXPECT_NEAR(map->LogOdds(i_hit), std::log(0.971 / 0.029), 1e-5);
   EXPECT_NEAR(map->LogOdds(i_free), std::log(0.1192 / 0.8808), 1e-5);
 }
@@ -139,6 +143,35 @@ TEST(OccupancyMap, BackendsAgreeAlongAFlightThroughPillars) {
   EXPECT_GE(static_cast<double>(same) / static_cast<double>(n), 0.999);
   EXPECT_NEAR(ExploredFraction(*native), ExploredFraction(*octo), 1e-3);
   EXPECT_NEAR(EntropyBitsPerCell(*native), EntropyBitsPerCell(*octo), 1e-3);
+}
+
+TEST(OccupancyMap, ParallelRayWalksGiveTheSameUpdateInTheSameOrder) {
+  const World w(io::LoadWorldSpec("pillars"));
+  const auto frames = PillarsFlight(w);
+  MapParams one, three;
+  one.threads = 1;
+  three.threads = 3;
+  auto a = MakeOccupancyMap(one, w.bounds());
+  auto b = MakeOccupancyMap(three, w.bounds());
+  for (const DepthFrame& f : frames) {
+    ScanUpdate ua, ub;
+    a->Integrate(f.origin_W, f.hits_W, f.free_ends_W, &ua);
+    b->Integrate(f.origin_W, f.hits_W, f.free_ends_W, &ub);
+    ASSERT_EQ(ua.changed, ub.changed);  // the order frontier and ESDF updates see
+    ASSERT_EQ(ua.updated_voxels, ub.updated_voxels);
+    ASSERT_EQ(ua.newly_known, ub.newly_known);
+    ASSERT_EQ(ua.touched_min, ub.touched_min);
+    ASSERT_EQ(ua.touched_max, ub.touched_max);
+  }
+  std::int64_t known = 0;
+  for (std::int64_t i = 0; i < a->geometry().size(); ++i) {
+    const float la = a->LogOdds(i), lb = b->LogOdds(i);
+    ASSERT_TRUE((la != la && lb != lb) || la == lb) << i;
+    known += la == la ? 1 : 0;
+  }
+  EXPECT_GT(known, 50000);
+  three.threads = 0;
+  EXPECT_THROW(three.Validate(), ParameterError);
 }
 
 TEST(MapMetrics, ExploredFractionAndEntropy) {
@@ -261,7 +294,8 @@ TEST(Esdf, InterpolatesWithAGradientPointingAway) {
   for (int k = 0; k < 3; ++k) {
     Vec3 h = Vec3::Zero();
     h[k] = 1e-6;
-    EXPECT_NEAR(grad[k], (e.Interpolate(p + h, nullptr) - e.Interpolate(p - h, nullptr)) / 2e-6, 1e-4);
+    EXPECT_NEAR(grad[k], (e.Interpolate(p + h, nullptr) - e.Interpolate(p - h, nullptr)) / 2e-6,
+                1e-4);
   }
   EXPECT_GT(d, 0.4);
   EXPECT_GT(grad.x(), 0.5);
@@ -274,7 +308,8 @@ TEST(MapIo, BtRoundTripsThroughLiboctomap) {
   const auto frames = PillarsFlight(w);
   for (MapBackend b : {MapBackend::kNative, MapBackend::kOctomap}) {
     auto map = Map(b, w.bounds());
-    for (size_t k = 0; k < 10; ++k) map->Integrate(frames[k].origin_W, frames[k].hits_W, frames[k].free_ends_W, nullptr);
+    for (size_t k = 0; k < 10; ++k)
+      map->Integrate(frames[k].origin_W, frames[k].hits_W, frames[k].free_ends_W, nullptr);
     const std::string path = ::testing::TempDir() + "/map_" + map->backend_name() + ".bt";
     io::WriteBt(*map, path);
     const auto tree = io::ReadBt(path);

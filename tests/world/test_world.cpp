@@ -98,6 +98,34 @@ TEST(DepthCamera, CentrePixelsReadTheWallDistance) {
   EXPECT_NEAR(depth[0], 3.0, 1e-5);  // a corner pixel too
 }
 
+TEST(DepthCamera, FramesDoNotDependOnTheThreadCount) {
+  WorldSpec s = Room();
+  s.enclosed = true;  // every ray returns something
+  s.boxes.push_back(Box{Vec3(3.5, 0, 1.5), Vec3(1, 8, 3), 0.3});
+  s.cylinders.push_back(Cylinder{Vec3(2.0, 1.0, 1.5), 0.3, 3.0});
+  const World w(s);
+  CameraParams p;
+  p.depth_noise_k = 0.002;
+  p.spurious_points_per_frame = 25;
+  p.threads = 1;
+  const DepthCamera one{p};
+  p.threads = 3;
+  const DepthCamera three{p};
+  RandomStream a(4, "sensor"), b(4, "sensor");
+  for (double yaw : {0.0, 0.7, -1.2}) {
+    const DepthFrame f1 = one.Capture(w, Vec3(0, 0, 1), YawAttitude(yaw), a);
+    const DepthFrame f3 = three.Capture(w, Vec3(0, 0, 1), YawAttitude(yaw), b);
+    ASSERT_EQ(f1.hits_W.size(), f3.hits_W.size());
+    ASSERT_EQ(f1.free_ends_W.size(), f3.free_ends_W.size());
+    EXPECT_GT(f1.hits_W.size(), 1000u) << yaw;
+    for (size_t i = 0; i < f1.hits_W.size(); ++i) ASSERT_EQ(f1.hits_W[i], f3.hits_W[i]) << i;
+    for (size_t i = 0; i < f1.free_ends_W.size(); ++i)
+      ASSERT_EQ(f1.free_ends_W[i], f3.free_ends_W[i]) << i;
+  }
+  p.threads = 0;
+  EXPECT_THROW(DepthCamera{p}, ParameterError);
+}
+
 TEST(DepthCamera, FovEdgesAndVerticalFov) {
   const CameraParams p;
   EXPECT_NEAR(p.VfovRad(), 2.0 * std::atan(0.75 * std::tan(0.5)), 1e-12);
@@ -123,7 +151,8 @@ TEST(DepthCamera, CylinderSilhouetteWidth) {
   const double half = std::asin(0.5 / 3.0);
   const double f = 0.5 * W / std::tan(0.5);
   int expected = 0;
-  for (int u = 0; u < W; ++u) expected += std::abs(std::atan((u + 0.5 - 0.5 * W) / f)) < half ? 1 : 0;
+  for (int u = 0; u < W; ++u)
+    expected += std::abs(std::atan((u + 0.5 - 0.5 * W) / f)) < half ? 1 : 0;
   EXPECT_EQ(hit, expected);
 }
 
@@ -197,14 +226,16 @@ TEST(World, FrustumViewAgreesWithTheFullRaycast) {
   s.bounds = Aabb{Vec3(-11, -11, 0), Vec3(11, 11, 2.5)};
   s.enclosed = true;
   for (double x : {-7.5, -2.5, 2.5, 7.5})
-    for (double y : {-7.5, -2.5, 2.5, 7.5}) s.boxes.push_back(Box{Vec3(x, y, 1.25), Vec3(0.8, 0.8, 2.5), 0.3});
+    for (double y : {-7.5, -2.5, 2.5, 7.5})
+      s.boxes.push_back(Box{Vec3(x, y, 1.25), Vec3(0.8, 0.8, 2.5), 0.3});
   s.cylinders.push_back(Cylinder{Vec3(0, 5, 1.25), 0.4, 2.5});
   const World w(s);
   const DepthCamera cam{CameraParams{}};
   RandomStream rng(9, "poses");
   for (int k = 0; k < 20; ++k) {
     const Vec3 p(rng.Uniform(-10, 10), rng.Uniform(-10, 10), rng.Uniform(0.5, 2.0));
-    const Quat q = YawAttitude(rng.Uniform(-3, 3)) * Quat(Eigen::AngleAxisd(rng.Uniform(-0.3, 0.3), Vec3::UnitY()));
+    const Quat q = YawAttitude(rng.Uniform(-3, 3)) *
+                   Quat(Eigen::AngleAxisd(rng.Uniform(-0.3, 0.3), Vec3::UnitY()));
     Vec3 o;
     Mat3 R;
     cam.CameraPose(p, q, &o, &R);

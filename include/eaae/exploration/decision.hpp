@@ -7,6 +7,7 @@
 #include <span>
 #include <vector>
 
+#include "eaae/core/parallel.hpp"
 #include "eaae/dynamics/energy_estimator.hpp"
 #include "eaae/exploration/clustering.hpp"
 #include "eaae/exploration/policies.hpp"
@@ -24,7 +25,7 @@ struct DecisionParams {
   /// The estimator steps physics once per 300 Hz control period (agrees with 1 kHz to 0.2%).
   SimulationParams estimator{1.0 / 300.0, 300.0, 0.02};
   int top_k{5};
-  int min_cluster_size{10};       ///< clusters smaller than this are noise, not goals
+  int min_cluster_size{10};         ///< clusters smaller than this are noise, not goals
   int viewpoints_per_candidate{3};  ///< tried in order when planning to the best one fails
   int threads{2};
   /// Added to the collision radius for planning: half a voxel diagonal of map discretisation
@@ -39,8 +40,8 @@ struct Candidate {
   double radius_m{0.0};
   Viewpoint viewpoint;
   PlanStatus status{PlanStatus::kNoPath};
-  Trajectory trajectory;     ///< empty unless status is kOk
-  EnergyEstimate energy;     ///< valid when status is kOk
+  Trajectory trajectory;  ///< empty unless status is kOk
+  EnergyEstimate energy;  ///< valid when status is kOk
   double path_length_m{0.0};
   double max_speed_mps{0.0};
   double max_acc_mps2{0.0};
@@ -76,9 +77,9 @@ class DecisionMaker {
   /// Runs one cycle from the UAV's full state and its current reference (the planner starts
   /// from the reference's position, velocity, acceleration and yaw).
   /// `frontier_voxels`: the frontier voxels to consider (FrontierSet::voxels(), or a subset).
-  Decision Decide(const OccupancyMap& map, std::span<const std::int64_t> frontier_voxels, const Esdf& esdf,
-                  const QuadState& uav, const FlatState& reference, const SelectionPolicy& policy,
-                  RandomStream& rng) const;
+  Decision Decide(const OccupancyMap& map, std::span<const std::int64_t> frontier_voxels,
+                  const Esdf& esdf, const QuadState& uav, const FlatState& reference,
+                  const SelectionPolicy& policy, RandomStream& rng) const;
 
  private:
   DecisionParams params_;
@@ -86,8 +87,5 @@ class DecisionMaker {
   KinodynamicPlanner planner_;
   EnergyEstimator estimator_;
 };
-
-/// Runs f(i) for i in [0, n) on up to `threads` threads.
-void ParallelFor(int n, int threads, const std::function<void(int)>& f);
 
 }  // namespace eaae

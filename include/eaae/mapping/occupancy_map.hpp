@@ -31,12 +31,15 @@ struct MapParams {
   MapBackend backend{MapBackend::kNative};
   double max_voxels{2e9};
   SensorModel sensor_model;
+  /// Threads that walk a frame's rays (native backend). The update is the same for any count:
+  /// each thread keeps the voxels its rays cross in first-visit order, merged in ray order.
+  int threads{2};
   void Validate() const;
 };
 
 /// What one frame changed, for incremental consumers (frontiers, ESDF).
 struct ScanUpdate {
-  std::vector<std::int64_t> changed;  ///< voxels whose state (unknown/free/occupied) changed
+  std::vector<std::int64_t> changed;   ///< voxels whose state (unknown/free/occupied) changed
   Index3 touched_min{Index3::Zero()};  ///< grid-coordinate box of every voxel updated
   Index3 touched_max{Index3::Constant(-1)};
   std::int64_t updated_voxels{0};

@@ -17,11 +17,14 @@ struct CameraParams {
   double range_min_m{0.5};
   double range_max_m{5.0};
   double rate_hz{30.0};
-  double depth_noise_k{0.0};           ///< depth noise sigma = k * d^2 (m)
-  double dropout_probability{0.0};     ///< probability that a whole frame is lost
-  int spurious_points_per_frame{0};    ///< false returns at random pixels and depths
-  Vec3 offset_B{Vec3::Zero()};         ///< camera position in the body frame, m
-  double pitch_rad{0.0};               ///< camera pitch down from the body x axis
+  double depth_noise_k{0.0};         ///< depth noise sigma = k * d^2 (m)
+  double dropout_probability{0.0};   ///< probability that a whole frame is lost
+  int spurious_points_per_frame{0};  ///< false returns at random pixels and depths
+  Vec3 offset_B{Vec3::Zero()};       ///< camera position in the body frame, m
+  double pitch_rad{0.0};             ///< camera pitch down from the body x axis
+  /// Threads that ray-cast a frame (the noise is drawn afterwards in pixel order, so a frame
+  /// does not depend on this).
+  int threads{2};
   void Validate() const;
   /// Vertical field of view from the pixel aspect: 2 atan(tan(hfov/2) * height / width).
   double VfovRad() const;
@@ -44,11 +47,14 @@ class DepthCamera {
   /// Camera pose in W for a body at p_WB with yaw (level flight) or full attitude.
   void CameraPose(const Vec3& p_WB, const Quat& q_WB, Vec3* p_WC, Mat3* R_WC) const;
   /// Unit ray direction of pixel (u, v) in the camera frame.
-  Vec3 PixelRay_C(int u, int v) const { return rays_C_[static_cast<size_t>(v) * params_.width + u]; }
+  Vec3 PixelRay_C(int u, int v) const {
+    return rays_C_[static_cast<size_t>(v) * params_.width + u];
+  }
   /// Z-depth image (along the optical axis), NaN for no return; row-major, no noise.
   std::vector<float> RenderDepth(const World& world, const Vec3& p_WB, const Quat& q_WB) const;
   /// A frame for the map, with noise, dropout and spurious points drawn from `rng`.
-  DepthFrame Capture(const World& world, const Vec3& p_WB, const Quat& q_WB, RandomStream& rng) const;
+  DepthFrame Capture(const World& world, const Vec3& p_WB, const Quat& q_WB,
+                     RandomStream& rng) const;
 
  private:
   CameraParams params_;
