@@ -42,13 +42,6 @@ if(EAAE_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# The git commit is recorded in run outputs and benchmark contexts.
-execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE EAAE_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT EAAE_GIT_COMMIT)
-  set(EAAE_GIT_COMMIT "unknown")
-endif()
-
 # eaae_module(NAME SOURCES ... DEPS ...): one library target per module, public headers in include/.
 function(eaae_module name)
   cmake_parse_arguments(M "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
