@@ -166,6 +166,7 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
   // (occlusions, blind spots, gaps too narrow): they are left out of later decisions.
   constexpr std::uint8_t kIgnoreAfterVisits = 2;
   constexpr double kNearViewpoint_m = 1.0;
+  constexpr double kUnseenShare = 0.9;
   constexpr double kBodyZone_m = 0.5;
   constexpr double kLocalLatency_s = 0.01;  // the local planner's result is used this much later
   // The trajectory from t on is free. Where the body is (p_body), only obstacles count: unknown
@@ -192,6 +193,14 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
     if (!goal_is_scan &&
         (reached || (sim.state().p_WB - goal.viewpoint_W).norm() < kNearViewpoint_m)) {
       count_visit(goal_voxels);
+      // Flown to its end and hardly any of it seen: those voxels cannot be seen from where a
+      // viewpoint can be; left out at once (a second visit would only spend time).
+      size_t still = 0;
+      for (std::int64_t i : goal_voxels) still += frontiers.Contains(i) ? 1 : 0;
+      if (reached && !goal_voxels.empty() &&
+          static_cast<double>(still) >= kUnseenShare * goal_voxels.size()) {
+        count_visit(goal_voxels);
+      }
     }
     goal.t_end_s = t;
     goal.executed_j = sim.energy_exact_j() - energy_at_goal_start;
