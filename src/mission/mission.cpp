@@ -167,15 +167,12 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
   constexpr std::uint8_t kIgnoreAfterVisits = 2;
   constexpr double kNearViewpoint_m = 1.0;
   constexpr double kUnseenShare = 0.9;
-  constexpr double kBodyZone_m = 0.5;
   constexpr double kLocalLatency_s = 0.01;  // the local planner's result is used this much later
-  // The trajectory from t on is free. Where the body is (p_body), only obstacles count: unknown
-  // voxels beside it (a frontier next to a viewpoint) have been beside it all along.
+  // The trajectory from t on is free (IsFreeBesideBody: beside p_body only obstacles count).
   auto free_from = [&](const Trajectory& traj, double from_t, const Vec3& p_body) {
     for (double x = from_t; x <= traj.EndTime(); x += 0.05) {
       const Vec3 p = traj.Sample(x).p_W;
-      if (!((p - p_body).norm() < kBodyZone_m ? checker.IsLikelyFree(p) : checker.IsFree(p)))
-        return false;
+      if (!IsFreeBesideBody(checker, p, p_body)) return false;
     }
     return true;
   };

@@ -160,10 +160,6 @@ Peaks PeaksOf(const Trajectory& t) {
   return pk;
 }
 
-// Where the body already is, unknown voxels beside it have been beside it all along: only
-// obstacles count there.
-constexpr double kBodyZone_m = 0.5;
-
 }  // namespace
 
 void LocalPlannerParams::Validate() const {
@@ -287,7 +283,7 @@ LocalPlanResult LocalPlanner::Plan(const CollisionChecker& map, const Trajectory
     bool free = true;
     for (double t = horizon.StartTime(); t <= horizon.EndTime() + 1e-9 && free; t += P.check_dt_s) {
       const Vec3 p = horizon.Sample(std::min(t, horizon.EndTime())).p_W;
-      free = (p - s0.p_W).norm() < kBodyZone_m ? map.IsLikelyFree(p) : map.IsFree(p);
+      free = IsFreeBesideBody(map, p, s0.p_W);
     }
     if (!free) {
       result.status = LocalPlanStatus::kInCollision;

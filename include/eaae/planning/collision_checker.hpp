@@ -25,13 +25,21 @@ class CollisionChecker {
   virtual double radius_m() const = 0;
 };
 
+/// IsFree away from where the body is now (body_W); within 0.5 m of it IsLikelyFree: the
+/// unknown voxels beside the body (a frontier next to a viewpoint) have been beside it all along.
+inline bool IsFreeBesideBody(const CollisionChecker& map, const Vec3& p_W, const Vec3& body_W) {
+  constexpr double kBodyZone_m = 0.5;
+  return (p_W - body_W).norm() < kBodyZone_m ? map.IsLikelyFree(p_W) : map.IsFree(p_W);
+}
+
 /// A CollisionChecker over an occupancy map and its ESDF (both must outlive it and stay
 /// unchanged while planners run).
 class MapCollisionChecker final : public CollisionChecker {
  public:
   /// The body sphere and half the margin (radius_m + margin_m / 2) must lie in known free
   /// space; the distance to occupied voxels must be at least radius_m + margin_m.
-  MapCollisionChecker(const OccupancyMap& map, const Esdf& esdf, double radius_m, double margin_m = 0.0);
+  MapCollisionChecker(const OccupancyMap& map, const Esdf& esdf, double radius_m,
+                      double margin_m = 0.0);
   bool IsFree(const Vec3& p_W) const override;
   bool IsLikelyFree(const Vec3& p_W) const override;
   double Clearance(const Vec3& p_W) const override { return esdf_.DistanceAt(p_W); }
