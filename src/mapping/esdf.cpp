@@ -14,12 +14,16 @@ constexpr float kFar = 1e20f;
 void EsdfParams::Validate() const {
   Require(std::isfinite(max_distance_m) && max_distance_m > 0.0 && max_distance_m <= 20.0,
           "esdf.max_distance_m", max_distance_m, "in (0, 20]");
+  Require(threads >= 1 && threads <= 64, "esdf.threads", threads, "in [1, 64]");
 }
 
 Esdf::Esdf(const GridGeometry& geometry, const EsdfParams& params)
     : geometry_(geometry), params_(params) {
   params_.Validate();
-  const float init = params_.unknown_is_occupied ? 0.0f : static_cast<float>(params_.max_distance_m);
+  pool_ = std::make_shared<ThreadPool>(params_.threads);
+  scratch_.resize(static_cast<size_t>(params_.threads));
+  const float init =
+      params_.unknown_is_occupied ? 0.0f : static_cast<float>(params_.max_distance_m);
   dist_.assign(static_cast<size_t>(geometry.size()), init);
   obstacle_.assign(static_cast<size_t>(geometry.size()), params_.unknown_is_occupied ? 1 : 0);
 }
@@ -53,6 +57,59 @@ void Esdf::Recompute(const OccupancyMap& map) {
   ComputeBox(map, Index3::Zero(), geometry_.dims() - Index3::Ones());
 }
 
+namespace {
+
+// Felzenszwalb-Huttenlocher lower envelope of parabolas over one line of squared distances,
+// in place: len values `stride` apart.
+void Transform1D(int len, float* data, std::ptrdiff_t stride, EsdfScratch& s) {
+  float* f = s.f.data();
+  float* d = s.d.data();
+  float* zs = s.z.data();
+  int* v = s.v.data();
+  bool any = false;
+  for (int q = 0; q < len; ++q) {
+    f[q] = data[q * stride];
+    any = any || f[q] < kFar;
+  }
+  if (!any) return;  // no obstacle on the line: it stays far
+  int k = 0;
+  v[0] = 0;
+  zs[0] = -kFar;
+  zs[1] = kFar;
+  for (int q = 1; q < len; ++q) {
+    if (f[q] >= kFar) continue;
+    while (true) {
+      const int p = v[k];
+      if (f[p] >= kFar) {  // the envelope so far holds only 'no obstacle'
+        v[k] = q;
+        zs[k] = -kFar;
+        zs[k + 1] = kFar;
+        break;
+      }
+      const float sq = ((f[q] + static_cast<float>(q) * q) - (f[p] + static_cast<float>(p) * p)) /
+                       (2.0f * static_cast<float>(q - p));
+      if (sq <= zs[k] && k > 0) {
+        --k;
+        continue;
+      }
+      ++k;
+      v[k] = q;
+      zs[k] = sq;
+      zs[k + 1] = kFar;
+      break;
+    }
+  }
+  k = 0;
+  for (int q = 0; q < len; ++q) {
+    while (zs[k + 1] < static_cast<float>(q)) ++k;
+    const int p = v[k];
+    d[q] = f[p] >= kFar ? kFar : static_cast<float>((q - p) * (q - p)) + f[p];
+  }
+  for (int q = 0; q < len; ++q) data[q * stride] = d[q];
+}
+
+}  // namespace
+
 std::int64_t Esdf::ComputeBox(const OccupancyMap& map, const Index3& lo, const Index3& hi) {
   // Exact inside [lo, hi] up to max_distance: obstacles within max_distance of the box lie in
   // the box grown by the same margin, so the transform runs over that larger box.
@@ -62,83 +119,64 @@ std::int64_t Esdf::ComputeBox(const OccupancyMap& map, const Index3& lo, const I
   const Index3 n = ghi - glo + Index3::Ones();
   const size_t total = static_cast<size_t>(n.x()) * n.y() * n.z();
   work_.resize(total);
-  auto at = [&](int x, int y, int z) -> float& {
-    return work_[(static_cast<size_t>(z) * n.y() + y) * n.x() + x];
-  };
-  for (int z = 0; z < n.z(); ++z) {
-    for (int y = 0; y < n.y(); ++y) {
-      for (int x = 0; x < n.x(); ++x) {
-        const std::int64_t i = geometry_.Linear(glo + Index3(x, y, z));
-        const bool obstacle = IsObstacle(map.State(i));
-        obstacle_[static_cast<size_t>(i)] = obstacle ? 1 : 0;
-        at(x, y, z) = obstacle ? 0.0f : kFar;
-      }
-    }
-  }
-  // One-dimensional squared distance transform along each axis in turn.
+  const std::ptrdiff_t sy = n.x(), sz = static_cast<std::ptrdiff_t>(n.x()) * n.y();
+  float* work = work_.data();
   const int longest = n.maxCoeff();
-  f_.resize(longest);
-  d_.resize(longest);
-  z_.resize(longest + 1);
-  v_.resize(longest);
-  auto transform = [&](int len, auto&& get) {
-    for (int q = 0; q < len; ++q) f_[q] = get(q);
-    int k = 0;
-    v_[0] = 0;
-    z_[0] = -kFar;
-    z_[1] = kFar;
-    for (int q = 1; q < len; ++q) {
-      if (f_[q] >= kFar) continue;
-      while (true) {
-        const int p = v_[k];
-        if (f_[p] >= kFar) {  // the envelope so far holds only 'no obstacle'
-          v_[k] = q;
-          z_[k] = -kFar;
-          z_[k + 1] = kFar;
-          break;
+  for (EsdfScratch& sc : scratch_) {
+    sc.f.resize(static_cast<size_t>(longest));
+    sc.d.resize(static_cast<size_t>(longest));
+    sc.z.resize(static_cast<size_t>(longest) + 1);
+    sc.v.resize(static_cast<size_t>(longest));
+  }
+  // Each pass splits one axis into contiguous shares, one per thread and its scratch.
+  auto split = [&](int len, auto&& body) {
+    const int shares = std::min(pool_->threads(), len);
+    pool_->ParallelFor(shares, [&](int k) {
+      body(scratch_[static_cast<size_t>(k)], len * k / shares, len * (k + 1) / shares);
+    });
+  };
+  split(n.z(), [&](EsdfScratch&, int z0, int z1) {
+    for (int z = z0; z < z1; ++z) {
+      for (int y = 0; y < n.y(); ++y) {
+        const std::int64_t row = geometry_.Linear(glo + Index3(0, y, z));
+        float* out = work + z * sz + y * sy;
+        for (int x = 0; x < n.x(); ++x) {
+          const bool obstacle = IsObstacle(map.State(row + x));
+          obstacle_[static_cast<size_t>(row + x)] = obstacle ? 1 : 0;
+          out[x] = obstacle ? 0.0f : kFar;
         }
-        const float s = ((f_[q] + static_cast<float>(q) * q) - (f_[p] + static_cast<float>(p) * p)) /
-                        (2.0f * static_cast<float>(q - p));
-        if (s <= z_[k] && k > 0) {
-          --k;
-          continue;
-        }
-        ++k;
-        v_[k] = q;
-        z_[k] = s;
-        z_[k + 1] = kFar;
-        break;
       }
     }
-    k = 0;
-    for (int q = 0; q < len; ++q) {
-      while (z_[k + 1] < static_cast<float>(q)) ++k;
-      const int p = v_[k];
-      d_[q] = f_[p] >= kFar ? kFar : static_cast<float>((q - p) * (q - p)) + f_[p];
+  });
+  // One-dimensional squared distance transform along each axis in turn.
+  split(n.z(), [&](EsdfScratch& sc, int z0, int z1) {
+    for (int z = z0; z < z1; ++z) {
+      for (int y = 0; y < n.y(); ++y) Transform1D(n.x(), work + z * sz + y * sy, 1, sc);
+      for (int x = 0; x < n.x(); ++x) Transform1D(n.y(), work + z * sz + x, sy, sc);
     }
-    for (int q = 0; q < len; ++q) get(q) = d_[q];
-  };
-  for (int z = 0; z < n.z(); ++z) {
-    for (int y = 0; y < n.y(); ++y) transform(n.x(), [&](int q) -> float& { return at(q, y, z); });
-  }
-  for (int z = 0; z < n.z(); ++z) {
-    for (int x = 0; x < n.x(); ++x) transform(n.y(), [&](int q) -> float& { return at(x, q, z); });
-  }
-  for (int y = 0; y < n.y(); ++y) {
-    for (int x = 0; x < n.x(); ++x) transform(n.z(), [&](int q) -> float& { return at(x, y, q); });
-  }
+  });
+  split(n.y(), [&](EsdfScratch& sc, int y0, int y1) {
+    for (int y = y0; y < y1; ++y) {
+      for (int x = 0; x < n.x(); ++x) Transform1D(n.z(), work + y * sy + x, sz, sc);
+    }
+  });
   const float res = static_cast<float>(geometry_.resolution_m());
   const float cap = static_cast<float>(params_.max_distance_m);
-  for (int z = lo.z(); z <= hi.z(); ++z) {
-    for (int y = lo.y(); y <= hi.y(); ++y) {
-      for (int x = lo.x(); x <= hi.x(); ++x) {
-        const float sq = at(x - glo.x(), y - glo.y(), z - glo.z());
-        const float d = sq >= kFar ? cap : std::min(cap, std::sqrt(sq) * res);
-        dist_[static_cast<size_t>(geometry_.Linear(Index3(x, y, z)))] = d;
+  const int inner_z = hi.z() - lo.z() + 1;
+  split(inner_z, [&](EsdfScratch&, int k0, int k1) {
+    for (int z = lo.z() + k0; z < lo.z() + k1; ++z) {
+      for (int y = lo.y(); y <= hi.y(); ++y) {
+        const float* in = work + (z - glo.z()) * sz + (y - glo.y()) * sy - glo.x();
+        float* out = dist_.data() + geometry_.Linear(Index3(0, y, z));
+        for (int x = lo.x(); x <= hi.x(); ++x) {
+          const float sq = in[x];
+          out[x] = sq >= kFar ? cap : std::min(cap, std::sqrt(sq) * res);
+        }
       }
     }
-  }
-  return static_cast<std::int64_t>(hi.x() - lo.x() + 1) * (hi.y() - lo.y() + 1) * (hi.z() - lo.z() + 1);
+  });
+  return static_cast<std::int64_t>(hi.x() - lo.x() + 1) * (hi.y() - lo.y() + 1) *
+         (hi.z() - lo.z() + 1);
 }
 
 double Esdf::DistanceAt(const Vec3& p_W) const {
@@ -156,7 +194,9 @@ double Esdf::Interpolate(const Vec3& p_W, Vec3* gradient_W) const {
   for (int dz = 0; dz < 2; ++dz) {
     for (int dy = 0; dy < 2; ++dy) {
       for (int dx = 0; dx < 2; ++dx) {
-        const Index3 c = (c0 + Index3(dx, dy, dz)).cwiseMax(Index3::Zero()).cwiseMin(geometry_.dims() - Index3::Ones());
+        const Index3 c = (c0 + Index3(dx, dy, dz))
+                             .cwiseMax(Index3::Zero())
+                             .cwiseMin(geometry_.dims() - Index3::Ones());
         v[dz][dy][dx] = dist_[static_cast<size_t>(geometry_.Linear(c))];
       }
     }

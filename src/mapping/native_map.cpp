@@ -11,7 +11,9 @@ NativeMap::NativeMap(const GridGeometry& geometry, const SensorModel& model, int
     : OccupancyMap(geometry, model),
       log_odds_(static_cast<size_t>(geometry.size()), std::numeric_limits<float>::quiet_NaN()),
       stamp_(static_cast<size_t>(geometry.size()), 0),
-      walkers_(static_cast<size_t>(threads > 1 ? threads : 0)) {
+      walkers_(static_cast<size_t>(threads > 1 ? threads : 0)),
+      pool_(std::make_unique<ThreadPool>(threads)) {
+  dense_log_odds_ = log_odds_.data();
   for (Walker& w : walkers_) w.stamp.assign(stamp_.size(), 0);
 }
 
@@ -157,7 +159,7 @@ void NativeMap::Integrate(const Vec3& origin_W, std::span<const Vec3> hits_W,
     ends_.insert(ends_.end(), free_centers_.begin(), free_centers_.end());
     const auto shares = static_cast<int>(walkers_.size());
     const size_t per = (ends_.size() + walkers_.size() - 1) / walkers_.size();
-    ParallelFor(shares, shares, [&](int k) {
+    pool_->ParallelFor(shares, [&](int k) {
       Walker& w = walkers_[static_cast<size_t>(k)];
       w.visited.clear();
       const size_t begin = std::min(ends_.size(), static_cast<size_t>(k) * per);

@@ -1,7 +1,10 @@
 #pragma once
 // Dense native backend: one float of log-odds per voxel inside the bounds (NaN unknown) and a
 // per-voxel frame stamp so that each voxel is updated once per frame.
+#include <memory>
 #include <vector>
+
+#include "eaae/core/parallel.hpp"
 
 #include "eaae/mapping/occupancy_map.hpp"
 
@@ -36,6 +39,7 @@ class NativeMap final : public OccupancyMap {
   };
   std::vector<Walker> walkers_;
   std::vector<Vec3> ends_;  // scratch: hit centres then free ends
+  std::unique_ptr<ThreadPool> pool_;
 };
 
 }  // namespace eaae

@@ -79,6 +79,7 @@ void MissionConfig::Finalize() {
   local.max_acc_mps2 = decision.planner.max_acc_mps2;
   local.safe_distance_m =
       std::max(local.safe_distance_m, quad.collision_radius_m + decision.clearance_margin_m);
+  esdf.threads = map.threads;
   quad.Validate();
   sim.Validate();
   sensor.Validate();

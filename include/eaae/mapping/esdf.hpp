@@ -2,8 +2,10 @@
 // Euclidean distance field: distance from each voxel centre to the nearest occupied voxel centre
 // (optionally counting unknown as occupied), capped at max_distance_m. Updated per frame in the
 // region the frame touched, by exact separable distance transforms (Felzenszwalb & Huttenlocher).
+#include <memory>
 #include <vector>
 
+#include "eaae/core/parallel.hpp"
 #include "eaae/mapping/occupancy_map.hpp"
 
 namespace eaae {
@@ -11,7 +13,16 @@ namespace eaae {
 struct EsdfParams {
   double max_distance_m{1.0};
   bool unknown_is_occupied{false};
+  /// Threads of the distance transforms (the field does not depend on it); a mission takes
+  /// map.threads.
+  int threads{2};
   void Validate() const;
+};
+
+/// One thread's buffers for the one-dimensional transforms.
+struct EsdfScratch {
+  std::vector<float> f, d, z;
+  std::vector<int> v;
 };
 
 class Esdf {
@@ -48,8 +59,8 @@ class Esdf {
   Index3 dirty_lo_{Index3::Constant(1 << 30)}, dirty_hi_{Index3::Constant(-1)};
   // Scratch buffers reused between updates.
   std::vector<float> work_;
-  std::vector<float> f_, d_, z_;
-  std::vector<int> v_;
+  std::vector<EsdfScratch> scratch_;  // one per thread
+  std::shared_ptr<ThreadPool> pool_;  // copies of a field share it: one transform at a time
 };
 
 }  // namespace eaae

@@ -69,7 +69,7 @@ class OccupancyMap {
   /// Log-odds of a voxel, NaN when unknown.
   virtual float LogOdds(std::int64_t index) const = 0;
   VoxelState State(std::int64_t index) const {
-    const float l = LogOdds(index);
+    const float l = dense_log_odds_ != nullptr ? dense_log_odds_[index] : LogOdds(index);
     if (l != l) return VoxelState::kUnknown;
     return l >= occupied_log_ ? VoxelState::kOccupied : VoxelState::kFree;
   }
@@ -109,6 +109,9 @@ class OccupancyMap {
 
   float hit_log_, miss_log_, clamp_min_log_, clamp_max_log_, occupied_log_;
   std::vector<Vec3> hit_centers_, free_centers_;
+  /// A backend that stores one log-odds per voxel in a dense array points here to it, so that
+  /// State, the hottest query of frontiers, the ESDF and collision checks, skips the virtual call.
+  const float* dense_log_odds_{nullptr};
 
  private:
   std::unique_ptr<class KeySet64> end_keys_;

@@ -2,8 +2,10 @@
 // Pinhole depth camera ray-cast against the ground-truth world, with the faults a real one has.
 // Camera frame C: x along the optical axis, y left, z up (the body convention), mounted on the
 // body at offset_B with a pitch (positive pitches the optical axis down).
+#include <memory>
 #include <vector>
 
+#include "eaae/core/parallel.hpp"
 #include "eaae/core/random.hpp"
 #include "eaae/core/types.hpp"
 #include "eaae/world/world.hpp"
@@ -59,6 +61,8 @@ class DepthCamera {
  private:
   CameraParams params_;
   std::vector<Vec3> rays_C_;
+  // Shared by copies of a camera: the pool takes one frame's rows at a time.
+  std::shared_ptr<ThreadPool> pool_;
   Quat q_BC_;
 };
 
