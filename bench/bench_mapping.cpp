@@ -36,10 +36,11 @@ const Flight& PillarsFlight() {
   return flight;
 }
 
-void IntegrateFrames(benchmark::State& state, MapBackend backend) {
+void IntegrateFrames(benchmark::State& state, MapBackend backend, int threads = 1) {
   const Flight& f = PillarsFlight();
   MapParams params;
   params.backend = backend;
+  params.threads = threads;
   auto map = MakeOccupancyMap(params, f.world->bounds());
   size_t k = 0;
   ScanUpdate update;
@@ -52,9 +53,12 @@ void IntegrateFrames(benchmark::State& state, MapBackend backend) {
   state.counters["rays"] = benchmark::Counter(static_cast<double>(f.frames[0].hits_W.size() + f.frames[0].free_ends_W.size()));
 }
 
-void BM_IntegrateFrame_Native(benchmark::State& state) { IntegrateFrames(state, MapBackend::kNative); }
+// Argument: threads walking the rays.
+void BM_IntegrateFrame_Native(benchmark::State& state) {
+  IntegrateFrames(state, MapBackend::kNative, static_cast<int>(state.range(0)));
+}
 void BM_IntegrateFrame_Octomap(benchmark::State& state) { IntegrateFrames(state, MapBackend::kOctomap); }
-BENCHMARK(BM_IntegrateFrame_Native)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_IntegrateFrame_Native)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_IntegrateFrame_Octomap)->Unit(benchmark::kMillisecond);
 
 // Frontier and ESDF updates after each frame, on the native map.

@@ -131,7 +131,8 @@ std::string SummaryJson(const std::string& world_name, const MissionConfig& c, c
                     {"energy_estimation", r.timing_ms.energy_estimation},
                     {"local_planning", r.timing_ms.local_planning},
                     {"mapping", r.timing_ms.mapping},
-                    {"decision_total", r.timing_ms.decision_total}};
+                    {"decision_total", r.timing_ms.decision_total},
+                    {"esdf", r.timing_ms.esdf}};
   j["energy_prediction"] = {{"predicted_j", r.predicted_j},
                             {"executed_j", r.executed_j},
                             {"mean_abs_rel_error", r.mean_abs_rel_error},

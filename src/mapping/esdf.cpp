@@ -60,8 +60,10 @@ void Esdf::Recompute(const OccupancyMap& map) {
 namespace {
 
 // Felzenszwalb-Huttenlocher lower envelope of parabolas over one line of squared distances,
-// in place: len values `stride` apart.
-void Transform1D(int len, float* data, std::ptrdiff_t stride, EsdfScratch& s) {
+// in place: len values `stride` apart. Values above `drop` become far: a squared distance only
+// grows in later passes, and one past the cap is written as the cap whatever it grows to; so the
+// field is unchanged, and lines far from every obstacle are skipped by the next pass.
+void Transform1D(int len, float* data, std::ptrdiff_t stride, float drop, EsdfScratch& s) {
   float* f = s.f.data();
   float* d = s.d.data();
   float* zs = s.z.data();
@@ -103,7 +105,8 @@ void Transform1D(int len, float* data, std::ptrdiff_t stride, EsdfScratch& s) {
   for (int q = 0; q < len; ++q) {
     while (zs[k + 1] < static_cast<float>(q)) ++k;
     const int p = v[k];
-    d[q] = f[p] >= kFar ? kFar : static_cast<float>((q - p) * (q - p)) + f[p];
+    const float sq = f[p] >= kFar ? kFar : static_cast<float>((q - p) * (q - p)) + f[p];
+    d[q] = sq > drop ? kFar : sq;
   }
   for (int q = 0; q < len; ++q) data[q * stride] = d[q];
 }
@@ -148,20 +151,23 @@ std::int64_t Esdf::ComputeBox(const OccupancyMap& map, const Index3& lo, const I
       }
     }
   });
+  const float res = static_cast<float>(geometry_.resolution_m());
+  const float cap = static_cast<float>(params_.max_distance_m);
+  // Squared voxel distances whose written value is surely the cap: sqrt(sq) * res >= cap in
+  // float, with room to spare against rounding.
+  const float drop = (cap / res) * (cap / res) * 1.001f + 1.0f;
   // One-dimensional squared distance transform along each axis in turn.
   split(n.z(), [&](EsdfScratch& sc, int z0, int z1) {
     for (int z = z0; z < z1; ++z) {
-      for (int y = 0; y < n.y(); ++y) Transform1D(n.x(), work + z * sz + y * sy, 1, sc);
-      for (int x = 0; x < n.x(); ++x) Transform1D(n.y(), work + z * sz + x, sy, sc);
+      for (int y = 0; y < n.y(); ++y) Transform1D(n.x(), work + z * sz + y * sy, 1, drop, sc);
+      for (int x = 0; x < n.x(); ++x) Transform1D(n.y(), work + z * sz + x, sy, drop, sc);
     }
   });
   split(n.y(), [&](EsdfScratch& sc, int y0, int y1) {
     for (int y = y0; y < y1; ++y) {
-      for (int x = 0; x < n.x(); ++x) Transform1D(n.z(), work + y * sy + x, sz, sc);
+      for (int x = 0; x < n.x(); ++x) Transform1D(n.z(), work + y * sy + x, sz, drop, sc);
     }
   });
-  const float res = static_cast<float>(geometry_.resolution_m());
-  const float cap = static_cast<float>(params_.max_distance_m);
   const int inner_z = hi.z() - lo.z() + 1;
   split(inner_z, [&](EsdfScratch&, int k0, int k1) {
     for (int z = lo.z() + k0; z < lo.z() + k1; ++z) {

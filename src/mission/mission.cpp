@@ -125,7 +125,14 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
   Trajectory reference = Hold(s0.p_WB, world_.start_yaw_rad(), 0.0);
 
   std::int64_t known = 0;
-  Mean mapping_ms, frontier_ms, cluster_ms, traj_ms, energy_ms, local_ms, decision_ms;
+  Mean mapping_ms, frontier_ms, cluster_ms, traj_ms, energy_ms, local_ms, decision_ms, esdf_ms;
+  // The distance field is recomputed lazily, when read after frames changed it.
+  auto flush_esdf = [&] {
+    if (!esdf.dirty()) return;
+    const Stopwatch ew;
+    esdf.Flush(map);
+    esdf_ms.Add(ew.ElapsedMs());
+  };
   auto integrate = [&](const ScanUpdate& u) {
     frontiers.Update(map, u.changed);
     esdf.Update(map, u);
@@ -314,7 +321,7 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
         // Newly seen obstacles on the rest of the trajectory: the local planner bends the
         // horizon around them; when it cannot, the global planner re-plans to the same goal.
         next_check = t + M.safety_check_period_s;
-        esdf.Flush(map);
+        flush_esdf();
         if (!free_from(reference, t, s.p_WB)) {
           const Stopwatch lw;
           FlatState from = reference.Sample(t + latency_estimate);
@@ -375,7 +382,7 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
       FlatState from = reference.Sample(t + latency_estimate);
       from.t_s = t + latency_estimate;
       const Stopwatch dw;
-      esdf.Flush(map);
+      flush_esdf();
       candidates_voxels.clear();
       for (std::int64_t i : frontiers.voxels()) {
         if (visits[static_cast<size_t>(i)] < kIgnoreAfterVisits) candidates_voxels.push_back(i);
@@ -463,7 +470,7 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
   out.entropy_bits_per_cell = EntropyBitsPerCell(map);
   out.timing_ms =
       MissionTimings{frontier_ms.Get(), cluster_ms.Get(), traj_ms.Get(),    energy_ms.Get(),
-                     local_ms.Get(),    mapping_ms.Get(), decision_ms.Get()};
+                     local_ms.Get(),    mapping_ms.Get(), decision_ms.Get(), esdf_ms.Get()};
   Mean err;
   const EnergyEstimator estimator(C.quad, C.decision.estimator);
   for (GoalRecord& r : out.goals) {

@@ -77,6 +77,7 @@ struct GoalRecord {
 struct MissionTimings {  ///< mean per call, ms
   double frontiers{0.0}, clustering{0.0}, trajectory_generation{0.0}, energy_estimation{0.0};
   double local_planning{0.0}, mapping{0.0}, decision_total{0.0};
+  double esdf{0.0};  ///< per recomputation of the distance field (before a read of it)
 };
 
 struct MissionResult {
