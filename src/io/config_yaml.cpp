@@ -67,7 +67,7 @@ void ReadPlanner(const YamlMap& m, PlannerParams* p) {
   m.AllowOnly({"max_speed_mps", "max_acc_mps2", "max_yaw_rate_radps", "primitive_duration_s",
                "time_weight", "risk_weight", "heuristic_weight", "safe_distance_m",
                "closed_set_resolution_m", "goal_tolerance_m", "max_expansions", "timeout_ms",
-               "check_dt_s", "max_refinements"});
+               "check_dt_s", "max_refinements", "lattice_step_m"});
   p->max_speed_mps = m.Double("max_speed_mps", p->max_speed_mps);
   p->max_acc_mps2 = m.Double("max_acc_mps2", p->max_acc_mps2);
   p->max_yaw_rate_radps = m.Double("max_yaw_rate_radps", p->max_yaw_rate_radps);
@@ -82,6 +82,7 @@ void ReadPlanner(const YamlMap& m, PlannerParams* p) {
   p->timeout_ms = m.Double("timeout_ms", p->timeout_ms);
   p->check_dt_s = m.Double("check_dt_s", p->check_dt_s);
   p->max_refinements = m.Int("max_refinements", p->max_refinements);
+  p->lattice_step_m = m.Double("lattice_step_m", p->lattice_step_m);
   ValidateAt(m, "planner", [&] { p->Validate(); });
 }
 
@@ -199,7 +200,8 @@ std::string ConfigToYaml(const MissionConfig& c) {
     << "goal_tolerance_m" << YAML::Value << p.goal_tolerance_m << YAML::Key << "max_expansions"
     << YAML::Value << p.max_expansions << YAML::Key << "timeout_ms" << YAML::Value << p.timeout_ms
     << YAML::Key << "check_dt_s" << YAML::Value << p.check_dt_s << YAML::Key << "max_refinements"
-    << YAML::Value << p.max_refinements << YAML::EndMap;
+    << YAML::Value << p.max_refinements << YAML::Key << "lattice_step_m" << YAML::Value
+    << p.lattice_step_m << YAML::EndMap;
   const MissionParams& m = c.mission;
   e << YAML::Key << "mission" << YAML::Value << YAML::BeginMap << YAML::Key << "max_time_s"
     << YAML::Value << m.max_time_s << YAML::Key << "stuck_time_s" << YAML::Value << m.stuck_time_s

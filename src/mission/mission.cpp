@@ -417,7 +417,13 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
         // A start inside inflated obstacles (a false return beside the UAV) says nothing about
         // the clusters: the yaw scan below re-observes the surroundings and clears it.
         for (const Candidate& c : d.candidates) {
-          if (c.status != PlanStatus::kStartInCollision) count_visit(c.voxels);
+          // Only what says something about the goal counts against its cluster: no way there
+          // through known free space, or no free viewpoint. A start inside inflated obstacles
+          // (a false return beside the UAV), a trajectory that could not be made feasible from
+          // the UAV's motion at that moment, or a search cut short say nothing about it.
+          if (c.status == PlanStatus::kNoPath || c.status == PlanStatus::kGoalInCollision) {
+            count_visit(c.voxels);
+          }
         }
         // Nothing reachable now: look around in place (it often reveals a way), then retry.
         if (!look_around && ++failed_decisions > M.max_failed_decisions) {
@@ -469,7 +475,7 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
   out.explored_fraction = ExploredFraction(map);
   out.entropy_bits_per_cell = EntropyBitsPerCell(map);
   out.timing_ms =
-      MissionTimings{frontier_ms.Get(), cluster_ms.Get(), traj_ms.Get(),    energy_ms.Get(),
+      MissionTimings{frontier_ms.Get(), cluster_ms.Get(), traj_ms.Get(),     energy_ms.Get(),
                      local_ms.Get(),    mapping_ms.Get(), decision_ms.Get(), esdf_ms.Get()};
   Mean err;
   const EnergyEstimator estimator(C.quad, C.decision.estimator);

@@ -18,9 +18,14 @@ namespace {
 class EscapeChecker final : public CollisionChecker {
  public:
   EscapeChecker(const CollisionChecker& base, const Vec3& start_W, double escape_m)
-      : base_(base), start_W_(start_W), escape_m_(escape_m), start_clearance_(base.Clearance(start_W)) {}
+      : base_(base),
+        start_W_(start_W),
+        escape_m_(escape_m),
+        start_clearance_(base.Clearance(start_W)) {}
   bool IsFree(const Vec3& p_W) const override { return base_.IsFree(p_W) || Escapes(p_W); }
-  bool IsLikelyFree(const Vec3& p_W) const override { return base_.IsLikelyFree(p_W) || Escapes(p_W); }
+  bool IsLikelyFree(const Vec3& p_W) const override {
+    return base_.IsLikelyFree(p_W) || Escapes(p_W);
+  }
   double Clearance(const Vec3& p_W) const override { return base_.Clearance(p_W); }
   double ClearanceAndGradient(const Vec3& p_W, Vec3* gradient_W) const override {
     return base_.ClearanceAndGradient(p_W, gradient_W);
@@ -34,7 +39,8 @@ class EscapeChecker final : public CollisionChecker {
     if ((p_W - start_W_).norm() > escape_m_) return false;
     const Aabb& b = base_.bounds();
     const double r = base_.radius_m();
-    if ((p_W.array() - r < b.min_W.array()).any() || (p_W.array() + r > b.max_W.array()).any()) return false;
+    if ((p_W.array() - r < b.min_W.array()).any() || (p_W.array() + r > b.max_W.array()).any())
+      return false;
     const double c = base_.Clearance(p_W);
     return c >= base_.radius_m() && c >= start_clearance_ - 1e-3;
   }
@@ -54,7 +60,8 @@ std::uint64_t CellKey(const Vec3& p, double res) {
   const Eigen::Vector3i k = (p / res).array().floor().cast<int>();
   constexpr std::int64_t kOff = 1 << 20;
   return (static_cast<std::uint64_t>(k.x() + kOff) << 42) |
-         (static_cast<std::uint64_t>(k.y() + kOff) << 21) | static_cast<std::uint64_t>(k.z() + kOff);
+         (static_cast<std::uint64_t>(k.y() + kOff) << 21) |
+         static_cast<std::uint64_t>(k.z() + kOff);
 }
 
 // Straight segment likely free at 0.1 m steps (the trajectory through it is checked exactly).
@@ -65,6 +72,80 @@ bool SegmentFree(const CollisionChecker& map, const Vec3& a, const Vec3& b) {
     if (!map.IsLikelyFree(a + (b - a) * (static_cast<double>(i) / n))) return false;
   }
   return true;
+}
+
+// A* over a lattice of map-resolution steps anchored at the start, 26-connected, through
+// likely-free points, preferring clearance as the kinodynamic search does. The dense path from
+// start to goal, or empty when none was found within max_expansions (added to *expansions).
+std::vector<Vec3> GridLatticeSearch(const CollisionChecker& map, const Vec3& start,
+                                    const Vec3& goal, double step_m, double safe_distance_m,
+                                    double risk_weight, double goal_tolerance_m, int max_expansions,
+                                    int* expansions) {
+  struct Cell {
+    Index3 k;
+    double g;
+    int parent;
+  };
+  auto pack = [](const Index3& k) {
+    constexpr std::int64_t kOff = 1 << 20;
+    return (static_cast<std::uint64_t>(k.x() + kOff) << 42) |
+           (static_cast<std::uint64_t>(k.y() + kOff) << 21) |
+           static_cast<std::uint64_t>(k.z() + kOff);
+  };
+  auto at = [&](const Index3& k) -> Vec3 { return start + step_m * k.cast<double>(); };
+  auto cost_at = [&](const Vec3& p) {
+    const double near = std::max(0.0, (safe_distance_m - map.Clearance(p)) / safe_distance_m);
+    return 1.0 + risk_weight * near * near;
+  };
+  std::vector<Cell> cells{Cell{Index3::Zero(), 0.0, -1}};
+  std::unordered_map<std::uint64_t, int> best{{pack(Index3::Zero()), 0}};
+  std::unordered_set<std::uint64_t> closed;
+  using Entry = std::pair<double, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  open.emplace((goal - start).norm(), 0);
+  int reached = -1;
+  int budget = max_expansions;
+  while (!open.empty()) {
+    const int idx = open.top().second;
+    open.pop();
+    const Cell cur = cells[static_cast<size_t>(idx)];
+    if (!closed.insert(pack(cur.k)).second) continue;
+    const Vec3 p = at(cur.k);
+    const double dg = (goal - p).norm();
+    if (dg < goal_tolerance_m || (dg < 2.0 && SegmentFree(map, p, goal))) {
+      reached = idx;
+      break;
+    }
+    if (--budget < 0) break;
+    ++*expansions;
+    for (int dz = -1; dz <= 1; ++dz) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          if (dx == 0 && dy == 0 && dz == 0) continue;
+          const Index3 k = cur.k + Index3(dx, dy, dz);
+          const std::uint64_t key = pack(k);
+          if (closed.count(key) != 0) continue;
+          const Vec3 q = at(k);
+          if (!map.IsLikelyFree(q)) continue;
+          const double g = cur.g + step_m *
+                                       std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz)) *
+                                       cost_at(q);
+          auto it = best.find(key);
+          if (it != best.end() && cells[static_cast<size_t>(it->second)].g <= g) continue;
+          cells.push_back(Cell{k, g, idx});
+          const int ni = static_cast<int>(cells.size()) - 1;
+          best[key] = ni;
+          // Inflated a little, as the kinodynamic search is: far fewer expansions in open rooms.
+          open.emplace(g + 1.5 * (goal - q).norm(), ni);
+        }
+      }
+    }
+  }
+  std::vector<Vec3> path;
+  for (int i = reached; i >= 0; i = cells[static_cast<size_t>(i)].parent)
+    path.push_back(at(cells[static_cast<size_t>(i)].k));
+  std::reverse(path.begin(), path.end());
+  return path;
 }
 
 struct Peaks {
@@ -92,12 +173,16 @@ void PlannerParams::Validate() const {
           "planner.max_speed_mps", max_speed_mps, "in (0.1, 30]");
   Require(std::isfinite(max_acc_mps2) && max_acc_mps2 > 0.1 && max_acc_mps2 <= 30.0,
           "planner.max_acc_mps2", max_acc_mps2, "in (0.1, 30]");
-  Require(std::isfinite(max_yaw_rate_radps) && max_yaw_rate_radps > 0.05 && max_yaw_rate_radps <= 4.0,
-          "planner.max_yaw_rate_radps", max_yaw_rate_radps, "in (0.05, 4]");
-  Require(std::isfinite(primitive_duration_s) && primitive_duration_s >= 0.05 && primitive_duration_s <= 2.0,
+  Require(
+      std::isfinite(max_yaw_rate_radps) && max_yaw_rate_radps > 0.05 && max_yaw_rate_radps <= 4.0,
+      "planner.max_yaw_rate_radps", max_yaw_rate_radps, "in (0.05, 4]");
+  Require(std::isfinite(primitive_duration_s) && primitive_duration_s >= 0.05 &&
+              primitive_duration_s <= 2.0,
           "planner.primitive_duration_s", primitive_duration_s, "in [0.05, 2]");
-  Require(std::isfinite(time_weight) && time_weight > 0.0, "planner.time_weight", time_weight, "> 0");
-  Require(std::isfinite(risk_weight) && risk_weight >= 0.0, "planner.risk_weight", risk_weight, ">= 0");
+  Require(std::isfinite(time_weight) && time_weight > 0.0, "planner.time_weight", time_weight,
+          "> 0");
+  Require(std::isfinite(risk_weight) && risk_weight >= 0.0, "planner.risk_weight", risk_weight,
+          ">= 0");
   Require(std::isfinite(heuristic_weight) && heuristic_weight >= 1.0 && heuristic_weight <= 20.0,
           "planner.heuristic_weight", heuristic_weight, "in [1, 20]");
   Require(std::isfinite(safe_distance_m) && safe_distance_m > 0.0, "planner.safe_distance_m",
@@ -106,6 +191,8 @@ void PlannerParams::Validate() const {
           "planner.closed_set_resolution_m", closed_set_resolution_m, ">= 0.05");
   Require(std::isfinite(goal_tolerance_m) && goal_tolerance_m > 0.0, "planner.goal_tolerance_m",
           goal_tolerance_m, "> 0");
+  Require(std::isfinite(lattice_step_m) && lattice_step_m >= 0.02 && lattice_step_m <= 1.0,
+          "planner.lattice_step_m", lattice_step_m, "in [0.02, 1]");
   Require(max_expansions >= 10, "planner.max_expansions", max_expansions, ">= 10");
   Require(std::isfinite(timeout_ms) && timeout_ms > 0.0, "planner.timeout_ms", timeout_ms, "> 0");
   Require(std::isfinite(check_dt_s) && check_dt_s > 0.0 && check_dt_s <= 0.2, "planner.check_dt_s",
@@ -115,12 +202,18 @@ void PlannerParams::Validate() const {
 
 const char* ToString(PlanStatus s) {
   switch (s) {
-    case PlanStatus::kOk: return "ok";
-    case PlanStatus::kNoPath: return "no_path";
-    case PlanStatus::kStartInCollision: return "start_in_collision";
-    case PlanStatus::kGoalInCollision: return "goal_in_collision";
-    case PlanStatus::kTimedOut: return "timed_out";
-    case PlanStatus::kOptimizationFailed: return "optimization_failed";
+    case PlanStatus::kOk:
+      return "ok";
+    case PlanStatus::kNoPath:
+      return "no_path";
+    case PlanStatus::kStartInCollision:
+      return "start_in_collision";
+    case PlanStatus::kGoalInCollision:
+      return "goal_in_collision";
+    case PlanStatus::kTimedOut:
+      return "timed_out";
+    case PlanStatus::kOptimizationFailed:
+      return "optimization_failed";
   }
   return "unknown";
 }
@@ -164,8 +257,6 @@ PlanResult KinodynamicPlanner::Plan(const CollisionChecker& checker, const FlatS
     return result;
   }
   const PlannerParams& P = params_;
-  const double tau = P.primitive_duration_s;
-
   // ---- Kinodynamic A* over constant-acceleration primitives -------------------------------
   std::vector<Vec3> inputs;
   const double axy = 0.7 * P.max_acc_mps2, az = 0.5 * P.max_acc_mps2;
@@ -176,73 +267,89 @@ PlanResult KinodynamicPlanner::Plan(const CollisionChecker& checker, const FlatS
         if (u.norm() <= P.max_acc_mps2 + 1e-9) inputs.push_back(u);
       }
   std::vector<Node> nodes;
-  nodes.reserve(4096);
-  using Entry = std::pair<double, int>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
-  std::unordered_map<std::uint64_t, int> best;  // cell -> node with the least cost so far
-  std::unordered_set<std::uint64_t> closed;
   auto heuristic = [&](const Vec3& p) {
     return P.heuristic_weight * P.time_weight * (goal - p).norm() / P.max_speed_mps;
   };
-  nodes.push_back(Node{start.p_W, start.v_W, 0.0, -1});
-  open.emplace(heuristic(start.p_W), 0);
-  const int samples = std::max(2, static_cast<int>(std::ceil(tau / P.check_dt_s)));
-  int reached = -1;
-  while (!open.empty()) {
-    const auto [f, idx] = open.top();
-    open.pop();
-    const Node cur = nodes[static_cast<size_t>(idx)];
-    const std::uint64_t key = CellKey(cur.p, P.closed_set_resolution_m);
-    if (closed.count(key) != 0 && idx != 0) continue;
-    closed.insert(key);
-    // Close enough for a straight, free final approach: stop searching.
-    const double dg = (goal - cur.p).norm();
-    if (dg < P.goal_tolerance_m || (dg < 2.0 && SegmentFree(map, cur.p, goal))) {
-      reached = idx;
-      break;
-    }
-    if (++result.expansions > P.max_expansions || ((result.expansions & 127) == 0 && clock.ElapsedMs() > P.timeout_ms)) {
-      result.status = PlanStatus::kTimedOut;
-      result.search_ms = clock.ElapsedMs();
-      return result;
-    }
-    for (const Vec3& u : inputs) {
-      const Vec3 v1 = cur.v + u * tau;
-      if (v1.norm() > P.max_speed_mps) continue;
-      const Vec3 p1 = cur.p + cur.v * tau + 0.5 * u * tau * tau;
-      const std::uint64_t k1 = CellKey(p1, P.closed_set_resolution_m);
-      if (closed.count(k1) != 0) continue;
-      bool free = true;
-      double risk = 0.0;
-      for (int s = 1; s <= samples && free; ++s) {
-        const double t = tau * s / samples;
-        const Vec3 q = cur.p + cur.v * t + 0.5 * u * t * t;
-        if (!map.IsLikelyFree(q)) {
-          free = false;
-          break;
-        }
-        const double c = map.Clearance(q);
-        const double near = std::max(0.0, (P.safe_distance_m - c) / P.safe_distance_m);
-        risk += (near * near + map.UnknownShare(q)) * (tau / samples);
+  // One search with primitives of duration tau over a closed set of cells of cell_m; the
+  // index of the node it reached, -1 when the free space it could reach ran out, -2 when the
+  // expansion budget did.
+  auto search = [&](double tau, double cell_m) {
+    nodes.clear();
+    nodes.reserve(4096);
+    using Entry = std::pair<double, int>;
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+    std::unordered_map<std::uint64_t, int> best;  // cell -> node with the least cost so far
+    std::unordered_set<std::uint64_t> closed;
+    nodes.push_back(Node{start.p_W, start.v_W, 0.0, -1});
+    open.emplace(heuristic(start.p_W), 0);
+    const int samples = std::max(2, static_cast<int>(std::ceil(tau / P.check_dt_s)));
+    while (!open.empty()) {
+      const auto [f, idx] = open.top();
+      open.pop();
+      const Node cur = nodes[static_cast<size_t>(idx)];
+      const std::uint64_t key = CellKey(cur.p, cell_m);
+      if (closed.count(key) != 0 && idx != 0) continue;
+      closed.insert(key);
+      // Close enough for a straight, free final approach: stop searching.
+      const double dg = (goal - cur.p).norm();
+      if (dg < P.goal_tolerance_m || (dg < 2.0 && SegmentFree(map, cur.p, goal))) return idx;
+      if (++result.expansions > P.max_expansions ||
+          ((result.expansions & 127) == 0 && clock.ElapsedMs() > P.timeout_ms)) {
+        return -2;
       }
-      if (!free) continue;
-      const double g = cur.g + (u.squaredNorm() + P.time_weight) * tau + P.risk_weight * P.time_weight * risk;
-      auto it = best.find(k1);
-      if (it != best.end() && nodes[static_cast<size_t>(it->second)].g <= g) continue;
-      nodes.push_back(Node{p1, v1, g, idx});
-      const int ni = static_cast<int>(nodes.size()) - 1;
-      best[k1] = ni;
-      open.emplace(g + heuristic(p1), ni);
+      for (const Vec3& u : inputs) {
+        const Vec3 v1 = cur.v + u * tau;
+        if (v1.norm() > P.max_speed_mps) continue;
+        const Vec3 p1 = cur.p + cur.v * tau + 0.5 * u * tau * tau;
+        const std::uint64_t k1 = CellKey(p1, cell_m);
+        if (closed.count(k1) != 0) continue;
+        bool free = true;
+        double risk = 0.0;
+        for (int s = 1; s <= samples && free; ++s) {
+          const double t = tau * s / samples;
+          const Vec3 q = cur.p + cur.v * t + 0.5 * u * t * t;
+          if (!map.IsLikelyFree(q)) {
+            free = false;
+            break;
+          }
+          const double c = map.Clearance(q);
+          const double near = std::max(0.0, (P.safe_distance_m - c) / P.safe_distance_m);
+          risk += (near * near + map.UnknownShare(q)) * (tau / samples);
+        }
+        if (!free) continue;
+        const double g =
+            cur.g + (u.squaredNorm() + P.time_weight) * tau + P.risk_weight * P.time_weight * risk;
+        auto it = best.find(k1);
+        if (it != best.end() && nodes[static_cast<size_t>(it->second)].g <= g) continue;
+        nodes.push_back(Node{p1, v1, g, idx});
+        const int ni = static_cast<int>(nodes.size()) - 1;
+        best[k1] = ni;
+        open.emplace(g + heuristic(p1), ni);
+      }
     }
+    return -1;
+  };
+  const int reached = search(P.primitive_duration_s, P.closed_set_resolution_m);
+  std::vector<Vec3> path;
+  if (reached >= 0) {
+    for (int i = reached; i >= 0; i = nodes[static_cast<size_t>(i)].parent)
+      path.push_back(nodes[static_cast<size_t>(i)].p);
+    std::reverse(path.begin(), path.end());
+  } else if (reached == -1) {
+    // The free space the primitives reach ran out: a tight spot (a corner between a desk and
+    // two walls, left through a gap narrower than a primitive's spread). A geometric search
+    // finds the way out, within what is left of the expansion budget; the smoothing below
+    // makes it a feasible trajectory or fails.
+    path = GridLatticeSearch(map, start.p_W, goal, P.lattice_step_m, P.safe_distance_m,
+                             P.risk_weight, P.goal_tolerance_m,
+                             P.max_expansions - result.expansions, &result.expansions);
+    result.lattice_search = !path.empty();
   }
   result.search_ms = clock.ElapsedMs();
-  if (reached < 0) {
-    result.status = PlanStatus::kNoPath;
+  if (path.empty()) {
+    result.status = reached == -2 ? PlanStatus::kTimedOut : PlanStatus::kNoPath;
     return result;
   }
-  std::vector<Vec3> path;
-  for (int i = reached; i >= 0; i = nodes[static_cast<size_t>(i)].parent) path.push_back(nodes[static_cast<size_t>(i)].p);
-  std::reverse(path.begin(), path.end());
   if ((path.back() - goal).norm() > 1e-6) path.push_back(goal);
 
   // ---- Smooth trajectory through the pruned path --------------------------------------------
@@ -261,7 +368,8 @@ PlanResult KinodynamicPlanner::Plan(const CollisionChecker& checker, const FlatS
     std::vector<double> yaws(points.size());
     double total = 0.0;
     std::vector<double> cum(points.size(), 0.0);
-    for (size_t i = 1; i < points.size(); ++i) cum[i] = (total += (points[i] - points[i - 1]).norm());
+    for (size_t i = 1; i < points.size(); ++i)
+      cum[i] = (total += (points[i] - points[i - 1]).norm());
     const double dyaw = WrapAngle(goal_yaw - start.yaw_rad);
     for (size_t i = 0; i < points.size(); ++i) {
       yaws[i] = start.yaw_rad + dyaw * (total > 1e-9 ? cum[i] / total : 1.0);
@@ -269,7 +377,8 @@ PlanResult KinodynamicPlanner::Plan(const CollisionChecker& checker, const FlatS
     StartDerivatives d;
     d.v_W = start.v_W;
     d.a_W = start.a_W;
-    d.yaw_rate_radps = std::clamp(start.yaw_rate_radps, -P.max_yaw_rate_radps, P.max_yaw_rate_radps);
+    d.yaw_rate_radps =
+        std::clamp(start.yaw_rate_radps, -P.max_yaw_rate_radps, P.max_yaw_rate_radps);
     return MinimumSnapThrough(points, yaws, durations, d).Retimed(start.t_s);
   };
   auto allocate = [&](const std::vector<Vec3>& points) {
@@ -281,7 +390,8 @@ PlanResult KinodynamicPlanner::Plan(const CollisionChecker& checker, const FlatS
       T.push_back(std::max(0.3, d));
     }
     // Enough time for the heading change at the yaw-rate limit.
-    const double yaw_time = std::abs(WrapAngle(goal_yaw - start.yaw_rad)) / (0.6 * P.max_yaw_rate_radps);
+    const double yaw_time =
+        std::abs(WrapAngle(goal_yaw - start.yaw_rad)) / (0.6 * P.max_yaw_rate_radps);
     double sum = 0.0;
     for (double t : T) sum += t;
     if (yaw_time > sum) {

@@ -14,7 +14,8 @@ namespace {
 
 std::vector<Vec3> Blob(RandomStream& rng, const Vec3& c, double r, int n) {
   std::vector<Vec3> out;
-  for (int i = 0; i < n; ++i) out.push_back(c + Vec3(rng.Uniform(-r, r), rng.Uniform(-r, r), rng.Uniform(-r, r)));
+  for (int i = 0; i < n; ++i)
+    out.push_back(c + Vec3(rng.Uniform(-r, r), rng.Uniform(-r, r), rng.Uniform(-r, r)));
   return out;
 }
 
@@ -45,7 +46,8 @@ TEST(DivisiveKMeans, EveryClusterWithinTheCutoffNoPointLostOrDuplicated) {
   }
   EXPECT_EQ(total, pts.size());
   EXPECT_EQ(seen.size(), pts.size());
-  for (size_t i = 1; i < clusters.size(); ++i) EXPECT_GE(clusters[i - 1].size(), clusters[i].size());
+  for (size_t i = 1; i < clusters.size(); ++i)
+    EXPECT_GE(clusters[i - 1].size(), clusters[i].size());
   // Deterministic for a seed.
   RandomStream again(1, "clustering");
   const auto clusters2 = DivisiveKMeans(pts, ids, p, again);
@@ -66,8 +68,8 @@ TEST(DivisiveKMeans, ASetThatFitsOneViewIsNotSplit) {
 TEST(Policies, EachChoosesByItsRuleAmongPlannedCandidates) {
   std::vector<CandidateSummary> c(4);
   c[0] = {Vec3(5, 0, 1), 900, 400.0, 4.0, true};
-  c[1] = {Vec3(1, 0, 1), 300, 350.0, 3.0, true};  // nearest
-  c[2] = {Vec3(3, 3, 1), 500, 200.0, 2.5, true};  // least energy
+  c[1] = {Vec3(1, 0, 1), 300, 350.0, 3.0, true};     // nearest
+  c[2] = {Vec3(3, 3, 1), 500, 200.0, 2.5, true};     // least energy
   c[3] = {Vec3(0.5, 0, 1), 2000, 10.0, 1.0, false};  // not planned: never chosen
   const Vec3 uav(0, 0, 1);
   EXPECT_EQ(MakePolicy("eaae")->Choose(c, uav), 2u);
@@ -104,6 +106,42 @@ TEST(Viewpoints, FeasibilityFilterAndYawTowardTheCentroid) {
   for (size_t i = 1; i < vps.size(); ++i) EXPECT_GE(vps[i - 1].visible, vps[i].visible);
 }
 
+TEST(DecisionMaker, AClusterSpanningAWallIsSplitNotLost) {
+  // Frontier seen on both sides of a thin wall (a room through a doorway and the corridor before
+  // it): one cluster of 200 voxels by the view cut-off, its centroid inside the wall, which the
+  // feasibility filter rejects. Split again, each side is a goal of its own.
+  auto map = MakeOccupancyMap(MapParams{}, Aabb{Vec3(-4, -4, 0), Vec3(4, 4, 3)});
+  const GridGeometry& g = map->geometry();
+  const Aabb wall{Vec3(-0.1, -3, 0), Vec3(0.1, 3, 3)};
+  std::vector<std::int64_t> frontier;
+  for (std::int64_t i = 0; i < g.size(); ++i) {
+    const Vec3 c = g.Center(i);
+    map->SetLogOdds(i, wall.Contains(c) ? 3.5f : -2.0f);
+    const bool patch = std::abs(std::abs(c.x()) - 0.65) < 0.01 && std::abs(c.y()) < 0.5 &&
+                       c.z() > 1.0 && c.z() < 2.0;
+    if (patch) frontier.push_back(i);
+  }
+  ASSERT_EQ(frontier.size(), 200u);
+  Esdf esdf(g, EsdfParams{});
+  esdf.Recompute(*map);
+  const QuadrotorParams quad;
+  const DecisionMaker maker(DecisionParams{}, quad);
+  QuadState uav;
+  uav.p_WB = Vec3(2.5, 0, 1.5);
+  uav.omega_radps.setConstant(quad.HoverOmega());
+  FlatState ref;
+  ref.p_W = uav.p_WB;
+  RandomStream rng(1, "clustering");
+  const Decision d = maker.Decide(*map, frontier, esdf, uav, ref, *MakePolicy("eaae"), rng);
+  EXPECT_EQ(d.clusters, 1u);
+  ASSERT_EQ(d.status, DecisionStatus::kOk) << ToString(d.status);
+  EXPECT_EQ(d.feasible_clusters, 2u);
+  for (const Candidate& c : d.candidates) {
+    EXPECT_NEAR(std::abs(c.centroid_W.x()), 0.65, 0.01);
+    EXPECT_EQ(c.cluster_size, 100u);
+  }
+}
+
 TEST(DecisionMaker, PillarsStartGivesPlannedCandidatesAndEachPolicyItsOwnChoice) {
   const World world(io::LoadWorldSpec("pillars"));
   auto map = MakeOccupancyMap(MapParams{}, world.bounds());
@@ -116,7 +154,8 @@ TEST(DecisionMaker, PillarsStartGivesPlannedCandidatesAndEachPolicyItsOwnChoice)
   frontiers.Update(*map, u0.changed);
   esdf.Update(*map, u0);
   for (int k = 0; k < 72; ++k) {
-    const DepthFrame f = cam.Capture(world, world.start_p_W(), YawAttitude(2 * M_PI * k / 72), srng);
+    const DepthFrame f =
+        cam.Capture(world, world.start_p_W(), YawAttitude(2 * M_PI * k / 72), srng);
     ScanUpdate u;
     map->Integrate(f.origin_W, f.hits_W, f.free_ends_W, &u);
     frontiers.Update(*map, u.changed);

@@ -111,6 +111,25 @@ TEST(KinodynamicPlanner, FailuresAreStatusesAndQuick) {
   EXPECT_EQ(planner.Plan(*m.checker, nan, Vec3(0, 2, 1), 0.0).status, PlanStatus::kNoPath);
 }
 
+TEST(KinodynamicPlanner, ClimbsOutOfAShaftThePrimitivesCannotLeave) {
+  // The start at the bottom of a shaft 0.8 m across (the 0.25 m body has 0.15 m to spare each
+  // side), open only above: every primitive either hits a wall or ends in the start's own
+  // closed cell. The lattice search climbs out, and the trajectory keeps the body free.
+  const KnownMap m({Aabb{Vec3(-0.65, -0.65, 0), Vec3(-0.45, 0.65, 1.6)},
+                    Aabb{Vec3(0.45, -0.65, 0), Vec3(0.65, 0.65, 1.6)},
+                    Aabb{Vec3(-0.65, -0.65, 0), Vec3(0.65, -0.45, 1.6)},
+                    Aabb{Vec3(-0.65, 0.45, 0), Vec3(0.65, 0.65, 1.6)}});
+  const KinodynamicPlanner planner{TestParams()};
+  FlatState start;
+  start.p_W = Vec3(0, 0, 0.8);
+  const Vec3 goal(3, 0, 2.2);
+  const PlanResult r = planner.Plan(*m.checker, start, goal, 0.0);
+  ASSERT_EQ(r.status, PlanStatus::kOk) << ToString(r.status) << " after " << r.expansions;
+  EXPECT_TRUE(r.lattice_search);
+  EXPECT_LE(r.expansions, planner.params().max_expansions + 1);
+  ExpectGoodTrajectory(planner, *m.checker, r.trajectory, start, goal, 0.0);
+}
+
 TEST(KinodynamicPlanner, StaysInKnownSpace) {
   // A block of unknown space in the straight line: the trajectory keeps out of it.
   const KnownMap m({}, {Aabb{Vec3(2, -1.5, 0), Vec3(4, 1.5, 3)}});
