@@ -72,35 +72,40 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
   const MapCollisionChecker free_space(map, esdf, quad_.collision_radius_m,
                                        params_.clearance_margin_m);
   std::vector<std::pair<size_t, std::vector<Viewpoint>>> picked;
-  // A cluster whose centroid has an occupied voxel near it is not a goal (the paper's filter),
-  // but its voxels still are frontier: one that spans a wall (a room seen through a doorway
-  // and the corridor before it) is split again, and its parts take their turn by size.
+  // A cluster whose centroid has an occupied voxel near it is not a goal (the paper's filter).
+  // When that leaves no goal at all, the rejected clusters' voxels are still frontier: one that
+  // spans a wall (a room seen through a doorway and the corridor before it) is split again,
+  // and its parts take their turn by size, rather than the mission ending with rooms unseen.
   const double min_split_radius_m = 2.0 * params_.viewpoints.feasibility_radius_m;
-  for (size_t i = 0; i < clusters.size(); ++i) {
-    if (static_cast<int>(picked.size()) >= params_.top_k) break;
-    const FrontierCluster& c = clusters[i];
-    if (static_cast<int>(c.size()) < params_.min_cluster_size) break;  // sorted by size
-    if (!ClusterFeasible(map, c, params_.viewpoints.feasibility_radius_m)) {
-      if (c.radius_m < min_split_radius_m ||
-          static_cast<int>(c.size()) < 2 * params_.min_cluster_size) {
+  auto pick = [&](bool split) {
+    for (size_t i = 0; i < clusters.size(); ++i) {
+      if (static_cast<int>(picked.size()) >= params_.top_k) break;
+      const FrontierCluster& c = clusters[i];
+      if (static_cast<int>(c.size()) < params_.min_cluster_size) break;  // sorted by size
+      if (!ClusterFeasible(map, c, params_.viewpoints.feasibility_radius_m)) {
+        if (!split || c.radius_m < min_split_radius_m ||
+            static_cast<int>(c.size()) < 2 * params_.min_cluster_size) {
+          continue;
+        }
+        // One level of the divisive split: halves that are still infeasible come back here.
+        ClusteringParams finer = params_.clustering;
+        finer.max_radius_m = 0.999 * c.radius_m;
+        std::vector<FrontierCluster> parts = DivisiveKMeans(c.points_W, c.voxels, finer, rng);
+        for (FrontierCluster& part : parts) clusters.push_back(std::move(part));
+        std::stable_sort(
+            clusters.begin() + static_cast<long>(i) + 1, clusters.end(),
+            [](const FrontierCluster& a, const FrontierCluster& b) { return a.size() > b.size(); });
         continue;
       }
-      // One level of the divisive split: halves that are still infeasible come back here.
-      ClusteringParams finer = params_.clustering;
-      finer.max_radius_m = 0.999 * c.radius_m;
-      std::vector<FrontierCluster> parts = DivisiveKMeans(c.points_W, c.voxels, finer, rng);
-      for (FrontierCluster& part : parts) clusters.push_back(std::move(part));
-      std::stable_sort(
-          clusters.begin() + static_cast<long>(i) + 1, clusters.end(),
-          [](const FrontierCluster& a, const FrontierCluster& b) { return a.size() > b.size(); });
-      continue;
+      std::vector<Viewpoint> vps =
+          SampleViewpoints(map, free_space, clusters[i], uav.p_WB, params_.viewpoints);
+      if (vps.empty()) continue;
+      ++d.feasible_clusters;
+      picked.emplace_back(i, std::move(vps));
     }
-    std::vector<Viewpoint> vps =
-        SampleViewpoints(map, free_space, clusters[i], uav.p_WB, params_.viewpoints);
-    if (vps.empty()) continue;
-    ++d.feasible_clusters;
-    picked.emplace_back(i, std::move(vps));
-  }
+  };
+  pick(false);
+  if (picked.empty()) pick(true);
   std::vector<std::pair<const FrontierCluster*, std::vector<Viewpoint>>> chosen;
   for (auto& [i, vps] : picked) chosen.emplace_back(&clusters[i], std::move(vps));
   d.timings.viewpoints_ms = sw.ElapsedMs();
