@@ -1,11 +1,34 @@
 #include "eaae/core/parallel.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <utility>
 
 #include "eaae/core/error.hpp"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace eaae {
+namespace {
+
+// Polls `done` for up to 50 us; true when it held within that time.
+template <typename Done>
+bool SpinUntil(Done&& done) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(50);
+  while (true) {
+    for (int k = 0; k < 16; ++k) {
+      if (done()) return true;
+#if defined(__SSE2__)
+      _mm_pause();
+#endif
+    }
+    if (std::chrono::steady_clock::now() > until) return false;
+  }
+}
+
+}  // namespace
 
 ThreadPool::ThreadPool(int threads) {
   Require(threads >= 1 && threads <= 64, "threads", threads, "in [1, 64]");
@@ -36,15 +59,21 @@ void ThreadPool::RunShare() {
 
 void ThreadPool::Work() {
   std::uint64_t seen = 0;
-  std::unique_lock<std::mutex> lock(mutex_);
   while (true) {
-    wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
-    if (stop_) return;
-    seen = generation_;
-    lock.unlock();
+    // Loops come 30 or more times a simulated second, a fraction of a millisecond apart: a
+    // short spin takes the next one without the sleep and wake-up a blocking wait costs.
+    SpinUntil([&] { return posted_.load(std::memory_order_acquire) != seen; });
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait(lock, [&] { return stop_ || posted_.load(std::memory_order_relaxed) != seen; });
+      if (stop_) return;
+      seen = posted_.load(std::memory_order_relaxed);
+    }
     RunShare();
-    lock.lock();
-    if (--busy_ == 0) done_.notify_one();
+    if (busy_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      done_.notify_one();
+    }
   }
 }
 
@@ -60,14 +89,15 @@ void ThreadPool::ParallelFor(int n, const std::function<void(int)>& f) {
     job_ = &f;
     n_ = n;
     next_ = 0;
-    busy_ = static_cast<int>(workers_.size());
     error_ = nullptr;
-    ++generation_;
+    busy_.store(static_cast<int>(workers_.size()), std::memory_order_relaxed);
+    posted_.fetch_add(1, std::memory_order_release);
   }
   wake_.notify_all();
   RunShare();
+  SpinUntil([&] { return busy_.load(std::memory_order_acquire) == 0; });
   std::unique_lock<std::mutex> lock(mutex_);
-  done_.wait(lock, [&] { return busy_ == 0; });
+  done_.wait(lock, [&] { return busy_.load(std::memory_order_acquire) == 0; });
   job_ = nullptr;
   if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
 }

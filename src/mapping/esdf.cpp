@@ -17,11 +17,11 @@ void EsdfParams::Validate() const {
   Require(threads >= 1 && threads <= 64, "esdf.threads", threads, "in [1, 64]");
 }
 
-Esdf::Esdf(const GridGeometry& geometry, const EsdfParams& params)
-    : geometry_(geometry), params_(params) {
+Esdf::Esdf(const GridGeometry& geometry, const EsdfParams& params, std::shared_ptr<ThreadPool> pool)
+    : geometry_(geometry), params_(params), pool_(std::move(pool)) {
   params_.Validate();
-  pool_ = std::make_shared<ThreadPool>(params_.threads);
-  scratch_.resize(static_cast<size_t>(params_.threads));
+  if (!pool_) pool_ = std::make_shared<ThreadPool>(params_.threads);
+  scratch_.resize(static_cast<size_t>(pool_->threads()));
   const float init =
       params_.unknown_is_occupied ? 0.0f : static_cast<float>(params_.max_distance_m);
   dist_.assign(static_cast<size_t>(geometry.size()), init);

@@ -7,12 +7,13 @@
 
 namespace eaae {
 
-NativeMap::NativeMap(const GridGeometry& geometry, const SensorModel& model, int threads)
+NativeMap::NativeMap(const GridGeometry& geometry, const SensorModel& model, int threads,
+                     std::shared_ptr<ThreadPool> pool)
     : OccupancyMap(geometry, model),
       log_odds_(static_cast<size_t>(geometry.size()), std::numeric_limits<float>::quiet_NaN()),
       stamp_(static_cast<size_t>(geometry.size()), 0),
-      walkers_(static_cast<size_t>(threads > 1 ? threads : 0)),
-      pool_(std::make_unique<ThreadPool>(threads)) {
+      pool_(pool ? std::move(pool) : std::make_shared<ThreadPool>(threads)) {
+  walkers_.resize(static_cast<size_t>(pool_->threads() > 1 ? pool_->threads() : 0));
   dense_log_odds_ = log_odds_.data();
   for (Walker& w : walkers_) w.stamp.assign(stamp_.size(), 0);
 }

@@ -12,7 +12,9 @@ namespace eaae {
 
 class NativeMap final : public OccupancyMap {
  public:
-  NativeMap(const GridGeometry& geometry, const SensorModel& model, int threads = 1);
+  /// `pool`: the threads that walk the rays (one of its own of `threads` when null).
+  NativeMap(const GridGeometry& geometry, const SensorModel& model, int threads = 1,
+            std::shared_ptr<ThreadPool> pool = nullptr);
   std::string backend_name() const override { return "native"; }
   float LogOdds(std::int64_t index) const override { return log_odds_[static_cast<size_t>(index)]; }
   void Integrate(const Vec3& origin_W, std::span<const Vec3> hits_W,
@@ -39,7 +41,7 @@ class NativeMap final : public OccupancyMap {
   };
   std::vector<Walker> walkers_;
   std::vector<Vec3> ends_;  // scratch: hit centres then free ends
-  std::unique_ptr<ThreadPool> pool_;
+  std::shared_ptr<ThreadPool> pool_;
 };
 
 }  // namespace eaae

@@ -64,7 +64,8 @@ void OccupancyMap::Discretize(std::span<const Vec3> hits_W, std::span<const Vec3
   const Index3& lo = geometry_.key_lo();
   auto add = [&](const Vec3& p, std::vector<Vec3>* out) {
     // floor(x / res) as OctoMap computes it: a multiply by the inverse resolution.
-    const Index3 k(static_cast<int>(std::floor(p.x() * inv)), static_cast<int>(std::floor(p.y() * inv)),
+    const Index3 k(static_cast<int>(std::floor(p.x() * inv)),
+                   static_cast<int>(std::floor(p.y() * inv)),
                    static_cast<int>(std::floor(p.z() * inv)));
     const Index3 c = k - lo;
     bool fresh;
@@ -89,7 +90,8 @@ VoxelState OccupancyMap::StateAt(const Vec3& p_W) const {
   return i ? State(*i) : VoxelState::kUnknown;
 }
 
-void OccupancyMap::SetInBall(const Vec3& center, double radius, VoxelState from, ScanUpdate* update) {
+void OccupancyMap::SetInBall(const Vec3& center, double radius, VoxelState from,
+                             ScanUpdate* update) {
   const Index3 lo = geometry_.CoordOf(center - Vec3::Constant(radius));
   const Index3 hi = geometry_.CoordOf(center + Vec3::Constant(radius));
   for (int z = lo.z(); z <= hi.z(); ++z) {
@@ -139,11 +141,13 @@ double EntropyBitsPerCell(const OccupancyMap& map) {
   return n > 0 ? (sum + static_cast<double>(n - known)) / static_cast<double>(n) : 0.0;
 }
 
-std::unique_ptr<OccupancyMap> MakeOccupancyMap(const MapParams& params, const Aabb& bounds) {
+std::unique_ptr<OccupancyMap> MakeOccupancyMap(const MapParams& params, const Aabb& bounds,
+                                               std::shared_ptr<ThreadPool> pool) {
   params.Validate();
   const GridGeometry g(bounds, params.resolution_m, params.max_voxels);
-  if (params.backend == MapBackend::kOctomap) return std::make_unique<OctomapMap>(g, params.sensor_model);
-  return std::make_unique<NativeMap>(g, params.sensor_model, params.threads);
+  if (params.backend == MapBackend::kOctomap)
+    return std::make_unique<OctomapMap>(g, params.sensor_model);
+  return std::make_unique<NativeMap>(g, params.sensor_model, params.threads, std::move(pool));
 }
 
 }  // namespace eaae

@@ -93,7 +93,10 @@ void MissionConfig::Finalize() {
 
 Mission::Mission(const World& world, const MissionConfig& config) : world_(world), config_(config) {
   config_.Finalize();
-  map_ = MakeOccupancyMap(config_.map, world_.bounds());
+  // One pool for the map's ray walks and the ESDF (and the camera when it has as many threads):
+  // they take turns, so separate pools would only leave idle workers waking up.
+  pool_ = std::make_shared<ThreadPool>(config_.map.threads);
+  map_ = MakeOccupancyMap(config_.map, world_.bounds(), pool_);
 }
 
 Mission::~Mission() = default;
@@ -107,8 +110,8 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
   OccupancyMap& map = *map_;
   const GridGeometry& g = map.geometry();
   FrontierSet frontiers(g);
-  Esdf esdf(g, C.esdf);
-  const DepthCamera camera(C.sensor);
+  Esdf esdf(g, C.esdf, pool_);
+  const DepthCamera camera(C.sensor, C.sensor.threads == pool_->threads() ? pool_ : nullptr);
   RandomStream sensor_rng(C.seed, "sensor"), cluster_rng(C.seed, "clustering"),
       latency_rng(C.seed, "latency");
   const DecisionMaker maker(C.decision, C.quad);

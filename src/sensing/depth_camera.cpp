@@ -39,9 +39,10 @@ double CameraParams::VfovRad() const {
 
 Quat YawAttitude(double yaw_rad) { return Quat(Eigen::AngleAxisd(yaw_rad, Vec3::UnitZ())); }
 
-DepthCamera::DepthCamera(const CameraParams& params) : params_(params) {
+DepthCamera::DepthCamera(const CameraParams& params, std::shared_ptr<ThreadPool> pool)
+    : params_(params), pool_(std::move(pool)) {
   params_.Validate();
-  pool_ = std::make_shared<ThreadPool>(params_.threads);
+  if (!pool_) pool_ = std::make_shared<ThreadPool>(params_.threads);
   const double f = 0.5 * params_.width / std::tan(0.5 * params_.hfov_rad);
   rays_C_.reserve(static_cast<size_t>(params_.width) * params_.height);
   for (int v = 0; v < params_.height; ++v) {
@@ -98,10 +99,10 @@ DepthFrame DepthCamera::Capture(const World& world, const Vec3& p_WB, const Quat
   // The world is cast in parallel rows; what follows draws from rng, in pixel order.
   std::vector<double> range(rays_C_.size());
   const int rows = params_.height;
-  pool_->ParallelFor(params_.threads > 1 ? rows : 1, [&](int job) {
-    const size_t begin = params_.threads > 1 ? static_cast<size_t>(job) * params_.width : 0;
+  pool_->ParallelFor(pool_->threads() > 1 ? rows : 1, [&](int job) {
+    const size_t begin = pool_->threads() > 1 ? static_cast<size_t>(job) * params_.width : 0;
     const size_t end =
-        params_.threads > 1 ? begin + static_cast<size_t>(params_.width) : rays_C_.size();
+        pool_->threads() > 1 ? begin + static_cast<size_t>(params_.width) : rays_C_.size();
     for (size_t i = begin; i < end; ++i) {
       const auto t = local.Raycast(frame.origin_W, R * rays_C_[i], params_.range_max_m);
       range[i] = t ? *t : -1.0;

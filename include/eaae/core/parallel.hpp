@@ -35,8 +35,8 @@ class ThreadPool {
   const std::function<void(int)>* job_{nullptr};
   int n_{0};
   std::atomic<int> next_{0};
-  int busy_{0};
-  std::uint64_t generation_{0};
+  std::atomic<int> busy_{0};              // workers still in the current loop
+  std::atomic<std::uint64_t> posted_{0};  // loops posted so far
   bool stop_{false};
   std::exception_ptr error_;
   std::vector<std::thread> workers_;

@@ -27,7 +27,9 @@ struct EsdfScratch {
 
 class Esdf {
  public:
-  Esdf(const GridGeometry& geometry, const EsdfParams& params);
+  /// `pool`: the threads of the transforms (one of its own of params.threads when null).
+  Esdf(const GridGeometry& geometry, const EsdfParams& params,
+       std::shared_ptr<ThreadPool> pool = nullptr);
   const EsdfParams& params() const { return params_; }
   /// Recomputes the voxels within max_distance of the voxels whose obstacle status (occupied, or
   /// unknown when that counts) the frame flipped: a frame that only clears free space costs

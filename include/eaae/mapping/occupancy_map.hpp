@@ -12,6 +12,8 @@
 
 namespace eaae {
 
+class ThreadPool;
+
 enum class VoxelState : std::uint8_t { kUnknown = 0, kFree = 1, kOccupied = 2 };
 
 /// OctoMap's default sensor model.
@@ -119,7 +121,10 @@ class OccupancyMap {
   std::uint8_t end_frame_{0};
 };
 
-std::unique_ptr<OccupancyMap> MakeOccupancyMap(const MapParams& params, const Aabb& bounds);
+/// `pool`: threads for the native backend's ray walks, shared with other parts of a pipeline
+/// (its own of params.threads when null).
+std::unique_ptr<OccupancyMap> MakeOccupancyMap(const MapParams& params, const Aabb& bounds,
+                                               std::shared_ptr<ThreadPool> pool = nullptr);
 
 /// Traverses the voxels from origin to end as OctoMap's computeRayKeys does (Amanatides-Woo):
 /// the origin's voxel included, the end's voxel excluded. Calls f(key) with global keys.

@@ -17,7 +17,7 @@ namespace eaae {
 
 struct MissionParams {
   double max_time_s{900.0};
-  double stuck_time_s{60.0};          ///< no gain in explored fraction for this long: stuck
+  double stuck_time_s{60.0};  ///< no gain in explored fraction for this long: stuck
   double stuck_min_gain{1e-4};
   double goal_tolerance_m{0.3};
   double cluster_seen_fraction{0.7};  ///< goal abandoned (decide again) once this share is seen
@@ -33,8 +33,9 @@ struct MissionParams {
   bool use_local_planner{true};
   double local_replan_period_s{0.25};
   int max_replans_per_goal{3};
-  int max_failed_decisions{6};        ///< then stuck, after in-place yaw scans
-  double vehicle_free_radius_m{1.0};  ///< around the start: free (it took off through it) though unseen
+  int max_failed_decisions{6};  ///< then stuck, after in-place yaw scans
+  double vehicle_free_radius_m{
+      1.0};  ///< around the start: free (it took off through it) though unseen
   double timeline_dt_s{0.1};
   void Validate() const;
 };
@@ -109,13 +110,15 @@ class Mission {
   ~Mission();
   /// Flies until a termination. `interrupt` (may be null) ends it at once with "interrupted";
   /// `progress` (may be null) is called about once per simulated second.
-  MissionResult Run(const std::atomic<bool>* interrupt,
-                    const std::function<void(double t_s, double explored, double energy_j)>& progress);
+  MissionResult Run(
+      const std::atomic<bool>* interrupt,
+      const std::function<void(double t_s, double explored, double energy_j)>& progress);
   const OccupancyMap& map() const { return *map_; }
 
  private:
   const World& world_;
   MissionConfig config_;
+  std::shared_ptr<ThreadPool> pool_;  // declared before the map, which uses it
   std::unique_ptr<OccupancyMap> map_;
 };
 

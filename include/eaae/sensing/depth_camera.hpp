@@ -44,7 +44,8 @@ struct DepthFrame {
 
 class DepthCamera {
  public:
-  explicit DepthCamera(const CameraParams& params);
+  /// `pool`: the threads that ray-cast rows (one of its own of params.threads when null).
+  explicit DepthCamera(const CameraParams& params, std::shared_ptr<ThreadPool> pool = nullptr);
   const CameraParams& params() const { return params_; }
   /// Camera pose in W for a body at p_WB with yaw (level flight) or full attitude.
   void CameraPose(const Vec3& p_WB, const Quat& q_WB, Vec3* p_WC, Mat3* R_WC) const;
