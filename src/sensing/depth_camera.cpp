@@ -44,6 +44,7 @@ DepthCamera::DepthCamera(const CameraParams& params, std::shared_ptr<ThreadPool>
   params_.Validate();
   if (!pool_) pool_ = std::make_shared<ThreadPool>(params_.threads);
   const double f = 0.5 * params_.width / std::tan(0.5 * params_.hfov_rad);
+  focal_px_ = f;
   rays_C_.reserve(static_cast<size_t>(params_.width) * params_.height);
   for (int v = 0; v < params_.height; ++v) {
     for (int u = 0; u < params_.width; ++u) {
@@ -86,8 +87,9 @@ DepthFrame DepthCamera::Capture(const World& world, const Vec3& p_WB, const Quat
     frame.dropped = true;
     return frame;
   }
-  const World::Local local =
+  World::Local local =
       world.InFrustum(frame.origin_W, R, params_.hfov_rad, params_.VfovRad(), params_.range_max_m);
+  local.CullToImage(frame.origin_W, R, focal_px_, params_.width, params_.height);
   frame.hits_W.reserve(rays_C_.size());
   // False returns as a stereo camera gives them: a pixel reads a random depth short of what it
   // sees (or of its range), so a false point never carves free space through a wall.
@@ -104,7 +106,9 @@ DepthFrame DepthCamera::Capture(const World& world, const Vec3& p_WB, const Quat
     const size_t end =
         pool_->threads() > 1 ? begin + static_cast<size_t>(params_.width) : rays_C_.size();
     for (size_t i = begin; i < end; ++i) {
-      const auto t = local.Raycast(frame.origin_W, R * rays_C_[i], params_.range_max_m);
+      const int u = static_cast<int>(i % static_cast<size_t>(params_.width));
+      const int v = static_cast<int>(i / static_cast<size_t>(params_.width));
+      const auto t = local.RaycastPixel(frame.origin_W, R * rays_C_[i], params_.range_max_m, u, v);
       range[i] = t ? *t : -1.0;
     }
   });

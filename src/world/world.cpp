@@ -1,8 +1,8 @@
 #include "eaae/world/world.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <limits>
 
 #include "eaae/core/error.hpp"
@@ -63,8 +63,8 @@ VoxelSet::VoxelSet(const std::vector<Vec3>& points_W, double resolution_m) : res
   Eigen::Vector3i hi = Eigen::Vector3i::Constant(std::numeric_limits<int>::min());
   for (const Vec3& p : points_W) {
     if (!p.allFinite() || p.cwiseAbs().maxCoeff() > 1e6) {
-      throw ParameterError(fmt::format("point cloud point ({}, {}, {}) is not finite or beyond 1e6 m",
-                                       p.x(), p.y(), p.z()));
+      throw ParameterError(fmt::format(
+          "point cloud point ({}, {}, {}) is not finite or beyond 1e6 m", p.x(), p.y(), p.z()));
     }
     const Eigen::Vector3i k = KeyOf(p);
     lo = lo.cwiseMin(k);
@@ -184,7 +184,8 @@ World::World(WorldSpec spec) : spec_(std::move(spec)) {
   if (spec_.enclosed) {
     // Slabs just outside the bounds, so every voxel inside stays observable free space.
     const double T = kEnclosureThickness_m;
-    const Vec3 lo = spec_.bounds.min_W - Vec3::Constant(T), hi = spec_.bounds.max_W + Vec3::Constant(T);
+    const Vec3 lo = spec_.bounds.min_W - Vec3::Constant(T),
+               hi = spec_.bounds.max_W + Vec3::Constant(T);
     const Vec3 c = 0.5 * (lo + hi), s = hi - lo;
     for (int axis = 0; axis < 3; ++axis) {
       for (int side = 0; side < 2; ++side) {
@@ -192,7 +193,8 @@ World::World(WorldSpec spec) : spec_(std::move(spec)) {
         b.size_m = s;
         b.size_m[axis] = T;
         b.center_W = c;
-        b.center_W[axis] = side == 0 ? spec_.bounds.min_W[axis] - 0.5 * T : spec_.bounds.max_W[axis] + 0.5 * T;
+        b.center_W[axis] =
+            side == 0 ? spec_.bounds.min_W[axis] - 0.5 * T : spec_.bounds.max_W[axis] + 0.5 * T;
         add_box(b);
       }
     }
@@ -215,7 +217,8 @@ size_t World::ObstacleCount() const {
   return spec_.boxes.size() + spec_.cylinders.size() + (cloud_.empty() ? 0 : 1);
 }
 
-std::optional<double> World::RayBox(const OrientedBox& b, const Vec3& o, const Vec3& d, double max) {
+std::optional<double> World::RayBox(const OrientedBox& b, const Vec3& o, const Vec3& d,
+                                    double max) {
   const Vec3 r = o - b.center_W;
   const Vec3 lo(b.c * r.x() + b.s * r.y(), -b.s * r.x() + b.c * r.y(), r.z());
   const Vec3 ld(b.c * d.x() + b.s * d.y(), -b.s * d.x() + b.c * d.y(), d.z());
@@ -235,7 +238,8 @@ std::optional<double> World::RayBox(const OrientedBox& b, const Vec3& o, const V
   return t0;
 }
 
-std::optional<double> World::RayCylinder(const Cylinder& c, const Vec3& o, const Vec3& d, double max) {
+std::optional<double> World::RayCylinder(const Cylinder& c, const Vec3& o, const Vec3& d,
+                                         double max) {
   const Vec3 r = o - c.center_W;
   const double h = 0.5 * c.height_m, rr = c.radius_m * c.radius_m;
   const double radial0 = r.x() * r.x() + r.y() * r.y() - rr;
@@ -264,7 +268,8 @@ std::optional<double> World::RayCylinder(const Cylinder& c, const Vec3& o, const
 
 double World::BoxDistance(const OrientedBox& b, const Vec3& p) {
   const Vec3 r = p - b.center_W;
-  const Vec3 l(std::abs(b.c * r.x() + b.s * r.y()), std::abs(-b.s * r.x() + b.c * r.y()), std::abs(r.z()));
+  const Vec3 l(std::abs(b.c * r.x() + b.s * r.y()), std::abs(-b.s * r.x() + b.c * r.y()),
+               std::abs(r.z()));
   return (l - b.half_m).cwiseMax(0.0).norm();
 }
 
@@ -305,7 +310,8 @@ double World::Distance(const Vec3& p, double max_m) const {
     if (AabbDistance(b.aabb, p) < best) best = std::min(best, BoxDistance(b, p));
   }
   for (size_t i = 0; i < cylinders_.size(); ++i) {
-    if (AabbDistance(cylinder_aabbs_[i], p) < best) best = std::min(best, CylinderDistance(cylinders_[i], p));
+    if (AabbDistance(cylinder_aabbs_[i], p) < best)
+      best = std::min(best, CylinderDistance(cylinders_[i], p));
   }
   return std::min(best, cloud_.Distance(p, best));
 }
@@ -324,12 +330,14 @@ World::Local World::Near(const Vec3& p, double radius) const {
   return l;
 }
 
-World::Local World::InFrustum(const Vec3& p, const Mat3& R, double hfov, double vfov, double range) const {
+World::Local World::InFrustum(const Vec3& p, const Mat3& R, double hfov, double vfov,
+                              double range) const {
   // Outward normals of the four side planes through the apex (a little wider than the view).
   const double h = 0.5 * hfov + 0.02, v = 0.5 * vfov + 0.02;
   const Vec3 x = R.col(0), y = R.col(1), z = R.col(2);
-  const Vec3 normals[4] = {(-std::sin(h) * x + std::cos(h) * y), (-std::sin(h) * x - std::cos(h) * y),
-                           (-std::sin(v) * x + std::cos(v) * z), (-std::sin(v) * x - std::cos(v) * z)};
+  const Vec3 normals[4] = {
+      (-std::sin(h) * x + std::cos(h) * y), (-std::sin(h) * x - std::cos(h) * y),
+      (-std::sin(v) * x + std::cos(v) * z), (-std::sin(v) * x - std::cos(v) * z)};
   auto outside = [&](const Aabb& b) {
     for (const Vec3& n : normals) {
       // The box corner farthest against the normal: if even it is outside, the whole box is.
@@ -344,7 +352,8 @@ World::Local World::InFrustum(const Vec3& p, const Mat3& R, double hfov, double 
   l.enclosure_ = spec_.enclosed && spec_.bounds.Contains(p);
   const size_t n = l.enclosure_ ? user_boxes_ : boxes_.size();
   for (size_t i = 0; i < n; ++i) {
-    if (AabbSphere(boxes_[i].aabb, p, range) && !outside(boxes_[i].aabb)) l.boxes_.push_back(static_cast<int>(i));
+    if (AabbSphere(boxes_[i].aabb, p, range) && !outside(boxes_[i].aabb))
+      l.boxes_.push_back(static_cast<int>(i));
   }
   for (size_t i = 0; i < cylinders_.size(); ++i) {
     if (AabbSphere(cylinder_aabbs_[i], p, range) && !outside(cylinder_aabbs_[i])) {
@@ -354,16 +363,80 @@ World::Local World::InFrustum(const Vec3& p, const Mat3& R, double hfov, double 
   return l;
 }
 
+void World::Local::CullToImage(const Vec3& p_WC, const Mat3& R_WC, double focal_px, int width,
+                               int height) {
+  // A box in front of the camera projects inside the bounding rectangle of its corners'
+  // projections (the projection of a convex set is the hull of its vertices'); a pixel's
+  // centre ray can hit it only there. A box reaching behind the camera may cover any pixel.
+  auto rect = [&](const Aabb& b) {
+    const PixelRect all{0, width - 1, 0, height - 1};
+    double u_min = kInf, u_max = -kInf, v_min = kInf, v_max = -kInf;
+    for (int k = 0; k < 8; ++k) {
+      const Vec3 q((k & 1) ? b.max_W.x() : b.min_W.x(), (k & 2) ? b.max_W.y() : b.min_W.y(),
+                   (k & 4) ? b.max_W.z() : b.min_W.z());
+      const Vec3 q_C = R_WC.transpose() * (q - p_WC);
+      if (q_C.x() < 1e-3) return all;
+      const double u = 0.5 * width - focal_px * q_C.y() / q_C.x() - 0.5;
+      const double v = 0.5 * height - focal_px * q_C.z() / q_C.x() - 0.5;
+      u_min = std::min(u_min, u), u_max = std::max(u_max, u);
+      v_min = std::min(v_min, v), v_max = std::max(v_max, v);
+    }
+    // A pixel of margin against rounding.
+    auto lo = [](double x, int n) {
+      return static_cast<int>(std::clamp(std::floor(x) - 1.0, -1.0, static_cast<double>(n)));
+    };
+    auto hi = [](double x, int n) {
+      return static_cast<int>(std::clamp(std::ceil(x) + 1.0, -1.0, static_cast<double>(n)));
+    };
+    return PixelRect{lo(u_min, width), hi(u_max, width), lo(v_min, height), hi(v_max, height)};
+  };
+  box_rects_.clear();
+  cylinder_rects_.clear();
+  for (int i : boxes_) box_rects_.push_back(rect(world_->boxes_[static_cast<size_t>(i)].aabb));
+  for (int i : cylinders_)
+    cylinder_rects_.push_back(rect(world_->cylinder_aabbs_[static_cast<size_t>(i)]));
+}
+
+std::optional<double> World::Local::RaycastPixel(const Vec3& o, const Vec3& d, double max_range,
+                                                 int u, int v) const {
+  if (box_rects_.size() != boxes_.size() || cylinder_rects_.size() != cylinders_.size()) {
+    return Raycast(o, d, max_range);
+  }
+  double best = kInf;
+  if (enclosure_) {
+    if (auto t = world_->EnclosureHit(o, d, max_range)) best = *t;
+  }
+  for (size_t k = 0; k < boxes_.size(); ++k) {
+    if (!box_rects_[k].Contains(u, v)) continue;
+    if (auto t = RayBox(world_->boxes_[static_cast<size_t>(boxes_[k])], o, d,
+                        std::min(max_range, best))) {
+      best = std::min(best, *t);
+    }
+  }
+  for (size_t k = 0; k < cylinders_.size(); ++k) {
+    if (!cylinder_rects_[k].Contains(u, v)) continue;
+    if (auto t = RayCylinder(world_->cylinders_[static_cast<size_t>(cylinders_[k])], o, d,
+                             std::min(max_range, best))) {
+      best = std::min(best, *t);
+    }
+  }
+  if (auto t = world_->cloud_.Raycast(o, d, std::min(max_range, best))) best = std::min(best, *t);
+  if (best <= max_range) return best;
+  return std::nullopt;
+}
+
 std::optional<double> World::Local::Raycast(const Vec3& o, const Vec3& d, double max_range) const {
   double best = kInf;
   if (enclosure_) {
     if (auto t = world_->EnclosureHit(o, d, max_range)) best = *t;
   }
   for (int i : boxes_) {
-    if (auto t = RayBox(world_->boxes_[i], o, d, std::min(max_range, best))) best = std::min(best, *t);
+    if (auto t = RayBox(world_->boxes_[i], o, d, std::min(max_range, best)))
+      best = std::min(best, *t);
   }
   for (int i : cylinders_) {
-    if (auto t = RayCylinder(world_->cylinders_[i], o, d, std::min(max_range, best))) best = std::min(best, *t);
+    if (auto t = RayCylinder(world_->cylinders_[i], o, d, std::min(max_range, best)))
+      best = std::min(best, *t);
   }
   if (auto t = world_->cloud_.Raycast(o, d, std::min(max_range, best))) best = std::min(best, *t);
   if (best <= max_range) return best;

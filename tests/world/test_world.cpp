@@ -126,6 +126,46 @@ TEST(DepthCamera, FramesDoNotDependOnTheThreadCount) {
   EXPECT_THROW(DepthCamera{p}, ParameterError);
 }
 
+TEST(DepthCamera, PixelCullingChangesNoRay) {
+  // Each obstacle is tested only for the pixels its box can project to: every ray must read
+  // what a test against every obstacle in the frustum reads, wherever the camera stands and looks,
+  // also with obstacles reaching behind it and beside it.
+  WorldSpec s = Room();
+  s.enclosed = true;
+  s.boxes.push_back(Box{Vec3(2.5, 0.5, 1.5), Vec3(0.6, 0.6, 3), 0.3});
+  s.boxes.push_back(Box{Vec3(0.0, -1.0, 0.5), Vec3(4.0, 0.3, 1.0), 0.0});
+  s.boxes.push_back(Box{Vec3(-2.0, 2.0, 2.5), Vec3(1.0, 1.0, 0.5), 1.1});
+  s.cylinders.push_back(Cylinder{Vec3(1.5, 1.5, 1.0), 0.25, 2.0});
+  s.cylinders.push_back(Cylinder{Vec3(-1.0, -3.0, 1.5), 0.5, 3.0});
+  const World w(s);
+  const DepthCamera cam{CameraParams{}};
+  const CameraParams& p = cam.params();
+  const double focal = 0.5 * p.width / std::tan(0.5 * p.hfov_rad);
+  int hits = 0;
+  for (const Vec3& pos : {Vec3(0, 0, 1), Vec3(1.5, 0.8, 1.2), Vec3(-0.5, -1.0, 1.8)}) {
+    for (double yaw = -M_PI; yaw < M_PI; yaw += 0.5) {
+      Vec3 p_WC;
+      Mat3 R_WC;
+      cam.CameraPose(pos, YawAttitude(yaw), &p_WC, &R_WC);
+      World::Local local = w.InFrustum(p_WC, R_WC, p.hfov_rad, p.VfovRad(), p.range_max_m);
+      local.CullToImage(p_WC, R_WC, focal, p.width, p.height);
+      for (int v = 0; v < p.height; ++v) {
+        for (int u = 0; u < p.width; ++u) {
+          const Vec3 d = R_WC * cam.PixelRay_C(u, v);
+          const auto all = local.Raycast(p_WC, d, p.range_max_m);
+          const auto culled = local.RaycastPixel(p_WC, d, p.range_max_m, u, v);
+          ASSERT_EQ(all.has_value(), culled.has_value()) << u << " " << v;
+          if (all) {
+            ASSERT_EQ(*all, *culled) << u << " " << v;
+            ++hits;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(hits, 100000);
+}
+
 TEST(DepthCamera, FovEdgesAndVerticalFov) {
   const CameraParams p;
   EXPECT_NEAR(p.VfovRad(), 2.0 * std::atan(0.75 * std::tan(0.5)), 1e-12);

@@ -62,6 +62,7 @@ class DepthCamera {
  private:
   CameraParams params_;
   std::vector<Vec3> rays_C_;
+  double focal_px_{0.0};
   // Shared by copies of a camera: the pool takes one frame's rows at a time.
   std::shared_ptr<ThreadPool> pool_;
   Quat q_BC_;

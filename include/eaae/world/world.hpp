@@ -34,9 +34,9 @@ struct WorldSpec {
   double start_yaw_rad{0.0};
   std::vector<Box> boxes;
   std::vector<Cylinder> cylinders;
-  std::vector<Vec3> points_W;          ///< each marks its voxel occupied
-  double point_resolution_m{0.1};      ///< voxel size of the point cloud
-  double start_clearance_m{0.3};       ///< the start must be this far from any obstacle
+  std::vector<Vec3> points_W;      ///< each marks its voxel occupied
+  double point_resolution_m{0.1};  ///< voxel size of the point cloud
+  double start_clearance_m{0.3};   ///< the start must be this far from any obstacle
   /// Throws ParameterError naming the offending value (bounds, sizes, start placement).
   void Validate() const;
 };
@@ -83,25 +83,43 @@ class World {
   /// Distance from p to the nearest obstacle surface (0 inside one), capped at max_m.
   double Distance(const Vec3& p_W, double max_m) const;
   /// True when a sphere of the radius at p touches an obstacle.
-  bool InCollision(const Vec3& p_W, double radius_m) const { return Distance(p_W, radius_m) < radius_m; }
+  bool InCollision(const Vec3& p_W, double radius_m) const {
+    return Distance(p_W, radius_m) < radius_m;
+  }
 
   /// A view of the obstacles that can matter within radius of a point: cheaper ray casts for a
   /// whole sensor frame. Valid while the world lives.
   class Local {
    public:
-    std::optional<double> Raycast(const Vec3& origin_W, const Vec3& dir_W, double max_range_m) const;
+    std::optional<double> Raycast(const Vec3& origin_W, const Vec3& dir_W,
+                                  double max_range_m) const;
+    /// For a pinhole camera at p_WC with axes R_WC (x along the optical axis, y left, z up) and
+    /// the given focal length in pixels: the pixel rectangle each obstacle's box can appear in,
+    /// so that RaycastPixel tests a pixel's ray only against obstacles that can cover it.
+    void CullToImage(const Vec3& p_WC, const Mat3& R_WC, double focal_px, int width, int height);
+    /// Raycast of the ray through the centre of pixel (u, v) of the image given to CullToImage
+    /// (the same result, fewer tests).
+    std::optional<double> RaycastPixel(const Vec3& origin_W, const Vec3& dir_W, double max_range_m,
+                                       int u, int v) const;
 
    private:
     friend class World;
+    struct PixelRect {
+      int u0, u1, v0, v1;  // inclusive; empty when u0 > u1
+      bool Contains(int u, int v) const { return u >= u0 && u <= u1 && v >= v0 && v <= v1; }
+    };
     const World* world_{nullptr};
-    bool enclosure_{false};  // the ray starts inside an enclosure: its exit from the bounds is a hit
+    bool enclosure_{
+        false};  // the ray starts inside an enclosure: its exit from the bounds is a hit
     std::vector<int> boxes_;
     std::vector<int> cylinders_;
+    std::vector<PixelRect> box_rects_, cylinder_rects_;  // set by CullToImage
   };
   Local Near(const Vec3& p_W, double radius_m) const;
   /// Only the obstacles that can intersect a view frustum: apex at p, axis the first column of
   /// R_WC, the given full angles, out to range_m.
-  Local InFrustum(const Vec3& p_W, const Mat3& R_WC, double hfov_rad, double vfov_rad, double range_m) const;
+  Local InFrustum(const Vec3& p_W, const Mat3& R_WC, double hfov_rad, double vfov_rad,
+                  double range_m) const;
 
  private:
   struct OrientedBox {
@@ -110,8 +128,10 @@ class World {
     double c, s;  // cos and sin of yaw
     Aabb aabb;
   };
-  static std::optional<double> RayBox(const OrientedBox& b, const Vec3& o, const Vec3& d, double max);
-  static std::optional<double> RayCylinder(const Cylinder& c, const Vec3& o, const Vec3& d, double max);
+  static std::optional<double> RayBox(const OrientedBox& b, const Vec3& o, const Vec3& d,
+                                      double max);
+  static std::optional<double> RayCylinder(const Cylinder& c, const Vec3& o, const Vec3& d,
+                                           double max);
   static double BoxDistance(const OrientedBox& b, const Vec3& p);
   static double CylinderDistance(const Cylinder& c, const Vec3& p);
 
