@@ -1,5 +1,6 @@
 #include "eaae/planning/collision_checker.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace eaae {
@@ -44,14 +45,22 @@ bool MapCollisionChecker::IsFree(const Vec3& p) const {
   const Index3 lo = g.CoordOf(p - Vec3::Constant(known_radius_));
   const Index3 hi = g.CoordOf(p + Vec3::Constant(known_radius_));
   const Vec3 origin = g.key_lo().cast<double>() * res;  // corner of coordinate (0, 0, 0)
+  // Distance along one axis from p to the slab of a voxel (0 inside it).
+  auto gap = [&](int axis, int c) {
+    const double lo = origin[axis] + c * res;
+    return std::max({0.0, lo - p[axis], p[axis] - (lo + res)});
+  };
   for (int z = lo.z(); z <= hi.z(); ++z) {
+    const double gz = gap(2, z);
     for (int y = lo.y(); y <= hi.y(); ++y) {
+      const double gy = gap(1, y);
+      // No voxel of the row can be nearer than its y and z gaps (sums of squares only grow).
+      if (gy * gy + gz * gz > r2) continue;
       for (int x = lo.x(); x <= hi.x(); ++x) {
+        const double gx = gap(0, x);
+        // Summed as the norm of the offset vector sums it, x first.
+        if ((gx * gx + gy * gy) + gz * gz > r2) continue;
         const Index3 c(x, y, z);
-        // Squared distance from p to the voxel's cube.
-        const Vec3 cmin = origin + c.cast<double>() * res;
-        const Vec3 near = p.cwiseMax(cmin).cwiseMin(cmin + Vec3::Constant(res));
-        if ((near - p).squaredNorm() > r2) continue;
         if (!g.InGrid(c) || map_.State(g.Linear(c)) != VoxelState::kFree) return false;
       }
     }
