@@ -56,13 +56,21 @@ struct Node {
   int parent;
 };
 
-std::uint64_t CellKey(const Vec3& p, double res) {
-  const Eigen::Vector3i k = (p / res).array().floor().cast<int>();
+// A cell of integer coordinates within +-2^20 as one hash key.
+std::uint64_t PackCell(const Eigen::Vector3i& k) {
   constexpr std::int64_t kOff = 1 << 20;
   return (static_cast<std::uint64_t>(k.x() + kOff) << 42) |
          (static_cast<std::uint64_t>(k.y() + kOff) << 21) |
          static_cast<std::uint64_t>(k.z() + kOff);
 }
+
+std::uint64_t CellKey(const Vec3& p, double res) {
+  return PackCell((p / res).array().floor().cast<int>());
+}
+
+// What a search ended with, where it did not reach the goal.
+constexpr int kSearchExhausted = -1;   // the free space it could reach ran out
+constexpr int kSearchOverBudget = -2;  // the expansion budget (or the wall-clock guard) ran out
 
 // Straight segment likely free at 0.1 m steps (the trajectory through it is checked exactly).
 bool SegmentFree(const CollisionChecker& map, const Vec3& a, const Vec3& b) {
@@ -86,19 +94,13 @@ std::vector<Vec3> GridLatticeSearch(const CollisionChecker& map, const Vec3& sta
     double g;
     int parent;
   };
-  auto pack = [](const Index3& k) {
-    constexpr std::int64_t kOff = 1 << 20;
-    return (static_cast<std::uint64_t>(k.x() + kOff) << 42) |
-           (static_cast<std::uint64_t>(k.y() + kOff) << 21) |
-           static_cast<std::uint64_t>(k.z() + kOff);
-  };
   auto at = [&](const Index3& k) -> Vec3 { return start + step_m * k.cast<double>(); };
   auto cost_at = [&](const Vec3& p) {
     const double near = std::max(0.0, (safe_distance_m - map.Clearance(p)) / safe_distance_m);
     return 1.0 + risk_weight * near * near;
   };
   std::vector<Cell> cells{Cell{Index3::Zero(), 0.0, -1}};
-  std::unordered_map<std::uint64_t, int> best{{pack(Index3::Zero()), 0}};
+  std::unordered_map<std::uint64_t, int> best{{PackCell(Index3::Zero()), 0}};
   std::unordered_set<std::uint64_t> closed;
   using Entry = std::pair<double, int>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
@@ -109,7 +111,7 @@ std::vector<Vec3> GridLatticeSearch(const CollisionChecker& map, const Vec3& sta
     const int idx = open.top().second;
     open.pop();
     const Cell cur = cells[static_cast<size_t>(idx)];
-    if (!closed.insert(pack(cur.k)).second) continue;
+    if (!closed.insert(PackCell(cur.k)).second) continue;
     const Vec3 p = at(cur.k);
     const double dg = (goal - p).norm();
     if (dg < goal_tolerance_m || (dg < 2.0 && SegmentFree(map, p, goal))) {
@@ -123,7 +125,7 @@ std::vector<Vec3> GridLatticeSearch(const CollisionChecker& map, const Vec3& sta
         for (int dx = -1; dx <= 1; ++dx) {
           if (dx == 0 && dy == 0 && dz == 0) continue;
           const Index3 k = cur.k + Index3(dx, dy, dz);
-          const std::uint64_t key = pack(k);
+          const std::uint64_t key = PackCell(k);
           if (closed.count(key) != 0) continue;
           const Vec3 q = at(k);
           if (!map.IsLikelyFree(q)) continue;
@@ -271,8 +273,7 @@ PlanResult KinodynamicPlanner::Plan(const CollisionChecker& checker, const FlatS
     return P.heuristic_weight * P.time_weight * (goal - p).norm() / P.max_speed_mps;
   };
   // One search with primitives of duration tau over a closed set of cells of cell_m; the
-  // index of the node it reached, -1 when the free space it could reach ran out, -2 when the
-  // expansion budget did.
+  // index of the node it reached, or kSearchExhausted / kSearchOverBudget.
   auto search = [&](double tau, double cell_m) {
     nodes.clear();
     nodes.reserve(4096);
@@ -295,7 +296,7 @@ PlanResult KinodynamicPlanner::Plan(const CollisionChecker& checker, const FlatS
       if (dg < P.goal_tolerance_m || (dg < 2.0 && SegmentFree(map, cur.p, goal))) return idx;
       if (++result.expansions > P.max_expansions ||
           ((result.expansions & 127) == 0 && clock.ElapsedMs() > P.timeout_ms)) {
-        return -2;
+        return kSearchOverBudget;
       }
       for (const Vec3& u : inputs) {
         const Vec3 v1 = cur.v + u * tau;
@@ -327,7 +328,7 @@ PlanResult KinodynamicPlanner::Plan(const CollisionChecker& checker, const FlatS
         open.emplace(g + heuristic(p1), ni);
       }
     }
-    return -1;
+    return kSearchExhausted;
   };
   const int reached = search(P.primitive_duration_s, P.closed_set_resolution_m);
   std::vector<Vec3> path;
@@ -335,7 +336,7 @@ PlanResult KinodynamicPlanner::Plan(const CollisionChecker& checker, const FlatS
     for (int i = reached; i >= 0; i = nodes[static_cast<size_t>(i)].parent)
       path.push_back(nodes[static_cast<size_t>(i)].p);
     std::reverse(path.begin(), path.end());
-  } else if (reached == -1) {
+  } else if (reached == kSearchExhausted) {
     // The free space the primitives reach ran out: a tight spot (a corner between a desk and
     // two walls, left through a gap narrower than a primitive's spread). A geometric search
     // finds the way out, within what is left of the expansion budget; the smoothing below
@@ -347,7 +348,7 @@ PlanResult KinodynamicPlanner::Plan(const CollisionChecker& checker, const FlatS
   }
   result.search_ms = clock.ElapsedMs();
   if (path.empty()) {
-    result.status = reached == -2 ? PlanStatus::kTimedOut : PlanStatus::kNoPath;
+    result.status = reached == kSearchOverBudget ? PlanStatus::kTimedOut : PlanStatus::kNoPath;
     return result;
   }
   if ((path.back() - goal).norm() > 1e-6) path.push_back(goal);
