@@ -154,27 +154,39 @@ void NativeMap::Integrate(const Vec3& origin_W, std::span<const Vec3> hits_W,
     TraverseAll(origin_W, hit_centers_, visit);
     TraverseAll(origin_W, free_centers_, visit);
   } else {
-    // Contiguous shares of the rays, each walked with its own stamps; merging the first-visit
-    // lists in share order gives the voxels in the order one walk of every ray would.
+    // The rays in blocks dealt round the walkers (hits are short, free rays long: contiguous
+    // halves would leave one walker idle), each walker with its own stamps. Merging the blocks'
+    // first-visit lists in block order gives the voxels in the order one walk of every ray
+    // would: a voxel's first visit overall lies in the earliest block that has it, and that
+    // block's walker had not seen it in an earlier block of its own.
     ends_.assign(hit_centers_.begin(), hit_centers_.end());
     ends_.insert(ends_.end(), free_centers_.begin(), free_centers_.end());
     const auto shares = static_cast<int>(walkers_.size());
-    const size_t per = (ends_.size() + walkers_.size() - 1) / walkers_.size();
+    constexpr size_t kBlocksPerWalker = 8;
+    const size_t blocks = kBlocksPerWalker * walkers_.size();
+    const size_t per = (ends_.size() + blocks - 1) / blocks;
     pool_->ParallelFor(shares, [&](int k) {
       Walker& w = walkers_[static_cast<size_t>(k)];
       w.visited.clear();
-      const size_t begin = std::min(ends_.size(), static_cast<size_t>(k) * per);
-      const size_t end = std::min(ends_.size(), begin + per);
-      TraverseAll(origin_W, std::span<const Vec3>(ends_.data() + begin, end - begin),
-                  [&](std::int64_t i) {
-                    auto& st = w.stamp[static_cast<size_t>(i)];
-                    if (st == free_mark) return;
-                    st = free_mark;
-                    w.visited.push_back(i);
-                  });
+      w.block_end.clear();
+      for (size_t b = static_cast<size_t>(k); b < blocks; b += walkers_.size()) {
+        const size_t begin = std::min(ends_.size(), b * per);
+        const size_t end = std::min(ends_.size(), begin + per);
+        TraverseAll(origin_W, std::span<const Vec3>(ends_.data() + begin, end - begin),
+                    [&](std::int64_t i) {
+                      auto& st = w.stamp[static_cast<size_t>(i)];
+                      if (st == free_mark) return;
+                      st = free_mark;
+                      w.visited.push_back(i);
+                    });
+        w.block_end.push_back(w.visited.size());
+      }
     });
-    for (const Walker& w : walkers_) {
-      for (std::int64_t i : w.visited) visit(i);
+    for (size_t b = 0; b < blocks; ++b) {
+      const Walker& w = walkers_[b % walkers_.size()];
+      const size_t j = b / walkers_.size();
+      const size_t begin = j == 0 ? 0 : w.block_end[j - 1];
+      for (size_t x = begin; x < w.block_end[j]; ++x) visit(w.visited[x]);
     }
   }
   for (std::int64_t i : free_) Apply(i, miss_log_, update);

@@ -38,6 +38,7 @@ class NativeMap final : public OccupancyMap {
   struct Walker {
     std::vector<std::uint8_t> stamp;
     std::vector<std::int64_t> visited;
+    std::vector<size_t> block_end;  // where each of its blocks' visits end in `visited`
   };
   std::vector<Walker> walkers_;
   std::vector<Vec3> ends_;  // scratch: hit centres then free ends
