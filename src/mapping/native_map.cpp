@@ -131,7 +131,7 @@ void NativeMap::Integrate(const Vec3& origin_W, std::span<const Vec3> hits_W,
   ++frame_;
   const auto occ_mark = static_cast<std::uint8_t>(2 * frame_);
   const auto free_mark = static_cast<std::uint8_t>(2 * frame_ + 1);
-  Discretize(hits_W, free_ends_W);
+  Discretize(hits_W, free_ends_W, pool_.get());
   occupied_.clear();
   free_.clear();
   // Occupied first, so that a voxel both hit and passed through in this frame counts as hit.

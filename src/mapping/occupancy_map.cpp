@@ -1,5 +1,7 @@
 #include "eaae/mapping/occupancy_map.hpp"
 
+#include "eaae/core/parallel.hpp"
+
 #include <cmath>
 
 #include "eaae/core/error.hpp"
@@ -47,7 +49,8 @@ OccupancyMap::OccupancyMap(const GridGeometry& geometry, const SensorModel& mode
 
 OccupancyMap::~OccupancyMap() = default;
 
-void OccupancyMap::Discretize(std::span<const Vec3> hits_W, std::span<const Vec3> free_ends_W) {
+void OccupancyMap::Discretize(std::span<const Vec3> hits_W, std::span<const Vec3> free_ends_W,
+                              ThreadPool* pool) {
   // End voxels inside the grid are merged with a byte stamp per voxel; the few outside it (an
   // enclosure's walls lie just past the bounds) with a hash set.
   if (end_stamp_.empty()) end_stamp_.assign(static_cast<size_t>(geometry_.size()), 0);
@@ -56,33 +59,51 @@ void OccupancyMap::Discretize(std::span<const Vec3> hits_W, std::span<const Vec3
     end_frame_ = 1;
   }
   end_keys_->Reset(256);
-  size_t outside = 0;
   hit_centers_.clear();
   free_centers_.clear();
   const double res = geometry_.resolution_m();
   const double inv = 1.0 / res;
   const Index3& lo = geometry_.key_lo();
-  auto add = [&](const Vec3& p, std::vector<Vec3>* out) {
-    // floor(x / res) as OctoMap computes it: a multiply by the inverse resolution.
-    const Index3 k(static_cast<int>(std::floor(p.x() * inv)),
-                   static_cast<int>(std::floor(p.y() * inv)),
-                   static_cast<int>(std::floor(p.z() * inv)));
-    const Index3 c = k - lo;
+  const size_t n_hits = hits_W.size(), n = n_hits + free_ends_W.size();
+  end_codes_.resize(n);
+  auto code = [&](size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i) {
+      const Vec3& p = i < n_hits ? hits_W[i] : free_ends_W[i - n_hits];
+      // floor(x / res) as OctoMap computes it: a multiply by the inverse resolution.
+      const Index3 k(static_cast<int>(std::floor(p.x() * inv)),
+                     static_cast<int>(std::floor(p.y() * inv)),
+                     static_cast<int>(std::floor(p.z() * inv)));
+      const Index3 c = k - lo;
+      end_codes_[i] = EndKey{k, geometry_.InGrid(c) ? geometry_.Linear(c) : -1};
+    }
+  };
+  if (pool != nullptr && pool->threads() > 1 && n > 0) {
+    const auto shares = static_cast<size_t>(pool->threads());
+    const size_t per = (n + shares - 1) / shares;
+    pool->ParallelFor(static_cast<int>(shares), [&](int k) {
+      const size_t begin = std::min(n, static_cast<size_t>(k) * per);
+      code(begin, std::min(n, begin + per));
+    });
+  } else {
+    code(0, n);
+  }
+  size_t outside = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const EndKey& e = end_codes_[i];
     bool fresh;
-    if (geometry_.InGrid(c)) {
-      std::uint8_t& s = end_stamp_[static_cast<size_t>(geometry_.Linear(c))];
+    if (e.index >= 0) {
+      std::uint8_t& s = end_stamp_[static_cast<size_t>(e.index)];
       fresh = s != end_frame_;
       s = end_frame_;
     } else {
-      if (++outside > 128) {
-        end_keys_->Reserve(2 * outside);
-      }
-      fresh = end_keys_->Insert(PackKey(k.x(), k.y(), k.z()));
+      if (++outside > 128) end_keys_->Reserve(2 * outside);
+      fresh = end_keys_->Insert(PackKey(e.key.x(), e.key.y(), e.key.z()));
     }
-    if (fresh) out->push_back((k.cast<double>().array() + 0.5) * res);
-  };
-  for (const Vec3& p : hits_W) add(p, &hit_centers_);
-  for (const Vec3& p : free_ends_W) add(p, &free_centers_);
+    if (fresh) {
+      (i < n_hits ? hit_centers_ : free_centers_)
+          .push_back((e.key.cast<double>().array() + 0.5) * res);
+    }
+  }
 }
 
 VoxelState OccupancyMap::StateAt(const Vec3& p_W) const {

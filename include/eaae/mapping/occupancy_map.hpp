@@ -106,8 +106,11 @@ class OccupancyMap {
   SensorModel model_;
   /// Sets every voxel in state `from` within radius of center to one miss (free).
   void SetInBall(const Vec3& center_W, double radius_m, VoxelState from, ScanUpdate* update);
-  /// Fills hit_centers_ and free_centers_ with one voxel centre per distinct end voxel.
-  void Discretize(std::span<const Vec3> hits_W, std::span<const Vec3> free_ends_W);
+  /// Fills hit_centers_ and free_centers_ with one voxel centre per distinct end voxel, in the
+  /// order of first occurrence (hits first). `pool`: threads that compute the keys (the merge
+  /// that keeps first occurrences is one pass in order).
+  void Discretize(std::span<const Vec3> hits_W, std::span<const Vec3> free_ends_W,
+                  class ThreadPool* pool = nullptr);
 
   float hit_log_, miss_log_, clamp_min_log_, clamp_max_log_, occupied_log_;
   std::vector<Vec3> hit_centers_, free_centers_;
@@ -119,6 +122,12 @@ class OccupancyMap {
   std::unique_ptr<class KeySet64> end_keys_;
   std::vector<std::uint8_t> end_stamp_;
   std::uint8_t end_frame_{0};
+  // Per end point: its voxel key and its linear index in the grid (-1 outside it).
+  struct EndKey {
+    Index3 key;
+    std::int64_t index;
+  };
+  std::vector<EndKey> end_codes_;
 };
 
 /// `pool`: threads for the native backend's ray walks, shared with other parts of a pipeline
