@@ -30,6 +30,31 @@ void NativeMap::Apply(std::int64_t index, float delta, ScanUpdate* update) {
   }
 }
 
+void NativeMap::ApplyAll(std::span<const std::int64_t> voxels, float delta, ScanUpdate* update) {
+  constexpr size_t kMinPerShare = 4096;  // below this the hand-off costs more than it saves
+  if (walkers_.empty() || update == nullptr || voxels.size() < 2 * kMinPerShare) {
+    for (std::int64_t i : voxels) Apply(i, delta, update);
+    return;
+  }
+  // The voxels are distinct: contiguous shares update in parallel, and their changes appended in
+  // share order are the changes in voxel order.
+  const size_t per = (voxels.size() + walkers_.size() - 1) / walkers_.size();
+  pool_->ParallelFor(static_cast<int>(walkers_.size()), [&](int k) {
+    Walker& w = walkers_[static_cast<size_t>(k)];
+    w.update.changed.clear();
+    w.update.updated_voxels = 0;
+    w.update.newly_known = 0;
+    const size_t begin = std::min(voxels.size(), static_cast<size_t>(k) * per);
+    const size_t end = std::min(voxels.size(), begin + per);
+    for (size_t x = begin; x < end; ++x) Apply(voxels[x], delta, &w.update);
+  });
+  for (const Walker& w : walkers_) {
+    update->changed.insert(update->changed.end(), w.update.changed.begin(), w.update.changed.end());
+    update->updated_voxels += w.update.updated_voxels;
+    update->newly_known += w.update.newly_known;
+  }
+}
+
 namespace {
 
 // OctoMap's computeRayKeys over the grid's linear indices: the origin's voxel included, the
@@ -189,8 +214,8 @@ void NativeMap::Integrate(const Vec3& origin_W, std::span<const Vec3> hits_W,
       for (size_t x = begin; x < w.block_end[j]; ++x) visit(w.visited[x]);
     }
   }
-  for (std::int64_t i : free_) Apply(i, miss_log_, update);
-  for (std::int64_t i : occupied_) Apply(i, hit_log_, update);
+  ApplyAll(free_, miss_log_, update);
+  ApplyAll(occupied_, hit_log_, update);
   if (update != nullptr) {
     // Every updated voxel lies in the box of the origin and the ray ends.
     Vec3 lo = origin_W, hi = origin_W;

@@ -26,6 +26,8 @@ class NativeMap final : public OccupancyMap {
 
  private:
   void Apply(std::int64_t index, float delta, ScanUpdate* update);
+  /// Apply to each of distinct voxels, in parallel shares when there are many.
+  void ApplyAll(std::span<const std::int64_t> voxels, float delta, ScanUpdate* update);
   template <typename F>
   void TraverseAll(const Vec3& origin_W, std::span<const Vec3> ends_W, F&& visit) const;
   std::vector<float> log_odds_;
@@ -34,11 +36,12 @@ class NativeMap final : public OccupancyMap {
   std::vector<std::uint8_t> stamp_;
   std::uint8_t frame_{0};
   std::vector<std::int64_t> occupied_, free_;  // scratch, reused
-  // Per extra traversal thread: its own stamps (same cycle as stamp_) and first-visit list.
+  // Per pool thread: its own stamps (same cycle as stamp_) and first-visit list.
   struct Walker {
     std::vector<std::uint8_t> stamp;
     std::vector<std::int64_t> visited;
     std::vector<size_t> block_end;  // where each of its blocks' visits end in `visited`
+    ScanUpdate update;              // its share's changes in ApplyAll
   };
   std::vector<Walker> walkers_;
   std::vector<Vec3> ends_;  // scratch: hit centres then free ends
