@@ -19,6 +19,11 @@ struct Flight {
   std::vector<DepthFrame> frames;
 };
 
+// The loop's position at angle a (rad).
+Vec3 FlightPosition(double a) {
+  return Vec3(4.0 * std::cos(a) - 4.0, 4.0 * std::sin(a) * 0.5, 1.0 + 0.3 * std::sin(3 * a));
+}
+
 // 100 frames along a loop around the start, turning as it goes.
 const Flight& PillarsFlight() {
   static const Flight flight = [] {
@@ -28,8 +33,7 @@ const Flight& PillarsFlight() {
     RandomStream rng(1, "sensor");
     for (int k = 0; k < 100; ++k) {
       const double a = 2.0 * M_PI * k / 100.0;
-      const Vec3 p(4.0 * std::cos(a) - 4.0, 4.0 * std::sin(a) * 0.5, 1.0 + 0.3 * std::sin(3 * a));
-      f.frames.push_back(camera.Capture(*f.world, p, YawAttitude(a + M_PI / 2), rng));
+      f.frames.push_back(camera.Capture(*f.world, FlightPosition(a), YawAttitude(a + M_PI / 2), rng));
     }
     return f;
   }();
@@ -90,12 +94,15 @@ void BM_FrontierAndEsdfUpdate(benchmark::State& state) {
 }
 BENCHMARK(BM_FrontierAndEsdfUpdate)->Unit(benchmark::kMillisecond);
 
+// One frame at each pose of the flight in turn (a fixed pose would time one view only).
 void BM_DepthFrameCapture(benchmark::State& state) {
   const Flight& f = PillarsFlight();
   const DepthCamera camera{CameraParams{}};
   RandomStream rng(2, "sensor");
+  size_t k = 0;
   for (auto _ : state) {
-    DepthFrame frame = camera.Capture(*f.world, Vec3(0, 0, 1), YawAttitude(0.3), rng);
+    const double a = 2.0 * M_PI * static_cast<double>(k++ % 100) / 100.0;
+    DepthFrame frame = camera.Capture(*f.world, FlightPosition(a), YawAttitude(a + M_PI / 2), rng);
     benchmark::DoNotOptimize(frame.hits_W.data());
   }
 }

@@ -108,8 +108,8 @@ DepthFrame DepthCamera::Capture(const World& world, const Vec3& p_WB, const Quat
     for (size_t i = begin; i < end; ++i) {
       const int u = static_cast<int>(i % static_cast<size_t>(params_.width));
       const int v = static_cast<int>(i / static_cast<size_t>(params_.width));
-      const auto t = local.RaycastPixel(frame.origin_W, R * rays_C_[i], params_.range_max_m, u, v);
-      range[i] = t ? *t : -1.0;
+      const double t = local.RaycastPixel(frame.origin_W, R * rays_C_[i], params_.range_max_m, u, v);
+      range[i] = t < std::numeric_limits<double>::infinity() ? t : -1.0;
     }
   });
   for (size_t i = 0; i < rays_C_.size(); ++i) {

@@ -99,19 +99,25 @@ bool VoxelSet::Occupied(const Eigen::Vector3i& key) const {
 }
 
 std::optional<double> VoxelSet::Raycast(const Vec3& o, const Vec3& d, double max_range) const {
-  if (count_ == 0) return std::nullopt;
+  const double t = FirstHit(o, d, max_range);
+  if (t < kInf) return t;
+  return std::nullopt;
+}
+
+double VoxelSet::FirstHit(const Vec3& o, const Vec3& d, double max_range) const {
+  if (count_ == 0) return kInf;
   // Clip the ray to the grid's box.
   double t0 = 0.0, t1 = max_range;
   for (int i = 0; i < 3; ++i) {
     if (std::abs(d[i]) < 1e-12) {
-      if (o[i] < box_.min_W[i] || o[i] > box_.max_W[i]) return std::nullopt;
+      if (o[i] < box_.min_W[i] || o[i] > box_.max_W[i]) return kInf;
       continue;
     }
     double ta = (box_.min_W[i] - o[i]) / d[i], tb = (box_.max_W[i] - o[i]) / d[i];
     if (ta > tb) std::swap(ta, tb);
     t0 = std::max(t0, ta);
     t1 = std::min(t1, tb);
-    if (t0 > t1) return std::nullopt;
+    if (t0 > t1) return kInf;
   }
   // Amanatides-Woo traversal from the entry point.
   const Vec3 entry = o + d * (t0 + 1e-9);
@@ -143,7 +149,7 @@ std::optional<double> VoxelSet::Raycast(const Vec3& o, const Vec3& d, double max
     key[axis] += step[axis];
     t_max[axis] += t_delta[axis];
   }
-  return std::nullopt;
+  return kInf;
 }
 
 double VoxelSet::Distance(const Vec3& p, double max_m) const {
@@ -217,15 +223,14 @@ size_t World::ObstacleCount() const {
   return spec_.boxes.size() + spec_.cylinders.size() + (cloud_.empty() ? 0 : 1);
 }
 
-std::optional<double> World::RayBox(const OrientedBox& b, const Vec3& o, const Vec3& d,
-                                    double max) {
+double World::RayBox(const OrientedBox& b, const Vec3& o, const Vec3& d, double max) {
   const Vec3 r = o - b.center_W;
   const Vec3 lo(b.c * r.x() + b.s * r.y(), -b.s * r.x() + b.c * r.y(), r.z());
   const Vec3 ld(b.c * d.x() + b.s * d.y(), -b.s * d.x() + b.c * d.y(), d.z());
   double t0 = 0.0, t1 = max;
   for (int i = 0; i < 3; ++i) {
     if (std::abs(ld[i]) < 1e-15) {
-      if (std::abs(lo[i]) > b.half_m[i]) return std::nullopt;
+      if (std::abs(lo[i]) > b.half_m[i]) return kInf;
       continue;
     }
     const double inv = 1.0 / ld[i];
@@ -233,13 +238,12 @@ std::optional<double> World::RayBox(const OrientedBox& b, const Vec3& o, const V
     if (ta > tb) std::swap(ta, tb);
     t0 = std::max(t0, ta);
     t1 = std::min(t1, tb);
-    if (t0 > t1) return std::nullopt;
+    if (t0 > t1) return kInf;
   }
   return t0;
 }
 
-std::optional<double> World::RayCylinder(const Cylinder& c, const Vec3& o, const Vec3& d,
-                                         double max) {
+double World::RayCylinder(const Cylinder& c, const Vec3& o, const Vec3& d, double max) {
   const Vec3 r = o - c.center_W;
   const double h = 0.5 * c.height_m, rr = c.radius_m * c.radius_m;
   const double radial0 = r.x() * r.x() + r.y() * r.y() - rr;
@@ -262,8 +266,7 @@ std::optional<double> World::RayCylinder(const Cylinder& c, const Vec3& o, const
       if (x * x + y * y <= rr) best = t;
     }
   }
-  if (best <= max) return best;
-  return std::nullopt;
+  return best <= max ? best : kInf;
 }
 
 double World::BoxDistance(const OrientedBox& b, const Vec3& p) {
@@ -280,26 +283,32 @@ double World::CylinderDistance(const Cylinder& c, const Vec3& p) {
   return std::hypot(dr, dz);
 }
 
-std::optional<double> World::EnclosureHit(const Vec3& o, const Vec3& d, double max) const {
+double World::EnclosureHit(const Vec3& o, const Vec3& d, double max) const {
   const Aabb& b = spec_.bounds;
   double t_exit = max;
+  // A wall whose gap is past t_exit * d (with a margin over the product's and the quotient's
+  // rounding) cannot lower t_exit: its division is skipped, the result unchanged.
+  constexpr double kSafe = 1.0 + 1e-9;
   for (int i = 0; i < 3; ++i) {
-    if (d[i] > 1e-15) t_exit = std::min(t_exit, (b.max_W[i] - o[i]) / d[i]);
-    if (d[i] < -1e-15) t_exit = std::min(t_exit, (b.min_W[i] - o[i]) / d[i]);
+    if (d[i] > 1e-15) {
+      const double gap = b.max_W[i] - o[i];
+      if (gap <= kSafe * t_exit * d[i]) t_exit = std::min(t_exit, gap / d[i]);
+    }
+    if (d[i] < -1e-15) {
+      const double gap = b.min_W[i] - o[i];
+      if (gap >= kSafe * t_exit * d[i]) t_exit = std::min(t_exit, gap / d[i]);
+    }
   }
-  if (t_exit < max) return std::max(0.0, t_exit);
-  return std::nullopt;
+  return t_exit < max ? std::max(0.0, t_exit) : kInf;
 }
 
 std::optional<double> World::Raycast(const Vec3& o, const Vec3& d, double max_range) const {
   double best = kInf;
-  for (const auto& b : boxes_) {
-    if (auto t = RayBox(b, o, d, std::min(max_range, best))) best = std::min(best, *t);
-  }
+  for (const auto& b : boxes_) best = std::min(best, RayBox(b, o, d, std::min(max_range, best)));
   for (const auto& c : cylinders_) {
-    if (auto t = RayCylinder(c, o, d, std::min(max_range, best))) best = std::min(best, *t);
+    best = std::min(best, RayCylinder(c, o, d, std::min(max_range, best)));
   }
-  if (auto t = cloud_.Raycast(o, d, std::min(max_range, best))) best = std::min(best, *t);
+  best = std::min(best, cloud_.FirstHit(o, d, std::min(max_range, best)));
   if (best <= max_range) return best;
   return std::nullopt;
 }
@@ -395,50 +404,59 @@ void World::Local::CullToImage(const Vec3& p_WC, const Mat3& R_WC, double focal_
   for (int i : boxes_) box_rects_.push_back(rect(world_->boxes_[static_cast<size_t>(i)].aabb));
   for (int i : cylinders_)
     cylinder_rects_.push_back(rect(world_->cylinder_aabbs_[static_cast<size_t>(i)]));
+  row_items_.clear();
+  row_begin_.assign(static_cast<size_t>(height) + 1, 0);
+  for (int v = 0; v < height; ++v) {
+    row_begin_[static_cast<size_t>(v)] = static_cast<int>(row_items_.size());
+    for (size_t k = 0; k < boxes_.size(); ++k) {
+      const PixelRect& r = box_rects_[k];
+      if (r.u0 <= r.u1 && v >= r.v0 && v <= r.v1) row_items_.push_back({r.u0, r.u1, boxes_[k]});
+    }
+    for (size_t k = 0; k < cylinders_.size(); ++k) {
+      const PixelRect& r = cylinder_rects_[k];
+      if (r.u0 <= r.u1 && v >= r.v0 && v <= r.v1) {
+        row_items_.push_back({r.u0, r.u1, -1 - cylinders_[k]});
+      }
+    }
+  }
+  row_begin_[static_cast<size_t>(height)] = static_cast<int>(row_items_.size());
 }
 
-std::optional<double> World::Local::RaycastPixel(const Vec3& o, const Vec3& d, double max_range,
-                                                 int u, int v) const {
-  if (box_rects_.size() != boxes_.size() || cylinder_rects_.size() != cylinders_.size()) {
-    return Raycast(o, d, max_range);
+double World::Local::RaycastPixel(const Vec3& o, const Vec3& d, double max_range, int u,
+                                  int v) const {
+  if (box_rects_.size() != boxes_.size() || cylinder_rects_.size() != cylinders_.size() ||
+      v < 0 || static_cast<size_t>(v) + 1 >= row_begin_.size()) {
+    return Raycast(o, d, max_range).value_or(kInf);
   }
-  double best = kInf;
-  if (enclosure_) {
-    if (auto t = world_->EnclosureHit(o, d, max_range)) best = *t;
+  // Misses are +inf (a std::optional<double> return costs a store-forwarding stall per call).
+  double best = enclosure_ ? world_->EnclosureHit(o, d, max_range) : kInf;
+  // The nearest hit is the least over the obstacles, whatever order they are tried in.
+  const int end = row_begin_[static_cast<size_t>(v) + 1];
+  for (int k = row_begin_[static_cast<size_t>(v)]; k < end; ++k) {
+    const RowItem& it = row_items_[static_cast<size_t>(k)];
+    if (u < it.u0 || u > it.u1) continue;
+    const double limit = std::min(max_range, best);
+    best = std::min(best, it.index >= 0 ? RayBox(world_->boxes_[static_cast<size_t>(it.index)], o,
+                                                 d, limit)
+                                        : RayCylinder(world_->cylinders_[static_cast<size_t>(
+                                                          -1 - it.index)],
+                                                      o, d, limit));
   }
-  for (size_t k = 0; k < boxes_.size(); ++k) {
-    if (!box_rects_[k].Contains(u, v)) continue;
-    if (auto t = RayBox(world_->boxes_[static_cast<size_t>(boxes_[k])], o, d,
-                        std::min(max_range, best))) {
-      best = std::min(best, *t);
-    }
-  }
-  for (size_t k = 0; k < cylinders_.size(); ++k) {
-    if (!cylinder_rects_[k].Contains(u, v)) continue;
-    if (auto t = RayCylinder(world_->cylinders_[static_cast<size_t>(cylinders_[k])], o, d,
-                             std::min(max_range, best))) {
-      best = std::min(best, *t);
-    }
-  }
-  if (auto t = world_->cloud_.Raycast(o, d, std::min(max_range, best))) best = std::min(best, *t);
-  if (best <= max_range) return best;
-  return std::nullopt;
+  best = std::min(best, world_->cloud_.FirstHit(o, d, std::min(max_range, best)));
+  return best <= max_range ? best : kInf;
 }
 
 std::optional<double> World::Local::Raycast(const Vec3& o, const Vec3& d, double max_range) const {
-  double best = kInf;
-  if (enclosure_) {
-    if (auto t = world_->EnclosureHit(o, d, max_range)) best = *t;
-  }
+  double best = enclosure_ ? world_->EnclosureHit(o, d, max_range) : kInf;
   for (int i : boxes_) {
-    if (auto t = RayBox(world_->boxes_[i], o, d, std::min(max_range, best)))
-      best = std::min(best, *t);
+    best = std::min(best, RayBox(world_->boxes_[static_cast<size_t>(i)], o, d,
+                                 std::min(max_range, best)));
   }
   for (int i : cylinders_) {
-    if (auto t = RayCylinder(world_->cylinders_[i], o, d, std::min(max_range, best)))
-      best = std::min(best, *t);
+    best = std::min(best, RayCylinder(world_->cylinders_[static_cast<size_t>(i)], o, d,
+                                      std::min(max_range, best)));
   }
-  if (auto t = world_->cloud_.Raycast(o, d, std::min(max_range, best))) best = std::min(best, *t);
+  best = std::min(best, world_->cloud_.FirstHit(o, d, std::min(max_range, best)));
   if (best <= max_range) return best;
   return std::nullopt;
 }

@@ -153,10 +153,11 @@ TEST(DepthCamera, PixelCullingChangesNoRay) {
         for (int u = 0; u < p.width; ++u) {
           const Vec3 d = R_WC * cam.PixelRay_C(u, v);
           const auto all = local.Raycast(p_WC, d, p.range_max_m);
-          const auto culled = local.RaycastPixel(p_WC, d, p.range_max_m, u, v);
-          ASSERT_EQ(all.has_value(), culled.has_value()) << u << " " << v;
+          const double culled = local.RaycastPixel(p_WC, d, p.range_max_m, u, v);
+          ASSERT_EQ(all.has_value(), culled < std::numeric_limits<double>::infinity())
+              << u << " " << v;
           if (all) {
-            ASSERT_EQ(*all, *culled) << u << " " << v;
+            ASSERT_EQ(*all, culled) << u << " " << v;
             ++hits;
           }
         }

@@ -54,6 +54,8 @@ class VoxelSet {
   const Aabb& box() const { return box_; }
   /// First voxel hit along the ray within max_range_m; distance to its entry face.
   std::optional<double> Raycast(const Vec3& origin_W, const Vec3& dir_W, double max_range_m) const;
+  /// The same, +infinity for no hit (cheaper in loops than an optional).
+  double FirstHit(const Vec3& origin_W, const Vec3& dir_W, double max_range_m) const;
   /// Distance to the nearest occupied voxel (box distance), capped at max_m.
   double Distance(const Vec3& p_W, double max_m) const;
 
@@ -98,9 +100,9 @@ class World {
     /// so that RaycastPixel tests a pixel's ray only against obstacles that can cover it.
     void CullToImage(const Vec3& p_WC, const Mat3& R_WC, double focal_px, int width, int height);
     /// Raycast of the ray through the centre of pixel (u, v) of the image given to CullToImage
-    /// (the same result, fewer tests).
-    std::optional<double> RaycastPixel(const Vec3& origin_W, const Vec3& dir_W, double max_range_m,
-                                       int u, int v) const;
+    /// (the same result, fewer tests), m; +infinity for no hit within max_range_m.
+    double RaycastPixel(const Vec3& origin_W, const Vec3& dir_W, double max_range_m, int u,
+                        int v) const;
 
    private:
     friend class World;
@@ -114,6 +116,14 @@ class World {
     std::vector<int> boxes_;
     std::vector<int> cylinders_;
     std::vector<PixelRect> box_rects_, cylinder_rects_;  // set by CullToImage
+    // Per image row (set by CullToImage): the obstacles whose rectangle spans it, boxes first,
+    // each with its column range; row v's run is row_items_[row_begin_[v] .. row_begin_[v+1]).
+    struct RowItem {
+      int u0, u1;
+      int index;  // into world boxes_ when >= 0, else cylinder -1 - index
+    };
+    std::vector<RowItem> row_items_;
+    std::vector<int> row_begin_;
   };
   Local Near(const Vec3& p_W, double radius_m) const;
   /// Only the obstacles that can intersect a view frustum: apex at p, axis the first column of
@@ -128,17 +138,16 @@ class World {
     double c, s;  // cos and sin of yaw
     Aabb aabb;
   };
-  static std::optional<double> RayBox(const OrientedBox& b, const Vec3& o, const Vec3& d,
-                                      double max);
-  static std::optional<double> RayCylinder(const Cylinder& c, const Vec3& o, const Vec3& d,
-                                           double max);
+  // Ray tests: distance to the first hit within max, +infinity for none.
+  static double RayBox(const OrientedBox& b, const Vec3& o, const Vec3& d, double max);
+  static double RayCylinder(const Cylinder& c, const Vec3& o, const Vec3& d, double max);
   static double BoxDistance(const OrientedBox& b, const Vec3& p);
   static double CylinderDistance(const Cylinder& c, const Vec3& p);
 
   WorldSpec spec_;
   // Inside the bounds the enclosure's nearest hit is where the ray leaves the bounds box: one
   // slab test instead of six box tests per ray.
-  std::optional<double> EnclosureHit(const Vec3& o, const Vec3& d, double max) const;
+  double EnclosureHit(const Vec3& o, const Vec3& d, double max) const;
   std::vector<OrientedBox> boxes_;  // user boxes, then the enclosure's six slabs
   size_t user_boxes_{0};
   std::vector<Cylinder> cylinders_;
