@@ -90,7 +90,6 @@ DepthFrame DepthCamera::Capture(const World& world, const Vec3& p_WB, const Quat
   World::Local local =
       world.InFrustum(frame.origin_W, R, params_.hfov_rad, params_.VfovRad(), params_.range_max_m);
   local.CullToImage(frame.origin_W, R, focal_px_, params_.width, params_.height);
-  frame.hits_W.reserve(rays_C_.size());
   // False returns as a stereo camera gives them: a pixel reads a random depth short of what it
   // sees (or of its range), so a false point never carves free space through a wall.
   std::vector<std::uint8_t> spurious;
@@ -98,20 +97,61 @@ DepthFrame DepthCamera::Capture(const World& world, const Vec3& p_WB, const Quat
   for (int k = 0; k < params_.spurious_points_per_frame; ++k) {
     spurious[static_cast<size_t>(rng.UniformInt(0, static_cast<int>(rays_C_.size()) - 1))] = 1;
   }
-  // The world is cast in parallel rows; what follows draws from rng, in pixel order.
+  // The world is cast in parallel rows. Without noise or false returns the points are made in
+  // those rows too (counted, then written at each row's offset: the pixel order is kept);
+  // otherwise they are made after, in pixel order, as the draws from rng must be.
   std::vector<double> range(rays_C_.size());
   const int rows = params_.height;
-  pool_->ParallelFor(pool_->threads() > 1 ? rows : 1, [&](int job) {
-    const size_t begin = pool_->threads() > 1 ? static_cast<size_t>(job) * params_.width : 0;
-    const size_t end =
-        pool_->threads() > 1 ? begin + static_cast<size_t>(params_.width) : rays_C_.size();
+  const auto width = static_cast<size_t>(params_.width);
+  const bool exact = spurious.empty() && params_.depth_noise_k <= 0.0;
+  const bool parallel = pool_->threads() > 1;
+  std::vector<int> row_hits(exact ? static_cast<size_t>(rows) + 1 : 0),
+      row_free(exact ? static_cast<size_t>(rows) + 1 : 0);
+  pool_->ParallelFor(parallel ? rows : 1, [&](int job) {
+    const size_t begin = parallel ? static_cast<size_t>(job) * width : 0;
+    const size_t end = parallel ? begin + width : rays_C_.size();
+    int hits = 0, free = 0;  // counted here: rows written by other threads share cache lines
     for (size_t i = begin; i < end; ++i) {
-      const int u = static_cast<int>(i % static_cast<size_t>(params_.width));
-      const int v = static_cast<int>(i / static_cast<size_t>(params_.width));
+      const int u = static_cast<int>(i % width);
+      const int v = static_cast<int>(i / width);
       const double t = local.RaycastPixel(frame.origin_W, R * rays_C_[i], params_.range_max_m, u, v);
       range[i] = t < std::numeric_limits<double>::infinity() ? t : -1.0;
+      if (range[i] < 0.0) {
+        ++free;
+      } else if (range[i] >= params_.range_min_m) {
+        ++hits;
+      }
+      if (exact && (i + 1 == end || (i + 1) % width == 0)) {
+        row_hits[static_cast<size_t>(v) + 1] = hits;
+        row_free[static_cast<size_t>(v) + 1] = free;
+        hits = free = 0;
+      }
     }
   });
+  if (exact) {
+    for (size_t v = 1; v < row_hits.size(); ++v) {
+      row_hits[v] += row_hits[v - 1];
+      row_free[v] += row_free[v - 1];
+    }
+    frame.hits_W.resize(static_cast<size_t>(row_hits.back()));
+    frame.free_ends_W.resize(static_cast<size_t>(row_free.back()));
+    pool_->ParallelFor(parallel ? rows : 1, [&](int job) {
+      const size_t begin = parallel ? static_cast<size_t>(job) * width : 0;
+      const size_t end = parallel ? begin + width : rays_C_.size();
+      auto h = static_cast<size_t>(row_hits[begin / width]);
+      auto f = static_cast<size_t>(row_free[begin / width]);
+      for (size_t i = begin; i < end; ++i) {
+        const Vec3 d = R * rays_C_[i];
+        if (range[i] < 0.0) {
+          frame.free_ends_W[f++] = frame.origin_W + d * params_.range_max_m;
+        } else if (range[i] >= params_.range_min_m) {
+          frame.hits_W[h++] = frame.origin_W + d * range[i];
+        }
+      }
+    });
+    return frame;
+  }
+  frame.hits_W.reserve(rays_C_.size());
   for (size_t i = 0; i < rays_C_.size(); ++i) {
     const Vec3& ray_C = rays_C_[i];
     const Vec3 d = R * ray_C;

@@ -104,24 +104,50 @@ TEST(DepthCamera, FramesDoNotDependOnTheThreadCount) {
   s.boxes.push_back(Box{Vec3(3.5, 0, 1.5), Vec3(1, 8, 3), 0.3});
   s.cylinders.push_back(Cylinder{Vec3(2.0, 1.0, 1.5), 0.3, 3.0});
   const World w(s);
-  CameraParams p;
-  p.depth_noise_k = 0.002;
-  p.spurious_points_per_frame = 25;
-  p.threads = 1;
-  const DepthCamera one{p};
-  p.threads = 3;
-  const DepthCamera three{p};
-  RandomStream a(4, "sensor"), b(4, "sensor");
-  for (double yaw : {0.0, 0.7, -1.2}) {
-    const DepthFrame f1 = one.Capture(w, Vec3(0, 0, 1), YawAttitude(yaw), a);
-    const DepthFrame f3 = three.Capture(w, Vec3(0, 0, 1), YawAttitude(yaw), b);
-    ASSERT_EQ(f1.hits_W.size(), f3.hits_W.size());
-    ASSERT_EQ(f1.free_ends_W.size(), f3.free_ends_W.size());
-    EXPECT_GT(f1.hits_W.size(), 1000u) << yaw;
-    for (size_t i = 0; i < f1.hits_W.size(); ++i) ASSERT_EQ(f1.hits_W[i], f3.hits_W[i]) << i;
-    for (size_t i = 0; i < f1.free_ends_W.size(); ++i)
-      ASSERT_EQ(f1.free_ends_W[i], f3.free_ends_W[i]) << i;
+  // With faults the points are made in pixel order after the parallel rows; without, inside
+  // them: both paths, each against one thread.
+  for (const bool faults : {true, false}) {
+    CameraParams p;
+    p.depth_noise_k = faults ? 0.002 : 0.0;
+    p.spurious_points_per_frame = faults ? 25 : 0;
+    p.threads = 1;
+    const DepthCamera one{p};
+    p.threads = 3;
+    const DepthCamera three{p};
+    RandomStream a(4, "sensor"), b(4, "sensor");
+    for (double yaw : {0.0, 0.7, -1.2}) {
+      const DepthFrame f1 = one.Capture(w, Vec3(0, 0, 1), YawAttitude(yaw), a);
+      const DepthFrame f3 = three.Capture(w, Vec3(0, 0, 1), YawAttitude(yaw), b);
+      ASSERT_EQ(f1.hits_W.size(), f3.hits_W.size());
+      ASSERT_EQ(f1.free_ends_W.size(), f3.free_ends_W.size());
+      EXPECT_GT(f1.hits_W.size(), 1000u) << yaw;
+      for (size_t i = 0; i < f1.hits_W.size(); ++i) ASSERT_EQ(f1.hits_W[i], f3.hits_W[i]) << i;
+      for (size_t i = 0; i < f1.free_ends_W.size(); ++i)
+        ASSERT_EQ(f1.free_ends_W[i], f3.free_ends_W[i]) << i;
+      if (faults) continue;
+      // Without faults each pixel in order gives its true return, or a free end at the range.
+      Vec3 o;
+      Mat3 R;
+      one.CameraPose(Vec3(0, 0, 1), YawAttitude(yaw), &o, &R);
+      size_t h = 0, f = 0;
+      for (int v = 0; v < p.height; ++v) {
+        for (int u = 0; u < p.width; ++u) {
+          const Vec3 d = R * one.PixelRay_C(u, v);
+          const auto t = w.Raycast(o, d, p.range_max_m);
+          if (!t) {
+            ASSERT_LT(f, f1.free_ends_W.size());
+            EXPECT_LT((f1.free_ends_W[f++] - (o + d * p.range_max_m)).norm(), 1e-9);
+          } else if (*t >= p.range_min_m) {
+            ASSERT_LT(h, f1.hits_W.size());
+            EXPECT_LT((f1.hits_W[h++] - (o + d * *t)).norm(), 1e-9) << u << " " << v;
+          }
+        }
+      }
+      EXPECT_EQ(h, f1.hits_W.size());
+      EXPECT_EQ(f, f1.free_ends_W.size());
+    }
   }
+  CameraParams p;
   p.threads = 0;
   EXPECT_THROW(DepthCamera{p}, ParameterError);
 }
