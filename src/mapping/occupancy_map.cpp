@@ -106,11 +106,6 @@ void OccupancyMap::Discretize(std::span<const Vec3> hits_W, std::span<const Vec3
   }
 }
 
-VoxelState OccupancyMap::StateAt(const Vec3& p_W) const {
-  const auto i = geometry_.IndexOf(p_W);
-  return i ? State(*i) : VoxelState::kUnknown;
-}
-
 void OccupancyMap::SetInBall(const Vec3& center, double radius, VoxelState from,
                              ScanUpdate* update) {
   const Index3 lo = geometry_.CoordOf(center - Vec3::Constant(radius));

@@ -1,6 +1,7 @@
 #include "eaae/mission/mission.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include "eaae/core/error.hpp"
 #include "eaae/core/timing.hpp"
@@ -128,6 +129,7 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
   Trajectory reference = Hold(s0.p_WB, world_.start_yaw_rad(), 0.0);
 
   std::int64_t known = 0;
+  Mean TMP_cap, TMP_int;
   Mean mapping_ms, frontier_ms, cluster_ms, traj_ms, energy_ms, local_ms, decision_ms, esdf_ms;
   // The distance field is recomputed lazily, when read after frames changed it.
   auto flush_esdf = [&] {
@@ -257,9 +259,12 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
       next_frame += frame_dt;
       const Stopwatch sw;
       const DepthFrame f = camera.Capture(world_, s.p_WB, s.q_WB, sensor_rng);
+      TMP_cap.Add(sw.ElapsedMs());
       if (!f.dropped) {
         ScanUpdate u;
+        const Stopwatch iw;
         map.Integrate(f.origin_W, f.hits_W, f.free_ends_W, &u);
+        TMP_int.Add(iw.ElapsedMs());
         const Stopwatch fw;
         frontiers.Update(map, u.changed);
         frontier_ms.Add(fw.ElapsedMs());
@@ -471,6 +476,7 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
     }
   }
   finish_goal(false, sim.time_s());
+  fprintf(stderr, "TMP capture %.3f integrate %.3f\n", TMP_cap.Get(), TMP_int.Get());
 
   out.explore_time_s = sim.time_s();
   out.energy_j = sim.energy_exact_j();

@@ -76,7 +76,10 @@ class OccupancyMap {
     return l >= occupied_log_ ? VoxelState::kOccupied : VoxelState::kFree;
   }
   /// State of the voxel holding p; a point outside the grid is unknown.
-  VoxelState StateAt(const Vec3& p_W) const;
+  VoxelState StateAt(const Vec3& p_W) const {
+    const auto i = geometry_.IndexOf(p_W);
+    return i ? State(*i) : VoxelState::kUnknown;
+  }
   /// Integrates one frame: rays from origin to each hit (the hit voxel occupied, the rest free)
   /// and to each free end (all free). Only voxels inside the grid are touched. Endpoints are
   /// discretised first, as OctoMap's insertPointCloud(..., discretize = true) does: one ray per
