@@ -1,7 +1,6 @@
 #include "eaae/mission/mission.hpp"
 
 #include <cmath>
-#include <cstdio>
 
 #include "eaae/core/error.hpp"
 #include "eaae/core/timing.hpp"
@@ -129,7 +128,6 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
   Trajectory reference = Hold(s0.p_WB, world_.start_yaw_rad(), 0.0);
 
   std::int64_t known = 0;
-  Mean TMP_cap, TMP_int;
   Mean mapping_ms, frontier_ms, cluster_ms, traj_ms, energy_ms, local_ms, decision_ms, esdf_ms;
   // The distance field is recomputed lazily, when read after frames changed it.
   auto flush_esdf = [&] {
@@ -173,6 +171,10 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
   const double n_voxels = static_cast<double>(g.size());
   const MapCollisionChecker checker(map, esdf, C.quad.collision_radius_m,
                                     C.decision.clearance_margin_m);
+  // The same answers without a current ESDF, for the frequent checks of the trajectory flown:
+  // the field is recomputed only when a planner is about to read it.
+  const MapCollisionChecker map_checker(map, esdf, C.quad.collision_radius_m,
+                                        C.decision.clearance_margin_m, ClearanceSource::kMap);
 
   // Frontier voxels still unseen after two goals aimed at them ended near their viewpoint, or
   // in clusters that twice could not be planned to, are not observable or not reachable
@@ -185,7 +187,7 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
   auto free_from = [&](const Trajectory& traj, double from_t, const Vec3& p_body) {
     for (double x = from_t; x <= traj.EndTime(); x += 0.05) {
       const Vec3 p = traj.Sample(x).p_W;
-      if (!IsFreeBesideBody(checker, p, p_body)) return false;
+      if (!IsFreeBesideBody(map_checker, p, p_body)) return false;
     }
     return true;
   };
@@ -259,12 +261,9 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
       next_frame += frame_dt;
       const Stopwatch sw;
       const DepthFrame f = camera.Capture(world_, s.p_WB, s.q_WB, sensor_rng);
-      TMP_cap.Add(sw.ElapsedMs());
       if (!f.dropped) {
         ScanUpdate u;
-        const Stopwatch iw;
         map.Integrate(f.origin_W, f.hits_W, f.free_ends_W, &u);
-        TMP_int.Add(iw.ElapsedMs());
         const Stopwatch fw;
         frontiers.Update(map, u.changed);
         frontier_ms.Add(fw.ElapsedMs());
@@ -329,8 +328,8 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
         // Newly seen obstacles on the rest of the trajectory: the local planner bends the
         // horizon around them; when it cannot, the global planner re-plans to the same goal.
         next_check = t + M.safety_check_period_s;
-        flush_esdf();
         if (!free_from(reference, t, s.p_WB)) {
+          flush_esdf();
           const Stopwatch lw;
           FlatState from = reference.Sample(t + latency_estimate);
           from.t_s = t + latency_estimate;
@@ -370,6 +369,7 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
         } else if (M.use_local_planner && t >= next_local) {
           // The fixed-rate re-plan of the horizon (smoother, clear of what the map now shows).
           next_local = t + M.local_replan_period_s;
+          flush_esdf();
           const Stopwatch lw;
           const double from_t = t + kLocalLatency_s;
           const LocalPlanResult lr = local_planner.Plan(checker, reference, from_t);
@@ -476,7 +476,6 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt,
     }
   }
   finish_goal(false, sim.time_s());
-  fprintf(stderr, "TMP capture %.3f integrate %.3f\n", TMP_cap.Get(), TMP_int.Get());
 
   out.explore_time_s = sim.time_s();
   out.energy_j = sim.energy_exact_j();

@@ -6,12 +6,75 @@
 namespace eaae {
 
 MapCollisionChecker::MapCollisionChecker(const OccupancyMap& map, const Esdf& esdf, double radius_m,
-                                         double margin_m)
+                                         double margin_m, ClearanceSource source)
     : map_(map),
       esdf_(esdf),
       radius_(radius_m),
       clearance_(radius_m + margin_m),
-      known_radius_(radius_m + 0.5 * margin_m) {}
+      known_radius_(radius_m + 0.5 * margin_m),
+      source_(source) {
+  if (source_ != ClearanceSource::kMap) return;
+  // The ESDF writes min(cap, sqrt(sq) * res) in float for the least squared voxel distance sq
+  // to an obstacle; that is monotone in sq, so the value is under the clearance exactly when an
+  // obstacle lies within the largest sq whose value is.
+  const auto res = static_cast<float>(map_.geometry().resolution_m());
+  const auto cap = static_cast<float>(esdf_.params().max_distance_m);
+  if (!(static_cast<double>(cap) >= clearance_)) {
+    never_clear_ = true;
+    return;
+  }
+  auto under = [&](int sq) {
+    const float v = std::min(cap, std::sqrt(static_cast<float>(sq)) * res);
+    return static_cast<double>(v) < clearance_;
+  };
+  int sq_max = 0;
+  while (under(sq_max + 1)) ++sq_max;
+  near_reach_ = static_cast<int>(std::floor(std::sqrt(static_cast<double>(sq_max))));
+  while ((near_reach_ + 1) * (near_reach_ + 1) <= sq_max) ++near_reach_;
+  const int r = near_reach_;
+  for (int z = -r; z <= r; ++z) {
+    for (int y = -r; y <= r; ++y) {
+      for (int x = -r; x <= r; ++x) {
+        if (x * x + y * y + z * z <= sq_max) near_offsets_.emplace_back(x, y, z);
+      }
+    }
+  }
+  std::stable_sort(near_offsets_.begin(), near_offsets_.end(),
+                   [](const Index3& a, const Index3& b) { return a.squaredNorm() < b.squaredNorm(); });
+  const Index3& dims = map_.geometry().dims();
+  for (const Index3& o : near_offsets_) {
+    near_steps_.push_back(o.x() + static_cast<std::int64_t>(dims.x()) *
+                                      (o.y() + static_cast<std::int64_t>(dims.y()) * o.z()));
+  }
+}
+
+bool MapCollisionChecker::ClearOfObstacles(const Vec3& p) const {
+  if (source_ == ClearanceSource::kEsdf) return esdf_.DistanceAt(p) >= clearance_;
+  if (never_clear_) return false;
+  const GridGeometry& g = map_.geometry();
+  const Index3 c = g.CoordOf(p);
+  if (!g.InGrid(c)) return false;  // the ESDF reads 0 outside the grid
+  const bool unknown_counts = esdf_.params().unknown_is_occupied;
+  auto obstacle = [&](std::int64_t i) {
+    const VoxelState s = map_.State(i);
+    return s == VoxelState::kOccupied || (unknown_counts && s == VoxelState::kUnknown);
+  };
+  const std::int64_t i0 = g.Linear(c);
+  const bool inside = (c.array() - near_reach_ >= 0).all() &&
+                      (c.array() + near_reach_ < g.dims().array()).all();
+  if (inside) {
+    for (std::int64_t step : near_steps_) {
+      if (obstacle(i0 + step)) return false;
+    }
+    return true;
+  }
+  // Near the grid's faces: the field holds only obstacles inside the grid.
+  for (const Index3& o : near_offsets_) {
+    const Index3 q = c + o;
+    if (g.InGrid(q) && obstacle(g.Linear(q))) return false;
+  }
+  return true;
+}
 
 bool MapCollisionChecker::IsLikelyFree(const Vec3& p) const {
   const Aabb& b = map_.geometry().bounds();
@@ -19,7 +82,7 @@ bool MapCollisionChecker::IsLikelyFree(const Vec3& p) const {
   for (int i = 0; i < 3; ++i) {
     if (p[i] < b.min_W[i] + clearance_ || p[i] > b.max_W[i] - clearance_) return false;
   }
-  if (esdf_.DistanceAt(p) < clearance_) return false;
+  if (!ClearOfObstacles(p)) return false;
   // Known free at the centre and at 14 points on the known-free sphere (axes and diagonals).
   if (map_.StateAt(p) != VoxelState::kFree) return false;
   const double r = known_radius_;

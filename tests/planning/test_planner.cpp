@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <limits>
+
+#include "eaae/core/random.hpp"
 #include "eaae/planning/kinodynamic_planner.hpp"
 #include "known_map.hpp"
 
@@ -55,6 +58,43 @@ TEST(MapCollisionChecker, RejectsAnUnknownVoxelTheProbesMiss) {
       EXPECT_TRUE(clutter.checker->IsLikelyFree(q)) << x;
     }
   }
+}
+
+TEST(MapCollisionChecker, MapClearanceAnswersAsACurrentEsdf) {
+  // Scattered occupied and unknown voxels in free space; the checker reading the map must agree
+  // with the one reading a recomputed ESDF at every point, for both obstacle rules, a cap under
+  // the clearance, and near the grid's faces.
+  auto map = MakeOccupancyMap(MapParams{}, Aabb{Vec3(0, 0, 0), Vec3(4, 3, 2)});
+  const GridGeometry& g = map->geometry();
+  RandomStream rng(7, "test");
+  for (std::int64_t i = 0; i < g.size(); ++i) {
+    const double u = rng.Uniform(0.0, 1.0);
+    map->SetLogOdds(i, u < 0.004 ? 3.5f : (u < 0.006 ? std::numeric_limits<float>::quiet_NaN() : -2.0f));
+  }
+  int decisive = 0, checked = 0;
+  for (const bool unknown_is_occupied : {false, true}) {
+    for (const double cap : {1.0, 0.3, 0.45}) {
+      EsdfParams ep;
+      ep.unknown_is_occupied = unknown_is_occupied;
+      ep.max_distance_m = cap;
+      Esdf esdf(g, ep);
+      esdf.Recompute(*map);
+      for (const double margin : {0.0, 0.2}) {
+        const MapCollisionChecker by_esdf(*map, esdf, 0.25, margin, ClearanceSource::kEsdf);
+        const MapCollisionChecker by_map(*map, esdf, 0.25, margin, ClearanceSource::kMap);
+        for (int k = 0; k < 4000; ++k) {
+          const Vec3 p(rng.Uniform(-0.1, 4.1), rng.Uniform(-0.1, 3.1), rng.Uniform(-0.1, 2.1));
+          ASSERT_EQ(by_esdf.IsLikelyFree(p), by_map.IsLikelyFree(p)) << p.transpose();
+          ASSERT_EQ(by_esdf.IsFree(p), by_map.IsFree(p)) << p.transpose();
+          ++checked;
+          const double d = esdf.DistanceAt(p);
+          if (d >= 0.25 + 0.5 * margin && d < 0.25 + margin) ++decisive;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(checked, 48000);
+  EXPECT_GT(decisive, 500);  // points where the clearance, not the known-free sphere, decides
 }
 
 TEST(KinodynamicPlanner, GoesAroundAWallWithinTheLimits) {

@@ -1,5 +1,7 @@
 #pragma once
 // The narrow, const, thread-safe view of the map that planners use.
+#include <vector>
+
 #include "eaae/core/types.hpp"
 #include "eaae/mapping/esdf.hpp"
 #include "eaae/mapping/occupancy_map.hpp"
@@ -32,6 +34,15 @@ inline bool IsFreeBesideBody(const CollisionChecker& map, const Vec3& p_W, const
   return (p_W - body_W).norm() < kBodyZone_m ? map.IsLikelyFree(p_W) : map.IsFree(p_W);
 }
 
+/// Where MapCollisionChecker's clearance test (part of IsFree and IsLikelyFree) reads distances.
+enum class ClearanceSource {
+  kEsdf,  ///< the ESDF, which must be current (flushed) when the checker is asked
+  /// the map itself: the same answers as a current ESDF gives, without recomputing it (for
+  /// checks more frequent than the field is needed). Clearance and its gradient still read the
+  /// ESDF.
+  kMap,
+};
+
 /// A CollisionChecker over an occupancy map and its ESDF (both must outlive it and stay
 /// unchanged while planners run).
 class MapCollisionChecker final : public CollisionChecker {
@@ -39,7 +50,7 @@ class MapCollisionChecker final : public CollisionChecker {
   /// The body sphere and half the margin (radius_m + margin_m / 2) must lie in known free
   /// space; the distance to occupied voxels must be at least radius_m + margin_m.
   MapCollisionChecker(const OccupancyMap& map, const Esdf& esdf, double radius_m,
-                      double margin_m = 0.0);
+                      double margin_m = 0.0, ClearanceSource source = ClearanceSource::kEsdf);
   bool IsFree(const Vec3& p_W) const override;
   bool IsLikelyFree(const Vec3& p_W) const override;
   double Clearance(const Vec3& p_W) const override { return esdf_.DistanceAt(p_W); }
@@ -51,11 +62,21 @@ class MapCollisionChecker final : public CollisionChecker {
   double radius_m() const override { return radius_; }
 
  private:
+  // True when the ESDF, were it current, would read at least the clearance at p.
+  bool ClearOfObstacles(const Vec3& p_W) const;
   const OccupancyMap& map_;
   const Esdf& esdf_;
   double radius_;
   double clearance_;
   double known_radius_;  // the sphere that must be known free: the body and half the margin
+  ClearanceSource source_;
+  // kMap: the voxel offsets whose obstacle would bring the ESDF's value under the clearance,
+  // nearest first, as coordinates and as linear-index steps; none can be clear when the
+  // field's cap itself is under the clearance.
+  std::vector<Index3> near_offsets_;
+  std::vector<std::int64_t> near_steps_;
+  int near_reach_{0};  // the largest coordinate of any offset
+  bool never_clear_{false};
 };
 
 }  // namespace eaae
