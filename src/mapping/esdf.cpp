@@ -138,28 +138,40 @@ std::int64_t Esdf::ComputeBox(const OccupancyMap& map, const Index3& lo, const I
       body(scratch_[static_cast<size_t>(k)], len * k / shares, len * (k + 1) / shares);
     });
   };
-  split(n.z(), [&](EsdfScratch&, int z0, int z1) {
-    for (int z = z0; z < z1; ++z) {
-      for (int y = 0; y < n.y(); ++y) {
-        const std::int64_t row = geometry_.Linear(glo + Index3(0, y, z));
-        float* out = work + z * sz + y * sy;
-        for (int x = 0; x < n.x(); ++x) {
-          const bool obstacle = IsObstacle(map.State(row + x));
-          obstacle_[static_cast<size_t>(row + x)] = obstacle ? 1 : 0;
-          out[x] = obstacle ? 0.0f : kFar;
-        }
-      }
-    }
-  });
   const float res = static_cast<float>(geometry_.resolution_m());
   const float cap = static_cast<float>(params_.max_distance_m);
   // Squared voxel distances whose written value is surely the cap: sqrt(sq) * res >= cap in
   // float, with room to spare against rounding.
   const float drop = (cap / res) * (cap / res) * 1.001f + 1.0f;
-  // One-dimensional squared distance transform along each axis in turn.
+  // One-dimensional squared distance transform along each axis in turn. Along x the input is
+  // binary (obstacle or not), so the transform is the squared distance to the nearest obstacle
+  // on the row: two sweeps, read straight from the map, the values the envelope would give.
   split(n.z(), [&](EsdfScratch& sc, int z0, int z1) {
+    int* left = sc.v.data();  // distance to the nearest obstacle at or before x
+    constexpr int kNone = 1 << 28;
     for (int z = z0; z < z1; ++z) {
-      for (int y = 0; y < n.y(); ++y) Transform1D(n.x(), work + z * sz + y * sy, 1, drop, sc);
+      for (int y = 0; y < n.y(); ++y) {
+        const std::int64_t row = geometry_.Linear(glo + Index3(0, y, z));
+        float* out = work + z * sz + y * sy;
+        int last = -kNone;
+        for (int x = 0; x < n.x(); ++x) {
+          const bool obstacle = IsObstacle(map.State(row + x));
+          obstacle_[static_cast<size_t>(row + x)] = obstacle ? 1 : 0;
+          last = obstacle ? x : last;
+          left[x] = x - last;
+        }
+        if (last < 0) {  // no obstacle on the row: it stays far
+          std::fill(out, out + n.x(), kFar);
+          continue;
+        }
+        int next = kNone + n.x();
+        for (int x = n.x() - 1; x >= 0; --x) {
+          next = left[x] == 0 ? x : next;
+          const int dist = std::min(left[x], next - x);
+          const float sq = static_cast<float>(dist) * static_cast<float>(dist);
+          out[x] = sq > drop ? kFar : sq;
+        }
+      }
       for (int x = 0; x < n.x(); ++x) Transform1D(n.y(), work + z * sz + x, sy, drop, sc);
     }
   });
