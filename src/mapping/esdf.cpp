@@ -197,11 +197,6 @@ std::int64_t Esdf::ComputeBox(const OccupancyMap& map, const Index3& lo, const I
          (hi.z() - lo.z() + 1);
 }
 
-double Esdf::DistanceAt(const Vec3& p_W) const {
-  const auto i = geometry_.IndexOf(p_W);
-  return i ? static_cast<double>(dist_[static_cast<size_t>(*i)]) : 0.0;
-}
-
 double Esdf::Interpolate(const Vec3& p_W, Vec3* gradient_W) const {
   const double res = geometry_.resolution_m();
   // Coordinates relative to voxel centres.

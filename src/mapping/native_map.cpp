@@ -11,21 +11,25 @@ NativeMap::NativeMap(const GridGeometry& geometry, const SensorModel& model, int
                      std::shared_ptr<ThreadPool> pool)
     : OccupancyMap(geometry, model),
       log_odds_(static_cast<size_t>(geometry.size()), std::numeric_limits<float>::quiet_NaN()),
+      state_(static_cast<size_t>(geometry.size()), static_cast<std::uint8_t>(VoxelState::kUnknown)),
       stamp_(static_cast<size_t>(geometry.size()), 0),
       pool_(pool ? std::move(pool) : std::make_shared<ThreadPool>(threads)) {
   walkers_.resize(static_cast<size_t>(pool_->threads() > 1 ? pool_->threads() : 0));
-  dense_log_odds_ = log_odds_.data();
+  dense_state_ = state_.data();
   for (Walker& w : walkers_) w.stamp.assign(stamp_.size(), 0);
 }
 
 void NativeMap::Apply(std::int64_t index, float delta, ScanUpdate* update) {
   float& l = log_odds_[static_cast<size_t>(index)];
-  const VoxelState before = State(index);
+  std::uint8_t& state = state_[static_cast<size_t>(index)];
+  const auto before = static_cast<VoxelState>(state);
   const float base = l != l ? 0.0f : l;
   l = std::clamp(base + delta, clamp_min_log_, clamp_max_log_);
+  const VoxelState after = StateOf(l);
+  state = static_cast<std::uint8_t>(after);
   if (update != nullptr) {
     ++update->updated_voxels;
-    if (State(index) != before) update->changed.push_back(index);
+    if (after != before) update->changed.push_back(index);
     if (before == VoxelState::kUnknown) ++update->newly_known;
   }
 }

@@ -22,6 +22,7 @@ class NativeMap final : public OccupancyMap {
   void ForEachKnown(const std::function<void(std::int64_t, float)>& f) const override;
   void SetLogOdds(std::int64_t index, float log_odds) override {
     log_odds_[static_cast<size_t>(index)] = log_odds;
+    state_[static_cast<size_t>(index)] = static_cast<std::uint8_t>(StateOf(log_odds));
   }
 
  private:
@@ -31,6 +32,7 @@ class NativeMap final : public OccupancyMap {
   template <typename F>
   void TraverseAll(const Vec3& origin_W, std::span<const Vec3> ends_W, F&& visit) const;
   std::vector<float> log_odds_;
+  std::vector<std::uint8_t> state_;  // StateOf(log_odds_), kept with it
   // One byte per voxel keeps the stamps cache-resident during ray traversal; they cycle and are
   // cleared once every 127 frames.
   std::vector<std::uint8_t> stamp_;

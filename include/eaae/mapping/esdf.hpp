@@ -45,7 +45,10 @@ class Esdf {
   /// Distance at a voxel, m.
   float Distance(std::int64_t index) const { return dist_[static_cast<size_t>(index)]; }
   /// Distance at the voxel holding p; 0 outside the grid (the outside is not free space).
-  double DistanceAt(const Vec3& p_W) const;
+  double DistanceAt(const Vec3& p_W) const {
+    const auto i = geometry_.IndexOf(p_W);
+    return i ? static_cast<double>(dist_[static_cast<size_t>(*i)]) : 0.0;
+  }
   /// Trilinear interpolation of the distance and its gradient (for optimisers).
   double Interpolate(const Vec3& p_W, Vec3* gradient_W) const;
 

@@ -71,9 +71,13 @@ class OccupancyMap {
   /// Log-odds of a voxel, NaN when unknown.
   virtual float LogOdds(std::int64_t index) const = 0;
   VoxelState State(std::int64_t index) const {
-    const float l = dense_log_odds_ != nullptr ? dense_log_odds_[index] : LogOdds(index);
-    if (l != l) return VoxelState::kUnknown;
-    return l >= occupied_log_ ? VoxelState::kOccupied : VoxelState::kFree;
+    if (dense_state_ != nullptr) return static_cast<VoxelState>(dense_state_[index]);
+    return StateOf(LogOdds(index));
+  }
+  /// The state a log-odds value stands for.
+  VoxelState StateOf(float log_odds) const {
+    if (log_odds != log_odds) return VoxelState::kUnknown;
+    return log_odds >= occupied_log_ ? VoxelState::kOccupied : VoxelState::kFree;
   }
   /// State of the voxel holding p; a point outside the grid is unknown.
   VoxelState StateAt(const Vec3& p_W) const {
@@ -117,9 +121,10 @@ class OccupancyMap {
 
   float hit_log_, miss_log_, clamp_min_log_, clamp_max_log_, occupied_log_;
   std::vector<Vec3> hit_centers_, free_centers_;
-  /// A backend that stores one log-odds per voxel in a dense array points here to it, so that
-  /// State, the hottest query of frontiers, the ESDF and collision checks, skips the virtual call.
-  const float* dense_log_odds_{nullptr};
+  /// A backend that keeps every voxel's state in a dense byte array (a VoxelState each) points
+  /// here to it, so that State, the hottest query of frontiers, the ESDF and collision checks,
+  /// skips the virtual call and reads a quarter of the memory log-odds would take.
+  const std::uint8_t* dense_state_{nullptr};
 
  private:
   std::unique_ptr<class KeySet64> end_keys_;
