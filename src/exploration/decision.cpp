@@ -77,13 +77,13 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
   // spans a wall (a room seen through a doorway and the corridor before it) is split again,
   // and its parts take their turn by size, rather than the mission ending with rooms unseen.
   const double min_split_radius_m = 2.0 * params_.viewpoints.feasibility_radius_m;
-  auto pick = [&](bool split) {
+  auto pick_splitting = [&] {
     for (size_t i = 0; i < clusters.size(); ++i) {
       if (static_cast<int>(picked.size()) >= params_.top_k) break;
       const FrontierCluster& c = clusters[i];
       if (static_cast<int>(c.size()) < params_.min_cluster_size) break;  // sorted by size
       if (!ClusterFeasible(map, c, params_.viewpoints.feasibility_radius_m)) {
-        if (!split || c.radius_m < min_split_radius_m ||
+        if (c.radius_m < min_split_radius_m ||
             static_cast<int>(c.size()) < 2 * params_.min_cluster_size) {
           continue;
         }
@@ -104,8 +104,31 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
       picked.emplace_back(i, std::move(vps));
     }
   };
-  pick(false);
-  if (picked.empty()) pick(true);
+  // The first pass, without splitting, in parallel: batches of as many clusters as picks are
+  // still wanted (taken one by one, the pass could stop at a batch's last at the earliest),
+  // tried at once and taken in order, so the picks are those of one cluster at a time.
+  for (size_t next = 0; static_cast<int>(picked.size()) < params_.top_k;) {
+    std::vector<size_t> batch;
+    while (next < clusters.size() &&
+           static_cast<int>(batch.size() + picked.size()) < params_.top_k &&
+           static_cast<int>(clusters[next].size()) >= params_.min_cluster_size) {
+      batch.push_back(next++);
+    }
+    if (batch.empty()) break;
+    std::vector<std::vector<Viewpoint>> found(batch.size());
+    ParallelFor(static_cast<int>(batch.size()), params_.threads, [&](int k) {
+      const FrontierCluster& c = clusters[batch[static_cast<size_t>(k)]];
+      if (!ClusterFeasible(map, c, params_.viewpoints.feasibility_radius_m)) return;
+      found[static_cast<size_t>(k)] =
+          SampleViewpoints(map, free_space, c, uav.p_WB, params_.viewpoints);
+    });
+    for (size_t k = 0; k < batch.size(); ++k) {
+      if (found[k].empty()) continue;
+      ++d.feasible_clusters;
+      picked.emplace_back(batch[k], std::move(found[k]));
+    }
+  }
+  if (picked.empty()) pick_splitting();
   std::vector<std::pair<const FrontierCluster*, std::vector<Viewpoint>>> chosen;
   for (auto& [i, vps] : picked) chosen.emplace_back(&clusters[i], std::move(vps));
   d.timings.viewpoints_ms = sw.ElapsedMs();
