@@ -6,13 +6,12 @@
 namespace eaae {
 
 MapCollisionChecker::MapCollisionChecker(const OccupancyMap& map, const Esdf& esdf, double radius_m,
-                                         double margin_m, ClearanceSource source,
-                                         std::optional<double> known_growth_m)
+                                         double margin_m, ClearanceSource source)
     : map_(map),
       esdf_(esdf),
       radius_(radius_m),
       clearance_(radius_m + margin_m),
-      known_radius_(radius_m + known_growth_m.value_or(0.5 * margin_m)),
+      known_radius_(radius_m + 0.5 * margin_m),
       source_(source) {
   if (source_ != ClearanceSource::kMap) return;
   // The ESDF writes min(cap, sqrt(sq) * res) in float for the least squared voxel distance sq
