@@ -71,6 +71,14 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
   sw.Reset();
   const MapCollisionChecker free_space(map, esdf, quad_.collision_radius_m,
                                        params_.clearance_margin_m);
+  // A viewpoint is where the UAV hovers, often beside space not yet seen and with its camera
+  // turned elsewhere on the way: its known-free sphere reaches past any unseen obstacle's
+  // carved surface (a pillars run touched a pillar whose near side it had never looked at), and
+  // only rays confirm it (the free ball assumed around the start may hold an obstacle).
+  const MapCollisionChecker viewpoint_space(
+      map, esdf, quad_.collision_radius_m, params_.clearance_margin_m, ClearanceSource::kEsdf,
+      MapCollisionChecker::UnseenObstacleGrowth(map.geometry(), params_.clearance_margin_m),
+      true);
   std::vector<std::pair<size_t, std::vector<Viewpoint>>> picked;
   // A cluster whose centroid has an occupied voxel near it is not a goal (the paper's filter).
   // When that leaves no goal at all, the rejected clusters' voxels are still frontier: one that
@@ -98,7 +106,7 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
         continue;
       }
       std::vector<Viewpoint> vps =
-          SampleViewpoints(map, free_space, clusters[i], uav.p_WB, params_.viewpoints);
+          SampleViewpoints(map, viewpoint_space, clusters[i], uav.p_WB, params_.viewpoints);
       if (vps.empty()) continue;
       ++d.feasible_clusters;
       picked.emplace_back(i, std::move(vps));
@@ -120,7 +128,7 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
       const FrontierCluster& c = clusters[batch[static_cast<size_t>(k)]];
       if (!ClusterFeasible(map, c, params_.viewpoints.feasibility_radius_m)) return;
       found[static_cast<size_t>(k)] =
-          SampleViewpoints(map, free_space, c, uav.p_WB, params_.viewpoints);
+          SampleViewpoints(map, viewpoint_space, c, uav.p_WB, params_.viewpoints);
     });
     for (size_t k = 0; k < batch.size(); ++k) {
       if (found[k].empty()) continue;

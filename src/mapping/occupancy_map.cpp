@@ -106,7 +106,7 @@ void OccupancyMap::Discretize(std::span<const Vec3> hits_W, std::span<const Vec3
   }
 }
 
-void OccupancyMap::SetInBall(const Vec3& center, double radius, VoxelState from,
+void OccupancyMap::SetInBall(const Vec3& center, double radius, VoxelState from, float log_odds,
                              ScanUpdate* update) {
   const Index3 lo = geometry_.CoordOf(center - Vec3::Constant(radius));
   const Index3 hi = geometry_.CoordOf(center + Vec3::Constant(radius));
@@ -117,7 +117,7 @@ void OccupancyMap::SetInBall(const Vec3& center, double radius, VoxelState from,
         if (!geometry_.InGrid(c) || (geometry_.Center(c) - center).norm() > radius) continue;
         const std::int64_t i = geometry_.Linear(c);
         if (State(i) != from) continue;
-        SetLogOdds(i, miss_log_);
+        SetLogOdds(i, log_odds);
         if (update != nullptr) {
           update->changed.push_back(i);
           if (from == VoxelState::kUnknown) ++update->newly_known;
@@ -130,11 +130,11 @@ void OccupancyMap::SetInBall(const Vec3& center, double radius, VoxelState from,
 }
 
 void OccupancyMap::MarkFree(const Vec3& center, double radius, ScanUpdate* update) {
-  SetInBall(center, radius, VoxelState::kUnknown, update);
+  SetInBall(center, radius, VoxelState::kUnknown, assumed_free_log(), update);
 }
 
 void OccupancyMap::ClearOccupied(const Vec3& center, double radius, ScanUpdate* update) {
-  SetInBall(center, radius, VoxelState::kOccupied, update);
+  SetInBall(center, radius, VoxelState::kOccupied, miss_log_, update);
 }
 
 MapCounts OccupancyMap::Counts() const {

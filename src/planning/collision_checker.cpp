@@ -6,13 +6,16 @@
 namespace eaae {
 
 MapCollisionChecker::MapCollisionChecker(const OccupancyMap& map, const Esdf& esdf, double radius_m,
-                                         double margin_m, ClearanceSource source)
+                                         double margin_m, ClearanceSource source,
+                                         std::optional<double> known_growth_m,
+                                         bool ray_confirmed_only)
     : map_(map),
       esdf_(esdf),
       radius_(radius_m),
       clearance_(radius_m + margin_m),
-      known_radius_(radius_m + 0.5 * margin_m),
-      source_(source) {
+      known_radius_(radius_m + known_growth_m.value_or(0.5 * margin_m)),
+      source_(source),
+      ray_confirmed_only_(ray_confirmed_only) {
   if (source_ != ClearanceSource::kMap) return;
   // The ESDF writes min(cap, sqrt(sq) * res) in float for the least squared voxel distance sq
   // to an obstacle; that is monotone in sq, so the value is under the clearance exactly when an
@@ -124,7 +127,11 @@ bool MapCollisionChecker::IsFree(const Vec3& p) const {
         // Summed as the norm of the offset vector sums it, x first.
         if ((gx * gx + gy * gy) + gz * gz > r2) continue;
         const Index3 c(x, y, z);
-        if (!g.InGrid(c) || map_.State(g.Linear(c)) != VoxelState::kFree) return false;
+        if (!g.InGrid(c)) return false;
+        const std::int64_t i = g.Linear(c);
+        if (ray_confirmed_only_ ? !map_.RayConfirmedFree(i) : map_.State(i) != VoxelState::kFree) {
+          return false;
+        }
       }
     }
   }

@@ -59,7 +59,7 @@ TEST(MissionFailures, StartBesideAnObstacleFliesOutSafely) {
 
 TEST(MissionFailures, SlowDecisionsCostTimeButNotSafety) {
   // Every decision a second late (mission.latency_spike_*): the UAV keeps its old plan meanwhile,
-  // so the mission takes longer but still completes without collision.
+  // so each new goal starts a second later, and the mission still completes without collision.
   WorldSpec s;
   s.bounds = Aabb{Vec3(-4, -4, 0), Vec3(4, 4, 2.5)};
   s.enclosed = true;
@@ -75,7 +75,16 @@ TEST(MissionFailures, SlowDecisionsCostTimeButNotSafety) {
   ExpectSafeEnd(b, 300.0);
   EXPECT_EQ(a.termination, "complete");
   EXPECT_EQ(b.termination, "complete");
-  EXPECT_GT(b.explore_time_s, a.explore_time_s + 0.5 * b.decisions);
+  // The latency is charged to the UAV: a goal starts no sooner than the decision's latency after
+  // the goal before it ended (whole missions differ too much in their paths to compare times).
+  auto expect_gaps = [](const MissionResult& r, double latency_s) {
+    ASSERT_GE(r.goals.size(), 3u);
+    for (size_t k = 1; k < r.goals.size(); ++k) {
+      EXPECT_GE(r.goals[k].t_start_s, r.goals[k - 1].t_end_s + latency_s - 1e-6) << k;
+    }
+  };
+  expect_gaps(a, 0.05);
+  expect_gaps(b, 1.05);
 }
 
 TEST(MissionFailures, FrontiersBehindATooNarrowGapEndWithoutLivelock) {

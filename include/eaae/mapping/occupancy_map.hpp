@@ -98,6 +98,14 @@ class OccupancyMap {
   /// Marks the unknown voxels within radius of a point free (one miss update): the space the
   /// vehicle itself occupies at start-up, which its camera cannot see (blind below 0.5 m).
   void MarkFree(const Vec3& center_W, double radius_m, ScanUpdate* update);
+  /// Log-odds MarkFree gives: free, but above one ray's miss, so that space assumed free is
+  /// told from space a ray has crossed (RayConfirmedFree).
+  float assumed_free_log() const { return 0.5f * miss_log_; }
+  /// Free, and at least as sure as one ray's miss: crossed by rays, not assumed, and not a voxel
+  /// hit and missed in turn (a surface that grazing rays carve).
+  bool RayConfirmedFree(std::int64_t index) const {
+    return State(index) == VoxelState::kFree && LogOdds(index) <= miss_log_;
+  }
   /// Makes the occupied voxels within radius of a point free (as after one miss): the
   /// space the vehicle's body fills now, which false returns (sensor faults) may have marked.
   void ClearOccupied(const Vec3& center_W, double radius_m, ScanUpdate* update);
@@ -112,7 +120,8 @@ class OccupancyMap {
   GridGeometry geometry_;
   SensorModel model_;
   /// Sets every voxel in state `from` within radius of center to one miss (free).
-  void SetInBall(const Vec3& center_W, double radius_m, VoxelState from, ScanUpdate* update);
+  void SetInBall(const Vec3& center_W, double radius_m, VoxelState from, float log_odds,
+                 ScanUpdate* update);
   /// Fills hit_centers_ and free_centers_ with one voxel centre per distinct end voxel, in the
   /// order of first occurrence (hits first). `pool`: threads that compute the keys (the merge
   /// that keeps first occurrences is one pass in order).

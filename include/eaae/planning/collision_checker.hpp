@@ -1,5 +1,8 @@
 #pragma once
 // The narrow, const, thread-safe view of the map that planners use.
+#include <algorithm>
+#include <cmath>
+#include <optional>
 #include <vector>
 
 #include "eaae/core/types.hpp"
@@ -47,10 +50,20 @@ enum class ClearanceSource {
 /// unchanged while planners run).
 class MapCollisionChecker final : public CollisionChecker {
  public:
-  /// The body sphere and half the margin (radius_m + margin_m / 2) must lie in known free
-  /// space; the distance to occupied voxels must be at least radius_m + margin_m.
+  /// The body sphere grown by known_growth_m (by default half the margin) must lie in known
+  /// free space (ray_confirmed_only: OccupancyMap::RayConfirmedFree, not merely free); the
+  /// distance to occupied voxels must be at least radius_m + margin_m.
   MapCollisionChecker(const OccupancyMap& map, const Esdf& esdf, double radius_m,
-                      double margin_m = 0.0, ClearanceSource source = ClearanceSource::kEsdf);
+                      double margin_m = 0.0, ClearanceSource source = ClearanceSource::kEsdf,
+                      std::optional<double> known_growth_m = std::nullopt,
+                      bool ray_confirmed_only = false);
+  /// The growth of the known-free sphere that guards against obstacles not yet seen: half the
+  /// margin, and at least one voxel diagonal. Rays grazing an obstacle carve the voxels its
+  /// surface cuts, so free voxels reach into an unseen obstacle by up to a diagonal, while its
+  /// inside, which no ray crosses, stays unknown: a sphere a diagonal wider reaches it.
+  static double UnseenObstacleGrowth(const GridGeometry& grid, double margin_m) {
+    return std::max(0.5 * margin_m, std::sqrt(3.0) * grid.resolution_m());
+  }
   bool IsFree(const Vec3& p_W) const override;
   bool IsLikelyFree(const Vec3& p_W) const override;
   double Clearance(const Vec3& p_W) const override { return esdf_.DistanceAt(p_W); }
@@ -68,8 +81,9 @@ class MapCollisionChecker final : public CollisionChecker {
   const Esdf& esdf_;
   double radius_;
   double clearance_;
-  double known_radius_;  // the sphere that must be known free: the body and half the margin
+  double known_radius_;  // the sphere that must be known free
   ClearanceSource source_;
+  bool ray_confirmed_only_;
   // kMap: the voxel offsets whose obstacle would bring the ESDF's value under the clearance,
   // nearest first, as coordinates and as linear-index steps; none can be clear when the
   // field's cap itself is under the clearance.
