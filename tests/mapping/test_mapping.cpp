@@ -113,6 +113,35 @@ TEST(OccupancyMap, ClearOccupiedFreesTheBodyAndReportsIt) {
   EXPECT_EQ(map->State(*g.IndexOf(body)), VoxelState::kUnknown);  // unknown stays unknown
 }
 
+TEST(OccupancyMap, SpaceAssumedFreeIsNotRayConfirmedUntilARayCrossesIt) {
+  for (const MapBackend b : {MapBackend::kNative, MapBackend::kOctomap}) {
+    auto map = Map(b);
+    const GridGeometry& g = map->geometry();
+    const Vec3 start(0.05, 0.05, 1.05);
+    ScanUpdate u;
+    map->MarkFree(start, 1.0, &u);
+    const std::int64_t near = *g.IndexOf(start + Vec3(0.3, 0, 0)),
+                       beside = *g.IndexOf(start + Vec3(0, 0.5, 0));
+    EXPECT_EQ(map->State(near), VoxelState::kFree);
+    EXPECT_FALSE(map->RayConfirmedFree(near));
+    // A ray along +x crosses `near` (the voxel beside it stays assumed only); hit, then missed
+    // back to free, a voxel is free but not confirmed either (a surface grazing rays carve).
+    const Vec3 hit = start + Vec3(2.0, 0, 0);
+    map->Integrate(start, std::span<const Vec3>(&hit, 1), {}, nullptr);
+    EXPECT_TRUE(map->RayConfirmedFree(near));
+    EXPECT_FALSE(map->RayConfirmedFree(beside));
+    const std::int64_t surface = *g.IndexOf(hit);
+    const Vec3 beyond = hit + Vec3(1.0, 0, 0);
+    map->Integrate(start, std::span<const Vec3>(&beyond, 1), {}, nullptr);
+    map->Integrate(start, std::span<const Vec3>(&beyond, 1), {}, nullptr);
+    map->Integrate(start, std::span<const Vec3>(&beyond, 1), {}, nullptr);
+    ASSERT_EQ(map->State(surface), VoxelState::kFree);
+    EXPECT_FALSE(map->RayConfirmedFree(surface));
+    map->Integrate(start, std::span<const Vec3>(&beyond, 1), {}, nullptr);
+    EXPECT_TRUE(map->RayConfirmedFree(surface));
+  }
+}
+
 TEST(OccupancyMap, ClampsAndFollowsTheSensorModel) {
   auto map = Map();
   const Vec3 o(0.05, 0.05, 1.05), hit(2.05, 0.05, 1.05);
