@@ -78,7 +78,7 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
   const MapCollisionChecker viewpoint_space(
       map, esdf, quad_.collision_radius_m, params_.clearance_margin_m, ClearanceSource::kEsdf,
       MapCollisionChecker::UnseenObstacleGrowth(map.geometry(), params_.clearance_margin_m),
-      true);
+      /*ray_confirmed_only=*/true);
   std::vector<std::pair<size_t, std::vector<Viewpoint>>> picked;
   // A cluster whose centroid has an occupied voxel near it is not a goal (the paper's filter).
   // When that leaves no goal at all, the rejected clusters' voxels are still frontier: one that

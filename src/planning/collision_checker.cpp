@@ -57,11 +57,7 @@ bool MapCollisionChecker::ClearOfObstacles(const Vec3& p) const {
   const GridGeometry& g = map_.geometry();
   const Index3 c = g.CoordOf(p);
   if (!g.InGrid(c)) return false;  // the ESDF reads 0 outside the grid
-  const bool unknown_counts = esdf_.params().unknown_is_occupied;
-  auto obstacle = [&](std::int64_t i) {
-    const VoxelState s = map_.State(i);
-    return s == VoxelState::kOccupied || (unknown_counts && s == VoxelState::kUnknown);
-  };
+  auto obstacle = [&](std::int64_t i) { return esdf_.IsObstacle(map_.State(i)); };
   const std::int64_t i0 = g.Linear(c);
   const bool inside = (c.array() - near_reach_ >= 0).all() &&
                       (c.array() + near_reach_ < g.dims().array()).all();

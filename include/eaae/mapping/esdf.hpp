@@ -45,6 +45,10 @@ class Esdf {
   /// Distance at a voxel, m.
   float Distance(std::int64_t index) const { return dist_[static_cast<size_t>(index)]; }
   /// Distance at the voxel holding p; 0 outside the grid (the outside is not free space).
+  /// What the field measures distance to: occupied voxels, and unknown ones when they count.
+  bool IsObstacle(VoxelState s) const {
+    return s == VoxelState::kOccupied || (params_.unknown_is_occupied && s == VoxelState::kUnknown);
+  }
   double DistanceAt(const Vec3& p_W) const {
     const auto i = geometry_.IndexOf(p_W);
     return i ? static_cast<double>(dist_[static_cast<size_t>(*i)]) : 0.0;
@@ -54,9 +58,6 @@ class Esdf {
 
  private:
   std::int64_t ComputeBox(const OccupancyMap& map, const Index3& lo, const Index3& hi);
-  bool IsObstacle(VoxelState s) const {
-    return s == VoxelState::kOccupied || (params_.unknown_is_occupied && s == VoxelState::kUnknown);
-  }
   GridGeometry geometry_;
   EsdfParams params_;
   std::vector<float> dist_;
