@@ -39,6 +39,7 @@ PlannerParams HomeSearch(PlannerParams p) {
   p.max_expansions *= DecisionMaker::kHomeSearchBudget;
   p.max_refinements *= DecisionMaker::kHomeSearchBudget;
   p.timeout_ms *= DecisionMaker::kHomeSearchBudget;
+  p.stop_and_go_fallback = true;
   return p;
 }
 

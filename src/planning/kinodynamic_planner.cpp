@@ -1,7 +1,9 @@
 #include "eaae/planning/kinodynamic_planner.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <optional>
 #include <queue>
 #include <unordered_map>
 #include <unordered_set>
@@ -201,9 +203,16 @@ class Attempt {
   int Search(double tau, double cell_m);
   /// The nodes from the start to `reached`.
   std::vector<Vec3> PathTo(int reached) const;
+  /// The same with the points along each primitive of duration tau that Expand checked.
+  std::vector<Vec3> ArcsTo(int reached, double tau) const;
   /// A trajectory within the limits and free, through the line-of-sight-pruned path; empty
   /// when the refinements run out.
   Trajectory Smooth(const std::vector<Vec3>& path, const KinodynamicPlanner& planner) const;
+  /// The fallback for a path the smoothing cannot fly: straight legs between the points of the
+  /// path a straight free line joins, each flown from rest to rest in the least time the limits
+  /// allow (the first leaves the start's motion by minimum snap). Slower than a smooth
+  /// trajectory, never faster than its limits; empty when a leg is not free.
+  Trajectory StopAndGo(const std::vector<Vec3>& path) const;
 
  private:
   using Entry = std::pair<double, int>;
@@ -217,6 +226,15 @@ class Attempt {
   Trajectory Build(const std::vector<Vec3>& points, const std::vector<double>& durations) const;
   std::vector<double> Allocate(const std::vector<Vec3>& points) const;
   double FirstCollision_s(const Trajectory& traj) const;
+  bool StraightFree(const Vec3& a, const Vec3& b) const;
+  std::optional<Vec3> PushedFree(const Vec3& p) const;
+  bool FreePoints(const std::vector<Vec3>& path, std::vector<Vec3>* points) const;
+  Trajectory LeaveAlong(const std::vector<Vec3>& points, const std::vector<double>& yaws,
+                        size_t* end) const;
+  bool AppendFreeChord(const Vec3& b, int splits, std::vector<Vec3>* points) const;
+  Trajectory RestToRest(const Vec3& a, double yaw_a, const Vec3& b, double yaw_b,
+                        double t0_s) const;
+  Trajectory LeaveStart(const Vec3& b, double yaw_b, double min_duration_s) const;
 
   const PlannerParams& P_;
   const CollisionChecker& map_;
@@ -300,6 +318,25 @@ std::vector<Vec3> Attempt::PathTo(int reached) const {
     path.push_back(nodes_[static_cast<size_t>(i)].p);
   std::reverse(path.begin(), path.end());
   return path;
+}
+
+std::vector<Vec3> Attempt::ArcsTo(int reached, double tau) const {
+  const int samples = std::max(2, static_cast<int>(std::ceil(tau / P_.check_dt_s)));
+  std::vector<Vec3> arcs;
+  for (int i = reached; i >= 0; i = nodes_[static_cast<size_t>(i)].parent) {
+    const Node& n = nodes_[static_cast<size_t>(i)];
+    arcs.push_back(n.p);
+    if (n.parent < 0) break;
+    const Node& from = nodes_[static_cast<size_t>(n.parent)];
+    // The primitive's constant input, from its ends: p = p0 + v0 t + u t^2 / 2 at t = tau.
+    const Vec3 u = 2.0 * (n.p - from.p - from.v * tau) / (tau * tau);
+    for (int s = samples - 1; s >= 1; --s) {
+      const double t = tau * s / samples;
+      arcs.push_back(from.p + from.v * t + 0.5 * u * t * t);
+    }
+  }
+  std::reverse(arcs.begin(), arcs.end());
+  return arcs;
 }
 
 // Minimum snap through the points; the yaw turns from the start's to the goal's the short way,
@@ -410,6 +447,169 @@ Trajectory Attempt::Smooth(const std::vector<Vec3>& path, const KinodynamicPlann
   return Trajectory();
 }
 
+// Stop-and-go legs are checked at this spacing: finer than the trajectory check's step at speed.
+constexpr double kLegCheck_m = 0.05;
+constexpr double kLeaveStretch = 1.2;  // growth of the first leg's duration until it is valid
+// A path point grazing an obstacle is pushed out by at most kPushSteps of kPush_m (a map voxel
+// in all); a chord that is not free is split at most kChordSplits times.
+constexpr double kPush_m = 0.02;
+constexpr int kPushSteps = 5, kChordSplits = 3;
+// Leaving a moving start: up to kLeaveCandidates stopping points kLeaveSpacing_m apart, each
+// tried with up to kLeaveTries durations.
+constexpr double kLeaveSpacing_m = 0.5, kAtRest = 1e-6;
+constexpr int kLeaveCandidates = 12, kLeaveTries = 8;
+
+std::optional<Vec3> Attempt::PushedFree(const Vec3& p) const {
+  Vec3 q = p;
+  for (int i = 0; i <= kPushSteps; ++i) {
+    if (map_.IsFree(q)) return q;
+    Vec3 grad;
+    map_.ClearanceAndGradient(q, &grad);
+    if (!(grad.norm() > 1e-9)) return std::nullopt;
+    q += kPush_m * grad.normalized();
+  }
+  return std::nullopt;
+}
+
+bool Attempt::AppendFreeChord(const Vec3& b, int splits, std::vector<Vec3>* points) const {
+  const Vec3 a = points->back();
+  if (StraightFree(a, b)) {
+    points->push_back(b);
+    return true;
+  }
+  if (splits == 0) return false;
+  const std::optional<Vec3> mid = PushedFree(0.5 * (a + b));
+  return mid && AppendFreeChord(*mid, splits - 1, points) && AppendFreeChord(b, splits - 1, points);
+}
+
+bool Attempt::StraightFree(const Vec3& a, const Vec3& b) const {
+  const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / kLegCheck_m)));
+  for (int i = 0; i <= n; ++i) {
+    if (!map_.IsFree(a + (b - a) * (static_cast<double>(i) / n))) return false;
+  }
+  return true;
+}
+
+// A single minimum-snap piece from rest to rest is a straight line whose speed, acceleration and
+// yaw rate scale exactly as 1/T, 1/T^2 and 1/T: probed at T = 1 s, timed at the limits.
+Trajectory Attempt::RestToRest(const Vec3& a, double yaw_a, const Vec3& b, double yaw_b,
+                               double t0_s) const {
+  const std::array<Vec3, 2> points{a, b};
+  const std::array<double, 2> yaws{yaw_a, yaw_b};
+  const std::array<double, 1> unit{1.0};
+  const Peaks pk = PeaksOf(MinimumSnapThrough(points, yaws, unit));
+  const double T = kRetimeMargin * std::max({kMinSegment_s, pk.speed / P_.max_speed_mps,
+                                             std::sqrt(pk.acc / P_.max_acc_mps2),
+                                             pk.yaw_rate / P_.max_yaw_rate_radps});
+  const std::array<double, 1> duration{T};
+  return MinimumSnapThrough(points, yaws, duration).Retimed(t0_s);
+}
+
+// From the start's motion to rest at b: the rest-to-rest time, stretched until the piece keeps
+// the limits and is free.
+Trajectory Attempt::LeaveStart(const Vec3& b, double yaw_b, double min_duration_s) const {
+  const std::array<Vec3, 2> points{start_.p_W, b};
+  const std::array<double, 2> yaws{start_.yaw_rad, yaw_b};
+  StartDerivatives d;
+  d.v_W = start_.v_W;
+  d.a_W = start_.a_W;
+  d.yaw_rate_radps =
+      std::clamp(start_.yaw_rate_radps, -P_.max_yaw_rate_radps, P_.max_yaw_rate_radps);
+  double T = min_duration_s;
+  for (int it = 0; it < kLeaveTries; ++it, T *= kLeaveStretch) {
+    const std::array<double, 1> duration{T};
+    const Trajectory piece = MinimumSnapThrough(points, yaws, duration, d).Retimed(start_.t_s);
+    if (!piece.IsFinite()) return Trajectory();
+    const Peaks pk = PeaksOf(piece);
+    if (pk.speed > P_.max_speed_mps || pk.acc > P_.max_acc_mps2 ||
+        pk.yaw_rate > P_.max_yaw_rate_radps) {
+      continue;
+    }
+    if (FirstCollision_s(piece) < 0.0) return piece;
+  }
+  return Trajectory();
+}
+
+bool Attempt::FreePoints(const std::vector<Vec3>& path, std::vector<Vec3>* points) const {
+  points->assign(1, path.front());
+  for (size_t i = 1; i < path.size(); ++i) {
+    const std::optional<Vec3> next = PushedFree(path[i]);
+    if (!next || !AppendFreeChord(*next, kChordSplits, points)) return false;
+  }
+  return true;
+}
+
+Trajectory Attempt::LeaveAlong(const std::vector<Vec3>& points, const std::vector<double>& yaws,
+                               size_t* end) const {
+  // The nearest points a piece leaving the motion can stop at first: at least the braking
+  // distance at the primitives' acceleration out, one candidate every kLeaveSpacing_m.
+  const double braking_m = start_.v_W.squaredNorm() / (2.0 * kPrimitiveAccXy * P_.max_acc_mps2);
+  double along = 0.0, last = -kLeaveSpacing_m;
+  int tried = 0;
+  for (size_t k = 1; k < points.size() && tried < kLeaveCandidates; ++k) {
+    along += (points[k] - points[k - 1]).norm();
+    if (k + 1 < points.size() && (along < braking_m || along - last < kLeaveSpacing_m)) continue;
+    last = along;
+    ++tried;
+    const double rest_s =
+        RestToRest(start_.p_W, start_.yaw_rad, points[k], yaws[k], 0.0).Duration();
+    Trajectory head = LeaveStart(points[k], yaws[k], rest_s);
+    if (!head.empty()) {
+      *end = k;
+      return head;
+    }
+  }
+  return Trajectory();
+}
+
+Trajectory Attempt::StopAndGo(const std::vector<Vec3>& path) const {
+  std::vector<Vec3> points;
+  if (!FreePoints(path, &points) || points.size() < 2) return Trajectory();
+  // The yaw turns from the start's to the goal's in proportion to distance, as in Build.
+  std::vector<double> cum(points.size(), 0.0);
+  for (size_t i = 1; i < points.size(); ++i) {
+    cum[i] = cum[i - 1] + (points[i] - points[i - 1]).norm();
+  }
+  const double dyaw = WrapAngle(goal_yaw_ - start_.yaw_rad);
+  std::vector<double> yaws(points.size());
+  for (size_t i = 0; i < points.size(); ++i) {
+    yaws[i] = start_.yaw_rad + dyaw * (cum.back() > 1e-9 ? cum[i] / cum.back() : 1.0);
+  }
+  size_t first = 0;
+  Trajectory head;
+  if (start_.v_W.norm() > kAtRest || start_.a_W.norm() > kAtRest) {
+    head = LeaveAlong(points, yaws, &first);
+    if (head.empty()) return Trajectory();
+  }
+  // Legs from there: the farthest point a straight free line reaches, scanning forward.
+  std::vector<size_t> ends = {first};
+  while (ends.back() + 1 < points.size()) {
+    size_t to = ends.back() + 1;
+    while (to + 1 < points.size() && StraightFree(points[ends.back()], points[to + 1])) ++to;
+    ends.push_back(to);
+  }
+  // Straight legs are checked at points; the trajectory is checked as every plan is, at times.
+  // A leg that fails there is split at its middle path point.
+  for (int it = 0; it < P_.max_refinements; ++it) {
+    Trajectory traj = head;
+    std::vector<double> leg_end_s;
+    for (size_t i = 0; i + 1 < ends.size(); ++i) {
+      const Trajectory leg = RestToRest(points[ends[i]], yaws[ends[i]], points[ends[i + 1]],
+                                        yaws[ends[i + 1]], start_.t_s);
+      traj = traj.empty() ? leg : traj.FollowedBy(leg);
+      leg_end_s.push_back(traj.EndTime());
+    }
+    if (traj.empty() || !traj.IsFinite()) return Trajectory();
+    const double t_hit = FirstCollision_s(traj);
+    if (t_hit < 0.0) return traj;
+    size_t leg = 0;
+    while (leg + 1 < leg_end_s.size() && leg_end_s[leg] < traj.StartTime() + t_hit) ++leg;
+    if (leg_end_s.empty() || ends[leg + 1] <= ends[leg] + 1) return Trajectory();
+    ends.insert(ends.begin() + static_cast<long>(leg) + 1, (ends[leg] + ends[leg + 1]) / 2);
+  }
+  return Trajectory();
+}
+
 }  // namespace
 
 void PlannerParams::Validate() const { ValidateFields(*this, "planner"); }
@@ -495,6 +695,13 @@ PlanResult KinodynamicPlanner::Plan(const CollisionChecker& checker, const FlatS
   if ((path.back() - goal).norm() > 1e-6 || path.size() < 2) path.push_back(goal);
   const Stopwatch opt_clock;
   result.trajectory = attempt.Smooth(path, *this);
+  if (result.trajectory.empty() && P.stop_and_go_fallback) {
+    // Straight legs follow the primitives' arcs, not the chords between their ends.
+    std::vector<Vec3> dense = reached >= 0 ? attempt.ArcsTo(reached, P.primitive_duration_s) : path;
+    if ((dense.back() - goal).norm() > 1e-6 || dense.size() < 2) dense.push_back(goal);
+    result.trajectory = attempt.StopAndGo(dense);
+    result.stop_and_go = !result.trajectory.empty();
+  }
   result.optimisation_ms = opt_clock.ElapsedMs();
   result.status = result.trajectory.empty() ? PlanStatus::kOptimizationFailed : PlanStatus::kOk;
   return result;

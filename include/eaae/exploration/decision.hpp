@@ -116,7 +116,7 @@ class DecisionMaker {
   /// params.planner when null).
   /// `home_planner`: the planner of the way home (the battery's), whose search reaches across
   /// the whole explored space (default: the kinodynamic planner with kHomeSearchBudget times the
-  /// expansions).
+  /// expansions and refinements, and the stop-and-go fallback, so that a path found is flown).
   DecisionMaker(const DecisionParams& params, const QuadrotorParams& quad,
                 std::shared_ptr<const GlobalPlanner> planner = nullptr,
                 std::shared_ptr<const GlobalPlanner> home_planner = nullptr);

@@ -30,6 +30,9 @@ struct PlannerParams {
   /// Step of the geometric lattice search that takes over when the primitives cannot leave a
   /// tight spot (the map's resolution).
   double lattice_step_m{0.1};
+  /// When the smoothing fails, fly the path as straight legs from rest to rest instead of
+  /// failing (slower, always within the limits). Ways home always use it.
+  bool stop_and_go_fallback{false};
   /// The `planner` section's fields (eaae/core/params.hpp).
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -60,6 +63,8 @@ struct PlannerParams {
                    "time re-allocations of the optimised trajectory"});
     a->Visit(Param{"lattice_step_m", &lattice_step_m, Closed(0.02, 1),
                    "step of the lattice search for tight starts, m"});
+    a->Visit(Param{"stop_and_go_fallback", &stop_and_go_fallback, Finite(),
+                   "when the smoothing fails, fly straight legs from rest to rest"});
   }
   void Validate() const;
 };

@@ -25,6 +25,7 @@ struct PlanResult {
   Trajectory trajectory;  ///< empty unless status is kOk
   int expansions{0};
   bool lattice_search{false};  ///< the path came from the geometric search (a tight start)
+  bool stop_and_go{false};     ///< flown as straight legs from rest to rest (the fallback)
   double search_ms{0.0};
   double optimisation_ms{0.0};
 };
