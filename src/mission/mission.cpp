@@ -58,12 +58,7 @@ Mission::Mission(const World& world, const MissionConfig& config) : world_(world
   estimator_ = std::make_unique<EnergyEstimator>(C.quad, C.decision.estimator);
   home_W_ = world_.start_p_W();
   if (C.battery.enabled) {
-    battery_ = std::make_unique<BatteryModel>(C.battery);
-    // The floor below the start: the first surface straight down (the bounds' floor if none).
-    constexpr double kFloorSearch_m = 100.0;
-    const auto down = world_.Raycast(home_W_, -Vec3::UnitZ(), kFloorSearch_m);
-    floor_z_m_ = down ? home_W_.z() - *down : world_.bounds().min_W.z();
-    touchdown_W_ = Vec3(home_W_.x(), home_W_.y(), floor_z_m_ + C.mission.touchdown_height_m);
+    battery_ = std::make_unique<BatteryBudgeter>(C.battery, C.mission, C.quad, world_);
   }
 }
 

@@ -14,9 +14,7 @@ namespace {
 constexpr double kLandedHeight_m = 0.3;  // body centre above the floor, at most, when landed
 constexpr double kLandedOffset_m = 0.5;  // from the start horizontally, at most
 constexpr double kAtRest_mps = 0.1;
-constexpr double kErrorMargins = 3.0;  // the safety factor covers this many mean errors
-constexpr int kMaxHomeRetries = 5;     // plans home failing in a row (a yaw scan between each)
-constexpr double kMinLanding_s = 1.0;
+constexpr int kMaxHomeRetries = 5;  // plans home failing in a row (a yaw scan between each)
 
 }  // namespace
 
@@ -24,47 +22,20 @@ bool Mission::HomeCheckDue(const MissionState& st) const {
   return battery_ && st.phase == Phase::kExploring && st.sim.time_s() >= st.home_check_s;
 }
 
+double Mission::CellsEnergy(const MissionState& st, double rotor_j, double duration_s) const {
+  return battery_->CellsEnergyAt(st.battery.soc, rotor_j, duration_s);
+}
+
 double Mission::AvailableJ(const MissionState& st) const {
-  return (st.battery.soc - config_.battery.reserve_fraction) * config_.battery.capacity_j;
+  return battery_->AvailableJ(st.battery.soc);
 }
 
 double Mission::SafetyFactor(const MissionState& st) const {
-  return 1.0 + config_.battery.safety_margin + kErrorMargins * st.prediction_error.Get();
-}
-
-double Mission::CellsEnergyAt(double soc, double rotor_j, double duration_s) const {
-  if (duration_s <= 0.0) return 0.0;
-  return battery_->EnergyFor(soc, rotor_j / duration_s + config_.battery.avionics_power_w,
-                             duration_s);
-}
-
-double Mission::CellsEnergy(const MissionState& st, double rotor_j, double duration_s) const {
-  return CellsEnergyAt(st.battery.soc, rotor_j, duration_s);
-}
-
-double Mission::LandingJ(const MissionState& st) const {
-  const double dz = std::max(0.0, home_W_.z() - touchdown_W_.z());
-  const double duration_s = std::max(kMinLanding_s, dz / config_.mission.landing_speed_mps);
-  const double hover_w = config_.quad.power.TotalPower_W(Vec4::Constant(config_.quad.HoverOmega()));
-  return CellsEnergy(st, hover_w * duration_s, duration_s);
-}
-
-EnergyBudget Mission::Budget(const MissionState& st) const {
-  EnergyBudget b;
-  b.home_W = home_W_;
-  b.home_yaw_rad = world_.start_yaw_rad();
-  b.available_j = AvailableJ(st);
-  b.safety_factor = SafetyFactor(st);
-  b.landing_j = LandingJ(st);
-  const double soc = st.battery.soc;
-  b.cells_j = [this, soc](double rotor_j, double duration_s) {
-    return CellsEnergyAt(soc, rotor_j, duration_s);
-  };
-  return b;
+  return battery_->SafetyFactor(st.prediction_error.Get());
 }
 
 void Mission::DrainBattery(MissionState& st, double dt_s) const {
-  st.battery = eaae::StepBattery(*battery_, st.battery,
+  st.battery = eaae::StepBattery(battery_->model(), st.battery,
                                  st.sim.power_w() + config_.battery.avionics_power_w, dt_s);
 }
 
@@ -87,9 +58,9 @@ Mission::HomeOption Mission::HomeAfterTrajectory(MissionState& st) const {
   o.from.t_s = end_t;
   const QuadState hover = HoverState(config_.quad, o.from.p_W, o.from.yaw_rad);
   o.leg = maker_->PlanHome(*checker_, o.from, hover, home_W_, world_.start_yaw_rad());
-  o.need_j += o.leg.status == PlanStatus::kOk
-                  ? CellsEnergy(st, o.leg.energy_j, o.leg.duration_s) + LandingJ(st)
-                  : std::numeric_limits<double>::infinity();
+  o.need_j += o.leg.status == PlanStatus::kOk ? CellsEnergy(st, o.leg.energy_j, o.leg.duration_s) +
+                                                    battery_->LandingJ(st.battery.soc)
+                                              : std::numeric_limits<double>::infinity();
   return o;
 }
 
@@ -98,9 +69,9 @@ Mission::HomeOption Mission::HomeNow(MissionState& st) const {
   HomeOption o;
   o.from = ReferenceAhead(st);
   o.leg = maker_->PlanHome(*checker_, o.from, st.sim.state(), home_W_, world_.start_yaw_rad());
-  o.need_j = o.leg.status == PlanStatus::kOk
-                 ? CellsEnergy(st, o.leg.energy_j, o.leg.duration_s) + LandingJ(st)
-                 : std::numeric_limits<double>::infinity();
+  o.need_j = o.leg.status == PlanStatus::kOk ? CellsEnergy(st, o.leg.energy_j, o.leg.duration_s) +
+                                                   battery_->LandingJ(st.battery.soc)
+                                             : std::numeric_limits<double>::infinity();
   return o;
 }
 
@@ -143,7 +114,7 @@ void Mission::CheckBatteryForHome(MissionState& st) {
     // No way home from there now (blocked by something newly seen): retried at the next check,
     // and home at once when the charge is nearly down to the reserve.
     ++st.out.battery.home_plan_failures;
-    need_j = LandingJ(st) + until_next_j;
+    need_j = battery_->LandingJ(st.battery.soc) + until_next_j;
   }
   if (AvailableJ(st) - until_next_j > SafetyFactor(st) * need_j) return;
   st.end_after_landing = Termination::kReturnedHome;
@@ -207,7 +178,8 @@ void Mission::ScheduleHome(MissionState& st, const DecisionMaker::HomeLeg& leg,
   if (!sortie.return_triggered) {
     sortie.return_triggered = true;
     sortie.return_p_W = st.sim.state().p_WB;
-    const double need_j = CellsEnergy(st, leg.energy_j, leg.duration_s) + LandingJ(st);
+    const double need_j =
+        CellsEnergy(st, leg.energy_j, leg.duration_s) + battery_->LandingJ(st.battery.soc);
     sortie.predicted_soc_at_landing = st.battery.soc - need_j / config_.battery.capacity_j;
   }
   ActiveGoal g;
@@ -226,15 +198,16 @@ void Mission::ScheduleLanding(MissionState& st) {
   const double t = st.sim.time_s();
   st.phase = Phase::kLanding;
   const FlatState at = st.reference.Sample(t);
-  const double dz = std::max(0.0, at.p_W.z() - touchdown_W_.z());
-  const double duration_s = std::max(kMinLanding_s, dz / config_.mission.landing_speed_mps);
-  const std::vector<Vec3> points = {at.p_W, touchdown_W_};
+  const double dz = std::max(0.0, at.p_W.z() - battery_->touchdown_W().z());
+  const double duration_s =
+      std::max(BatteryBudgeter::kMinLanding_s, dz / config_.mission.landing_speed_mps);
+  const std::vector<Vec3> points = {at.p_W, battery_->touchdown_W()};
   const std::vector<double> yaws = {at.yaw_rad, at.yaw_rad}, durations = {duration_s};
   const Trajectory descent = MinimumSnapThrough(points, yaws, durations).Retimed(t);
   ActiveGoal g;
   g.kind = GoalKind::kLanding;
   g.record.t_start_s = t;
-  g.record.viewpoint_W = touchdown_W_;
+  g.record.viewpoint_W = battery_->touchdown_W();
   Schedule(st, descent, t, g);
 }
 
@@ -270,7 +243,7 @@ std::optional<Termination> Mission::NextAfterGoal(MissionState& st) {
 bool Mission::LandedHome(const MissionState& st) const {
   const QuadState& s = st.sim.state();
   return (s.p_WB - home_W_).head<2>().norm() <= kLandedOffset_m &&
-         s.p_WB.z() - floor_z_m_ <= kLandedHeight_m && s.v_WB_W.norm() < kAtRest_mps;
+         s.p_WB.z() - battery_->floor_z_m() <= kLandedHeight_m && s.v_WB_W.norm() < kAtRest_mps;
 }
 
 void Mission::CloseSortie(MissionState& st) const {
@@ -317,7 +290,8 @@ void Mission::StartSortie(MissionState& st) {
   st.phase = Phase::kTakingOff;
   const FlatState at = st.reference.Sample(t);
   const double duration_s =
-      std::max(kMinLanding_s, (home_W_.z() - at.p_W.z()) / config_.mission.landing_speed_mps);
+      std::max(BatteryBudgeter::kMinLanding_s,
+               (home_W_.z() - at.p_W.z()) / config_.mission.landing_speed_mps);
   ActiveGoal g;
   g.kind = GoalKind::kTakeoff;
   g.record.t_start_s = t;

@@ -267,7 +267,8 @@ std::optional<Termination> Mission::Decide(MissionState& st) {
   for (std::int64_t i : frontiers_->voxels()) {
     if (st.visits[static_cast<size_t>(i)] < kIgnoreAfterVisits) st.candidate_voxels.push_back(i);
   }
-  const EnergyBudget budget = battery_ ? Budget(st) : EnergyBudget{};
+  const EnergyBudget budget =
+      battery_ ? battery_->Budget(st.battery.soc, st.prediction_error.Get()) : EnergyBudget{};
   const Decision d = maker_->Decide(*map_, st.candidate_voxels, *esdf_, st.sim.state(), from,
                                     *policy_, st.cluster_rng, battery_ ? &budget : nullptr);
   double latency = M.decision_latency_s >= 0.0 ? M.decision_latency_s : dw.ElapsedS();

@@ -15,6 +15,7 @@
 
 #include "eaae/dynamics/battery.hpp"
 #include "eaae/exploration/decision.hpp"
+#include "eaae/mission/battery_budget.hpp"
 #include "eaae/mission/termination.hpp"
 #include "eaae/planning/collision_checker.hpp"
 #include "eaae/planning/local_planner.hpp"
@@ -262,14 +263,10 @@ class Mission {
   std::optional<Termination> OnLanded(MissionState& st);
   bool HomeCheckDue(const MissionState& st) const;
   void CheckBatteryForHome(MissionState& st);
-  EnergyBudget Budget(const MissionState& st) const;
-  /// The cells' energy of a flight's predicted rotor energy and duration (with the avionics),
-  /// at the present charge or at `soc`.
+  /// The battery's answers at the present charge and prediction error.
   double CellsEnergy(const MissionState& st, double rotor_j, double duration_s) const;
-  double CellsEnergyAt(double soc, double rotor_j, double duration_s) const;
   double AvailableJ(const MissionState& st) const;
   double SafetyFactor(const MissionState& st) const;
-  double LandingJ(const MissionState& st) const;
   void StartSortie(MissionState& st);
   void CloseSortie(MissionState& st) const;
   BatteryOutcome BatteryOutcomeOf(const MissionState& st) const;
@@ -307,11 +304,9 @@ class Mission {
   // Planning reads a current ESDF; the frequent checks of the flown trajectory read the map
   // (the same answers), so the field is recomputed only when a planner is about to read it.
   std::unique_ptr<MapCollisionChecker> checker_, map_checker_;
-  std::unique_ptr<BatteryModel> battery_;       ///< null unless battery.enabled
+  std::unique_ptr<BatteryBudgeter> battery_;    ///< null unless battery.enabled
   std::unique_ptr<EnergyEstimator> estimator_;  ///< goals' predictions over the part flown
   Vec3 home_W_{Vec3::Zero()};                   ///< the start: where every sortie ends
-  Vec3 touchdown_W_{Vec3::Zero()};              ///< below it, touchdown_height_m above the floor
-  double floor_z_m_{0.0};
 };
 
 }  // namespace eaae
