@@ -3,12 +3,15 @@
 #include <cmath>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "commands.hpp"
 #include "eaae/core/error.hpp"
 #include "eaae/core/timing.hpp"
 #include "eaae/exploration/decision.hpp"
+#include "eaae/io/config_yaml.hpp"
 #include "eaae/io/world_io.hpp"
+#include "eaae/io/yaml_reader.hpp"
 #include "eaae/mission/mission.hpp"
 #include "eaae/sensing/depth_camera.hpp"
 #include "parse_util.hpp"
@@ -28,8 +31,10 @@ Runner AddDecideCommand(CLI::App& app) {
     std::string pose;
     std::string policy{"eaae"};
     std::string backend{"native"};
+    std::string config;
     std::uint64_t seed{1};
     int top_k{5};
+    double soc{1.0};
     bool json{false};
   };
   auto o = std::make_shared<Options>();
@@ -45,14 +50,28 @@ Runner AddDecideCommand(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "seed of the clustering stream");
   cmd->add_option("--top-k", o->top_k, "candidates planned (exploration.top_k)")
       ->check(CLI::Range(1, 100));
+  cmd->add_option("--config", o->config,
+                  "YAML overrides by module, as for run (its battery section included)");
+  cmd->add_option("--soc", o->soc,
+                  "state of charge at the pose, 0..1: check the candidates against the battery "
+                  "(as with battery.enabled; default 1 then)")
+      ->check(CLI::Range(0.0, 1.0));
   cmd->add_flag("--json", o->json, "print one JSON object");
-  return [o]() {
+  return [o, cmd]() {
     // The same derived parameters a mission uses (clustering cut-off and viewpoint FoV from the
     // camera), so that `decide` shows the decision `run` would take.
     MissionConfig config;
-    config.map.backend = o->backend == "octomap" ? MapBackend::kOctomap : MapBackend::kNative;
-    config.decision.top_k = o->top_k;
-    config.Finalize();
+    if (!o->config.empty()) io::ApplyConfigYaml(io::ReadTextFile(o->config), o->config, &config);
+    if (cmd->count("--backend") > 0) {
+      config.map.backend = o->backend == "octomap" ? MapBackend::kOctomap : MapBackend::kNative;
+    }
+    if (cmd->count("--top-k") > 0) config.decision.top_k = o->top_k;
+    if (cmd->count("--soc") > 0) config.battery.enabled = true;
+    try {
+      config.Finalize();
+    } catch (const ParameterError& e) {
+      throw InputError(o->config.empty() ? "--config" : o->config, 0, e.what());
+    }
     const MapParams& map_params = config.map;
     const World world(io::LoadWorldSpec(o->world, map_params.resolution_m, map_params.max_voxels));
     Vec3 p = world.start_p_W();
@@ -99,14 +118,22 @@ Runner AddDecideCommand(CLI::App& app) {
     ref.yaw_rad = yaw;
     const auto policy = MakePolicy(o->policy);
     RandomStream rng(o->seed, "clustering");
-    const Decision d = maker.Decide(*map, frontiers.voxels(), esdf, uav, ref, *policy, rng);
+    // With the battery: the budget at the given charge, home at the world's start, before any
+    // prediction error has been measured.
+    std::optional<BatteryBudgeter> battery;
+    std::optional<EnergyBudget> budget;
+    if (config.battery.enabled) {
+      battery.emplace(config.battery, config.mission, quad, world);
+      budget = battery->Budget(o->soc, 0.0);
+    }
+    const Decision d = maker.Decide(*map, frontiers.voxels(), esdf, uav, ref, *policy, rng,
+                                    budget ? &*budget : nullptr);
 
     nlohmann::json j;
     j["policy"] = o->policy;
     j["status"] = ToString(d.status);
     j["chosen"] = d.chosen ? nlohmann::json(*d.chosen) : nlohmann::json(nullptr);
     j["candidates"] = nlohmann::json::array();
-    std::vector<CandidateSummary> summaries;
     for (const Candidate& c : d.candidates) {
       const bool ok = c.status == PlanStatus::kOk;
       j["candidates"].push_back(
@@ -120,11 +147,14 @@ Runner AddDecideCommand(CLI::App& app) {
            {"path_length_m", Nullable(ok, c.path_length_m)},
            {"max_speed_mps", Nullable(ok, c.max_speed_mps)},
            {"max_acc_mps2", Nullable(ok, c.max_acc_mps2)},
-           {"predicted_energy_j", Nullable(ok, c.energy.energy_j)}});
-      summaries.push_back({c.centroid_W, c.cluster_size, c.energy.energy_j, c.energy.duration_s,
-                           ok && !c.energy.diverged});
+           {"predicted_energy_j", Nullable(ok, c.energy.energy_j)},
+           {"fits_battery", c.fits_battery},
+           {"dropped_for", *c.dropped_for ? nlohmann::json(c.dropped_for) : nullptr},
+           {"home_energy_j", Nullable(budget && c.home_duration_s > 0.0, c.home_energy_j)},
+           {"battery_need_j", Nullable(budget && c.home_duration_s > 0.0, c.battery_need_j)}});
     }
-    // What each rule would pick among these same candidates.
+    // What each rule would pick among these same candidates (those that fit the battery).
+    const std::vector<CandidateSummary> summaries = Summaries(d.candidates);
     for (const std::string& name : PolicyNames()) {
       const auto choice = MakePolicy(name)->Choose(summaries, p);
       j["choices"][name] = choice ? nlohmann::json(*choice) : nlohmann::json(nullptr);
@@ -140,6 +170,16 @@ Runner AddDecideCommand(CLI::App& app) {
     j["clusters"] = d.clusters;
     j["feasible_clusters"] = d.feasible_clusters;
     j["sweep_mapping_ms"] = mapping_ms;
+    j["battery"] = nullptr;
+    if (budget) {
+      j["battery"] = {{"soc", o->soc},
+                      {"capacity_j", config.battery.capacity_j},
+                      {"reserve_fraction", config.battery.reserve_fraction},
+                      {"available_j", budget->available_j},
+                      {"safety_factor", budget->safety_factor},
+                      {"landing_j", budget->landing_j},
+                      {"home", {budget->home_W.x(), budget->home_W.y(), budget->home_W.z()}}};
+    }
     if (o->json) {
       fmt::print("{}\n", j.dump());
       return 0;
@@ -161,6 +201,21 @@ Runner AddDecideCommand(CLI::App& app) {
           c.centroid_W.y(), c.centroid_W.z(), c.viewpoint.p_W.x(), c.viewpoint.p_W.y(),
           c.viewpoint.p_W.z(), ToString(c.status), ok ? c.trajectory.Duration() : 0.0,
           ok ? c.path_length_m : 0.0, ok ? c.energy.energy_j : 0.0);
+    }
+    if (budget) {
+      fmt::print("battery at {:.0f} %: {:.0f} J above the {:.0f} % reserve, safety factor {:.2f}\n",
+                 100.0 * o->soc, budget->available_j, 100.0 * config.battery.reserve_fraction,
+                 budget->safety_factor);
+      for (size_t i = 0; i < d.candidates.size(); ++i) {
+        const Candidate& c = d.candidates[i];
+        if (c.home_duration_s > 0.0) {
+          fmt::print("  {:2d} home {:7.1f} J in {:5.1f} s, needs {:7.1f} J of the cells{}\n", i,
+                     c.home_energy_j, c.home_duration_s, c.battery_need_j,
+                     c.fits_battery ? "" : ": does not fit");
+        } else if (*c.dropped_for) {
+          fmt::print("  {:2d} dropped: {}\n", i, c.dropped_for);
+        }
+      }
     }
     fmt::print(
         "timing [ms]: frontiers {:.2f}, clustering {:.2f}, viewpoints {:.2f}, trajectories {:.2f}, "

@@ -45,6 +45,21 @@ PlannerParams HomeSearch(PlannerParams p) {
 
 }  // namespace
 
+std::vector<CandidateSummary> Summaries(std::span<const Candidate> candidates) {
+  std::vector<CandidateSummary> summaries;
+  for (const Candidate& c : candidates) {
+    CandidateSummary s;
+    s.centroid_W = c.centroid_W;
+    s.cluster_size = c.cluster_size;
+    s.planned = c.status == PlanStatus::kOk && !c.energy.diverged && c.fits_battery;
+    s.return_energy_j = c.home_energy_j;
+    s.predicted_energy_j = c.energy.energy_j;
+    s.duration_s = c.energy.duration_s;
+    summaries.push_back(s);
+  }
+  return summaries;
+}
+
 DecisionMaker::DecisionMaker(const DecisionParams& params, const QuadrotorParams& quad,
                              std::shared_ptr<const GlobalPlanner> planner,
                              std::shared_ptr<const GlobalPlanner> home_planner)
@@ -99,18 +114,7 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
   EstimateCandidates(uav, &d);
   if (budget != nullptr) CheckBudget(free_space, *budget, &d);
   d.timings.energy_estimation_ms = sw.ElapsedMs();
-  std::vector<CandidateSummary> summaries;
-  for (const Candidate& c : d.candidates) {
-    CandidateSummary s;
-    s.centroid_W = c.centroid_W;
-    s.cluster_size = c.cluster_size;
-    s.planned = c.status == PlanStatus::kOk && !c.energy.diverged && c.fits_battery;
-    s.return_energy_j = c.home_energy_j;
-    s.predicted_energy_j = c.energy.energy_j;
-    s.duration_s = c.energy.duration_s;
-    summaries.push_back(s);
-  }
-  d.chosen = policy.Choose(summaries, uav.p_WB);
+  d.chosen = policy.Choose(Summaries(d.candidates), uav.p_WB);
   bool any_planned = false;
   for (const Candidate& c : d.candidates) any_planned = any_planned || c.status == PlanStatus::kOk;
   d.status = d.chosen                           ? DecisionStatus::kOk

@@ -1,3 +1,4 @@
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <octomap/OcTree.h>
@@ -146,6 +147,53 @@ TEST(CliDecide, SimpleAndPillarsGiveAtLeastThreeCandidatesAndRuleChoices) {
   }
   EXPECT_EQ(RunCli("decide --world simple --policy random").status, 2);
   EXPECT_EQ(RunCli("decide --world simple --pose 50,0,1,0").status, 2);
+}
+
+// With the battery: each candidate's way home and need are shown, and a candidate fits exactly
+// when its need is within what is left above the reserve. The need is at least the safety factor
+// times the rotor energies of the trip, the way home and the landing (the cells give more than
+// the rotors take).
+TEST(CliDecide, BatteryChecksEveryCandidate) {
+  for (const double soc : {0.9, 0.205}) {
+    SCOPED_TRACE(soc);
+    const CliResult r = RunCli(fmt::format("decide --world pillars --soc {} --json", soc));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    const auto& b = j["battery"];
+    ASSERT_TRUE(b.is_object());
+    EXPECT_DOUBLE_EQ(b["soc"].get<double>(), soc);
+    EXPECT_NEAR(b["available_j"].get<double>(),
+                (soc - b["reserve_fraction"].get<double>()) * b["capacity_j"].get<double>(), 1e-6);
+    const double factor = b["safety_factor"].get<double>(), landing = b["landing_j"];
+    EXPECT_GE(factor, 1.0);
+    int fits = 0;
+    for (const auto& c : j["candidates"]) {
+      if (c["status"] != "ok") continue;
+      ASSERT_TRUE(c["home_energy_j"].is_number());
+      const double need = c["battery_need_j"];
+      EXPECT_GE(need, factor * (c["predicted_energy_j"].get<double>() +
+                                c["home_energy_j"].get<double>() + landing) -
+                          1e-6);
+      const bool fit = need <= b["available_j"].get<double>();
+      EXPECT_EQ(c["fits_battery"].get<bool>(), fit);
+      EXPECT_EQ(c["dropped_for"].is_null(), fit);
+      fits += fit ? 1 : 0;
+    }
+    if (soc > 0.5) {
+      EXPECT_GE(fits, 3);
+      EXPECT_EQ(j["status"], "ok");
+      EXPECT_TRUE(j["candidates"][j["chosen"].get<size_t>()]["fits_battery"].get<bool>());
+    } else {
+      // 0.5 % of 95.9 kJ above the reserve: less than any trip there and back.
+      EXPECT_EQ(fits, 0);
+      EXPECT_EQ(j["status"], "battery_low");
+      EXPECT_TRUE(j["chosen"].is_null());
+    }
+  }
+  const CliResult plain = RunCli("decide --world pillars --json");
+  ASSERT_EQ(plain.status, 0);
+  EXPECT_TRUE(nlohmann::json::parse(plain.out)["battery"].is_null());
+  EXPECT_EQ(RunCli("decide --world pillars --soc 1.5").status, 2);
 }
 
 }  // namespace

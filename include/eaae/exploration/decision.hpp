@@ -110,6 +110,10 @@ struct Decision {
   DecisionTimings timings;
 };
 
+/// What a selection policy sees of each candidate: planned only when its plan succeeded, its
+/// estimate converged and it fits the battery.
+std::vector<CandidateSummary> Summaries(std::span<const Candidate> candidates);
+
 class DecisionMaker {
  public:
   /// `planner`: the global planner of the candidates' trajectories (the kinodynamic planner of
