@@ -23,6 +23,20 @@ nlohmann::json Nullable(bool ok, double v) {
   return ok ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
 
+nlohmann::json TourJson(const TourSummary& t) {
+  nlohmann::json points = nlohmann::json::array();
+  for (const Vec3& p : t.points_W) points.push_back({p.x(), p.y(), p.z()});
+  return {{"objective", t.objective == TourObjective::kTime ? "time_s" : "energy_j"},
+          {"points", points},
+          {"leg_costs", t.leg_costs},
+          {"cost", t.cost},
+          {"exact", t.exact},
+          {"affordable_points", t.affordable_points},
+          {"surrogate_energy_error", t.surrogate_error},
+          {"surrogate_samples", t.surrogate_samples},
+          {"solve_ms", t.solve_ms}};
+}
+
 }  // namespace
 
 Runner AddDecideCommand(CLI::App& app) {
@@ -151,12 +165,19 @@ Runner AddDecideCommand(CLI::App& app) {
            {"fits_battery", c.fits_battery},
            {"dropped_for", *c.dropped_for ? nlohmann::json(c.dropped_for) : nullptr},
            {"home_energy_j", Nullable(budget && c.home_duration_s > 0.0, c.home_energy_j)},
-           {"battery_need_j", Nullable(budget && c.home_duration_s > 0.0, c.battery_need_j)}});
+           {"battery_need_j", Nullable(budget && c.home_duration_s > 0.0, c.battery_need_j)},
+           {"tour_rest_cost", Nullable(d.tour.has_value(), c.tour_rest_cost)}});
     }
     // What each rule would pick among these same candidates (those that fit the battery).
     const std::vector<CandidateSummary> summaries = Summaries(d.candidates);
     for (const std::string& name : PolicyNames()) {
-      const auto choice = MakePolicy(name)->Choose(summaries, p);
+      const auto rule = MakePolicy(name);
+      // A tour rule's choice needs its own tour: shown for the policy that made one only.
+      if (rule->tour_objective() != TourObjective::kNone && name != o->policy) {
+        j["choices"][name] = nullptr;
+        continue;
+      }
+      const auto choice = rule->Choose(summaries, p);
       j["choices"][name] = choice ? nlohmann::json(*choice) : nlohmann::json(nullptr);
     }
     const DecisionTimings& t = d.timings;
@@ -165,11 +186,13 @@ Runner AddDecideCommand(CLI::App& app) {
                       {"viewpoints", t.viewpoints_ms},
                       {"trajectory_generation", t.trajectory_generation_ms},
                       {"energy_estimation", t.energy_estimation_ms},
+                      {"tour", t.tour_ms},
                       {"total", t.total_ms}};
     j["frontier_voxels"] = d.frontier_voxels;
     j["clusters"] = d.clusters;
     j["feasible_clusters"] = d.feasible_clusters;
     j["sweep_mapping_ms"] = mapping_ms;
+    j["tour"] = d.tour ? TourJson(*d.tour) : nlohmann::json(nullptr);
     j["battery"] = nullptr;
     if (budget) {
       j["battery"] = {{"soc", o->soc},
@@ -217,10 +240,17 @@ Runner AddDecideCommand(CLI::App& app) {
         }
       }
     }
+    if (d.tour) {
+      const char* unit = d.tour->objective == TourObjective::kTime ? "s" : "J";
+      fmt::print("tour over {} points, {:.1f} {} ({}), leg model error {:.1f} % on {} legs\n",
+                 d.tour->points_W.size(), d.tour->cost, unit,
+                 d.tour->exact ? "exact" : "local search", 100.0 * d.tour->surrogate_error,
+                 d.tour->surrogate_samples);
+    }
     fmt::print(
-        "timing [ms]: frontiers {:.2f}, clustering {:.2f}, viewpoints {:.2f}, trajectories {:.2f}, "
-        "energy {:.2f}, total {:.2f}\n",
-        t.frontiers_ms, t.clustering_ms, t.viewpoints_ms, t.trajectory_generation_ms,
+        "timing [ms]: frontiers {:.2f}, clustering {:.2f}, viewpoints {:.2f}, tour {:.2f}, "
+        "trajectories {:.2f}, energy {:.2f}, total {:.2f}\n",
+        t.frontiers_ms, t.clustering_ms, t.viewpoints_ms, t.tour_ms, t.trajectory_generation_ms,
         t.energy_estimation_ms, t.total_ms);
     return 0;
   };

@@ -55,6 +55,7 @@ std::vector<CandidateSummary> Summaries(std::span<const Candidate> candidates) {
     s.return_energy_j = c.home_energy_j;
     s.predicted_energy_j = c.energy.energy_j;
     s.duration_s = c.energy.duration_s;
+    s.tour_rest_cost = c.tour_rest_cost;
     summaries.push_back(s);
   }
   return summaries;
@@ -77,7 +78,7 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
                                std::span<const std::int64_t> frontier_voxels, const Esdf& esdf,
                                const QuadState& uav, const FlatState& reference,
                                const SelectionPolicy& policy, RandomStream& rng,
-                               const EnergyBudget* budget) const {
+                               const EnergyBudget* budget, TourContext* tour) const {
   Decision d;
   const Stopwatch total;
   // Frontier voxels (kept incrementally by the map's consumer) to points.
@@ -98,23 +99,37 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
   d.clusters = clusters.size();
   d.timings.clustering_ms = sw.ElapsedMs();
   sw.Reset();
-  const std::vector<Pick> picks = PickClusters(map, esdf, clusters, uav.p_WB, rng, &d);
+  const TourObjective objective = policy.tour_objective();
+  const int wanted = objective == TourObjective::kNone ? params_.top_k : params_.tour.max_nodes;
+  std::vector<Pick> picks = PickClusters(map, esdf, clusters, uav.p_WB, wanted, rng, &d);
   d.timings.viewpoints_ms = sw.ElapsedMs();
   if (picks.empty()) {
     d.status = DecisionStatus::kNoFeasibleCluster;
     d.timings.total_ms = total.ElapsedMs();
     return d;
   }
-  sw.Reset();
   const MapCollisionChecker free_space(map, esdf, quad_.collision_radius_m,
                                        params_.clearance_margin_m);
+  TourContext fresh;
+  TourContext& ctx = tour != nullptr ? *tour : fresh;
+  TourPlan plan;
+  if (objective != TourObjective::kNone) {
+    sw.Reset();
+    picks = PlanTour(free_space, std::move(picks), reference, budget, objective, ctx, rng, &plan);
+    d.timings.tour_ms = sw.ElapsedMs();
+  }
+  sw.Reset();
   PlanCandidates(free_space, picks, reference, &d);
   d.timings.trajectory_generation_ms = sw.ElapsedMs();
   sw.Reset();
   EstimateCandidates(uav, &d);
   if (budget != nullptr) CheckBudget(free_space, *budget, &d);
   d.timings.energy_estimation_ms = sw.ElapsedMs();
+  if (objective != TourObjective::kNone) CostTours(plan, ctx, &d);
   d.chosen = policy.Choose(Summaries(d.candidates), uav.p_WB);
+  if (objective != TourObjective::kNone && d.chosen) {
+    d.tour = SummarizeTour(plan, *d.chosen, d, ctx, budget);
+  }
   bool any_planned = false;
   for (const Candidate& c : d.candidates) any_planned = any_planned || c.status == PlanStatus::kOk;
   d.status = d.chosen                           ? DecisionStatus::kOk
@@ -124,13 +139,13 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
   return d;
 }
 
-// Feasible clusters with viewpoints, largest first, until top_k are found. `clusters` grows by
+// Feasible clusters with viewpoints, largest first, until `wanted` are found. `clusters` grows by
 // the parts of rejected clusters split again.
 std::vector<DecisionMaker::Pick> DecisionMaker::PickClusters(const OccupancyMap& map,
                                                              const Esdf& esdf,
                                                              std::vector<FrontierCluster>& clusters,
-                                                             const Vec3& uav_p_W, RandomStream& rng,
-                                                             Decision* d) const {
+                                                             const Vec3& uav_p_W, int wanted,
+                                                             RandomStream& rng, Decision* d) const {
   // A viewpoint is where the UAV hovers, often beside space not yet seen and with its camera
   // turned elsewhere on the way: its known-free sphere reaches past any unseen obstacle's
   // carved surface (a pillars run touched a pillar whose near side it had never looked at), and
@@ -147,7 +162,7 @@ std::vector<DecisionMaker::Pick> DecisionMaker::PickClusters(const OccupancyMap&
   const double min_split_radius_m = 2.0 * params_.viewpoints.feasibility_radius_m;
   auto pick_splitting = [&] {
     for (size_t i = 0; i < clusters.size(); ++i) {
-      if (static_cast<int>(picked.size()) >= params_.top_k) break;
+      if (static_cast<int>(picked.size()) >= wanted) break;
       const FrontierCluster& c = clusters[i];
       if (static_cast<int>(c.size()) < params_.min_cluster_size) break;  // sorted by size
       if (!ClusterFeasible(map, c, params_.viewpoints.feasibility_radius_m)) {
@@ -175,10 +190,9 @@ std::vector<DecisionMaker::Pick> DecisionMaker::PickClusters(const OccupancyMap&
   // The first pass, without splitting, in parallel: batches of as many clusters as picks are
   // still wanted (taken one by one, the pass could stop at a batch's last at the earliest),
   // tried at once and taken in order, so the picks are those of one cluster at a time.
-  for (size_t next = 0; static_cast<int>(picked.size()) < params_.top_k;) {
+  for (size_t next = 0; static_cast<int>(picked.size()) < wanted;) {
     std::vector<size_t> batch;
-    while (next < clusters.size() &&
-           static_cast<int>(batch.size() + picked.size()) < params_.top_k &&
+    while (next < clusters.size() && static_cast<int>(batch.size() + picked.size()) < wanted &&
            static_cast<int>(clusters[next].size()) >= params_.min_cluster_size) {
       batch.push_back(next++);
     }

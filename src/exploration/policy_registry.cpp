@@ -19,6 +19,9 @@ const std::vector<PolicyEntry>& Policies() {
       {"nearest", "nearest cluster centroid", &Make<NearestPolicy>},
       {"classic", "largest frontier count", &Make<LargestGainPolicy>},
       {"eaae-gain", "most frontier voxels per predicted joule", &Make<GainPerEnergyPolicy>},
+      {"tour", "the whole tour over the clusters, least time", &Make<TourTimePolicy>},
+      {"eaae-tour", "the whole tour over the clusters, least predicted energy",
+       &Make<TourEnergyPolicy>},
   };
   return entries;
 }

@@ -92,6 +92,9 @@ TEST_P(MissionCompletes, WithoutCollisionAndMostOfTheVolumeExplored) {
 INSTANTIATE_TEST_SUITE_P(PaperWorlds, MissionCompletes,
                          ::testing::Combine(::testing::Values("simple", "pillars"),
                                             ::testing::Values("eaae", "nearest", "classic")));
+INSTANTIATE_TEST_SUITE_P(TourPolicies, MissionCompletes,
+                         ::testing::Combine(::testing::Values("simple", "pillars"),
+                                            ::testing::Values("eaae-tour", "tour")));
 
 // Worlds unlike the paper's: doorways, a mezzanine over 5 m of height, an open forest without
 // walls or ceiling.

@@ -196,5 +196,47 @@ TEST(CliDecide, BatteryChecksEveryCandidate) {
   EXPECT_EQ(RunCli("decide --world pillars --soc 1.5").status, 2);
 }
 
+// A tour policy's decision: the tour starts at the pose, goes to the chosen candidate's
+// viewpoint first, visits every tour point once, and its cost is its legs'; the chosen
+// candidate has the least first leg plus rest of tour.
+TEST(CliDecide, TourPoliciesShowTheirTour) {
+  for (const std::string policy : {"eaae-tour", "tour"}) {
+    SCOPED_TRACE(policy);
+    const CliResult r = RunCli("decide --world pillars --pose 0,0,1,0 --json --policy " + policy);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    ASSERT_EQ(j["status"], "ok");
+    const auto& t = j["tour"];
+    ASSERT_TRUE(t.is_object());
+    EXPECT_EQ(t["objective"], policy == "tour" ? "time_s" : "energy_j");
+    const auto& points = t["points"];
+    ASSERT_GE(points.size(), 3u);
+    EXPECT_EQ(points[0], nlohmann::json::parse("[0.0, 0.0, 1.0]"));
+    const size_t chosen = j["chosen"];
+    const auto& c = j["candidates"];
+    EXPECT_EQ(points[1], c[chosen]["viewpoint"]);
+    ASSERT_EQ(t["leg_costs"].size(), points.size() - 1);
+    double sum = 0.0;
+    for (double leg : t["leg_costs"]) sum += leg;
+    EXPECT_NEAR(t["cost"].get<double>(), sum, 1e-6 * sum);
+    EXPECT_EQ(t["affordable_points"], points.size());  // no battery
+    EXPECT_GE(t["surrogate_samples"].get<int>(), 5);
+    EXPECT_GE(t["surrogate_energy_error"].get<double>(), 0.0);
+    auto first_leg = [&](const nlohmann::json& k) {
+      return policy == "tour" ? k["duration_s"].get<double>()
+                              : k["predicted_energy_j"].get<double>();
+    };
+    for (const auto& k : c) {
+      if (k["status"] != "ok") continue;
+      EXPECT_LE(first_leg(c[chosen]) + c[chosen]["tour_rest_cost"].get<double>(),
+                first_leg(k) + k["tour_rest_cost"].get<double>() + 1e-9);
+    }
+    for (size_t a = 0; a < points.size(); ++a)
+      for (size_t b = a + 1; b < points.size(); ++b) EXPECT_NE(points[a], points[b]);
+  }
+  // Without a tour policy there is no tour.
+  EXPECT_TRUE(nlohmann::json::parse(RunCli("decide --world pillars --json").out)["tour"].is_null());
+}
+
 }  // namespace
 }  // namespace eaae::test

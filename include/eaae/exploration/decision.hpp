@@ -13,6 +13,7 @@
 #include "eaae/dynamics/energy_estimator.hpp"
 #include "eaae/exploration/clustering.hpp"
 #include "eaae/exploration/policies.hpp"
+#include "eaae/exploration/tour.hpp"
 #include "eaae/exploration/viewpoints.hpp"
 #include "eaae/mapping/esdf.hpp"
 #include "eaae/mapping/frontiers.hpp"
@@ -24,6 +25,7 @@ struct DecisionParams {
   ClusteringParams clustering;
   ViewpointParams viewpoints;
   PlannerParams planner;
+  TourParams tour;  ///< for the tour policies only
   /// The estimator steps physics once per 300 Hz control period (agrees with 1 kHz to 0.2%).
   SimulationParams estimator{1.0 / 300.0, 300.0, 0.02};
   int top_k{5};
@@ -46,6 +48,7 @@ struct DecisionParams {
     a->Visit(Param{"threads", &threads, Closed(1, 64), "threads that plan the candidates"});
     viewpoints.Serialize(a);
     clustering.Serialize(a);
+    tour.Serialize(a);
     a->Visit(Param{"clearance_margin_m", &clearance_margin_m, ClosedOpen(0, 2),
                    "added to the collision radius for planning, m"});
   }
@@ -71,6 +74,8 @@ struct Candidate {
   double battery_need_j{0.0};   ///< cells' energy there, home and landing, with the margin
   bool fits_battery{true};      ///< always true without a budget
   const char* dropped_for{""};  ///< "battery" or "no_way_home" when it does not fit
+  /// A tour policy's cost (s or J) of the rest of its tour after this viewpoint (0 otherwise).
+  double tour_rest_cost{0.0};
 };
 
 /// A battery's limit on a decision: each candidate's trip to its viewpoint, the flight home
@@ -93,6 +98,7 @@ struct DecisionTimings {
   double viewpoints_ms{0.0};
   double trajectory_generation_ms{0.0};
   double energy_estimation_ms{0.0};
+  double tour_ms{0.0};  ///< a tour policy's leg costs and tours, before the candidates are planned
   double total_ms{0.0};
 };
 
@@ -100,10 +106,34 @@ struct DecisionTimings {
 enum class DecisionStatus { kOk, kNoFrontier, kNoFeasibleCluster, kNoPlan, kBatteryLow };
 const char* ToString(DecisionStatus s);
 
+/// A tour policy's tour at a decision: from the UAV through the chosen candidate's viewpoint
+/// and then every other tour viewpoint (and home, with a battery), in the order flown.
+struct TourSummary {
+  TourObjective objective{TourObjective::kNone};
+  std::vector<Vec3> points_W;     ///< the UAV's position first
+  std::vector<double> leg_costs;  ///< s or J by the objective (the first: the full estimate)
+  double cost{0.0};
+  bool exact{false};
+  /// With a battery: the points reachable before the way home from there stops fitting
+  /// (points_W.size() when all are).
+  size_t affordable_points{0};
+  double surrogate_error{0.0};  ///< the leg model's mean relative energy error so far
+  size_t surrogate_samples{0};
+  double solve_ms{0.0};
+};
+
+/// What a tour policy carries from one decision to the next: its leg cost model, calibrated on
+/// the first decision and refitted on each decision's planned candidates.
+struct TourContext {
+  LegCostModel model;
+  bool calibrated{false};
+};
+
 struct Decision {
   DecisionStatus status{DecisionStatus::kNoFrontier};
   std::vector<Candidate> candidates;
   std::optional<size_t> chosen;
+  std::optional<TourSummary> tour;  ///< a tour policy's
   size_t frontier_voxels{0};
   size_t clusters{0};
   size_t feasible_clusters{0};
@@ -131,10 +161,12 @@ class DecisionMaker {
   /// from the reference's position, velocity, acceleration and yaw).
   /// `frontier_voxels`: the frontier voxels to consider (FrontierSet::voxels(), or a subset).
   /// `budget` (may be null): a battery's limit; candidates that do not fit are not chosen.
+  /// `tour` (may be null): a tour policy's context between decisions (a fresh one when null).
+  /// A tour policy's candidates are the first legs of its tour, not the top_k by gain.
   Decision Decide(const OccupancyMap& map, std::span<const std::int64_t> frontier_voxels,
                   const Esdf& esdf, const QuadState& uav, const FlatState& reference,
                   const SelectionPolicy& policy, RandomStream& rng,
-                  const EnergyBudget* budget = nullptr) const;
+                  const EnergyBudget* budget = nullptr, TourContext* tour = nullptr) const;
   /// The way home from a state (at its time) and its predicted rotor energy from `uav`, or a
   /// failed plan's status. Used for the candidates' check and by the mission in flight.
   struct HomeLeg {
@@ -152,7 +184,28 @@ class DecisionMaker {
   // The steps of Decide, in order.
   std::vector<Pick> PickClusters(const OccupancyMap& map, const Esdf& esdf,
                                  std::vector<FrontierCluster>& clusters, const Vec3& uav_p_W,
-                                 RandomStream& rng, Decision* d) const;
+                                 int wanted, RandomStream& rng, Decision* d) const;
+  // The tour policies (decision_tour.cpp): the first legs worth planning, and after planning
+  // the rest of the tour from each.
+  struct TourPlan {
+    TourObjective objective{TourObjective::kNone};
+    std::vector<Vec3> points_W;  // node 0: the UAV; then the picks' best viewpoints; then home
+    std::vector<std::vector<LegFeatures>> features;
+    std::vector<std::vector<double>> cost;  // by the leg model, in the objective's units
+    std::optional<int> home;
+    std::vector<int> first;      // the node of each candidate's viewpoint
+    std::vector<OpenTour> rest;  // each candidate's tour on from there
+    bool exact{false};
+    double solve_ms{0.0};
+  };
+  std::vector<Pick> PlanTour(const CollisionChecker& free_space, std::vector<Pick> picks,
+                             const FlatState& reference, const EnergyBudget* budget,
+                             TourObjective objective, TourContext& ctx, RandomStream& rng,
+                             TourPlan* plan) const;
+  void CostTours(const TourPlan& plan, TourContext& ctx, Decision* d) const;
+  void Calibrate(TourContext* ctx) const;
+  TourSummary SummarizeTour(const TourPlan& plan, size_t chosen, const Decision& d,
+                            const TourContext& ctx, const EnergyBudget* budget) const;
   void PlanCandidates(const CollisionChecker& free_space, const std::vector<Pick>& picks,
                       const FlatState& reference, Decision* d) const;
   void EstimateCandidates(const QuadState& uav, Decision* d) const;

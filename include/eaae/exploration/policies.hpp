@@ -10,6 +10,9 @@
 
 namespace eaae {
 
+/// What a tour is costed in (eaae/exploration/tour.hpp).
+enum class TourObjective { kNone, kTime, kEnergy };
+
 /// What a policy sees of one candidate.
 struct CandidateSummary {
   Vec3 centroid_W{Vec3::Zero()};
@@ -19,12 +22,17 @@ struct CandidateSummary {
   bool planned{false};  ///< a trajectory exists; only these may be chosen
   /// With a battery: the predicted rotor energy from the viewpoint home (0 without).
   double return_energy_j{0.0};
+  /// For a tour policy: the cost (its objective's units) of the rest of the tour after this
+  /// candidate's viewpoint (0 otherwise).
+  double tour_rest_cost{0.0};
 };
 
 class SelectionPolicy {
  public:
   virtual ~SelectionPolicy() = default;
   virtual std::string name() const = 0;
+  /// What the decision must cost a whole tour in for this policy; kNone: no tour.
+  virtual TourObjective tour_objective() const { return TourObjective::kNone; }
   /// Index of the chosen candidate, or nullopt when none is plannable.
   virtual std::optional<size_t> Choose(const std::vector<CandidateSummary>& candidates,
                                        const Vec3& uav_p_W) const = 0;

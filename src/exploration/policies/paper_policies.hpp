@@ -1,5 +1,5 @@
 #pragma once
-// The paper's rules (EAAE and its two baselines) and the gain-per-joule variant.
+// The paper's rules (EAAE and its two baselines), the gain-per-joule variant and the tours.
 #include "eaae/exploration/policies.hpp"
 
 namespace eaae {
@@ -42,6 +42,28 @@ class GainPerEnergyPolicy final : public CostPolicy {
 
  private:
   static constexpr double kMinEnergy_j = 1e-9;  // a zero prediction ranks first, not NaN
+};
+
+/// The whole tour on time, as FUEL costs it: the first leg's planned duration plus the rest of
+/// the tour by the leg model.
+class TourTimePolicy final : public CostPolicy {
+ public:
+  std::string name() const override { return "tour"; }
+  TourObjective tour_objective() const override { return TourObjective::kTime; }
+  double Cost(const CandidateSummary& c, const Vec3&) const override {
+    return c.duration_s + c.tour_rest_cost;
+  }
+};
+
+/// The whole tour on energy: the first leg's predicted energy (flown offline in full) plus the
+/// rest of the tour by the leg model fitted to the estimator.
+class TourEnergyPolicy final : public CostPolicy {
+ public:
+  std::string name() const override { return "eaae-tour"; }
+  TourObjective tour_objective() const override { return TourObjective::kEnergy; }
+  double Cost(const CandidateSummary& c, const Vec3&) const override {
+    return c.predicted_energy_j + c.tour_rest_cost;
+  }
 };
 
 }  // namespace eaae

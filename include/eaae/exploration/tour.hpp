@@ -1,0 +1,128 @@
+#pragma once
+// The whole tour over the frontier clusters (in the manner of FUEL's global tour, costed in
+// predicted energy as well as time): an open asymmetric travelling-salesman path from the UAV
+// over every feasible cluster's best viewpoint, on a cheap leg cost fitted to the full energy
+// estimator; the decision then plans the first legs in full and flies the one whose tour is
+// cheapest.
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "eaae/core/params.hpp"
+#include "eaae/core/random.hpp"
+#include "eaae/core/types.hpp"
+#include "eaae/exploration/policies.hpp"
+#include "eaae/planning/collision_checker.hpp"
+
+namespace eaae {
+
+struct TourParams {
+  int max_nodes{24};         ///< viewpoints in the tour, by information gain
+  int exact_up_to{9};        ///< tours over at most this many viewpoints are solved exactly
+  int restarts{8};           ///< seeded random restarts of the local search
+  double grid_m{0.2};        ///< cell of the path-length search through known free space
+  int max_expansions{3000};  ///< of one path-length search; beyond it, a detour is assumed
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Param{"tour_max_nodes", &max_nodes, Closed(2, 200),
+                   "viewpoints in a tour policy's tour, by information gain"});
+    a->Visit(Param{"tour_exact_up_to", &exact_up_to, Closed(1, 12),
+                   "tours over at most this many viewpoints are solved exactly"});
+    a->Visit(Param{"tour_restarts", &restarts, Closed(0, 1000),
+                   "seeded restarts of the tour's local search (2-opt, Or-opt)"});
+    a->Visit(
+        Param{"tour_grid_m", &grid_m, Closed(0.05, 1), "cell of the tour's path-length search, m"});
+    a->Visit(Param{"tour_max_expansions", &max_expansions, Ge(100),
+                   "node budget of one path-length search"});
+  }
+};
+
+/// An open path over the nodes of a cost matrix: from `start`, through every other node once,
+/// ending anywhere (or at `end` when given). cost[i][j] is the cost of going from i to j.
+struct OpenTour {
+  std::vector<int> order;  ///< node indices, order.front() == start
+  double cost{0.0};
+  bool exact{false};  ///< solved by dynamic programming (optimal), not by local search
+};
+
+/// Exact (Held-Karp) when at most exact_up_to nodes besides the start; otherwise the best of a
+/// nearest-neighbour tour and `restarts` seeded random ones, each improved by 2-opt and Or-opt
+/// moves until none helps. Deterministic for the stream's state. Throws ParameterError on a
+/// non-square matrix or an out-of-range start or end.
+OpenTour SolveOpenTour(const std::vector<std::vector<double>>& cost, int start,
+                       std::optional<int> end, int exact_up_to, int restarts, RandomStream& rng);
+
+/// The cost of visiting `order` in turn.
+double TourCost(const std::vector<std::vector<double>>& cost, const std::vector<int>& order);
+
+/// A leg's geometry: the length of the free path between its ends and its turn in yaw.
+struct LegFeatures {
+  double length_m{0.0};
+  double yaw_change_rad{0.0};  ///< absolute, wrapped to [0, pi]
+};
+
+/// The cheap leg cost: duration and rotor energy linear in [1, length, yaw change], fitted by
+/// least squares to legs flown by the full estimator (calibration legs, then the mission's own
+/// candidates). Before any fit it predicts nothing useful (zeros).
+class LegCostModel {
+ public:
+  struct Sample {
+    LegFeatures features;
+    double duration_s{0.0};
+    double energy_j{0.0};
+  };
+  /// Records a leg; with `score`, first measures the present fit's relative energy error on it.
+  void Add(const Sample& s, bool score);
+  /// Least squares on every sample so far (a small ridge keeps it defined on few samples).
+  void Fit();
+  double Duration_s(const LegFeatures& f) const;
+  double Energy_j(const LegFeatures& f) const;
+  double Cost(const LegFeatures& f, TourObjective objective) const {
+    return objective == TourObjective::kTime ? Duration_s(f) : Energy_j(f);
+  }
+  size_t samples() const { return samples_.size(); }
+  /// Mean |predicted - estimated| / estimated energy over the scored samples; 0 when none.
+  double mean_relative_error() const { return scored_ ? error_sum_ / scored_ : 0.0; }
+  int scored() const { return scored_; }
+
+ private:
+  std::vector<Sample> samples_;
+  double duration_coef_[3]{0.0, 0.0, 0.0};
+  double energy_coef_[3]{0.0, 0.0, 0.0};
+  double error_sum_{0.0};
+  int scored_{0};
+};
+
+/// Lengths of free paths, m: the straight line when it is likely free, else by an A* search
+/// over a lattice of grid_m cells (anchored at the bounds, 26-connected) through cells whose
+/// centre is likely free, to within sight of the target; a target it does not reach within
+/// max_expansions gets twice the straight distance (a detour assumed, not a wall). Each cell is
+/// tested once and remembered: one object per map state (a decision). Not thread-safe.
+class FreePathLengths {
+ public:
+  FreePathLengths(const CollisionChecker& free_space, double grid_m, int max_expansions);
+  /// From a_W to each target.
+  std::vector<double> From(const Vec3& a_W, const std::vector<Vec3>& targets_W);
+  double Length(const Vec3& a_W, const Vec3& b_W);
+  static constexpr double kDetour = 2.0;
+
+ private:
+  bool CellFree(const Eigen::Vector3i& c);
+  Vec3 Center(const Eigen::Vector3i& c) const;
+  Eigen::Vector3i CellOf(const Vec3& p_W) const;
+  std::int64_t Linear(const Eigen::Vector3i& c) const;
+  const CollisionChecker& free_space_;
+  double grid_m_;
+  int max_expansions_;
+  Vec3 origin_W_;
+  Eigen::Vector3i dims_;
+  std::vector<std::int8_t> free_;  // -1 untested, 0 blocked, 1 free
+  // The present search's distances, valid where stamp_ is its number (no clearing between).
+  static constexpr float kUnreached = 3.0e38f;
+  std::vector<float> g_;
+  std::vector<std::uint32_t> stamp_;
+  std::uint32_t search_{0};
+  float step_m_[4]{0.0f, 0.0f, 0.0f, 0.0f};  // by squared step length (1, 2 or 3 cells)
+};
+
+}  // namespace eaae

@@ -1,0 +1,332 @@
+#include "eaae/exploration/tour.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <queue>
+#include <unordered_map>
+
+#include "eaae/core/error.hpp"
+
+namespace eaae {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kImprovement = 1e-9;  // a move must gain at least this much
+constexpr int kMaxOrOptSegment = 3;
+constexpr double kGoalReach_m = 1.0;  // a path search ends this near its goal, in sight of it
+
+// Held-Karp over the nodes besides start (and end): dp[mask][j], the least cost from start
+// through the set `mask` ending at free[j].
+OpenTour ExactTour(const std::vector<std::vector<double>>& c, int start, std::optional<int> end,
+                   const std::vector<int>& free) {
+  const int m = static_cast<int>(free.size());
+  OpenTour t;
+  t.exact = true;
+  if (m == 0) {
+    t.order = {start};
+    if (end) t.order.push_back(*end);
+    t.cost = TourCost(c, t.order);
+    return t;
+  }
+  const size_t states = size_t{1} << m;
+  std::vector<double> dp(states * static_cast<size_t>(m), kInf);
+  std::vector<int> parent(states * static_cast<size_t>(m), -1);
+  auto at = [m](size_t mask, int j) {
+    return mask * static_cast<size_t>(m) + static_cast<size_t>(j);
+  };
+  for (int j = 0; j < m; ++j) dp[at(size_t{1} << j, j)] = c[start][free[j]];
+  for (size_t mask = 1; mask < states; ++mask) {
+    for (int j = 0; j < m; ++j) {
+      const double here = dp[at(mask, j)];
+      if (!(mask & (size_t{1} << j)) || here == kInf) continue;
+      for (int k = 0; k < m; ++k) {
+        if (mask & (size_t{1} << k)) continue;
+        const size_t next = mask | (size_t{1} << k);
+        const double v = here + c[free[j]][free[k]];
+        if (v < dp[at(next, k)]) {
+          dp[at(next, k)] = v;
+          parent[at(next, k)] = j;
+        }
+      }
+    }
+  }
+  const size_t full = states - 1;
+  int last = 0;
+  double best = kInf;
+  for (int j = 0; j < m; ++j) {
+    const double v = dp[at(full, j)] + (end ? c[free[j]][*end] : 0.0);
+    if (v < best) {
+      best = v;
+      last = j;
+    }
+  }
+  std::vector<int> rev;
+  for (size_t mask = full; last >= 0;) {
+    rev.push_back(free[last]);
+    const int p = parent[at(mask, last)];
+    mask &= ~(size_t{1} << last);
+    last = p;
+  }
+  t.order = {start};
+  t.order.insert(t.order.end(), rev.rbegin(), rev.rend());
+  if (end) t.order.push_back(*end);
+  t.cost = best;
+  return t;
+}
+
+// 2-opt (reverse a stretch) and Or-opt (move a stretch of up to three) over the positions
+// [1, last] of the sequence, first improvement, until no move helps.
+void ImproveLocally(const std::vector<std::vector<double>>& c, std::vector<int>* seq, int last) {
+  double cost = TourCost(c, *seq);
+  bool improved = true;
+  while (improved) {
+    improved = false;
+    for (int i = 1; i < last && !improved; ++i) {
+      for (int k = i + 1; k <= last && !improved; ++k) {
+        std::reverse(seq->begin() + i, seq->begin() + k + 1);
+        const double v = TourCost(c, *seq);
+        if (v < cost - kImprovement) {
+          cost = v;
+          improved = true;
+        } else {
+          std::reverse(seq->begin() + i, seq->begin() + k + 1);
+        }
+      }
+    }
+    for (int len = 1; len <= kMaxOrOptSegment && !improved; ++len) {
+      for (int i = 1; i + len - 1 <= last && !improved; ++i) {
+        for (int to = 1; to + len - 1 <= last && !improved; ++to) {
+          if (to == i) continue;
+          std::vector<int> moved = *seq;
+          std::vector<int> part(moved.begin() + i, moved.begin() + i + len);
+          moved.erase(moved.begin() + i, moved.begin() + i + len);
+          moved.insert(moved.begin() + to, part.begin(), part.end());
+          const double v = TourCost(c, moved);
+          if (v < cost - kImprovement) {
+            *seq = std::move(moved);
+            cost = v;
+            improved = true;
+          }
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
+double TourCost(const std::vector<std::vector<double>>& cost, const std::vector<int>& order) {
+  double sum = 0.0;
+  for (size_t i = 1; i < order.size(); ++i) {
+    sum += cost[static_cast<size_t>(order[i - 1])][static_cast<size_t>(order[i])];
+  }
+  return sum;
+}
+
+OpenTour SolveOpenTour(const std::vector<std::vector<double>>& cost, int start,
+                       std::optional<int> end, int exact_up_to, int restarts, RandomStream& rng) {
+  const int n = static_cast<int>(cost.size());
+  for (const auto& row : cost) {
+    if (static_cast<int>(row.size()) != n)
+      throw ParameterError("tour: the cost matrix is not square");
+  }
+  if (start < 0 || start >= n || (end && (*end < 0 || *end >= n || *end == start))) {
+    throw ParameterError("tour: start or end node out of range");
+  }
+  std::vector<int> free;
+  for (int i = 0; i < n; ++i) {
+    if (i != start && (!end || i != *end)) free.push_back(i);
+  }
+  if (static_cast<int>(free.size()) <= exact_up_to) return ExactTour(cost, start, end, free);
+  const int last = static_cast<int>(free.size());  // positions 1..last are free to move
+  auto finish = [&](std::vector<int> body) {
+    std::vector<int> seq = {start};
+    seq.insert(seq.end(), body.begin(), body.end());
+    if (end) seq.push_back(*end);
+    ImproveLocally(cost, &seq, last);
+    return seq;
+  };
+  // Nearest neighbour first, then the restarts.
+  std::vector<int> nn;
+  std::vector<bool> used(static_cast<size_t>(n), false);
+  int at = start;
+  for (size_t step = 0; step < free.size(); ++step) {
+    int best = -1;
+    for (int j : free) {
+      if (!used[static_cast<size_t>(j)] &&
+          (best < 0 || cost[static_cast<size_t>(at)][static_cast<size_t>(j)] <
+                           cost[static_cast<size_t>(at)][static_cast<size_t>(best)])) {
+        best = j;
+      }
+    }
+    used[static_cast<size_t>(best)] = true;
+    nn.push_back(best);
+    at = best;
+  }
+  OpenTour t;
+  t.order = finish(nn);
+  t.cost = TourCost(cost, t.order);
+  for (int r = 0; r < restarts; ++r) {
+    std::vector<int> body = free;
+    std::shuffle(body.begin(), body.end(), rng.engine());
+    std::vector<int> seq = finish(body);
+    const double v = TourCost(cost, seq);
+    if (v < t.cost - kImprovement) {
+      t.order = std::move(seq);
+      t.cost = v;
+    }
+  }
+  return t;
+}
+
+void LegCostModel::Add(const Sample& s, bool score) {
+  if (score && !samples_.empty() && s.energy_j > 0.0) {
+    error_sum_ += std::abs(Energy_j(s.features) - s.energy_j) / s.energy_j;
+    ++scored_;
+  }
+  samples_.push_back(s);
+}
+
+void LegCostModel::Fit() {
+  // Normal equations of y = w . [1, length, yaw change], with a small ridge on the slopes.
+  constexpr double kRidge = 1e-6;
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d bt = Eigen::Vector3d::Zero(), be = Eigen::Vector3d::Zero();
+  for (const Sample& s : samples_) {
+    const Eigen::Vector3d x(1.0, s.features.length_m, s.features.yaw_change_rad);
+    A += x * x.transpose();
+    bt += x * s.duration_s;
+    be += x * s.energy_j;
+  }
+  A += kRidge * Eigen::Matrix3d::Identity();
+  const Eigen::Vector3d wt = A.ldlt().solve(bt), we = A.ldlt().solve(be);
+  for (int i = 0; i < 3; ++i) {
+    duration_coef_[i] = wt[i];
+    energy_coef_[i] = we[i];
+  }
+}
+
+double LegCostModel::Duration_s(const LegFeatures& f) const {
+  return std::max(0.0, duration_coef_[0] + duration_coef_[1] * f.length_m +
+                           duration_coef_[2] * f.yaw_change_rad);
+}
+
+double LegCostModel::Energy_j(const LegFeatures& f) const {
+  return std::max(
+      0.0, energy_coef_[0] + energy_coef_[1] * f.length_m + energy_coef_[2] * f.yaw_change_rad);
+}
+
+namespace {
+
+bool StraightLikelyFree(const CollisionChecker& map, const Vec3& a, const Vec3& b, double step_m) {
+  const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step_m)));
+  for (int i = 0; i <= n; ++i) {
+    if (!map.IsLikelyFree(a + (b - a) * (static_cast<double>(i) / n))) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+FreePathLengths::FreePathLengths(const CollisionChecker& free_space, double grid_m,
+                                 int max_expansions)
+    : free_space_(free_space),
+      grid_m_(grid_m),
+      max_expansions_(max_expansions),
+      origin_W_(free_space.bounds().min_W) {
+  const Vec3 extent = free_space.bounds().max_W - origin_W_;
+  for (int i = 0; i < 3; ++i) {
+    dims_[i] = std::max(1, static_cast<int>(std::ceil(extent[i] / grid_m_)));
+  }
+  const auto cells = static_cast<size_t>(dims_.cast<std::int64_t>().prod());
+  free_.assign(cells, -1);
+  g_.assign(cells, kUnreached);
+  stamp_.assign(cells, 0);
+  for (int k = 1; k <= 3; ++k)
+    step_m_[static_cast<size_t>(k)] = static_cast<float>(grid_m_ * std::sqrt(k));
+}
+
+Vec3 FreePathLengths::Center(const Eigen::Vector3i& c) const {
+  return origin_W_ + grid_m_ * (c.cast<double>() + Vec3::Constant(0.5));
+}
+
+Eigen::Vector3i FreePathLengths::CellOf(const Vec3& p_W) const {
+  Eigen::Vector3i c;
+  for (int i = 0; i < 3; ++i) {
+    c[i] = std::clamp(static_cast<int>(std::floor((p_W[i] - origin_W_[i]) / grid_m_)), 0,
+                      dims_[i] - 1);
+  }
+  return c;
+}
+
+std::int64_t FreePathLengths::Linear(const Eigen::Vector3i& c) const {
+  return c.x() + static_cast<std::int64_t>(dims_.x()) *
+                     (c.y() + static_cast<std::int64_t>(dims_.y()) * c.z());
+}
+
+bool FreePathLengths::CellFree(const Eigen::Vector3i& c) {
+  std::int8_t& f = free_[static_cast<size_t>(Linear(c))];
+  if (f < 0) f = free_space_.IsLikelyFree(Center(c)) ? 1 : 0;
+  return f == 1;
+}
+
+std::vector<double> FreePathLengths::From(const Vec3& a, const std::vector<Vec3>& targets) {
+  std::vector<double> length(targets.size());
+  for (size_t t = 0; t < targets.size(); ++t) length[t] = Length(a, targets[t]);
+  return length;
+}
+
+double FreePathLengths::Length(const Vec3& a, const Vec3& b) {
+  const double straight = (b - a).norm();
+  const double check_m = 0.5 * grid_m_;
+  if (StraightLikelyFree(free_space_, a, b, check_m)) return straight;
+  // A* from a's cell; the goal is reached from a free cell within kGoalReach_m of b with a
+  // likely-free straight line to it (cells beside a viewpoint at a frontier are often not
+  // likely free themselves).
+  const double reach_m = std::max(kGoalReach_m, std::sqrt(3.0) * grid_m_);
+  const Eigen::Vector3i start = CellOf(a);
+  // Distances of this search: valid where the cell's stamp is this search's.
+  ++search_;
+  auto g_of = [&](std::int64_t i) {
+    return stamp_[static_cast<size_t>(i)] == search_ ? g_[static_cast<size_t>(i)] : kUnreached;
+  };
+  auto set_g = [&](std::int64_t i, float v) {
+    stamp_[static_cast<size_t>(i)] = search_;
+    g_[static_cast<size_t>(i)] = v;
+  };
+  auto h = [&](const Eigen::Vector3i& c) { return static_cast<float>((b - Center(c)).norm()); };
+  set_g(Linear(start), static_cast<float>((Center(start) - a).norm()));
+  using Entry = std::pair<float, Eigen::Vector3i>;
+  auto later = [](const Entry& x, const Entry& y) { return x.first > y.first; };
+  std::priority_queue<Entry, std::vector<Entry>, decltype(later)> open(later);
+  open.emplace(g_of(Linear(start)) + h(start), start);
+  for (int expansions = 0; !open.empty() && expansions < max_expansions_; ++expansions) {
+    const auto [f, c] = open.top();
+    open.pop();
+    const float gc = g_of(Linear(c));
+    if (f > gc + h(c) + 1e-4f) continue;  // a stale entry
+    const Vec3 p = Center(c);
+    if ((b - p).norm() <= reach_m && StraightLikelyFree(free_space_, p, b, check_m)) {
+      return gc + (b - p).norm();
+    }
+    for (int dz = -1; dz <= 1; ++dz) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const Eigen::Vector3i q = c + Eigen::Vector3i(dx, dy, dz);
+          if (q == c || (q.array() < 0).any() || (q.array() >= dims_.array()).any()) continue;
+          if (!CellFree(q)) continue;
+          const float gq = gc + step_m_[static_cast<size_t>(dx * dx + dy * dy + dz * dz)];
+          const std::int64_t iq = Linear(q);
+          if (g_of(iq) <= gq) continue;
+          set_g(iq, gq);
+          open.emplace(gq + h(q), q);
+        }
+      }
+    }
+  }
+  return kDetour * straight;
+}
+
+}  // namespace eaae

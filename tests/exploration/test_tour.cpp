@@ -1,0 +1,158 @@
+// The tour's parts against known answers: the open-tour solver (exact by brute force, local
+// search on instances whose optimum is known), the leg cost model's fit, and free path lengths
+// around a wall.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "eaae/core/error.hpp"
+#include "eaae/core/random.hpp"
+#include "eaae/exploration/tour.hpp"
+#include "planning/known_map.hpp"
+
+namespace eaae {
+namespace {
+
+using Matrix = std::vector<std::vector<double>>;
+
+Matrix RandomAsymmetric(int n, RandomStream& rng) {
+  Matrix c(static_cast<size_t>(n), std::vector<double>(static_cast<size_t>(n), 0.0));
+  for (auto& row : c)
+    for (double& v : row) v = rng.Uniform(1.0, 10.0);
+  return c;
+}
+
+// The least cost over every order of the nodes besides start (and end).
+double BruteForce(const Matrix& c, int start, std::optional<int> end) {
+  std::vector<int> free;
+  for (int i = 0; i < static_cast<int>(c.size()); ++i) {
+    if (i != start && (!end || i != *end)) free.push_back(i);
+  }
+  double best = 1e300;
+  do {
+    std::vector<int> order = {start};
+    order.insert(order.end(), free.begin(), free.end());
+    if (end) order.push_back(*end);
+    best = std::min(best, TourCost(c, order));
+  } while (std::next_permutation(free.begin(), free.end()));
+  return best;
+}
+
+void ExpectVisitsEachOnce(const OpenTour& t, int n, int start, std::optional<int> end) {
+  ASSERT_EQ(static_cast<int>(t.order.size()), n);
+  EXPECT_EQ(t.order.front(), start);
+  if (end) {
+    EXPECT_EQ(t.order.back(), *end);
+  }
+  std::vector<int> sorted = t.order;
+  std::sort(sorted.begin(), sorted.end());
+  for (int i = 0; i < n; ++i) EXPECT_EQ(sorted[static_cast<size_t>(i)], i);
+}
+
+TEST(Tour, ExactMatchesBruteForceOnAsymmetricInstances) {
+  RandomStream rng(1, "tour-test");
+  for (int trial = 0; trial < 10; ++trial) {
+    const int n = 3 + trial % 6;  // 3..8 nodes
+    const Matrix c = RandomAsymmetric(n, rng);
+    for (std::optional<int> end : {std::optional<int>(), std::optional<int>(n - 1)}) {
+      RandomStream solver(7, "solver");
+      const OpenTour t = SolveOpenTour(c, 0, end, 12, 0, solver);
+      EXPECT_TRUE(t.exact);
+      ExpectVisitsEachOnce(t, n, 0, end);
+      EXPECT_NEAR(t.cost, TourCost(c, t.order), 1e-9);
+      EXPECT_NEAR(t.cost, BruteForce(c, 0, end), 1e-9) << "n " << n;
+    }
+  }
+}
+
+// Points on a line, costed by distance: from the leftmost the best open tour sweeps right, at
+// the cost of the span; 30 shuffled points are past the exact solver's reach.
+TEST(Tour, LocalSearchSweepsPointsOnALine) {
+  RandomStream rng(2, "tour-test");
+  std::vector<double> x = {0.0};
+  for (int i = 1; i < 30; ++i) x.push_back(rng.Uniform(0.5, 100.0));
+  Matrix c(x.size(), std::vector<double>(x.size()));
+  for (size_t i = 0; i < x.size(); ++i)
+    for (size_t j = 0; j < x.size(); ++j) c[i][j] = std::abs(x[i] - x[j]);
+  RandomStream solver(3, "solver");
+  const OpenTour t = SolveOpenTour(c, 0, std::nullopt, 9, 4, solver);
+  EXPECT_FALSE(t.exact);
+  ExpectVisitsEachOnce(t, 30, 0, std::nullopt);
+  EXPECT_NEAR(t.cost, *std::max_element(x.begin(), x.end()), 1e-9);
+  // Deterministic for the stream's state.
+  RandomStream again(3, "solver");
+  EXPECT_EQ(SolveOpenTour(c, 0, std::nullopt, 9, 4, again).order, t.order);
+}
+
+// On instances just past the exact limit, the local search's tour is within 5 % of the optimum.
+TEST(Tour, LocalSearchIsNearTheOptimum) {
+  RandomStream rng(4, "tour-test");
+  double worst = 1.0;
+  for (int trial = 0; trial < 10; ++trial) {
+    const Matrix c = RandomAsymmetric(11, rng);
+    RandomStream a(5, "solver"), b(5, "solver");
+    const OpenTour exact = SolveOpenTour(c, 0, 10, 12, 0, a);
+    const OpenTour local = SolveOpenTour(c, 0, 10, 0, 8, b);
+    ASSERT_TRUE(exact.exact);
+    ASSERT_FALSE(local.exact);
+    ExpectVisitsEachOnce(local, 11, 0, 10);
+    EXPECT_GE(local.cost, exact.cost - 1e-9);
+    worst = std::max(worst, local.cost / exact.cost);
+  }
+  EXPECT_LE(worst, 1.05);
+}
+
+TEST(Tour, BadMatricesAreRefused) {
+  RandomStream rng(6, "solver");
+  EXPECT_THROW(SolveOpenTour({{0, 1}, {1}}, 0, std::nullopt, 9, 0, rng), ParameterError);
+  EXPECT_THROW(SolveOpenTour({{0, 1}, {1, 0}}, 2, std::nullopt, 9, 0, rng), ParameterError);
+  EXPECT_THROW(SolveOpenTour({{0, 1}, {1, 0}}, 0, 0, 9, 0, rng), ParameterError);
+}
+
+// Legs from an exact linear law are fitted back exactly; the model's own error on them is 0.
+TEST(LegCostModel, RecoversALinearLaw) {
+  LegCostModel m;
+  auto duration = [](double l, double y) { return 0.8 + 0.35 * l + 0.6 * y; };
+  auto energy = [](double l, double y) { return 95.0 + 44.0 * l + 70.0 * y; };
+  for (double l : {0.5, 1.0, 2.0, 4.0, 8.0}) {
+    for (double y : {0.0, 1.0, 3.0}) m.Add({{l, y}, duration(l, y), energy(l, y)}, false);
+  }
+  m.Fit();
+  EXPECT_NEAR(m.Duration_s({6.0, 2.0}), duration(6.0, 2.0), 1e-4);
+  EXPECT_NEAR(m.Energy_j({6.0, 2.0}), energy(6.0, 2.0), 1e-3);
+  EXPECT_NEAR(m.Cost({3.0, 0.5}, TourObjective::kTime), duration(3.0, 0.5), 1e-4);
+  m.Add({{3.0, 0.5}, duration(3.0, 0.5), energy(3.0, 0.5)}, true);
+  EXPECT_EQ(m.scored(), 1);
+  EXPECT_NEAR(m.mean_relative_error(), 0.0, 1e-6);
+  // A leg 10 % dearer than the law is scored at 10 % / 1.1.
+  m.Add({{3.0, 0.5}, duration(3.0, 0.5), 1.1 * energy(3.0, 0.5)}, true);
+  EXPECT_NEAR(m.mean_relative_error(), 0.5 * (0.1 / 1.1), 1e-5);
+}
+
+// A wall from y = -4 to y = 2 between a and b: the way round its end, at the body's clearance,
+// against the straight line when the wall is not there.
+TEST(FreePathLengths, GoesRoundAWall) {
+  const testing::KnownMap open({});
+  const testing::KnownMap walled({Aabb{Vec3(3.9, -4.0, 0.0), Vec3(4.1, 2.0, 3.0)}});
+  const Vec3 a(2.0, 0.0, 1.5), b(6.0, 0.0, 1.5), beside(2.0, -1.0, 1.5);
+  FreePathLengths open_paths(*open.checker, 0.2, 20000);
+  const std::vector<double> straight = open_paths.From(a, {b, beside});
+  EXPECT_NEAR(straight[0], 4.0, 1e-12);
+  EXPECT_NEAR(straight[1], 1.0, 1e-12);
+  FreePathLengths paths(*walled.checker, 0.2, 20000);
+  const std::vector<double> round = paths.From(a, {b, beside});
+  // Round the wall's end at y = 2 plus the clearance (0.25 m): 2 * sqrt(2^2 + 2.25^2) = 6.02 m;
+  // the lattice's steps add at most 8 % (26-connected).
+  const double shortest = 2.0 * std::hypot(2.0, 2.25);
+  EXPECT_GE(round[0], shortest - 0.05);
+  EXPECT_LE(round[0], 1.08 * shortest + 0.3);
+  EXPECT_NEAR(round[1], 1.0, 1e-12);  // still in sight
+  // With no budget to search, the detour is assumed.
+  FreePathLengths no_budget(*walled.checker, 0.2, 1);
+  EXPECT_NEAR(no_budget.From(a, {b})[0], FreePathLengths::kDetour * 4.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace eaae
