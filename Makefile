@@ -7,7 +7,7 @@ FUZZ_SECONDS ?= 60
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: deps configure build test test-release test-sanitizers demo bench reproduce battery-study soak fuzz format check-format clean
+.PHONY: deps configure build test test-release test-sanitizers demo bench reproduce battery-study beyond-paper soak fuzz format check-format clean
 
 deps:
 	@bash scripts/install-deps.sh
@@ -35,6 +35,10 @@ demo: build
 # The paper's evaluation: 30 missions, then docs/results.md and docs/figures/.
 reproduce: build
 	@bash scripts/reproduce.sh $(BUILD_DIR)/bin/eaae
+
+# Beyond the paper: tour and eaae-tour beside eaae in the four rooms, RUNS seeds; docs/results_beyond*.
+beyond-paper: build
+	@bash scripts/beyond_paper.sh $(BUILD_DIR)/bin/eaae
 
 # The battery study: the hall with the battery on, four policies, RUNS seeds; docs/battery*.
 battery-study: build

@@ -124,6 +124,10 @@ std::string SummaryJson(const std::string& world_name, const MissionConfig& c,
   j["seed"] = c.seed;
   j["termination"] = ToString(r.termination);
   j["frontier_voxels_left"] = r.frontier_voxels_left;
+  if (r.tour_surrogate_error >= 0.0) {
+    j["tour"] = {{"surrogate_energy_error", r.tour_surrogate_error},
+                 {"surrogate_legs_scored", r.tour_surrogate_scored}};
+  }
   j["explore_time_s"] = r.explore_time_s;
   j["energy_j"] = r.energy_j;
   j["mean_power_w"] = r.mean_power_w;

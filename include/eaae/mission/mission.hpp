@@ -188,6 +188,10 @@ struct MissionResult {
   Termination termination{Termination::kTimeLimit};
   /// Frontier voxels inside the bounds at the end (every one, those given up on included).
   std::int64_t frontier_voxels_left{0};
+  /// A tour policy's leg model: mean relative energy error against the full estimator over
+  /// the candidates it priced before they were planned (-1 without a tour policy).
+  double tour_surrogate_error{-1.0};
+  int tour_surrogate_scored{0};
   double explore_time_s{0.0};
   double energy_j{0.0};
   double mean_power_w{0.0};
