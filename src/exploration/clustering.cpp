@@ -107,4 +107,70 @@ std::vector<FrontierCluster> DivisiveKMeans(const std::vector<Vec3>& pts,
   return out;
 }
 
+IncrementalClusters::IncrementalClusters(std::function<Vec3(std::int64_t)> center)
+    : center_(std::move(center)) {}
+
+void IncrementalClusters::Update(std::span<const std::int64_t> voxels,
+                                 const ClusteringParams& params, RandomStream& rng) {
+  // Which voxels are frontier now, and which of them a kept cluster already holds.
+  std::unordered_map<std::int64_t, bool> held;  // frontier voxel -> in a cluster
+  held.reserve(voxels.size());
+  for (std::int64_t v : voxels) held.emplace(v, false);
+  std::vector<bool> keep(clusters_.size(), true);
+  for (size_t c = 0; c < clusters_.size(); ++c) {
+    for (std::int64_t v : clusters_[c].voxels) {
+      auto it = held.find(v);
+      if (it == held.end()) {
+        keep[c] = false;  // a voxel stopped being frontier
+      } else {
+        it->second = true;
+      }
+    }
+  }
+  std::vector<Vec3> fresh_points;
+  std::vector<std::int64_t> fresh;
+  for (std::int64_t v : voxels) {
+    if (!held.at(v)) {
+      fresh.push_back(v);
+      fresh_points.push_back(center_(v));
+    }
+  }
+  // New voxels near a cluster dissolve it, so that a growing frontier is clustered whole.
+  for (size_t c = 0; c < clusters_.size(); ++c) {
+    if (!keep[c]) continue;
+    for (const Vec3& p : fresh_points) {
+      if ((p - clusters_[c].centroid_W).norm() <= params.max_radius_m) {
+        keep[c] = false;
+        break;
+      }
+    }
+  }
+  std::vector<FrontierCluster> next;
+  kept_ = 0;
+  for (size_t c = 0; c < clusters_.size(); ++c) {
+    if (keep[c]) {
+      next.push_back(std::move(clusters_[c]));
+      ++kept_;
+      continue;
+    }
+    const FrontierCluster& old = clusters_[c];
+    for (size_t k = 0; k < old.voxels.size(); ++k) {
+      if (held.count(old.voxels[k]) != 0) {
+        fresh.push_back(old.voxels[k]);
+        fresh_points.push_back(old.points_W[k]);
+      }
+    }
+  }
+  reclustered_ = fresh.size();
+  if (!fresh.empty()) {
+    for (FrontierCluster& c : DivisiveKMeans(fresh_points, fresh, params, rng)) {
+      next.push_back(std::move(c));
+    }
+  }
+  std::stable_sort(
+      next.begin(), next.end(),
+      [](const FrontierCluster& a, const FrontierCluster& b) { return a.size() > b.size(); });
+  clusters_ = std::move(next);
+}
+
 }  // namespace eaae

@@ -78,7 +78,7 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
                                std::span<const std::int64_t> frontier_voxels, const Esdf& esdf,
                                const QuadState& uav, const FlatState& reference,
                                const SelectionPolicy& policy, RandomStream& rng,
-                               const EnergyBudget* budget, TourContext* tour) const {
+                               const EnergyBudget* budget, DecisionContext* context) const {
   Decision d;
   const Stopwatch total;
   // Frontier voxels (kept incrementally by the map's consumer) to points.
@@ -95,7 +95,18 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
     return d;
   }
   sw.Reset();
-  std::vector<FrontierCluster> clusters = DivisiveKMeans(points, voxels, params_.clustering, rng);
+  DecisionContext fresh;
+  DecisionContext& ctx = context != nullptr ? *context : fresh;
+  std::vector<FrontierCluster> clusters;
+  if (params_.incremental_clusters && context != nullptr) {
+    if (!ctx.clusters) {
+      ctx.clusters.emplace([g = map.geometry()](std::int64_t i) { return g.Center(i); });
+    }
+    ctx.clusters->Update(voxels, params_.clustering, rng);
+    clusters = ctx.clusters->clusters();  // a copy: the picking splits parts into it
+  } else {
+    clusters = DivisiveKMeans(points, voxels, params_.clustering, rng);
+  }
   d.clusters = clusters.size();
   d.timings.clustering_ms = sw.ElapsedMs();
   sw.Reset();
@@ -110,12 +121,11 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
   }
   const MapCollisionChecker free_space(map, esdf, quad_.collision_radius_m,
                                        params_.clearance_margin_m);
-  TourContext fresh;
-  TourContext& ctx = tour != nullptr ? *tour : fresh;
   TourPlan plan;
   if (objective != TourObjective::kNone) {
     sw.Reset();
-    picks = PlanTour(free_space, std::move(picks), reference, budget, objective, ctx, rng, &plan);
+    picks =
+        PlanTour(free_space, std::move(picks), reference, budget, objective, ctx.tour, rng, &plan);
     d.timings.tour_ms = sw.ElapsedMs();
   }
   sw.Reset();
@@ -125,10 +135,10 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
   EstimateCandidates(uav, &d);
   if (budget != nullptr) CheckBudget(free_space, *budget, &d);
   d.timings.energy_estimation_ms = sw.ElapsedMs();
-  if (objective != TourObjective::kNone) CostTours(plan, ctx, &d);
+  if (objective != TourObjective::kNone) CostTours(plan, ctx.tour, &d);
   d.chosen = policy.Choose(Summaries(d.candidates), uav.p_WB);
   if (objective != TourObjective::kNone && d.chosen) {
-    d.tour = SummarizeTour(plan, *d.chosen, d, ctx, budget);
+    d.tour = SummarizeTour(plan, *d.chosen, d, ctx.tour, budget);
   }
   bool any_planned = false;
   for (const Candidate& c : d.candidates) any_planned = any_planned || c.status == PlanStatus::kOk;

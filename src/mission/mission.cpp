@@ -94,8 +94,8 @@ MissionResult Mission::Finish(MissionState& st, Termination end) const {
   out.collisions = end == Termination::kCollision ? 1 : 0;
   out.frontier_voxels_left = static_cast<std::int64_t>(frontiers_->voxels().size());
   if (policy_->tour_objective() != TourObjective::kNone) {
-    out.tour_surrogate_error = st.tour.model.mean_relative_error();
-    out.tour_surrogate_scored = st.tour.model.scored();
+    out.tour_surrogate_error = st.decisions.tour.model.mean_relative_error();
+    out.tour_surrogate_scored = st.decisions.tour.model.scored();
   }
   out.explore_time_s = st.sim.time_s();
   out.energy_j = st.sim.energy_exact_j();

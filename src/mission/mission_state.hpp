@@ -104,7 +104,7 @@ struct MissionState {
   double home_check_s{0.0};       ///< the next in-flight check of the way home
   bool return_after_goal{false};  ///< the battery pays for this goal, then the way home
   Mean prediction_error;          ///< per goal flown, for the safety factor
-  TourContext tour;               ///< a tour policy's leg model, kept between decisions
+  DecisionContext decisions;      ///< what decisions keep between them
   double sortie_start_energy_j{0.0}, sortie_start_drawn_j{0.0}, sortie_start_explored{0.0};
   double drawn_before_j{0.0};  ///< by the batteries of the sorties before
 };

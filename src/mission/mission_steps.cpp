@@ -271,7 +271,7 @@ std::optional<Termination> Mission::Decide(MissionState& st) {
       battery_ ? battery_->Budget(st.battery.soc, st.prediction_error.Get()) : EnergyBudget{};
   const Decision d =
       maker_->Decide(*map_, st.candidate_voxels, *esdf_, st.sim.state(), from, *policy_,
-                     st.cluster_rng, battery_ ? &budget : nullptr, &st.tour);
+                     st.cluster_rng, battery_ ? &budget : nullptr, &st.decisions);
   double latency = M.decision_latency_s >= 0.0 ? M.decision_latency_s : dw.ElapsedS();
   if (M.latency_spike_probability > 0.0 && st.latency_rng.Bernoulli(M.latency_spike_probability)) {
     latency += M.latency_spike_s;

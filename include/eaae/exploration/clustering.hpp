@@ -2,6 +2,9 @@
 // Divisive k-means over frontier voxels (paper, section III-B): split by 2-means, recursively,
 // until every cluster fits one view, r_max <= tan(FoV_h / 2) * d_max.
 #include <cstdint>
+#include <functional>
+#include <span>
+#include <unordered_map>
 #include <vector>
 
 #include "eaae/core/params.hpp"
@@ -37,5 +40,30 @@ struct ClusteringParams {
 std::vector<FrontierCluster> DivisiveKMeans(const std::vector<Vec3>& points_W,
                                             const std::vector<std::int64_t>& voxels,
                                             const ClusteringParams& params, RandomStream& rng);
+
+/// Clusters kept between decisions (in the manner of FUEL's incremental frontier clusters):
+/// each update keeps every cluster whose voxels are all still frontier and that no new
+/// frontier voxel lies near (within the cut-off of its centroid); the others are dissolved and
+/// their remaining voxels clustered again with the new ones by DivisiveKMeans. The result has
+/// the properties of a from-scratch clustering of the same set (every voxel in exactly one
+/// cluster, every radius within the cut-off, largest first); its cost grows with what changed,
+/// not with the frontier's size.
+class IncrementalClusters {
+ public:
+  /// `center`: a voxel index's centre in the world (the map geometry's).
+  explicit IncrementalClusters(std::function<Vec3(std::int64_t)> center);
+  /// Brings the clusters to the frontier voxels `voxels` (each once, any order).
+  void Update(std::span<const std::int64_t> voxels, const ClusteringParams& params,
+              RandomStream& rng);
+  const std::vector<FrontierCluster>& clusters() const { return clusters_; }
+  /// Voxels clustered again at the last update (the new and those of dissolved clusters).
+  size_t reclustered() const { return reclustered_; }
+  size_t kept() const { return kept_; }
+
+ private:
+  std::function<Vec3(std::int64_t)> center_;
+  std::vector<FrontierCluster> clusters_;
+  size_t reclustered_{0}, kept_{0};
+};
 
 }  // namespace eaae

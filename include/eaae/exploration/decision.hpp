@@ -32,6 +32,9 @@ struct DecisionParams {
   int min_cluster_size{10};         ///< clusters smaller than this are noise, not goals
   int viewpoints_per_candidate{3};  ///< tried in order when planning to the best one fails
   int threads{2};
+  /// Keep clusters between decisions and re-cluster only where the frontier changed (needs a
+  /// DecisionContext; off: every decision clusters from scratch, as the paper does).
+  bool incremental_clusters{false};
   /// Added to the collision radius for planning: half a voxel diagonal of map discretisation
   /// (the ESDF measures between voxel centres) plus the controller's tracking error.
   double clearance_margin_m{0.15};
@@ -46,6 +49,8 @@ struct DecisionParams {
     a->Visit(Param{"viewpoints_per_candidate", &viewpoints_per_candidate, Ge(1),
                    "viewpoints tried in order when planning to the best fails"});
     a->Visit(Param{"threads", &threads, Closed(1, 64), "threads that plan the candidates"});
+    a->Visit(Param{"incremental_clusters", &incremental_clusters, Finite(),
+                   "keep clusters between decisions, re-cluster only where the frontier changed"});
     viewpoints.Serialize(a);
     clustering.Serialize(a);
     tour.Serialize(a);
@@ -129,6 +134,13 @@ struct TourContext {
   bool calibrated{false};
 };
 
+/// What decisions carry from one to the next, for the parts that keep state: a tour policy's
+/// leg model, and the incremental clusters (exploration.incremental_clusters).
+struct DecisionContext {
+  TourContext tour;
+  std::optional<IncrementalClusters> clusters;
+};
+
 struct Decision {
   DecisionStatus status{DecisionStatus::kNoFrontier};
   std::vector<Candidate> candidates;
@@ -161,12 +173,13 @@ class DecisionMaker {
   /// from the reference's position, velocity, acceleration and yaw).
   /// `frontier_voxels`: the frontier voxels to consider (FrontierSet::voxels(), or a subset).
   /// `budget` (may be null): a battery's limit; candidates that do not fit are not chosen.
-  /// `tour` (may be null): a tour policy's context between decisions (a fresh one when null).
+  /// `context` (may be null): what decisions keep between them (a fresh one when null: no
+  /// incremental clusters, a tour policy's leg model calibrated anew).
   /// A tour policy's candidates are the first legs of its tour, not the top_k by gain.
   Decision Decide(const OccupancyMap& map, std::span<const std::int64_t> frontier_voxels,
                   const Esdf& esdf, const QuadState& uav, const FlatState& reference,
                   const SelectionPolicy& policy, RandomStream& rng,
-                  const EnergyBudget* budget = nullptr, TourContext* tour = nullptr) const;
+                  const EnergyBudget* budget = nullptr, DecisionContext* context = nullptr) const;
   /// The way home from a state (at its time) and its predicted rotor energy from `uav`, or a
   /// failed plan's status. Used for the candidates' check and by the mission in flight.
   struct HomeLeg {
