@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The paper's evaluation (section IV): worlds simple and pillars x policies eaae, nearest,
-# classic x 5 runs, then the report. Writes docs/results.md (docs/results_discussion.md, then the
-# generated report) and docs/figures/. Resumable: rerun it after an interruption.
+# classic x 5 runs, then the report; then the table beyond the paper (tour, eaae-tour and eaae in
+# four worlds, scripts/beyond_paper.sh). Writes docs/results.md (docs/results_discussion.md, the
+# generated report, docs/results_beyond.md and its table) and docs/figures/. Resumable: rerun it
+# after an interruption.
 set -euo pipefail
 eaae=${1:-build/bin/eaae}
 out=${2:-out/reproduce}
@@ -10,6 +12,8 @@ start=$(date +%s)
 "$eaae" batch --worlds simple,pillars --policies eaae,nearest,classic --runs 5 --jobs "$jobs" \
   --config config/experiments.yaml --out "$out"
 "$eaae" report "$out"
+# Beyond the paper: the tour policies beside eaae (docs/results_beyond.md discusses the table).
+OUT="${out}_beyond" RUNS=5 JOBS="$jobs" bash scripts/beyond_paper.sh "$eaae"
 wall=$(( $(date +%s) - start ))
 
 rm -rf docs/figures
@@ -24,6 +28,10 @@ cp -r "$out/figures/." docs/figures/
   echo "for this invocation (runs finished earlier are not repeated); the report follows as written."
   echo
   sed -e 's|(figures/|(figures/|g' -e 's/^# eaae experiment report/## The generated report/' "$out/report.md"
+  echo
+  cat docs/results_beyond.md
+  echo
+  cat docs/results_beyond_tables.md
 } > docs/results.md.tmp
 mv docs/results.md.tmp docs/results.md
 echo "reproduce: docs/results.md and docs/figures/ written from $out (${wall} s)"
