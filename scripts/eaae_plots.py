@@ -58,6 +58,13 @@ def draw_map(ax, d, with_colorbar=True):
     dx, dy = d["decision_x"], d["decision_y"]
     ax.scatter(dx, dy, s=22, marker="o", facecolors="none", edgecolors="#00a0ff", linewidths=1.2,
                label="decision points", zorder=3)
+    if d.get("tour"):
+        tx, ty = zip(*d["tour"])
+        ax.plot(tx, ty, linestyle="--", color="#00a000", linewidth=1.4, marker="o", markersize=3.5,
+                label=f"tour planned at {d['tour_t']:.1f} s", zorder=4)
+        for k, (x, y) in enumerate(d["tour"][1:], start=1):
+            ax.annotate(str(k), (x, y), fontsize=6, color="#006000", xytext=(2, 2),
+                        textcoords="offset points", zorder=4)
     if d.get("returns"):
         rx, ry = zip(*d["returns"])
         ax.scatter(rx, ry, s=60, marker="v", color="#ff8c00", edgecolors="black", linewidths=0.6,

@@ -34,6 +34,7 @@ Runner AddRunCommand(CLI::App& app) {
     std::string out{"out"};
     std::uint64_t seed{1};
     double max_time{-1.0};
+    double tour_at{-1.0};
     bool picture{true};
   };
   auto o = std::make_shared<Options>();
@@ -47,6 +48,10 @@ Runner AddRunCommand(CLI::App& app) {
   cmd->add_option("--out", o->out, "output folder (created; the run replaces its own files there)");
   cmd->add_flag("!--no-picture", o->picture,
                 "do not draw DIR/map.png (it takes matplotlib about a second)");
+  cmd->add_option("--tour-at", o->tour_at,
+                  "with a tour policy, map.png draws the tour planned at the last decision at or "
+                  "before this mission time, s (default: the last tour)")
+      ->check(CLI::Range(0.0, 1e9));
   cmd->add_option("--max-time", o->max_time, "mission time limit, s (mission.max_time_s)")
       ->check(CLI::Range(0.001, 1e6));
   return [o, cmd]() {
@@ -93,7 +98,7 @@ Runner AddRunCommand(CLI::App& app) {
                       world.name(), config.policy, config.seed, ToString(r.termination),
                       100.0 * r.explored_fraction, 1e-3 * r.energy_j, r.explore_time_s);
       const PlotOutcome png =
-          RenderMapPicture(MapPictureJson(mission.map(), r, title), dir / "map.png");
+          RenderMapPicture(MapPictureJson(mission.map(), r, title, o->tour_at), dir / "map.png");
       if (png.ok) {
         files += " map.png";
       } else {

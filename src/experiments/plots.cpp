@@ -72,7 +72,7 @@ PlotOutcome RunScript(const std::string& verb, const std::string& data_json,
 }  // namespace
 
 std::string MapPictureJson(const OccupancyMap& map, const MissionResult& result,
-                           const std::string& title) {
+                           const std::string& title, double tour_at_s) {
   const GridGeometry& g = map.geometry();
   const Index3 dims = g.dims();
   // Per column: 2 an obstacle (occupied voxels in at least two layers away from the floor and
@@ -117,6 +117,16 @@ std::string MapPictureJson(const OccupancyMap& map, const MissionResult& result,
   j["path_power_w"] = pw;
   j["decision_x"] = dx;
   j["decision_y"] = dy;
+  const TourRecord* tour = nullptr;
+  for (const TourRecord& t : result.tours) {
+    if (tour_at_s < 0.0 || t.t_s <= tour_at_s) tour = &t;
+  }
+  if (tour != nullptr) {
+    nlohmann::json points = nlohmann::json::array();
+    for (const Vec3& p : tour->points_W) points.push_back({p.x(), p.y()});
+    j["tour"] = points;
+    j["tour_t"] = tour->t_s;
+  }
   if (result.battery.enabled) {
     // Home, each row's sortie (a shade per sortie) and where each return began.
     j["home"] = {result.home_W.x(), result.home_W.y()};

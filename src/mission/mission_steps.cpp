@@ -272,6 +272,7 @@ std::optional<Termination> Mission::Decide(MissionState& st) {
   const Decision d =
       maker_->Decide(*map_, st.candidate_voxels, *esdf_, st.sim.state(), from, *policy_,
                      st.cluster_rng, battery_ ? &budget : nullptr, &st.decisions);
+  if (d.tour) st.out.tours.push_back(TourRecord{t, d.tour->points_W});
   double latency = M.decision_latency_s >= 0.0 ? M.decision_latency_s : dw.ElapsedS();
   if (M.latency_spike_probability > 0.0 && st.latency_rng.Bernoulli(M.latency_spike_probability)) {
     latency += M.latency_spike_s;

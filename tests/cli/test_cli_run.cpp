@@ -171,11 +171,14 @@ sensor: {width: 120, height: 90, hfov_rad: 1.1, range_min_m: 0.4, range_max_m: 4
 map: {resolution_m: 0.15, backend: octomap, max_voxels: 1e8, threads: 1}
 exploration: {top_k: 4, min_cluster_size: 12, viewpoints_per_candidate: 2, threads: 1,
               feasibility_radius_m: 0.35, samples_per_ring: 6, max_scored_points: 30,
-              lloyd_iterations: 10, clearance_margin_m: 0.18}
+              lloyd_iterations: 10, clearance_margin_m: 0.18, incremental_clusters: true,
+              tour_max_nodes: 20, tour_exact_up_to: 8, tour_restarts: 6, tour_grid_m: 0.25,
+              tour_max_expansions: 2000}
 planner: {max_speed_mps: 3.0, max_acc_mps2: 3.0, max_yaw_rate_radps: 1.2, primitive_duration_s: 0.5,
           time_weight: 8, risk_weight: 3, heuristic_weight: 4, safe_distance_m: 0.7,
           closed_set_resolution_m: 0.25, goal_tolerance_m: 0.35, max_expansions: 20000,
-          timeout_ms: 900, check_dt_s: 0.04, max_refinements: 12, lattice_step_m: 0.15}
+          timeout_ms: 900, check_dt_s: 0.04, max_refinements: 12, lattice_step_m: 0.15,
+          stop_and_go_fallback: true}
 mission: {max_time_s: 8, stuck_time_s: 50, stuck_min_gain: 2e-4, goal_tolerance_m: 0.35,
           goal_overrun_s: 1.5, cluster_seen_fraction: 0.75, seen_check_period_s: 0.4,
           safety_check_period_s: 0.12, path_check_dt_s: 0.04, decision_latency_s: 0.04,

@@ -184,6 +184,12 @@ struct MissionTimings {  ///< mean per call, ms
   double esdf{0.0};  ///< per recomputation of the distance field (before a read of it)
 };
 
+/// A tour policy's tour at one decision: from the UAV's position, in the order it would fly.
+struct TourRecord {
+  double t_s{0.0};
+  std::vector<Vec3> points_W;
+};
+
 struct MissionResult {
   Termination termination{Termination::kTimeLimit};
   /// Frontier voxels inside the bounds at the end (every one, those given up on included).
@@ -211,6 +217,7 @@ struct MissionResult {
   double real_time_factor{0.0};
   std::vector<TimelineRow> timeline;
   std::vector<GoalRecord> goals;
+  std::vector<TourRecord> tours;  ///< with a tour policy, one per decision that made a tour
   BatteryOutcome battery;
   std::vector<SortieRecord> sorties;  ///< with the battery enabled
   Vec3 home_W{Vec3::Zero()};
