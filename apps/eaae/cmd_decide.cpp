@@ -74,18 +74,13 @@ Runner AddDecideCommand(CLI::App& app) {
   return [o, cmd]() {
     // The same derived parameters a mission uses (clustering cut-off and viewpoint FoV from the
     // camera), so that `decide` shows the decision `run` would take.
-    MissionConfig config;
-    if (!o->config.empty()) io::ApplyConfigYaml(io::ReadTextFile(o->config), o->config, &config);
-    if (cmd->count("--backend") > 0) {
-      config.map.backend = o->backend == "octomap" ? MapBackend::kOctomap : MapBackend::kNative;
-    }
-    if (cmd->count("--top-k") > 0) config.decision.top_k = o->top_k;
-    if (cmd->count("--soc") > 0) config.battery.enabled = true;
-    try {
-      config.Finalize();
-    } catch (const ParameterError& e) {
-      throw InputError(o->config.empty() ? "--config" : o->config, 0, e.what());
-    }
+    const MissionConfig config = LoadMissionConfig(o->config, [&](MissionConfig& c) {
+      if (cmd->count("--backend") > 0) {
+        c.map.backend = o->backend == "octomap" ? MapBackend::kOctomap : MapBackend::kNative;
+      }
+      if (cmd->count("--top-k") > 0) c.decision.top_k = o->top_k;
+      if (cmd->count("--soc") > 0) c.battery.enabled = true;
+    });
     const MapParams& map_params = config.map;
     const World world(io::LoadWorldSpec(o->world, map_params.resolution_m, map_params.max_voxels));
     Vec3 p = world.start_p_W();

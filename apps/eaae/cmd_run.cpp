@@ -17,6 +17,7 @@
 #include "eaae/io/world_io.hpp"
 #include "eaae/io/yaml_reader.hpp"
 #include "eaae/mission/mission.hpp"
+#include "parse_util.hpp"
 
 namespace eaae::cli {
 namespace {
@@ -55,16 +56,11 @@ Runner AddRunCommand(CLI::App& app) {
   cmd->add_option("--max-time", o->max_time, "mission time limit, s (mission.max_time_s)")
       ->check(CLI::Range(0.001, 1e6));
   return [o, cmd]() {
-    MissionConfig config;
-    if (!o->config.empty()) io::ApplyConfigYaml(io::ReadTextFile(o->config), o->config, &config);
-    if (!o->policy.empty()) config.policy = o->policy;
-    if (cmd->count("--seed") > 0) config.seed = o->seed;
-    if (o->max_time > 0.0) config.mission.max_time_s = o->max_time;
-    try {
-      config.Finalize();
-    } catch (const ParameterError& e) {
-      throw InputError(o->config.empty() ? "--config" : o->config, 0, e.what());
-    }
+    const MissionConfig config = LoadMissionConfig(o->config, [&](MissionConfig& c) {
+      if (!o->policy.empty()) c.policy = o->policy;
+      if (cmd->count("--seed") > 0) c.seed = o->seed;
+      if (o->max_time > 0.0) c.mission.max_time_s = o->max_time;
+    });
     const World world(io::LoadWorldSpec(o->world, config.map.resolution_m, config.map.max_voxels));
     const std::filesystem::path dir(o->out);
     std::filesystem::create_directories(dir);

@@ -5,6 +5,8 @@
 #include <cmath>
 
 #include "eaae/core/error.hpp"
+#include "eaae/io/config_yaml.hpp"
+#include "eaae/io/yaml_reader.hpp"
 
 namespace eaae::cli {
 
@@ -33,6 +35,19 @@ std::vector<double> ParseNumberList(const std::string& text, size_t count,
                      fmt::format("expected {} comma-separated numbers, got {}", count, out.size()));
   }
   return out;
+}
+
+MissionConfig LoadMissionConfig(const std::string& path,
+                                const std::function<void(MissionConfig&)>& adjust) {
+  MissionConfig config;
+  if (!path.empty()) io::ApplyConfigYaml(io::ReadTextFile(path), path, &config);
+  adjust(config);
+  try {
+    config.Finalize();
+  } catch (const ParameterError& e) {
+    throw InputError(path.empty() ? "--config" : path, 0, e.what());
+  }
+  return config;
 }
 
 }  // namespace eaae::cli

@@ -81,12 +81,9 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
                                const EnergyBudget* budget, DecisionContext* context) const {
   Decision d;
   const Stopwatch total;
-  // Frontier voxels (kept incrementally by the map's consumer) to points.
+  // Frontier voxels (kept incrementally by the map's consumer).
   Stopwatch sw;
   const std::vector<std::int64_t> voxels(frontier_voxels.begin(), frontier_voxels.end());
-  std::vector<Vec3> points;
-  points.reserve(voxels.size());
-  for (std::int64_t i : voxels) points.push_back(map.geometry().Center(i));
   d.frontier_voxels = voxels.size();
   d.timings.frontiers_ms = sw.ElapsedMs();
   if (voxels.empty()) {
@@ -105,6 +102,9 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
     ctx.clusters->Update(voxels, params_.clustering, rng);
     clusters = ctx.clusters->clusters();  // a copy: the picking splits parts into it
   } else {
+    std::vector<Vec3> points;
+    points.reserve(voxels.size());
+    for (std::int64_t i : voxels) points.push_back(map.geometry().Center(i));
     clusters = DivisiveKMeans(points, voxels, params_.clustering, rng);
   }
   d.clusters = clusters.size();

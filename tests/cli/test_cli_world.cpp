@@ -234,6 +234,23 @@ TEST(CliDecide, TourPoliciesShowTheirTour) {
     for (size_t a = 0; a < points.size(); ++a)
       for (size_t b = a + 1; b < points.size(); ++b) EXPECT_NE(points[a], points[b]);
   }
+  // With the battery the tour ends at home, and at 21 % not all of it is affordable.
+  for (const double soc : {1.0, 0.21}) {
+    SCOPED_TRACE(soc);
+    const CliResult b =
+        RunCli(fmt::format("decide --world pillars --policy eaae-tour --soc {} --json", soc));
+    ASSERT_EQ(b.status, 0) << b.err;
+    const auto j = nlohmann::json::parse(b.out);
+    ASSERT_TRUE(j["tour"].is_object());
+    const auto& t = j["tour"];
+    EXPECT_EQ(t["points"].back(), j["battery"]["home"]);
+    const size_t affordable = t["affordable_points"];
+    if (soc == 1.0) {
+      EXPECT_EQ(affordable, t["points"].size());
+    } else {
+      EXPECT_LT(affordable, t["points"].size());
+    }
+  }
   // Without a tour policy there is no tour.
   EXPECT_TRUE(nlohmann::json::parse(RunCli("decide --world pillars --json").out)["tour"].is_null());
 }
