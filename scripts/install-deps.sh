@@ -8,6 +8,7 @@ packages=(
   libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev liblbfgs-dev
   python3 python3-matplotlib
   clang libclang-rt-14-dev clang-format
+  libassimp-dev libsdformat-dev libembree-dev
 )
 
 missing=()

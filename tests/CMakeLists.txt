@@ -3,8 +3,8 @@ include(GoogleTest)
 
 # Scenes the tests make themselves (point clouds sampled from known shapes), and the one way to
 # the optional scenes outside the repository (EAAE_SCENES_DIR).
-add_library(eaae_test_support STATIC support/scene_files.cpp)
-target_link_libraries(eaae_test_support PUBLIC eaae_core PRIVATE fmt::fmt)
+add_library(eaae_test_support STATIC support/scene_files.cpp support/mesh_files.cpp)
+target_link_libraries(eaae_test_support PUBLIC eaae_core eaae_world PRIVATE fmt::fmt)
 target_include_directories(eaae_test_support PUBLIC ${CMAKE_SOURCE_DIR}/tests)
 
 # eaae_test(NAME SOURCES ... DEPS ... [LABELS ...]): one GoogleTest executable per module.
@@ -32,7 +32,7 @@ if(NOT EAAE_SANITIZE)
 endif()
 eaae_test(test_world SOURCES world/test_world.cpp DEPS eaae_world eaae_sensing)
 eaae_test(test_mapping SOURCES mapping/test_mapping.cpp DEPS eaae_mapping eaae_io eaae_sensing)
-eaae_test(test_io SOURCES io/test_world_io.cpp DEPS eaae_io eaae_sensing)
+eaae_test(test_io SOURCES io/test_world_io.cpp io/test_mesh_world.cpp DEPS eaae_io eaae_sensing fmt::fmt)
 eaae_test(test_planning SOURCES planning/test_planner.cpp planning/test_local_planner.cpp DEPS eaae_planning)
 eaae_test(test_exploration SOURCES exploration/test_exploration.cpp exploration/test_way_home.cpp exploration/test_tour.cpp exploration/test_incremental_clusters.cpp DEPS eaae_exploration eaae_io eaae_sensing)
 # Whole missions: minutes of simulated flight each, run in the Release build only.

@@ -1,3 +1,4 @@
+find_package(assimp REQUIRED)
 # Embed worlds/*.yaml as string literals.
 file(GLOB world_files ${CMAKE_SOURCE_DIR}/worlds/*.yaml)
 list(SORT world_files)
@@ -11,6 +12,7 @@ endforeach()
 configure_file(builtin_worlds.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_worlds.cpp @ONLY)
 
 eaae_module(io
-  SOURCES yaml_reader.cpp quadrotor_yaml.cpp world_io.cpp pcd.cpp map_io.cpp config_yaml.cpp
+  SOURCES yaml_reader.cpp quadrotor_yaml.cpp world_io.cpp pcd.cpp map_io.cpp config_yaml.cpp mesh_io.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/builtin_worlds.cpp
-  DEPS eaae_core eaae_dynamics eaae_world eaae_mapping eaae_mission yaml-cpp)
+  DEPS eaae_core eaae_dynamics eaae_world eaae_mapping eaae_mission yaml-cpp
+  PRIVATE_DEPS assimp::assimp)

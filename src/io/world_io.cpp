@@ -1,8 +1,10 @@
 #include <fmt/format.h>
 #include <cctype>
+#include <cmath>
 #include <filesystem>
 
 #include "eaae/core/error.hpp"
+#include "eaae/io/mesh_io.hpp"
 #include "eaae/io/world_io.hpp"
 #include "eaae/io/yaml_reader.hpp"
 #include "eaae/mapping/grid.hpp"
@@ -31,13 +33,51 @@ int LineForWorldError(const YamlMap& root, const std::vector<YAML::Node>& obstac
   return root.Line();
 }
 
+// A mesh entry's placement: `transform` (4 x 4, row-major, rigid) or `pose`, and `scale`.
+MeshPlacement ReadPlacement(const YamlMap& m) {
+  MeshPlacement p;
+  const double scale = m.Double("scale", 1.0);
+  if (!(std::isfinite(scale) && scale > 0.0)) {
+    m.Fail("scale", fmt::format("scale {} is not > 0", scale));
+  }
+  p.scale = Vec3::Constant(scale);
+  if (m.Has("transform") && m.Has("pose")) {
+    m.Fail("pose", "give transform or pose, not both");
+  }
+  if (m.Has("transform")) {
+    const std::vector<double> t = m.Doubles("transform", 16);
+    Eigen::Matrix4d T;
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) T(r, c) = t[static_cast<size_t>(4 * r + c)];
+    constexpr double kRigid = 1e-6;
+    const Mat3 R = T.topLeftCorner<3, 3>();
+    const double off = (R.transpose() * R - Mat3::Identity()).cwiseAbs().maxCoeff();
+    const double bottom = (T.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff();
+    if (!T.allFinite() || off > kRigid || R.determinant() < 0.0 || bottom > kRigid) {
+      m.Fail("transform",
+             fmt::format("transform is not rigid (rotation off orthonormal by {:.3g}, det {:.3g}, "
+                         "bottom row off [0 0 0 1] by {:.3g}); use scale for scaling",
+                         off, R.determinant(), bottom));
+    }
+    p.R_WM = R;
+    p.p_WM = T.topRightCorner<3, 1>();
+  } else if (m.Has("pose")) {
+    const YamlMap pose = m.Map("pose");
+    pose.AllowOnly({"position", "rpy"});
+    p.p_WM = pose.Has("position") ? pose.Vector3("position") : Vec3::Zero();
+    const Vec3 rpy = pose.Has("rpy") ? pose.Vector3("rpy") : Vec3::Zero();
+    p.R_WM = RotationFromRpy(rpy.x(), rpy.y(), rpy.z());
+  }
+  return p;
+}
+
 }  // namespace
 
 WorldSpec ParseWorldYaml(const std::string& text, const std::string& file,
                          const std::string& base_dir, double map_resolution_m, double max_voxels) {
   const YAML::Node node = ParseYaml(text, file);
   const YamlMap root(node, file, "");
-  root.AllowOnly({"name", "bounds", "enclosed", "start", "obstacles", "pointcloud"});
+  root.AllowOnly({"name", "bounds", "enclosed", "start", "obstacles", "pointcloud", "meshes"});
   WorldSpec spec;
   spec.name = root.String("name", std::filesystem::path(file).stem().string());
   const YamlMap bounds = root.Map("bounds");
@@ -86,6 +126,21 @@ WorldSpec ParseWorldYaml(const std::string& text, const std::string& file,
     } catch (const InputError& e) {
       // The PCD's own message already names its file and line; say which world wanted it.
       throw InputError(file, pc.LineOf("file"), e.what());
+    }
+  }
+
+  std::vector<YAML::Node> mesh_nodes;
+  if (root.Has("meshes") && !root.node()["meshes"].IsNull()) mesh_nodes = root.Sequence("meshes");
+  for (size_t i = 0; i < mesh_nodes.size(); ++i) {
+    const YamlMap m(mesh_nodes[i], file, fmt::format("meshes[{}]", i));
+    m.AllowOnly({"file", "scale", "transform", "pose"});
+    std::filesystem::path path = m.String("file");
+    if (path.is_relative()) path = std::filesystem::path(base_dir) / path;
+    const MeshPlacement placement = ReadPlacement(m);
+    try {
+      spec.meshes.push_back(Placed(LoadMesh(path.string()), placement));
+    } catch (const InputError& e) {
+      throw InputError(file, m.LineOf("file"), fmt::format("meshes[{}]: {}", i, e.what()));
     }
   }
 

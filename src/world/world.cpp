@@ -211,6 +211,7 @@ World::World(WorldSpec spec) : spec_(std::move(spec)) {
     cylinder_aabbs_.push_back(Aabb{c.center_W - e, c.center_W + e});
   }
   cloud_ = VoxelSet(spec_.points_W, spec_.point_resolution_m);
+  triangles_ = std::make_shared<const TriangleScene>(spec_.meshes);
   const double d = Distance(spec_.start_p_W, spec_.start_clearance_m);
   if (d < spec_.start_clearance_m) {
     throw ParameterError(fmt::format(
@@ -220,7 +221,8 @@ World::World(WorldSpec spec) : spec_(std::move(spec)) {
 }
 
 size_t World::ObstacleCount() const {
-  return spec_.boxes.size() + spec_.cylinders.size() + (cloud_.empty() ? 0 : 1);
+  return spec_.boxes.size() + spec_.cylinders.size() + (cloud_.empty() ? 0 : 1) +
+         spec_.meshes.size();
 }
 
 double World::RayBox(const OrientedBox& b, const Vec3& o, const Vec3& d, double max) {
@@ -309,6 +311,7 @@ std::optional<double> World::Raycast(const Vec3& o, const Vec3& d, double max_ra
     best = std::min(best, RayCylinder(c, o, d, std::min(max_range, best)));
   }
   best = std::min(best, cloud_.FirstHit(o, d, std::min(max_range, best)));
+  best = std::min(best, triangles_->FirstHit(o, d, std::min(max_range, best)));
   if (best <= max_range) return best;
   return std::nullopt;
 }
@@ -322,7 +325,8 @@ double World::Distance(const Vec3& p, double max_m) const {
     if (AabbDistance(cylinder_aabbs_[i], p) < best)
       best = std::min(best, CylinderDistance(cylinders_[i], p));
   }
-  return std::min(best, cloud_.Distance(p, best));
+  best = std::min(best, cloud_.Distance(p, best));
+  return std::min(best, triangles_->Distance(p, best));
 }
 
 World::Local World::Near(const Vec3& p, double radius) const {
@@ -442,6 +446,7 @@ double World::Local::RaycastPixel(const Vec3& o, const Vec3& d, double max_range
                                             o, d, limit));
   }
   best = std::min(best, world_->cloud_.FirstHit(o, d, std::min(max_range, best)));
+  best = std::min(best, world_->triangles_->FirstHit(o, d, std::min(max_range, best)));
   return best <= max_range ? best : kInf;
 }
 
@@ -456,6 +461,7 @@ std::optional<double> World::Local::Raycast(const Vec3& o, const Vec3& d, double
                                       std::min(max_range, best)));
   }
   best = std::min(best, world_->cloud_.FirstHit(o, d, std::min(max_range, best)));
+  best = std::min(best, world_->triangles_->FirstHit(o, d, std::min(max_range, best)));
   if (best <= max_range) return best;
   return std::nullopt;
 }

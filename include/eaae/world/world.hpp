@@ -1,13 +1,15 @@
 #pragma once
 // Ground-truth worlds: the volume to explore and the obstacles in it (boxes, vertical cylinders,
-// an enclosure, a voxelised point cloud). Obstacles may reach past the bounds and still count.
-// All queries are const and thread-safe.
+// an enclosure, a voxelised point cloud, triangle meshes). Obstacles may reach past the bounds and
+// still count. All queries are const and thread-safe.
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "eaae/core/types.hpp"
+#include "eaae/world/triangle_scene.hpp"
 
 namespace eaae {
 
@@ -34,9 +36,10 @@ struct WorldSpec {
   double start_yaw_rad{0.0};
   std::vector<Box> boxes;
   std::vector<Cylinder> cylinders;
-  std::vector<Vec3> points_W;      ///< each marks its voxel occupied
-  double point_resolution_m{0.1};  ///< voxel size of the point cloud
-  double start_clearance_m{0.3};   ///< the start must be this far from any obstacle
+  std::vector<Vec3> points_W;        ///< each marks its voxel occupied
+  double point_resolution_m{0.1};    ///< voxel size of the point cloud
+  std::vector<TriangleMesh> meshes;  ///< in the world frame; may reach past the bounds
+  double start_clearance_m{0.3};     ///< the start must be this far from any obstacle
   /// Throws ParameterError naming the offending value (bounds, sizes, start placement).
   void Validate() const;
 };
@@ -79,10 +82,13 @@ class World {
   Vec3 start_p_W() const { return spec_.start_p_W; }
   double start_yaw_rad() const { return spec_.start_yaw_rad; }
   size_t ObstacleCount() const;
+  /// Triangles in all the meshes.
+  size_t TriangleCount() const { return triangles_->triangles(); }
 
   /// Distance along the unit direction to the first obstacle surface, if within max_range_m.
   std::optional<double> Raycast(const Vec3& origin_W, const Vec3& dir_W, double max_range_m) const;
-  /// Distance from p to the nearest obstacle surface (0 inside one), capped at max_m.
+  /// Distance from p to the nearest obstacle surface (0 inside a box, cylinder, enclosure wall or
+  /// cloud voxel; a mesh is its surface), capped at max_m.
   double Distance(const Vec3& p_W, double max_m) const;
   /// True when a sphere of the radius at p touches an obstacle.
   bool InCollision(const Vec3& p_W, double radius_m) const {
@@ -153,6 +159,7 @@ class World {
   std::vector<Cylinder> cylinders_;
   std::vector<Aabb> cylinder_aabbs_;
   VoxelSet cloud_;
+  std::shared_ptr<const TriangleScene> triangles_;  // shared by copies: it is immutable
 };
 
 }  // namespace eaae
