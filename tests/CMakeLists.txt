@@ -32,7 +32,7 @@ if(NOT EAAE_SANITIZE)
 endif()
 eaae_test(test_world SOURCES world/test_world.cpp DEPS eaae_world eaae_sensing)
 eaae_test(test_mapping SOURCES mapping/test_mapping.cpp DEPS eaae_mapping eaae_io eaae_sensing)
-eaae_test(test_io SOURCES io/test_world_io.cpp io/test_mesh_world.cpp DEPS eaae_io eaae_sensing fmt::fmt)
+eaae_test(test_io SOURCES io/test_world_io.cpp io/test_mesh_world.cpp io/test_sdf_world.cpp DEPS eaae_io eaae_sensing fmt::fmt)
 eaae_test(test_planning SOURCES planning/test_planner.cpp planning/test_local_planner.cpp DEPS eaae_planning)
 eaae_test(test_exploration SOURCES exploration/test_exploration.cpp exploration/test_way_home.cpp exploration/test_tour.cpp exploration/test_incremental_clusters.cpp DEPS eaae_exploration eaae_io eaae_sensing)
 # Whole missions: minutes of simulated flight each, run in the Release build only.

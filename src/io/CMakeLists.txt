@@ -1,4 +1,5 @@
 find_package(assimp REQUIRED)
+find_package(sdformat12 REQUIRED)
 # Embed worlds/*.yaml as string literals.
 file(GLOB world_files ${CMAKE_SOURCE_DIR}/worlds/*.yaml)
 list(SORT world_files)
@@ -12,7 +13,7 @@ endforeach()
 configure_file(builtin_worlds.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_worlds.cpp @ONLY)
 
 eaae_module(io
-  SOURCES yaml_reader.cpp quadrotor_yaml.cpp world_io.cpp pcd.cpp map_io.cpp config_yaml.cpp mesh_io.cpp
+  SOURCES yaml_reader.cpp quadrotor_yaml.cpp world_io.cpp pcd.cpp map_io.cpp config_yaml.cpp mesh_io.cpp sdf_world.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/builtin_worlds.cpp
   DEPS eaae_core eaae_dynamics eaae_world eaae_mapping eaae_mission yaml-cpp
-  PRIVATE_DEPS assimp::assimp)
+  PRIVATE_DEPS assimp::assimp sdformat12::sdformat12)

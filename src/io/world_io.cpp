@@ -2,9 +2,11 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 
 #include "eaae/core/error.hpp"
 #include "eaae/io/mesh_io.hpp"
+#include "eaae/io/sdf_world.hpp"
 #include "eaae/io/world_io.hpp"
 #include "eaae/io/yaml_reader.hpp"
 #include "eaae/mapping/grid.hpp"
@@ -71,13 +73,82 @@ MeshPlacement ReadPlacement(const YamlMap& m) {
   return p;
 }
 
+void AddSdf(SdfObstacles sdf, WorldSpec* spec) {
+  spec->boxes.insert(spec->boxes.end(), sdf.boxes.begin(), sdf.boxes.end());
+  spec->cylinders.insert(spec->cylinders.end(), sdf.cylinders.begin(), sdf.cylinders.end());
+  for (TriangleMesh& m : sdf.meshes) spec->meshes.push_back(std::move(m));
+}
+
+// The lattice point of most clearance (capped) at flying height, nearest the middle among
+// equals: a start for a world that names none.
+Vec3 FreeStart(const WorldSpec& spec) {
+  constexpr double kStep_m = 0.25, kEnough_m = 1.5, kHeight_m = 1.0;
+  WorldSpec probe = spec;
+  probe.start_p_W = 0.5 * (spec.bounds.min_W + spec.bounds.max_W);
+  probe.start_clearance_m = 0.0;
+  const World world(probe);
+  const Vec3 lo = spec.bounds.min_W, hi = spec.bounds.max_W, mid = 0.5 * (lo + hi);
+  const double z = lo.z() + std::min(kHeight_m, 0.5 * (hi.z() - lo.z()));
+  Vec3 best = mid;
+  double best_clear = -1.0, best_off = 0.0;
+  for (double x = lo.x() + kStep_m; x < hi.x(); x += kStep_m) {
+    for (double y = lo.y() + kStep_m; y < hi.y(); y += kStep_m) {
+      const Vec3 p(x, y, z);
+      const double clear = std::min(world.Distance(p, kEnough_m), (p - lo).minCoeff());
+      const double edge = std::min(clear, (hi - p).minCoeff());
+      const double off = (p - mid).head<2>().norm();
+      if (edge > best_clear + 1e-9 || (std::abs(edge - best_clear) <= 1e-9 && off < best_off)) {
+        best = p, best_clear = edge, best_off = off;
+      }
+    }
+  }
+  return best;
+}
+
+WorldSpec SdfWorldSpec(const std::string& path, const std::optional<StartPose>& start,
+                       double map_resolution_m, double max_voxels) {
+  SdfObstacles sdf = LoadSdfWorld(path);
+  WorldSpec spec;
+  spec.name = std::filesystem::path(path).stem().string();
+  spec.bounds = sdf.bounds;
+  const Vec3 size = spec.bounds.Size();
+  if ((size.array() <= 0.0).any()) {
+    throw InputError(path, 0,
+                     fmt::format("its collision geometry (planes aside) spans {} x {} x {} m: no "
+                                 "volume to explore",
+                                 size.x(), size.y(), size.z()));
+  }
+  spec.point_resolution_m = map_resolution_m;
+  AddSdf(std::move(sdf), &spec);
+  try {
+    if (start) {
+      spec.start_p_W = start->p_W;
+      spec.start_yaw_rad = start->yaw_rad;
+    } else {
+      spec.start_p_W = FreeStart(spec);
+    }
+    spec.Validate();
+    (void)GridGeometry(spec.bounds, map_resolution_m, max_voxels);
+    World world(spec);
+  } catch (const ParameterError& e) {
+    throw InputError(path, 0, e.what());
+  }
+  return spec;
+}
+
+bool IsSdfFile(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  return ext == ".world" || ext == ".sdf";
+}
+
 }  // namespace
 
 WorldSpec ParseWorldYaml(const std::string& text, const std::string& file,
                          const std::string& base_dir, double map_resolution_m, double max_voxels) {
   const YAML::Node node = ParseYaml(text, file);
   const YamlMap root(node, file, "");
-  root.AllowOnly({"name", "bounds", "enclosed", "start", "obstacles", "pointcloud", "meshes"});
+  root.AllowOnly(
+      {"name", "bounds", "enclosed", "start", "obstacles", "pointcloud", "meshes", "sdf"});
   WorldSpec spec;
   spec.name = root.String("name", std::filesystem::path(file).stem().string());
   const YamlMap bounds = root.Map("bounds");
@@ -144,6 +215,18 @@ WorldSpec ParseWorldYaml(const std::string& text, const std::string& file,
     }
   }
 
+  if (root.Has("sdf")) {
+    const YamlMap m = root.Map("sdf");
+    m.AllowOnly({"file"});
+    std::filesystem::path path = m.String("file");
+    if (path.is_relative()) path = std::filesystem::path(base_dir) / path;
+    try {
+      AddSdf(LoadSdfWorld(path.string()), &spec);
+    } catch (const InputError& e) {
+      throw InputError(file, m.LineOf("file"), fmt::format("sdf: {}", e.what()));
+    }
+  }
+
   auto validate = [&] {
     (void)GridGeometry(spec.bounds, map_resolution_m, max_voxels);
     World world(spec);  // checks the start's clearance too
@@ -157,12 +240,25 @@ WorldSpec ParseWorldYaml(const std::string& text, const std::string& file,
   return spec;
 }
 
-WorldSpec LoadWorldSpec(const std::string& name_or_path, double map_resolution_m,
-                        double max_voxels) {
+WorldSpec LoadWorldSpec(const std::string& name_or_path, double map_resolution_m, double max_voxels,
+                        const std::optional<StartPose>& start) {
+  // A start given replaces the file's; the world is validated with it.
+  auto with_start = [&](WorldSpec spec, const std::string& file) {
+    if (!start) return spec;
+    spec.start_p_W = start->p_W;
+    spec.start_yaw_rad = start->yaw_rad;
+    try {
+      spec.Validate();
+      World world(spec);
+    } catch (const ParameterError& e) {
+      throw InputError(file, 0, fmt::format("--start: {}", e.what()));
+    }
+    return spec;
+  };
   for (const BuiltinWorld& w : BuiltinWorlds()) {
     if (name_or_path == w.name) {
-      return ParseWorldYaml(w.yaml, std::string("builtin:") + w.name, ".", map_resolution_m,
-                            max_voxels);
+      const std::string file = std::string("builtin:") + w.name;
+      return with_start(ParseWorldYaml(w.yaml, file, ".", map_resolution_m, max_voxels), file);
     }
   }
   if (!std::filesystem::exists(name_or_path)) {
@@ -172,9 +268,14 @@ WorldSpec LoadWorldSpec(const std::string& name_or_path, double map_resolution_m
     throw InputError(name_or_path, 0,
                      fmt::format("no such world file or built-in world ({})", names));
   }
+  if (IsSdfFile(name_or_path)) {
+    return SdfWorldSpec(name_or_path, start, map_resolution_m, max_voxels);
+  }
   const std::string text = ReadTextFile(name_or_path);
   const std::string dir = std::filesystem::path(name_or_path).parent_path().string();
-  return ParseWorldYaml(text, name_or_path, dir.empty() ? "." : dir, map_resolution_m, max_voxels);
+  return with_start(
+      ParseWorldYaml(text, name_or_path, dir.empty() ? "." : dir, map_resolution_m, max_voxels),
+      name_or_path);
 }
 
 }  // namespace eaae::io

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
@@ -48,6 +49,7 @@ TriangleMesh Moved(TriangleMesh mesh, const Mat3& R, const Vec3& t) {
 namespace {
 
 std::ofstream Open(const std::string& path, bool binary = false) {
+  std::filesystem::create_directories(std::filesystem::path(path).parent_path());
   std::ofstream out(path, binary ? std::ios::binary : std::ios::out);
   if (!out) throw std::runtime_error("cannot write " + path);
   return out;

@@ -1,5 +1,6 @@
 #pragma once
 // World files (SPEC YAML), PCD point clouds and the built-in worlds.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,7 +13,8 @@ namespace eaae::io {
 std::vector<Vec3> LoadPcd(const std::string& path);
 std::vector<Vec3> ParsePcd(const std::string& bytes, const std::string& name);
 
-/// Parses a world file's text; `name` for messages, `base_dir` resolves pointcloud.file.
+/// Parses a world file's text; `name` for messages, `base_dir` resolves the files it names
+/// (pointcloud.file, meshes[].file, sdf.file).
 /// Validates everything (including start placement and the voxel budget) and throws
 /// InputError naming the file and line.
 WorldSpec ParseWorldYaml(const std::string& text, const std::string& name,
@@ -24,8 +26,19 @@ struct BuiltinWorld {
 };
 const std::vector<BuiltinWorld>& BuiltinWorlds();
 
-/// A built-in name or a path to a world file.
+/// Where a mission starts, when given instead of the world file's.
+struct StartPose {
+  Vec3 p_W{Vec3::Zero()};
+  double yaw_rad{0.0};
+};
+
+/// A built-in name, a world file (YAML), or a Gazebo SDF world (.world or .sdf: bounds from its
+/// collision geometry, planes aside; the start `start` or, without one, the free point of most
+/// clearance at 1 m above the bounds' floor, nearest their middle). `start` replaces a YAML
+/// world's own. InputError naming the file for any defect, a start too near an obstacle
+/// included.
 WorldSpec LoadWorldSpec(const std::string& name_or_path, double map_resolution_m = 0.1,
-                        double max_voxels = 2e9);
+                        double max_voxels = 2e9,
+                        const std::optional<StartPose>& start = std::nullopt);
 
 }  // namespace eaae::io
