@@ -42,6 +42,7 @@ nlohmann::json TourJson(const TourSummary& t) {
 Runner AddDecideCommand(CLI::App& app) {
   struct Options {
     std::string world;
+    std::string start;
     std::string pose;
     std::string policy{"eaae"};
     std::string backend{"native"};
@@ -55,7 +56,10 @@ Runner AddDecideCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "decide",
       "Map a full yaw sweep at a pose, then run one EAAE decision cycle and show the candidates");
-  cmd->add_option("--world", o->world, "built-in world name or world YAML file")->required();
+  cmd->add_option("--world", o->world, kWorldOptionHelp)->required();
+  cmd->add_option("--start", o->start,
+                  "start X,Y,Z,YAW (m, m, m, rad) instead of the world's (an SDF world without "
+                  "one starts at its most open point 1 m up)");
   cmd->add_option("--pose", o->pose, "X,Y,Z,YAW (default: the world's start)");
   cmd->add_option("--policy", o->policy, "selection rule (default eaae): " + PolicyHelp())
       ->check(CLI::IsMember(PolicyNames()));
@@ -82,7 +86,8 @@ Runner AddDecideCommand(CLI::App& app) {
       if (cmd->count("--soc") > 0) c.battery.enabled = true;
     });
     const MapParams& map_params = config.map;
-    const World world(io::LoadWorldSpec(o->world, map_params.resolution_m, map_params.max_voxels));
+    const World world(io::LoadWorldSpec(o->world, map_params.resolution_m, map_params.max_voxels,
+                                        ParseStart(o->start)));
     Vec3 p = world.start_p_W();
     double yaw = world.start_yaw_rad();
     if (!o->pose.empty()) {

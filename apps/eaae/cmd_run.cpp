@@ -30,6 +30,7 @@ extern "C" void OnSignal(int) { g_interrupted.store(true); }
 Runner AddRunCommand(CLI::App& app) {
   struct Options {
     std::string world;
+    std::string start;
     std::string policy;
     std::string config;
     std::string out{"out"};
@@ -40,7 +41,10 @@ Runner AddRunCommand(CLI::App& app) {
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("run", "Fly one full exploration mission in closed loop");
-  cmd->add_option("--world", o->world, "built-in world name or world YAML file")->required();
+  cmd->add_option("--world", o->world, kWorldOptionHelp)->required();
+  cmd->add_option("--start", o->start,
+                  "start X,Y,Z,YAW (m, m, m, rad) instead of the world's (an SDF world without "
+                  "one starts at its most open point 1 m up)");
   cmd->add_option("--policy", o->policy, "selection rule (default eaae): " + PolicyHelp())
       ->check(CLI::IsMember(PolicyNames()));
   cmd->add_option("--seed", o->seed, "seed of every random stream (sensor faults, clustering)");
@@ -61,7 +65,8 @@ Runner AddRunCommand(CLI::App& app) {
       if (cmd->count("--seed") > 0) c.seed = o->seed;
       if (o->max_time > 0.0) c.mission.max_time_s = o->max_time;
     });
-    const World world(io::LoadWorldSpec(o->world, config.map.resolution_m, config.map.max_voxels));
+    const World world(io::LoadWorldSpec(o->world, config.map.resolution_m, config.map.max_voxels,
+                                        ParseStart(o->start)));
     const std::filesystem::path dir(o->out);
     std::filesystem::create_directories(dir);
 

@@ -24,7 +24,7 @@ Runner AddScanCommand(CLI::App& app) {
   auto o = std::make_shared<Options>();
   CLI::App* cmd =
       app.add_subcommand("scan", "Integrate one depth frame taken at a pose into an empty map");
-  cmd->add_option("--world", o->world, "built-in world name or world YAML file")->required();
+  cmd->add_option("--world", o->world, kWorldOptionHelp)->required();
   cmd->add_option("--pose", o->pose, "camera pose X,Y,Z,YAW (m, m, m, rad)")->required();
   cmd->add_option("--out", o->out, "write the map as an OctoMap binary file (.bt)");
   cmd->add_option("--backend", o->backend, "map backend: native or octomap")

@@ -37,6 +37,12 @@ std::vector<double> ParseNumberList(const std::string& text, size_t count,
   return out;
 }
 
+std::optional<io::StartPose> ParseStart(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  const std::vector<double> v = ParseNumberList(text, 4, "--start");
+  return io::StartPose{Vec3(v[0], v[1], v[2]), v[3]};
+}
+
 MissionConfig LoadMissionConfig(const std::string& path,
                                 const std::function<void(MissionConfig&)>& adjust) {
   MissionConfig config;

@@ -1,9 +1,11 @@
 #pragma once
 // Small parsers for command-line values, and the configuration the commands run with.
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "eaae/io/world_io.hpp"
 #include "eaae/mission/mission.hpp"
 
 namespace eaae::cli {
@@ -11,6 +13,13 @@ namespace eaae::cli {
 /// "1,2,3" -> {1, 2, 3}; exactly `count` finite numbers or InputError naming the option.
 std::vector<double> ParseNumberList(const std::string& text, size_t count,
                                     const std::string& option);
+
+/// What --world takes, for every command's help.
+inline constexpr const char* kWorldOptionHelp =
+    "built-in world name, world YAML file, or Gazebo SDF world (.world, .sdf)";
+
+/// --start "X,Y,Z,YAW" (m, m, m, rad); none for an empty text. InputError naming --start.
+std::optional<io::StartPose> ParseStart(const std::string& text);
 
 /// The configuration a command runs with: the defaults, the overrides of the YAML file at
 /// `path` (none when empty), then `adjust` (the command's own options), finalized. InputError

@@ -131,7 +131,7 @@ WorldSpec SdfWorldSpec(const std::string& path, const std::optional<StartPose>& 
     (void)GridGeometry(spec.bounds, map_resolution_m, max_voxels);
     World world(spec);
   } catch (const ParameterError& e) {
-    throw InputError(path, 0, e.what());
+    throw InputError(path, 0, start ? fmt::format("the start given: {}", e.what()) : e.what());
   }
   return spec;
 }
@@ -251,7 +251,7 @@ WorldSpec LoadWorldSpec(const std::string& name_or_path, double map_resolution_m
       spec.Validate();
       World world(spec);
     } catch (const ParameterError& e) {
-      throw InputError(file, 0, fmt::format("--start: {}", e.what()));
+      throw InputError(file, 0, fmt::format("the start given: {}", e.what()));
     }
     return spec;
   };

@@ -114,6 +114,21 @@ TEST_P(OtherWorldsComplete, WithoutCollisionAndMostOfTheVolumeExplored) {
 INSTANTIATE_TEST_SUITE_P(Builtin, OtherWorldsComplete,
                          ::testing::Values("office", "warehouse", "forest"));
 
+// The example worlds users copy from: a Gazebo SDF world with an included mesh model, and the
+// same shelves as meshes in a world file.
+TEST(CliRun, ExampleMeshAndSdfWorldsComplete) {
+  for (const std::string file : {"examples/sdf_room/room.world", "examples/mesh_room/room.yaml"}) {
+    const std::string dir = TempDir("run_example_" + std::to_string(file.size()));
+    const CliResult r = RunCli("run --world " + std::string(EAAE_SOURCE_DIR) + "/" + file +
+                               " --seed 1 --no-picture --out " + dir + FixedLatency(dir));
+    ASSERT_EQ(r.status, 0) << file << ": " << r.err;
+    const auto s = Summary(dir);
+    ExpectExplorationEnded(s);
+    EXPECT_EQ(s["collisions"], 0) << file;
+    EXPECT_GE(s["explored_fraction"].get<double>(), 0.85) << file;
+  }
+}
+
 TEST(CliRun, PcdSceneCompletes) {
   // A point-cloud world made here: six pillars sampled on their mantles (binary PCD), no walls.
   const std::string dir = TempDir("run_pcd");

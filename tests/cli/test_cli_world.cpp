@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <octomap/OcTree.h>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.hpp"
@@ -49,6 +50,36 @@ TEST(CliScan, JsonCountsAddUpAndBtReadsBack) {
   const auto o = nlohmann::json::parse(
       RunCli("scan --world pillars --pose 0,0,1,0 --json --backend octomap").out);
   EXPECT_NEAR(o["free_voxels"].get<double>(), static_cast<double>(free), 0.002 * free);
+}
+
+TEST(CliWorlds, InfoDescribesMeshAndSdfWorlds) {
+  const std::string sdf = std::string(EAAE_SOURCE_DIR) + "/examples/sdf_room/room.world";
+  CliResult r = RunCli("worlds --info " + sdf);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("bounds           [-4.1, -3.1, 0] to [4.1, 3.1, 3] m"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("meshes           5 (2582 triangles)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("shelf.obj"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("clearance 1.000 m"), std::string::npos) << r.out;
+  // scan and decide on the SDF world, from a start given on the command line.
+  r = RunCli("scan --world " + sdf + " --pose 0,0,1,0 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_GT(nlohmann::json::parse(r.out)["occupied_voxels"].get<int>(), 100) << r.out;
+  r = RunCli("decide --world " + sdf + " --start -2,-1,1.2,0.5 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto d = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(d["candidates"].empty()) << r.out;
+  ExpectBadInput(RunCli("decide --world " + sdf + " --start 0.5,-0.8,1,0"), "the start given");
+}
+
+TEST(CliWorlds, BadSdfWorldsExit2NamingTheUri) {
+  const std::string dir = TempDir("bad_sdf");
+  WriteFile(dir + "/w.world",
+            "<?xml version=\"1.0\"?><sdf version=\"1.7\"><world name=\"w\"><include><uri>"
+            "model://nowhere_model</uri></include></world></sdf>\n");
+  ExpectBadInput(RunCli("worlds --info " + dir + "/w.world"), "model://nowhere_model");
+  ExpectBadInput(RunCli("run --world " + dir + "/w.world --out " + dir + "/o"), "w.world");
+  EXPECT_FALSE(std::filesystem::exists(dir + "/o/summary.json"));
 }
 
 TEST(CliScan, BadPoseAndWorld) {
