@@ -1,12 +1,16 @@
 #include "fuzz_entries.hpp"
 
+#include <unistd.h>
 #include <filesystem>
+#include <fstream>
 
 #include "eaae/core/error.hpp"
 #include "eaae/core/trajectory_csv.hpp"
 #include "eaae/experiments/results.hpp"
 #include "eaae/io/config_yaml.hpp"
+#include "eaae/io/mesh_io.hpp"
 #include "eaae/io/quadrotor_yaml.hpp"
+#include "eaae/io/sdf_world.hpp"
 #include "eaae/io/world_io.hpp"
 #include "eaae/mapping/grid.hpp"
 #include "eaae/world/world.hpp"
@@ -29,7 +33,44 @@ int Expect(F&& f) {
   return 0;
 }
 
+// The mesh and SDF readers read files: the input goes to one of this process's own.
+std::string AsFile(const std::uint8_t* data, std::size_t size, const std::string& ext) {
+  const std::filesystem::path p =
+      std::filesystem::temp_directory_path() / ("eaae-fuzz-" + std::to_string(getpid()) + ext);
+  std::ofstream(p, std::ios::binary)
+      .write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+  return p.string();
+}
+
+int Mesh(const std::uint8_t* data, std::size_t size, const std::string& ext) {
+  const std::string path = AsFile(data, size, ext);
+  Expect([&] {
+    const TriangleMesh mesh = io::LoadMesh(path);
+    const TriangleScene scene({mesh});
+    (void)scene.FirstHit(Vec3::Zero(), Vec3::UnitX(), 5.0);
+    (void)scene.Distance(Vec3::Zero(), 1.0);
+  });
+  std::filesystem::remove(path);
+  return 0;
+}
+
 }  // namespace
+
+int MeshStl(const std::uint8_t* data, std::size_t size) { return Mesh(data, size, ".stl"); }
+int MeshObj(const std::uint8_t* data, std::size_t size) { return Mesh(data, size, ".obj"); }
+int MeshPly(const std::uint8_t* data, std::size_t size) { return Mesh(data, size, ".ply"); }
+int MeshDae(const std::uint8_t* data, std::size_t size) { return Mesh(data, size, ".dae"); }
+
+int SdfWorld(const std::uint8_t* data, std::size_t size) {
+  const std::string path = AsFile(data, size, ".world");
+  Expect([&] {
+    const WorldSpec spec = io::LoadWorldSpec(path, 0.1, 5e7);
+    const World world(spec);
+    (void)world.Raycast(world.start_p_W(), Vec3::UnitX(), 5.0);
+  });
+  std::filesystem::remove(path);
+  return 0;
+}
 
 int WorldYaml(const std::uint8_t* data, std::size_t size) {
   return Expect([&] {
@@ -70,9 +111,17 @@ int ResultsCsv(const std::uint8_t* data, std::size_t size) {
 
 const std::vector<NamedEntry>& Entries() {
   static const std::vector<NamedEntry> kEntries{
-      {"world_yaml", &WorldYaml},         {"pcd", &Pcd},
-      {"trajectory_csv", &TrajectoryCsv}, {"config_yaml", &ConfigYaml},
-      {"quadrotor_yaml", &QuadrotorYaml}, {"results_csv", &ResultsCsv},
+      {"world_yaml", &WorldYaml},
+      {"pcd", &Pcd},
+      {"trajectory_csv", &TrajectoryCsv},
+      {"config_yaml", &ConfigYaml},
+      {"quadrotor_yaml", &QuadrotorYaml},
+      {"results_csv", &ResultsCsv},
+      {"mesh_stl", &MeshStl},
+      {"mesh_obj", &MeshObj},
+      {"mesh_ply", &MeshPly},
+      {"mesh_dae", &MeshDae},
+      {"sdf_world", &SdfWorld},
   };
   return kEntries;
 }

@@ -17,6 +17,12 @@ int TrajectoryCsv(const std::uint8_t* data, std::size_t size);
 int ConfigYaml(const std::uint8_t* data, std::size_t size);
 int QuadrotorYaml(const std::uint8_t* data, std::size_t size);
 int ResultsCsv(const std::uint8_t* data, std::size_t size);
+// Mesh files (by format) and SDF worlds, through a temporary file.
+int MeshStl(const std::uint8_t* data, std::size_t size);
+int MeshObj(const std::uint8_t* data, std::size_t size);
+int MeshPly(const std::uint8_t* data, std::size_t size);
+int MeshDae(const std::uint8_t* data, std::size_t size);
+int SdfWorld(const std::uint8_t* data, std::size_t size);
 
 struct NamedEntry {
   const char* name;  ///< also the folder of its corpus, fuzz/corpus/<name>/
