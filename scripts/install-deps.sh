@@ -9,6 +9,8 @@ packages=(
   python3 python3-matplotlib
   clang libclang-rt-14-dev clang-format
   libassimp-dev libsdformat-dev libembree-dev
+  chromium libjs-three
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-setuptools
 )
 
 missing=()

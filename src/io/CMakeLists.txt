@@ -17,3 +17,6 @@ eaae_module(io
           ${CMAKE_CURRENT_BINARY_DIR}/builtin_worlds.cpp
   DEPS eaae_core eaae_dynamics eaae_world eaae_mapping eaae_mission yaml-cpp
   PRIVATE_DEPS assimp::assimp sdformat12::sdformat12)
+# libsdformat's headers instantiate std::regex, on which GCC 12 reports false
+# -Wmaybe-uninitialized in sanitizer builds.
+set_source_files_properties(sdf_world.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)

@@ -3,13 +3,13 @@
 #include <fmt/format.h>
 #include <unistd.h>
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <mutex>
-#include <regex>
 #include <sdf/sdf.hh>
 #include <set>
 #include <sstream>
@@ -115,13 +115,45 @@ std::string ReadAll(const fs::path& p) {
   return ss.str();
 }
 
+std::string Trimmed(const std::string& s) {
+  const size_t a = s.find_first_not_of(" \t\r\n");
+  if (a == std::string::npos) return "";
+  return s.substr(a, s.find_last_not_of(" \t\r\n") - a + 1);
+}
+
+// The text between <tag ...> and </tag> of each element `tag` in order (no nesting of the same
+// tag, as <include>, <uri> and <sdf> are used).
+std::vector<std::string> Elements(const std::string& text, const std::string& tag) {
+  std::vector<std::string> out;
+  const std::string open = "<" + tag, close = "</" + tag + ">";
+  for (size_t at = text.find(open); at != std::string::npos; at = text.find(open, at + 1)) {
+    const size_t after = at + open.size();
+    if (after >= text.size() || (text[after] != '>' && !std::isspace(text[after]))) continue;
+    const size_t body = text.find('>', after);
+    if (body == std::string::npos) break;
+    if (text[body - 1] == '/') continue;  // <tag/>
+    const size_t end = text.find(close, body);
+    if (end == std::string::npos) break;
+    out.push_back(text.substr(body + 1, end - body - 1));
+    at = end;
+  }
+  return out;
+}
+
+std::string WithoutComments(std::string text) {
+  for (size_t a = text.find("<!--"); a != std::string::npos; a = text.find("<!--", a)) {
+    const size_t b = text.find("-->", a);
+    text.erase(a, b == std::string::npos ? std::string::npos : b + 3 - a);
+  }
+  return text;
+}
+
 // The SDF file of a model directory: the one its model.config names, else model.sdf.
 fs::path ModelFile(const fs::path& dir) {
   if (fs::is_regular_file(dir)) return dir;
-  static const std::regex sdf_tag(R"(<sdf[^>]*>\s*([^<\s]+)\s*</sdf>)");
-  std::smatch m;
-  const std::string config = ReadAll(dir / "model.config");
-  if (std::regex_search(config, m, sdf_tag)) return dir / m[1].str();
+  const std::vector<std::string> sdf =
+      Elements(WithoutComments(ReadAll(dir / "model.config")), "sdf");
+  if (!sdf.empty() && !Trimmed(sdf.front()).empty()) return dir / Trimmed(sdf.front());
   return dir / "model.sdf";
 }
 
@@ -130,16 +162,10 @@ fs::path ModelFile(const fs::path& dir) {
 // inside included models.
 void CheckIncludes(const fs::path& file, Resolver& resolver, std::vector<std::string>& stack,
                    std::set<std::string>& done) {
-  static const std::regex comment(R"(<!--[\s\S]*?-->)");
-  static const std::regex include(R"(<include[\s>][\s\S]*?</include>)");
-  static const std::regex uri_tag(R"(<uri>\s*([^<]*?)\s*</uri>)");
-  const std::string text = std::regex_replace(ReadAll(file), comment, "");
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), include);
-       it != std::sregex_iterator(); ++it) {
-    const std::string block = it->str();
-    std::smatch m;
-    if (!std::regex_search(block, m, uri_tag)) continue;
-    const std::string uri = m[1].str();
+  for (const std::string& block : Elements(WithoutComments(ReadAll(file)), "include")) {
+    const std::vector<std::string> uris = Elements(block, "uri");
+    if (uris.empty()) continue;
+    const std::string uri = Trimmed(uris.front());
     if (std::find(stack.begin(), stack.end(), uri) != stack.end()) {
       throw InputError(file.string(), 0,
                        fmt::format("a loop of includes: {} -> {}", fmt::join(stack, " -> "), uri));
