@@ -60,3 +60,11 @@ if(NOT EAAE_SANITIZE)
             DEPS eaae_io eaae_sensing LABELS shared)
   add_dependencies(test_shared_scenes eaae)
 endif()
+
+# The replay page in Debian's chromium, headless (Release build only: it runs the CLI).
+if(NOT EAAE_SANITIZE)
+  add_test(NAME replay_page_in_chromium
+           COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/viewer)
+  set_tests_properties(replay_page_in_chromium PROPERTIES LABELS browser TIMEOUT 900
+                       ENVIRONMENT "EAAE_CLI=$<TARGET_FILE:eaae>")
+endif()

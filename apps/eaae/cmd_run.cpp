@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "eaae/core/error.hpp"
 #include "eaae/experiments/plots.hpp"
+#include "eaae/experiments/replay.hpp"
 #include "eaae/experiments/results.hpp"
 #include "eaae/io/config_yaml.hpp"
 #include "eaae/io/map_io.hpp"
@@ -38,6 +39,7 @@ Runner AddRunCommand(CLI::App& app) {
     double max_time{-1.0};
     double tour_at{-1.0};
     bool picture{true};
+    bool view{false};
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("run", "Fly one full exploration mission in closed loop");
@@ -51,6 +53,7 @@ Runner AddRunCommand(CLI::App& app) {
   cmd->add_option("--config", o->config,
                   "YAML overrides by module; DIR/config.yaml is accepted back");
   cmd->add_option("--out", o->out, "output folder (created; the run replaces its own files there)");
+  cmd->add_flag("--view", o->view, "write DIR/replay.html too (as eaae view DIR)");
   cmd->add_flag("!--no-picture", o->picture,
                 "do not draw DIR/map.png (it takes matplotlib about a second)");
   cmd->add_option("--tour-at", o->tour_at,
@@ -90,9 +93,12 @@ Runner AddRunCommand(CLI::App& app) {
     // summary.json last: a batch takes a run as finished once it is there.
     WriteFileAtomically(dir / "timeline.csv", TimelineCsv(r));
     WriteFileAtomically(dir / "goals.csv", GoalsCsv(r));
+    WriteFileAtomically(dir / "voxels.csv", VoxelsCsv(r));
+    WriteFileAtomically(dir / "decisions.json", DecisionsJson(r));
     WriteFileAtomically(dir / "config.yaml", io::ConfigToYaml(config));
     io::WriteBt(mission.map(), (dir / "map.bt").string());
-    std::string files = "summary.json timeline.csv goals.csv config.yaml map.bt";
+    std::string files =
+        "summary.json timeline.csv goals.csv voxels.csv decisions.json config.yaml map.bt";
     if (o->picture) {
       const std::string title =
           fmt::format("{} / {} / seed {}: {}, explored {:.1f} %, {:.1f} kJ in {:.0f} s",
@@ -111,6 +117,10 @@ Runner AddRunCommand(CLI::App& app) {
       std::filesystem::remove(dir / "map.png", ec);  // not this run's
     }
     WriteFileAtomically(dir / "summary.json", SummaryJson(world.name(), config, r));
+    if (o->view) {
+      WriteReplayPage(dir);
+      files += " replay.html";
+    }
     fmt::print(
         "{} / {}: {} after {:.1f} s, explored {:.1f} %, energy {:.1f} J ({:.1f} W mean), {} "
         "decisions, "

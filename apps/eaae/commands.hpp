@@ -15,5 +15,6 @@ Runner AddRunCommand(CLI::App& app);
 Runner AddBatchCommand(CLI::App& app);
 Runner AddReportCommand(CLI::App& app);
 Runner AddConfigCommand(CLI::App& app);
+Runner AddViewCommand(CLI::App& app);
 
 }  // namespace eaae::cli

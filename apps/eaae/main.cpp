@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   add(&eaae::cli::AddBatchCommand);
   add(&eaae::cli::AddReportCommand);
   add(&eaae::cli::AddConfigCommand);
+  add(&eaae::cli::AddViewCommand);
 
   try {
     app.parse(argc, argv);

@@ -17,6 +17,7 @@
 #include "eaae/core/version.hpp"
 #include "eaae/experiments/paper_results.hpp"
 #include "eaae/experiments/plots.hpp"
+#include "eaae/experiments/replay.hpp"
 
 namespace eaae {
 namespace fs = std::filesystem;
@@ -193,7 +194,7 @@ class ReportTables {
   /// The figures' section; records the files drawn (or the warning) in `outcome`.
   std::string Figures(const fs::path& fig_dir, ReportOutcome* outcome) const;
   /// Each run's own top-down picture, gathered beside the figures.
-  std::string Maps(const fs::path& fig_dir, ReportOutcome* outcome) const;
+  std::string Maps(const fs::path& out_dir, const fs::path& fig_dir, ReportOutcome* outcome) const;
 
  private:
   std::vector<const RunRecord*> group(const std::string& w, const std::string& p) const {
@@ -416,28 +417,51 @@ std::string ReportTables::Figures(const fs::path& fig_dir, ReportOutcome* outcom
   return md;
 }
 
-std::string ReportTables::Maps(const fs::path& fig_dir, ReportOutcome* outcome) const {
+std::string ReportTables::Maps(const fs::path& out_dir, const fs::path& fig_dir,
+                               ReportOutcome* outcome) const {
   std::string md;
-  // Each run's own top-down picture, gathered beside the figures.
+  // Each run's own top-down picture, gathered beside the figures, and its replay page (written
+  // here when the run has none yet, from its files; runs from before voxels.csv have none).
   std::string maps;
   for (const RunRecord& r : runs_) {
-    if (r.dir.empty() || !fs::exists(r.dir / "map.png")) continue;
-    const std::string name = fmt::format("map_{}_{}_{}.png", r.row.world, r.row.policy, r.row.seed);
-    fs::create_directories(fig_dir / "maps");
-    std::error_code ec;
-    fs::copy_file(r.dir / "map.png", fig_dir / "maps" / name, fs::copy_options::overwrite_existing,
-                  ec);
-    if (ec) continue;
-    outcome->figures.push_back(fig_dir / "maps" / name);
-    maps += fmt::format("| {} | {} | {} | {} | {:.1f} kJ | [map](figures/maps/{}) |\n", r.row.world,
-                        r.row.policy, r.row.seed, ToString(r.row.termination),
-                        r.row.energy_j * 1e-3, name);
+    if (r.dir.empty()) continue;
+    std::string picture = "-", replay = "-";
+    if (fs::exists(r.dir / "map.png")) {
+      const std::string name =
+          fmt::format("map_{}_{}_{}.png", r.row.world, r.row.policy, r.row.seed);
+      fs::create_directories(fig_dir / "maps");
+      std::error_code ec;
+      fs::copy_file(r.dir / "map.png", fig_dir / "maps" / name,
+                    fs::copy_options::overwrite_existing, ec);
+      if (!ec) {
+        outcome->figures.push_back(fig_dir / "maps" / name);
+        picture = fmt::format("[map](figures/maps/{})", name);
+      }
+    }
+    if (!fs::exists(r.dir / "replay.html") && fs::exists(r.dir / "voxels.csv")) {
+      try {
+        WriteReplayPage(r.dir);
+      } catch (const InputError&) {
+        // A run folder that cannot be replayed is listed without its page.
+      }
+    }
+    if (fs::exists(r.dir / "replay.html")) {
+      std::error_code ec;
+      const fs::path rel = fs::relative(r.dir / "replay.html", out_dir, ec);
+      if (!ec) replay = fmt::format("[3D replay]({})", rel.generic_string());
+    }
+    if (picture == "-" && replay == "-") continue;
+    maps += fmt::format("| {} | {} | {} | {} | {:.1f} kJ | {} | {} |\n", r.row.world, r.row.policy,
+                        r.row.seed, ToString(r.row.termination), r.row.energy_j * 1e-3, picture,
+                        replay);
   }
   if (!maps.empty()) {
     md +=
-        "\n### Each run's final map (top-down; path coloured by power, decision points marked)\n\n";
+        "\n### Each run's final map (top-down; path coloured by power, decision points marked) "
+        "and 3D replay\n\n";
     md +=
-        "| world | policy | seed | termination | energy | picture |\n|---|---|---|---|---|---|\n" +
+        "| world | policy | seed | termination | energy | picture | replay |\n"
+        "|---|---|---|---|---|---|---|\n" +
         maps;
   }
   return md;
@@ -464,7 +488,7 @@ ReportOutcome WriteReport(const std::vector<fs::path>& dirs, const std::string& 
   md += tables.Computation();
   md += tables.Prediction();
   md += tables.Figures(fig_dir, &outcome);
-  md += tables.Maps(fig_dir, &outcome);
+  md += tables.Maps(out_dir, fig_dir, &outcome);
   outcome.report_md = out_dir / "report.md";
   WriteFileAtomically(outcome.report_md, md);
   return outcome;

@@ -197,6 +197,43 @@ std::string TimelineCsv(const MissionResult& r) {
   return s;
 }
 
+std::string VoxelsCsv(const MissionResult& r) {
+  std::string s = "x,y,z,t\n";
+  s.reserve(s.size() + 32 * r.occupied.size());
+  for (const OccupiedVoxel& v : r.occupied) {
+    s += fmt::format("{:.3f},{:.3f},{:.3f},{:.2f}\n", v.p_W.x(), v.p_W.y(), v.p_W.z(), v.t_s);
+  }
+  return s;
+}
+
+std::string DecisionsJson(const MissionResult& r) {
+  auto xyz = [](const Vec3& p) {
+    return nlohmann::json::array({std::round(p.x() * 1e3) / 1e3, std::round(p.y() * 1e3) / 1e3,
+                                  std::round(p.z() * 1e3) / 1e3});
+  };
+  nlohmann::json all = nlohmann::json::array();
+  for (const DecisionRecord& d : r.decision_log) {
+    nlohmann::json cands = nlohmann::json::array();
+    for (const CandidateRecord& c : d.candidates) {
+      nlohmann::json j = {{"viewpoint", xyz(c.viewpoint_W)},
+                          {"centroid", xyz(c.centroid_W)},
+                          {"cluster_size", c.cluster_size},
+                          {"status", c.status},
+                          {"usable", c.usable}};
+      j["predicted_energy_j"] = c.usable ? nlohmann::json(c.predicted_j) : nlohmann::json();
+      j["duration_s"] = c.usable ? nlohmann::json(c.duration_s) : nlohmann::json();
+      if (!c.dropped_for.empty()) j["dropped_for"] = c.dropped_for;
+      cands.push_back(std::move(j));
+    }
+    all.push_back({{"t", d.t_s},
+                   {"position", xyz(d.p_W)},
+                   {"status", d.status},
+                   {"chosen", d.chosen >= 0 ? nlohmann::json(d.chosen) : nlohmann::json()},
+                   {"candidates", std::move(cands)}});
+  }
+  return all.dump() + "\n";
+}
+
 std::string GoalsCsv(const MissionResult& r) {
   // With the battery: whether a goal is the flight home, and how many candidates of its
   // decision were dropped because the trip and the way home would not fit the battery.

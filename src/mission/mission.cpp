@@ -101,6 +101,12 @@ MissionResult Mission::Finish(MissionState& st, Termination end) const {
   out.energy_j = st.sim.energy_exact_j();
   out.mean_power_w = out.explore_time_s > 0.0 ? out.energy_j / out.explore_time_s : 0.0;
   out.explored_fraction = ExploredFraction(*map_);
+  for (std::int64_t i = 0; i < map_->geometry().size(); ++i) {
+    if (map_->State(i) != VoxelState::kOccupied) continue;
+    const float first = st.first_occupied_s[static_cast<size_t>(i)];
+    out.occupied.push_back(OccupiedVoxel{map_->geometry().Center(i),
+                                         first == MissionState::kNeverOccupied ? 0.0f : first});
+  }
   out.entropy_bits_per_cell = EntropyBitsPerCell(*map_);
   const TimingMeans& m = st.timing;
   out.timing_ms = MissionTimings{

@@ -68,7 +68,10 @@ struct MissionState {
         sensor_rng(seed, "sensor"),
         cluster_rng(seed, "clustering"),
         latency_rng(seed, "latency"),
-        visits(static_cast<size_t>(voxels), 0) {}
+        visits(static_cast<size_t>(voxels), 0),
+        first_occupied_s(static_cast<size_t>(voxels), kNeverOccupied) {}
+  /// first_occupied_s of a voxel never seen occupied.
+  static constexpr float kNeverOccupied = -1.0f;
 
   QuadrotorSimulator sim;
   Trajectory reference;
@@ -95,6 +98,8 @@ struct MissionState {
   /// cluster could not be planned to; at kIgnoreAfterVisits it is left out of decisions.
   std::vector<std::uint8_t> visits;
   std::vector<std::int64_t> candidate_voxels;  // scratch of Decide
+  /// Per voxel: the mission time it first became occupied, for the replay's growing map.
+  std::vector<float> first_occupied_s;
   TimingMeans timing;
   MissionResult out;
   // The battery (enabled only).

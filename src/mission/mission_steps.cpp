@@ -56,6 +56,28 @@ Trajectory YawScan(const FlatState& from, double max_yaw_rate) {
   return MinimumSnapThrough(wp, yaw, T).Retimed(from.t_s);
 }
 
+// What a replay shows of a decision.
+DecisionRecord Record(const Decision& d, double t_s, const Vec3& p_W) {
+  DecisionRecord r;
+  r.t_s = t_s;
+  r.p_W = p_W;
+  r.status = ToString(d.status);
+  r.chosen = d.chosen ? static_cast<int>(*d.chosen) : -1;
+  for (const Candidate& c : d.candidates) {
+    CandidateRecord cr;
+    cr.viewpoint_W = c.viewpoint.p_W;
+    cr.centroid_W = c.centroid_W;
+    cr.cluster_size = c.cluster_size;
+    cr.status = ToString(c.status);
+    cr.usable = c.status == PlanStatus::kOk && !c.energy.diverged && c.fits_battery;
+    cr.predicted_j = c.energy.energy_j;
+    cr.duration_s = c.energy.duration_s;
+    cr.dropped_for = c.dropped_for;
+    r.candidates.push_back(std::move(cr));
+  }
+  return r;
+}
+
 }  // namespace
 
 void Mission::Start(MissionState& st) {
@@ -110,6 +132,13 @@ void Mission::SenseAndMap(MissionState& st) {
   if (!f.dropped) {
     ScanUpdate u;
     map_->Integrate(f.origin_W, f.hits_W, f.free_ends_W, &u);
+    const auto t_s = static_cast<float>(st.sim.time_s());
+    for (std::int64_t i : u.changed) {
+      float& first = st.first_occupied_s[static_cast<size_t>(i)];
+      if (first == MissionState::kNeverOccupied && map_->State(i) == VoxelState::kOccupied) {
+        first = t_s;
+      }
+    }
     const Stopwatch fw;
     frontiers_->Update(*map_, u.changed);
     st.timing.frontiers.Add(fw.ElapsedMs());
@@ -273,6 +302,7 @@ std::optional<Termination> Mission::Decide(MissionState& st) {
       maker_->Decide(*map_, st.candidate_voxels, *esdf_, st.sim.state(), from, *policy_,
                      st.cluster_rng, battery_ ? &budget : nullptr, &st.decisions);
   if (d.tour) st.out.tours.push_back(TourRecord{t, d.tour->points_W});
+  st.out.decision_log.push_back(Record(d, t, st.sim.state().p_WB));
   double latency = M.decision_latency_s >= 0.0 ? M.decision_latency_s : dw.ElapsedS();
   if (M.latency_spike_probability > 0.0 && st.latency_rng.Bernoulli(M.latency_spike_probability)) {
     latency += M.latency_spike_s;

@@ -34,6 +34,12 @@ std::string SummaryJson(const std::string& world_name, const MissionConfig& conf
 std::string TimelineCsv(const MissionResult& result);
 /// One line per goal flown: when it was decided, where from, where to, energy predicted and spent.
 std::string GoalsCsv(const MissionResult& result);
+/// voxels.csv: the final map's occupied voxels, `x,y,z,t` (centre, m; mission time it first
+/// became occupied, s), for the replay page.
+std::string VoxelsCsv(const MissionResult& r);
+/// decisions.json: every decision cycle (time, UAV position, status, chosen index) with its
+/// candidates (viewpoint, cluster, status, predicted energy and duration when usable).
+std::string DecisionsJson(const MissionResult& r);
 /// The results.csv row of a run from its summary.json text (InputError on a malformed file).
 ResultRow RowFromSummaryJson(const std::string& text, const std::string& file);
 

@@ -190,6 +190,34 @@ struct TourRecord {
   std::vector<Vec3> points_W;
 };
 
+/// One occupied voxel of the final map, for a replay: its centre and when it first became
+/// occupied.
+struct OccupiedVoxel {
+  Vec3 p_W{Vec3::Zero()};
+  float t_s{0.0f};
+};
+
+/// One candidate of a decision, as a replay shows it.
+struct CandidateRecord {
+  Vec3 viewpoint_W{Vec3::Zero()};
+  Vec3 centroid_W{Vec3::Zero()};
+  std::size_t cluster_size{0};
+  std::string status;       ///< the planner's status ("ok", "no_path", ...)
+  bool usable{false};       ///< planned, estimated and within the battery
+  double predicted_j{0.0};  ///< valid when usable
+  double duration_s{0.0};   ///< valid when usable
+  std::string dropped_for;  ///< "battery" or "no_way_home" when the battery dropped it
+};
+
+/// Every decision cycle of a mission: where it was made, its outcome and its candidates.
+struct DecisionRecord {
+  double t_s{0.0};
+  Vec3 p_W{Vec3::Zero()};
+  std::string status;  ///< DecisionStatus as text
+  int chosen{-1};      ///< index into candidates, -1 for none
+  std::vector<CandidateRecord> candidates;
+};
+
 struct MissionResult {
   Termination termination{Termination::kTimeLimit};
   /// Frontier voxels inside the bounds at the end (every one, those given up on included).
@@ -218,6 +246,8 @@ struct MissionResult {
   std::vector<TimelineRow> timeline;
   std::vector<GoalRecord> goals;
   std::vector<TourRecord> tours;  ///< with a tour policy, one per decision that made a tour
+  std::vector<DecisionRecord> decision_log;  ///< every decision cycle, in order
+  std::vector<OccupiedVoxel> occupied;       ///< the final map's occupied voxels
   BatteryOutcome battery;
   std::vector<SortieRecord> sorties;  ///< with the battery enabled
   Vec3 home_W{Vec3::Zero()};

@@ -1,0 +1,222 @@
+#include "eaae/experiments/replay.hpp"
+
+#include <fmt/format.h>
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "eaae/core/error.hpp"
+#include "eaae/experiments/results.hpp"
+#include "eaae/io/config_yaml.hpp"
+#include "eaae/io/world_io.hpp"
+#include "eaae/io/yaml_reader.hpp"
+
+namespace eaae {
+
+extern const char* const kReplayPage;  // generated: replay_page.html with three.js inlined
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// A CSV of numbers with a header line: each named column, in file order.
+struct Columns {
+  std::map<std::string, std::vector<double>> by_name;
+  std::size_t rows{0};
+  const std::vector<double>* Find(const std::string& name) const {
+    const auto it = by_name.find(name);
+    return it == by_name.end() ? nullptr : &it->second;
+  }
+};
+
+std::vector<std::string_view> Split(std::string_view line) {
+  std::vector<std::string_view> out;
+  size_t a = 0;
+  while (true) {
+    const size_t b = line.find(',', a);
+    out.push_back(line.substr(a, b == std::string_view::npos ? std::string_view::npos : b - a));
+    if (b == std::string_view::npos) break;
+    a = b + 1;
+  }
+  return out;
+}
+
+Columns ReadCsv(const fs::path& path, const std::vector<std::string>& required) {
+  if (!fs::is_regular_file(path)) {
+    throw InputError(path.string(), 0, "missing (is this a run folder written by eaae run?)");
+  }
+  const std::string text = io::ReadTextFile(path.string());
+  Columns c;
+  std::vector<std::string> names;
+  std::vector<std::vector<double>*> cols;
+  size_t pos = 0;
+  int line = 0;
+  while (pos < text.size()) {
+    const size_t end = std::min(text.find('\n', pos), text.size());
+    std::string_view l(text.data() + pos, end - pos);
+    pos = end + 1;
+    ++line;
+    if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
+    if (l.empty()) continue;
+    const std::vector<std::string_view> f = Split(l);
+    if (names.empty()) {
+      for (std::string_view n : f) names.emplace_back(n);
+      for (const std::string& n : names) cols.push_back(&c.by_name[n]);
+      for (const std::string& r : required) {
+        if (c.by_name.count(r) == 0) {
+          throw InputError(path.string(), 1, fmt::format("no column '{}'", r));
+        }
+      }
+      continue;
+    }
+    if (f.size() != names.size()) {
+      throw InputError(path.string(), line,
+                       fmt::format("{} fields, the header has {}", f.size(), names.size()));
+    }
+    for (size_t k = 0; k < f.size(); ++k) {
+      double v = 0.0;
+      const auto [p, ec] = std::from_chars(f[k].data(), f[k].data() + f[k].size(), v);
+      if (ec != std::errc() || p != f[k].data() + f[k].size() || !std::isfinite(v)) {
+        throw InputError(path.string(), line,
+                         fmt::format("'{}' in column {} is not a number",
+                                     std::string(f[k]).substr(0, 30), names[k]));
+      }
+      cols[k]->push_back(v);
+    }
+    ++c.rows;
+  }
+  if (names.empty()) throw InputError(path.string(), 0, "empty");
+  return c;
+}
+
+json ReadJson(const fs::path& path) {
+  if (!fs::is_regular_file(path)) {
+    throw InputError(path.string(), 0, "missing (is this a run folder written by eaae run?)");
+  }
+  try {
+    return json::parse(io::ReadTextFile(path.string()));
+  } catch (const json::parse_error& e) {
+    throw InputError(path.string(), 0, fmt::format("not JSON: {}", e.what()));
+  }
+}
+
+// Rounded for the page: millimetres are more than the map resolves.
+json Rounded(const std::vector<double>& v, double scale) {
+  json a = json::array();
+  for (double x : v) a.push_back(std::round(x * scale) / scale);
+  return a;
+}
+
+}  // namespace
+
+ReplayOutcome WriteReplayPage(const fs::path& dir) {
+  const json summary = ReadJson(dir / "summary.json");
+  MissionConfig config;
+  const fs::path config_file = dir / "config.yaml";
+  if (!fs::is_regular_file(config_file)) throw InputError(config_file.string(), 0, "missing");
+  io::ApplyConfigYaml(io::ReadTextFile(config_file.string()), config_file.string(), &config);
+  const Columns tl =
+      ReadCsv(dir / "timeline.csv", {"t", "x", "y", "z", "yaw", "power_w", "explored_fraction"});
+  const Columns vox = ReadCsv(dir / "voxels.csv", {"x", "y", "z", "t"});
+  const json decisions = ReadJson(dir / "decisions.json");
+  if (!decisions.is_array()) {
+    throw InputError((dir / "decisions.json").string(), 0, "not a list of decisions");
+  }
+
+  const std::string world = summary.value("world", std::string("world"));
+  const double res = config.map.resolution_m;
+  json truth = {{"boxes", json::array()}, {"cylinders", json::array()}};
+  std::optional<Aabb> bounds;
+  for (const io::BuiltinWorld& w : io::BuiltinWorlds()) {
+    if (world != w.name) continue;
+    const WorldSpec spec = io::LoadWorldSpec(w.name, res, config.map.max_voxels);
+    bounds = spec.bounds;
+    for (const Box& b : spec.boxes) {
+      truth["boxes"].push_back({b.center_W.x(), b.center_W.y(), b.center_W.z(), b.size_m.x(),
+                                b.size_m.y(), b.size_m.z(), b.yaw_rad});
+    }
+    for (const Cylinder& c : spec.cylinders) {
+      truth["cylinders"].push_back(
+          {c.center_W.x(), c.center_W.y(), c.center_W.z(), c.radius_m, c.height_m});
+    }
+  }
+  // Voxels as integer keys from the lowest corner, times in tenths of a second: a quarter of
+  // the size of their decimals.
+  const std::vector<double>&vx = *vox.Find("x"), &vy = *vox.Find("y"), &vz = *vox.Find("z"),
+        &vt = *vox.Find("t");
+  Vec3 lo = Vec3::Constant(1e9), hi = Vec3::Constant(-1e9);
+  for (size_t i = 0; i < vox.rows; ++i) {
+    lo = lo.cwiseMin(Vec3(vx[i], vy[i], vz[i]) - Vec3::Constant(0.5 * res));
+    hi = hi.cwiseMax(Vec3(vx[i], vy[i], vz[i]) + Vec3::Constant(0.5 * res));
+  }
+  for (size_t i = 0; i < tl.rows; ++i) {
+    const Vec3 p((*tl.Find("x"))[i], (*tl.Find("y"))[i], (*tl.Find("z"))[i]);
+    lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  }
+  if (!bounds) bounds = Aabb{lo, hi};
+  const Vec3 origin = vox.rows > 0 ? lo : Vec3::Zero();
+  std::vector<int> keys, times;
+  keys.reserve(3 * vox.rows);
+  for (size_t i = 0; i < vox.rows; ++i) {
+    const Vec3 k = (Vec3(vx[i], vy[i], vz[i]) - origin) / res;
+    for (int a = 0; a < 3; ++a) keys.push_back(static_cast<int>(std::floor(k[a])));
+    times.push_back(static_cast<int>(std::lround(10.0 * vt[i])));
+  }
+  json timeline = {{"t", Rounded(*tl.Find("t"), 1e3)},
+                   {"x", Rounded(*tl.Find("x"), 1e3)},
+                   {"y", Rounded(*tl.Find("y"), 1e3)},
+                   {"z", Rounded(*tl.Find("z"), 1e3)},
+                   {"yaw", Rounded(*tl.Find("yaw"), 1e3)},
+                   {"power", Rounded(*tl.Find("power_w"), 10)},
+                   {"explored", Rounded(*tl.Find("explored_fraction"), 1e4)},
+                   {"soc", tl.Find("soc") ? Rounded(*tl.Find("soc"), 1e4) : json()}};
+  const std::string subtitle =
+      fmt::format("{} / {} / seed {}: {}, explored {:.1f} %, {:.1f} kJ in {:.0f} s", world,
+                  summary.value("policy", std::string("?")), summary.value("seed", 0),
+                  summary.value("termination", std::string("?")),
+                  100.0 * summary.value("explored_fraction", 0.0),
+                  1e-3 * summary.value("energy_j", 0.0), summary.value("explore_time_s", 0.0));
+  const json data = {
+      {"subtitle", subtitle},
+      {"bounds",
+       {{bounds->min_W.x(), bounds->min_W.y(), bounds->min_W.z()},
+        {bounds->max_W.x(), bounds->max_W.y(), bounds->max_W.z()}}},
+      {"ground_truth", truth},
+      {"voxels",
+       {{"resolution", res},
+        {"origin", {origin.x(), origin.y(), origin.z()}},
+        {"key", keys},
+        {"t", times}}},
+      {"timeline", timeline},
+      {"decisions", decisions},
+      {"camera", {{"hfov_rad", config.sensor.hfov_rad}, {"vfov_rad", config.sensor.VfovRad()}}}};
+  // Inside <script> a "</" would end it early.
+  std::string data_text = data.dump();
+  for (size_t at = data_text.find("</"); at != std::string::npos;
+       at = data_text.find("</", at + 3)) {
+    data_text.replace(at, 2, "<\\/");
+  }
+  std::string page = kReplayPage;
+  const std::string title =
+      fmt::format("eaae replay: {} / {}", world, summary.value("policy", std::string("?")));
+  for (int k = 0; k < 2; ++k) {  // <title> and the header, both before the libraries
+    const size_t at = page.find("@TITLE@");
+    if (at < page.find("<script")) page.replace(at, 7, title);
+  }
+  const size_t data_at = page.rfind("@DATA@");
+  page.replace(data_at, 6, data_text);
+  ReplayOutcome out;
+  out.page = dir / "replay.html";
+  WriteFileAtomically(out.page, page);
+  out.bytes = fs::file_size(out.page);
+  out.voxels = vox.rows;
+  out.decisions = decisions.size();
+  out.samples = tl.rows;
+  return out;
+}
+
+}  // namespace eaae
