@@ -68,3 +68,11 @@ if(NOT EAAE_SANITIZE)
   set_tests_properties(replay_page_in_chromium PROPERTIES LABELS browser TIMEOUT 900
                        ENVIRONMENT "EAAE_CLI=$<TARGET_FILE:eaae>")
 endif()
+
+# The Python module with Debian's python3 and pytest (built unless the sanitizers are on).
+if(EAAE_BUILD_PYTHON AND NOT EAAE_SANITIZE)
+  add_test(NAME python_module
+           COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_module PROPERTIES LABELS python TIMEOUT 1200
+                       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;EAAE_CLI=$<TARGET_FILE:eaae>")
+endif()

@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "eaae/core/error.hpp"
 #include "eaae/core/timing.hpp"
+#include "eaae/experiments/api.hpp"
 #include "eaae/exploration/decision.hpp"
 #include "eaae/io/config_yaml.hpp"
 #include "eaae/io/world_io.hpp"
@@ -17,28 +18,6 @@
 #include "parse_util.hpp"
 
 namespace eaae::cli {
-namespace {
-
-nlohmann::json Nullable(bool ok, double v) {
-  return ok ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
-
-nlohmann::json TourJson(const TourSummary& t) {
-  nlohmann::json points = nlohmann::json::array();
-  for (const Vec3& p : t.points_W) points.push_back({p.x(), p.y(), p.z()});
-  return {{"objective", t.objective == TourObjective::kTime ? "time_s" : "energy_j"},
-          {"points", points},
-          {"leg_costs", t.leg_costs},
-          {"cost", t.cost},
-          {"exact", t.exact},
-          {"affordable_points", t.affordable_points},
-          {"surrogate_energy_error", t.surrogate_error},
-          {"surrogate_samples", t.surrogate_samples},
-          {"solve_ms", t.solve_ms}};
-}
-
-}  // namespace
-
 Runner AddDecideCommand(CLI::App& app) {
   struct Options {
     std::string world;
@@ -95,114 +74,12 @@ Runner AddDecideCommand(CLI::App& app) {
       p = Vec3(v[0], v[1], v[2]);
       yaw = v[3];
     }
-    const QuadrotorParams& quad = config.quad;
-    if (!world.bounds().Contains(p) || world.InCollision(p, quad.collision_radius_m)) {
-      throw InputError("--pose", 0, "the pose is outside the bounds or in collision");
-    }
-    // A full yaw sweep in place: 72 frames, 5 degrees apart.
-    auto map = MakeOccupancyMap(map_params, world.bounds());
-    FrontierSet frontiers(map->geometry());
-    Esdf esdf(map->geometry(), EsdfParams{});
-    const DepthCamera camera{config.sensor};
-    RandomStream sensor_rng(o->seed, "sensor");
-    const Stopwatch mapping;
-    {
-      ScanUpdate u;
-      map->MarkFree(p, config.mission.vehicle_free_radius_m, &u);
-      frontiers.Update(*map, u.changed);
-      esdf.Update(*map, u);
-    }
-    for (int k = 0; k < 72; ++k) {
-      const DepthFrame f =
-          camera.Capture(world, p, YawAttitude(yaw + 2.0 * M_PI * k / 72.0), sensor_rng);
-      ScanUpdate u;
-      map->Integrate(f.origin_W, f.hits_W, f.free_ends_W, &u);
-      frontiers.Update(*map, u.changed);
-      esdf.Update(*map, u);
-    }
-    const double mapping_ms = mapping.ElapsedMs();
-
-    const DecisionMaker maker(config.decision, quad);
-    QuadState uav;
-    uav.p_WB = p;
-    uav.q_WB = YawAttitude(yaw);
-    uav.omega_radps.setConstant(quad.HoverOmega());
-    FlatState ref;
-    ref.p_W = p;
-    ref.yaw_rad = yaw;
-    const auto policy = MakePolicy(o->policy);
-    RandomStream rng(o->seed, "clustering");
-    // With the battery: the budget at the given charge, home at the world's start, before any
-    // prediction error has been measured.
-    std::optional<BatteryBudgeter> battery;
-    std::optional<EnergyBudget> budget;
-    if (config.battery.enabled) {
-      battery.emplace(config.battery, config.mission, quad, world);
-      budget = battery->Budget(o->soc, 0.0);
-    }
-    const Decision d = maker.Decide(*map, frontiers.voxels(), esdf, uav, ref, *policy, rng,
-                                    budget ? &*budget : nullptr);
-
-    nlohmann::json j;
-    j["policy"] = o->policy;
-    j["status"] = ToString(d.status);
-    j["chosen"] = d.chosen ? nlohmann::json(*d.chosen) : nlohmann::json(nullptr);
-    j["candidates"] = nlohmann::json::array();
-    for (const Candidate& c : d.candidates) {
-      const bool ok = c.status == PlanStatus::kOk;
-      j["candidates"].push_back(
-          {{"cluster_size", c.cluster_size},
-           {"centroid", {c.centroid_W.x(), c.centroid_W.y(), c.centroid_W.z()}},
-           {"radius_m", c.radius_m},
-           {"viewpoint", {c.viewpoint.p_W.x(), c.viewpoint.p_W.y(), c.viewpoint.p_W.z()}},
-           {"yaw", c.viewpoint.yaw_rad},
-           {"status", ToString(c.status)},
-           {"duration_s", Nullable(ok, c.trajectory.Duration())},
-           {"path_length_m", Nullable(ok, c.path_length_m)},
-           {"max_speed_mps", Nullable(ok, c.max_speed_mps)},
-           {"max_acc_mps2", Nullable(ok, c.max_acc_mps2)},
-           {"predicted_energy_j", Nullable(ok, c.energy.energy_j)},
-           {"fits_battery", c.fits_battery},
-           {"dropped_for", *c.dropped_for ? nlohmann::json(c.dropped_for) : nullptr},
-           {"home_energy_j", Nullable(budget && c.home_duration_s > 0.0, c.home_energy_j)},
-           {"battery_need_j", Nullable(budget && c.home_duration_s > 0.0, c.battery_need_j)},
-           {"tour_rest_cost", Nullable(d.tour.has_value(), c.tour_rest_cost)}});
-    }
-    // What each rule would pick among these same candidates (those that fit the battery).
-    const std::vector<CandidateSummary> summaries = Summaries(d.candidates);
-    for (const std::string& name : PolicyNames()) {
-      const auto rule = MakePolicy(name);
-      // A tour rule's choice needs its own tour: shown for the policy that made one only.
-      if (rule->tour_objective() != TourObjective::kNone && name != o->policy) {
-        j["choices"][name] = nullptr;
-        continue;
-      }
-      const auto choice = rule->Choose(summaries, p);
-      j["choices"][name] = choice ? nlohmann::json(*choice) : nlohmann::json(nullptr);
-    }
+    const DecideOutcome out =
+        DecideAtPose(world, config, DecideRequest{p, yaw, o->policy, o->seed, o->soc});
+    const Decision& d = out.decision;
+    const std::optional<EnergyBudget>& budget = out.budget;
+    const nlohmann::json& j = out.json;
     const DecisionTimings& t = d.timings;
-    j["timing_ms"] = {{"frontiers", t.frontiers_ms},
-                      {"clustering", t.clustering_ms},
-                      {"viewpoints", t.viewpoints_ms},
-                      {"trajectory_generation", t.trajectory_generation_ms},
-                      {"energy_estimation", t.energy_estimation_ms},
-                      {"tour", t.tour_ms},
-                      {"total", t.total_ms}};
-    j["frontier_voxels"] = d.frontier_voxels;
-    j["clusters"] = d.clusters;
-    j["feasible_clusters"] = d.feasible_clusters;
-    j["sweep_mapping_ms"] = mapping_ms;
-    j["tour"] = d.tour ? TourJson(*d.tour) : nlohmann::json(nullptr);
-    j["battery"] = nullptr;
-    if (budget) {
-      j["battery"] = {{"soc", o->soc},
-                      {"capacity_j", config.battery.capacity_j},
-                      {"reserve_fraction", config.battery.reserve_fraction},
-                      {"available_j", budget->available_j},
-                      {"safety_factor", budget->safety_factor},
-                      {"landing_j", budget->landing_j},
-                      {"home", {budget->home_W.x(), budget->home_W.y(), budget->home_W.z()}}};
-    }
     if (o->json) {
       fmt::print("{}\n", j.dump());
       return 0;

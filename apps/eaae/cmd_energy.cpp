@@ -7,6 +7,7 @@
 #include "eaae/core/error.hpp"
 #include "eaae/core/trajectory_csv.hpp"
 #include "eaae/dynamics/energy_estimator.hpp"
+#include "eaae/experiments/api.hpp"
 #include "eaae/io/quadrotor_yaml.hpp"
 
 namespace eaae::cli {
@@ -34,26 +35,14 @@ Runner AddEnergyCommand(CLI::App& app) {
     const QuadrotorParams quad =
         o->quad.empty() ? QuadrotorParams{} : io::LoadQuadrotorYaml(o->quad);
     const auto samples = ReadTrajectoryCsv(o->trajectory);
-    Trajectory trajectory;
+    EnergyEstimate e;
     try {
-      trajectory = TrajectoryFromSamples(samples);
-    } catch (const ParameterError& e) {
-      throw InputError(o->trajectory, 0, e.what());
+      e = PredictEnergy(quad, samples, o->physics_hz);
+    } catch (const ParameterError& err) {
+      throw InputError(o->trajectory, 0, err.what());
     }
-    SimulationParams sim;
-    sim.physics_dt_s = 1.0 / o->physics_hz;
-    const EnergyEstimator estimator(quad, sim);
-    const EnergyEstimate e = estimator.Estimate(estimator.TrimmedStart(trajectory), trajectory);
     if (o->json) {
-      nlohmann::json j;
-      j["energy_j"] = e.energy_j;
-      j["duration_s"] = e.duration_s;
-      j["mean_power_w"] = e.mean_power_w;
-      j["peak_power_w"] = e.peak_power_w;
-      j["max_position_error_m"] = e.max_position_error_m;
-      j["energy_exact_j"] = e.energy_exact_j;
-      j["rotor_saturated"] = e.rotor_saturated;
-      j["diverged"] = e.diverged;
+      const nlohmann::json j = EnergyJson(e);
       fmt::print("{}\n", j.dump());
     } else {
       fmt::print("trajectory          {}\n", o->trajectory);

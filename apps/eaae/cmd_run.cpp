@@ -90,15 +90,7 @@ Runner AddRunCommand(CLI::App& app) {
           if (tty) std::fflush(stdout);
         });
     if (tty) fmt::print("\n");
-    // summary.json last: a batch takes a run as finished once it is there.
-    WriteFileAtomically(dir / "timeline.csv", TimelineCsv(r));
-    WriteFileAtomically(dir / "goals.csv", GoalsCsv(r));
-    WriteFileAtomically(dir / "voxels.csv", VoxelsCsv(r));
-    WriteFileAtomically(dir / "decisions.json", DecisionsJson(r));
-    WriteFileAtomically(dir / "config.yaml", io::ConfigToYaml(config));
-    io::WriteBt(mission.map(), (dir / "map.bt").string());
-    std::string files =
-        "summary.json timeline.csv goals.csv voxels.csv decisions.json config.yaml map.bt";
+    std::string files = WriteRunFiles(dir, config, mission.map(), r);
     if (o->picture) {
       const std::string title =
           fmt::format("{} / {} / seed {}: {}, explored {:.1f} %, {:.1f} kJ in {:.0f} s",
@@ -116,6 +108,8 @@ Runner AddRunCommand(CLI::App& app) {
       std::error_code ec;
       std::filesystem::remove(dir / "map.png", ec);  // not this run's
     }
+    // summary.json last: a batch takes a run as finished once it is there. The replay page
+    // reads it, so comes after.
     WriteFileAtomically(dir / "summary.json", SummaryJson(world.name(), config, r));
     if (o->view) {
       WriteReplayPage(dir);

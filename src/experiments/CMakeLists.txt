@@ -5,7 +5,7 @@ configure_file(plot_script.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/plot_script.cpp @O
 
 eaae_module(experiments
   SOURCES results.cpp process.cpp plots.cpp batch.cpp report.cpp paper_results.cpp
-          ${CMAKE_CURRENT_BINARY_DIR}/plot_script.cpp
+          api.cpp ${CMAKE_CURRENT_BINARY_DIR}/plot_script.cpp
   DEPS eaae_mission eaae_io nlohmann_json::nlohmann_json fmt::fmt)
 
 # The replay page with three.js (Debian's libjs-three) inlined, so it opens offline. No address

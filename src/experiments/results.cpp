@@ -10,6 +10,7 @@
 
 #include "eaae/core/error.hpp"
 #include "eaae/io/config_yaml.hpp"
+#include "eaae/io/map_io.hpp"
 
 namespace eaae {
 namespace {
@@ -195,6 +196,18 @@ std::string TimelineCsv(const MissionResult& r) {
     s += "\n";
   }
   return s;
+}
+
+std::string WriteRunFiles(const std::filesystem::path& dir, const MissionConfig& config,
+                          const OccupancyMap& map, const MissionResult& r) {
+  std::filesystem::create_directories(dir);
+  WriteFileAtomically(dir / "timeline.csv", TimelineCsv(r));
+  WriteFileAtomically(dir / "goals.csv", GoalsCsv(r));
+  WriteFileAtomically(dir / "voxels.csv", VoxelsCsv(r));
+  WriteFileAtomically(dir / "decisions.json", DecisionsJson(r));
+  WriteFileAtomically(dir / "config.yaml", io::ConfigToYaml(config));
+  io::WriteBt(map, (dir / "map.bt").string());
+  return "summary.json timeline.csv goals.csv voxels.csv decisions.json config.yaml map.bt";
 }
 
 std::string VoxelsCsv(const MissionResult& r) {

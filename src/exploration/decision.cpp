@@ -136,7 +136,23 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
   if (budget != nullptr) CheckBudget(free_space, *budget, &d);
   d.timings.energy_estimation_ms = sw.ElapsedMs();
   if (objective != TourObjective::kNone) CostTours(plan, ctx.tour, &d);
-  d.chosen = policy.Choose(Summaries(d.candidates), uav.p_WB);
+  if (const DetailedPolicy* detailed = policy.AsDetailed()) {
+    std::vector<const Candidate*> usable;
+    std::vector<size_t> index;
+    for (size_t i = 0; i < d.candidates.size(); ++i) {
+      const Candidate& c = d.candidates[i];
+      if (c.status == PlanStatus::kOk && !c.energy.diverged && c.fits_battery) {
+        usable.push_back(&c);
+        index.push_back(i);
+      }
+    }
+    if (!usable.empty()) {
+      const std::optional<size_t> k = detailed->ChooseFrom(usable, uav);
+      if (k && *k < index.size()) d.chosen = index[*k];
+    }
+  } else {
+    d.chosen = policy.Choose(Summaries(d.candidates), uav.p_WB);
+  }
   if (objective != TourObjective::kNone && d.chosen) {
     d.tour = SummarizeTour(plan, *d.chosen, d, ctx.tour, budget);
   }

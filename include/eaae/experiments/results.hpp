@@ -34,6 +34,13 @@ std::string SummaryJson(const std::string& world_name, const MissionConfig& conf
 std::string TimelineCsv(const MissionResult& result);
 /// One line per goal flown: when it was decided, where from, where to, energy predicted and spent.
 std::string GoalsCsv(const MissionResult& result);
+/// A run folder's files as `eaae run` writes them but summary.json: timeline.csv, goals.csv,
+/// voxels.csv, decisions.json, config.yaml, map.bt. The caller writes summary.json (SummaryJson)
+/// after anything else it adds: a batch takes a run as finished once that is there. Returns the
+/// files written, space-separated, summary.json first.
+std::string WriteRunFiles(const std::filesystem::path& dir, const MissionConfig& config,
+                          const OccupancyMap& map, const MissionResult& r);
+
 /// voxels.csv: the final map's occupied voxels, `x,y,z,t` (centre, m; mission time it first
 /// became occupied, s), for the replay page.
 std::string VoxelsCsv(const MissionResult& r);

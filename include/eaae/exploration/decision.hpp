@@ -83,6 +83,20 @@ struct Candidate {
   double tour_rest_cost{0.0};
 };
 
+/// A policy that chooses from the candidates in full (planner status, trajectory figures,
+/// predicted energy, battery fit) and the UAV's state, as the Python bindings' policies do. Only
+/// candidates that are usable (planned, estimated, within the battery) are offered; the index
+/// returned is into `usable`. Called only when there is at least one.
+class DetailedPolicy : public SelectionPolicy {
+ public:
+  virtual std::optional<size_t> ChooseFrom(const std::vector<const Candidate*>& usable,
+                                           const QuadState& uav) const = 0;
+  std::optional<size_t> Choose(const std::vector<CandidateSummary>&, const Vec3&) const final {
+    return std::nullopt;
+  }
+  const DetailedPolicy* AsDetailed() const final { return this; }
+};
+
 /// A battery's limit on a decision: each candidate's trip to its viewpoint, the flight home
 /// from there (planned through known free space, flown offline by the same estimator) and the
 /// landing, each turned into the cells' energy and multiplied by safety_factor, must fit in

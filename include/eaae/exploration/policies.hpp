@@ -1,6 +1,7 @@
 #pragma once
 // Frontier-selection rules. As in the paper, every policy chooses among the same candidates
 // (feasible, top-k by information gain, planned successfully); only the rule differs.
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -27,6 +28,8 @@ struct CandidateSummary {
   double tour_rest_cost{0.0};
 };
 
+class DetailedPolicy;
+
 class SelectionPolicy {
  public:
   virtual ~SelectionPolicy() = default;
@@ -36,6 +39,9 @@ class SelectionPolicy {
   /// Index of the chosen candidate, or nullopt when none is plannable.
   virtual std::optional<size_t> Choose(const std::vector<CandidateSummary>& candidates,
                                        const Vec3& uav_p_W) const = 0;
+  /// A policy that chooses from the candidates in full (eaae/exploration/decision.hpp) returns
+  /// itself here; the decision then calls its ChooseFrom instead of Choose.
+  virtual const DetailedPolicy* AsDetailed() const { return nullptr; }
 };
 
 /// A policy that chooses the plannable candidate of least cost (ties: the first listed). Most
@@ -56,8 +62,15 @@ struct PolicyEntry {
 };
 /// Every registered policy, in the order the CLI lists them (src/exploration/policy_registry.cpp).
 const std::vector<PolicyEntry>& Policies();
-/// The registered names, in order.
-const std::vector<std::string>& PolicyNames();
+/// The registered names, in order: the built-in ones, then those registered at run time.
+std::vector<std::string> PolicyNames();
+/// Registers a policy made at run time (a Python callable, through the bindings) under a name
+/// MakePolicy, PolicyNames and the configuration's check know from then on; registering the
+/// name again replaces it. ParameterError for a built-in name or an empty one. Thread-safe.
+void RegisterPolicy(const std::string& name, const std::string& description,
+                    std::function<std::unique_ptr<SelectionPolicy>()> make);
+/// Forgets every policy registered at run time.
+void ClearRegisteredPolicies();
 /// "eaae (least predicted energy), nearest (...)": for help texts.
 std::string PolicyHelp();
 /// Throws ParameterError naming the unknown name and the registered ones.

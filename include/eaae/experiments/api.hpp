@@ -1,0 +1,46 @@
+#pragma once
+// What the CLI's commands compute, as functions the CLI and the Python bindings share: the same
+// inputs give the same fields.
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <span>
+#include <string>
+
+#include "eaae/core/trajectory.hpp"
+#include "eaae/dynamics/energy_estimator.hpp"
+#include "eaae/exploration/decision.hpp"
+#include "eaae/mission/mission.hpp"
+#include "eaae/world/world.hpp"
+
+namespace eaae {
+
+/// `eaae energy`: the trajectory through the samples flown offline by the model and its
+/// controller from a trimmed hover at its start, physics at physics_hz. ParameterError for
+/// samples that make no trajectory (fewer than two, times not increasing, not finite).
+EnergyEstimate PredictEnergy(const QuadrotorParams& quad, std::span<const TrajectorySample> samples,
+                             double physics_hz = 1000.0);
+/// The fields of `eaae energy --json`.
+nlohmann::json EnergyJson(const EnergyEstimate& e);
+
+/// `eaae decide`: a full yaw sweep mapped at a pose, then one decision cycle there.
+struct DecideRequest {
+  Vec3 p_W{Vec3::Zero()};
+  double yaw_rad{0.0};
+  std::string policy{"eaae"};
+  std::uint64_t seed{1};
+  double soc{1.0};  ///< with config.battery.enabled: the charge at the pose
+};
+struct DecideOutcome {
+  Decision decision;
+  std::optional<EnergyBudget> budget;
+  double sweep_mapping_ms{0.0};
+  nlohmann::json json;  ///< the fields of `eaae decide --json`
+};
+/// InputError naming the pose when it is outside the bounds or in collision.
+DecideOutcome DecideAtPose(const World& world, const MissionConfig& config,
+                           const DecideRequest& request);
+/// One candidate as `eaae decide --json` and Python policies see it.
+nlohmann::json CandidateJson(const Candidate& c, bool with_budget, bool with_tour);
+
+}  // namespace eaae

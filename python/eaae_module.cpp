@@ -1,0 +1,536 @@
+// The Python module `eaae`: worlds, energy prediction, one decision, whole missions (with
+// selection policies written in Python) and run folders, through the same functions the CLI
+// uses, so the same inputs give the same fields.
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <fmt/format.h>
+#include <atomic>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "eaae/core/error.hpp"
+#include "eaae/core/version.hpp"
+#include "eaae/experiments/api.hpp"
+#include "eaae/experiments/replay.hpp"
+#include "eaae/experiments/results.hpp"
+#include "eaae/io/config_yaml.hpp"
+#include "eaae/io/quadrotor_yaml.hpp"
+#include "eaae/io/world_io.hpp"
+#include "eaae/io/yaml_reader.hpp"
+
+namespace py = pybind11;
+using nlohmann::json;
+
+namespace eaae::python {
+namespace {
+
+// ------------------------------------------------------------------------------------------
+// JSON <-> Python objects.
+
+py::object ToPy(const json& j) {
+  switch (j.type()) {
+    case json::value_t::null:
+      return py::none();
+    case json::value_t::boolean:
+      return py::bool_(j.get<bool>());
+    case json::value_t::number_integer:
+      return py::int_(j.get<std::int64_t>());
+    case json::value_t::number_unsigned:
+      return py::int_(j.get<std::uint64_t>());
+    case json::value_t::number_float:
+      return py::float_(j.get<double>());
+    case json::value_t::string:
+      return py::str(j.get<std::string>());
+    case json::value_t::array: {
+      py::list l;
+      for (const json& e : j) l.append(ToPy(e));
+      return l;
+    }
+    case json::value_t::object: {
+      py::dict d;
+      for (auto it = j.begin(); it != j.end(); ++it) d[py::str(it.key())] = ToPy(it.value());
+      return d;
+    }
+    default:
+      return py::none();
+  }
+}
+
+// A config dict as the YAML text the CLI's --config reads (JSON is YAML).
+std::string ConfigText(const py::object& config) {
+  if (config.is_none()) return "";
+  if (!py::isinstance<py::dict>(config)) {
+    throw InputError("config", 0, "must be a dict of sections, as a --config YAML file holds");
+  }
+  return py::module_::import("json").attr("dumps")(config).cast<std::string>();
+}
+
+MissionConfig MakeConfig(const py::object& config, const std::optional<std::string>& policy,
+                         std::optional<std::uint64_t> seed, bool battery_for_soc) {
+  MissionConfig c;
+  const std::string text = ConfigText(config);
+  if (!text.empty()) io::ApplyConfigYaml(text, "config", &c);
+  if (policy) c.policy = *policy;
+  if (seed) c.seed = *seed;
+  if (battery_for_soc) c.battery.enabled = true;
+  try {
+    c.Finalize();
+  } catch (const ParameterError& e) {
+    throw InputError("config", 0, e.what());
+  }
+  return c;
+}
+
+// An array of doubles viewed in place (converted only when it is not already C-contiguous
+// float64), with its shape checked.
+using Doubles = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+void CheckShape(const Doubles& a, const char* name, py::ssize_t n, int columns) {
+  const bool ok = columns == 0 ? (a.ndim() == 1 && a.shape(0) == n)
+                               : (a.ndim() == 2 && a.shape(0) == n && a.shape(1) == columns);
+  if (!ok) {
+    throw InputError(name, 0,
+                     columns == 0 ? fmt::format("must have shape ({},)", n)
+                                  : fmt::format("must have shape ({}, {})", n, columns));
+  }
+}
+
+// A vector moved into a numpy array that owns it: no copy.
+py::array_t<double> ToNumpy(std::vector<double>&& v) {
+  auto* owned = new std::vector<double>(std::move(v));
+  py::capsule free_when_done(owned, [](void* p) { delete static_cast<std::vector<double>*>(p); });
+  return py::array_t<double>({static_cast<py::ssize_t>(owned->size())}, {sizeof(double)},
+                             owned->data(), free_when_done);
+}
+
+// ------------------------------------------------------------------------------------------
+// Worlds.
+
+struct PyWorld {
+  std::shared_ptr<const World> world;
+};
+
+PyWorld LoadWorld(const std::string& name_or_path, const std::optional<std::vector<double>>& start,
+                  double resolution_m = 0.1, double max_voxels = 2e9) {
+  std::optional<io::StartPose> s;
+  if (start) {
+    if (start->size() != 4) throw InputError("start", 0, "must be [x, y, z, yaw]");
+    s = io::StartPose{Vec3((*start)[0], (*start)[1], (*start)[2]), (*start)[3]};
+  }
+  return PyWorld{
+      std::make_shared<const World>(io::LoadWorldSpec(name_or_path, resolution_m, max_voxels, s))};
+}
+
+// A world argument: a World, or a built-in name or file to load with the configuration's map.
+std::shared_ptr<const World> WorldArg(const py::object& world, const MissionConfig& config) {
+  if (py::isinstance<PyWorld>(world)) return world.cast<PyWorld>().world;
+  return LoadWorld(world.cast<std::string>(), std::nullopt, config.map.resolution_m,
+                   config.map.max_voxels)
+      .world;
+}
+
+py::array_t<double> Vec(const Vec3& v) { return ToNumpy({v.x(), v.y(), v.z()}); }
+
+// ------------------------------------------------------------------------------------------
+// Policies written in Python.
+
+// What one run_mission call shares with the Python policies it flies: a Python error raised in
+// one ends the mission and is raised again by run_mission.
+struct RunContext {
+  std::atomic<bool> interrupt{false};
+  std::optional<py::error_already_set> error;
+};
+thread_local RunContext* g_run = nullptr;
+
+class PythonPolicy final : public DetailedPolicy {
+ public:
+  PythonPolicy(std::string name, std::shared_ptr<py::function> f)
+      : name_(std::move(name)), f_(std::move(f)) {}
+  std::string name() const override { return name_; }
+
+  std::optional<size_t> ChooseFrom(const std::vector<const Candidate*>& usable,
+                                   const QuadState& uav) const override {
+    const py::gil_scoped_acquire gil;
+    try {
+      py::list candidates;
+      for (const Candidate* c : usable) {
+        json j = CandidateJson(*c, /*with_budget=*/true, /*with_tour=*/false);
+        // Usable candidates: a field that does not apply (no battery, no tour) is left out
+        // rather than null.
+        for (auto it = j.begin(); it != j.end();) it = it->is_null() ? j.erase(it) : std::next(it);
+        candidates.append(ToPy(j));
+      }
+      const Mat3 R = uav.q_WB.toRotationMatrix();
+      py::dict state;
+      state["position"] = Vec(uav.p_WB);
+      state["velocity"] = Vec(uav.v_WB_W);
+      state["yaw"] = std::atan2(R(1, 0), R(0, 0));
+      state["rotor_speeds_radps"] =
+          ToNumpy({uav.omega_radps[0], uav.omega_radps[1], uav.omega_radps[2], uav.omega_radps[3]});
+      const py::object r = (*f_)(candidates, state);
+      if (r.is_none()) return std::nullopt;
+      const auto k = r.cast<long long>();
+      if (k < 0 || k >= static_cast<long long>(usable.size())) {
+        throw py::value_error(
+            fmt::format("policy '{}' returned {}; an index into the {} "
+                        "candidates given is in [0, {})",
+                        name_, k, usable.size(), usable.size()));
+      }
+      return static_cast<size_t>(k);
+    } catch (py::error_already_set& e) {
+      Abort(std::move(e));
+    } catch (const py::cast_error&) {
+      try {
+        throw py::type_error(fmt::format("policy '{}' must return an int index", name_));
+      } catch (py::error_already_set& e) {
+        Abort(std::move(e));
+      }
+    }
+    return std::nullopt;
+  }
+
+ private:
+  // Outside run_mission (a decide call) the error goes straight up; inside, the mission ends.
+  void Abort(py::error_already_set&& e) const {
+    if (g_run == nullptr) throw std::move(e);
+    if (!g_run->error) g_run->error.emplace(std::move(e));
+    g_run->interrupt = true;
+  }
+
+  std::string name_;
+  std::shared_ptr<py::function> f_;
+};
+
+std::string RegisterPython(const std::string& name, const py::function& f) {
+  auto shared = std::shared_ptr<py::function>(new py::function(f), [](py::function* p) {
+    const py::gil_scoped_acquire gil;  // freed from whichever thread drops the last copy
+    delete p;
+  });
+  RegisterPolicy(name, "a Python callable", [name, shared]() -> std::unique_ptr<SelectionPolicy> {
+    return std::make_unique<PythonPolicy>(name, shared);
+  });
+  return name;
+}
+
+// A policy argument: a registered name, or a callable (registered under its __name__).
+std::string PolicyArg(const py::object& policy) {
+  if (py::isinstance<py::str>(policy)) return policy.cast<std::string>();
+  if (!PyCallable_Check(policy.ptr())) {
+    throw InputError("policy", 0, "must be a policy's name or a callable f(candidates, state)");
+  }
+  const std::string name = py::hasattr(policy, "__name__")
+                               ? policy.attr("__name__").cast<std::string>()
+                               : std::string("python");
+  return RegisterPython(name == "<lambda>" ? "python" : name, policy.cast<py::function>());
+}
+
+// ------------------------------------------------------------------------------------------
+// Runs.
+
+py::dict TimelineArrays(const MissionResult& r) {
+  std::vector<double> t, x, y, z, yaw, vx, vy, vz, power, energy, explored, soc;
+  for (const TimelineRow& row : r.timeline) {
+    t.push_back(row.t_s), x.push_back(row.p_W.x()), y.push_back(row.p_W.y());
+    z.push_back(row.p_W.z()), yaw.push_back(row.yaw_rad), vx.push_back(row.v_W.x());
+    vy.push_back(row.v_W.y()), vz.push_back(row.v_W.z()), power.push_back(row.power_w);
+    energy.push_back(row.energy_j), explored.push_back(row.explored_fraction);
+    soc.push_back(row.soc);
+  }
+  py::dict d;
+  d["t"] = ToNumpy(std::move(t)), d["x"] = ToNumpy(std::move(x)), d["y"] = ToNumpy(std::move(y));
+  d["z"] = ToNumpy(std::move(z)), d["yaw"] = ToNumpy(std::move(yaw));
+  d["vx"] = ToNumpy(std::move(vx)), d["vy"] = ToNumpy(std::move(vy));
+  d["vz"] = ToNumpy(std::move(vz)), d["power_w"] = ToNumpy(std::move(power));
+  d["energy_j"] = ToNumpy(std::move(energy));
+  d["explored_fraction"] = ToNumpy(std::move(explored));
+  if (r.battery.enabled) d["soc"] = ToNumpy(std::move(soc));
+  return d;
+}
+
+py::dict RunMission(const py::object& world_arg, const py::object& policy_arg, std::uint64_t seed,
+                    const py::object& config_arg, const py::object& out) {
+  const std::string policy = PolicyArg(policy_arg);
+  const MissionConfig config = MakeConfig(config_arg, policy, seed, false);
+  const std::shared_ptr<const World> world = WorldArg(world_arg, config);
+  Mission mission(*world, config);
+  RunContext ctx;
+  bool signalled = false;
+  MissionResult r;
+  {
+    RunContext* const outer = g_run;
+    g_run = &ctx;
+    const py::gil_scoped_release release;
+    try {
+      // About once a simulated second: a pending Ctrl-C ends the mission as interrupted.
+      r = mission.Run(&ctx.interrupt, [&](double, double, double) {
+        const py::gil_scoped_acquire gil;
+        if (PyErr_CheckSignals() != 0) {
+          signalled = true;
+          ctx.error.emplace();  // holds the KeyboardInterrupt just raised
+          ctx.interrupt = true;
+        }
+      });
+    } catch (...) {
+      g_run = outer;
+      throw;
+    }
+    g_run = outer;
+  }
+  if (ctx.error) throw std::move(*ctx.error);
+  (void)signalled;
+  if (!out.is_none()) {
+    const std::filesystem::path dir(out.cast<std::string>());
+    WriteRunFiles(dir, config, mission.map(), r);
+    WriteFileAtomically(dir / "summary.json", SummaryJson(world->name(), config, r));
+  }
+  py::dict summary = ToPy(json::parse(SummaryJson(world->name(), config, r)));
+  summary["timeline"] = TimelineArrays(r);
+  return summary;
+}
+
+py::dict ColumnsOf(const std::filesystem::path& csv) {
+  // Every column of a numeric CSV as an array; text after a header is parsed as numbers.
+  const std::string text = io::ReadTextFile(csv.string());
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> cols;
+  size_t pos = 0;
+  int line = 0;
+  while (pos < text.size()) {
+    const size_t end = std::min(text.find('\n', pos), text.size());
+    std::string l = text.substr(pos, end - pos);
+    pos = end + 1;
+    ++line;
+    if (!l.empty() && l.back() == '\r') l.pop_back();
+    if (l.empty()) continue;
+    std::vector<std::string> f;
+    size_t a = 0;
+    for (size_t b; (b = l.find(',', a)) != std::string::npos; a = b + 1)
+      f.push_back(l.substr(a, b - a));
+    f.push_back(l.substr(a));
+    if (names.empty()) {
+      names = f;
+      cols.resize(names.size());
+      continue;
+    }
+    if (f.size() != names.size()) {
+      throw InputError(csv.string(), line,
+                       fmt::format("{} fields, the header has {}", f.size(), names.size()));
+    }
+    for (size_t k = 0; k < f.size(); ++k) {
+      char* endp = nullptr;
+      const double v = std::strtod(f[k].c_str(), &endp);
+      if (endp == f[k].c_str() || *endp != '\0') {
+        throw InputError(csv.string(), line,
+                         fmt::format("'{}' is not a number", f[k].substr(0, 30)));
+      }
+      cols[k].push_back(v);
+    }
+  }
+  py::dict d;
+  for (size_t k = 0; k < names.size(); ++k) d[py::str(names[k])] = ToNumpy(std::move(cols[k]));
+  return d;
+}
+
+py::dict ReadRun(const std::string& dir_text) {
+  const std::filesystem::path dir(dir_text);
+  const std::filesystem::path summary = dir / "summary.json";
+  if (!std::filesystem::is_regular_file(summary)) {
+    throw InputError(summary.string(), 0, "missing (is this a run folder written by eaae run?)");
+  }
+  py::dict run;
+  try {
+    run["summary"] = ToPy(json::parse(io::ReadTextFile(summary.string())));
+  } catch (const json::parse_error& e) {
+    throw InputError(summary.string(), 0, fmt::format("not JSON: {}", e.what()));
+  }
+  for (const char* name : {"timeline", "goals", "voxels"}) {
+    const std::filesystem::path csv = dir / (std::string(name) + ".csv");
+    run[name] = std::filesystem::is_regular_file(csv) ? py::object(ColumnsOf(csv)) : py::none();
+  }
+  const std::filesystem::path decisions = dir / "decisions.json";
+  run["decisions"] = std::filesystem::is_regular_file(decisions)
+                         ? ToPy(json::parse(io::ReadTextFile(decisions.string())))
+                         : py::none();
+  const std::filesystem::path config = dir / "config.yaml";
+  run["config_yaml"] = std::filesystem::is_regular_file(config)
+                           ? py::object(py::str(io::ReadTextFile(config.string())))
+                           : py::none();
+  return run;
+}
+
+}  // namespace
+}  // namespace eaae::python
+
+PYBIND11_MODULE(eaae, m) {
+  using namespace eaae;
+  using namespace eaae::python;
+  m.doc() =
+      "eaae: energy-aware exploration of unknown 3D spaces by battery-powered quadrotors. Worlds, "
+      "energy prediction, decisions and whole missions, with selection policies in Python.";
+  m.attr("__version__") = eaae::Version();
+
+  // Errors: the CLI's messages (it prints them after "eaae: "), as ValueError subclasses.
+  static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
+  static py::exception<ParameterError> parameter_error(m, "ParameterError", PyExc_ValueError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      input_error(e.what());
+    } catch (const ParameterError& e) {
+      parameter_error(e.what());
+    }
+  });
+
+  py::class_<PyWorld>(m, "World", "A ground-truth world: the volume to explore and its obstacles.")
+      .def_property_readonly("name", [](const PyWorld& w) { return w.world->name(); })
+      .def_property_readonly(
+          "bounds",
+          [](const PyWorld& w) {
+            return py::make_tuple(Vec(w.world->bounds().min_W), Vec(w.world->bounds().max_W));
+          },
+          "(min, max) corners, m")
+      .def_property_readonly(
+          "start",
+          [](const PyWorld& w) {
+            return py::make_tuple(Vec(w.world->start_p_W()), w.world->start_yaw_rad());
+          },
+          "(position m, yaw rad)")
+      .def_property_readonly("obstacle_count",
+                             [](const PyWorld& w) { return w.world->ObstacleCount(); })
+      .def_property_readonly("triangle_count",
+                             [](const PyWorld& w) { return w.world->TriangleCount(); })
+      .def(
+          "raycast",
+          [](const PyWorld& w, const std::array<double, 3>& o, const std::array<double, 3>& d,
+             double max_range_m) -> std::optional<double> {
+            const Vec3 dir = Vec3(d[0], d[1], d[2]).normalized();
+            return w.world->Raycast(Vec3(o[0], o[1], o[2]), dir, max_range_m);
+          },
+          py::arg("origin"), py::arg("direction"), py::arg("max_range_m") = 10.0,
+          "Distance to the first obstacle along the direction, m; None beyond max_range_m.")
+      .def(
+          "distance",
+          [](const PyWorld& w, const std::array<double, 3>& p, double max_m) {
+            return w.world->Distance(Vec3(p[0], p[1], p[2]), max_m);
+          },
+          py::arg("point"), py::arg("max_m") = 10.0,
+          "Distance to the nearest obstacle surface, capped at max_m.")
+      .def("__repr__", [](const PyWorld& w) {
+        return fmt::format("<eaae.World '{}' {} obstacles, {} triangles>", w.world->name(),
+                           w.world->ObstacleCount(), w.world->TriangleCount());
+      });
+
+  m.def(
+      "load_world",
+      [](const std::string& world, const std::optional<std::vector<double>>& start) {
+        return LoadWorld(world, start);
+      },
+      py::arg("world"), py::arg("start") = py::none(),
+      "A built-in world by name, a world YAML file or a Gazebo SDF world; start [x, y, z, yaw] "
+      "replaces the file's.");
+
+  m.def(
+      "predict_energy",
+      [](const Doubles& t, const Doubles& position, const Doubles& velocity,
+         const Doubles& acceleration, const Doubles& yaw, const py::object& quadrotor,
+         double physics_hz) {
+        const py::ssize_t n = t.ndim() == 1 ? t.shape(0) : -1;
+        CheckShape(t, "t", n, 0);
+        CheckShape(position, "position", n, 3);
+        CheckShape(velocity, "velocity", n, 3);
+        CheckShape(acceleration, "acceleration", n, 3);
+        CheckShape(yaw, "yaw", n, 0);
+        const QuadrotorParams quad = quadrotor.is_none()
+                                         ? QuadrotorParams{}
+                                         : io::LoadQuadrotorYaml(quadrotor.cast<std::string>());
+        std::vector<TrajectorySample> samples(static_cast<size_t>(n));
+        const auto T = t.unchecked<1>(), Y = yaw.unchecked<1>();
+        const auto P = position.unchecked<2>(), V = velocity.unchecked<2>(),
+                   A = acceleration.unchecked<2>();
+        for (py::ssize_t i = 0; i < n; ++i) {
+          TrajectorySample& s = samples[static_cast<size_t>(i)];
+          s.t_s = T(i);
+          s.p_W = Vec3(P(i, 0), P(i, 1), P(i, 2));
+          s.v_W = Vec3(V(i, 0), V(i, 1), V(i, 2));
+          s.a_W = Vec3(A(i, 0), A(i, 1), A(i, 2));
+          s.yaw_rad = Y(i);
+        }
+        EnergyEstimate e;
+        {
+          const py::gil_scoped_release release;
+          try {
+            e = PredictEnergy(quad, samples, physics_hz);
+          } catch (const ParameterError& err) {
+            throw InputError("trajectory", 0, err.what());
+          }
+        }
+        return ToPy(EnergyJson(e));
+      },
+      py::arg("t"), py::arg("position"), py::arg("velocity"), py::arg("acceleration"),
+      py::arg("yaw"), py::arg("quadrotor") = py::none(), py::arg("physics_hz") = 1000.0,
+      "The energy of a trajectory flown offline by the quadrotor model and its controller, as "
+      "`eaae energy --json`: t (n,) s, position, velocity, acceleration (n, 3) in the world frame, "
+      "yaw (n,) rad; quadrotor: a quadrotor YAML file (default the built-in reference).");
+
+  m.def(
+      "decide",
+      [](const py::object& world_arg, const std::optional<std::vector<double>>& pose,
+         const py::object& policy_arg, std::uint64_t seed, const py::object& config_arg,
+         const std::optional<double>& soc) {
+        const std::string policy = PolicyArg(policy_arg);
+        const MissionConfig config = MakeConfig(config_arg, policy, seed, soc.has_value());
+        const std::shared_ptr<const World> world = WorldArg(world_arg, config);
+        DecideRequest req;
+        req.p_W = world->start_p_W();
+        req.yaw_rad = world->start_yaw_rad();
+        if (pose) {
+          if (pose->size() != 4) throw InputError("pose", 0, "must be [x, y, z, yaw]");
+          req.p_W = Vec3((*pose)[0], (*pose)[1], (*pose)[2]);
+          req.yaw_rad = (*pose)[3];
+        }
+        req.policy = policy;
+        req.seed = seed;
+        req.soc = soc.value_or(1.0);
+        if (req.soc < 0.0 || req.soc > 1.0) throw InputError("soc", 0, "must be in [0, 1]");
+        DecideOutcome out;
+        {
+          const py::gil_scoped_release release;
+          out = DecideAtPose(*world, config, req);
+        }
+        return ToPy(out.json);
+      },
+      py::arg("world"), py::arg("pose") = py::none(), py::arg("policy") = "eaae",
+      py::arg("seed") = 1, py::arg("config") = py::none(), py::arg("soc") = py::none(),
+      "One decision cycle after a full yaw sweep at pose [x, y, z, yaw] (default the world's "
+      "start), as `eaae decide --json`; soc checks the candidates against the battery.");
+
+  m.def("run_mission", &RunMission, py::arg("world"), py::arg("policy") = "eaae",
+        py::arg("seed") = 1, py::arg("config") = py::none(), py::arg("out") = py::none(),
+        "Fly a whole mission; returns summary.json's fields as a dict, with 'timeline' (a dict "
+        "of numpy arrays: t, x, y, z, yaw, vx, vy, vz, power_w, energy_j, explored_fraction[, "
+        "soc]). policy: a registered name or a callable f(candidates, state) returning an index "
+        "into candidates (those usable, as decide's dicts). config: a dict of sections as "
+        "--config holds. out: a folder to write as `eaae run` does. The GIL is released while it "
+        "flies; Ctrl-C ends it (KeyboardInterrupt).");
+
+  m.def("register_policy", &RegisterPython, py::arg("name"), py::arg("policy"),
+        "Register a callable f(candidates, state) -> index as a policy by name (for run_mission, "
+        "decide and configs); returns the name.");
+  m.def("policies", &PolicyNames, "Every policy's name, built-in ones first.");
+  m.def("read_run", &ReadRun, py::arg("dir"),
+        "A run folder: summary (dict), timeline, goals and voxels (dicts of numpy arrays), "
+        "decisions (list), config_yaml (text).");
+  m.def(
+      "write_replay", [](const std::string& dir) { return WriteReplayPage(dir).page.string(); },
+      py::arg("dir"), "Write DIR/replay.html (as `eaae view DIR`); returns its path.");
+
+  // Python callables held by the registry are released before the interpreter finalizes.
+  py::module_::import("atexit").attr("register")(
+      py::cpp_function([]() { ClearRegisteredPolicies(); }));
+}

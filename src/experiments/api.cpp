@@ -1,0 +1,182 @@
+#include "eaae/experiments/api.hpp"
+
+#include <cmath>
+
+#include "eaae/core/error.hpp"
+#include "eaae/core/timing.hpp"
+#include "eaae/mapping/esdf.hpp"
+#include "eaae/mapping/frontiers.hpp"
+#include "eaae/mission/battery_budget.hpp"
+#include "eaae/sensing/depth_camera.hpp"
+
+namespace eaae {
+namespace {
+
+using nlohmann::json;
+
+json Nullable(bool ok, double v) { return ok ? json(v) : json(nullptr); }
+
+json TourJson(const TourSummary& t) {
+  json points = json::array();
+  for (const Vec3& p : t.points_W) points.push_back({p.x(), p.y(), p.z()});
+  return {{"objective", t.objective == TourObjective::kTime ? "time_s" : "energy_j"},
+          {"points", points},
+          {"leg_costs", t.leg_costs},
+          {"cost", t.cost},
+          {"exact", t.exact},
+          {"affordable_points", t.affordable_points},
+          {"surrogate_energy_error", t.surrogate_error},
+          {"surrogate_samples", t.surrogate_samples},
+          {"solve_ms", t.solve_ms}};
+}
+
+// The decide sweep: 72 frames, 5 degrees apart, in place.
+constexpr int kSweepFrames = 72;
+
+}  // namespace
+
+EnergyEstimate PredictEnergy(const QuadrotorParams& quad, std::span<const TrajectorySample> samples,
+                             double physics_hz) {
+  const Trajectory trajectory = TrajectoryFromSamples(samples);
+  SimulationParams sim;
+  sim.physics_dt_s = 1.0 / physics_hz;
+  const EnergyEstimator estimator(quad, sim);
+  return estimator.Estimate(estimator.TrimmedStart(trajectory), trajectory);
+}
+
+json EnergyJson(const EnergyEstimate& e) {
+  json j;
+  j["energy_j"] = e.energy_j;
+  j["duration_s"] = e.duration_s;
+  j["mean_power_w"] = e.mean_power_w;
+  j["peak_power_w"] = e.peak_power_w;
+  j["max_position_error_m"] = e.max_position_error_m;
+  j["energy_exact_j"] = e.energy_exact_j;
+  j["rotor_saturated"] = e.rotor_saturated;
+  j["diverged"] = e.diverged;
+  return j;
+}
+
+json CandidateJson(const Candidate& c, bool with_budget, bool with_tour) {
+  const bool ok = c.status == PlanStatus::kOk;
+  return {{"cluster_size", c.cluster_size},
+          {"centroid", {c.centroid_W.x(), c.centroid_W.y(), c.centroid_W.z()}},
+          {"radius_m", c.radius_m},
+          {"viewpoint", {c.viewpoint.p_W.x(), c.viewpoint.p_W.y(), c.viewpoint.p_W.z()}},
+          {"yaw", c.viewpoint.yaw_rad},
+          {"status", ToString(c.status)},
+          {"duration_s", Nullable(ok, c.trajectory.Duration())},
+          {"path_length_m", Nullable(ok, c.path_length_m)},
+          {"max_speed_mps", Nullable(ok, c.max_speed_mps)},
+          {"max_acc_mps2", Nullable(ok, c.max_acc_mps2)},
+          {"predicted_energy_j", Nullable(ok, c.energy.energy_j)},
+          {"fits_battery", c.fits_battery},
+          {"dropped_for", *c.dropped_for ? json(c.dropped_for) : nullptr},
+          {"home_energy_j", Nullable(with_budget && c.home_duration_s > 0.0, c.home_energy_j)},
+          {"battery_need_j", Nullable(with_budget && c.home_duration_s > 0.0, c.battery_need_j)},
+          {"tour_rest_cost", Nullable(with_tour, c.tour_rest_cost)}};
+}
+
+DecideOutcome DecideAtPose(const World& world, const MissionConfig& config,
+                           const DecideRequest& request) {
+  const Vec3& p = request.p_W;
+  const double yaw = request.yaw_rad;
+  const QuadrotorParams& quad = config.quad;
+  if (!world.bounds().Contains(p) || world.InCollision(p, quad.collision_radius_m)) {
+    throw InputError("--pose", 0, "the pose is outside the bounds or in collision");
+  }
+  auto map = MakeOccupancyMap(config.map, world.bounds());
+  FrontierSet frontiers(map->geometry());
+  Esdf esdf(map->geometry(), EsdfParams{});
+  const DepthCamera camera{config.sensor};
+  RandomStream sensor_rng(request.seed, "sensor");
+  DecideOutcome out;
+  const Stopwatch mapping;
+  {
+    ScanUpdate u;
+    map->MarkFree(p, config.mission.vehicle_free_radius_m, &u);
+    frontiers.Update(*map, u.changed);
+    esdf.Update(*map, u);
+  }
+  for (int k = 0; k < kSweepFrames; ++k) {
+    const DepthFrame f =
+        camera.Capture(world, p, YawAttitude(yaw + 2.0 * M_PI * k / kSweepFrames), sensor_rng);
+    ScanUpdate u;
+    map->Integrate(f.origin_W, f.hits_W, f.free_ends_W, &u);
+    frontiers.Update(*map, u.changed);
+    esdf.Update(*map, u);
+  }
+  out.sweep_mapping_ms = mapping.ElapsedMs();
+
+  const DecisionMaker maker(config.decision, quad);
+  QuadState uav;
+  uav.p_WB = p;
+  uav.q_WB = YawAttitude(yaw);
+  uav.omega_radps.setConstant(quad.HoverOmega());
+  FlatState ref;
+  ref.p_W = p;
+  ref.yaw_rad = yaw;
+  const auto policy = MakePolicy(request.policy);
+  RandomStream rng(request.seed, "clustering");
+  // With the battery: the budget at the given charge, home at the world's start, before any
+  // prediction error has been measured.
+  std::optional<BatteryBudgeter> battery;
+  if (config.battery.enabled) {
+    battery.emplace(config.battery, config.mission, quad, world);
+    out.budget = battery->Budget(request.soc, 0.0);
+  }
+  out.decision = maker.Decide(*map, frontiers.voxels(), esdf, uav, ref, *policy, rng,
+                              out.budget ? &*out.budget : nullptr);
+  const Decision& d = out.decision;
+
+  json& j = out.json;
+  j["policy"] = request.policy;
+  j["status"] = ToString(d.status);
+  j["chosen"] = d.chosen ? json(*d.chosen) : json(nullptr);
+  j["candidates"] = json::array();
+  for (const Candidate& c : d.candidates) {
+    j["candidates"].push_back(CandidateJson(c, out.budget.has_value(), d.tour.has_value()));
+  }
+  // What each rule would pick among these same candidates (those that fit the battery).
+  const std::vector<CandidateSummary> summaries = Summaries(d.candidates);
+  for (const std::string& name : PolicyNames()) {
+    const auto rule = MakePolicy(name);
+    // A tour rule's choice needs its own tour, a detailed rule the candidates in full: shown
+    // for the policy that decided only.
+    if ((rule->tour_objective() != TourObjective::kNone || rule->AsDetailed() != nullptr) &&
+        name != request.policy) {
+      j["choices"][name] = nullptr;
+      continue;
+    }
+    const std::optional<size_t> choice =
+        rule->AsDetailed() != nullptr ? d.chosen : rule->Choose(summaries, p);
+    j["choices"][name] = choice ? json(*choice) : json(nullptr);
+  }
+  const DecisionTimings& t = d.timings;
+  j["timing_ms"] = {{"frontiers", t.frontiers_ms},
+                    {"clustering", t.clustering_ms},
+                    {"viewpoints", t.viewpoints_ms},
+                    {"trajectory_generation", t.trajectory_generation_ms},
+                    {"energy_estimation", t.energy_estimation_ms},
+                    {"tour", t.tour_ms},
+                    {"total", t.total_ms}};
+  j["frontier_voxels"] = d.frontier_voxels;
+  j["clusters"] = d.clusters;
+  j["feasible_clusters"] = d.feasible_clusters;
+  j["sweep_mapping_ms"] = out.sweep_mapping_ms;
+  j["tour"] = d.tour ? TourJson(*d.tour) : json(nullptr);
+  j["battery"] = nullptr;
+  if (out.budget) {
+    const EnergyBudget& b = *out.budget;
+    j["battery"] = {{"soc", request.soc},
+                    {"capacity_j", config.battery.capacity_j},
+                    {"reserve_fraction", config.battery.reserve_fraction},
+                    {"available_j", b.available_j},
+                    {"safety_factor", b.safety_factor},
+                    {"landing_j", b.landing_j},
+                    {"home", {b.home_W.x(), b.home_W.y(), b.home_W.z()}}};
+  }
+  return out;
+}
+
+}  // namespace eaae
