@@ -16,45 +16,22 @@
 #include "eaae/mapping/occupancy_map.hpp"
 #include "eaae/sensing/depth_camera.hpp"
 #include "support/mesh_files.hpp"
+#include "support/room_scenes.hpp"
 
 namespace eaae {
 namespace {
 
 namespace fs = std::filesystem;
 
-// Faces off the 0.1 m lattice, so no ray ends on a voxel boundary.
-const std::vector<Box> kBoxes = {{Vec3(2.03, 1.07, 0.61), Vec3(0.8, 1.3, 1.22), 0.0},
-                                 {Vec3(4.12, 2.66, 1.04), Vec3(0.54, 0.54, 2.08), 0.4},
-                                 {Vec3(1.18, 3.13, 0.43), Vec3(1.46, 0.34, 0.86), -0.9}};
-
-const char* kHeader =
-    "bounds: {min: [0, 0, 0], max: [6, 4, 2.5]}\n"
-    "enclosed: true\n"
-    "start: {position: [0.7, 0.6, 1.0], yaw: 0.4}\n";
-
-fs::path TempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("eaae_mesh_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-void Write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
-
-WorldSpec PrimitiveWorld() {
-  std::string yaml = std::string(kHeader) + "obstacles:\n";
-  for (const Box& b : kBoxes) {
-    yaml += fmt::format("  - {{type: box, center: [{}, {}, {}], size: [{}, {}, {}], yaw: {}}}\n",
-                        b.center_W.x(), b.center_W.y(), b.center_W.z(), b.size_m.x(), b.size_m.y(),
-                        b.size_m.z(), b.yaw_rad);
-  }
-  return io::ParseWorldYaml(yaml, "primitives.yaml", ".", 0.1, 1e8);
-}
+using test::FreshDir;
+using test::kRoomHeader;
+using test::RoomBoxes;
+using test::WriteText;
 
 // The boxes as one binary STL in a frame M, with the transform that puts them back.
 WorldSpec StlWorld(const fs::path& dir, const std::string& stl_header) {
   std::vector<TriangleMesh> parts;
-  for (const Box& b : kBoxes) parts.push_back(test::BoxTriangles(b));
+  for (const Box& b : RoomBoxes()) parts.push_back(test::BoxTriangles(b));
   const Mat3 R_WM = io::RotationFromRpy(0.2, -0.1, 0.7);
   const Vec3 p_WM(1.0, -0.5, 0.2);
   test::WriteBinaryStl((dir / "boxes.stl").string(),
@@ -67,8 +44,8 @@ WorldSpec StlWorld(const fs::path& dir, const std::string& stl_header) {
       transform += fmt::format("{}{:.17g}", transform.empty() ? "" : ", ", v);
     }
   const std::string yaml =
-      std::string(kHeader) + "meshes:\n  - {file: boxes.stl, transform: [" + transform + "]}\n";
-  Write(dir / "world.yaml", yaml);
+      std::string(kRoomHeader) + "meshes:\n  - {file: boxes.stl, transform: [" + transform + "]}\n";
+  WriteText(dir / "world.yaml", yaml);
   return io::LoadWorldSpec((dir / "world.yaml").string());
 }
 
@@ -82,8 +59,8 @@ std::vector<Quat> Attitudes() {
 }
 
 TEST(MeshWorld, BinaryStlWithATransformGivesTheBoxesDepthFrames) {
-  const fs::path dir = TempDir("frames");
-  const World boxes(PrimitiveWorld());
+  const fs::path dir = FreshDir("mesh_frames");
+  const World boxes(test::RoomWithPrimitiveBoxes());
   // A binary STL whose header begins with "solid", as some exporters write, is still binary.
   const World mesh(StlWorld(dir, "solid exported by a CAD tool"));
   EXPECT_EQ(mesh.TriangleCount(), 36u);
@@ -119,34 +96,18 @@ TEST(MeshWorld, BinaryStlWithATransformGivesTheBoxesDepthFrames) {
 }
 
 TEST(MeshWorld, BinaryStlWorldGivesTheBoxesMapAfterAScan) {
-  const fs::path dir = TempDir("map");
-  const World boxes(PrimitiveWorld()), mesh(StlWorld(dir, "eaae"));
-  const DepthCamera cam{CameraParams{}};
-  auto scan = [&](const World& w) {
-    MapParams mp;
-    auto map = MakeOccupancyMap(mp, w.bounds());
-    RandomStream rng(1, "sensor");
-    for (const Vec3& p : {Vec3(0.7, 0.6, 1.0), Vec3(3.2, 2.0, 1.4), Vec3(5.3, 0.7, 0.5)}) {
-      for (const Quat& q : Attitudes()) {
-        const DepthFrame f = cam.Capture(w, p, q, rng);
-        map->Integrate(f.origin_W, f.hits_W, f.free_ends_W, nullptr);
-      }
-    }
-    return map;
-  };
-  const auto a = scan(boxes), b = scan(mesh);
-  std::int64_t differ = 0, known = 0;
-  for (std::int64_t i = 0; i < a->geometry().size(); ++i) {
-    differ += a->State(i) != b->State(i) ? 1 : 0;
-    known += a->State(i) != VoxelState::kUnknown ? 1 : 0;
-  }
-  EXPECT_GT(known, 50000);
-  EXPECT_EQ(differ, 0);
+  const fs::path dir = FreshDir("mesh_map");
+  const World boxes(test::RoomWithPrimitiveBoxes()), mesh(StlWorld(dir, "eaae"));
+  const std::vector<Vec3> poses = {Vec3(0.7, 0.6, 1.0), Vec3(3.2, 2.0, 1.4), Vec3(5.3, 0.7, 0.5)};
+  const test::MapDifference d = test::CompareMaps(*test::ScanMap(boxes, poses, Attitudes()),
+                                                  *test::ScanMap(mesh, poses, Attitudes()));
+  EXPECT_GT(d.known, 50000);
+  EXPECT_EQ(d.differ, 0);
 }
 
 TEST(MeshWorld, EveryFormatReadsBackTheSameSolid) {
-  const fs::path dir = TempDir("formats");
-  const TriangleMesh box = test::BoxTriangles(kBoxes[1]);
+  const fs::path dir = FreshDir("mesh_formats");
+  const TriangleMesh box = test::BoxTriangles(RoomBoxes()[1]);
   test::WriteAsciiStl((dir / "a.stl").string(), box);
   test::WriteBinaryStl((dir / "b.stl").string(), box);
   test::WriteObj((dir / "c.obj").string(), box);
@@ -165,13 +126,14 @@ TEST(MeshWorld, EveryFormatReadsBackTheSameSolid) {
 }
 
 TEST(MeshWorld, PoseAndScalePlaceTheMesh) {
-  const fs::path dir = TempDir("pose");
+  const fs::path dir = FreshDir("mesh_pose");
   // A unit cube about the origin, scaled to 0.5 m and set on a pillar's place.
   test::WriteObj((dir / "cube.obj").string(),
                  test::BoxTriangles(Box{Vec3::Zero(), Vec3::Ones(), 0.0}));
-  Write(dir / "w.yaml", std::string(kHeader) +
-                            "meshes:\n  - file: cube.obj\n    scale: 0.5\n    pose: {position: [3, "
-                            "2, 1], rpy: [0, 0, 0.7853981633974483]}\n");
+  WriteText(dir / "w.yaml",
+            std::string(kRoomHeader) +
+                "meshes:\n  - file: cube.obj\n    scale: 0.5\n    pose: {position: [3, "
+                "2, 1], rpy: [0, 0, 0.7853981633974483]}\n");
   const World w(io::LoadWorldSpec((dir / "w.yaml").string()));
   EXPECT_NEAR(w.Distance(Vec3(3, 2, 1.5), 1.0), 0.25, 1e-12);
   // The corner of the turned square lies on the x axis through its centre.
@@ -189,10 +151,10 @@ std::string ErrorOf(const fs::path& world) {
 }
 
 TEST(MeshWorld, BadMeshesAreRefusedNamingTheFile) {
-  const fs::path dir = TempDir("bad");
-  const TriangleMesh box = test::BoxTriangles(kBoxes[0]);
+  const fs::path dir = FreshDir("mesh_bad");
+  const TriangleMesh box = test::BoxTriangles(RoomBoxes()[0]);
   auto world_with = [&](const std::string& entry) {
-    Write(dir / "w.yaml", std::string(kHeader) + "meshes:\n  - " + entry + "\n");
+    WriteText(dir / "w.yaml", std::string(kRoomHeader) + "meshes:\n  - " + entry + "\n");
     return ErrorOf(dir / "w.yaml");
   };
   // Truncated binary STL (its count says 12, half the bytes are there).
@@ -217,16 +179,16 @@ TEST(MeshWorld, BadMeshesAreRefusedNamingTheFile) {
   e = world_with("{file: huge.stl}");
   EXPECT_NE(e.find("50000000 triangles"), std::string::npos) << e;
   // Malformed OBJ, NaN vertices, an empty file, a missing file, an unknown format.
-  Write(dir / "bad.obj", "v 0 0 0\nv 1 0 0\nf 1 2 9\n");
+  WriteText(dir / "bad.obj", "v 0 0 0\nv 1 0 0\nf 1 2 9\n");
   EXPECT_NE(world_with("{file: bad.obj}").find("bad.obj"), std::string::npos);
-  Write(dir / "nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n");
+  WriteText(dir / "nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n");
   e = world_with("{file: nan.obj}");
   EXPECT_NE(e.find("nan.obj"), std::string::npos) << e;
-  Write(dir / "empty.ply", "");
+  WriteText(dir / "empty.ply", "");
   EXPECT_NE(world_with("{file: empty.ply}").find("empty.ply"), std::string::npos);
   e = world_with("{file: missing.stl}");
   EXPECT_NE(e.find("missing.stl: no such mesh file"), std::string::npos) << e;
-  Write(dir / "x.3ds", "");
+  WriteText(dir / "x.3ds", "");
   EXPECT_NE(world_with("{file: x.3ds}").find("not supported"), std::string::npos);
   // Placements that are not rigid, or twice given.
   test::WriteObj((dir / "ok.obj").string(), box);

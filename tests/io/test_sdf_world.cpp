@@ -10,36 +10,24 @@
 #include <fstream>
 
 #include "eaae/core/error.hpp"
+#include "eaae/core/random.hpp"
 #include "eaae/io/mesh_io.hpp"
 #include "eaae/io/sdf_world.hpp"
 #include "eaae/io/world_io.hpp"
+#include "eaae/mapping/occupancy_map.hpp"
 #include "eaae/sensing/depth_camera.hpp"
 #include "support/mesh_files.hpp"
+#include "support/room_scenes.hpp"
 
 namespace eaae {
 namespace {
 
 namespace fs = std::filesystem;
 
-const std::vector<Box> kBoxes = {{Vec3(2.03, 1.07, 0.61), Vec3(0.8, 1.3, 1.22), 0.0},
-                                 {Vec3(4.12, 2.66, 1.04), Vec3(0.54, 0.54, 2.08), 0.4},
-                                 {Vec3(1.18, 3.13, 0.43), Vec3(1.46, 0.34, 0.86), -0.9}};
-const char* kHeader =
-    "bounds: {min: [0, 0, 0], max: [6, 4, 2.5]}\n"
-    "enclosed: true\n"
-    "start: {position: [0.7, 0.6, 1.0], yaw: 0.4}\n";
-
-fs::path TempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("eaae_sdf_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-void Write(const fs::path& p, const std::string& text) {
-  fs::create_directories(p.parent_path());
-  std::ofstream(p) << text;
-}
+using test::FreshDir;
+using test::kRoomHeader;
+using test::RoomBoxes;
+using test::WriteText;
 
 std::string ModelConfig(const std::string& name) {
   return fmt::format(
@@ -61,7 +49,7 @@ std::string PoseText(const Vec3& p, const Vec3& rpy) {
 // collision's poses put back.
 void WriteBoxesModel(const fs::path& dir) {
   std::vector<TriangleMesh> parts;
-  for (const Box& b : kBoxes) parts.push_back(test::BoxTriangles(b));
+  for (const Box& b : RoomBoxes()) parts.push_back(test::BoxTriangles(b));
   // World <- model (include pose) <- link <- collision: three rotations and offsets.
   const Vec3 rpy_m(0.0, 0.0, 0.5), rpy_l(0.1, 0.0, 0.0), rpy_c(0.0, -0.2, 0.3);
   const Vec3 p_m(1.0, 0.5, 0.0), p_l(0.0, 0.2, 0.1), p_c(-0.3, 0.0, 0.05);
@@ -77,34 +65,25 @@ void WriteBoxesModel(const fs::path& dir) {
   test::WriteBinaryStl(
       (dir / "models/boxes/meshes/boxes.stl").string(),
       test::Moved(test::Merged(parts), 100.0 * X_CW.linear(), 100.0 * X_CW.translation()));
-  Write(dir / "models/boxes/model.config", ModelConfig("boxes"));
-  Write(dir / "models/boxes/model.sdf",
-        "<?xml version=\"1.0\"?>\n<sdf version=\"1.7\"><model name=\"boxes\"><static>true</static>"
-        "<link name=\"l\">" +
-            PoseText(p_l, rpy_l) + "<collision name=\"c\">" + PoseText(p_c, rpy_c) +
-            "<geometry><mesh><uri>model://boxes/meshes/boxes.stl</uri><scale>0.01 0.01 "
-            "0.01</scale></mesh></geometry></collision></link></model></sdf>\n");
-  Write(dir / "world.sdf", WorldSdf("<include><uri>model://sun</uri></include>\n"
-                                    "<include><uri>model://ground_plane</uri></include>\n"
-                                    "<include><uri>model://boxes</uri>" +
-                                    PoseText(p_m, rpy_m) + "</include>\n"));
-}
-
-WorldSpec PrimitiveWorld() {
-  std::string yaml = std::string(kHeader) + "obstacles:\n";
-  for (const Box& b : kBoxes) {
-    yaml += fmt::format("  - {{type: box, center: [{}, {}, {}], size: [{}, {}, {}], yaw: {}}}\n",
-                        b.center_W.x(), b.center_W.y(), b.center_W.z(), b.size_m.x(), b.size_m.y(),
-                        b.size_m.z(), b.yaw_rad);
-  }
-  return io::ParseWorldYaml(yaml, "primitives.yaml", ".", 0.1, 1e8);
+  WriteText(dir / "models/boxes/model.config", ModelConfig("boxes"));
+  WriteText(
+      dir / "models/boxes/model.sdf",
+      "<?xml version=\"1.0\"?>\n<sdf version=\"1.7\"><model name=\"boxes\"><static>true</static>"
+      "<link name=\"l\">" +
+          PoseText(p_l, rpy_l) + "<collision name=\"c\">" + PoseText(p_c, rpy_c) +
+          "<geometry><mesh><uri>model://boxes/meshes/boxes.stl</uri><scale>0.01 0.01 "
+          "0.01</scale></mesh></geometry></collision></link></model></sdf>\n");
+  WriteText(dir / "world.sdf", WorldSdf("<include><uri>model://sun</uri></include>\n"
+                                        "<include><uri>model://ground_plane</uri></include>\n"
+                                        "<include><uri>model://boxes</uri>" +
+                                        PoseText(p_m, rpy_m) + "</include>\n"));
 }
 
 TEST(SdfWorld, IncludedPosedMeshModelGivesTheBoxesDepthFrames) {
-  const fs::path dir = TempDir("frames");
+  const fs::path dir = FreshDir("sdf_frames");
   WriteBoxesModel(dir);
-  Write(dir / "w.yaml", std::string(kHeader) + "sdf: {file: world.sdf}\n");
-  const World boxes(PrimitiveWorld());
+  WriteText(dir / "w.yaml", std::string(kRoomHeader) + "sdf: {file: world.sdf}\n");
+  const World boxes(test::RoomWithPrimitiveBoxes());
   const World sdf(io::LoadWorldSpec((dir / "w.yaml").string()));
   EXPECT_EQ(sdf.TriangleCount(), 36u + 2u);  // the boxes and the ground plane
   const DepthCamera cam{CameraParams{}};
@@ -125,28 +104,47 @@ TEST(SdfWorld, IncludedPosedMeshModelGivesTheBoxesDepthFrames) {
   EXPECT_GT(hits, 100000);
 }
 
+TEST(SdfWorld, IncludedPosedMeshModelGivesTheBoxesMapAfterAScan) {
+  const fs::path dir = FreshDir("sdf_map");
+  WriteBoxesModel(dir);
+  WriteText(dir / "w.yaml", std::string(kRoomHeader) + "sdf: {file: world.sdf}\n");
+  const World boxes(test::RoomWithPrimitiveBoxes()),
+      sdf(io::LoadWorldSpec((dir / "w.yaml").string()));
+  std::vector<Quat> attitudes;
+  for (int k = 0; k < 8; ++k) {
+    attitudes.emplace_back(Eigen::AngleAxisd(2.0 * M_PI * k / 8.0, Vec3::UnitZ()) *
+                           Eigen::AngleAxisd(0.3, Vec3::UnitY()));
+  }
+  const std::vector<Vec3> poses = {Vec3(0.7, 0.6, 1.0), Vec3(3.2, 2.0, 1.4), Vec3(5.3, 0.7, 0.5)};
+  const test::MapDifference d = test::CompareMaps(*test::ScanMap(boxes, poses, attitudes),
+                                                  *test::ScanMap(sdf, poses, attitudes));
+  EXPECT_GT(d.known, 30000);  // frames pitched down: fewer voxels than level ones see
+  EXPECT_EQ(d.differ, 0);
+}
+
 TEST(SdfWorld, DirectWorldTakesItsBoundsFromTheGeometryAndFindsAStart) {
-  const fs::path dir = TempDir("direct");
-  Write(dir / "room.world",
-        WorldSdf("<include><uri>model://ground_plane</uri></include>\n"
-                 "<model name=\"walls\"><static>true</static>"
-                 "<link name=\"l\">"
-                 "<collision name=\"a\"><pose>0 -4 1.5 0 0 0</pose><geometry><box><size>10 0.2 "
-                 "3</size></box></geometry></collision>"
-                 "<collision name=\"b\"><pose>0 4 1.5 0 0 0</pose><geometry><box><size>10 0.2 "
-                 "3</size></box></geometry></collision>"
-                 "<collision name=\"p\"><pose>2 1 1.5 0 0 0</pose><geometry><cylinder><radius>0.3"
-                 "</radius><length>3</length></cylinder></geometry></collision>"
-                 "<collision name=\"s\"><pose>-3 0 1 0 0 0</pose><geometry><sphere><radius>0.5"
-                 "</radius></sphere></geometry></collision>"
-                 "<collision name=\"t\"><pose>-1 -2 1 1.5707963267948966 0 0</pose><geometry>"
-                 "<cylinder><radius>0.2</radius><length>1</length></cylinder></geometry>"
-                 "</collision>"
-                 "<collision name=\"k\"><pose>3 -2 1 0 0 0</pose><geometry><capsule><radius>0.25"
-                 "</radius><length>1</length></capsule></geometry></collision>"
-                 "</link></model>\n"
-                 "<model name=\"robot\"><link name=\"b\"><collision name=\"c\"><geometry><box>"
-                 "<size>1 1 1</size></box></geometry></collision></link></model>\n"));
+  const fs::path dir = FreshDir("sdf_direct");
+  WriteText(
+      dir / "room.world",
+      WorldSdf("<include><uri>model://ground_plane</uri></include>\n"
+               "<model name=\"walls\"><static>true</static>"
+               "<link name=\"l\">"
+               "<collision name=\"a\"><pose>0 -4 1.5 0 0 0</pose><geometry><box><size>10 0.2 "
+               "3</size></box></geometry></collision>"
+               "<collision name=\"b\"><pose>0 4 1.5 0 0 0</pose><geometry><box><size>10 0.2 "
+               "3</size></box></geometry></collision>"
+               "<collision name=\"p\"><pose>2 1 1.5 0 0 0</pose><geometry><cylinder><radius>0.3"
+               "</radius><length>3</length></cylinder></geometry></collision>"
+               "<collision name=\"s\"><pose>-3 0 1 0 0 0</pose><geometry><sphere><radius>0.5"
+               "</radius></sphere></geometry></collision>"
+               "<collision name=\"t\"><pose>-1 -2 1 1.5707963267948966 0 0</pose><geometry>"
+               "<cylinder><radius>0.2</radius><length>1</length></cylinder></geometry>"
+               "</collision>"
+               "<collision name=\"k\"><pose>3 -2 1 0 0 0</pose><geometry><capsule><radius>0.25"
+               "</radius><length>1</length></capsule></geometry></collision>"
+               "</link></model>\n"
+               "<model name=\"robot\"><link name=\"b\"><collision name=\"c\"><geometry><box>"
+               "<size>1 1 1</size></box></geometry></collision></link></model>\n"));
   const io::SdfObstacles o = io::LoadSdfWorld((dir / "room.world").string());
   EXPECT_EQ(o.boxes.size(), 2u);
   EXPECT_EQ(o.cylinders.size(), 1u);
@@ -183,34 +181,35 @@ std::string ErrorOf(const fs::path& p) {
 }
 
 TEST(SdfWorld, BadWorldsAreRefusedNamingWhat) {
-  const fs::path dir = TempDir("bad");
-  Write(dir / "missing.world", WorldSdf("<include><uri>model://no_such_model</uri></include>\n"));
+  const fs::path dir = FreshDir("sdf_bad");
+  WriteText(dir / "missing.world",
+            WorldSdf("<include><uri>model://no_such_model</uri></include>\n"));
   std::string e = ErrorOf(dir / "missing.world");
   EXPECT_NE(e.find("model://no_such_model"), std::string::npos) << e;
   EXPECT_NE(e.find((dir / "models").string()), std::string::npos) << e;  // the paths searched
   // A model that includes itself.
-  Write(dir / "models/loop/model.config", ModelConfig("loop"));
-  Write(dir / "models/loop/model.sdf",
-        "<?xml version=\"1.0\"?><sdf version=\"1.7\"><model name=\"loop\"><link "
-        "name=\"l\"/><include><uri>model://"
-        "loop</uri><name>again</name></include></model></sdf>\n");
-  Write(dir / "loop.world", WorldSdf("<include><uri>model://loop</uri></include>\n"));
+  WriteText(dir / "models/loop/model.config", ModelConfig("loop"));
+  WriteText(dir / "models/loop/model.sdf",
+            "<?xml version=\"1.0\"?><sdf version=\"1.7\"><model name=\"loop\"><link "
+            "name=\"l\"/><include><uri>model://"
+            "loop</uri><name>again</name></include></model></sdf>\n");
+  WriteText(dir / "loop.world", WorldSdf("<include><uri>model://loop</uri></include>\n"));
   e = ErrorOf(dir / "loop.world");
   EXPECT_NE(e.find("model://loop"), std::string::npos) << e;
   // Malformed XML, a missing mesh, a world of nothing but a ground plane.
-  Write(dir / "broken.world",
-        "<?xml version=\"1.0\"?>\n<sdf version=\"1.7\">\n<world name=\"w\">\n"
-        "<model name=\"m\"><static>true</static>\n</sdf>\n");
+  WriteText(dir / "broken.world",
+            "<?xml version=\"1.0\"?>\n<sdf version=\"1.7\">\n<world name=\"w\">\n"
+            "<model name=\"m\"><static>true</static>\n</sdf>\n");
   e = ErrorOf(dir / "broken.world");
   EXPECT_NE(e.find("broken.world"), std::string::npos) << e;
-  Write(
+  WriteText(
       dir / "nomesh.world",
       WorldSdf("<model name=\"m\"><static>true</static><link name=\"l\"><collision name=\"c\">"
                "<geometry><mesh><uri>gone.stl</uri></mesh></geometry></collision></link></model>"));
   e = ErrorOf(dir / "nomesh.world");
   EXPECT_NE(e.find("gone.stl"), std::string::npos) << e;
   EXPECT_NE(e.find("m::l::c"), std::string::npos) << e;
-  Write(dir / "flat.world", WorldSdf("<include><uri>model://ground_plane</uri></include>\n"));
+  WriteText(dir / "flat.world", WorldSdf("<include><uri>model://ground_plane</uri></include>\n"));
   e = ErrorOf(dir / "flat.world");
   EXPECT_NE(e.find("no volume"), std::string::npos) << e;
 }
