@@ -141,21 +141,12 @@ TEST(MeshWorld, PoseAndScalePlaceTheMesh) {
   EXPECT_NEAR(*w.Raycast(Vec3(3, 2, 0.5), Vec3::UnitZ(), 5.0), 0.25, 1e-9);
 }
 
-std::string ErrorOf(const fs::path& world) {
-  try {
-    io::LoadWorldSpec(world.string());
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
 TEST(MeshWorld, BadMeshesAreRefusedNamingTheFile) {
   const fs::path dir = FreshDir("mesh_bad");
   const TriangleMesh box = test::BoxTriangles(RoomBoxes()[0]);
   auto world_with = [&](const std::string& entry) {
     WriteText(dir / "w.yaml", std::string(kRoomHeader) + "meshes:\n  - " + entry + "\n");
-    return ErrorOf(dir / "w.yaml");
+    return test::LoadError(dir / "w.yaml");
   };
   // Truncated binary STL (its count says 12, half the bytes are there).
   test::WriteBinaryStl((dir / "full.stl").string(), box);

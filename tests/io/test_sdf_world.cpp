@@ -171,20 +171,11 @@ TEST(SdfWorld, DirectWorldTakesItsBoundsFromTheGeometryAndFindsAStart) {
       InputError);
 }
 
-std::string ErrorOf(const fs::path& p) {
-  try {
-    io::LoadWorldSpec(p.string());
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
 TEST(SdfWorld, BadWorldsAreRefusedNamingWhat) {
   const fs::path dir = FreshDir("sdf_bad");
   WriteText(dir / "missing.world",
             WorldSdf("<include><uri>model://no_such_model</uri></include>\n"));
-  std::string e = ErrorOf(dir / "missing.world");
+  std::string e = test::LoadError(dir / "missing.world");
   EXPECT_NE(e.find("model://no_such_model"), std::string::npos) << e;
   EXPECT_NE(e.find((dir / "models").string()), std::string::npos) << e;  // the paths searched
   // A model that includes itself.
@@ -194,23 +185,23 @@ TEST(SdfWorld, BadWorldsAreRefusedNamingWhat) {
             "name=\"l\"/><include><uri>model://"
             "loop</uri><name>again</name></include></model></sdf>\n");
   WriteText(dir / "loop.world", WorldSdf("<include><uri>model://loop</uri></include>\n"));
-  e = ErrorOf(dir / "loop.world");
+  e = test::LoadError(dir / "loop.world");
   EXPECT_NE(e.find("model://loop"), std::string::npos) << e;
   // Malformed XML, a missing mesh, a world of nothing but a ground plane.
   WriteText(dir / "broken.world",
             "<?xml version=\"1.0\"?>\n<sdf version=\"1.7\">\n<world name=\"w\">\n"
             "<model name=\"m\"><static>true</static>\n</sdf>\n");
-  e = ErrorOf(dir / "broken.world");
+  e = test::LoadError(dir / "broken.world");
   EXPECT_NE(e.find("broken.world"), std::string::npos) << e;
   WriteText(
       dir / "nomesh.world",
       WorldSdf("<model name=\"m\"><static>true</static><link name=\"l\"><collision name=\"c\">"
                "<geometry><mesh><uri>gone.stl</uri></mesh></geometry></collision></link></model>"));
-  e = ErrorOf(dir / "nomesh.world");
+  e = test::LoadError(dir / "nomesh.world");
   EXPECT_NE(e.find("gone.stl"), std::string::npos) << e;
   EXPECT_NE(e.find("m::l::c"), std::string::npos) << e;
   WriteText(dir / "flat.world", WorldSdf("<include><uri>model://ground_plane</uri></include>\n"));
-  e = ErrorOf(dir / "flat.world");
+  e = test::LoadError(dir / "flat.world");
   EXPECT_NE(e.find("no volume"), std::string::npos) << e;
 }
 

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <fstream>
 
+#include "eaae/core/error.hpp"
 #include "eaae/core/random.hpp"
 #include "eaae/io/world_io.hpp"
 #include "eaae/sensing/depth_camera.hpp"
@@ -41,6 +42,15 @@ std::filesystem::path FreshDir(const std::string& name) {
 void WriteText(const std::filesystem::path& path, const std::string& text) {
   std::filesystem::create_directories(path.parent_path());
   std::ofstream(path) << text;
+}
+
+std::string LoadError(const std::filesystem::path& world_file) {
+  try {
+    io::LoadWorldSpec(world_file.string());
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
 }
 
 std::unique_ptr<OccupancyMap> ScanMap(const World& world, const std::vector<Vec3>& poses,

@@ -21,6 +21,8 @@ WorldSpec RoomWithPrimitiveBoxes();
 std::filesystem::path FreshDir(const std::string& name);
 /// Writes the text, making the directories on the way.
 void WriteText(const std::filesystem::path& path, const std::string& text);
+/// The message of the InputError loading the world file gives, empty when it loads.
+std::string LoadError(const std::filesystem::path& world_file);
 /// An empty map of the world's bounds after one depth frame at each pose and attitude.
 std::unique_ptr<OccupancyMap> ScanMap(const World& world, const std::vector<Vec3>& poses,
                                       const std::vector<Quat>& attitudes);
