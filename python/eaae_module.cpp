@@ -195,6 +195,11 @@ class PythonPolicy final : public DetailedPolicy {
   }
 
  private:
+  // A Python exception of that type, raised as the policy's own would be.
+  void Fail(PyObject* type, const std::string& message) const {
+    PyErr_SetString(type, message.c_str());
+    Abort(py::error_already_set());
+  }
   // Outside run_mission (a decide call) the error goes straight up; inside, the mission ends.
   void Abort(py::error_already_set&& e) const {
     if (g_run == nullptr) throw std::move(e);
@@ -259,7 +264,6 @@ py::dict RunMission(const py::object& world_arg, const py::object& policy_arg, s
   const std::shared_ptr<const World> world = WorldArg(world_arg, config);
   Mission mission(*world, config);
   RunContext ctx;
-  bool signalled = false;
   MissionResult r;
   {
     RunContext* const outer = g_run;
@@ -270,7 +274,6 @@ py::dict RunMission(const py::object& world_arg, const py::object& policy_arg, s
       r = mission.Run(&ctx.interrupt, [&](double, double, double) {
         const py::gil_scoped_acquire gil;
         if (PyErr_CheckSignals() != 0) {
-          signalled = true;
           ctx.error.emplace();  // holds the KeyboardInterrupt just raised
           ctx.interrupt = true;
         }
@@ -282,7 +285,6 @@ py::dict RunMission(const py::object& world_arg, const py::object& policy_arg, s
     g_run = outer;
   }
   if (ctx.error) throw std::move(*ctx.error);
-  (void)signalled;
   if (!out.is_none()) {
     const std::filesystem::path dir(out.cast<std::string>());
     WriteRunFiles(dir, config, mission.map(), r);
@@ -294,45 +296,11 @@ py::dict RunMission(const py::object& world_arg, const py::object& policy_arg, s
 }
 
 py::dict ColumnsOf(const std::filesystem::path& csv) {
-  // Every column of a numeric CSV as an array; text after a header is parsed as numbers.
-  const std::string text = io::ReadTextFile(csv.string());
-  std::vector<std::string> names;
-  std::vector<std::vector<double>> cols;
-  size_t pos = 0;
-  int line = 0;
-  while (pos < text.size()) {
-    const size_t end = std::min(text.find('\n', pos), text.size());
-    std::string l = text.substr(pos, end - pos);
-    pos = end + 1;
-    ++line;
-    if (!l.empty() && l.back() == '\r') l.pop_back();
-    if (l.empty()) continue;
-    std::vector<std::string> f;
-    size_t a = 0;
-    for (size_t b; (b = l.find(',', a)) != std::string::npos; a = b + 1)
-      f.push_back(l.substr(a, b - a));
-    f.push_back(l.substr(a));
-    if (names.empty()) {
-      names = f;
-      cols.resize(names.size());
-      continue;
-    }
-    if (f.size() != names.size()) {
-      throw InputError(csv.string(), line,
-                       fmt::format("{} fields, the header has {}", f.size(), names.size()));
-    }
-    for (size_t k = 0; k < f.size(); ++k) {
-      char* endp = nullptr;
-      const double v = std::strtod(f[k].c_str(), &endp);
-      if (endp == f[k].c_str() || *endp != '\0') {
-        throw InputError(csv.string(), line,
-                         fmt::format("'{}' is not a number", f[k].substr(0, 30)));
-      }
-      cols[k].push_back(v);
-    }
-  }
+  NumericCsv c = ReadNumericCsv(csv);
   py::dict d;
-  for (size_t k = 0; k < names.size(); ++k) d[py::str(names[k])] = ToNumpy(std::move(cols[k]));
+  for (size_t k = 0; k < c.names.size(); ++k) {
+    d[py::str(c.names[k])] = ToNumpy(std::move(c.columns[k]));
+  }
   return d;
 }
 

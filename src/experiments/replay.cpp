@@ -2,9 +2,7 @@
 
 #include <fmt/format.h>
 #include <algorithm>
-#include <charconv>
 #include <cmath>
-#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 
@@ -22,76 +20,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-// A CSV of numbers with a header line: each named column, in file order.
-struct Columns {
-  std::map<std::string, std::vector<double>> by_name;
-  std::size_t rows{0};
-  const std::vector<double>* Find(const std::string& name) const {
-    const auto it = by_name.find(name);
-    return it == by_name.end() ? nullptr : &it->second;
-  }
-};
-
-std::vector<std::string_view> Split(std::string_view line) {
-  std::vector<std::string_view> out;
-  size_t a = 0;
-  while (true) {
-    const size_t b = line.find(',', a);
-    out.push_back(line.substr(a, b == std::string_view::npos ? std::string_view::npos : b - a));
-    if (b == std::string_view::npos) break;
-    a = b + 1;
-  }
-  return out;
-}
-
-Columns ReadCsv(const fs::path& path, const std::vector<std::string>& required) {
-  if (!fs::is_regular_file(path)) {
-    throw InputError(path.string(), 0, "missing (is this a run folder written by eaae run?)");
-  }
-  const std::string text = io::ReadTextFile(path.string());
-  Columns c;
-  std::vector<std::string> names;
-  std::vector<std::vector<double>*> cols;
-  size_t pos = 0;
-  int line = 0;
-  while (pos < text.size()) {
-    const size_t end = std::min(text.find('\n', pos), text.size());
-    std::string_view l(text.data() + pos, end - pos);
-    pos = end + 1;
-    ++line;
-    if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
-    if (l.empty()) continue;
-    const std::vector<std::string_view> f = Split(l);
-    if (names.empty()) {
-      for (std::string_view n : f) names.emplace_back(n);
-      for (const std::string& n : names) cols.push_back(&c.by_name[n]);
-      for (const std::string& r : required) {
-        if (c.by_name.count(r) == 0) {
-          throw InputError(path.string(), 1, fmt::format("no column '{}'", r));
-        }
-      }
-      continue;
-    }
-    if (f.size() != names.size()) {
-      throw InputError(path.string(), line,
-                       fmt::format("{} fields, the header has {}", f.size(), names.size()));
-    }
-    for (size_t k = 0; k < f.size(); ++k) {
-      double v = 0.0;
-      const auto [p, ec] = std::from_chars(f[k].data(), f[k].data() + f[k].size(), v);
-      if (ec != std::errc() || p != f[k].data() + f[k].size() || !std::isfinite(v)) {
-        throw InputError(path.string(), line,
-                         fmt::format("'{}' in column {} is not a number",
-                                     std::string(f[k]).substr(0, 30), names[k]));
-      }
-      cols[k]->push_back(v);
-    }
-    ++c.rows;
-  }
-  if (names.empty()) throw InputError(path.string(), 0, "empty");
-  return c;
-}
 
 json ReadJson(const fs::path& path) {
   if (!fs::is_regular_file(path)) {
@@ -119,9 +47,9 @@ ReplayOutcome WriteReplayPage(const fs::path& dir) {
   const fs::path config_file = dir / "config.yaml";
   if (!fs::is_regular_file(config_file)) throw InputError(config_file.string(), 0, "missing");
   io::ApplyConfigYaml(io::ReadTextFile(config_file.string()), config_file.string(), &config);
-  const Columns tl =
-      ReadCsv(dir / "timeline.csv", {"t", "x", "y", "z", "yaw", "power_w", "explored_fraction"});
-  const Columns vox = ReadCsv(dir / "voxels.csv", {"x", "y", "z", "t"});
+  const NumericCsv tl = ReadNumericCsv(dir / "timeline.csv",
+                                       {"t", "x", "y", "z", "yaw", "power_w", "explored_fraction"});
+  const NumericCsv vox = ReadNumericCsv(dir / "voxels.csv", {"x", "y", "z", "t"});
   const json decisions = ReadJson(dir / "decisions.json");
   if (!decisions.is_array()) {
     throw InputError((dir / "decisions.json").string(), 0, "not a list of decisions");

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -11,6 +12,7 @@
 #include "eaae/core/error.hpp"
 #include "eaae/io/config_yaml.hpp"
 #include "eaae/io/map_io.hpp"
+#include "eaae/io/yaml_reader.hpp"
 
 namespace eaae {
 namespace {
@@ -51,6 +53,19 @@ T JsonField(const nlohmann::json& j, const char* key, const std::string& file) {
   } catch (const nlohmann::json::exception&) {
     throw InputError(file, 0, fmt::format("field '{}' has the wrong type", key));
   }
+}
+
+// The fields of one CSV line.
+std::vector<std::string_view> Split(std::string_view line) {
+  std::vector<std::string_view> out;
+  size_t a = 0;
+  while (true) {
+    const size_t b = line.find(',', a);
+    out.push_back(line.substr(a, b == std::string_view::npos ? std::string_view::npos : b - a));
+    if (b == std::string_view::npos) break;
+    a = b + 1;
+  }
+  return out;
 }
 
 }  // namespace
@@ -208,6 +223,61 @@ std::string WriteRunFiles(const std::filesystem::path& dir, const MissionConfig&
   WriteFileAtomically(dir / "config.yaml", io::ConfigToYaml(config));
   io::WriteBt(map, (dir / "map.bt").string());
   return "summary.json timeline.csv goals.csv voxels.csv decisions.json config.yaml map.bt";
+}
+
+const std::vector<double>* NumericCsv::Find(const std::string& name) const {
+  for (size_t k = 0; k < names.size(); ++k) {
+    if (names[k] == name) return &columns[k];
+  }
+  return nullptr;
+}
+
+NumericCsv ReadNumericCsv(const std::filesystem::path& path,
+                          const std::vector<std::string>& required) {
+  if (!std::filesystem::is_regular_file(path)) {
+    throw InputError(path.string(), 0, "missing (is this a run folder written by eaae run?)");
+  }
+  const std::string text = io::ReadTextFile(path.string());
+  NumericCsv c;
+  std::vector<std::string>& names = c.names;
+  size_t pos = 0;
+  int line = 0;
+  while (pos < text.size()) {
+    const size_t end = std::min(text.find('\n', pos), text.size());
+    std::string_view l(text.data() + pos, end - pos);
+    pos = end + 1;
+    ++line;
+    if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
+    if (l.empty()) continue;
+    const std::vector<std::string_view> f = Split(l);
+    if (names.empty()) {
+      for (std::string_view n : f) names.emplace_back(n);
+      c.columns.resize(names.size());
+      for (const std::string& r : required) {
+        if (c.Find(r) == nullptr) {
+          throw InputError(path.string(), 1, fmt::format("no column '{}'", r));
+        }
+      }
+      continue;
+    }
+    if (f.size() != names.size()) {
+      throw InputError(path.string(), line,
+                       fmt::format("{} fields, the header has {}", f.size(), names.size()));
+    }
+    for (size_t k = 0; k < f.size(); ++k) {
+      double v = 0.0;
+      const auto [p, ec] = std::from_chars(f[k].data(), f[k].data() + f[k].size(), v);
+      if (ec != std::errc() || p != f[k].data() + f[k].size() || !std::isfinite(v)) {
+        throw InputError(path.string(), line,
+                         fmt::format("'{}' in column {} is not a number",
+                                     std::string(f[k]).substr(0, 30), names[k]));
+      }
+      c.columns[k].push_back(v);
+    }
+    ++c.rows;
+  }
+  if (names.empty()) throw InputError(path.string(), 0, "empty");
+  return c;
 }
 
 std::string VoxelsCsv(const MissionResult& r) {

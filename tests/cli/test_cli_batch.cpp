@@ -166,6 +166,9 @@ TEST(BatchReport, ListRunsElsewhereAndMergesFoldersIntoOneReport) {
     EXPECT_NE(md.find(std::string("figures/") + fig), std::string::npos) << fig;
   }
   EXPECT_TRUE(IsPng(b + "/simple/nearest/1/map.png"));
+  // Each run's replay page, written by the report where the run had none, and linked.
+  EXPECT_TRUE(fs::exists(b + "/simple/nearest/1/replay.html"));
+  EXPECT_NE(md.find("[3D replay](../b/simple/nearest/1/replay.html)"), std::string::npos) << md;
 }
 
 TEST(BatchReport, BadInputExits2AndWritesNothing) {

@@ -34,6 +34,20 @@ std::string SummaryJson(const std::string& world_name, const MissionConfig& conf
 std::string TimelineCsv(const MissionResult& result);
 /// One line per goal flown: when it was decided, where from, where to, energy predicted and spent.
 std::string GoalsCsv(const MissionResult& result);
+/// A CSV of numbers under a header line (timeline.csv, goals.csv, voxels.csv): each column by
+/// name, in file order.
+struct NumericCsv {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> columns;  ///< one per name
+  std::size_t rows{0};
+  /// The column of that name; null when there is none.
+  const std::vector<double>* Find(const std::string& name) const;
+};
+/// InputError naming the file (and line) for a missing file, a missing `required` column, a
+/// line of another field count, or a field that is not a finite number.
+NumericCsv ReadNumericCsv(const std::filesystem::path& path,
+                          const std::vector<std::string>& required = {});
+
 /// A run folder's files as `eaae run` writes them but summary.json: timeline.csv, goals.csv,
 /// voxels.csv, decisions.json, config.yaml, map.bt. The caller writes summary.json (SummaryJson)
 /// after anything else it adds: a batch takes a run as finished once that is there. Returns the
