@@ -160,7 +160,10 @@ std::string SummaryJson(const std::string& world_name, const MissionConfig& c,
                     {"local_planning", r.timing_ms.local_planning},
                     {"mapping", r.timing_ms.mapping},
                     {"decision_total", r.timing_ms.decision_total},
-                    {"esdf", r.timing_ms.esdf}};
+                    {"esdf", r.timing_ms.esdf},
+                    {"viewpoints", r.timing_ms.viewpoints},
+                    {"tour", r.timing_ms.tour},
+                    {"decision_median", r.timing_ms.decision_median}};
   j["energy_prediction"] = {{"predicted_j", r.predicted_j},
                             {"executed_j", r.executed_j},
                             {"mean_abs_rel_error", r.mean_abs_rel_error},
@@ -312,6 +315,7 @@ std::string DecisionsJson(const MissionResult& r) {
                    {"position", xyz(d.p_W)},
                    {"status", d.status},
                    {"chosen", d.chosen >= 0 ? nlohmann::json(d.chosen) : nlohmann::json()},
+                   {"total_ms", d.total_ms},
                    {"candidates", std::move(cands)}});
   }
   return all.dump() + "\n";

@@ -77,41 +77,75 @@ OpenTour ExactTour(const std::vector<std::vector<double>>& c, int start, std::op
 }
 
 // 2-opt (reverse a stretch) and Or-opt (move a stretch of up to three) over the positions
-// [1, last] of the sequence, first improvement, until no move helps.
-void ImproveLocally(const std::vector<std::vector<double>>& c, std::vector<int>* seq, int last) {
-  double cost = TourCost(c, *seq);
+// [1, last] of the sequence, first improvement, until no move helps. Each move is priced in
+// constant time: a reversed stretch's inner legs by prefix sums of the legs forward and
+// backward (the costs are asymmetric), a moved stretch by the three legs it breaks and makes.
+void ImproveLocally(const std::vector<std::vector<double>>& c, std::vector<int>* seq_in, int last) {
+  std::vector<int>& s = *seq_in;
+  const int n_pos = static_cast<int>(s.size());  // positions 0..n_pos-1
+  auto leg = [&](int from_pos, int to_pos) {
+    return c[static_cast<size_t>(s[static_cast<size_t>(from_pos)])]
+            [static_cast<size_t>(s[static_cast<size_t>(to_pos)])];
+  };
+  auto cost_of = [&](int a, int b) { return c[static_cast<size_t>(a)][static_cast<size_t>(b)]; };
+  // fwd[p]: the legs forward from position 1 to p; bwd[p]: the same legs flown backward. Only
+  // legs between free positions enter, so a leg no tour may take (into the start, out of the
+  // end) never does.
+  std::vector<double> fwd(static_cast<size_t>(n_pos), 0.0), bwd(static_cast<size_t>(n_pos), 0.0);
+  auto prefix = [&] {
+    for (int p = 2; p <= last; ++p) {
+      fwd[static_cast<size_t>(p)] = fwd[static_cast<size_t>(p - 1)] + leg(p - 1, p);
+      bwd[static_cast<size_t>(p)] = bwd[static_cast<size_t>(p - 1)] + leg(p, p - 1);
+    }
+  };
+  prefix();
   bool improved = true;
   while (improved) {
     improved = false;
     for (int i = 1; i < last && !improved; ++i) {
       for (int k = i + 1; k <= last && !improved; ++k) {
-        std::reverse(seq->begin() + i, seq->begin() + k + 1);
-        const double v = TourCost(c, *seq);
-        if (v < cost - kImprovement) {
-          cost = v;
+        const bool tail = k + 1 < n_pos;
+        const double before = leg(i - 1, i) +
+                              (fwd[static_cast<size_t>(k)] - fwd[static_cast<size_t>(i)]) +
+                              (tail ? leg(k, k + 1) : 0.0);
+        const double after =
+            leg(i - 1, k) + (bwd[static_cast<size_t>(k)] - bwd[static_cast<size_t>(i)]) +
+            (tail ? cost_of(s[static_cast<size_t>(i)], s[static_cast<size_t>(k + 1)]) : 0.0);
+        if (after < before - kImprovement) {
+          std::reverse(s.begin() + i, s.begin() + k + 1);
           improved = true;
-        } else {
-          std::reverse(seq->begin() + i, seq->begin() + k + 1);
         }
       }
     }
     for (int len = 1; len <= kMaxOrOptSegment && !improved; ++len) {
       for (int i = 1; i + len - 1 <= last && !improved; ++i) {
-        for (int to = 1; to + len - 1 <= last && !improved; ++to) {
-          if (to == i) continue;
-          std::vector<int> moved = *seq;
-          std::vector<int> part(moved.begin() + i, moved.begin() + i + len);
-          moved.erase(moved.begin() + i, moved.begin() + i + len);
-          moved.insert(moved.begin() + to, part.begin(), part.end());
-          const double v = TourCost(c, moved);
-          if (v < cost - kImprovement) {
-            *seq = std::move(moved);
-            cost = v;
+        const int j = i + len - 1;  // the stretch is positions i..j
+        const int first = s[static_cast<size_t>(i)], final = s[static_cast<size_t>(j)];
+        const int prev = s[static_cast<size_t>(i - 1)];
+        const bool has_next = j + 1 < n_pos;
+        const int next = has_next ? s[static_cast<size_t>(j + 1)] : -1;
+        const double cut = leg(i - 1, i) + (has_next ? leg(j, j + 1) : 0.0) -
+                           (has_next ? cost_of(prev, next) : 0.0);
+        // Put it back after position p (outside the stretch, not where it was), before p + 1.
+        for (int p = 0; p <= last && !improved; ++p) {
+          if (p >= i - 1 && p <= j) continue;
+          const bool has_b = p + 1 < n_pos;
+          if (!has_b && p != last) continue;
+          const int a = s[static_cast<size_t>(p)];
+          const int b = has_b ? s[static_cast<size_t>(p + 1)] : -1;
+          const double made = cost_of(a, first) + (has_b ? cost_of(final, b) - cost_of(a, b) : 0.0);
+          if (made < cut - kImprovement) {
+            if (p < i) {
+              std::rotate(s.begin() + p + 1, s.begin() + i, s.begin() + j + 1);
+            } else {
+              std::rotate(s.begin() + i, s.begin() + j + 1, s.begin() + p + 1);
+            }
             improved = true;
           }
         }
       }
     }
+    if (improved) prefix();
   }
 }
 

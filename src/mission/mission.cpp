@@ -1,5 +1,6 @@
 #include "eaae/mission/mission.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "eaae/core/error.hpp"
@@ -9,6 +10,20 @@
 namespace eaae {
 
 void MissionParams::Validate() const { ValidateFields(*this, "mission"); }
+
+namespace {
+
+double MedianDecisionMs(const std::vector<DecisionRecord>& log) {
+  if (log.empty()) return 0.0;
+  std::vector<double> ms;
+  for (const DecisionRecord& d : log) ms.push_back(d.total_ms);
+  const auto mid = ms.begin() + static_cast<long>(ms.size() / 2);
+  std::nth_element(ms.begin(), mid, ms.end());
+  if (ms.size() % 2 == 1) return *mid;
+  return 0.5 * (*mid + *std::max_element(ms.begin(), mid));
+}
+
+}  // namespace
 
 void MissionConfig::Finalize() {
   decision.clustering.max_radius_m =
@@ -109,9 +124,17 @@ MissionResult Mission::Finish(MissionState& st, Termination end) const {
   }
   out.entropy_bits_per_cell = EntropyBitsPerCell(*map_);
   const TimingMeans& m = st.timing;
-  out.timing_ms = MissionTimings{
-      m.frontiers.Get(),      m.clustering.Get(), m.trajectories.Get(), m.energy.Get(),
-      m.local_planning.Get(), m.mapping.Get(),    m.decision.Get(),     m.esdf.Get()};
+  out.timing_ms = MissionTimings{m.frontiers.Get(),
+                                 m.clustering.Get(),
+                                 m.trajectories.Get(),
+                                 m.energy.Get(),
+                                 m.local_planning.Get(),
+                                 m.mapping.Get(),
+                                 m.decision.Get(),
+                                 m.esdf.Get(),
+                                 m.viewpoints.Get(),
+                                 m.tour.Get(),
+                                 MedianDecisionMs(out.decision_log)};
   // The offline prediction of each goal's part actually flown, against what the loop spent.
   constexpr double kMinCompared_s = 1.0;
   Mean err;

@@ -56,6 +56,7 @@ struct Mean {
 };
 struct TimingMeans {
   Mean mapping, frontiers, clustering, trajectories, energy, local_planning, decision, esdf;
+  Mean viewpoints, tour;
 };
 
 /// Headings the camera is tracked in: the exploration does not end before it faced each.

@@ -63,6 +63,7 @@ DecisionRecord Record(const Decision& d, double t_s, const Vec3& p_W) {
   r.p_W = p_W;
   r.status = ToString(d.status);
   r.chosen = d.chosen ? static_cast<int>(*d.chosen) : -1;
+  r.total_ms = d.timings.total_ms;
   for (const Candidate& c : d.candidates) {
     CandidateRecord cr;
     cr.viewpoint_W = c.viewpoint.p_W;
@@ -312,6 +313,8 @@ std::optional<Termination> Mission::Decide(MissionState& st) {
   if (M.decision_latency_s < 0.0) st.latency_estimate_s = kLatencyMargin * latency + kLatencyPad_s;
   ++st.out.decisions;
   st.timing.clustering.Add(d.timings.clustering_ms);
+  st.timing.viewpoints.Add(d.timings.viewpoints_ms);
+  st.timing.tour.Add(d.timings.tour_ms);
   st.timing.trajectories.Add(d.timings.trajectory_generation_ms);
   st.timing.energy.Add(d.timings.energy_estimation_ms);
   st.timing.decision.Add(d.timings.total_ms);

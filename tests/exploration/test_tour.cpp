@@ -104,6 +104,41 @@ TEST(Tour, LocalSearchIsNearTheOptimum) {
   EXPECT_LE(worst, 1.05);
 }
 
+// The local search prices its moves incrementally; no 2-opt or Or-opt move, priced here by the
+// whole tour's cost, improves the tour it returns (open, and with a fixed end).
+TEST(Tour, LocalSearchEndsWhereNoMoveHelps) {
+  RandomStream rng(8, "tour-test");
+  for (int trial = 0; trial < 6; ++trial) {
+    const int n = 14 + 3 * trial;
+    const Matrix c = RandomAsymmetric(n, rng);
+    for (std::optional<int> end : {std::optional<int>(), std::optional<int>(n - 1)}) {
+      RandomStream solver(9, "solver");
+      const OpenTour t = SolveOpenTour(c, 0, end, 0, 2, solver);
+      ExpectVisitsEachOnce(t, n, 0, end);
+      EXPECT_NEAR(t.cost, TourCost(c, t.order), 1e-9);
+      const int last = n - 1 - (end ? 1 : 0);
+      for (int i = 1; i < last; ++i) {
+        for (int k = i + 1; k <= last; ++k) {
+          std::vector<int> o = t.order;
+          std::reverse(o.begin() + i, o.begin() + k + 1);
+          EXPECT_GE(TourCost(c, o), t.cost - 1e-9) << "2-opt " << i << ".." << k;
+        }
+      }
+      for (int len = 1; len <= 3; ++len) {
+        for (int i = 1; i + len - 1 <= last; ++i) {
+          for (int to = 1; to + len - 1 <= last; ++to) {
+            std::vector<int> o = t.order;
+            const std::vector<int> part(o.begin() + i, o.begin() + i + len);
+            o.erase(o.begin() + i, o.begin() + i + len);
+            o.insert(o.begin() + to, part.begin(), part.end());
+            EXPECT_GE(TourCost(c, o), t.cost - 1e-9) << "Or-opt " << i << " to " << to;
+          }
+        }
+      }
+    }
+  }
+}
+
 TEST(Tour, BadMatricesAreRefused) {
   RandomStream rng(6, "solver");
   EXPECT_THROW(SolveOpenTour({{0, 1}, {1}}, 0, std::nullopt, 9, 0, rng), ParameterError);

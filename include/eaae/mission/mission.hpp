@@ -181,7 +181,10 @@ struct GoalRecord {
 struct MissionTimings {  ///< mean per call, ms
   double frontiers{0.0}, clustering{0.0}, trajectory_generation{0.0}, energy_estimation{0.0};
   double local_planning{0.0}, mapping{0.0}, decision_total{0.0};
-  double esdf{0.0};  ///< per recomputation of the distance field (before a read of it)
+  double esdf{0.0};             ///< per recomputation of the distance field (before a read of it)
+  double viewpoints{0.0};       ///< feasibility and viewpoints of the clusters tried
+  double tour{0.0};             ///< a tour policy's leg costs and tours (0 otherwise)
+  double decision_median{0.0};  ///< the median decision cycle, ms
 };
 
 /// A tour policy's tour at one decision: from the UAV's position, in the order it would fly.
@@ -216,6 +219,7 @@ struct DecisionRecord {
   std::string status;  ///< DecisionStatus as text
   int chosen{-1};      ///< index into candidates, -1 for none
   std::vector<CandidateRecord> candidates;
+  double total_ms{0.0};  ///< the decision cycle's wall time
 };
 
 struct MissionResult {
