@@ -76,17 +76,37 @@ void BM_DecisionCycle(benchmark::State& state) {
   uav.omega_radps.setConstant(quad.HoverOmega());
   FlatState ref;
   ref.p_W = s.uav;
-  const auto policy = MakePolicy("eaae");
-  std::vector<double> fr, cl, vp, tg, ee;
+  const auto policy = MakePolicy(state.range(2) == 0 ? "eaae" : "eaae-tour");
+  std::vector<double> fr, cl, vp, tg, ee, to, total;
   size_t candidates = 0, planned = 0;
+  int searched = 0;
   for (auto _ : state) {
     RandomStream rng(1, "clustering");
-    const Decision d = maker.Decide(*s.map, s.frontiers->voxels(), *s.esdf, uav, ref, *policy, rng);
+    // A tour policy's steady state, untimed: its leg model calibrated and the paths between
+    // the viewpoints kept by a decision 1 m away (state.range(3) = 0: none kept).
+    DecisionContext context;
+    if (policy->tour_objective() != TourObjective::kNone) {
+      state.PauseTiming();
+      RandomStream warm(1, "clustering");
+      QuadState before = uav;
+      before.p_WB.x() -= 1.0;
+      FlatState before_ref = ref;
+      before_ref.p_W = before.p_WB;
+      (void)maker.Decide(*s.map, s.frontiers->voxels(), *s.esdf, before, before_ref, *policy, warm,
+                         nullptr, &context);
+      if (state.range(3) == 0) context.tour.paths = PathLengthCache(0);
+      state.ResumeTiming();
+    }
+    const Decision d = maker.Decide(*s.map, s.frontiers->voxels(), *s.esdf, uav, ref, *policy, rng,
+                                    nullptr, &context);
     fr.push_back(d.timings.frontiers_ms);
     cl.push_back(d.timings.clustering_ms);
     vp.push_back(d.timings.viewpoints_ms);
     tg.push_back(d.timings.trajectory_generation_ms);
     ee.push_back(d.timings.energy_estimation_ms);
+    to.push_back(d.timings.tour_ms);
+    searched = d.tour ? d.tour->paths_searched : 0;
+    total.push_back(d.timings.total_ms);
     candidates = d.candidates.size();
     planned = 0;
     for (const Candidate& c : d.candidates) planned += c.status == PlanStatus::kOk ? 1 : 0;
@@ -103,13 +123,20 @@ void BM_DecisionCycle(benchmark::State& state) {
   state.counters["viewpoints_ms"] = benchmark::Counter(median(vp));
   state.counters["trajgen_ms"] = benchmark::Counter(median(tg));
   state.counters["energy_ms"] = benchmark::Counter(median(ee));
+  state.counters["tour_ms"] = benchmark::Counter(median(to));
+  state.counters["paths_searched"] = benchmark::Counter(static_cast<double>(searched));
+  state.counters["total_ms"] = benchmark::Counter(median(total));
 }
-// Args: {0 = start, 1 = half explored}, {threads}
+// Args: {0 = start, 1 = half explored}, {threads}, {0 = eaae, 1 = eaae-tour},
+// {a tour policy's paths kept from the decision before: 0 no, 1 yes}
 BENCHMARK(BM_DecisionCycle)
-    ->Args({0, 1})
-    ->Args({1, 1})
-    ->Args({0, 2})
-    ->Args({1, 2})
+    ->Args({0, 1, 0, 0})
+    ->Args({1, 1, 0, 0})
+    ->Args({0, 2, 0, 0})
+    ->Args({1, 2, 0, 0})
+    ->Args({0, 2, 1, 0})
+    ->Args({1, 2, 1, 0})
+    ->Args({1, 2, 1, 1})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(30);
 

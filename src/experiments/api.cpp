@@ -16,6 +16,20 @@ using nlohmann::json;
 
 json Nullable(bool ok, double v) { return ok ? json(v) : json(nullptr); }
 
+}  // namespace
+
+json DecisionTimingJson(const DecisionTimings& t) {
+  return {{"frontiers", t.frontiers_ms},
+          {"clustering", t.clustering_ms},
+          {"viewpoints", t.viewpoints_ms},
+          {"trajectory_generation", t.trajectory_generation_ms},
+          {"energy_estimation", t.energy_estimation_ms},
+          {"tour", t.tour_ms},
+          {"total", t.total_ms}};
+}
+
+namespace {
+
 json TourJson(const TourSummary& t) {
   json points = json::array();
   for (const Vec3& p : t.points_W) points.push_back({p.x(), p.y(), p.z()});
@@ -27,7 +41,9 @@ json TourJson(const TourSummary& t) {
           {"affordable_points", t.affordable_points},
           {"surrogate_energy_error", t.surrogate_error},
           {"surrogate_samples", t.surrogate_samples},
-          {"solve_ms", t.solve_ms}};
+          {"solve_ms", t.solve_ms},
+          {"paths_reused", t.paths_reused},
+          {"paths_searched", t.paths_searched}};
 }
 
 // The decide sweep: 72 frames, 5 degrees apart, in place.
@@ -152,14 +168,7 @@ DecideOutcome DecideAtPose(const World& world, const MissionConfig& config,
         rule->AsDetailed() != nullptr ? d.chosen : rule->Choose(summaries, p);
     j["choices"][name] = choice ? json(*choice) : json(nullptr);
   }
-  const DecisionTimings& t = d.timings;
-  j["timing_ms"] = {{"frontiers", t.frontiers_ms},
-                    {"clustering", t.clustering_ms},
-                    {"viewpoints", t.viewpoints_ms},
-                    {"trajectory_generation", t.trajectory_generation_ms},
-                    {"energy_estimation", t.energy_estimation_ms},
-                    {"tour", t.tour_ms},
-                    {"total", t.total_ms}};
+  j["timing_ms"] = DecisionTimingJson(d.timings);
   j["frontier_voxels"] = d.frontier_voxels;
   j["clusters"] = d.clusters;
   j["feasible_clusters"] = d.feasible_clusters;

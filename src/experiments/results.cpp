@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "eaae/core/error.hpp"
+#include "eaae/experiments/api.hpp"
 #include "eaae/io/config_yaml.hpp"
 #include "eaae/io/map_io.hpp"
 #include "eaae/io/yaml_reader.hpp"
@@ -315,7 +316,7 @@ std::string DecisionsJson(const MissionResult& r) {
                    {"position", xyz(d.p_W)},
                    {"status", d.status},
                    {"chosen", d.chosen >= 0 ? nlohmann::json(d.chosen) : nlohmann::json()},
-                   {"total_ms", d.total_ms},
+                   {"timing_ms", DecisionTimingJson(d.timings)},
                    {"candidates", std::move(cands)}});
   }
   return all.dump() + "\n";

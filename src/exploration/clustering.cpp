@@ -164,6 +164,7 @@ void IncrementalClusters::Update(std::span<const std::int64_t> voxels,
   reclustered_ = fresh.size();
   if (!fresh.empty()) {
     for (FrontierCluster& c : DivisiveKMeans(fresh_points, fresh, params, rng)) {
+      c.id = next_id_++;
       next.push_back(std::move(c));
     }
   }

@@ -95,12 +95,20 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
   DecisionContext fresh;
   DecisionContext& ctx = context != nullptr ? *context : fresh;
   std::vector<FrontierCluster> clusters;
-  if (params_.incremental_clusters && context != nullptr) {
+  const TourObjective objective = policy.tour_objective();
+  const bool keep = params_.KeepsClusters(objective) && context != nullptr;
+  if (keep) {
     if (!ctx.clusters) {
       ctx.clusters.emplace([g = map.geometry()](std::int64_t i) { return g.Center(i); });
     }
     ctx.clusters->Update(voxels, params_.clustering, rng);
     clusters = ctx.clusters->clusters();  // a copy: the picking splits parts into it
+    // Viewpoints of clusters no longer kept are of no further use.
+    std::unordered_map<std::uint64_t, CachedViews> live;
+    for (const FrontierCluster& c : clusters) {
+      if (auto it = ctx.views.find(c.id); it != ctx.views.end()) live.emplace(*it);
+    }
+    ctx.views = std::move(live);
   } else {
     std::vector<Vec3> points;
     points.reserve(voxels.size());
@@ -110,9 +118,9 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
   d.clusters = clusters.size();
   d.timings.clustering_ms = sw.ElapsedMs();
   sw.Reset();
-  const TourObjective objective = policy.tour_objective();
   const int wanted = objective == TourObjective::kNone ? params_.top_k : params_.tour.max_nodes;
-  std::vector<Pick> picks = PickClusters(map, esdf, clusters, uav.p_WB, wanted, rng, &d);
+  std::vector<Pick> picks = PickClusters(map, esdf, clusters, uav.p_WB, wanted, rng,
+                                         keep && ctx.changes ? &ctx : nullptr, &d);
   d.timings.viewpoints_ms = sw.ElapsedMs();
   if (picks.empty()) {
     d.status = DecisionStatus::kNoFeasibleCluster;
@@ -167,11 +175,9 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
 
 // Feasible clusters with viewpoints, largest first, until `wanted` are found. `clusters` grows by
 // the parts of rejected clusters split again.
-std::vector<DecisionMaker::Pick> DecisionMaker::PickClusters(const OccupancyMap& map,
-                                                             const Esdf& esdf,
-                                                             std::vector<FrontierCluster>& clusters,
-                                                             const Vec3& uav_p_W, int wanted,
-                                                             RandomStream& rng, Decision* d) const {
+std::vector<DecisionMaker::Pick> DecisionMaker::PickClusters(
+    const OccupancyMap& map, const Esdf& esdf, std::vector<FrontierCluster>& clusters,
+    const Vec3& uav_p_W, int wanted, RandomStream& rng, DecisionContext* views, Decision* d) const {
   // A viewpoint is where the UAV hovers, often beside space not yet seen and with its camera
   // turned elsewhere on the way: its known-free sphere reaches past any unseen obstacle's
   // carved surface (a pillars run touched a pillar whose near side it had never looked at), and
@@ -224,13 +230,37 @@ std::vector<DecisionMaker::Pick> DecisionMaker::PickClusters(const OccupancyMap&
     }
     if (batch.empty()) break;
     std::vector<std::vector<Viewpoint>> found(batch.size());
+    std::vector<char> reused(batch.size(), 0), feasible(batch.size(), 0);
     ParallelFor(static_cast<int>(batch.size()), params_.threads, [&](int k) {
-      const FrontierCluster& c = clusters[batch[static_cast<size_t>(k)]];
-      if (!ClusterFeasible(map, c, params_.viewpoints.feasibility_radius_m)) return;
-      found[static_cast<size_t>(k)] =
-          SampleViewpoints(map, viewpoint_space, c, uav_p_W, params_.viewpoints);
+      const auto kk = static_cast<size_t>(k);
+      const FrontierCluster& c = clusters[batch[kk]];
+      if (views != nullptr && c.id != 0) {
+        const auto it = views->views.find(c.id);
+        if (it != views->views.end()) {
+          const Aabb reach = ViewpointReach(c, params_.viewpoints, viewpoint_space.reach_m(),
+                                            map.geometry().resolution_m());
+          if (!views->changes->ChangedSince(reach.min_W, reach.max_W, it->second.stamp)) {
+            reused[kk] = 1;
+            feasible[kk] = it->second.feasible ? 1 : 0;
+            if (feasible[kk]) found[kk] = it->second.viewpoints;
+          }
+        }
+      }
+      if (!reused[kk]) {
+        feasible[kk] = ClusterFeasible(map, c, params_.viewpoints.feasibility_radius_m) ? 1 : 0;
+        if (feasible[kk]) found[kk] = RingViewpoints(map, viewpoint_space, c, params_.viewpoints);
+      }
     });
     for (size_t k = 0; k < batch.size(); ++k) {
+      const FrontierCluster& c = clusters[batch[k]];
+      if (views != nullptr && c.id != 0) {
+        if (reused[k]) {
+          ++d->views_reused;
+        } else {
+          views->views[c.id] = CachedViews{views->changes->now(), feasible[k] != 0, found[k]};
+        }
+      }
+      SortViewpoints(&found[k], uav_p_W);
       if (found[k].empty()) continue;
       ++d->feasible_clusters;
       picked.emplace_back(batch[k], std::move(found[k]));

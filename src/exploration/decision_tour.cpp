@@ -70,7 +70,11 @@ std::vector<DecisionMaker::Pick> DecisionMaker::PlanTour(const CollisionChecker&
                                                          const EnergyBudget* budget,
                                                          TourObjective objective, TourContext& ctx,
                                                          RandomStream& rng, TourPlan* plan) const {
-  if (!ctx.calibrated) Calibrate(&ctx);
+  const TourParams& T = params_.tour;
+  if (!ctx.calibrated) {
+    Calibrate(&ctx);
+    ctx.paths = PathLengthCache(T.path_max_age);
+  }
   const Stopwatch sw;
   plan->objective = objective;
   std::vector<double> yaws = {reference.yaw_rad};
@@ -85,22 +89,22 @@ std::vector<DecisionMaker::Pick> DecisionMaker::PlanTour(const CollisionChecker&
     yaws.push_back(budget->home_yaw_rad);
   }
   const size_t n = plan->points_W.size();
-  // Free path lengths are symmetric: from each point to those after it, over one lattice of
-  // cells tested once.
-  const TourParams& T = params_.tour;
-  FreePathLengths paths(free_space, T.grid_m, T.max_expansions);
+  // Free path lengths are symmetric: between each pair once, over one lattice of cells tested
+  // once, those of earlier decisions reused while still free.
+  FreePathLengths paths(free_space, T.grid_m, T.max_expansions, T.search_weight);
+  ctx.paths.NextDecision();
   plan->features.assign(n, std::vector<LegFeatures>(n));
   plan->cost.assign(n, std::vector<double>(n, kNever));
   for (size_t i = 0; i + 1 < n; ++i) {
-    const std::vector<Vec3> later(plan->points_W.begin() + static_cast<long>(i) + 1,
-                                  plan->points_W.end());
-    const std::vector<double> lengths = paths.From(plan->points_W[i], later);
-    for (size_t k = 0; k < lengths.size(); ++k) {
-      const size_t j = i + 1 + k;
-      plan->features[i][j] = {lengths[k], YawChange(yaws[i], yaws[j])};
-      plan->features[j][i] = {lengths[k], YawChange(yaws[j], yaws[i])};
+    for (size_t j = i + 1; j < n; ++j) {
+      const double length = ctx.paths.Length(paths, plan->points_W[i], plan->points_W[j]);
+      plan->features[i][j] = {length, YawChange(yaws[i], yaws[j])};
+      plan->features[j][i] = {length, YawChange(yaws[j], yaws[i])};
     }
   }
+  ctx.paths.Retain(plan->points_W);
+  plan->paths_reused = ctx.paths.reused();
+  plan->paths_searched = ctx.paths.searched();
   for (size_t i = 0; i < n; ++i) {
     for (size_t j = 1; j < n; ++j) {  // never back to the UAV
       if (i != j && !(plan->home && static_cast<int>(i) == *plan->home)) {
@@ -165,6 +169,8 @@ TourSummary DecisionMaker::SummarizeTour(const TourPlan& plan, size_t chosen, co
   s.objective = plan.objective;
   s.exact = plan.exact;
   s.solve_ms = plan.solve_ms;
+  s.paths_reused = plan.paths_reused;
+  s.paths_searched = plan.paths_searched;
   s.surrogate_error = ctx.model.mean_relative_error();
   s.surrogate_samples = ctx.model.samples();
   const Candidate& c = d.candidates[chosen];

@@ -265,10 +265,11 @@ bool StraightLikelyFree(const CollisionChecker& map, const Vec3& a, const Vec3& 
 }  // namespace
 
 FreePathLengths::FreePathLengths(const CollisionChecker& free_space, double grid_m,
-                                 int max_expansions)
+                                 int max_expansions, double weight)
     : free_space_(free_space),
       grid_m_(grid_m),
       max_expansions_(max_expansions),
+      weight_(weight),
       origin_W_(free_space.bounds().min_W) {
   const Vec3 extent = free_space.bounds().max_W - origin_W_;
   for (int i = 0; i < 3; ++i) {
@@ -277,6 +278,7 @@ FreePathLengths::FreePathLengths(const CollisionChecker& free_space, double grid
   const auto cells = static_cast<size_t>(dims_.cast<std::int64_t>().prod());
   free_.assign(cells, -1);
   g_.assign(cells, kUnreached);
+  parent_.assign(cells, -1);
   stamp_.assign(cells, 0);
   for (int k = 1; k <= 3; ++k)
     step_m_[static_cast<size_t>(k)] = static_cast<float>(grid_m_ * std::sqrt(k));
@@ -312,13 +314,37 @@ std::vector<double> FreePathLengths::From(const Vec3& a, const std::vector<Vec3>
   return length;
 }
 
-double FreePathLengths::Length(const Vec3& a, const Vec3& b) {
+bool FreePathLengths::StraightFree(const Vec3& a, const Vec3& b) const {
+  return StraightLikelyFree(free_space_, a, b, 0.5 * grid_m_);
+}
+
+bool FreePathLengths::StillFree(const Vec3& a, const Vec3& b, const FreePath& path) {
+  switch (path.kind) {
+    case FreePath::Kind::kStraight:
+      return StraightFree(a, b);
+    case FreePath::Kind::kDetour:
+      return false;
+    case FreePath::Kind::kSearched:
+      break;
+  }
+  if (path.waypoints_W.empty()) return false;
+  // The search entered every cell after the start's, and ended in sight of b.
+  for (size_t k = 1; k < path.waypoints_W.size(); ++k) {
+    if (!CellFree(CellOf(path.waypoints_W[k]))) return false;
+  }
+  return StraightFree(path.waypoints_W.back(), b);
+}
+
+FreePath FreePathLengths::Path(const Vec3& a, const Vec3& b) {
+  FreePath out;
   const double straight = (b - a).norm();
-  const double check_m = 0.5 * grid_m_;
-  if (StraightLikelyFree(free_space_, a, b, check_m)) return straight;
-  // A* from a's cell; the goal is reached from a free cell within kGoalReach_m of b with a
-  // likely-free straight line to it (cells beside a viewpoint at a frontier are often not
-  // likely free themselves).
+  if (StraightFree(a, b)) {
+    out.length_m = straight;
+    return out;
+  }
+  // Weighted A* from a's cell; the goal is reached from a free cell within kGoalReach_m of b
+  // with a likely-free straight line to it (cells beside a viewpoint at a frontier are often
+  // not likely free themselves).
   const double reach_m = std::max(kGoalReach_m, std::sqrt(3.0) * grid_m_);
   const Eigen::Vector3i start = CellOf(a);
   // Distances of this search: valid where the cell's stamp is this search's.
@@ -326,12 +352,14 @@ double FreePathLengths::Length(const Vec3& a, const Vec3& b) {
   auto g_of = [&](std::int64_t i) {
     return stamp_[static_cast<size_t>(i)] == search_ ? g_[static_cast<size_t>(i)] : kUnreached;
   };
-  auto set_g = [&](std::int64_t i, float v) {
+  auto set_g = [&](std::int64_t i, float v, std::int64_t from) {
     stamp_[static_cast<size_t>(i)] = search_;
     g_[static_cast<size_t>(i)] = v;
+    parent_[static_cast<size_t>(i)] = from;
   };
-  auto h = [&](const Eigen::Vector3i& c) { return static_cast<float>((b - Center(c)).norm()); };
-  set_g(Linear(start), static_cast<float>((Center(start) - a).norm()));
+  const auto w = static_cast<float>(weight_);
+  auto h = [&](const Eigen::Vector3i& c) { return w * static_cast<float>((b - Center(c)).norm()); };
+  set_g(Linear(start), static_cast<float>((Center(start) - a).norm()), -1);
   using Entry = std::pair<float, Eigen::Vector3i>;
   auto later = [](const Entry& x, const Entry& y) { return x.first > y.first; };
   std::priority_queue<Entry, std::vector<Entry>, decltype(later)> open(later);
@@ -342,9 +370,19 @@ double FreePathLengths::Length(const Vec3& a, const Vec3& b) {
     const float gc = g_of(Linear(c));
     if (f > gc + h(c) + 1e-4f) continue;  // a stale entry
     const Vec3 p = Center(c);
-    if ((b - p).norm() <= reach_m && StraightLikelyFree(free_space_, p, b, check_m)) {
-      return gc + (b - p).norm();
+    if ((b - p).norm() <= reach_m && StraightFree(p, b)) {
+      out.kind = FreePath::Kind::kSearched;
+      out.length_m = gc + (b - p).norm();
+      for (std::int64_t i = Linear(c); i >= 0; i = parent_[static_cast<size_t>(i)]) {
+        const std::int64_t x = i % dims_.x(), yz = i / dims_.x();
+        out.waypoints_W.push_back(
+            Center(Eigen::Vector3i(static_cast<int>(x), static_cast<int>(yz % dims_.y()),
+                                   static_cast<int>(yz / dims_.y()))));
+      }
+      std::reverse(out.waypoints_W.begin(), out.waypoints_W.end());
+      return out;
     }
+    const std::int64_t ic = Linear(c);
     for (int dz = -1; dz <= 1; ++dz) {
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dx = -1; dx <= 1; ++dx) {
@@ -354,13 +392,70 @@ double FreePathLengths::Length(const Vec3& a, const Vec3& b) {
           const float gq = gc + step_m_[static_cast<size_t>(dx * dx + dy * dy + dz * dz)];
           const std::int64_t iq = Linear(q);
           if (g_of(iq) <= gq) continue;
-          set_g(iq, gq);
+          set_g(iq, gq, ic);
           open.emplace(gq + h(q), q);
         }
       }
     }
   }
-  return kDetour * straight;
+  out.kind = FreePath::Kind::kDetour;
+  out.length_m = kDetour * straight;
+  return out;
+}
+
+size_t PathLengthCache::KeyHash::operator()(const Key& k) const {
+  size_t h = 0;
+  for (double v : k) {
+    h ^= std::hash<double>{}(v) + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
+  }
+  return h;
+}
+
+void PathLengthCache::NextDecision() {
+  ++decision_;
+  reused_ = searched_ = 0;
+}
+
+double PathLengthCache::Length(FreePathLengths& paths, const Vec3& a, const Vec3& b) {
+  const bool a_first = std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+  const Vec3& from = a_first ? a : b;
+  const Vec3& to = a_first ? b : a;
+  const Key key{from.x(), from.y(), from.z(), to.x(), to.y(), to.z()};
+  if (max_age_ > 0) {
+    auto it = pairs_.find(key);
+    if (it != pairs_.end() && decision_ - it->second.decision <= max_age_) {
+      Entry& e = it->second;
+      if (e.path.kind != FreePath::Kind::kStraight && paths.StraightFree(from, to)) {
+        e.path = FreePath{FreePath::Kind::kStraight, (to - from).norm(), {}};
+      }
+      if (e.path.kind == FreePath::Kind::kDetour || paths.StillFree(from, to, e.path)) {
+        ++reused_;
+        return e.path.length_m;
+      }
+    }
+  }
+  ++searched_;
+  FreePath found = paths.Path(from, to);
+  const double length = found.length_m;
+  if (max_age_ > 0) pairs_[key] = Entry{std::move(found), decision_};
+  return length;
+}
+
+void PathLengthCache::Retain(const std::vector<Vec3>& points_W) {
+  auto known = [&](double x, double y, double z) {
+    for (const Vec3& p : points_W) {
+      if (p.x() == x && p.y() == y && p.z() == z) return true;
+    }
+    return false;
+  };
+  for (auto it = pairs_.begin(); it != pairs_.end();) {
+    const Key& k = it->first;
+    if (known(k[0], k[1], k[2]) && known(k[3], k[4], k[5])) {
+      ++it;
+    } else {
+      it = pairs_.erase(it);
+    }
+  }
 }
 
 }  // namespace eaae

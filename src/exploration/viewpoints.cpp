@@ -59,6 +59,43 @@ bool Sees(const OccupancyMap& map, const Vec3& p, double yaw, const Vec3& target
 std::vector<Viewpoint> SampleViewpoints(const OccupancyMap& map, const CollisionChecker& free_space,
                                         const FrontierCluster& cluster, const Vec3& uav_p,
                                         const ViewpointParams& params) {
+  std::vector<Viewpoint> out = RingViewpoints(map, free_space, cluster, params);
+  SortViewpoints(&out, uav_p);
+  return out;
+}
+
+void SortViewpoints(std::vector<Viewpoint>* viewpoints, const Vec3& uav_p) {
+  std::stable_sort(viewpoints->begin(), viewpoints->end(),
+                   [&](const Viewpoint& x, const Viewpoint& y) {
+                     if (x.visible != y.visible) return x.visible > y.visible;
+                     return (x.p_W - uav_p).squaredNorm() < (y.p_W - uav_p).squaredNorm();
+                   });
+}
+
+Aabb ViewpointReach(const FrontierCluster& cluster, const ViewpointParams& params,
+                    double checker_reach_m, double voxel_m) {
+  double ring_r = 0.0, ring_lo = 0.0, ring_hi = 0.0;
+  for (double r : params.ring_radii_m) ring_r = std::max(ring_r, r);
+  for (double h : params.ring_heights_m) {
+    ring_lo = std::min(ring_lo, h);
+    ring_hi = std::max(ring_hi, h);
+  }
+  Vec3 lo = cluster.centroid_W - Vec3(ring_r, ring_r, -ring_lo);
+  Vec3 hi = cluster.centroid_W + Vec3(ring_r, ring_r, ring_hi);
+  // The feasibility test's ball lies within the feasibility radius of the centroid.
+  lo = lo.cwiseMin(cluster.centroid_W - Vec3::Constant(params.feasibility_radius_m));
+  hi = hi.cwiseMax(cluster.centroid_W + Vec3::Constant(params.feasibility_radius_m));
+  for (const Vec3& p : cluster.points_W) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const Vec3 grow = Vec3::Constant(checker_reach_m + voxel_m);
+  return Aabb{lo - grow, hi + grow};
+}
+
+std::vector<Viewpoint> RingViewpoints(const OccupancyMap& map, const CollisionChecker& free_space,
+                                      const FrontierCluster& cluster,
+                                      const ViewpointParams& params) {
   // Score against an evenly spread subset of the cluster's voxels.
   std::vector<Vec3> targets;
   const size_t n = cluster.points_W.size();
@@ -81,10 +118,6 @@ std::vector<Viewpoint> SampleViewpoints(const OccupancyMap& map, const Collision
       }
     }
   }
-  std::stable_sort(out.begin(), out.end(), [&](const Viewpoint& x, const Viewpoint& y) {
-    if (x.visible != y.visible) return x.visible > y.visible;
-    return (x.p_W - uav_p).squaredNorm() < (y.p_W - uav_p).squaredNorm();
-  });
   return out;
 }
 

@@ -118,8 +118,10 @@ void OccupancyMap::SetInBall(const Vec3& center, double radius, VoxelState from,
         if (update != nullptr) {
           update->changed.push_back(i);
           if (from == VoxelState::kUnknown) ++update->newly_known;
-          update->touched_min = update->touched_min.cwiseMin(c);
-          update->touched_max = update->touched_max.cwiseMax(c);
+          // The box starts empty (min 0, max -1): the first voxel is all of it.
+          const bool first = !update->Touched();
+          update->touched_min = first ? c : Index3(update->touched_min.cwiseMin(c));
+          update->touched_max = first ? c : Index3(update->touched_max.cwiseMax(c));
         }
       }
     }

@@ -16,7 +16,7 @@ namespace {
 double MedianDecisionMs(const std::vector<DecisionRecord>& log) {
   if (log.empty()) return 0.0;
   std::vector<double> ms;
-  for (const DecisionRecord& d : log) ms.push_back(d.total_ms);
+  for (const DecisionRecord& d : log) ms.push_back(d.timings.total_ms);
   const auto mid = ms.begin() + static_cast<long>(ms.size() / 2);
   std::nth_element(ms.begin(), mid, ms.end());
   if (ms.size() % 2 == 1) return *mid;

@@ -63,7 +63,7 @@ DecisionRecord Record(const Decision& d, double t_s, const Vec3& p_W) {
   r.p_W = p_W;
   r.status = ToString(d.status);
   r.chosen = d.chosen ? static_cast<int>(*d.chosen) : -1;
-  r.total_ms = d.timings.total_ms;
+  r.timings = d.timings;
   for (const Candidate& c : d.candidates) {
     CandidateRecord cr;
     cr.viewpoint_W = c.viewpoint.p_W;
@@ -95,6 +95,7 @@ void Mission::Start(MissionState& st) {
   st.due.progress_s = kProgressPeriod_s;
   ScanUpdate u;
   map_->MarkFree(s0.p_WB, M.vehicle_free_radius_m, &u);
+  st.decisions.NoteMapUpdate(map_->geometry(), u);
   frontiers_->Update(*map_, u.changed);
   esdf_->Update(*map_, u);
   st.known_voxels += u.newly_known;
@@ -133,6 +134,7 @@ void Mission::SenseAndMap(MissionState& st) {
   if (!f.dropped) {
     ScanUpdate u;
     map_->Integrate(f.origin_W, f.hits_W, f.free_ends_W, &u);
+    st.decisions.NoteMapUpdate(map_->geometry(), u);
     const auto t_s = static_cast<float>(st.sim.time_s());
     for (std::int64_t i : u.changed) {
       float& first = st.first_occupied_s[static_cast<size_t>(i)];
@@ -151,6 +153,7 @@ void Mission::SenseAndMap(MissionState& st) {
     const double inside_m =
         config_.quad.collision_radius_m - 0.5 * std::sqrt(3.0) * map_->geometry().resolution_m();
     if (inside_m > 0.0) map_->ClearOccupied(s.p_WB, inside_m, &body);
+    st.decisions.NoteMapUpdate(map_->geometry(), body);
     if (!body.changed.empty()) {
       frontiers_->Update(*map_, body.changed);
       esdf_->MarkDirty(*map_, body);

@@ -189,5 +189,71 @@ TEST(FreePathLengths, GoesRoundAWall) {
   EXPECT_NEAR(no_budget.From(a, {b})[0], FreePathLengths::kDetour * 4.0, 1e-12);
 }
 
+// The weighted search's path is within its weight of the shortest, and its waypoints are the
+// lattice cells it crossed (still free in the same map, not once the wall is moved onto them).
+TEST(FreePathLengths, WeightedSearchIsWithinItsWeight) {
+  const testing::KnownMap walled({Aabb{Vec3(3.9, -4.0, 0.0), Vec3(4.1, 2.0, 3.0)}});
+  const Vec3 a(2.0, 0.0, 1.5), b(6.0, 0.0, 1.5);
+  FreePathLengths exact(*walled.checker, 0.2, 20000, 1.0);
+  FreePathLengths weighted(*walled.checker, 0.2, 20000, 1.5);
+  const double shortest = exact.Length(a, b);
+  const FreePath p = weighted.Path(a, b);
+  ASSERT_EQ(p.kind, FreePath::Kind::kSearched);
+  EXPECT_GE(p.length_m, shortest - 1e-9);
+  EXPECT_LE(p.length_m, 1.5 * shortest);
+  ASSERT_GE(p.waypoints_W.size(), 2u);
+  EXPECT_LE((p.waypoints_W.front() - a).norm(), 0.2);
+  EXPECT_LE((p.waypoints_W.back() - b).norm(), 1.0);
+  EXPECT_TRUE(weighted.StillFree(a, b, p));
+  // The wall grown to y = 3 covers the way round its end.
+  const testing::KnownMap closed({Aabb{Vec3(3.9, -4.0, 0.0), Vec3(4.1, 3.0, 3.0)}});
+  FreePathLengths later(*closed.checker, 0.2, 20000, 1.5);
+  EXPECT_FALSE(later.StillFree(a, b, p));
+}
+
+// Kept paths: reused in the same map, searched again once the way they took is blocked, the
+// straight line taken once the wall is gone, searched again past their age; either order of
+// the ends is one pair; pairs whose ends are gone are forgotten.
+TEST(PathLengthCache, ReusesWhileStillFree) {
+  const testing::KnownMap walled({Aabb{Vec3(3.9, -4.0, 0.0), Vec3(4.1, 2.0, 3.0)}});
+  const testing::KnownMap closed({Aabb{Vec3(3.9, -4.0, 0.0), Vec3(4.1, 3.0, 3.0)}});
+  const testing::KnownMap open({});
+  const Vec3 a(2.0, 0.0, 1.5), b(6.0, 0.0, 1.5);
+  PathLengthCache cache(3);
+  FreePathLengths first(*walled.checker, 0.2, 20000, 1.5);
+  cache.NextDecision();
+  const double round = cache.Length(first, a, b);
+  EXPECT_EQ(cache.searched(), 1);
+  EXPECT_GT(round, 5.9);
+  FreePathLengths same(*walled.checker, 0.2, 20000, 1.5);
+  cache.NextDecision();
+  EXPECT_EQ(cache.Length(same, b, a), round);
+  EXPECT_EQ(cache.reused(), 1);
+  EXPECT_EQ(cache.searched(), 0);
+  // Round the longer wall: searched again, and longer.
+  FreePathLengths blocked(*closed.checker, 0.2, 20000, 1.5);
+  cache.NextDecision();
+  const double longer = cache.Length(blocked, a, b);
+  EXPECT_EQ(cache.searched(), 1);
+  EXPECT_GT(longer, round + 0.5);
+  // The wall gone: the straight line.
+  FreePathLengths gone(*open.checker, 0.2, 20000, 1.5);
+  cache.NextDecision();
+  EXPECT_NEAR(cache.Length(gone, a, b), 4.0, 1e-12);
+  EXPECT_EQ(cache.reused(), 1);
+  // Past its age (3 decisions after it was searched), searched again.
+  for (int k = 0; k < 3; ++k) cache.NextDecision();
+  (void)cache.Length(gone, a, b);
+  EXPECT_EQ(cache.searched(), 1);
+  EXPECT_EQ(cache.size(), 1u);
+  cache.Retain({a, Vec3(0, 0, 1)});
+  EXPECT_EQ(cache.size(), 0u);
+  // Age 0 keeps nothing.
+  PathLengthCache none(0);
+  none.NextDecision();
+  (void)none.Length(same, a, b);
+  EXPECT_EQ(none.size(), 0u);
+}
+
 }  // namespace
 }  // namespace eaae

@@ -22,6 +22,8 @@ EnergyEstimate PredictEnergy(const QuadrotorParams& quad, std::span<const Trajec
                              double physics_hz = 1000.0);
 /// The fields of `eaae energy --json`.
 nlohmann::json EnergyJson(const EnergyEstimate& e);
+/// A decision's wall times by step, ms (decide --json and decisions.json `timing_ms`).
+nlohmann::json DecisionTimingJson(const DecisionTimings& t);
 
 /// `eaae decide`: a full yaw sweep mapped at a pose, then one decision cycle there.
 struct DecideRequest {

@@ -18,6 +18,8 @@ struct FrontierCluster {
   std::vector<Vec3> points_W;        ///< their centres, same order
   Vec3 centroid_W{Vec3::Zero()};
   double radius_m{0.0};  ///< largest point-to-centroid distance
+  /// Its name while IncrementalClusters keeps it (from 1, never reused); 0: not kept.
+  std::uint64_t id{0};
   size_t size() const { return voxels.size(); }
 };
 
@@ -47,7 +49,7 @@ std::vector<FrontierCluster> DivisiveKMeans(const std::vector<Vec3>& points_W,
 /// their remaining voxels clustered again with the new ones by DivisiveKMeans. The result has
 /// the properties of a from-scratch clustering of the same set (every voxel in exactly one
 /// cluster, every radius within the cut-off, largest first); its cost grows with what changed,
-/// not with the frontier's size.
+/// not with the frontier's size. A kept cluster keeps its id; each new one gets a new id.
 class IncrementalClusters {
  public:
   /// `center`: a voxel index's centre in the world (the map geometry's).
@@ -64,6 +66,7 @@ class IncrementalClusters {
   std::function<Vec3(std::int64_t)> center_;
   std::vector<FrontierCluster> clusters_;
   size_t reclustered_{0}, kept_{0};
+  std::uint64_t next_id_{1};
 };
 
 }  // namespace eaae

@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <span>
+#include <unordered_map>
 #include <vector>
 
 #include "eaae/core/parallel.hpp"
@@ -15,6 +16,7 @@
 #include "eaae/exploration/policies.hpp"
 #include "eaae/exploration/tour.hpp"
 #include "eaae/exploration/viewpoints.hpp"
+#include "eaae/mapping/change_log.hpp"
 #include "eaae/mapping/esdf.hpp"
 #include "eaae/mapping/frontiers.hpp"
 #include "eaae/planning/kinodynamic_planner.hpp"
@@ -32,9 +34,19 @@ struct DecisionParams {
   int min_cluster_size{10};         ///< clusters smaller than this are noise, not goals
   int viewpoints_per_candidate{3};  ///< tried in order when planning to the best one fails
   int threads{2};
-  /// Keep clusters between decisions and re-cluster only where the frontier changed (needs a
-  /// DecisionContext; off: every decision clusters from scratch, as the paper does).
-  bool incremental_clusters{false};
+  /// Keep clusters between decisions and re-cluster only where the frontier changed, with each
+  /// kept cluster's viewpoints until the map near it changes (needs a DecisionContext; off:
+  /// every decision clusters from scratch, as the paper does). kAuto: on for the tour
+  /// policies, off for the paper's.
+  enum class ClusterReuse { kAuto, kOn, kOff };
+  ClusterReuse incremental_clusters{ClusterReuse::kAuto};
+  static constexpr Choice<ClusterReuse> kClusterReuse[] = {
+      {ClusterReuse::kAuto, "auto"}, {ClusterReuse::kOn, "true"}, {ClusterReuse::kOff, "false"}};
+  /// Whether decisions under a policy of this objective keep their clusters.
+  bool KeepsClusters(TourObjective objective) const {
+    return incremental_clusters == ClusterReuse::kOn ||
+           (incremental_clusters == ClusterReuse::kAuto && objective != TourObjective::kNone);
+  }
   /// Added to the collision radius for planning: half a voxel diagonal of map discretisation
   /// (the ESDF measures between voxel centres) plus the controller's tracking error.
   double clearance_margin_m{0.15};
@@ -49,8 +61,9 @@ struct DecisionParams {
     a->Visit(Param{"viewpoints_per_candidate", &viewpoints_per_candidate, Ge(1),
                    "viewpoints tried in order when planning to the best fails"});
     a->Visit(Param{"threads", &threads, Closed(1, 64), "threads that plan the candidates"});
-    a->Visit(Param{"incremental_clusters", &incremental_clusters, Finite(),
-                   "keep clusters between decisions, re-cluster only where the frontier changed"});
+    a->Visit(ChoiceParam<ClusterReuse>{
+        "incremental_clusters", &incremental_clusters, kClusterReuse,
+        "keep clusters (and their viewpoints) between decisions; auto: for the tour policies"});
     viewpoints.Serialize(a);
     clustering.Serialize(a);
     tour.Serialize(a);
@@ -139,6 +152,8 @@ struct TourSummary {
   double surrogate_error{0.0};  ///< the leg model's mean relative energy error so far
   size_t surrogate_samples{0};
   double solve_ms{0.0};
+  int paths_reused{0};    ///< free paths between tour points taken from earlier decisions
+  int paths_searched{0};  ///< and searched anew
 };
 
 /// What a tour policy carries from one decision to the next: its leg cost model, calibrated on
@@ -146,13 +161,32 @@ struct TourSummary {
 struct TourContext {
   LegCostModel model;
   bool calibrated{false};
+  PathLengthCache paths;  ///< the free paths between tour points (tour_path_max_age)
+};
+
+/// A kept cluster's feasibility and viewpoints (in sampling order, RingViewpoints), and the
+/// map's change stamp when they were found.
+struct CachedViews {
+  std::uint32_t stamp{0};
+  bool feasible{false};
+  std::vector<Viewpoint> viewpoints;
 };
 
 /// What decisions carry from one to the next, for the parts that keep state: a tour policy's
-/// leg model, and the incremental clusters (exploration.incremental_clusters).
+/// leg model and paths, and the incremental clusters (exploration.incremental_clusters) with
+/// their viewpoints.
 struct DecisionContext {
   TourContext tour;
   std::optional<IncrementalClusters> clusters;
+  /// Where the map changed. A kept cluster's viewpoints are reused while nothing changed
+  /// within its ViewpointReach, so the caller must note every update of the map between
+  /// decisions (NoteMapUpdate) once it notes one; a context never told reuses none.
+  std::optional<MapChangeLog> changes;
+  std::unordered_map<std::uint64_t, CachedViews> views;  ///< by cluster id
+  void NoteMapUpdate(const GridGeometry& grid, const ScanUpdate& update) {
+    if (!changes) changes.emplace(grid);
+    changes->Note(update);
+  }
 };
 
 struct Decision {
@@ -163,6 +197,7 @@ struct Decision {
   size_t frontier_voxels{0};
   size_t clusters{0};
   size_t feasible_clusters{0};
+  size_t views_reused{0};  ///< clusters whose feasibility and viewpoints were kept
   DecisionTimings timings;
 };
 
@@ -209,9 +244,11 @@ class DecisionMaker {
   // A cluster worth a goal, with its viewpoints (best first).
   using Pick = std::pair<const FrontierCluster*, std::vector<Viewpoint>>;
   // The steps of Decide, in order.
+  // `views` (may be null): the kept clusters' viewpoints, reused and refreshed.
   std::vector<Pick> PickClusters(const OccupancyMap& map, const Esdf& esdf,
                                  std::vector<FrontierCluster>& clusters, const Vec3& uav_p_W,
-                                 int wanted, RandomStream& rng, Decision* d) const;
+                                 int wanted, RandomStream& rng, DecisionContext* views,
+                                 Decision* d) const;
   // The tour policies (decision_tour.cpp): the first legs worth planning, and after planning
   // the rest of the tour from each.
   struct TourPlan {
@@ -224,6 +261,7 @@ class DecisionMaker {
     std::vector<OpenTour> rest;  // each candidate's tour on from there
     bool exact{false};
     double solve_ms{0.0};
+    int paths_reused{0}, paths_searched{0};
   };
   std::vector<Pick> PlanTour(const CollisionChecker& free_space, std::vector<Pick> picks,
                              const FlatState& reference, const EnergyBudget* budget,

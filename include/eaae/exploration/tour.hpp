@@ -4,8 +4,10 @@
 // over every feasible cluster's best viewpoint, on a cheap leg cost fitted to the full energy
 // estimator; the decision then plans the first legs in full and flies the one whose tour is
 // cheapest.
+#include <array>
 #include <cstdint>
 #include <optional>
+#include <unordered_map>
 #include <vector>
 
 #include "eaae/core/params.hpp"
@@ -17,11 +19,13 @@
 namespace eaae {
 
 struct TourParams {
-  int max_nodes{24};         ///< viewpoints in the tour, by information gain
-  int exact_up_to{9};        ///< tours over at most this many viewpoints are solved exactly
-  int restarts{8};           ///< seeded random restarts of the local search
-  double grid_m{0.2};        ///< cell of the path-length search through known free space
-  int max_expansions{3000};  ///< of one path-length search; beyond it, a detour is assumed
+  int max_nodes{24};          ///< viewpoints in the tour, by information gain
+  int exact_up_to{9};         ///< tours over at most this many viewpoints are solved exactly
+  int restarts{8};            ///< seeded random restarts of the local search
+  double grid_m{0.2};         ///< cell of the path-length search through known free space
+  int max_expansions{3000};   ///< of one path-length search; beyond it, a detour is assumed
+  double search_weight{1.5};  ///< of the search's heuristic: paths at most this much too long
+  int path_max_age{10};       ///< decisions a free path is reused while still free
   template <typename Archive>
   void Serialize(Archive* a) {
     a->Visit(Param{"tour_max_nodes", &max_nodes, Closed(2, 200),
@@ -34,6 +38,10 @@ struct TourParams {
         Param{"tour_grid_m", &grid_m, Closed(0.05, 1), "cell of the tour's path-length search, m"});
     a->Visit(Param{"tour_max_expansions", &max_expansions, Ge(100),
                    "node budget of one path-length search"});
+    a->Visit(Param{"tour_search_weight", &search_weight, Closed(1, 5),
+                   "heuristic weight of the path-length search (1: shortest; w: within w times)"});
+    a->Visit(Param{"tour_path_max_age", &path_max_age, Closed(0, 1000),
+                   "decisions a free path is reused while still free (0: searched every time)"});
   }
 };
 
@@ -93,17 +101,38 @@ class LegCostModel {
   int scored_{0};
 };
 
-/// Lengths of free paths, m: the straight line when it is likely free, else by an A* search
-/// over a lattice of grid_m cells (anchored at the bounds, 26-connected) through cells whose
-/// centre is likely free, to within sight of the target; a target it does not reach within
-/// max_expansions gets twice the straight distance (a detour assumed, not a wall). Each cell is
-/// tested once and remembered: one object per map state (a decision). Not thread-safe.
+/// A free path between two points, as FreePathLengths found it.
+struct FreePath {
+  enum class Kind {
+    kStraight,  ///< the straight line is likely free
+    kSearched,  ///< through the lattice cells of waypoints_W
+    kDetour,    ///< not reached within the search budget: twice the straight distance assumed
+  };
+  Kind kind{Kind::kStraight};
+  double length_m{0.0};
+  std::vector<Vec3> waypoints_W;  ///< the cells' centres from the start's cell (kSearched)
+};
+
+/// Lengths of free paths, m: the straight line when it is likely free, else by a weighted A*
+/// search (heuristic times `weight`, so within `weight` times the shortest) over a lattice of
+/// grid_m cells (anchored at the bounds, 26-connected) through cells whose centre is likely
+/// free, to within sight of the target; a target it does not reach within max_expansions gets
+/// kDetour times the straight distance (a detour assumed, not a wall). Each cell is tested once
+/// and remembered: one object per map state (a decision). Not thread-safe.
 class FreePathLengths {
  public:
-  FreePathLengths(const CollisionChecker& free_space, double grid_m, int max_expansions);
+  FreePathLengths(const CollisionChecker& free_space, double grid_m, int max_expansions,
+                  double weight = 1.0);
+  FreePath Path(const Vec3& a_W, const Vec3& b_W);
+  double Length(const Vec3& a_W, const Vec3& b_W) { return Path(a_W, b_W).length_m; }
   /// From a_W to each target.
   std::vector<double> From(const Vec3& a_W, const std::vector<Vec3>& targets_W);
-  double Length(const Vec3& a_W, const Vec3& b_W);
+  /// Whether the straight line from a_W to b_W is likely free in this map.
+  bool StraightFree(const Vec3& a_W, const Vec3& b_W) const;
+  /// Whether a path found from a_W to b_W in an earlier map is still as free in this one: its
+  /// line (kStraight), or every cell it entered and its sight line to b_W (kSearched). A detour
+  /// has nothing to check and is never still free.
+  bool StillFree(const Vec3& a_W, const Vec3& b_W, const FreePath& path);
   static constexpr double kDetour = 2.0;
 
  private:
@@ -114,15 +143,50 @@ class FreePathLengths {
   const CollisionChecker& free_space_;
   double grid_m_;
   int max_expansions_;
+  double weight_;
   Vec3 origin_W_;
   Eigen::Vector3i dims_;
   std::vector<std::int8_t> free_;  // -1 untested, 0 blocked, 1 free
-  // The present search's distances, valid where stamp_ is its number (no clearing between).
+  // The present search's distances and parents, valid where stamp_ is its number (no clearing
+  // between searches).
   static constexpr float kUnreached = 3.0e38f;
   std::vector<float> g_;
+  std::vector<std::int64_t> parent_;
   std::vector<std::uint32_t> stamp_;
   std::uint32_t search_{0};
   float step_m_[4]{0.0f, 0.0f, 0.0f, 0.0f};  // by squared step length (1, 2 or 3 cells)
+};
+
+/// Free paths kept between decisions (as FUEL keeps its viewpoints' path costs): a pair's path
+/// is reused while it is younger than max_age decisions and still free in the present map (a
+/// straight line taken instead once it is), else searched again. Either order of the ends is
+/// the same pair. Not thread-safe.
+class PathLengthCache {
+ public:
+  explicit PathLengthCache(int max_age = 0) : max_age_(max_age) {}
+  /// Starts a decision: its counts start at 0.
+  void NextDecision();
+  /// The length between a_W and b_W, searched with `paths` (the present map's) when not kept.
+  double Length(FreePathLengths& paths, const Vec3& a_W, const Vec3& b_W);
+  /// Forgets every pair with an end not among `points_W`.
+  void Retain(const std::vector<Vec3>& points_W);
+  int reused() const { return reused_; }      ///< pairs of this decision taken from the cache
+  int searched() const { return searched_; }  ///< pairs of this decision found anew
+  size_t size() const { return pairs_.size(); }
+
+ private:
+  using Key = std::array<double, 6>;  // the ends, the lesser first
+  struct KeyHash {
+    size_t operator()(const Key& k) const;
+  };
+  struct Entry {
+    FreePath path;  // from the key's first end
+    int decision{0};
+  };
+  int max_age_;
+  int decision_{0};
+  int reused_{0}, searched_{0};
+  std::unordered_map<Key, Entry, KeyHash> pairs_;
 };
 
 }  // namespace eaae

@@ -45,10 +45,23 @@ struct Viewpoint {
 /// The paper's filter: no known occupied voxel within the radius of the centroid.
 bool ClusterFeasible(const OccupancyMap& map, const FrontierCluster& c, double radius_m);
 
-/// Viewpoints of a cluster, best first (most visible frontier voxels, then nearest the UAV).
+/// Viewpoints of a cluster, best first (most visible frontier voxels, then nearest the UAV):
+/// SortViewpoints of RingViewpoints.
 std::vector<Viewpoint> SampleViewpoints(const OccupancyMap& map, const CollisionChecker& free_space,
                                         const FrontierCluster& cluster, const Vec3& uav_p_W,
                                         const ViewpointParams& params);
+/// The viewpoints that see some of the cluster, in sampling order: they depend on the cluster
+/// and on the map inside ViewpointReach only, not on the UAV.
+std::vector<Viewpoint> RingViewpoints(const OccupancyMap& map, const CollisionChecker& free_space,
+                                      const FrontierCluster& cluster,
+                                      const ViewpointParams& params);
+/// Best first: most visible frontier voxels, then nearest the UAV (stable).
+void SortViewpoints(std::vector<Viewpoint>* viewpoints, const Vec3& uav_p_W);
+/// A box holding every voxel that ClusterFeasible and RingViewpoints read for the cluster:
+/// its voxels and the rings, grown by `checker_reach_m` (how far from a point the free-space
+/// checker's test of it reads) and one voxel.
+Aabb ViewpointReach(const FrontierCluster& cluster, const ViewpointParams& params,
+                    double checker_reach_m, double voxel_m);
 
 /// True when the voxel centre `target` is in the camera's view from (p, yaw) with nothing
 /// occupied in between (unknown does not block: the frontier borders it).

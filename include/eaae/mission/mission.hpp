@@ -219,7 +219,7 @@ struct DecisionRecord {
   std::string status;  ///< DecisionStatus as text
   int chosen{-1};      ///< index into candidates, -1 for none
   std::vector<CandidateRecord> candidates;
-  double total_ms{0.0};  ///< the decision cycle's wall time
+  DecisionTimings timings;  ///< the decision cycle's wall times by step
 };
 
 struct MissionResult {

@@ -73,6 +73,9 @@ class MapCollisionChecker final : public CollisionChecker {
   double UnknownShare(const Vec3& p_W) const override;
   const Aabb& bounds() const override { return map_.geometry().bounds(); }
   double radius_m() const override { return radius_; }
+  /// How far from a point the tests of it read the map: the clearance or the known-free
+  /// sphere, whichever is larger (the ESDF's value there depends on obstacles that near only).
+  double reach_m() const { return std::max(clearance_, known_radius_); }
 
  private:
   // True when the ESDF, were it current, would read at least the clearance at p.
