@@ -1,11 +1,17 @@
-// The tour solver on random viewpoint sets: the whole tour over n nodes from the UAV, as a tour
-// policy solves it at each decision (and once more from each planned first leg).
+// The tour's parts: the solver on random viewpoint sets (the whole tour over n nodes from the
+// UAV, as a tour policy solves it at each decision and once more from each planned first leg),
+// and the frontier clustering of a recorded flight, kept between decisions or from scratch.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
+#include "eaae/exploration/clustering.hpp"
 #include "eaae/exploration/tour.hpp"
+#include "eaae/io/world_io.hpp"
+#include "eaae/mapping/frontiers.hpp"
+#include "eaae/sensing/depth_camera.hpp"
 
 namespace eaae {
 namespace {
@@ -50,6 +56,80 @@ BENCHMARK(BM_SolveOpenTour)
     ->Arg(13)
     ->Arg(25)
     ->Arg(49)
+    ->Unit(benchmark::kMillisecond);
+
+// The frontier at each decision of a flight: a loop of radius r about the start with the camera
+// turning, a decision every 15 frames (half a second at 30 Hz).
+struct Flight {
+  std::string world;
+  GridGeometry grid;
+  std::vector<std::vector<std::int64_t>> frontier;
+};
+
+Flight Fly(const std::string& name, double radius_m) {
+  const World world(io::LoadWorldSpec(name));
+  auto map = MakeOccupancyMap(MapParams{}, world.bounds());
+  FrontierSet frontiers(map->geometry());
+  const DepthCamera camera{CameraParams{}};
+  RandomStream sensor(1, "sensor");
+  const Vec3 start = world.start_p_W();
+  ScanUpdate u0;
+  map->MarkFree(start, 1.0, &u0);
+  frontiers.Update(*map, u0.changed);
+  Flight f{name, map->geometry(), {}};
+  constexpr int kFrames = 600, kDecideEvery = 15;
+  for (int k = 0; k < kFrames; ++k) {
+    const double s = static_cast<double>(k) / kFrames;
+    const Vec3 p = start + Vec3(radius_m * std::sin(2 * M_PI * s),
+                                radius_m * (1.0 - std::cos(2 * M_PI * s)), 0.0);
+    const DepthFrame frame = camera.Capture(world, p, YawAttitude(6 * M_PI * s), sensor);
+    ScanUpdate u;
+    map->Integrate(frame.origin_W, frame.hits_W, frame.free_ends_W, &u);
+    frontiers.Update(*map, u.changed);
+    if (k % kDecideEvery == kDecideEvery - 1) f.frontier.push_back(frontiers.voxels());
+  }
+  return f;
+}
+
+// Every decision's clustering of the flight, kept (state.range(1) = 1) or from scratch.
+void BM_FlightClustering(benchmark::State& state) {
+  static const Flight pillars = Fly("pillars", 5.0);
+  static const Flight hall = Fly("hall", 12.0);
+  const Flight& f = state.range(0) == 0 ? pillars : hall;
+  const bool kept = state.range(1) == 1;
+  ClusteringParams params;
+  size_t voxels = 0;
+  for (const auto& v : f.frontier) voxels += v.size();
+  for (auto _ : state) {
+    RandomStream rng(1, "clustering");
+    IncrementalClusters inc([&](std::int64_t i) { return f.grid.Center(i); });
+    size_t clusters = 0;
+    for (const auto& v : f.frontier) {
+      if (kept) {
+        inc.Update(v, params, rng);
+        clusters += inc.clusters().size();
+      } else {
+        std::vector<Vec3> points;
+        points.reserve(v.size());
+        for (std::int64_t i : v) points.push_back(f.grid.Center(i));
+        clusters += DivisiveKMeans(points, v, params, rng).size();
+      }
+    }
+    benchmark::DoNotOptimize(clusters);
+  }
+  const auto decisions = static_cast<double>(f.frontier.size());
+  state.counters["decisions"] = benchmark::Counter(decisions);
+  state.counters["frontier_voxels"] = benchmark::Counter(static_cast<double>(voxels) / decisions);
+  state.counters["ms_per_decision"] =
+      benchmark::Counter(decisions * static_cast<double>(state.iterations()) / 1e3,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+// Args: {0 = pillars, 1 = hall}, {0 = from scratch, 1 = kept}
+BENCHMARK(BM_FlightClustering)
+    ->Args({0, 0})
+    ->Args({0, 1})
+    ->Args({1, 0})
+    ->Args({1, 1})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
-# Beyond the paper: the tour policies (tour, eaae-tour) beside eaae in the four built-in rooms,
-# RUNS seeds each, with the paper's settings; the table goes to docs/results_beyond_tables.md
-# (docs/results_beyond.md discusses it).
+# Beyond the paper: the tour policies (tour, eaae-tour) beside eaae in the four built-in rooms
+# and one world not built in (examples/tall_warehouse), RUNS seeds each, with the paper's
+# settings; the table goes to docs/results_beyond_tables.md (docs/results_beyond.md discusses it).
 set -euo pipefail
 eaae="$1"
 runs="${RUNS:-5}"
 jobs="${JOBS:-$(nproc)}"
 out="${OUT:-out/beyond_paper}"
 cd "$(dirname "$0")/.."
-"$eaae" batch --worlds simple,pillars,office,warehouse --policies eaae,tour,eaae-tour \
+"$eaae" batch --worlds simple,pillars,office,warehouse,examples/tall_warehouse/tall_warehouse.yaml \
+  --policies eaae,tour,eaae-tour \
   --runs "$runs" --jobs "$jobs" --config config/experiments.yaml --out "$out"
 commit="$(git rev-parse --short HEAD 2>/dev/null || echo unknown)"
 /usr/bin/python3 scripts/beyond_paper.py "$out" docs/results_beyond_tables.md "$commit"

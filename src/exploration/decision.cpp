@@ -173,6 +173,13 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
   return d;
 }
 
+MapCollisionChecker DecisionMaker::ViewpointSpace(const OccupancyMap& map, const Esdf& esdf) const {
+  return MapCollisionChecker(
+      map, esdf, quad_.collision_radius_m, params_.clearance_margin_m, ClearanceSource::kEsdf,
+      MapCollisionChecker::UnseenObstacleGrowth(map.geometry(), params_.clearance_margin_m),
+      /*ray_confirmed_only=*/true);
+}
+
 // Feasible clusters with viewpoints, largest first, until `wanted` are found. `clusters` grows by
 // the parts of rejected clusters split again.
 std::vector<DecisionMaker::Pick> DecisionMaker::PickClusters(
@@ -182,10 +189,7 @@ std::vector<DecisionMaker::Pick> DecisionMaker::PickClusters(
   // turned elsewhere on the way: its known-free sphere reaches past any unseen obstacle's
   // carved surface (a pillars run touched a pillar whose near side it had never looked at), and
   // only rays confirm it (the free ball assumed around the start may hold an obstacle).
-  const MapCollisionChecker viewpoint_space(
-      map, esdf, quad_.collision_radius_m, params_.clearance_margin_m, ClearanceSource::kEsdf,
-      MapCollisionChecker::UnseenObstacleGrowth(map.geometry(), params_.clearance_margin_m),
-      /*ray_confirmed_only=*/true);
+  const MapCollisionChecker viewpoint_space = ViewpointSpace(map, esdf);
   std::vector<std::pair<size_t, std::vector<Viewpoint>>> picked;
   // A cluster whose centroid has an occupied voxel near it is not a goal (the paper's filter).
   // When that leaves no goal at all, the rejected clusters' voxels are still frontier: one that

@@ -239,6 +239,9 @@ class DecisionMaker {
   };
   HomeLeg PlanHome(const CollisionChecker& free_space, const FlatState& from, const QuadState& uav,
                    const Vec3& home_W, double home_yaw_rad) const;
+  /// The free-space test of viewpoints: where the UAV will hover, in ray-confirmed free space
+  /// grown against obstacles not yet seen (map and esdf must outlive it).
+  MapCollisionChecker ViewpointSpace(const OccupancyMap& map, const Esdf& esdf) const;
 
  private:
   // A cluster worth a goal, with its viewpoints (best first).
