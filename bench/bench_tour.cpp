@@ -120,8 +120,8 @@ void BM_FlightClustering(benchmark::State& state) {
   const auto decisions = static_cast<double>(f.frontier.size());
   state.counters["decisions"] = benchmark::Counter(decisions);
   state.counters["frontier_voxels"] = benchmark::Counter(static_cast<double>(voxels) / decisions);
-  state.counters["ms_per_decision"] =
-      benchmark::Counter(decisions * static_cast<double>(state.iterations()) / 1e3,
+  state.counters["per_decision"] =
+      benchmark::Counter(decisions * static_cast<double>(state.iterations()),
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 // Args: {0 = pillars, 1 = hall}, {0 = from scratch, 1 = kept}

@@ -91,7 +91,7 @@ std::vector<DecisionMaker::Pick> DecisionMaker::PlanTour(const CollisionChecker&
   const size_t n = plan->points_W.size();
   // Free path lengths are symmetric: between each pair once, over one lattice of cells tested
   // once, those of earlier decisions reused while still free.
-  FreePathLengths paths(free_space, T.grid_m, T.max_expansions, T.search_weight);
+  FreePathLengths paths(free_space, T.grid_m, T.max_expansions, T.search_weight, &ctx.lattice);
   ctx.paths.NextDecision();
   plan->features.assign(n, std::vector<LegFeatures>(n));
   plan->cost.assign(n, std::vector<double>(n, kNever));

@@ -265,21 +265,28 @@ bool StraightLikelyFree(const CollisionChecker& map, const Vec3& a, const Vec3& 
 }  // namespace
 
 FreePathLengths::FreePathLengths(const CollisionChecker& free_space, double grid_m,
-                                 int max_expansions, double weight)
+                                 int max_expansions, double weight, FreePathScratch* scratch)
     : free_space_(free_space),
       grid_m_(grid_m),
       max_expansions_(max_expansions),
       weight_(weight),
-      origin_W_(free_space.bounds().min_W) {
+      origin_W_(free_space.bounds().min_W),
+      s_(scratch != nullptr ? *scratch : own_) {
   const Vec3 extent = free_space.bounds().max_W - origin_W_;
   for (int i = 0; i < 3; ++i) {
     dims_[i] = std::max(1, static_cast<int>(std::ceil(extent[i] / grid_m_)));
   }
   const auto cells = static_cast<size_t>(dims_.cast<std::int64_t>().prod());
-  free_.assign(cells, -1);
-  g_.assign(cells, kUnreached);
-  parent_.assign(cells, -1);
-  stamp_.assign(cells, 0);
+  // A new map state: every cell untested. A wrapped stamp clears its array once.
+  if (s_.free.size() != cells || ++s_.map == 0) {
+    s_.free.assign(cells, 0);
+    s_.free_stamp.assign(cells, 0);
+    s_.g.assign(cells, kUnreached);
+    s_.parent.assign(cells, -1);
+    s_.stamp.assign(cells, 0);
+    s_.map = 1;
+    s_.search = 0;
+  }
   for (int k = 1; k <= 3; ++k)
     step_m_[static_cast<size_t>(k)] = static_cast<float>(grid_m_ * std::sqrt(k));
 }
@@ -303,9 +310,12 @@ std::int64_t FreePathLengths::Linear(const Eigen::Vector3i& c) const {
 }
 
 bool FreePathLengths::CellFree(const Eigen::Vector3i& c) {
-  std::int8_t& f = free_[static_cast<size_t>(Linear(c))];
-  if (f < 0) f = free_space_.IsLikelyFree(Center(c)) ? 1 : 0;
-  return f == 1;
+  const auto i = static_cast<size_t>(Linear(c));
+  if (s_.free_stamp[i] != s_.map) {
+    s_.free[i] = free_space_.IsLikelyFree(Center(c)) ? 1 : 0;
+    s_.free_stamp[i] = s_.map;
+  }
+  return s_.free[i] == 1;
 }
 
 std::vector<double> FreePathLengths::From(const Vec3& a, const std::vector<Vec3>& targets) {
@@ -348,14 +358,18 @@ FreePath FreePathLengths::Path(const Vec3& a, const Vec3& b) {
   const double reach_m = std::max(kGoalReach_m, std::sqrt(3.0) * grid_m_);
   const Eigen::Vector3i start = CellOf(a);
   // Distances of this search: valid where the cell's stamp is this search's.
-  ++search_;
+  if (++s_.search == 0) {
+    std::fill(s_.stamp.begin(), s_.stamp.end(), 0);
+    s_.search = 1;
+  }
+  const std::uint32_t search = s_.search;
   auto g_of = [&](std::int64_t i) {
-    return stamp_[static_cast<size_t>(i)] == search_ ? g_[static_cast<size_t>(i)] : kUnreached;
+    return s_.stamp[static_cast<size_t>(i)] == search ? s_.g[static_cast<size_t>(i)] : kUnreached;
   };
   auto set_g = [&](std::int64_t i, float v, std::int64_t from) {
-    stamp_[static_cast<size_t>(i)] = search_;
-    g_[static_cast<size_t>(i)] = v;
-    parent_[static_cast<size_t>(i)] = from;
+    s_.stamp[static_cast<size_t>(i)] = search;
+    s_.g[static_cast<size_t>(i)] = v;
+    s_.parent[static_cast<size_t>(i)] = from;
   };
   const auto w = static_cast<float>(weight_);
   auto h = [&](const Eigen::Vector3i& c) { return w * static_cast<float>((b - Center(c)).norm()); };
@@ -373,7 +387,7 @@ FreePath FreePathLengths::Path(const Vec3& a, const Vec3& b) {
     if ((b - p).norm() <= reach_m && StraightFree(p, b)) {
       out.kind = FreePath::Kind::kSearched;
       out.length_m = gc + (b - p).norm();
-      for (std::int64_t i = Linear(c); i >= 0; i = parent_[static_cast<size_t>(i)]) {
+      for (std::int64_t i = Linear(c); i >= 0; i = s_.parent[static_cast<size_t>(i)]) {
         const std::int64_t x = i % dims_.x(), yz = i / dims_.x();
         out.waypoints_W.push_back(
             Center(Eigen::Vector3i(static_cast<int>(x), static_cast<int>(yz % dims_.y()),

@@ -162,6 +162,7 @@ struct TourContext {
   LegCostModel model;
   bool calibrated{false};
   PathLengthCache paths;  ///< the free paths between tour points (tour_path_max_age)
+  FreePathScratch lattice;
 };
 
 /// A kept cluster's feasibility and viewpoints (in sampling order, RingViewpoints), and the

@@ -113,6 +113,19 @@ struct FreePath {
   std::vector<Vec3> waypoints_W;  ///< the cells' centres from the start's cell (kSearched)
 };
 
+/// The lattice memory of FreePathLengths, kept between decisions so that a decision does not
+/// allocate and clear a lattice the size of the world: each array is valid where its stamp is
+/// the present one (a cell's test per map state, a distance per search).
+struct FreePathScratch {
+  std::vector<std::int8_t> free;  // 0 blocked, 1 free: valid where free_stamp == map
+  std::vector<std::uint32_t> free_stamp;
+  std::vector<float> g;  // valid where stamp == search
+  std::vector<std::int64_t> parent;
+  std::vector<std::uint32_t> stamp;
+  std::uint32_t map{0};
+  std::uint32_t search{0};
+};
+
 /// Lengths of free paths, m: the straight line when it is likely free, else by a weighted A*
 /// search (heuristic times `weight`, so within `weight` times the shortest) over a lattice of
 /// grid_m cells (anchored at the bounds, 26-connected) through cells whose centre is likely
@@ -121,8 +134,9 @@ struct FreePath {
 /// and remembered: one object per map state (a decision). Not thread-safe.
 class FreePathLengths {
  public:
+  /// `scratch` (may be null: its own): lattice memory to reuse, one object at a time.
   FreePathLengths(const CollisionChecker& free_space, double grid_m, int max_expansions,
-                  double weight = 1.0);
+                  double weight = 1.0, FreePathScratch* scratch = nullptr);
   FreePath Path(const Vec3& a_W, const Vec3& b_W);
   double Length(const Vec3& a_W, const Vec3& b_W) { return Path(a_W, b_W).length_m; }
   /// From a_W to each target.
@@ -146,14 +160,9 @@ class FreePathLengths {
   double weight_;
   Vec3 origin_W_;
   Eigen::Vector3i dims_;
-  std::vector<std::int8_t> free_;  // -1 untested, 0 blocked, 1 free
-  // The present search's distances and parents, valid where stamp_ is its number (no clearing
-  // between searches).
   static constexpr float kUnreached = 3.0e38f;
-  std::vector<float> g_;
-  std::vector<std::int64_t> parent_;
-  std::vector<std::uint32_t> stamp_;
-  std::uint32_t search_{0};
+  FreePathScratch own_;
+  FreePathScratch& s_;
   float step_m_[4]{0.0f, 0.0f, 0.0f, 0.0f};  // by squared step length (1, 2 or 3 cells)
 };
 
