@@ -60,6 +60,10 @@ void ReadSummaryDetails(const std::string& text, RunRecord* rec) {
     rec->goals_compared = e->value("goals_compared", 0);
   }
   rec->real_time_factor = j.value("real_time_factor", 0.0);
+  if (const auto t = j.find("tour"); t != j.end() && t->is_object()) {
+    rec->leg_model_error = t->value("surrogate_energy_error", -1.0);
+    rec->leg_model_scored = t->value("surrogate_legs_scored", 0);
+  }
 }
 
 std::vector<std::string> Ordered(const std::vector<RunRecord>& runs, bool policies) {
@@ -469,6 +473,33 @@ std::string ReportTables::Maps(const fs::path& out_dir, const fs::path& fig_dir,
 
 }  // namespace
 
+std::string LegModelSection(const std::vector<RunRecord>& runs) {
+  std::vector<std::pair<std::string, std::string>> groups;  // (world, policy), first-seen order
+  for (const RunRecord& r : runs) {
+    if (r.leg_model_scored <= 0) continue;
+    const std::pair<std::string, std::string> key{r.row.world, r.row.policy};
+    if (std::find(groups.begin(), groups.end(), key) == groups.end()) groups.push_back(key);
+  }
+  if (groups.empty()) return "";
+  std::string md =
+      "\n## The tour's leg model against the full estimator\n\nEach first leg's energy as the "
+      "leg model priced it before it was planned, against the estimator's for the planned leg "
+      "(summary.json `tour`).\n\n| world | policy | runs | legs scored | mean relative energy "
+      "error % |\n|---|---|---|---|---|\n";
+  for (const auto& [w, p] : groups) {
+    std::vector<double> errors;
+    int legs = 0;
+    for (const RunRecord& r : runs) {
+      if (r.row.world != w || r.row.policy != p || r.leg_model_scored <= 0) continue;
+      errors.push_back(100.0 * r.leg_model_error);
+      legs += r.leg_model_scored;
+    }
+    const Stats s = ComputeStats(errors);
+    md += fmt::format("| {} | {} | {} | {} | {:.1f} ± {:.1f} |\n", w, p, s.n, legs, s.mean, s.std);
+  }
+  return md;
+}
+
 ReportOutcome WriteReport(const std::vector<fs::path>& dirs, const std::string& command) {
   if (dirs.empty()) throw std::invalid_argument("WriteReport: no folder");
   ReportOutcome outcome;
@@ -487,6 +518,7 @@ ReportOutcome WriteReport(const std::vector<fs::path>& dirs, const std::string& 
   md += tables.MeanPower();
   md += tables.Computation();
   md += tables.Prediction();
+  md += LegModelSection(runs);
   md += tables.Figures(fig_dir, &outcome);
   md += tables.Maps(out_dir, fig_dir, &outcome);
   outcome.report_md = out_dir / "report.md";

@@ -169,5 +169,42 @@ TEST(Report, CollectsRunsOnceAcrossFolders) {
   fs::remove_all(root);
 }
 
+// A tour policy's runs carry their leg model's error into the report's section; runs without
+// one (the greedy policies) leave it out.
+TEST(Report, ShowsTheLegModelErrorPerWorld) {
+  namespace fs = std::filesystem;
+  const fs::path root = fs::temp_directory_path() / ("eaae_legs_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  auto write = [](const fs::path& p, const std::string& s) {
+    fs::create_directories(p.parent_path());
+    std::ofstream(p) << s;
+  };
+  MissionConfig c;
+  MissionResult r;
+  r.termination = Termination::kComplete;
+  c.policy = "eaae";
+  c.seed = 1;
+  write(root / "pillars" / "eaae" / "1" / "summary.json", SummaryJson("pillars", c, r));
+  c.policy = "eaae-tour";
+  for (int seed : {1, 2}) {
+    c.seed = static_cast<std::uint64_t>(seed);
+    r.tour_surrogate_error = seed == 1 ? 0.20 : 0.30;
+    r.tour_surrogate_scored = 100 * seed;
+    write(root / "pillars" / "eaae-tour" / std::to_string(seed) / "summary.json",
+          SummaryJson("pillars", c, r));
+  }
+  const std::vector<RunRecord> runs = CollectRuns({root}, nullptr);
+  ASSERT_EQ(runs.size(), 3u);
+  const std::string md = LegModelSection(runs);
+  EXPECT_NE(md.find("| pillars | eaae-tour | 2 | 300 | 25.0 ± 7.1 |"), std::string::npos) << md;
+  EXPECT_EQ(md.find("| pillars | eaae |"), std::string::npos) << md;
+  std::vector<RunRecord> greedy;
+  for (const RunRecord& rec : runs) {
+    if (rec.row.policy == "eaae") greedy.push_back(rec);
+  }
+  EXPECT_EQ(LegModelSection(greedy), "");
+  fs::remove_all(root);
+}
+
 }  // namespace
 }  // namespace eaae

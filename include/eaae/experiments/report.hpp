@@ -18,6 +18,10 @@ struct RunRecord {
   double prediction_error{0.0};  ///< mean absolute relative error per goal
   int goals_compared{0};
   double real_time_factor{0.0};
+  /// A tour policy's leg model: mean relative energy error against the full estimator over
+  /// the first legs it priced, and how many (summary.json `tour`; -1 and 0 without).
+  double leg_model_error{-1.0};
+  int leg_model_scored{0};
   std::vector<double> t_s, explored, power_w;  ///< the timeline every 0.5 s
 };
 
@@ -25,6 +29,10 @@ struct RunRecord {
 /// it wins. Rows come from results.csv and from run folders whose summary.json is finished.
 /// `duplicates` counts the runs found again in a later folder.
 std::vector<RunRecord> CollectRuns(const std::vector<std::filesystem::path>& dirs, int* duplicates);
+
+/// The report's section on the tour policies' leg model against the full estimator, per world
+/// and policy (mean and deviation of the runs' errors); empty when no run has one.
+std::string LegModelSection(const std::vector<RunRecord>& runs);
 
 /// Mean, sample standard deviation and median.
 struct Stats {
