@@ -318,12 +318,6 @@ bool FreePathLengths::CellFree(const Eigen::Vector3i& c) {
   return s_.free[i] == 1;
 }
 
-std::vector<double> FreePathLengths::From(const Vec3& a, const std::vector<Vec3>& targets) {
-  std::vector<double> length(targets.size());
-  for (size_t t = 0; t < targets.size(); ++t) length[t] = Length(a, targets[t]);
-  return length;
-}
-
 bool FreePathLengths::StraightFree(const Vec3& a, const Vec3& b) const {
   return StraightLikelyFree(free_space_, a, b, 0.5 * grid_m_);
 }

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <yaml-cpp/yaml.h>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include <set>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include "cli_runner.hpp"
 #include "support/scene_files.hpp"
@@ -72,6 +74,20 @@ TEST_P(MissionCompletes, WithoutCollisionAndMostOfTheVolumeExplored) {
             100.0 * s["explore_time_s"].get<double>());  // above hover power
   EXPECT_LT(s["energy_prediction"]["mean_abs_rel_error"].get<double>(), 0.1);
   EXPECT_GT(s["energy_prediction"]["goals_compared"].get<int>(), 5);
+  // The steps' timings: a tour only for the tour policies; every decision's own in
+  // decisions.json, their median in the summary.
+  const auto& timing = s["timing_ms"];
+  EXPECT_GT(timing["viewpoints"].get<double>(), 0.0);
+  EXPECT_EQ(timing["tour"].get<double>() > 0.0, policy == "eaae-tour" || policy == "tour");
+  const auto decisions = nlohmann::json::parse(ReadFile(dir + "/decisions.json"));
+  ASSERT_EQ(decisions.size(), s["decisions"].get<size_t>());
+  std::vector<double> total;
+  for (const auto& d : decisions) total.push_back(d["timing_ms"]["total"].get<double>());
+  std::sort(total.begin(), total.end());
+  const double median = total.size() % 2 == 1
+                            ? total[total.size() / 2]
+                            : 0.5 * (total[total.size() / 2 - 1] + total[total.size() / 2]);
+  EXPECT_NEAR(timing["decision_median"].get<double>(), median, 1e-9 * median);
   // Never out of the volume to explore (both paper worlds: |x|, |y| <= 10 or 11, z in [0, 2.5]),
   // keeping the collision radius from its faces.
   const double half = world == "simple" ? 10.0 : 11.0;

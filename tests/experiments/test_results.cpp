@@ -132,18 +132,20 @@ TEST(Batch, PlansEveryWorldPolicySeedAndQuotesCommands) {
   EXPECT_THROW(Batch{none}, ParameterError);
 }
 
+// Writes a file, making its folders.
+void Write(const std::filesystem::path& p, const std::string& text) {
+  std::filesystem::create_directories(p.parent_path());
+  std::ofstream(p) << text;
+}
+
 TEST(Report, CollectsRunsOnceAcrossFolders) {
   namespace fs = std::filesystem;
   const fs::path root = fs::temp_directory_path() / ("eaae_collect_" + std::to_string(::getpid()));
   fs::remove_all(root);
-  auto write = [](const fs::path& p, const std::string& s) {
-    fs::create_directories(p.parent_path());
-    std::ofstream(p) << s;
-  };
-  write(root / "a" / "results.csv", ResultsHeader() + "\n" +
+  Write(root / "a" / "results.csv", ResultsHeader() + "\n" +
                                         FormatResultRow(Row("simple", "eaae", 1, 1.0)) +
                                         FormatResultRow(Row("simple", "eaae", 2, 2.0)));
-  write(root / "b" / "results.csv", ResultsHeader() + "\n" +
+  Write(root / "b" / "results.csv", ResultsHeader() + "\n" +
                                         FormatResultRow(Row("simple", "eaae", 2, 9.0)) +
                                         FormatResultRow(Row("simple", "nearest", 1, 3.0)));
   // A run folder with a finished summary but no row yet, and one interrupted.
@@ -152,10 +154,10 @@ TEST(Report, CollectsRunsOnceAcrossFolders) {
   c.seed = 4;
   MissionResult r;
   r.termination = Termination::kComplete;
-  write(root / "b" / "simple" / "classic" / "4" / "summary.json", SummaryJson("simple", c, r));
+  Write(root / "b" / "simple" / "classic" / "4" / "summary.json", SummaryJson("simple", c, r));
   c.seed = 5;
   r.termination = Termination::kInterrupted;
-  write(root / "b" / "simple" / "classic" / "5" / "summary.json", SummaryJson("simple", c, r));
+  Write(root / "b" / "simple" / "classic" / "5" / "summary.json", SummaryJson("simple", c, r));
   int dups = -1;
   const std::vector<RunRecord> runs = CollectRuns({root / "a", root / "b"}, &dups);
   EXPECT_EQ(runs.size(), 4u);
@@ -175,22 +177,18 @@ TEST(Report, ShowsTheLegModelErrorPerWorld) {
   namespace fs = std::filesystem;
   const fs::path root = fs::temp_directory_path() / ("eaae_legs_" + std::to_string(::getpid()));
   fs::remove_all(root);
-  auto write = [](const fs::path& p, const std::string& s) {
-    fs::create_directories(p.parent_path());
-    std::ofstream(p) << s;
-  };
   MissionConfig c;
   MissionResult r;
   r.termination = Termination::kComplete;
   c.policy = "eaae";
   c.seed = 1;
-  write(root / "pillars" / "eaae" / "1" / "summary.json", SummaryJson("pillars", c, r));
+  Write(root / "pillars" / "eaae" / "1" / "summary.json", SummaryJson("pillars", c, r));
   c.policy = "eaae-tour";
   for (int seed : {1, 2}) {
     c.seed = static_cast<std::uint64_t>(seed);
     r.tour_surrogate_error = seed == 1 ? 0.20 : 0.30;
     r.tour_surrogate_scored = 100 * seed;
-    write(root / "pillars" / "eaae-tour" / std::to_string(seed) / "summary.json",
+    Write(root / "pillars" / "eaae-tour" / std::to_string(seed) / "summary.json",
           SummaryJson("pillars", c, r));
   }
   const std::vector<RunRecord> runs = CollectRuns({root}, nullptr);

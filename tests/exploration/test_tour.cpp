@@ -173,11 +173,11 @@ TEST(FreePathLengths, GoesRoundAWall) {
   const testing::KnownMap walled({Aabb{Vec3(3.9, -4.0, 0.0), Vec3(4.1, 2.0, 3.0)}});
   const Vec3 a(2.0, 0.0, 1.5), b(6.0, 0.0, 1.5), beside(2.0, -1.0, 1.5);
   FreePathLengths open_paths(*open.checker, 0.2, 20000);
-  const std::vector<double> straight = open_paths.From(a, {b, beside});
+  const std::vector<double> straight = {open_paths.Length(a, b), open_paths.Length(a, beside)};
   EXPECT_NEAR(straight[0], 4.0, 1e-12);
   EXPECT_NEAR(straight[1], 1.0, 1e-12);
   FreePathLengths paths(*walled.checker, 0.2, 20000);
-  const std::vector<double> round = paths.From(a, {b, beside});
+  const std::vector<double> round = {paths.Length(a, b), paths.Length(a, beside)};
   // Round the wall's end at y = 2 plus the clearance (0.25 m): 2 * sqrt(2^2 + 2.25^2) = 6.02 m;
   // the lattice's steps add at most 8 % (26-connected).
   const double shortest = 2.0 * std::hypot(2.0, 2.25);
@@ -186,7 +186,7 @@ TEST(FreePathLengths, GoesRoundAWall) {
   EXPECT_NEAR(round[1], 1.0, 1e-12);  // still in sight
   // With no budget to search, the detour is assumed.
   FreePathLengths no_budget(*walled.checker, 0.2, 1);
-  EXPECT_NEAR(no_budget.From(a, {b})[0], FreePathLengths::kDetour * 4.0, 1e-12);
+  EXPECT_NEAR(no_budget.Length(a, b), FreePathLengths::kDetour * 4.0, 1e-12);
 }
 
 // The weighted search's path is within its weight of the shortest, and its waypoints are the

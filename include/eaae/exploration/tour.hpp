@@ -139,8 +139,6 @@ class FreePathLengths {
                   double weight = 1.0, FreePathScratch* scratch = nullptr);
   FreePath Path(const Vec3& a_W, const Vec3& b_W);
   double Length(const Vec3& a_W, const Vec3& b_W) { return Path(a_W, b_W).length_m; }
-  /// From a_W to each target.
-  std::vector<double> From(const Vec3& a_W, const std::vector<Vec3>& targets_W);
   /// Whether the straight line from a_W to b_W is likely free in this map.
   bool StraightFree(const Vec3& a_W, const Vec3& b_W) const;
   /// Whether a path found from a_W to b_W in an earlier map is still as free in this one: its
