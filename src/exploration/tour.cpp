@@ -1,6 +1,7 @@
 #include "eaae/exploration/tour.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -287,8 +288,23 @@ FreePathLengths::FreePathLengths(const CollisionChecker& free_space, double grid
     s_.map = 1;
     s_.search = 0;
   }
-  for (int k = 1; k <= 3; ++k)
-    step_m_[static_cast<size_t>(k)] = static_cast<float>(grid_m_ * std::sqrt(k));
+  // The 26 neighbours in a fixed order (z, then y, then x outermost first).
+  size_t n = 0;
+  for (int dz = -1; dz <= 1; ++dz) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (dx == 0 && dy == 0 && dz == 0) continue;
+        const Eigen::Vector3i d(dx, dy, dz);
+        steps_[n++] = {d, Linear(d), static_cast<float>(grid_m_ * std::sqrt(d.squaredNorm()))};
+      }
+    }
+  }
+}
+
+Eigen::Vector3i FreePathLengths::CoordOf(std::int64_t i) const {
+  const std::int64_t x = i % dims_.x(), yz = i / dims_.x();
+  return Eigen::Vector3i(static_cast<int>(x), static_cast<int>(yz % dims_.y()),
+                         static_cast<int>(yz / dims_.y()));
 }
 
 Vec3 FreePathLengths::Center(const Eigen::Vector3i& c) const {
@@ -309,8 +325,8 @@ std::int64_t FreePathLengths::Linear(const Eigen::Vector3i& c) const {
                      (c.y() + static_cast<std::int64_t>(dims_.y()) * c.z());
 }
 
-bool FreePathLengths::CellFree(const Eigen::Vector3i& c) {
-  const auto i = static_cast<size_t>(Linear(c));
+bool FreePathLengths::CellFree(std::int64_t linear, const Eigen::Vector3i& c) {
+  const auto i = static_cast<size_t>(linear);
   if (s_.free_stamp[i] != s_.map) {
     s_.free[i] = free_space_.IsLikelyFree(Center(c)) ? 1 : 0;
     s_.free_stamp[i] = s_.map;
@@ -334,7 +350,8 @@ bool FreePathLengths::StillFree(const Vec3& a, const Vec3& b, const FreePath& pa
   if (path.waypoints_W.empty()) return false;
   // The search entered every cell after the start's, and ended in sight of b.
   for (size_t k = 1; k < path.waypoints_W.size(); ++k) {
-    if (!CellFree(CellOf(path.waypoints_W[k]))) return false;
+    const Eigen::Vector3i c = CellOf(path.waypoints_W[k]);
+    if (!CellFree(Linear(c), c)) return false;
   }
   return StraightFree(path.waypoints_W.back(), b);
 }
@@ -368,42 +385,37 @@ FreePath FreePathLengths::Path(const Vec3& a, const Vec3& b) {
   const auto w = static_cast<float>(weight_);
   auto h = [&](const Eigen::Vector3i& c) { return w * static_cast<float>((b - Center(c)).norm()); };
   set_g(Linear(start), static_cast<float>((Center(start) - a).norm()), -1);
-  using Entry = std::pair<float, Eigen::Vector3i>;
+  using Entry = std::pair<float, std::int64_t>;
   auto later = [](const Entry& x, const Entry& y) { return x.first > y.first; };
   std::priority_queue<Entry, std::vector<Entry>, decltype(later)> open(later);
-  open.emplace(g_of(Linear(start)) + h(start), start);
+  open.emplace(g_of(Linear(start)) + h(start), Linear(start));
   for (int expansions = 0; !open.empty() && expansions < max_expansions_; ++expansions) {
-    const auto [f, c] = open.top();
+    const auto [f, ic] = open.top();
     open.pop();
-    const float gc = g_of(Linear(c));
+    const Eigen::Vector3i c = CoordOf(ic);
+    const float gc = g_of(ic);
     if (f > gc + h(c) + 1e-4f) continue;  // a stale entry
     const Vec3 p = Center(c);
     if ((b - p).norm() <= reach_m && StraightFree(p, b)) {
       out.kind = FreePath::Kind::kSearched;
       out.length_m = gc + (b - p).norm();
-      for (std::int64_t i = Linear(c); i >= 0; i = s_.parent[static_cast<size_t>(i)]) {
-        const std::int64_t x = i % dims_.x(), yz = i / dims_.x();
-        out.waypoints_W.push_back(
-            Center(Eigen::Vector3i(static_cast<int>(x), static_cast<int>(yz % dims_.y()),
-                                   static_cast<int>(yz / dims_.y()))));
+      for (std::int64_t i = ic; i >= 0; i = s_.parent[static_cast<size_t>(i)]) {
+        out.waypoints_W.push_back(Center(CoordOf(i)));
       }
       std::reverse(out.waypoints_W.begin(), out.waypoints_W.end());
       return out;
     }
-    const std::int64_t ic = Linear(c);
-    for (int dz = -1; dz <= 1; ++dz) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
-          const Eigen::Vector3i q = c + Eigen::Vector3i(dx, dy, dz);
-          if (q == c || (q.array() < 0).any() || (q.array() >= dims_.array()).any()) continue;
-          if (!CellFree(q)) continue;
-          const float gq = gc + step_m_[static_cast<size_t>(dx * dx + dy * dy + dz * dz)];
-          const std::int64_t iq = Linear(q);
-          if (g_of(iq) <= gq) continue;
-          set_g(iq, gq, ic);
-          open.emplace(gq + h(q), q);
-        }
-      }
+    // Cells off the lattice's faces need a bounds test; inner cells' neighbours are all in it.
+    const bool inner = (c.array() > 0).all() && (c.array() < dims_.array() - 1).all();
+    for (const Step& st : steps_) {
+      const Eigen::Vector3i q = c + st.d;
+      if (!inner && ((q.array() < 0).any() || (q.array() >= dims_.array()).any())) continue;
+      const std::int64_t iq = ic + st.offset;
+      if (!CellFree(iq, q)) continue;
+      const float gq = gc + st.length_m;
+      if (g_of(iq) <= gq) continue;
+      set_g(iq, gq, ic);
+      open.emplace(gq + h(q), iq);
     }
   }
   out.kind = FreePath::Kind::kDetour;

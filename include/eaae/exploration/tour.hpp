@@ -148,10 +148,11 @@ class FreePathLengths {
   static constexpr double kDetour = 2.0;
 
  private:
-  bool CellFree(const Eigen::Vector3i& c);
+  bool CellFree(std::int64_t linear, const Eigen::Vector3i& c);  // c: the cell of `linear`
   Vec3 Center(const Eigen::Vector3i& c) const;
   Eigen::Vector3i CellOf(const Vec3& p_W) const;
   std::int64_t Linear(const Eigen::Vector3i& c) const;
+  Eigen::Vector3i CoordOf(std::int64_t linear) const;
   const CollisionChecker& free_space_;
   double grid_m_;
   int max_expansions_;
@@ -161,7 +162,12 @@ class FreePathLengths {
   static constexpr float kUnreached = 3.0e38f;
   FreePathScratch own_;
   FreePathScratch& s_;
-  float step_m_[4]{0.0f, 0.0f, 0.0f, 0.0f};  // by squared step length (1, 2 or 3 cells)
+  struct Step {
+    Eigen::Vector3i d;
+    std::int64_t offset;  // in the flat arrays
+    float length_m;
+  };
+  std::array<Step, 26> steps_;
 };
 
 /// Free paths kept between decisions (as FUEL keeps its viewpoints' path costs): a pair's path
