@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
 
 #include "eaae/core/error.hpp"
 
@@ -112,38 +113,80 @@ IncrementalClusters::IncrementalClusters(std::function<Vec3(std::int64_t)> cente
 
 void IncrementalClusters::Update(std::span<const std::int64_t> voxels,
                                  const ClusteringParams& params, RandomStream& rng) {
-  // Which voxels are frontier now, and which of them a kept cluster already holds.
-  std::unordered_map<std::int64_t, bool> held;  // frontier voxel -> in a cluster
-  held.reserve(voxels.size());
-  for (std::int64_t v : voxels) held.emplace(v, false);
+  // Which voxels are frontier now, and which of them a kept cluster already holds: two bits a
+  // voxel, set for this update and cleared after it (a bitset small enough to stay in cache
+  // where a hash of every frontier voxel would not).
+  std::int64_t top = 0;
+  for (std::int64_t v : voxels) top = std::max(top, v);
+  for (const FrontierCluster& c : clusters_) {
+    for (std::int64_t v : c.voxels) top = std::max(top, v);
+  }
+  const auto words = static_cast<size_t>(top / 64 + 1);
+  if (frontier_bits_.size() < words) {
+    frontier_bits_.resize(words, 0);
+    held_bits_.resize(words, 0);
+  }
+  auto bit = [](std::vector<std::uint64_t>& bits, std::int64_t v) -> std::uint64_t& {
+    return bits[static_cast<size_t>(v) / 64];
+  };
+  auto mask = [](std::int64_t v) {
+    return std::uint64_t{1} << (static_cast<std::uint64_t>(v) % 64);
+  };
+  auto frontier = [&](std::int64_t v) { return (bit(frontier_bits_, v) & mask(v)) != 0; };
+  for (std::int64_t v : voxels) bit(frontier_bits_, v) |= mask(v);
   std::vector<bool> keep(clusters_.size(), true);
   for (size_t c = 0; c < clusters_.size(); ++c) {
     for (std::int64_t v : clusters_[c].voxels) {
-      auto it = held.find(v);
-      if (it == held.end()) {
+      if (!frontier(v)) {
         keep[c] = false;  // a voxel stopped being frontier
       } else {
-        it->second = true;
+        bit(held_bits_, v) |= mask(v);
       }
     }
   }
   std::vector<Vec3> fresh_points;
   std::vector<std::int64_t> fresh;
   for (std::int64_t v : voxels) {
-    if (!held.at(v)) {
+    if ((bit(held_bits_, v) & mask(v)) == 0) {
       fresh.push_back(v);
       fresh_points.push_back(center_(v));
     }
   }
-  // New voxels near a cluster dissolve it, so that a growing frontier is clustered whole.
-  for (size_t c = 0; c < clusters_.size(); ++c) {
-    if (!keep[c]) continue;
-    for (const Vec3& p : fresh_points) {
-      if ((p - clusters_[c].centroid_W).norm() <= params.max_radius_m) {
-        keep[c] = false;
-        break;
+  // New voxels near a cluster dissolve it, so that a growing frontier is clustered whole. The
+  // new voxels by cells of the cut-off: a centroid's are among the 27 cells round its own.
+  const double cell_m = params.max_radius_m;
+  auto cell_of = [cell_m](const Vec3& p) {
+    return Eigen::Vector3i(static_cast<int>(std::floor(p.x() / cell_m)),
+                           static_cast<int>(std::floor(p.y() / cell_m)),
+                           static_cast<int>(std::floor(p.z() / cell_m)));
+  };
+  auto key = [](const Eigen::Vector3i& c) {
+    constexpr std::int64_t kSpan = 1 << 20;  // cells a side, offset to stay non-negative
+    return ((static_cast<std::int64_t>(c.x()) + kSpan / 2) * kSpan +
+            (static_cast<std::int64_t>(c.y()) + kSpan / 2)) *
+               kSpan +
+           (static_cast<std::int64_t>(c.z()) + kSpan / 2);
+  };
+  std::unordered_map<std::int64_t, std::vector<size_t>> by_cell;
+  for (size_t k = 0; k < fresh_points.size(); ++k)
+    by_cell[key(cell_of(fresh_points[k]))].push_back(k);
+  auto fresh_near = [&](const Vec3& centroid_W) {
+    const Eigen::Vector3i c = cell_of(centroid_W);
+    for (int dz = -1; dz <= 1; ++dz) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          auto it = by_cell.find(key(c + Eigen::Vector3i(dx, dy, dz)));
+          if (it == by_cell.end()) continue;
+          for (size_t k : it->second) {
+            if ((fresh_points[k] - centroid_W).norm() <= params.max_radius_m) return true;
+          }
+        }
       }
     }
+    return false;
+  };
+  for (size_t c = 0; c < clusters_.size(); ++c) {
+    if (keep[c] && fresh_near(clusters_[c].centroid_W)) keep[c] = false;
   }
   std::vector<FrontierCluster> next;
   kept_ = 0;
@@ -155,11 +198,15 @@ void IncrementalClusters::Update(std::span<const std::int64_t> voxels,
     }
     const FrontierCluster& old = clusters_[c];
     for (size_t k = 0; k < old.voxels.size(); ++k) {
-      if (held.count(old.voxels[k]) != 0) {
+      if (frontier(old.voxels[k])) {
         fresh.push_back(old.voxels[k]);
         fresh_points.push_back(old.points_W[k]);
       }
     }
+  }
+  for (std::int64_t v : voxels) {  // held voxels are frontier voxels: this clears every bit
+    bit(frontier_bits_, v) = 0;
+    bit(held_bits_, v) = 0;
   }
   reclustered_ = fresh.size();
   if (!fresh.empty()) {
