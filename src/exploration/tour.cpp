@@ -5,7 +5,6 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
-#include <queue>
 #include <unordered_map>
 
 #include "eaae/core/error.hpp"
@@ -385,13 +384,21 @@ FreePath FreePathLengths::Path(const Vec3& a, const Vec3& b) {
   const auto w = static_cast<float>(weight_);
   auto h = [&](const Eigen::Vector3i& c) { return w * static_cast<float>((b - Center(c)).norm()); };
   set_g(Linear(start), static_cast<float>((Center(start) - a).norm()), -1);
-  using Entry = std::pair<float, std::int64_t>;
+  // The open set: a binary heap (as std::priority_queue keeps one) in memory kept between
+  // searches.
+  using Entry = FreePathScratch::Entry;
   auto later = [](const Entry& x, const Entry& y) { return x.first > y.first; };
-  std::priority_queue<Entry, std::vector<Entry>, decltype(later)> open(later);
-  open.emplace(g_of(Linear(start)) + h(start), Linear(start));
+  std::vector<Entry>& open = s_.open;
+  open.clear();
+  auto push = [&](float f, std::int64_t i) {
+    open.emplace_back(f, i);
+    std::push_heap(open.begin(), open.end(), later);
+  };
+  push(g_of(Linear(start)) + h(start), Linear(start));
   for (int expansions = 0; !open.empty() && expansions < max_expansions_; ++expansions) {
-    const auto [f, ic] = open.top();
-    open.pop();
+    std::pop_heap(open.begin(), open.end(), later);
+    const auto [f, ic] = open.back();
+    open.pop_back();
     const Eigen::Vector3i c = CoordOf(ic);
     const float gc = g_of(ic);
     if (f > gc + h(c) + 1e-4f) continue;  // a stale entry
@@ -415,7 +422,7 @@ FreePath FreePathLengths::Path(const Vec3& a, const Vec3& b) {
       const float gq = gc + st.length_m;
       if (g_of(iq) <= gq) continue;
       set_g(iq, gq, ic);
-      open.emplace(gq + h(q), iq);
+      push(gq + h(q), iq);
     }
   }
   out.kind = FreePath::Kind::kDetour;

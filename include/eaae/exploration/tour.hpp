@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <optional>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "eaae/core/params.hpp"
@@ -124,6 +125,8 @@ struct FreePathScratch {
   std::vector<std::uint32_t> stamp;
   std::uint32_t map{0};
   std::uint32_t search{0};
+  using Entry = std::pair<float, std::int64_t>;  // (distance + heuristic, cell)
+  std::vector<Entry> open;                       // a search's open set
 };
 
 /// Lengths of free paths, m: the straight line when it is likely free, else by a weighted A*
