@@ -65,7 +65,9 @@ class IncrementalClusters {
  private:
   std::function<Vec3(std::int64_t)> center_;
   std::vector<FrontierCluster> clusters_;
-  std::vector<std::uint64_t> frontier_bits_, held_bits_;  // all 0 between updates
+  // Two bits a voxel up to the highest index seen (a quarter of a byte-a-voxel map's memory),
+  // all 0 between updates.
+  std::vector<std::uint64_t> frontier_bits_, held_bits_;
   size_t reclustered_{0}, kept_{0};
   std::uint64_t next_id_{1};
 };
