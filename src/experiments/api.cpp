@@ -43,7 +43,8 @@ json TourJson(const TourSummary& t) {
           {"surrogate_samples", t.surrogate_samples},
           {"solve_ms", t.solve_ms},
           {"paths_reused", t.paths_reused},
-          {"paths_searched", t.paths_searched}};
+          {"paths_searched", t.paths_searched},
+          {"paths_joined", t.paths_joined}};
 }
 
 // The decide sweep: 72 frames, 5 degrees apart, in place.

@@ -93,18 +93,18 @@ std::vector<DecisionMaker::Pick> DecisionMaker::PlanTour(const CollisionChecker&
   // once, those of earlier decisions reused while still free.
   FreePathLengths paths(free_space, T.grid_m, T.max_expansions, T.search_weight, &ctx.lattice);
   ctx.paths.NextDecision();
+  const std::vector<std::vector<double>> length =
+      PairLengths(ctx.paths, paths, plan->points_W, T.join_paths);
   plan->features.assign(n, std::vector<LegFeatures>(n));
   plan->cost.assign(n, std::vector<double>(n, kNever));
-  for (size_t i = 0; i + 1 < n; ++i) {
-    for (size_t j = i + 1; j < n; ++j) {
-      const double length = ctx.paths.Length(paths, plan->points_W[i], plan->points_W[j]);
-      plan->features[i][j] = {length, YawChange(yaws[i], yaws[j])};
-      plan->features[j][i] = {length, YawChange(yaws[j], yaws[i])};
-    }
+  for (size_t i = 0; i < n; ++i) {
+    for (size_t j = 0; j < n; ++j)
+      plan->features[i][j] = {length[i][j], YawChange(yaws[i], yaws[j])};
   }
   ctx.paths.Retain(plan->points_W);
   plan->paths_reused = ctx.paths.reused();
   plan->paths_searched = ctx.paths.searched();
+  plan->paths_joined = ctx.paths.joined();
   for (size_t i = 0; i < n; ++i) {
     for (size_t j = 1; j < n; ++j) {  // never back to the UAV
       if (i != j && !(plan->home && static_cast<int>(i) == *plan->home)) {
@@ -171,6 +171,7 @@ TourSummary DecisionMaker::SummarizeTour(const TourPlan& plan, size_t chosen, co
   s.solve_ms = plan.solve_ms;
   s.paths_reused = plan.paths_reused;
   s.paths_searched = plan.paths_searched;
+  s.paths_joined = plan.paths_joined;
   s.surrogate_error = ctx.model.mean_relative_error();
   s.surrogate_samples = ctx.model.samples();
   const Candidate& c = d.candidates[chosen];

@@ -440,13 +440,17 @@ size_t PathLengthCache::KeyHash::operator()(const Key& k) const {
 
 void PathLengthCache::NextDecision() {
   ++decision_;
-  reused_ = searched_ = 0;
+  reused_ = searched_ = joined_ = 0;
 }
 
-double PathLengthCache::Length(FreePathLengths& paths, const Vec3& a, const Vec3& b) {
+PathLength PathLengthCache::Length(FreePathLengths& paths, const Vec3& a, const Vec3& b,
+                                   double via_m) {
   const bool a_first = std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
   const Vec3& from = a_first ? a : b;
   const Vec3& to = a_first ? b : a;
+  auto of = [](const FreePath& p) {
+    return PathLength{p.length_m, p.kind != FreePath::Kind::kDetour};
+  };
   const Key key{from.x(), from.y(), from.z(), to.x(), to.y(), to.z()};
   if (max_age_ > 0) {
     auto it = pairs_.find(key);
@@ -457,14 +461,51 @@ double PathLengthCache::Length(FreePathLengths& paths, const Vec3& a, const Vec3
       }
       if (e.path.kind == FreePath::Kind::kDetour || paths.StillFree(from, to, e.path)) {
         ++reused_;
-        return e.path.length_m;
+        return via_m < e.path.length_m ? PathLength{via_m, true} : of(e.path);
       }
     }
   }
+  if (via_m < std::numeric_limits<double>::infinity() && !paths.StraightFree(from, to)) {
+    ++joined_;
+    return PathLength{via_m, true};
+  }
   ++searched_;
   FreePath found = paths.Path(from, to);
-  const double length = found.length_m;
+  const PathLength out = of(found);
   if (max_age_ > 0) pairs_[key] = Entry{std::move(found), decision_};
+  return out;
+}
+
+std::vector<std::vector<double>> PairLengths(PathLengthCache& cache, FreePathLengths& paths,
+                                             const std::vector<Vec3>& points_W, bool join) {
+  const size_t n = points_W.size();
+  constexpr double kNone = std::numeric_limits<double>::infinity();
+  std::vector<std::vector<double>> length(n, std::vector<double>(n, 0.0));
+  std::vector<std::vector<double>> known(n, std::vector<double>(n, kNone));  // of known paths
+  for (size_t i = 0; i < n; ++i) known[i][i] = 0.0;
+  std::vector<std::pair<size_t, size_t>> pairs;
+  for (size_t i = 0; i + 1 < n; ++i) {
+    for (size_t j = i + 1; j < n; ++j) pairs.emplace_back(i, j);
+  }
+  auto straight = [&](const std::pair<size_t, size_t>& p) {
+    return (points_W[p.first] - points_W[p.second]).squaredNorm();
+  };
+  if (join) {
+    std::stable_sort(pairs.begin(), pairs.end(),
+                     [&](const auto& x, const auto& y) { return straight(x) < straight(y); });
+  }
+  auto via = [&](size_t i, size_t j) {
+    double best = kNone;
+    for (size_t k = 0; join && k < n; ++k) {
+      if (k != i && k != j) best = std::min(best, known[i][k] + known[k][j]);
+    }
+    return best;
+  };
+  for (const auto& [i, j] : pairs) {
+    const PathLength l = cache.Length(paths, points_W[i], points_W[j], via(i, j));
+    length[i][j] = length[j][i] = l.length_m;
+    if (l.known) known[i][j] = known[j][i] = l.length_m;
+  }
   return length;
 }
 

@@ -204,7 +204,8 @@ exploration: {top_k: 4, min_cluster_size: 12, viewpoints_per_candidate: 2, threa
               feasibility_radius_m: 0.35, samples_per_ring: 6, max_scored_points: 30,
               lloyd_iterations: 10, clearance_margin_m: 0.18, incremental_clusters: true,
               tour_max_nodes: 20, tour_exact_up_to: 8, tour_restarts: 6, tour_grid_m: 0.25,
-              tour_max_expansions: 2000, tour_search_weight: 1.2, tour_path_max_age: 4}
+              tour_max_expansions: 2000, tour_search_weight: 1.2, tour_path_max_age: 4,
+              tour_join_paths: false}
 planner: {max_speed_mps: 3.0, max_acc_mps2: 3.0, max_yaw_rate_radps: 1.2, primitive_duration_s: 0.5,
           time_weight: 8, risk_weight: 3, heuristic_weight: 4, safe_distance_m: 0.7,
           closed_set_resolution_m: 0.25, goal_tolerance_m: 0.35, max_expansions: 20000,

@@ -252,10 +252,10 @@ TEST(CliDecide, TourPoliciesShowTheirTour) {
     EXPECT_NEAR(t["cost"].get<double>(), sum, 1e-6 * sum);
     EXPECT_EQ(t["affordable_points"], points.size());  // no battery
     EXPECT_GE(t["surrogate_samples"].get<int>(), 5);
-    // A fresh decision keeps no path: each pair of tour points is searched once.
+    // A fresh decision keeps no path: each pair of tour points is searched or joined once.
     const int n = static_cast<int>(points.size());
     EXPECT_EQ(t["paths_reused"], 0);
-    EXPECT_EQ(t["paths_searched"], n * (n - 1) / 2);
+    EXPECT_EQ(t["paths_searched"].get<int>() + t["paths_joined"].get<int>(), n * (n - 1) / 2);
     EXPECT_GE(t["surrogate_energy_error"].get<double>(), 0.0);
     auto first_leg = [&](const nlohmann::json& k) {
       return policy == "tour" ? k["duration_s"].get<double>()

@@ -222,24 +222,24 @@ TEST(PathLengthCache, ReusesWhileStillFree) {
   PathLengthCache cache(3);
   FreePathLengths first(*walled.checker, 0.2, 20000, 1.5);
   cache.NextDecision();
-  const double round = cache.Length(first, a, b);
+  const double round = cache.Length(first, a, b).length_m;
   EXPECT_EQ(cache.searched(), 1);
   EXPECT_GT(round, 5.9);
   FreePathLengths same(*walled.checker, 0.2, 20000, 1.5);
   cache.NextDecision();
-  EXPECT_EQ(cache.Length(same, b, a), round);
+  EXPECT_EQ(cache.Length(same, b, a).length_m, round);
   EXPECT_EQ(cache.reused(), 1);
   EXPECT_EQ(cache.searched(), 0);
   // Round the longer wall: searched again, and longer.
   FreePathLengths blocked(*closed.checker, 0.2, 20000, 1.5);
   cache.NextDecision();
-  const double longer = cache.Length(blocked, a, b);
+  const double longer = cache.Length(blocked, a, b).length_m;
   EXPECT_EQ(cache.searched(), 1);
   EXPECT_GT(longer, round + 0.5);
   // The wall gone: the straight line.
   FreePathLengths gone(*open.checker, 0.2, 20000, 1.5);
   cache.NextDecision();
-  EXPECT_NEAR(cache.Length(gone, a, b), 4.0, 1e-12);
+  EXPECT_NEAR(cache.Length(gone, a, b).length_m, 4.0, 1e-12);
   EXPECT_EQ(cache.reused(), 1);
   // Past its age (3 decisions after it was searched), searched again.
   for (int k = 0; k < 3; ++k) cache.NextDecision();
@@ -253,6 +253,44 @@ TEST(PathLengthCache, ReusesWhileStillFree) {
   none.NextDecision();
   (void)none.Length(same, a, b);
   EXPECT_EQ(none.size(), 0u);
+}
+
+// Three points round the wall's end: a and b behind it, k in sight of both past its end (the
+// straight lines clear the wall's clearance of 0.25 m). Joining, a-b is taken through k without
+// a search; not joining, it is searched (and shorter); a search that runs out of budget assumes
+// the detour, and a kept detour gives way to a path joined later.
+TEST(PairLengths, JoinsLongPairsThroughKnownPaths) {
+  const testing::KnownMap walled({Aabb{Vec3(3.9, -4.0, 0.0), Vec3(4.1, 2.0, 3.0)}});
+  const Vec3 a(2.0, 0.0, 1.5), b(6.0, 0.0, 1.5), k(4.0, 3.0, 1.5);
+  const std::vector<Vec3> points = {a, b, k};
+  const double through_k = 2.0 * std::hypot(2.0, 3.0);  // 7.21 m
+  {
+    PathLengthCache cache(0);
+    FreePathLengths paths(*walled.checker, 0.2, 20000, 1.5);
+    cache.NextDecision();
+    const auto l = PairLengths(cache, paths, points, /*join=*/true);
+    EXPECT_NEAR(l[0][1], through_k, 1e-12);
+    EXPECT_EQ(l[1][0], l[0][1]);
+    EXPECT_NEAR(l[0][2], std::hypot(2.0, 3.0), 1e-12);
+    EXPECT_EQ(l[2][2], 0.0);
+    EXPECT_EQ(cache.joined(), 1);
+    EXPECT_EQ(cache.searched(), 2);  // the two straight lines
+    const auto searched = PairLengths(cache, paths, points, /*join=*/false);
+    EXPECT_EQ(cache.joined(), 1);
+    EXPECT_EQ(cache.searched(), 5);
+    EXPECT_GE(searched[0][1], 2.0 * std::hypot(2.0, 2.25) - 0.05);  // round the wall's end
+    EXPECT_LT(searched[0][1], through_k);
+  }
+  PathLengthCache cache(3);
+  FreePathLengths no_budget(*walled.checker, 0.2, 1, 1.5);  // the search runs out at once
+  cache.NextDecision();
+  const auto alone = PairLengths(cache, no_budget, {a, b}, /*join=*/true);
+  EXPECT_NEAR(alone[0][1], FreePathLengths::kDetour * 4.0, 1e-12);
+  cache.NextDecision();
+  const auto joined = PairLengths(cache, no_budget, points, /*join=*/true);
+  EXPECT_EQ(cache.reused(), 1);  // a-b's detour, kept
+  EXPECT_EQ(cache.searched(), 2);
+  EXPECT_NEAR(joined[0][1], through_k, 1e-12);  // not the assumed 2 * 4 m
 }
 
 }  // namespace

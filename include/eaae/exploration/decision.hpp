@@ -154,6 +154,7 @@ struct TourSummary {
   double solve_ms{0.0};
   int paths_reused{0};    ///< free paths between tour points taken from earlier decisions
   int paths_searched{0};  ///< and searched anew
+  int paths_joined{0};    ///< and joined through other tour points, not searched
 };
 
 /// What a tour policy carries from one decision to the next: its leg cost model, calibrated on
@@ -265,7 +266,7 @@ class DecisionMaker {
     std::vector<OpenTour> rest;  // each candidate's tour on from there
     bool exact{false};
     double solve_ms{0.0};
-    int paths_reused{0}, paths_searched{0};
+    int paths_reused{0}, paths_searched{0}, paths_joined{0};
   };
   std::vector<Pick> PlanTour(const CollisionChecker& free_space, std::vector<Pick> picks,
                              const FlatState& reference, const EnergyBudget* budget,

@@ -6,6 +6,7 @@
 // cheapest.
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <unordered_map>
 #include <utility>
@@ -27,6 +28,7 @@ struct TourParams {
   int max_expansions{3000};   ///< of one path-length search; beyond it, a detour is assumed
   double search_weight{1.5};  ///< of the search's heuristic: paths at most this much too long
   int path_max_age{10};       ///< decisions a free path is reused while still free
+  bool join_paths{true};      ///< pairs joined through other tour points' paths, not searched
   template <typename Archive>
   void Serialize(Archive* a) {
     a->Visit(Param{"tour_max_nodes", &max_nodes, Closed(2, 200),
@@ -43,6 +45,8 @@ struct TourParams {
                    "heuristic weight of the path-length search (1: shortest; w: within w times)"});
     a->Visit(Param{"tour_path_max_age", &path_max_age, Closed(0, 1000),
                    "decisions a free path is reused while still free (0: searched every time)"});
+    a->Visit(Param{"tour_join_paths", &join_paths, Finite(),
+                   "a pair joined through nearer tour points is not searched (false: every pair)"});
   }
 };
 
@@ -173,6 +177,13 @@ class FreePathLengths {
   std::array<Step, 26> steps_;
 };
 
+/// A free path length between two points, m, and whether a path of that length is known (found
+/// or joined from found ones) or only assumed (FreePath::kDetour times the straight distance).
+struct PathLength {
+  double length_m{0.0};
+  bool known{true};
+};
+
 /// Free paths kept between decisions (as FUEL keeps its viewpoints' path costs): a pair's path
 /// is reused while it is younger than max_age decisions and still free in the present map (a
 /// straight line taken instead once it is), else searched again. Either order of the ends is
@@ -183,11 +194,16 @@ class PathLengthCache {
   /// Starts a decision: its counts start at 0.
   void NextDecision();
   /// The length between a_W and b_W, searched with `paths` (the present map's) when not kept.
-  double Length(FreePathLengths& paths, const Vec3& a_W, const Vec3& b_W);
+  /// `via_m` is the length of a path known in this map between them through other points (for
+  /// PairLengths; infinity when none): a pair not kept whose straight line is blocked takes it
+  /// without a search, and a kept pair takes it when it is shorter.
+  PathLength Length(FreePathLengths& paths, const Vec3& a_W, const Vec3& b_W,
+                    double via_m = std::numeric_limits<double>::infinity());
   /// Forgets every pair with an end not among `points_W`.
   void Retain(const std::vector<Vec3>& points_W);
   int reused() const { return reused_; }      ///< pairs of this decision taken from the cache
   int searched() const { return searched_; }  ///< pairs of this decision found anew
+  int joined() const { return joined_; }      ///< pairs of this decision joined, not searched
   size_t size() const { return pairs_.size(); }
 
  private:
@@ -201,8 +217,19 @@ class PathLengthCache {
   };
   int max_age_;
   int decision_{0};
-  int reused_{0}, searched_{0};
+  int reused_{0}, searched_{0}, joined_{0};
   std::unordered_map<Key, Entry, KeyHash> pairs_;
 };
+
+/// Free path lengths between every pair of `points_W`, m: symmetric, 0 on the diagonal. With
+/// `join`, pairs are taken in order of straight distance, shortest first, and a pair whose
+/// straight line is blocked is joined through the point that gives the shortest path over pairs
+/// already known (found, or themselves joined) instead of searched: a roadmap over the tour
+/// points whose edges are the short pairs. A joined length is a path known in this map, not
+/// within a bound of the shortest; it is taken because long searches through partly known
+/// space mostly run out of their budget and then only assume a detour. Without `join`, every
+/// pair is kept or searched.
+std::vector<std::vector<double>> PairLengths(PathLengthCache& cache, FreePathLengths& paths,
+                                             const std::vector<Vec3>& points_W, bool join);
 
 }  // namespace eaae
