@@ -25,7 +25,7 @@ struct TourParams {
   int exact_up_to{9};         ///< tours over at most this many viewpoints are solved exactly
   int restarts{8};            ///< seeded random restarts of the local search
   double grid_m{0.2};         ///< cell of the path-length search through known free space
-  int max_expansions{3000};   ///< of one path-length search; beyond it, a detour is assumed
+  int max_expansions{1000};   ///< of one path-length search; beyond it, a detour is assumed
   double search_weight{1.5};  ///< of the search's heuristic: paths at most this much too long
   int path_max_age{10};       ///< decisions a free path is reused while still free
   bool join_paths{true};      ///< pairs joined through other tour points' paths, not searched
