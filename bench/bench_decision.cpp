@@ -69,6 +69,7 @@ void BM_DecisionCycle(benchmark::State& state) {
   const Scene& s = state.range(0) == 0 ? start : half;
   DecisionParams params;
   params.threads = static_cast<int>(state.range(1));
+  params.tour.join_paths = state.range(4) != 0;
   const QuadrotorParams quad;
   const DecisionMaker maker(params, quad);
   QuadState uav;
@@ -79,7 +80,7 @@ void BM_DecisionCycle(benchmark::State& state) {
   const auto policy = MakePolicy(state.range(2) == 0 ? "eaae" : "eaae-tour");
   std::vector<double> fr, cl, vp, tg, ee, to, total;
   size_t candidates = 0, planned = 0;
-  int searched = 0;
+  int searched = 0, joined = 0;
   for (auto _ : state) {
     RandomStream rng(1, "clustering");
     // A tour policy's steady state, untimed: its leg model calibrated and the paths between
@@ -106,6 +107,7 @@ void BM_DecisionCycle(benchmark::State& state) {
     ee.push_back(d.timings.energy_estimation_ms);
     to.push_back(d.timings.tour_ms);
     searched = d.tour ? d.tour->paths_searched : 0;
+    joined = d.tour ? d.tour->paths_joined : 0;
     total.push_back(d.timings.total_ms);
     candidates = d.candidates.size();
     planned = 0;
@@ -125,18 +127,21 @@ void BM_DecisionCycle(benchmark::State& state) {
   state.counters["energy_ms"] = benchmark::Counter(median(ee));
   state.counters["tour_ms"] = benchmark::Counter(median(to));
   state.counters["paths_searched"] = benchmark::Counter(static_cast<double>(searched));
+  state.counters["paths_joined"] = benchmark::Counter(static_cast<double>(joined));
   state.counters["total_ms"] = benchmark::Counter(median(total));
 }
 // Args: {0 = start, 1 = half explored}, {threads}, {0 = eaae, 1 = eaae-tour},
-// {a tour policy's paths kept from the decision before: 0 no, 1 yes}
+// {a tour policy's paths kept from the decision before: 0 no, 1 yes},
+// {a tour policy's long pairs joined through other tour points: 0 no (all searched), 1 yes}
 BENCHMARK(BM_DecisionCycle)
-    ->Args({0, 1, 0, 0})
-    ->Args({1, 1, 0, 0})
-    ->Args({0, 2, 0, 0})
-    ->Args({1, 2, 0, 0})
-    ->Args({0, 2, 1, 0})
-    ->Args({1, 2, 1, 0})
-    ->Args({1, 2, 1, 1})
+    ->Args({0, 1, 0, 0, 1})
+    ->Args({1, 1, 0, 0, 1})
+    ->Args({0, 2, 0, 0, 1})
+    ->Args({1, 2, 0, 0, 1})
+    ->Args({0, 2, 1, 0, 1})
+    ->Args({1, 2, 1, 0, 1})
+    ->Args({1, 2, 1, 0, 0})
+    ->Args({1, 2, 1, 1, 1})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(30);
 
