@@ -90,7 +90,8 @@ std::vector<DecisionMaker::Pick> DecisionMaker::PlanTour(const CollisionChecker&
   }
   const size_t n = plan->points_W.size();
   // Free path lengths are symmetric: between each pair once, over one lattice of cells tested
-  // once, those of earlier decisions reused while still free.
+  // once, those of earlier decisions reused while still free, long ones joined through nearer
+  // tour points (PairLengths).
   FreePathLengths paths(free_space, T.grid_m, T.max_expansions, T.search_weight, &ctx.lattice);
   ctx.paths.NextDecision();
   const std::vector<std::vector<double>> length =

@@ -496,7 +496,8 @@ std::vector<std::vector<double>> PairLengths(PathLengthCache& cache, FreePathLen
   }
   auto via = [&](size_t i, size_t j) {
     double best = kNone;
-    for (size_t k = 0; join && k < n; ++k) {
+    if (!join) return best;
+    for (size_t k = 0; k < n; ++k) {
       if (k != i && k != j) best = std::min(best, known[i][k] + known[k][j]);
     }
     return best;
