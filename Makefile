@@ -6,8 +6,9 @@ FUZZ_DIR ?= build-fuzz
 FUZZ_SECONDS ?= 60
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
+PREFIX ?= /usr/local
 
-.PHONY: deps configure build test test-release test-sanitizers demo bench reproduce battery-study beyond-paper soak fuzz format check-format clean
+.PHONY: deps configure build install package test test-release test-sanitizers demo bench reproduce battery-study beyond-paper soak fuzz format check-format clean
 
 deps:
 	@bash scripts/install-deps.sh
@@ -17,6 +18,14 @@ configure: deps
 
 build: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
+
+# Headers, libraries, CLI, Python module, docs, CMake package and eaae.pc into PREFIX.
+install: build
+	@cmake --install $(BUILD_DIR) --prefix $(PREFIX)
+
+# The same files as a Debian package: $(BUILD_DIR)/eaae_<version>_amd64.deb.
+package: build
+	@cd $(BUILD_DIR) && cpack -G DEB
 
 test-release: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)

@@ -1,12 +1,19 @@
 """Builds the extension `eaae` by running the project's CMake (target eaae_python) and installing
 the module it makes; the C++ library's dependencies come from Debian (scripts/install-deps.sh)."""
 import os
+import re
 import shutil
 import subprocess
 import sys
 
 from setuptools import Extension, setup
 from setuptools.command.build_ext import build_ext
+
+
+def cmake_version():
+    """The one version of the project: project(eaae VERSION ...) in CMakeLists.txt."""
+    with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "CMakeLists.txt")) as f:
+        return re.search(r"project\(eaae VERSION ([0-9.]+)", f.read()).group(1)
 
 
 class CMakeBuild(build_ext):
@@ -27,4 +34,5 @@ class CMakeBuild(build_ext):
         shutil.copyfile(os.path.join(build, "python", built[0]), target)
 
 
-setup(ext_modules=[Extension("eaae", sources=[])], cmdclass={"build_ext": CMakeBuild})
+setup(version=cmake_version(), ext_modules=[Extension("eaae", sources=[])],
+      cmdclass={"build_ext": CMakeBuild})

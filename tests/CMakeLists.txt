@@ -5,7 +5,7 @@ include(GoogleTest)
 # the optional scenes outside the repository (EAAE_SCENES_DIR).
 add_library(eaae_test_support STATIC support/scene_files.cpp support/mesh_files.cpp)
 target_link_libraries(eaae_test_support PUBLIC eaae_core eaae_world PRIVATE fmt::fmt)
-target_include_directories(eaae_test_support PUBLIC ${CMAKE_SOURCE_DIR}/tests)
+target_include_directories(eaae_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 # eaae_test(NAME SOURCES ... DEPS ... [LABELS ...]): one GoogleTest executable per module.
 function(eaae_test name)
@@ -13,7 +13,7 @@ function(eaae_test name)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_DEPS} eaae_test_support GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
-    EAAE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    EAAE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     EAAE_CLI="$<TARGET_FILE:eaae>")
   if(NOT T_LABELS)
     set(T_LABELS unit)
@@ -34,7 +34,7 @@ eaae_test(test_world SOURCES world/test_world.cpp DEPS eaae_world eaae_sensing)
 eaae_test(test_mapping SOURCES mapping/test_mapping.cpp DEPS eaae_mapping eaae_io eaae_sensing)
 add_library(eaae_test_rooms STATIC support/room_scenes.cpp)
 target_link_libraries(eaae_test_rooms PUBLIC eaae_world eaae_mapping PRIVATE eaae_io eaae_sensing fmt::fmt)
-target_include_directories(eaae_test_rooms PUBLIC ${CMAKE_SOURCE_DIR}/tests)
+target_include_directories(eaae_test_rooms PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 eaae_test(test_io SOURCES io/test_world_io.cpp io/test_mesh_world.cpp io/test_sdf_world.cpp DEPS eaae_io eaae_sensing eaae_test_rooms fmt::fmt)
 eaae_test(test_planning SOURCES planning/test_planner.cpp planning/test_local_planner.cpp DEPS eaae_planning)
 eaae_test(test_exploration SOURCES exploration/test_exploration.cpp exploration/test_way_home.cpp exploration/test_tour.cpp exploration/test_incremental_clusters.cpp exploration/test_incremental_flight.cpp DEPS eaae_exploration eaae_io eaae_sensing)
@@ -77,5 +77,11 @@ if(EAAE_BUILD_PYTHON AND NOT EAAE_SANITIZE)
   add_test(NAME python_module
            COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python_module PROPERTIES LABELS python TIMEOUT 1200
-                       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;EAAE_CLI=$<TARGET_FILE:eaae>")
+                       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;EAAE_CLI=$<TARGET_FILE:eaae>")
+endif()
+
+# Installing: a consumer project built against the installed prefix alone, and the Debian
+# package unpacked and run (Release build only).
+if(EAAE_INSTALL AND NOT EAAE_SANITIZE)
+  add_subdirectory(install)
 endif()

@@ -2,9 +2,9 @@
 # (when it changes) at every build.
 set(EAAE_VERSION_CPP ${CMAKE_CURRENT_BINARY_DIR}/version.cpp)
 add_custom_target(eaae_version
-  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DTEMPLATE=${CMAKE_CURRENT_SOURCE_DIR}/version.cpp.in
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DTEMPLATE=${CMAKE_CURRENT_SOURCE_DIR}/version.cpp.in
           -DOUTPUT=${EAAE_VERSION_CPP} -DPROJECT_VERSION=${PROJECT_VERSION}
-          -P ${CMAKE_SOURCE_DIR}/cmake/write_version.cmake
+          -P ${PROJECT_SOURCE_DIR}/cmake/write_version.cmake
   BYPRODUCTS ${EAAE_VERSION_CPP}
   COMMENT "" VERBATIM)
 eaae_module(core

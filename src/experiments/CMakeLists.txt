@@ -1,6 +1,6 @@
 # The plotting script is compiled in, so the binary draws figures wherever it is copied.
-file(READ ${CMAKE_SOURCE_DIR}/scripts/eaae_plots.py EAAE_PLOT_SCRIPT)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scripts/eaae_plots.py)
+file(READ ${PROJECT_SOURCE_DIR}/scripts/eaae_plots.py EAAE_PLOT_SCRIPT)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scripts/eaae_plots.py)
 configure_file(plot_script.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/plot_script.cpp @ONLY)
 
 eaae_module(experiments

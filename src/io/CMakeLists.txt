@@ -1,7 +1,7 @@
 find_package(assimp REQUIRED)
 find_package(sdformat12 REQUIRED)
 # Embed worlds/*.yaml as string literals.
-file(GLOB world_files ${CMAKE_SOURCE_DIR}/worlds/*.yaml)
+file(GLOB world_files ${PROJECT_SOURCE_DIR}/worlds/*.yaml)
 list(SORT world_files)
 set(EAAE_BUILTIN_WORLDS "")
 foreach(f ${world_files})

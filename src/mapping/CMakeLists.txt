@@ -1,4 +1,3 @@
 eaae_module(mapping
   SOURCES grid.cpp change_log.cpp occupancy_map.cpp native_map.cpp octomap_map.cpp frontiers.cpp esdf.cpp
-  DEPS eaae_core ${OCTOMAP_LIBRARIES})
-target_include_directories(eaae_mapping PUBLIC ${OCTOMAP_INCLUDE_DIRS})
+  DEPS eaae_core octomap)
