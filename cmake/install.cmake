@@ -18,8 +18,7 @@ endforeach()
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/eaae DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS ${eaae_module_targets} eaae_all EXPORT eaaeTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS eaae RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(TARGET eaae_python)
   install(TARGETS eaae_python LIBRARY DESTINATION ${EAAE_INSTALL_PYTHONDIR})
@@ -49,6 +48,7 @@ foreach(m ${eaae_link_order})
   string(APPEND EAAE_PC_LIBS " -leaae_${m}")
 endforeach()
 file(RELATIVE_PATH eaae_pc_up /x/${CMAKE_INSTALL_LIBDIR}/pkgconfig /x)
+string(REGEX REPLACE "/$" "" eaae_pc_up "${eaae_pc_up}")
 set(EAAE_PC_PREFIX "\${pcfiledir}/${eaae_pc_up}")
 configure_file(${CMAKE_CURRENT_LIST_DIR}/eaae.pc.in ${PROJECT_BINARY_DIR}/eaae.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/eaae.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
@@ -75,4 +75,7 @@ if(TARGET eaae_python)
   set(CPACK_DEBIAN_PACKAGE_DEPENDS
       "python3 (>= ${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}), python3 (<< ${Python3_VERSION_MAJOR}.${eaae_py_next}), python3-numpy")
 endif()
+# cpack (and the package test) packs what is built, never rebuilding `all` first: `make package`
+# and `make install` build through `make build` before.
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
 include(CPack)

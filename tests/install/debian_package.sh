@@ -6,7 +6,7 @@ build=$1 csv=$2 version=$3
 scratch="$(mktemp -d)"
 trap 'rm -rf "$scratch"' EXIT
 
-cpack --config "$build/CPackConfig.cmake" -B "$scratch/pkg" > "$scratch/cpack.log" ||
+cpack --config "$build/CPackConfig.cmake" -B "$scratch/pkg" > "$scratch/cpack.log" 2>&1 ||
   { cat "$scratch/cpack.log"; exit 1; }
 deb="$scratch/pkg/eaae_${version}_amd64.deb"
 [ -f "$deb" ] || { echo "no $deb" >&2; ls "$scratch/pkg" >&2; exit 1; }
