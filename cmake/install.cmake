@@ -39,8 +39,9 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/eaaeConfigVersion.cmake
 install(FILES ${PROJECT_BINARY_DIR}/eaaeConfig.cmake ${PROJECT_BINARY_DIR}/eaaeConfigVersion.cmake
         DESTINATION ${EAAE_INSTALL_CMAKEDIR})
 
-# pkg-config: the archives are static, so Libs names them users first (link order) and then the
-# private dependencies' libraries; prefix from the file's own place, so any --prefix works.
+# pkg-config: the archives are static, so Libs lists the modules in link order (each before those
+# it uses), then the private dependencies' libraries; the prefix is found from the file's own
+# place, so any --prefix works.
 set(EAAE_PC_LIBS "")
 set(eaae_link_order ${eaae_modules})
 list(REVERSE eaae_link_order)
