@@ -33,7 +33,7 @@ int Expect(F&& f) {
   return 0;
 }
 
-// The mesh and SDF readers read files: the input goes to one of this process's own.
+// The COLLADA and SDF readers read files: the input goes to one of this process's own.
 std::string AsFile(const std::uint8_t* data, std::size_t size, const std::string& ext) {
   const std::filesystem::path p =
       std::filesystem::temp_directory_path() / ("eaae-fuzz-" + std::to_string(getpid()) + ext);
@@ -42,24 +42,39 @@ std::string AsFile(const std::uint8_t* data, std::size_t size, const std::string
   return p.string();
 }
 
-int Mesh(const std::uint8_t* data, std::size_t size, const std::string& ext) {
-  const std::string path = AsFile(data, size, ext);
-  Expect([&] {
-    const TriangleMesh mesh = io::LoadMesh(path);
-    const TriangleScene scene({mesh});
-    (void)scene.FirstHit(Vec3::Zero(), Vec3::UnitX(), 5.0);
-    (void)scene.Distance(Vec3::Zero(), 1.0);
-  });
-  std::filesystem::remove(path);
-  return 0;
+// What a world does with a mesh: its scene, a ray and a distance.
+void Use(const TriangleMesh& mesh) {
+  const TriangleScene scene({mesh});
+  (void)scene.FirstHit(Vec3::Zero(), Vec3::UnitX(), 5.0);
+  (void)scene.Distance(Vec3::Zero(), 1.0);
 }
+
+// STL, OBJ and PLY are parsed from memory, as LoadMesh parses a file's bytes.
+int Mesh(const std::uint8_t* data, std::size_t size, io::MeshFormat format) {
+  return Expect([&] { Use(io::ParseMesh(Text(data, size), format, "fuzz.mesh")); });
+}
+
+// Well inside libFuzzer's -timeout and -rss_limit_mb (scripts/fuzz.sh): an input the importer
+// cannot read within them is refused, as LoadMesh refuses it past its own limits.
+constexpr io::ImporterLimits kFuzzImporterLimits{2.0, 256ull << 20};
 
 }  // namespace
 
-int MeshStl(const std::uint8_t* data, std::size_t size) { return Mesh(data, size, ".stl"); }
-int MeshObj(const std::uint8_t* data, std::size_t size) { return Mesh(data, size, ".obj"); }
-int MeshPly(const std::uint8_t* data, std::size_t size) { return Mesh(data, size, ".ply"); }
-int MeshDae(const std::uint8_t* data, std::size_t size) { return Mesh(data, size, ".dae"); }
+int MeshStl(const std::uint8_t* data, std::size_t size) {
+  return Mesh(data, size, io::MeshFormat::kStl);
+}
+int MeshObj(const std::uint8_t* data, std::size_t size) {
+  return Mesh(data, size, io::MeshFormat::kObj);
+}
+int MeshPly(const std::uint8_t* data, std::size_t size) {
+  return Mesh(data, size, io::MeshFormat::kPly);
+}
+int MeshDae(const std::uint8_t* data, std::size_t size) {
+  const std::string path = AsFile(data, size, ".dae");
+  Expect([&] { Use(io::LoadMesh(path, kFuzzImporterLimits)); });
+  std::filesystem::remove(path);
+  return 0;
+}
 
 int SdfWorld(const std::uint8_t* data, std::size_t size) {
   const std::string path = AsFile(data, size, ".world");

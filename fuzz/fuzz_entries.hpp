@@ -17,7 +17,8 @@ int TrajectoryCsv(const std::uint8_t* data, std::size_t size);
 int ConfigYaml(const std::uint8_t* data, std::size_t size);
 int QuadrotorYaml(const std::uint8_t* data, std::size_t size);
 int ResultsCsv(const std::uint8_t* data, std::size_t size);
-// Mesh files (by format) and SDF worlds, through a temporary file.
+// Mesh files by format (STL, OBJ and PLY from memory; COLLADA and SDF worlds through a
+// temporary file).
 int MeshStl(const std::uint8_t* data, std::size_t size);
 int MeshObj(const std::uint8_t* data, std::size_t size);
 int MeshPly(const std::uint8_t* data, std::size_t size);

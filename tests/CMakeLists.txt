@@ -26,7 +26,7 @@ eaae_test(test_dynamics SOURCES dynamics/test_models.cpp dynamics/test_energy.cp
           DEPS eaae_dynamics eaae_io)
 # The CLI and mission tests run the Release binary; the sanitizer build runs the unit tests only.
 if(NOT EAAE_SANITIZE)
-  eaae_test(test_cli SOURCES cli/test_cli.cpp cli/test_cli_world.cpp cli/test_cli_hostile.cpp cli/cli_runner.cpp
+  eaae_test(test_cli SOURCES cli/test_cli.cpp cli/test_cli_world.cpp cli/test_cli_hostile.cpp cli/test_cli_mesh_bounds.cpp cli/cli_runner.cpp
             DEPS eaae_core eaae_mapping LABELS cli)
   add_dependencies(test_cli eaae)
 endif()

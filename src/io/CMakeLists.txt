@@ -13,10 +13,12 @@ endforeach()
 configure_file(builtin_worlds.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_worlds.cpp @ONLY)
 
 eaae_module(io
-  SOURCES yaml_reader.cpp quadrotor_yaml.cpp world_io.cpp pcd.cpp map_io.cpp config_yaml.cpp mesh_io.cpp sdf_world.cpp
+  SOURCES yaml_reader.cpp quadrotor_yaml.cpp world_io.cpp pcd.cpp map_io.cpp config_yaml.cpp mesh_io.cpp mesh_formats.cpp
+          mesh_assimp.cpp sdf_world.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/builtin_worlds.cpp
   DEPS eaae_core eaae_dynamics eaae_world eaae_mapping eaae_mission yaml-cpp
   PRIVATE_DEPS assimp::assimp sdformat12::sdformat12)
 # libsdformat's headers instantiate std::regex, on which GCC 12 reports false
-# -Wmaybe-uninitialized in sanitizer builds.
-set_source_files_properties(sdf_world.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+# -Wmaybe-uninitialized in sanitizer builds; clang has no such flag (and -Werror refuses it).
+set_source_files_properties(sdf_world.cpp PROPERTIES COMPILE_OPTIONS
+                            $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)

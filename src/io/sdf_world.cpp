@@ -444,6 +444,24 @@ std::vector<std::string> ModelSearchPaths(const std::string& world_file) {
   return paths;
 }
 
+namespace {
+
+// libsdformat builds its description of SDF (every element it knows, from its embedded spec)
+// anew for each file it reads, most of the time a small world takes: built once here, and each
+// load fills a copy.
+sdf::SDFPtr FreshDescription() {
+  static const sdf::SDFPtr description = [] {
+    auto d = std::make_shared<sdf::SDF>();
+    sdf::init(d);
+    return d;
+  }();
+  auto copy = std::make_shared<sdf::SDF>();
+  copy->Root(description->Root()->Clone());
+  return copy;
+}
+
+}  // namespace
+
 SdfObstacles LoadSdfWorld(const std::string& path) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw InputError(path, 0, "no such SDF world file");
@@ -471,7 +489,14 @@ SdfObstacles LoadSdfWorld(const std::string& path) {
     const sdf::ParserConfig saved = global;
     global = config;
     try {
-      errors = root.Load(path, config);
+      // Root::Load(path, config) less its libsdformat::init, from the copy of the description.
+      const sdf::SDFPtr parsed = FreshDescription();
+      if (!sdf::readFile(path, config, parsed, errors)) {
+        errors.push_back({sdf::ErrorCode::FILE_READ, "Unable to read file:" + path});
+      } else {
+        const sdf::Errors loaded = root.Load(parsed, config);
+        errors.insert(errors.end(), loaded.begin(), loaded.end());
+      }
     } catch (...) {
       global = saved;
       throw;

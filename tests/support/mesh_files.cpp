@@ -1,6 +1,7 @@
 #include "support/mesh_files.hpp"
 
 #include <fmt/format.h>
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -117,6 +118,36 @@ void WriteAsciiPly(const std::string& path, const TriangleMesh& mesh) {
   for (const Vec3& p : mesh.vertices_W)
     out << fmt::format("{:.17g} {:.17g} {:.17g}\n", p.x(), p.y(), p.z());
   for (const auto& t : mesh.triangles) out << fmt::format("3 {} {} {}\n", t[0], t[1], t[2]);
+}
+
+namespace {
+
+template <typename T>
+void Put(std::ofstream& out, T value, bool big_endian) {
+  char b[sizeof(T)];
+  std::memcpy(b, &value, sizeof(T));
+  if (big_endian) std::reverse(b, b + sizeof(T));
+  out.write(b, sizeof(T));
+}
+
+}  // namespace
+
+void WriteBinaryPly(const std::string& path, const TriangleMesh& mesh, bool big_endian) {
+  std::ofstream out = Open(path, true);
+  out << fmt::format(
+      "ply\nformat {} 1.0\ncomment eaae test\nelement vertex {}\nproperty float x\n"
+      "property float y\nproperty float z\nproperty float nx\nelement face {}\n"
+      "property list uchar int vertex_indices\nend_header\n",
+      big_endian ? "binary_big_endian" : "binary_little_endian", mesh.vertices_W.size(),
+      mesh.triangles.size());
+  for (const Vec3& p : mesh.vertices_W) {
+    for (int k = 0; k < 3; ++k) Put(out, static_cast<float>(p[k]), big_endian);
+    Put(out, 0.0f, big_endian);
+  }
+  for (const auto& t : mesh.triangles) {
+    Put(out, std::uint8_t{3}, big_endian);
+    for (int k = 0; k < 3; ++k) Put(out, static_cast<std::int32_t>(t[k]), big_endian);
+  }
 }
 
 void WriteCollada(const std::string& path, const TriangleMesh& mesh, double unit_m,

@@ -20,6 +20,8 @@ void WriteBinaryStl(const std::string& path, const TriangleMesh& mesh,
 void WriteAsciiStl(const std::string& path, const TriangleMesh& mesh);
 void WriteObj(const std::string& path, const TriangleMesh& mesh);
 void WriteAsciiPly(const std::string& path, const TriangleMesh& mesh);
+/// Binary PLY, little or big endian: float vertices with a normal beside, uchar/int faces.
+void WriteBinaryPly(const std::string& path, const TriangleMesh& mesh, bool big_endian);
 /// COLLADA 1.4 with the given <unit meter> and up axis ("Z_UP" or "Y_UP"; for Y_UP the
 /// vertices are written turned so that the file means the same solid).
 void WriteCollada(const std::string& path, const TriangleMesh& mesh, double unit_m,
