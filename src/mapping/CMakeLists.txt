@@ -1,3 +1,4 @@
 eaae_module(mapping
   SOURCES grid.cpp change_log.cpp occupancy_map.cpp native_map.cpp octomap_map.cpp frontiers.cpp esdf.cpp
+          explorable.cpp
   DEPS eaae_core octomap)

@@ -8,6 +8,7 @@
 #include "eaae/io/map_io.hpp"
 #include "eaae/io/world_io.hpp"
 #include "eaae/mapping/esdf.hpp"
+#include "eaae/mapping/explorable.hpp"
 #include "eaae/mapping/frontiers.hpp"
 #include "eaae/sensing/depth_camera.hpp"
 
@@ -273,6 +274,91 @@ double BruteDistance(const OccupancyMap& map, std::int64_t i, double cap, bool u
     }
   }
   return best;
+}
+
+// Hand-built maps in a 4 m cube, free but for what each case leaves unknown or occupied.
+class ExplorableMaps : public ::testing::Test {
+ protected:
+  static constexpr float kFree = -1.0f, kOccupied = 2.0f, kUnknown = NAN;
+  static constexpr double kBody_m = 0.25;
+  ExplorableMaps() : map_(Map(MapBackend::kNative, Aabb{Vec3(0, 0, 0), Vec3(4, 4, 4)})) {
+    for (std::int64_t i = 0; i < g().size(); ++i) map_->SetLogOdds(i, kFree);
+  }
+  const GridGeometry& g() const { return map_->geometry(); }
+  // Every voxel with coordinates in [lo, hi] (inclusive) to log-odds l.
+  void Fill(const Index3& lo, const Index3& hi, float l) {
+    for (int z = lo.z(); z <= hi.z(); ++z)
+      for (int y = lo.y(); y <= hi.y(); ++y)
+        for (int x = lo.x(); x <= hi.x(); ++x) map_->SetLogOdds(g().Linear(Index3(x, y, z)), l);
+  }
+  struct Answer {
+    bool any;
+    double volume_m3;
+  };
+  Answer Ask() {
+    FrontierSet f(g());
+    f.Recompute(*map_);
+    Esdf esdf(g(), EsdfParams{});
+    esdf.Recompute(*map_);
+    const ExplorableSpace space(*map_, esdf, kBody_m);
+    return {space.AnyExplorable(f.voxels()), space.UnexploredVolumeM3(f.voxels())};
+  }
+  std::unique_ptr<OccupancyMap> map_;
+};
+
+TEST_F(ExplorableMaps, AnUnknownCubeInFreeSpaceIsExploredWhole) {
+  Fill(Index3(15, 15, 15), Index3(24, 24, 24), kUnknown);  // 1 m on a side, 1.5 m from the faces
+  const Answer a = Ask();
+  EXPECT_TRUE(a.any);
+  EXPECT_NEAR(a.volume_m3, 1.0, 1e-9);  // every voxel of it lies within the body of a place
+}
+
+TEST_F(ExplorableMaps, ALoneUnseenVoxelIsNothingToExplore) {
+  // A place (the body fits round it), but it holds 1e-3 m^3 of unknown space, not a body's.
+  map_->SetLogOdds(g().Linear(Index3(20, 20, 20)), kUnknown);
+  const Answer a = Ask();
+  EXPECT_FALSE(a.any);
+  EXPECT_EQ(a.volume_m3, 0.0);
+  // Five voxels of a row: still less than the body's 0.065 m^3; a 5 x 5 x 3 block is more.
+  Fill(Index3(18, 20, 20), Index3(22, 20, 20), kUnknown);
+  EXPECT_FALSE(Ask().any);
+  Fill(Index3(18, 18, 19), Index3(22, 22, 21), kUnknown);
+  EXPECT_NEAR(Ask().volume_m3, 0.075, 1e-9);
+}
+
+TEST_F(ExplorableMaps, SliversAgainstAWallAreNot) {
+  // A wall at x = 2 with 0.2 m of unknown space along it on one side: too thin for the body.
+  Fill(Index3(20, 0, 0), Index3(20, 39, 39), kOccupied);
+  Fill(Index3(18, 0, 0), Index3(19, 39, 39), kUnknown);
+  const Answer a = Ask();
+  EXPECT_FALSE(a.any);
+  EXPECT_EQ(a.volume_m3, 0.0);
+  // 0.5 m of it: places 0.3 m from the wall (centres 0.25 m from every occupied centre).
+  Fill(Index3(15, 0, 0), Index3(19, 39, 39), kUnknown);
+  EXPECT_TRUE(Ask().any);
+}
+
+TEST_F(ExplorableMaps, AnObstacleInteriorSeenThroughAGapIsNot) {
+  // A 1 m crate: occupied faces, unknown inside (0.8 m: room for the body at its centre), and
+  // one face voxel missing, so that the free voxel outside it is a frontier voxel.
+  Fill(Index3(15, 15, 15), Index3(24, 24, 24), kOccupied);
+  Fill(Index3(16, 16, 16), Index3(23, 23, 23), kUnknown);
+  map_->SetLogOdds(g().Linear(Index3(15, 20, 20)), kUnknown);
+  const Answer a = Ask();
+  EXPECT_FALSE(a.any);
+  EXPECT_EQ(a.volume_m3, 0.0);
+  // The whole face open: the interior is a room the body could enter.
+  Fill(Index3(15, 16, 16), Index3(15, 23, 23), kUnknown);
+  EXPECT_TRUE(Ask().any);
+}
+
+TEST_F(ExplorableMaps, TheBoundsAreWalls) {
+  // Unknown space along an edge of the bounds, 0.2 m deep: its voxel centres lie 0.05 and
+  // 0.15 m from the faces, too near for the body.
+  Fill(Index3(0, 0, 0), Index3(1, 1, 39), kUnknown);
+  EXPECT_FALSE(Ask().any);
+  Fill(Index3(0, 0, 0), Index3(5, 5, 39), kUnknown);  // 0.6 m: centres 0.35 m in fit
+  EXPECT_TRUE(Ask().any);
 }
 
 TEST(Esdf, MatchesBruteForceAndIncrementalMatchesFull) {

@@ -1,0 +1,72 @@
+#pragma once
+// What is left to explore, by the space the UAV could still fly into rather than by the frontier
+// count. An unknown voxel is a place for the body when the sphere of the collision radius round
+// its centre lies inside the bounds and holds no occupied voxel centre (unknown-or-free space).
+// The unknown regions a frontier borders are the places connected (26-neighbours) to a place
+// beside a frontier voxel where the body fits too (the way in); a region is explorable when the
+// unknown voxels the body overlaps at its places add up to at least the body's own volume (a
+// lone unseen voxel in free space is a place, but nothing to explore).
+//
+// Slivers of unknown space against walls, pillars and the floor, which the body cannot enter and
+// no viewpoint sees, fail the test; so does the inside of an obstacle seen through a hole in its
+// mapped surface (a face on a voxel boundary leaves such holes), whose frontier voxels lie in
+// the hole, where the body does not fit. A room behind a gap too narrow to fly, whose frontier
+// was seen through the gap, passes it (what is left there is unreachable, not explored).
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "eaae/mapping/esdf.hpp"
+#include "eaae/mapping/occupancy_map.hpp"
+
+namespace eaae {
+
+/// One unknown region beside the frontier.
+struct UnknownRegion {
+  std::int64_t places{0};                         ///< voxels the body's centre could take
+  double volume_m3{0.0};                          ///< unknown volume the body overlaps at them
+  Vec3 min_W{Vec3::Zero()}, max_W{Vec3::Zero()};  ///< box round its places' centres
+};
+
+class ExplorableSpace {
+ public:
+  /// `esdf` must measure the distance to occupied voxels only (unknown not counted) and be
+  /// current; both must outlive this. Throws ParameterError unless `body_radius_m` > 0.
+  ExplorableSpace(const OccupancyMap& map, const Esdf& esdf, double body_radius_m);
+  /// Also keeps the body clear of every voxel `was_occupied` names (by grid index, one byte a
+  /// voxel, non-zero: the map once held it occupied): rays that graze a surface can clear its
+  /// voxels again, which would open a way into the obstacle behind it. `was_occupied` must
+  /// outlive this and hold a byte per voxel.
+  ExplorableSpace(const OccupancyMap& map, const Esdf& esdf, double body_radius_m,
+                  std::span<const std::uint8_t> was_occupied);
+
+  /// The body fits round the voxel's centre: inside the bounds by its radius, and no occupied
+  /// voxel centre within its radius.
+  bool BodyFits(std::int64_t index) const;
+  /// The voxel is unknown and the body fits round its centre.
+  bool IsPlace(std::int64_t index) const;
+  /// The unknown regions beside `frontier`, explorable or not. A region's volume is counted to
+  /// at most `volume_cap_m3` (the search of a region stops there: an unexplored world's first
+  /// region is all its unknown space).
+  std::vector<UnknownRegion> Regions(std::span<const std::int64_t> frontier,
+                                     double volume_cap_m3) const;
+  /// Some region beside `frontier` is explorable (stops at the first).
+  bool AnyExplorable(std::span<const std::int64_t> frontier) const;
+  /// The volume of the explorable regions beside `frontier`, m^3. Costs a pass over their
+  /// places (all of an unexplored world's unknown space).
+  double UnexploredVolumeM3(std::span<const std::int64_t> frontier) const;
+  /// The least volume of an explorable region: the body's, m^3.
+  double min_volume_m3() const { return min_volume_m3_; }
+
+ private:
+  const OccupancyMap& map_;
+  const Esdf& esdf_;
+  double radius_m_;
+  double min_volume_m3_;
+  // The grid coordinates a place's centre may take: radius_m from the bounds (they are walls).
+  Index3 margin_lo_{Index3::Zero()}, margin_hi_{Index3::Zero()};
+  std::vector<Index3> ball_;  ///< offsets of the voxels the body overlaps round a place
+  std::span<const std::uint8_t> was_occupied_;
+};
+
+}  // namespace eaae

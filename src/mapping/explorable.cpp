@@ -1,0 +1,156 @@
+#include "eaae/mapping/explorable.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "eaae/core/error.hpp"
+
+namespace eaae {
+namespace {
+
+// The 26 neighbours' coordinate offsets.
+const std::vector<Index3>& Neighbours26() {
+  static const std::vector<Index3> kOffsets = [] {
+    std::vector<Index3> out;
+    for (int z = -1; z <= 1; ++z)
+      for (int y = -1; y <= 1; ++y)
+        for (int x = -1; x <= 1; ++x)
+          if (x != 0 || y != 0 || z != 0) out.emplace_back(x, y, z);
+    return out;
+  }();
+  return kOffsets;
+}
+
+}  // namespace
+
+ExplorableSpace::ExplorableSpace(const OccupancyMap& map, const Esdf& esdf, double body_radius_m)
+    : map_(map),
+      esdf_(esdf),
+      radius_m_(body_radius_m),
+      min_volume_m3_(4.0 / 3.0 * M_PI * body_radius_m * body_radius_m * body_radius_m) {
+  Require(body_radius_m > 0.0, "body_radius_m", body_radius_m, "> 0");
+  Require(!esdf.params().unknown_is_occupied, "esdf.unknown_is_occupied", 1.0,
+          "false for the explorable-space test (it measures the distance to occupied voxels)");
+  const GridGeometry& g = map_.geometry();
+  const Aabb& b = g.bounds();
+  for (int a = 0; a < 3; ++a) {
+    const int n = g.dims()[a];
+    int lo = 0, hi = n - 1;
+    while (lo < n && g.Center(Index3::Constant(lo))[a] - b.min_W[a] < radius_m_) ++lo;
+    while (hi >= 0 && b.max_W[a] - g.Center(Index3::Constant(hi))[a] < radius_m_) --hi;
+    margin_lo_[a] = lo;
+    margin_hi_[a] = hi;
+  }
+  const double res = g.resolution_m();
+  const int reach = static_cast<int>(std::floor(radius_m_ / res));
+  for (int z = -reach; z <= reach; ++z)
+    for (int y = -reach; y <= reach; ++y)
+      for (int x = -reach; x <= reach; ++x)
+        if (res * std::sqrt(static_cast<double>(x * x + y * y + z * z)) <= radius_m_)
+          ball_.emplace_back(x, y, z);
+}
+
+ExplorableSpace::ExplorableSpace(const OccupancyMap& map, const Esdf& esdf, double body_radius_m,
+                                 std::span<const std::uint8_t> was_occupied)
+    : ExplorableSpace(map, esdf, body_radius_m) {
+  Require(static_cast<std::int64_t>(was_occupied.size()) == map.geometry().size(),
+          "was_occupied.size()", static_cast<double>(was_occupied.size()),
+          "one byte per voxel of the map");
+  was_occupied_ = was_occupied;
+}
+
+bool ExplorableSpace::BodyFits(std::int64_t index) const {
+  if (esdf_.Distance(index) < radius_m_) return false;
+  const GridGeometry& g = map_.geometry();
+  const Index3 c = g.Coord(index);
+  if (!(c.array() >= margin_lo_.array()).all() || !(c.array() <= margin_hi_.array()).all()) {
+    return false;
+  }
+  if (was_occupied_.empty()) return true;
+  for (const Index3& b : ball_) {
+    const Index3 v = c + b;
+    if (g.InGrid(v) && was_occupied_[static_cast<size_t>(g.Linear(v))] != 0) return false;
+  }
+  return true;
+}
+
+bool ExplorableSpace::IsPlace(std::int64_t index) const {
+  return map_.State(index) == VoxelState::kUnknown && BodyFits(index);
+}
+
+std::vector<UnknownRegion> ExplorableSpace::Regions(std::span<const std::int64_t> frontier,
+                                                    double volume_cap_m3) const {
+  const GridGeometry& g = map_.geometry();
+  const double voxel_m3 = std::pow(g.resolution_m(), 3);
+  // Bit 0: a place already in a region; bit 1: an unknown voxel counted in the region's volume
+  // (cleared per region: neighbouring regions may overlap the same voxels).
+  constexpr std::uint8_t kReached = 1, kCovered = 2;
+  std::vector<std::uint8_t> mark(static_cast<size_t>(g.size()), 0);
+  std::vector<std::int64_t> open, covered;
+  std::vector<UnknownRegion> out;
+  for (std::int64_t f : frontier) {
+    if (!BodyFits(f)) continue;  // not a way in: the body cannot be there
+    const Index3 cf = g.Coord(f);
+    for (const Index3& o : Neighbours26()) {
+      const Index3 q = cf + o;
+      if (!g.InGrid(q)) continue;
+      const std::int64_t seed = g.Linear(q);
+      if ((mark[static_cast<size_t>(seed)] & kReached) != 0 || !IsPlace(seed)) continue;
+      // A new region: flood its places, counting the unknown voxels the body overlaps.
+      UnknownRegion r;
+      r.min_W = Vec3::Constant(std::numeric_limits<double>::infinity());
+      r.max_W = -r.min_W;
+      mark[static_cast<size_t>(seed)] |= kReached;
+      open.assign(1, seed);
+      covered.clear();
+      while (!open.empty() && r.volume_m3 < volume_cap_m3) {
+        const std::int64_t i = open.back();
+        open.pop_back();
+        ++r.places;
+        const Index3 c = g.Coord(i);
+        const Vec3 p = g.Center(c);
+        r.min_W = r.min_W.cwiseMin(p);
+        r.max_W = r.max_W.cwiseMax(p);
+        for (const Index3& b : ball_) {
+          const Index3 v = c + b;
+          if (!g.InGrid(v)) continue;
+          const std::int64_t j = g.Linear(v);
+          std::uint8_t& m = mark[static_cast<size_t>(j)];
+          if ((m & kCovered) != 0 || map_.State(j) != VoxelState::kUnknown) continue;
+          m |= kCovered;
+          covered.push_back(j);
+          r.volume_m3 += voxel_m3;
+        }
+        for (const Index3& o2 : Neighbours26()) {
+          const Index3 v = c + o2;
+          if (!g.InGrid(v)) continue;
+          const std::int64_t j = g.Linear(v);
+          if ((mark[static_cast<size_t>(j)] & kReached) != 0 || !IsPlace(j)) continue;
+          mark[static_cast<size_t>(j)] |= kReached;
+          open.push_back(j);
+        }
+      }
+      for (std::int64_t j : covered) mark[static_cast<size_t>(j)] &= ~kCovered;
+      out.push_back(r);
+      if (r.volume_m3 >= volume_cap_m3) return out;  // a region cut short holds the rest
+    }
+  }
+  return out;
+}
+
+bool ExplorableSpace::AnyExplorable(std::span<const std::int64_t> frontier) const {
+  for (const UnknownRegion& r : Regions(frontier, min_volume_m3_)) {
+    if (r.volume_m3 >= min_volume_m3_) return true;
+  }
+  return false;
+}
+
+double ExplorableSpace::UnexploredVolumeM3(std::span<const std::int64_t> frontier) const {
+  double sum = 0.0;
+  for (const UnknownRegion& r : Regions(frontier, std::numeric_limits<double>::infinity())) {
+    if (r.volume_m3 >= min_volume_m3_) sum += r.volume_m3;
+  }
+  return sum;
+}
+
+}  // namespace eaae
