@@ -320,10 +320,17 @@ py::dict ReadRun(const std::string& dir_text) {
     const std::filesystem::path csv = dir / (std::string(name) + ".csv");
     run[name] = std::filesystem::is_regular_file(csv) ? py::object(ColumnsOf(csv)) : py::none();
   }
+  // decisions.json as summary.json: a damaged file is the InputError naming it, not a bare
+  // parse_error. Its nulls ("chosen" where no candidate was usable) become None.
   const std::filesystem::path decisions = dir / "decisions.json";
-  run["decisions"] = std::filesystem::is_regular_file(decisions)
-                         ? ToPy(json::parse(io::ReadTextFile(decisions.string())))
-                         : py::none();
+  run["decisions"] = py::none();
+  if (std::filesystem::is_regular_file(decisions)) {
+    try {
+      run["decisions"] = ToPy(json::parse(io::ReadTextFile(decisions.string())));
+    } catch (const json::parse_error& e) {
+      throw InputError(decisions.string(), 0, fmt::format("not JSON: {}", e.what()));
+    }
+  }
   const std::filesystem::path config = dir / "config.yaml";
   run["config_yaml"] = std::filesystem::is_regular_file(config)
                            ? py::object(py::str(io::ReadTextFile(config.string())))

@@ -48,7 +48,7 @@ def tables(runs, commit):
         gains = " / ".join(f"{100 * x['explored_gain']:.1f}" for x in sorties)
         landed = [x["soc_at_landing"] for x in sorties if x["landed_home"]]
         errs = [abs(x["predicted_soc_at_landing"] - x["soc_at_landing"]) for x in sorties
-                if x["landed_home"] and x["predicted_soc_at_landing"] >= 0]
+                if x["landed_home"] and x["predicted_soc_at_landing"] is not None]
         per_mj = 100 * s["explored_fraction"] / (s["battery"]["drawn_j"] * 1e-6)
         md.append(f"| {r['policy']} | {r['seed']} | {s['termination']} | {len(sorties)} | "
                   f"{100 * s['explored_fraction']:.1f} | {gains} | {per_mj:.1f} | "

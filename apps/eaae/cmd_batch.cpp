@@ -17,6 +17,7 @@
 #include "eaae/io/config_yaml.hpp"
 #include "eaae/io/world_io.hpp"
 #include "eaae/io/yaml_reader.hpp"
+#include "parse_util.hpp"
 
 namespace eaae::cli {
 namespace {
@@ -67,7 +68,7 @@ Runner AddBatchCommand(CLI::App& app) {
       ->required();
   cmd->add_option("--config", o->config, "YAML overrides passed to every run");
   cmd->add_option("--max-time", o->max_time, "mission time limit per run, s")
-      ->check(CLI::Range(0.001, 1e6));
+      ->check(FiniteRange(0.001, 1e6));
   cmd->add_flag("--list", o->list,
                 "print one self-contained `eaae run` command per pending run instead");
   return [o]() {
@@ -174,6 +175,8 @@ Runner AddReportCommand(CLI::App& app) {
     std::string command = "eaae report";
     for (const std::string& d : *dirs) command += " " + ShellQuote(d);
     const ReportOutcome r = WriteReport(paths, command);
+    for (const std::string& line : r.skipped) fmt::print(stderr, "eaae: {}\n", line);
+    for (const std::string& line : r.warnings) fmt::print(stderr, "eaae: warning: {}\n", line);
     fmt::print("report: {} runs{} -> {} and {} figures\n", r.runs,
                r.duplicates > 0 ? fmt::format(" ({} duplicates counted once)", r.duplicates) : "",
                r.report_md.string(), r.figures.size());

@@ -52,7 +52,7 @@ Runner AddDecideCommand(CLI::App& app) {
   cmd->add_option("--soc", o->soc,
                   "state of charge at the pose, 0..1: check the candidates against the battery "
                   "(as with battery.enabled; default 1 then)")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(FiniteRange(0.0, 1.0));
   cmd->add_flag("--json", o->json, "print one JSON object");
   return [o, cmd]() {
     // The same derived parameters a mission uses (clustering cut-off and viewpoint FoV from the

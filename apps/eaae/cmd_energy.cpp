@@ -9,6 +9,7 @@
 #include "eaae/dynamics/energy_estimator.hpp"
 #include "eaae/experiments/api.hpp"
 #include "eaae/io/quadrotor_yaml.hpp"
+#include "parse_util.hpp"
 
 namespace eaae::cli {
 
@@ -30,7 +31,7 @@ Runner AddEnergyCommand(CLI::App& app) {
   cmd->add_flag("--json", o->json, "print one JSON object");
   cmd->add_option("--physics-hz", o->physics_hz,
                   "RK4 physics rate, at least the 300 Hz control rate (default 1000)")
-      ->check(CLI::Range(300.0, 100000.0));
+      ->check(FiniteRange(300.0, 100000.0));
   return [o]() {
     const QuadrotorParams quad =
         o->quad.empty() ? QuadrotorParams{} : io::LoadQuadrotorYaml(o->quad);

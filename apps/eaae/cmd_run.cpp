@@ -59,9 +59,9 @@ Runner AddRunCommand(CLI::App& app) {
   cmd->add_option("--tour-at", o->tour_at,
                   "with a tour policy, map.png draws the tour planned at the last decision at or "
                   "before this mission time, s (default: the last tour)")
-      ->check(CLI::Range(0.0, 1e9));
+      ->check(FiniteRange(0.0, 1e9));
   cmd->add_option("--max-time", o->max_time, "mission time limit, s (mission.max_time_s)")
-      ->check(CLI::Range(0.001, 1e6));
+      ->check(FiniteRange(0.001, 1e6));
   return [o, cmd]() {
     const MissionConfig config = LoadMissionConfig(o->config, [&](MissionConfig& c) {
       if (!o->policy.empty()) c.policy = o->policy;

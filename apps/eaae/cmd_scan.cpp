@@ -5,6 +5,7 @@
 
 #include "commands.hpp"
 #include "eaae/core/timing.hpp"
+#include "eaae/dynamics/quadrotor_params.hpp"
 #include "eaae/io/map_io.hpp"
 #include "eaae/io/world_io.hpp"
 #include "eaae/mapping/frontiers.hpp"
@@ -38,6 +39,7 @@ Runner AddScanCommand(CLI::App& app) {
     const DepthCamera camera{CameraParams{}};
     RandomStream rng(1, "sensor");
     const Vec3 p(pose[0], pose[1], pose[2]);
+    CheckPose(world, p, QuadrotorParams{}.collision_radius_m, "--pose");  // as decide does
     const Stopwatch sensing;
     const DepthFrame frame = camera.Capture(world, p, YawAttitude(pose[3]), rng);
     const double sensing_ms = sensing.ElapsedMs();

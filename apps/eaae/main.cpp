@@ -37,6 +37,10 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return 2;
+  } catch (const std::exception& e) {
+    // A validator's own failure on a value: the command line's fault, said in one line.
+    std::fprintf(stderr, "eaae: %s\n", e.what());
+    return 2;
   }
   try {
     for (auto& [sub, run] : runners) {
@@ -50,7 +54,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "eaae: %s\n", e.what());
     return 2;
   } catch (const std::exception& e) {
+    // What is left is a run-time failure (a file that cannot be written, memory), not input.
     std::fprintf(stderr, "eaae: error: %s\n", e.what());
+    return 1;
+  } catch (...) {
+    // Nothing may escape as an abort (std::terminate), whatever a library throws.
+    std::fprintf(stderr, "eaae: error: unknown exception\n");
     return 1;
   }
 }

@@ -37,6 +37,38 @@ std::vector<double> ParseNumberList(const std::string& text, size_t count,
   return out;
 }
 
+CLI::Validator FiniteRange(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& input) -> std::string {
+        double v = 0.0;
+        const char* first = input.data();
+        const char* last = input.data() + input.size();
+        if (first != last && *first == '+') ++first;
+        const auto [p, ec] = std::from_chars(first, last, v);
+        if (input.empty() || ec != std::errc() || p != last || !std::isfinite(v)) {
+          return fmt::format("'{}' is not a finite number", input);
+        }
+        if (v < lo || v > hi) return fmt::format("{} is not in [{}, {}]", input, lo, hi);
+        return std::string();
+      },
+      fmt::format("FLOAT in [{} - {}]", lo, hi));
+}
+
+void CheckPose(const World& world, const Vec3& p_W, double radius_m, const std::string& option) {
+  if (!world.bounds().Contains(p_W)) {
+    const Aabb& b = world.bounds();
+    throw InputError(option, 0,
+                     fmt::format("({}, {}, {}) is outside the bounds [{}, {}, {}] to [{}, {}, {}]",
+                                 p_W.x(), p_W.y(), p_W.z(), b.min_W.x(), b.min_W.y(), b.min_W.z(),
+                                 b.max_W.x(), b.max_W.y(), b.max_W.z()));
+  }
+  if (world.InCollision(p_W, radius_m)) {
+    throw InputError(option, 0,
+                     fmt::format("({}, {}, {}) is within {} m of an obstacle", p_W.x(), p_W.y(),
+                                 p_W.z(), radius_m));
+  }
+}
+
 std::optional<io::StartPose> ParseStart(const std::string& text) {
   if (text.empty()) return std::nullopt;
   const std::vector<double> v = ParseNumberList(text, 4, "--start");

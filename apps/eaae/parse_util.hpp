@@ -1,5 +1,6 @@
 #pragma once
 // Small parsers for command-line values, and the configuration the commands run with.
+#include <CLI/CLI.hpp>
 #include <functional>
 #include <optional>
 #include <string>
@@ -7,12 +8,21 @@
 
 #include "eaae/io/world_io.hpp"
 #include "eaae/mission/mission.hpp"
+#include "eaae/world/world.hpp"
 
 namespace eaae::cli {
 
 /// "1,2,3" -> {1, 2, 3}; exactly `count` finite numbers or InputError naming the option.
 std::vector<double> ParseNumberList(const std::string& text, size_t count,
                                     const std::string& option);
+
+/// CLI::Range(lo, hi) that also refuses nan and inf: CLI::Range lets NaN through (no comparison
+/// with it fails), and a NaN option would reach the arithmetic (a step count cast from it).
+CLI::Validator FiniteRange(double lo, double hi);
+
+/// InputError naming `option` unless p is inside the world's bounds and clear of its obstacles by
+/// radius_m: a pose past the bounds would reach the map's integer voxel keys.
+void CheckPose(const World& world, const Vec3& p_W, double radius_m, const std::string& option);
 
 /// What --world takes, for every command's help.
 inline constexpr const char* kWorldOptionHelp =

@@ -13,6 +13,7 @@
 
 #include "eaae/core/error.hpp"
 #include "eaae/experiments/process.hpp"
+#include "json_fields.hpp"
 
 namespace eaae {
 namespace {
@@ -130,9 +131,12 @@ void Batch::CheckSettings() const {
   settings["max_time_s"] = params_.max_time_s;
   const std::filesystem::path settings_file = params_.out_dir / "batch.json";
   if (const std::optional<std::string> old = ReadFileIfPresent(settings_file)) {
-    nlohmann::json prev = nlohmann::json::parse(*old, nullptr, false);
-    if (prev.is_discarded() || prev.value("config", std::string("?")) != settings["config"] ||
-        prev.value("max_time_s", -2.0) != params_.max_time_s) {
+    // A damaged batch.json is refused naming the field (nothing is run, nothing rewritten): the
+    // settings its rows were made with are unknown then.
+    const nlohmann::json prev = json_fields::Parse(*old, settings_file.string());
+    const json_fields::Object o(prev, settings_file.string(), "");
+    if (o.String("config") != settings["config"].get<std::string>() ||
+        o.Number("max_time_s") != params_.max_time_s) {
       throw InputError(
           settings_file.string(), 0,
           "this batch folder was made with another --config or --max-time; use another --out");

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 
@@ -11,6 +12,7 @@
 #include "eaae/io/config_yaml.hpp"
 #include "eaae/io/world_io.hpp"
 #include "eaae/io/yaml_reader.hpp"
+#include "json_fields.hpp"
 
 namespace eaae {
 
@@ -25,10 +27,55 @@ json ReadJson(const fs::path& path) {
   if (!fs::is_regular_file(path)) {
     throw InputError(path.string(), 0, "missing (is this a run folder written by eaae run?)");
   }
-  try {
-    return json::parse(io::ReadTextFile(path.string()));
-  } catch (const json::parse_error& e) {
-    throw InputError(path.string(), 0, fmt::format("not JSON: {}", e.what()));
+  return json_fields::Parse(io::ReadTextFile(path.string()), path.string());
+}
+
+// decisions.json as the page reads it: each decision's time, position, status and chosen index
+// (null or one of its candidates), each candidate's viewpoint and numbers. Checked here so that a
+// damaged file is refused naming the field, not drawn as a page that fails in the browser.
+void CheckDecisions(const json& decisions, const std::string& file) {
+  if (!decisions.is_array()) {
+    throw InputError(
+        file, 0, fmt::format("not a list of decisions but {}", json_fields::TypeName(decisions)));
+  }
+  for (size_t i = 0; i < decisions.size(); ++i) {
+    const json_fields::Object d(decisions[i], file, fmt::format("[{}]", i));
+    d.Number("t");
+    d.Numbers("position", 3);
+    d.String("status");
+    const json& cands = d.Array("candidates");
+    const auto n = static_cast<std::int64_t>(cands.size());
+    if (n > 0) {
+      d.NullableInteger("chosen", 0, n - 1);
+    } else if (d.Has("chosen")) {
+      d.Fail("chosen", "names a candidate of an empty list");
+    }
+    for (size_t k = 0; k < cands.size(); ++k) {
+      const json_fields::Object c(cands[k], file, fmt::format("[{}].candidates[{}]", i, k));
+      c.Numbers("viewpoint", 3);
+      c.Integer("cluster_size", 0, std::numeric_limits<int>::max());
+      c.String("status");
+      c.Bool("usable");
+      c.NullableNumber("predicted_energy_j");
+      c.NullableNumber("duration_s");
+      if (c.Has("dropped_for")) c.String("dropped_for");
+    }
+  }
+}
+
+// voxels.csv's cells become integer keys from the lowest corner of voxels and path, and tenths of
+// seconds: out of these ranges an int would not hold them (2e6 m at the finest 0.01 m resolution
+// is 2e8 keys; 1e8 s is 1e9 tenths).
+constexpr double kMaxCoord_m = 1e6, kMaxVoxelTime_s = 1e8;
+
+void CheckRange(const NumericCsv& csv, const fs::path& file, const char* name, double lo,
+                double hi) {
+  const std::vector<double>& v = *csv.Find(name);
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (!(v[i] >= lo && v[i] <= hi)) {
+      throw InputError(file.string(), csv.lines[i],
+                       fmt::format("{} = {} is out of range [{}, {}]", name, v[i], lo, hi));
+    }
   }
 }
 
@@ -43,6 +90,8 @@ json Rounded(const std::vector<double>& v, double scale) {
 
 ReplayOutcome WriteReplayPage(const fs::path& dir) {
   const json summary = ReadJson(dir / "summary.json");
+  // The summary's fields the page shows: each may be missing, none may be of another type.
+  const json_fields::Object s(summary, (dir / "summary.json").string(), "");
   MissionConfig config;
   const fs::path config_file = dir / "config.yaml";
   if (!fs::is_regular_file(config_file)) throw InputError(config_file.string(), 0, "missing");
@@ -50,12 +99,16 @@ ReplayOutcome WriteReplayPage(const fs::path& dir) {
   const NumericCsv tl = ReadNumericCsv(dir / "timeline.csv",
                                        {"t", "x", "y", "z", "yaw", "power_w", "explored_fraction"});
   const NumericCsv vox = ReadNumericCsv(dir / "voxels.csv", {"x", "y", "z", "t"});
-  const json decisions = ReadJson(dir / "decisions.json");
-  if (!decisions.is_array()) {
-    throw InputError((dir / "decisions.json").string(), 0, "not a list of decisions");
+  for (const char* c : {"x", "y", "z"}) {
+    CheckRange(vox, dir / "voxels.csv", c, -kMaxCoord_m, kMaxCoord_m);
+    CheckRange(tl, dir / "timeline.csv", c, -kMaxCoord_m, kMaxCoord_m);
   }
+  CheckRange(vox, dir / "voxels.csv", "t", 0.0, kMaxVoxelTime_s);
+  const json decisions = ReadJson(dir / "decisions.json");
+  CheckDecisions(decisions, (dir / "decisions.json").string());
 
-  const std::string world = summary.value("world", std::string("world"));
+  const std::string world = s.String("world", "world");
+  const std::string policy = s.String("policy", "?");
   const double res = config.map.resolution_m;
   json truth = {{"boxes", json::array()}, {"cylinders", json::array()}};
   std::optional<Aabb> bounds;
@@ -102,12 +155,11 @@ ReplayOutcome WriteReplayPage(const fs::path& dir) {
                    {"power", Rounded(*tl.Find("power_w"), 10)},
                    {"explored", Rounded(*tl.Find("explored_fraction"), 1e4)},
                    {"soc", tl.Find("soc") ? Rounded(*tl.Find("soc"), 1e4) : json()}};
+  const std::string seed = s.Has("seed") ? std::to_string(s.Unsigned("seed")) : "?";
   const std::string subtitle =
-      fmt::format("{} / {} / seed {}: {}, explored {:.1f} %, {:.1f} kJ in {:.0f} s", world,
-                  summary.value("policy", std::string("?")), summary.value("seed", 0),
-                  summary.value("termination", std::string("?")),
-                  100.0 * summary.value("explored_fraction", 0.0),
-                  1e-3 * summary.value("energy_j", 0.0), summary.value("explore_time_s", 0.0));
+      fmt::format("{} / {} / seed {}: {}, explored {:.1f} %, {:.1f} kJ in {:.0f} s", world, policy,
+                  seed, s.String("termination", "?"), 100.0 * s.Number("explored_fraction", 0.0),
+                  1e-3 * s.Number("energy_j", 0.0), s.Number("explore_time_s", 0.0));
   const json data = {
       {"subtitle", subtitle},
       {"bounds",
@@ -129,8 +181,19 @@ ReplayOutcome WriteReplayPage(const fs::path& dir) {
     data_text.replace(at, 2, "<\\/");
   }
   std::string page = kReplayPage;
-  const std::string title =
-      fmt::format("eaae replay: {} / {}", world, summary.value("policy", std::string("?")));
+  // The names come from the run's files: as text, never as markup.
+  std::string title;
+  for (const char c : fmt::format("eaae replay: {} / {}", world, policy)) {
+    if (c == '<') {
+      title += "&lt;";
+    } else if (c == '>') {
+      title += "&gt;";
+    } else if (c == '&') {
+      title += "&amp;";
+    } else {
+      title += c;
+    }
+  }
   for (int k = 0; k < 2; ++k) {  // <title> and the header, both before the libraries
     const size_t at = page.find("@TITLE@");
     if (at < page.find("<script")) page.replace(at, 7, title);

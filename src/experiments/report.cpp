@@ -18,6 +18,7 @@
 #include "eaae/experiments/paper_results.hpp"
 #include "eaae/experiments/plots.hpp"
 #include "eaae/experiments/replay.hpp"
+#include "json_fields.hpp"
 
 namespace eaae {
 namespace fs = std::filesystem;
@@ -25,45 +26,46 @@ namespace {
 
 std::string Key(const ResultRow& r) { return fmt::format("{}\n{}\n{}", r.world, r.policy, r.seed); }
 
-// The timeline every 0.5 s (every fifth row at the default 0.1 s); a malformed file gives none.
+// The timeline every 0.5 s (every fifth row at the default 0.1 s). Read with every cell checked
+// (ReadNumericCsv): a damaged file is an InputError naming it and the line, which skips the run,
+// rather than a curve of zeros. A run folder without one has no curves (as results.csv rows).
 void ReadTimeline(const fs::path& file, RunRecord* rec) {
-  std::ifstream in(file);
-  std::string line;
-  if (!std::getline(in, line)) return;
+  if (!fs::exists(file)) return;
+  const NumericCsv tl = ReadNumericCsv(file, {"t", "power_w", "explored_fraction"});
+  const std::vector<double>&t = *tl.Find("t"), &power = *tl.Find("power_w"),
+        &explored = *tl.Find("explored_fraction");
   double next_t = 0.0;
-  while (std::getline(in, line)) {
-    std::vector<double> f;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) f.push_back(std::strtod(cell.c_str(), nullptr));
-    if (f.size() < 11) return;
-    if (f[0] + 1e-9 < next_t) continue;
-    rec->t_s.push_back(f[0]);
-    rec->power_w.push_back(f[8]);
-    rec->explored.push_back(f[10]);
-    next_t = f[0] + 0.5;
+  for (size_t i = 0; i < tl.rows; ++i) {
+    if (t[i] + 1e-9 < next_t) continue;
+    rec->t_s.push_back(t[i]);
+    rec->power_w.push_back(power[i]);
+    rec->explored.push_back(explored[i]);
+    next_t = t[i] + 0.5;
   }
 }
 
-void ReadSummaryDetails(const std::string& text, RunRecord* rec) {
-  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-  if (!j.is_object()) return;
+// The details the tables show beside the row: each may be missing or null (NaN is written as
+// null), none may be of another type (InputError naming the field, which skips the run).
+void ReadSummaryDetails(const std::string& text, const std::string& file, RunRecord* rec) {
+  const nlohmann::json j = json_fields::Parse(text, file);
+  const json_fields::Object o(j, file, "");
+  constexpr std::int64_t kMaxCount = 1000000000;
+  if (const auto t = o.Child("timing_ms")) {
+    rec->clustering_ms = t->Number("clustering", 0.0);
+    rec->trajectory_ms = t->Number("trajectory_generation", 0.0);
+    rec->energy_ms = t->Number("energy_estimation", 0.0);
+    rec->decision_ms = t->Number("decision_total", 0.0);
+  }
+  if (const auto e = o.Child("energy_prediction")) {
+    rec->prediction_error = e->Number("mean_abs_rel_error", 0.0);
+    rec->goals_compared = static_cast<int>(e->Integer("goals_compared", 0, kMaxCount, 0));
+  }
+  rec->real_time_factor = o.Number("real_time_factor", 0.0);
+  if (const auto t = o.Child("tour")) {
+    rec->leg_model_error = t->Number("surrogate_energy_error", -1.0);
+    rec->leg_model_scored = static_cast<int>(t->Integer("surrogate_legs_scored", 0, kMaxCount, 0));
+  }
   rec->has_summary = true;
-  if (const auto t = j.find("timing_ms"); t != j.end() && t->is_object()) {
-    rec->clustering_ms = t->value("clustering", 0.0);
-    rec->trajectory_ms = t->value("trajectory_generation", 0.0);
-    rec->energy_ms = t->value("energy_estimation", 0.0);
-    rec->decision_ms = t->value("decision_total", 0.0);
-  }
-  if (const auto e = j.find("energy_prediction"); e != j.end() && e->is_object()) {
-    rec->prediction_error = e->value("mean_abs_rel_error", 0.0);
-    rec->goals_compared = e->value("goals_compared", 0);
-  }
-  rec->real_time_factor = j.value("real_time_factor", 0.0);
-  if (const auto t = j.find("tour"); t != j.end() && t->is_object()) {
-    rec->leg_model_error = t->value("surrogate_energy_error", -1.0);
-    rec->leg_model_scored = t->value("surrogate_legs_scored", 0);
-  }
 }
 
 std::vector<std::string> Ordered(const std::vector<RunRecord>& runs, bool policies) {
@@ -127,7 +129,8 @@ Stats ComputeStats(std::vector<double> v) {
   return s;
 }
 
-std::vector<RunRecord> CollectRuns(const std::vector<fs::path>& dirs, int* duplicates) {
+std::vector<RunRecord> CollectRuns(const std::vector<fs::path>& dirs, int* duplicates,
+                                   std::vector<std::string>* skipped) {
   std::vector<RunRecord> out;
   std::set<std::string> seen;
   int dups = 0;
@@ -146,19 +149,30 @@ std::vector<RunRecord> CollectRuns(const std::vector<fs::path>& dirs, int* dupli
       }
     }
     std::sort(summaries.begin(), summaries.end());
+    // A run folder that cannot be read is skipped, and said so; the batch's results.csv row for
+    // it (its folder names world, policy and seed) still counts.
+    struct Skip {
+      fs::path run;
+      std::string why;
+    };
+    std::vector<Skip> skips;
     for (const fs::path& s : summaries) {
       const std::optional<std::string> text = ReadFileIfPresent(s);
       if (!text) continue;
       RunRecord rec;
+      rec.dir = s.parent_path();
       try {
         rec.row = RowFromSummaryJson(*text, s.string());
-      } catch (const InputError&) {
-        continue;  // a run still being written or broken: not finished
+        if (rec.row.termination == Termination::kInterrupted) {
+          skips.push_back({rec.dir, "interrupted, not finished"});
+          continue;
+        }
+        ReadSummaryDetails(*text, s.string(), &rec);
+        ReadTimeline(rec.dir / "timeline.csv", &rec);
+      } catch (const InputError& e) {
+        skips.push_back({rec.dir, e.what()});
+        continue;
       }
-      if (rec.row.termination == Termination::kInterrupted) continue;
-      rec.dir = s.parent_path();
-      ReadSummaryDetails(*text, &rec);
-      ReadTimeline(rec.dir / "timeline.csv", &rec);
       if (here_keys.insert(Key(rec.row)).second) here.push_back(std::move(rec));
     }
     const fs::path csv = dir / "results.csv";
@@ -169,6 +183,16 @@ std::vector<RunRecord> CollectRuns(const std::vector<fs::path>& dirs, int* dupli
         rec.row = std::move(row);
         here.push_back(std::move(rec));
       }
+    }
+    for (const Skip& k : skips) {
+      if (skipped == nullptr) continue;
+      const fs::path rel = k.run.lexically_relative(dir);
+      const std::string key =
+          fmt::format("{}\n{}\n{}", rel.parent_path().parent_path().string(),
+                      rel.parent_path().filename().string(), rel.filename().string());
+      skipped->push_back(
+          fmt::format("skipped run {}: {}{}", k.run.string(), k.why,
+                      here_keys.count(key) > 0 ? " (its results.csv row counts)" : ""));
     }
     for (RunRecord& rec : here) {
       if (seen.insert(Key(rec.row)).second) {
@@ -445,8 +469,10 @@ std::string ReportTables::Maps(const fs::path& out_dir, const fs::path& fig_dir,
     if (!fs::exists(r.dir / "replay.html") && fs::exists(r.dir / "voxels.csv")) {
       try {
         WriteReplayPage(r.dir);
-      } catch (const InputError&) {
-        // A run folder that cannot be replayed is listed without its page.
+      } catch (const InputError& e) {
+        // A run folder that cannot be replayed is listed without its page, and said so.
+        outcome->warnings.push_back(
+            fmt::format("no replay page for {}: {}", r.dir.string(), e.what()));
       }
     }
     if (fs::exists(r.dir / "replay.html")) {
@@ -503,10 +529,15 @@ std::string LegModelSection(const std::vector<RunRecord>& runs) {
 ReportOutcome WriteReport(const std::vector<fs::path>& dirs, const std::string& command) {
   if (dirs.empty()) throw std::invalid_argument("WriteReport: no folder");
   ReportOutcome outcome;
-  std::vector<RunRecord> runs = CollectRuns(dirs, &outcome.duplicates);
+  std::vector<RunRecord> runs = CollectRuns(dirs, &outcome.duplicates, &outcome.skipped);
   if (runs.empty()) {
-    throw InputError(dirs.front().string(), 0,
-                     "no finished runs (neither results.csv rows nor run folders)");
+    // One line still: the skipped folders are counted, the first named.
+    throw InputError(
+        dirs.front().string(), 0,
+        outcome.skipped.empty()
+            ? std::string("no finished runs (neither results.csv rows nor run folders)")
+            : fmt::format("no finished runs: {} run folder(s) skipped, the first: {}",
+                          outcome.skipped.size(), outcome.skipped.front()));
   }
   outcome.runs = static_cast<int>(runs.size());
   const fs::path out_dir = dirs.front();

@@ -14,6 +14,7 @@
 #include "eaae/io/config_yaml.hpp"
 #include "eaae/io/map_io.hpp"
 #include "eaae/io/yaml_reader.hpp"
+#include "json_fields.hpp"
 
 namespace eaae {
 namespace {
@@ -27,10 +28,12 @@ std::vector<std::string> SplitCommas(const std::string& line) {
   return out;
 }
 
+// The whole field a finite number: no leading space or '+', no trailing garbage, no nan/inf, no
+// overflow (from_chars, unlike strtod, takes none of them).
 double ParseNumber(const std::string& s, const std::string& file, int line, const char* name) {
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v)) {
+  double v = 0.0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (s.empty() || ec != std::errc() || end != s.data() + s.size() || !std::isfinite(v)) {
     throw InputError(file, line, fmt::format("{} '{}' is not a finite number", name, s));
   }
   return v;
@@ -45,17 +48,6 @@ int ParseCount(const std::string& s, const std::string& file, int line, const ch
   return static_cast<int>(v);
 }
 
-template <typename T>
-T JsonField(const nlohmann::json& j, const char* key, const std::string& file) {
-  const auto it = j.find(key);
-  if (it == j.end()) throw InputError(file, 0, fmt::format("no field '{}'", key));
-  try {
-    return it->get<T>();
-  } catch (const nlohmann::json::exception&) {
-    throw InputError(file, 0, fmt::format("field '{}' has the wrong type", key));
-  }
-}
-
 // The fields of one CSV line.
 std::vector<std::string_view> Split(std::string_view line) {
   std::vector<std::string_view> out;
@@ -67,6 +59,23 @@ std::vector<std::string_view> Split(std::string_view line) {
     a = b + 1;
   }
   return out;
+}
+
+// Well-formed UTF-8 (as nlohmann's dump checks it) without control characters.
+bool PlainUtf8(const std::string& s) {
+  for (const char c : s) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) return false;
+  }
+  try {
+    (void)nlohmann::json(s).dump();
+  } catch (const nlohmann::json::type_error&) {
+    return false;
+  }
+  return true;
+}
+
+nlohmann::json Nullable(bool applies, double v) {
+  return applies ? nlohmann::json(v) : nlohmann::json();
 }
 
 }  // namespace
@@ -127,6 +136,13 @@ std::vector<ResultRow> ParseResultsCsv(const std::string& text, const std::strin
     r.decisions = ParseCount(f[11], file, n, "decisions");
     r.wall_time_s = ParseNumber(f[12], file, n, "wall_time_s");
     if (r.world.empty() || r.policy.empty()) throw InputError(file, n, "empty world or policy");
+    // The names go into JSON (the report's figures), which takes UTF-8 text only.
+    for (const std::string* name : {&r.world, &r.policy}) {
+      if (!PlainUtf8(*name)) {
+        throw InputError(
+            file, n, fmt::format("{} is not UTF-8 text", name == &r.world ? "world" : "policy"));
+      }
+    }
     rows.push_back(std::move(r));
   }
   if (n == 0) throw InputError(file, 0, "empty file, expected the results.csv header");
@@ -190,8 +206,10 @@ std::string SummaryJson(const std::string& world_name, const MissionConfig& c,
            {"rotor_energy_j", s.rotor_energy_j},
            {"drawn_j", s.drawn_j},
            {"explored_gain", s.explored_gain},
-           {"soc_at_landing", s.soc_at_landing},
-           {"predicted_soc_at_landing", s.predicted_soc_at_landing},
+           // null, not the record's -1, where there was no landing (SPEC: every soc in [0, 1]
+           // or null); the prediction is made when the return begins, so null without one.
+           {"soc_at_landing", Nullable(s.landed_home, s.soc_at_landing)},
+           {"predicted_soc_at_landing", Nullable(s.return_triggered, s.predicted_soc_at_landing)},
            {"landed_home", s.landed_home},
            {"return_triggered", s.return_triggered},
            {"return_p", {s.return_p_W.x(), s.return_p_W.y(), s.return_p_W.z()}}});
@@ -278,6 +296,7 @@ NumericCsv ReadNumericCsv(const std::filesystem::path& path,
       }
       c.columns[k].push_back(v);
     }
+    c.lines.push_back(line);
     ++c.rows;
   }
   if (names.empty()) throw InputError(path.string(), 0, "empty");
@@ -343,31 +362,26 @@ std::string GoalsCsv(const MissionResult& r) {
 }
 
 ResultRow RowFromSummaryJson(const std::string& text, const std::string& file) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(file, 0, fmt::format("not JSON (byte {})", e.byte));
-  }
-  if (!j.is_object()) throw InputError(file, 0, "not a JSON object");
+  const nlohmann::json j = json_fields::Parse(text, file);
+  const json_fields::Object o(j, file, "");
+  constexpr std::int64_t kMaxCount = 1000000000;  // as results.csv's counts
   ResultRow r;
-  r.world = JsonField<std::string>(j, "world", file);
-  r.policy = JsonField<std::string>(j, "policy", file);
-  r.seed = JsonField<std::uint64_t>(j, "seed", file);
-  const std::string termination = JsonField<std::string>(j, "termination", file);
+  r.world = o.String("world");
+  r.policy = o.String("policy");
+  r.seed = o.Unsigned("seed");
+  const std::string termination = o.String("termination");
   const auto parsed = ParseTermination(termination);
-  if (!parsed)
-    throw InputError(file, 0, fmt::format("unknown termination '{}'", termination.substr(0, 40)));
+  if (!parsed) o.Fail("termination", fmt::format("'{}' is unknown", termination.substr(0, 40)));
   r.termination = *parsed;
-  r.explore_time_s = JsonField<double>(j, "explore_time_s", file);
-  r.energy_j = JsonField<double>(j, "energy_j", file);
-  r.mean_power_w = JsonField<double>(j, "mean_power_w", file);
-  r.distance_m = JsonField<double>(j, "distance_m", file);
-  r.explored_fraction = JsonField<double>(j, "explored_fraction", file);
-  r.entropy_bits_per_cell = JsonField<double>(j, "entropy_bits_per_cell", file);
-  r.collisions = JsonField<int>(j, "collisions", file);
-  r.decisions = JsonField<int>(j, "decisions", file);
-  r.wall_time_s = JsonField<double>(j, "wall_time_s", file);
+  r.explore_time_s = o.Number("explore_time_s");
+  r.energy_j = o.Number("energy_j");
+  r.mean_power_w = o.Number("mean_power_w");
+  r.distance_m = o.Number("distance_m");
+  r.explored_fraction = o.Number("explored_fraction");
+  r.entropy_bits_per_cell = o.Number("entropy_bits_per_cell");
+  r.collisions = static_cast<int>(o.Integer("collisions", 0, kMaxCount));
+  r.decisions = static_cast<int>(o.Integer("decisions", 0, kMaxCount));
+  r.wall_time_s = o.Number("wall_time_s");
   return r;
 }
 

@@ -35,8 +35,33 @@ int LineForWorldError(const YamlMap& root, const std::vector<YAML::Node>& obstac
   return root.Line();
 }
 
+// A mesh entry's `transform`, row-major: four rows of four numbers (the SPEC's form) or the same
+// sixteen numbers in one flat list. Each number is read as every YAML number is (finite, its
+// line named on an error).
+std::vector<double> ReadTransform(const YamlMap& m, const std::string& path) {
+  const YAML::Node t = m.node()["transform"];
+  bool nested = t.IsSequence() && t.size() == 4;
+  for (size_t r = 0; nested && r < 4; ++r) nested = t[r].IsSequence();
+  if (!nested) {
+    if (!t.IsSequence() || t.size() != 16) {
+      m.Fail("transform", "must be 4 rows of 4 numbers (row-major) or a flat list of 16");
+    }
+    return m.Doubles("transform", 16);
+  }
+  std::vector<double> out;
+  for (size_t r = 0; r < 4; ++r) {
+    // Each row as a list of its own, so that its errors name it: transform[r].
+    const std::string key = fmt::format("transform[{}]", r);
+    YAML::Node row(YAML::NodeType::Map);
+    row.force_insert(key, t[r]);
+    const std::vector<double> v = YamlMap(row, m.file(), path).Doubles(key.c_str(), 4);
+    out.insert(out.end(), v.begin(), v.end());
+  }
+  return out;
+}
+
 // A mesh entry's placement: `transform` (4 x 4, row-major, rigid) or `pose`, and `scale`.
-MeshPlacement ReadPlacement(const YamlMap& m) {
+MeshPlacement ReadPlacement(const YamlMap& m, const std::string& path) {
   MeshPlacement p;
   const double scale = m.Double("scale", 1.0);
   if (!(std::isfinite(scale) && scale > 0.0)) {
@@ -47,7 +72,7 @@ MeshPlacement ReadPlacement(const YamlMap& m) {
     m.Fail("pose", "give transform or pose, not both");
   }
   if (m.Has("transform")) {
-    const std::vector<double> t = m.Doubles("transform", 16);
+    const std::vector<double> t = ReadTransform(m, path);
     Eigen::Matrix4d T;
     for (int r = 0; r < 4; ++r)
       for (int c = 0; c < 4; ++c) T(r, c) = t[static_cast<size_t>(4 * r + c)];
@@ -203,11 +228,12 @@ WorldSpec ParseWorldYaml(const std::string& text, const std::string& file,
   std::vector<YAML::Node> mesh_nodes;
   if (root.Has("meshes") && !root.node()["meshes"].IsNull()) mesh_nodes = root.Sequence("meshes");
   for (size_t i = 0; i < mesh_nodes.size(); ++i) {
-    const YamlMap m(mesh_nodes[i], file, fmt::format("meshes[{}]", i));
+    const std::string where = fmt::format("meshes[{}]", i);
+    const YamlMap m(mesh_nodes[i], file, where);
     m.AllowOnly({"file", "scale", "transform", "pose"});
     std::filesystem::path path = m.String("file");
     if (path.is_relative()) path = std::filesystem::path(base_dir) / path;
-    const MeshPlacement placement = ReadPlacement(m);
+    const MeshPlacement placement = ReadPlacement(m, where);
     try {
       spec.meshes.push_back(Placed(LoadMesh(path.string()), placement));
     } catch (const InputError& e) {

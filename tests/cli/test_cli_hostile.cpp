@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 
@@ -223,6 +225,9 @@ TEST(Hostile, ResultsAndSummariesForReport) {
       {"wrong_type", header + "simple,eaae,one,complete,1,1,1,1,1,1,0,1,1\n"},
       {"short_row", header + "simple,eaae\n"},
       {"absurd_count", header + "simple,eaae,1,complete,1,1,1,1,1,1,1e300,1,1\n"},
+      // Not UTF-8: the name would reach the figures' JSON, which refuses it (exit 1 before).
+      {"name_not_utf8", header + "sim\xffple,eaae,1,complete,1,1,1,1,1,1,0,1,1\n"},
+      {"space_before_number", header + "simple,eaae,1,complete, 1,1,1,1,1,1,0,1,1\n"},
   };
   for (const Hostile& c : cases) {
     SCOPED_TRACE(c.name);
@@ -231,6 +236,241 @@ TEST(Hostile, ResultsAndSummariesForReport) {
     WriteFile(d + "/results.csv", c.text);
     ExpectRefused(RunCli("report " + d), "results.csv");
     EXPECT_FALSE(std::filesystem::exists(d + "/report.md"));
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// A run's own files read back (view, report, batch): damaged ones are exit 2 naming the file and
+// the field or line, and nothing is written.
+
+namespace fs = std::filesystem;
+
+// One short mission's folder, flown once for the tests below.
+const std::string& BaseRun() {
+  static const std::string run = [] {
+    const std::string d = TempDir("hostile_base_run") + "/run";
+    const CliResult r = RunCli("run --world simple --max-time 3 --no-picture --out " + d);
+    EXPECT_EQ(r.status, 0) << r.err;
+    return d;
+  }();
+  return run;
+}
+
+std::string CopyOfRun(const std::string& to) {
+  fs::remove_all(to);
+  fs::create_directories(fs::path(to).parent_path());
+  fs::copy(BaseRun(), to, fs::copy_options::recursive);
+  return to;
+}
+
+// The text with line `n` (1-based) replaced.
+std::string WithLine(const std::string& text, int n, const std::string& line) {
+  std::istringstream in(text);
+  std::string l, out;
+  for (int k = 1; std::getline(in, l); ++k) out += (k == n ? line : l) + "\n";
+  return out;
+}
+
+void EditJson(const std::string& file, const std::function<void(nlohmann::json&)>& edit) {
+  nlohmann::json j = nlohmann::json::parse(ReadFile(file));
+  edit(j);
+  WriteFile(file, j.dump());
+}
+
+TEST(Hostile, DamagedRunFoldersForView) {
+  const std::string dir = TempDir("hostile_view");
+  struct Case {
+    std::string name;
+    std::function<void(const std::string&)> damage;
+    std::string names;  // what the one line must name
+  };
+  const std::vector<Case> cases = {
+      {"summary_truncated",
+       [](const std::string& d) {
+         const std::string s = ReadFile(d + "/summary.json");
+         WriteFile(d + "/summary.json", s.substr(0, s.size() / 2));
+       },
+       "summary.json"},
+      {"summary_wrong_type",
+       [](const std::string& d) {
+         EditJson(d + "/summary.json", [](nlohmann::json& j) { j["energy_j"] = "lots"; });
+       },
+       "summary.json: field 'energy_j'"},
+      {"summary_seed_negative",
+       [](const std::string& d) {
+         EditJson(d + "/summary.json", [](nlohmann::json& j) { j["seed"] = -3; });
+       },
+       "field 'seed'"},
+      {"summary_not_object", [](const std::string& d) { WriteFile(d + "/summary.json", "[1]"); },
+       "summary.json"},
+      {"decisions_truncated",
+       [](const std::string& d) {
+         const std::string s = ReadFile(d + "/decisions.json");
+         WriteFile(d + "/decisions.json", s.substr(0, s.size() - 7));
+       },
+       "decisions.json"},
+      {"decisions_chosen_wrong_type",
+       [](const std::string& d) {
+         EditJson(d + "/decisions.json", [](nlohmann::json& j) { j[0]["chosen"] = "first"; });
+       },
+       "decisions.json: field '[0].chosen'"},
+      {"decisions_chosen_out_of_range",
+       [](const std::string& d) {
+         EditJson(d + "/decisions.json", [](nlohmann::json& j) { j[0]["chosen"] = 1e300; });
+       },
+       "field '[0].chosen'"},
+      {"decisions_position_short",
+       [](const std::string& d) {
+         EditJson(d + "/decisions.json", [](nlohmann::json& j) {
+           j[0]["position"] = nlohmann::json::array({1, 2});
+         });
+       },
+       "field '[0].position'"},
+      {"timeline_garbage_cell",
+       [](const std::string& d) {
+         WriteFile(d + "/timeline.csv",
+                   WithLine(ReadFile(d + "/timeline.csv"), 4, "0.3,0,0,1,0,0,0,0,12x,1,0.01"));
+       },
+       "timeline.csv:4"},
+      {"timeline_empty_cell",
+       [](const std::string& d) {
+         WriteFile(d + "/timeline.csv",
+                   WithLine(ReadFile(d + "/timeline.csv"), 3, "0.2,0,0,1,0,0,0,0,,1,0.01"));
+       },
+       "timeline.csv:3"},
+      {"timeline_nan",
+       [](const std::string& d) {
+         WriteFile(d + "/timeline.csv",
+                   WithLine(ReadFile(d + "/timeline.csv"), 2, "0.1,nan,0,1,0,0,0,0,100,1,0.01"));
+       },
+       "timeline.csv:2"},
+      {"timeline_far_away",
+       [](const std::string& d) {
+         WriteFile(d + "/timeline.csv",
+                   WithLine(ReadFile(d + "/timeline.csv"), 2, "0.1,1e300,0,1,0,0,0,0,100,1,0.01"));
+       },
+       "timeline.csv:2"},
+      // An int would not hold the key of a voxel this far out (it was converted unchecked).
+      {"voxel_far_away",
+       [](const std::string& d) {
+         WriteFile(d + "/voxels.csv",
+                   WithLine(ReadFile(d + "/voxels.csv"), 2, "1e300,0.05,0.05,1.0"));
+       },
+       "voxels.csv:2"},
+      {"voxel_time_huge",
+       [](const std::string& d) {
+         WriteFile(d + "/voxels.csv", WithLine(ReadFile(d + "/voxels.csv"), 3, "1,1,1,1e12"));
+       },
+       "voxels.csv:3"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::string run = CopyOfRun(dir + "/" + c.name);
+    c.damage(run);
+    ExpectRefused(RunCli("view " + run), c.names);
+    EXPECT_FALSE(fs::exists(run + "/replay.html"));
+  }
+  // Null where nothing applies is no damage: a decision that chose nothing still draws.
+  const std::string ok = CopyOfRun(dir + "/chosen_null");
+  EditJson(ok + "/decisions.json", [](nlohmann::json& j) {
+    for (nlohmann::json& d : j) d["chosen"] = nullptr;
+  });
+  const CliResult r = RunCli("view " + ok);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(ok + "/replay.html"));
+}
+
+// A batch folder of three runs: report skips the damaged ones, one stderr line each naming the
+// run and why, and reports the rest; with none left it is exit 2 in one line.
+TEST(Hostile, ReportSkipsDamagedRunsNamingEach) {
+  const std::string dir = TempDir("hostile_report_runs");
+  for (int seed = 1; seed <= 3; ++seed) {
+    const std::string run = CopyOfRun(dir + "/b/simple/eaae/" + std::to_string(seed));
+    EditJson(run + "/summary.json", [&](nlohmann::json& j) { j["seed"] = seed; });
+  }
+  EditJson(dir + "/b/simple/eaae/2/summary.json",
+           [](nlohmann::json& j) { j["collisions"] = "none"; });
+  const std::string tl = dir + "/b/simple/eaae/3/timeline.csv";
+  WriteFile(tl, WithLine(ReadFile(tl), 6, "0.5,0,0,1,0,0,0,0,x,1,0.01"));
+  const CliResult r = RunCli("report " + dir + "/b");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("report: 1 runs"), std::string::npos) << r.out;
+  std::istringstream lines(r.err);
+  std::vector<std::string> err;
+  for (std::string l; std::getline(lines, l);) {
+    if (l.find("skipped run") != std::string::npos) err.push_back(l);
+  }
+  ASSERT_EQ(err.size(), 2u) << r.err;
+  EXPECT_NE(err[0].find("simple/eaae/2"), std::string::npos) << err[0];
+  EXPECT_NE(err[0].find("field 'collisions'"), std::string::npos) << err[0];
+  EXPECT_NE(err[1].find("simple/eaae/3"), std::string::npos) << err[1];
+  EXPECT_NE(err[1].find("timeline.csv:6"), std::string::npos) << err[1];
+  const std::string md = ReadFile(dir + "/b/report.md");
+  EXPECT_NE(md.find("| simple | eaae | 1 |"), std::string::npos) << md;
+
+  // Nothing left to report: exit 2, one line, naming the first skipped run.
+  EditJson(dir + "/b/simple/eaae/1/summary.json", [](nlohmann::json& j) { j["world"] = 7; });
+  fs::remove(dir + "/b/report.md");
+  const CliResult none = RunCli("report " + dir + "/b");
+  ExpectRefused(none, "field 'world'");
+  EXPECT_FALSE(fs::exists(dir + "/b/report.md"));
+}
+
+TEST(Hostile, DamagedBatchJsonStopsTheBatchNamingTheField) {
+  const std::string dir = TempDir("hostile_batch_json");
+  const std::string args = "batch --worlds simple --policies eaae --runs 1 --max-time 1 --out ";
+  const std::vector<Hostile> cases = {
+      {"truncated", "{\"config\": \"\", \"max_ti"},
+      {"list", "[1, 2]"},
+      {"config_wrong_type", "{\"config\": 5, \"max_time_s\": 1}"},
+      {"max_time_wrong_type", "{\"config\": \"\", \"max_time_s\": \"one\"}"},
+      {"no_max_time", "{\"config\": \"\"}"},
+  };
+  for (const Hostile& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::string b = dir + "/" + c.name;
+    fs::create_directories(b);
+    WriteFile(b + "/batch.json", c.text);
+    const CliResult r = RunCli(args + b);
+    ExpectRefused(r, "batch.json");
+    if (c.name == "config_wrong_type") {
+      EXPECT_NE(r.err.find("'config'"), std::string::npos);
+    }
+    if (c.name == "max_time_wrong_type") {
+      EXPECT_NE(r.err.find("'max_time_s'"), std::string::npos);
+    }
+    EXPECT_EQ(ReadFile(b + "/batch.json"), c.text);  // left as it was
+    EXPECT_FALSE(fs::exists(b + "/results.csv"));
+    EXPECT_FALSE(fs::exists(b + "/simple"));
+  }
+}
+
+TEST(Hostile, ScanPoseIsRangeCheckedAsDecides) {
+  for (const char* pose : {"100,0,1,0", "0,0,1e300,0", "-1e308,0,1,0", "0,0,-5,0"}) {
+    SCOPED_TRACE(pose);
+    ExpectRefused(RunCli(std::string("scan --world pillars --pose ") + pose), "--pose");
+    ExpectRefused(RunCli(std::string("decide --world pillars --pose ") + pose), "--pose");
+  }
+  // On the bounds but against a wall (simple is walled just outside its bounds).
+  const CliResult in_wall = RunCli("scan --world simple --pose 10,0,1,0");
+  ExpectRefused(in_wall, "--pose");
+  EXPECT_EQ(RunCli("scan --world pillars --pose 0,0,1,0 --json").status, 0);
+}
+
+TEST(Hostile, NonFiniteOptionValuesAreUsageErrors) {
+  const std::string traj = std::string(EAAE_SOURCE_DIR) + "/examples/figure8.csv";
+  for (const std::string& args :
+       {"energy --trajectory " + traj + " --physics-hz nan",
+        "energy --trajectory " + traj + " --physics-hz inf",
+        std::string("decide --world simple --soc nan"),
+        std::string("run --world simple --max-time nan --out /nonexistent/x"),
+        std::string("run --world simple --tour-at nan --out /nonexistent/x"),
+        std::string("batch --worlds simple --policies eaae --runs 1 --max-time nan --out "
+                    "/nonexistent/x")}) {
+    SCOPED_TRACE(args);
+    const CliResult r = RunCli(args);
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find("not a finite number"), std::string::npos) << r.err;
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "eaae/core/error.hpp"
 #include "eaae/experiments/batch.hpp"
@@ -114,8 +115,10 @@ TEST(Batch, PlansEveryWorldPolicySeedAndQuotesCommands) {
   ASSERT_EQ(b.runs().size(), 12u);
   EXPECT_EQ(b.RunDir(b.runs()[11]), std::filesystem::path("/tmp/eaae_batch_plan/office/nearest/3"));
   std::string line;
-  for (const std::string& a : b.RunCommand(b.runs()[6]))
-    line += (line.empty() ? "" : " ") + ShellQuote(a);
+  for (const std::string& a : b.RunCommand(b.runs()[6])) {
+    line += line.empty() ? "" : " ";  // two +=: GCC 12 warns (-Wrestrict) on the + of a literal
+    line += ShellQuote(a);
+  }
   EXPECT_EQ(line,
             "/usr/bin/eaae run --world '/tmp/my worlds/office.yaml' --policy eaae --seed 1 --out "
             "/tmp/eaae_batch_plan/office/eaae/1 --max-time 30");
@@ -201,6 +204,113 @@ TEST(Report, ShowsTheLegModelErrorPerWorld) {
     if (rec.row.policy == "eaae") greedy.push_back(rec);
   }
   EXPECT_EQ(LegModelSection(greedy), "");
+  fs::remove_all(root);
+}
+
+// SPEC: every soc is in [0, 1] or null where it does not apply. A sortie that did not land has
+// no soc at landing; one that never began its return has no prediction of it (not the -1 the
+// record holds).
+TEST(SummaryJson, SocAtLandingIsNullWithoutALanding) {
+  MissionConfig c;
+  MissionResult r;
+  r.termination = Termination::kInterrupted;
+  r.battery.enabled = true;
+  SortieRecord landed;
+  landed.landed_home = true;
+  landed.return_triggered = true;
+  landed.soc_at_landing = 0.25;
+  landed.predicted_soc_at_landing = 0.24;
+  SortieRecord flying;  // interrupted in flight, before any return: as the mission leaves it
+  r.sorties = {landed, flying};
+  const nlohmann::json j = nlohmann::json::parse(SummaryJson("simple", c, r));
+  ASSERT_EQ(j["sorties"].size(), 2u);
+  EXPECT_EQ(j["sorties"][0]["soc_at_landing"], 0.25);
+  EXPECT_EQ(j["sorties"][0]["predicted_soc_at_landing"], 0.24);
+  EXPECT_TRUE(j["sorties"][1]["soc_at_landing"].is_null()) << j["sorties"][1].dump();
+  EXPECT_TRUE(j["sorties"][1]["predicted_soc_at_landing"].is_null()) << j["sorties"][1].dump();
+  // A return begun but no landing (a collision on the way home): the prediction stays.
+  SortieRecord returning;
+  returning.return_triggered = true;
+  returning.predicted_soc_at_landing = 0.3;
+  r.sorties = {returning};
+  const nlohmann::json k = nlohmann::json::parse(SummaryJson("simple", c, r));
+  EXPECT_TRUE(k["sorties"][0]["soc_at_landing"].is_null());
+  EXPECT_EQ(k["sorties"][0]["predicted_soc_at_landing"], 0.3);
+}
+
+// The summary's fields read back typed: a wrong type, a count that an int does not hold or a
+// fraction of a count is an InputError naming the field, never a conversion.
+TEST(SummaryJson, ReadBackNamesTheFieldOfAWrongValue) {
+  MissionConfig c;
+  c.seed = 7;
+  MissionResult r;
+  r.termination = Termination::kComplete;
+  r.collisions = 2;
+  r.decisions = 42;
+  const std::string good = SummaryJson("simple", c, r);
+  const ResultRow row = RowFromSummaryJson(good, "s.json");
+  EXPECT_EQ(row.seed, 7u);
+  EXPECT_EQ(row.collisions, 2);
+  EXPECT_EQ(row.decisions, 42);
+  const std::vector<std::pair<std::string, nlohmann::json>> bad = {
+      {"energy_j", "much"}, {"energy_j", nullptr},      {"collisions", 1e300}, {"collisions", 2.5},
+      {"collisions", -1},   {"decisions", "many"},      {"seed", -1},          {"seed", 1.5},
+      {"world", 3},         {"termination", "exploded"}};
+  for (const auto& [key, value] : bad) {
+    std::string quoted(1, '\''), trace = key;  // built by += (GCC 12's -Wrestrict on a + chain)
+    quoted += key;
+    quoted += '\'';
+    trace += " = ";
+    trace += value.dump();
+    SCOPED_TRACE(trace);
+    nlohmann::json j = nlohmann::json::parse(good);
+    j[key] = value;
+    try {
+      RowFromSummaryJson(j.dump(), "s.json");
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), "s.json");
+      EXPECT_NE(e.message().find(quoted), std::string::npos) << e.what();
+    }
+  }
+  for (const std::string& text :
+       {good.substr(0, good.size() / 2), std::string("[]"), std::string("{\"world\": 1e999}")}) {
+    EXPECT_THROW(RowFromSummaryJson(text, "s.json"), InputError) << text;
+  }
+}
+
+// CollectRuns skips a run folder it cannot read and says which and why; results.csv's row of
+// the same run still counts.
+TEST(Report, SkipsDamagedRunFoldersNamingEach) {
+  namespace fs = std::filesystem;
+  const fs::path root = fs::temp_directory_path() / ("eaae_skips_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  MissionConfig c;
+  MissionResult r;
+  r.termination = Termination::kComplete;
+  c.policy = "eaae";
+  for (int seed = 1; seed <= 3; ++seed) {
+    c.seed = static_cast<std::uint64_t>(seed);
+    Write(root / "simple" / "eaae" / std::to_string(seed) / "summary.json",
+          SummaryJson("simple", c, r));
+  }
+  Write(root / "simple" / "eaae" / "2" / "summary.json", "{\"world\": \"simple\", \"pol");
+  Write(root / "simple" / "eaae" / "3" / "timeline.csv",
+        "t,x,y,z,yaw,vx,vy,vz,power_w,energy_j,explored_fraction\n0,0,0,1,0,0,0,0,100,0,0\n"
+        "0.1,0,0,1,0,0,0,0,1e999,0,0\n");
+  Write(root / "results.csv",
+        ResultsHeader() + "\n" + FormatResultRow(Row("simple", "eaae", 3, 5)));
+  std::vector<std::string> skipped;
+  const std::vector<RunRecord> runs = CollectRuns({root}, nullptr, &skipped);
+  ASSERT_EQ(runs.size(), 2u);  // seed 1 from its folder, seed 3 from results.csv
+  EXPECT_EQ(runs[1].row.seed, 3u);
+  EXPECT_DOUBLE_EQ(runs[1].row.energy_j, 5.0);
+  ASSERT_EQ(skipped.size(), 2u);
+  EXPECT_NE(skipped[0].find("simple/eaae/2: "), std::string::npos) << skipped[0];
+  EXPECT_NE(skipped[0].find("summary.json: not JSON"), std::string::npos) << skipped[0];
+  EXPECT_EQ(skipped[0].find("results.csv row"), std::string::npos) << skipped[0];
+  EXPECT_NE(skipped[1].find("timeline.csv:3"), std::string::npos) << skipped[1];
+  EXPECT_NE(skipped[1].find("(its results.csv row counts)"), std::string::npos) << skipped[1];
   fs::remove_all(root);
 }
 

@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstring>
 #include <filesystem>
@@ -140,6 +141,66 @@ TEST(WorldYaml, PointCloudSceneMatchesThePillarsItWasSampledFrom) {
     EXPECT_LE(static_cast<double>(fc.hits_W.size()), 1.7 * static_cast<double>(fe.hits_W.size()))
         << k;
   }
+}
+
+// SPEC: a mesh's transform is 4 x 4 nested ([[...], [...], [...], [...]], row-major); a flat list
+// of 16 is accepted too. Both place the mesh alike, at the known answer.
+TEST(WorldYaml, MeshTransformNestedEqualsFlat) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("eaae_transform_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  // One triangle (and its back, so the solid is closed enough for the reader): (1, 0, 0),
+  // (0, 1, 0), (0, 0, 1).
+  std::ofstream(dir / "tri.stl") << "solid t\n"
+                                    "facet normal 0 0 1\nouter loop\nvertex 1 0 0\nvertex 0 1 0\n"
+                                    "vertex 0 0 1\nendloop\nendfacet\n"
+                                    "facet normal 0 0 -1\nouter loop\nvertex 1 0 0\nvertex 0 0 1\n"
+                                    "vertex 0 1 0\nendloop\nendfacet\nendsolid t\n";
+  const std::string head =
+      "name: t\nbounds: {min: [-5, -5, 0], max: [5, 5, 3]}\nstart: {position: [-3, -3, 1]}\n"
+      "meshes:\n";
+  // A quarter turn about z, then 2 m along x and 1 m along y.
+  const std::string nested =
+      head +
+      "  - {file: tri.stl, transform: [[0, -1, 0, 2], [1, 0, 0, 1], [0, 0, 1, 0], [0, 0, 0, 1]]}\n";
+  const std::string flat =
+      head + "  - {file: tri.stl, transform: [0, -1, 0, 2, 1, 0, 0, 1, 0, 0, 1, 0, 0, 0, 0, 1]}\n";
+  const WorldSpec a = io::ParseWorldYaml(nested, "n.yaml", dir.string(), 0.1, 2e9);
+  const WorldSpec b = io::ParseWorldYaml(flat, "f.yaml", dir.string(), 0.1, 2e9);
+  ASSERT_EQ(a.meshes.size(), 1u);
+  ASSERT_EQ(b.meshes.size(), 1u);
+  ASSERT_EQ(a.meshes[0].vertices_W.size(), b.meshes[0].vertices_W.size());
+  for (size_t i = 0; i < a.meshes[0].vertices_W.size(); ++i) {
+    EXPECT_EQ(a.meshes[0].vertices_W[i], b.meshes[0].vertices_W[i]) << i;
+  }
+  // (1, 0, 0) turns to (0, 1, 0), then moves to (2, 2, 0); (0, 1, 0) to (1, 1, 0).
+  const auto has = [&](const Vec3& p) {
+    for (const Vec3& v : a.meshes[0].vertices_W) {
+      if ((v - p).norm() < 1e-12) return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(has(Vec3(2, 2, 0)));
+  EXPECT_TRUE(has(Vec3(1, 1, 0)));
+  EXPECT_TRUE(has(Vec3(2, 1, 1)));
+  // A short row, a word in a row or 3 rows: InputError naming the mesh entry and the line.
+  for (const std::string& t :
+       {std::string("[[0, -1, 0, 2], [1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]"),
+        std::string("[[0, -1, 0, 2], [1, 0, 0, x], [0, 0, 1, 0], [0, 0, 0, 1]]"),
+        std::string("[[0, -1, 0, 2], [1, 0, 0, 1], [0, 0, 1, 0]]"),
+        std::string("[[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 2]]")}) {
+    SCOPED_TRACE(t);
+    try {
+      io::ParseWorldYaml(head + "  - {file: tri.stl, transform: " + t + "}\n", "w.yaml",
+                         dir.string(), 0.1, 2e9);
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.line(), 5) << e.what();
+      EXPECT_NE(e.message().find("meshes[0].transform"), std::string::npos) << e.what();
+    }
+  }
+  fs::remove_all(dir);
 }
 
 }  // namespace

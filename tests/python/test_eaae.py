@@ -167,3 +167,20 @@ def test_the_example_policy_runs():
                         "simple", "1"], capture_output=True, text=True, env=env, timeout=600)
     assert r.returncode == 0, r.stderr
     assert "simple / gain_per_energy" in r.stdout
+
+
+def test_read_run_gives_none_for_nulls_and_names_a_damaged_file(tmp_path):
+    import json
+    d = tmp_path / "run"
+    d.mkdir()
+    # As the SPEC writes them: no landing, no usable candidate.
+    (d / "summary.json").write_text(json.dumps(
+        {"world": "simple", "sorties": [{"soc_at_landing": None, "predicted_soc_at_landing": None}]}))
+    (d / "decisions.json").write_text(json.dumps([{"t": 0.0, "chosen": None, "candidates": []}]))
+    run = eaae.read_run(str(d))
+    assert run["summary"]["sorties"][0]["soc_at_landing"] is None
+    assert run["summary"]["sorties"][0]["predicted_soc_at_landing"] is None
+    assert run["decisions"][0]["chosen"] is None
+    (d / "decisions.json").write_text('[{"t": 0.0, "cho')
+    with pytest.raises(ValueError, match="decisions.json"):
+        eaae.read_run(str(d))

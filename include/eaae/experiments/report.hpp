@@ -27,8 +27,12 @@ struct RunRecord {
 
 /// Every finished run in the folders, each (world, policy, seed) once: the first folder that has
 /// it wins. Rows come from results.csv and from run folders whose summary.json is finished.
-/// `duplicates` counts the runs found again in a later folder.
-std::vector<RunRecord> CollectRuns(const std::vector<std::filesystem::path>& dirs, int* duplicates);
+/// `duplicates` counts the runs found again in a later folder. A run folder whose summary.json
+/// or timeline.csv is damaged (or that ended "interrupted") is skipped, with one line in
+/// `skipped` (may be null) naming it and why; a folder that is none, or a damaged results.csv,
+/// is an InputError naming the file and line.
+std::vector<RunRecord> CollectRuns(const std::vector<std::filesystem::path>& dirs, int* duplicates,
+                                   std::vector<std::string>* skipped = nullptr);
 
 /// The report's section on the tour policies' leg model against the full estimator, per world
 /// and policy (mean and deviation of the runs' errors); empty when no run has one.
@@ -45,7 +49,9 @@ struct ReportOutcome {
   int runs{0}, duplicates{0};
   std::filesystem::path report_md;
   std::vector<std::filesystem::path> figures;
-  std::string figure_warning;  ///< why figures are missing, when they are
+  std::string figure_warning;         ///< why figures are missing, when they are
+  std::vector<std::string> skipped;   ///< one line a run folder left out, naming it and why
+  std::vector<std::string> warnings;  ///< one line a run whose replay page could not be drawn
 };
 
 /// Writes report.md and figures/ into dirs.front(). `command` is recorded in the report.

@@ -40,6 +40,7 @@ struct NumericCsv {
   std::vector<std::string> names;
   std::vector<std::vector<double>> columns;  ///< one per name
   std::size_t rows{0};
+  std::vector<int> lines;  ///< each row's line in the file (1-based), for messages
   /// The column of that name; null when there is none.
   const std::vector<double>* Find(const std::string& name) const;
 };
