@@ -41,6 +41,7 @@ std::string Shown(std::string_view token) {
 }
 
 bool Same(std::string_view a, std::string_view b) {
+  if (a == b) return true;  // as writers almost always write them
   return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
            return std::tolower(static_cast<unsigned char>(x)) ==
                   std::tolower(static_cast<unsigned char>(y));

@@ -6,6 +6,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
+#include <string_view>
 
 #include "eaae/core/error.hpp"
 #include "mesh_assimp.hpp"
@@ -36,15 +38,16 @@ void CheckBinaryStlCount(const std::string& path, std::uintmax_t size) {
   }
 }
 
-std::string ReadBytes(const std::string& path, std::uintmax_t size) {
+// The whole file, unfilled before it is read (a fill would cost as much as a binary parse).
+std::unique_ptr<char[]> ReadBytes(const std::string& path, std::uintmax_t size) {
   if (size > kMaxMeshFileBytes) {
     throw InputError(
         path, 0,
         fmt::format("is {} bytes, more than the {} a mesh file may be", size, kMaxMeshFileBytes));
   }
   std::ifstream in(path, std::ios::binary);
-  std::string bytes(size, '\0');
-  if (!in || !in.read(bytes.data(), static_cast<std::streamsize>(size)) ||
+  std::unique_ptr<char[]> bytes(new char[size]);
+  if (!in || !in.read(bytes.get(), static_cast<std::streamsize>(size)) ||
       in.peek() != std::ifstream::traits_type::eof()) {
     throw InputError(path, 0, "cannot read the file (or it changed while it was read)");
   }
@@ -81,7 +84,8 @@ TriangleMesh LoadMesh(const std::string& path, const ImporterLimits& limits) {
     const std::uintmax_t size = std::filesystem::file_size(path, ec);
     if (ec) throw InputError(path, 0, fmt::format("cannot read the file: {}", ec.message()));
     if (format == MeshFormat::kStl) CheckBinaryStlCount(path, size);
-    mesh = ParseMesh(ReadBytes(path, size), format, path);
+    const std::unique_ptr<char[]> bytes = ReadBytes(path, size);
+    mesh = ParseMesh(std::string_view(bytes.get(), size), format, path);
   }
   mesh.source = path;
   if (mesh.triangles.empty()) throw InputError(path, 0, "the mesh holds no triangle");
