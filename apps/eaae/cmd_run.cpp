@@ -115,12 +115,16 @@ Runner AddRunCommand(CLI::App& app) {
       WriteReplayPage(dir);
       files += " replay.html";
     }
+    // The unexplored volume is named only when some is left (an unreachable room).
+    const std::string left = r.unexplored_volume_m3 > 0.0
+                                 ? fmt::format(", {:.2f} m^3 unexplored", r.unexplored_volume_m3)
+                                 : std::string();
     fmt::print(
-        "{} / {}: {} after {:.1f} s, explored {:.1f} %, energy {:.1f} J ({:.1f} W mean), {} "
-        "decisions, "
-        "{:.1f}x real time\n",
+        "{} / {}: {} after {:.1f} s, explored {:.1f} %{}, energy {:.1f} J ({:.1f} W mean), {} "
+        "decisions, {:.1f}x real time\n",
         world.name(), config.policy, ToString(r.termination), r.explore_time_s,
-        100.0 * r.explored_fraction, r.energy_j, r.mean_power_w, r.decisions, r.real_time_factor);
+        100.0 * r.explored_fraction, left, r.energy_j, r.mean_power_w, r.decisions,
+        r.real_time_factor);
     fmt::print("files in {}: {}\n", dir.string(), files);
     return 0;
   };

@@ -268,10 +268,10 @@ std::string ReportTables::Performance() const {
   std::string md;
   md += "## Performance: exploration time, energy, map entropy\n\n";
   md +=
-      "| world | policy | runs | complete + unreachable | collisions | explored % | time (s) | "
+      "| world | policy | runs | complete | unreachable | collisions | explored % | time (s) | "
       "paper | energy "
       "(kJ) | paper | "
-      "entropy (bits/cell) | paper |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+      "entropy (bits/cell) | paper |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const std::string& w : worlds_) {
     for (const std::string& p : policies_) {
       const auto g = group(w, p);
@@ -284,7 +284,7 @@ std::string ReportTables::Performance() const {
       }
       const std::optional<PaperPerformance> pp = PaperPerformanceOf(w, p);
       md += fmt::format(
-          "| {} | {} | {} | {} + {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", w, p, g.size(),
+          "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", w, p, g.size(),
           complete, unreachable, collisions,
           Fmt(stat(g, [](const RunRecord& r) { return r.row.explored_fraction; }), 100.0, 1),
           Fmt(stat(g, [](const RunRecord& r) { return r.row.explore_time_s; }), 1.0, 1),

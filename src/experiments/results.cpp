@@ -84,9 +84,15 @@ const std::string& ResultsHeader() {
   static const std::string kHeader =
       "world,policy,seed,termination,explore_time_s,energy_j,mean_power_w,distance_m,explored_"
       "fraction,"
-      "entropy_bits_per_cell,collisions,decisions,wall_time_s";
+      "entropy_bits_per_cell,collisions,decisions,wall_time_s,unexplored_volume_m3";
   return kHeader;
 }
+
+namespace {
+// The header before unexplored_volume_m3 was added (read, never written).
+constexpr std::string_view kLastColumn = ",unexplored_volume_m3";
+constexpr size_t kColumnsBefore = 13;
+}  // namespace
 
 std::string FormatResultRow(const ResultRow& r) {
   for (const std::string* s : {&r.world, &r.policy}) {
@@ -94,10 +100,12 @@ std::string FormatResultRow(const ResultRow& r) {
       throw std::invalid_argument(fmt::format("'{}' cannot be a results.csv field", *s));
     }
   }
-  return fmt::format("{},{},{},{},{:.3f},{:.3f},{:.4f},{:.3f},{:.6f},{:.6f},{},{},{:.3f}\n",
+  const std::string unexplored =
+      r.unexplored_volume_m3 ? fmt::format("{:.3f}", *r.unexplored_volume_m3) : std::string();
+  return fmt::format("{},{},{},{},{:.3f},{:.3f},{:.4f},{:.3f},{:.6f},{:.6f},{},{},{:.3f},{}\n",
                      r.world, r.policy, r.seed, ToString(r.termination), r.explore_time_s,
                      r.energy_j, r.mean_power_w, r.distance_m, r.explored_fraction,
-                     r.entropy_bits_per_cell, r.collisions, r.decisions, r.wall_time_s);
+                     r.entropy_bits_per_cell, r.collisions, r.decisions, r.wall_time_s, unexplored);
 }
 
 std::vector<ResultRow> ParseResultsCsv(const std::string& text, const std::string& file) {
@@ -105,16 +113,23 @@ std::vector<ResultRow> ParseResultsCsv(const std::string& text, const std::strin
   std::istringstream in(text);
   std::string line;
   int n = 0;
+  size_t columns = kColumnsBefore + 1;
   while (std::getline(in, line)) {
     ++n;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (n == 1) {
-      if (line != ResultsHeader()) throw InputError(file, 1, "not a results.csv header");
+      const std::string& h = ResultsHeader();
+      if (line == h.substr(0, h.size() - kLastColumn.size())) {
+        columns = kColumnsBefore;
+      } else if (line != h) {
+        throw InputError(file, 1, "not a results.csv header");
+      }
       continue;
     }
     if (line.empty()) continue;
     const std::vector<std::string> f = SplitCommas(line);
-    if (f.size() != 13) throw InputError(file, n, fmt::format("{} fields, expected 13", f.size()));
+    if (f.size() != columns)
+      throw InputError(file, n, fmt::format("{} fields, expected {}", f.size(), columns));
     ResultRow r;
     r.world = f[0];
     r.policy = f[1];
@@ -135,6 +150,9 @@ std::vector<ResultRow> ParseResultsCsv(const std::string& text, const std::strin
     r.collisions = ParseCount(f[10], file, n, "collisions");
     r.decisions = ParseCount(f[11], file, n, "decisions");
     r.wall_time_s = ParseNumber(f[12], file, n, "wall_time_s");
+    if (columns > kColumnsBefore && !f[13].empty()) {
+      r.unexplored_volume_m3 = ParseNumber(f[13], file, n, "unexplored_volume_m3");
+    }
     if (r.world.empty() || r.policy.empty()) throw InputError(file, n, "empty world or policy");
     // The names go into JSON (the report's figures), which takes UTF-8 text only.
     for (const std::string* name : {&r.world, &r.policy}) {
@@ -157,6 +175,7 @@ std::string SummaryJson(const std::string& world_name, const MissionConfig& c,
   j["seed"] = c.seed;
   j["termination"] = ToString(r.termination);
   j["frontier_voxels_left"] = r.frontier_voxels_left;
+  j["unexplored_volume_m3"] = r.unexplored_volume_m3;
   if (r.tour_surrogate_error >= 0.0) {
     j["tour"] = {{"surrogate_energy_error", r.tour_surrogate_error},
                  {"surrogate_legs_scored", r.tour_surrogate_scored}};
@@ -382,6 +401,7 @@ ResultRow RowFromSummaryJson(const std::string& text, const std::string& file) {
   r.collisions = static_cast<int>(o.Integer("collisions", 0, kMaxCount));
   r.decisions = static_cast<int>(o.Integer("decisions", 0, kMaxCount));
   r.wall_time_s = o.Number("wall_time_s");
+  r.unexplored_volume_m3 = o.NullableNumber("unexplored_volume_m3");
   return r;
 }
 

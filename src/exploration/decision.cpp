@@ -78,7 +78,8 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
                                std::span<const std::int64_t> frontier_voxels, const Esdf& esdf,
                                const QuadState& uav, const FlatState& reference,
                                const SelectionPolicy& policy, RandomStream& rng,
-                               const EnergyBudget* budget, DecisionContext* context) const {
+                               const EnergyBudget* budget, DecisionContext* context,
+                               const ClusterFilter& explorable) const {
   Decision d;
   const Stopwatch total;
   // Frontier voxels (kept incrementally by the map's consumer).
@@ -114,6 +115,9 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
     points.reserve(voxels.size());
     for (std::int64_t i : voxels) points.push_back(map.geometry().Center(i));
     clusters = DivisiveKMeans(points, voxels, params_.clustering, rng);
+  }
+  if (explorable) {
+    std::erase_if(clusters, [&](const FrontierCluster& c) { return !explorable(c.voxels); });
   }
   d.clusters = clusters.size();
   d.timings.clustering_ms = sw.ElapsedMs();

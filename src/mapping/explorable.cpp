@@ -1,5 +1,6 @@
 #include "eaae/mapping/explorable.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -80,14 +81,23 @@ bool ExplorableSpace::IsPlace(std::int64_t index) const {
 
 std::vector<UnknownRegion> ExplorableSpace::Regions(std::span<const std::int64_t> frontier,
                                                     double volume_cap_m3) const {
+  return Regions(frontier, volume_cap_m3, std::numeric_limits<double>::infinity());
+}
+
+std::vector<UnknownRegion> ExplorableSpace::Regions(std::span<const std::int64_t> frontier,
+                                                    double volume_cap_m3,
+                                                    double total_cap_m3) const {
+  double total_m3 = 0.0;  // of the explorable regions found
   const GridGeometry& g = map_.geometry();
   const double voxel_m3 = std::pow(g.resolution_m(), 3);
   // Bit 0: a place already in a region; bit 1: an unknown voxel counted in the region's volume
   // (cleared per region: neighbouring regions may overlap the same voxels).
   constexpr std::uint8_t kReached = 1, kCovered = 2;
-  std::vector<std::uint8_t> mark(static_cast<size_t>(g.size()), 0);
+  if (mark_.empty()) mark_.assign(static_cast<size_t>(g.size()), 0);
+  std::vector<std::uint8_t>& mark = mark_;
   std::vector<std::int64_t> open, covered;
   std::vector<UnknownRegion> out;
+  reached_.clear();
   for (std::int64_t f : frontier) {
     if (!BodyFits(f)) continue;  // not a way in: the body cannot be there
     const Index3 cf = g.Coord(f);
@@ -101,6 +111,7 @@ std::vector<UnknownRegion> ExplorableSpace::Regions(std::span<const std::int64_t
       r.min_W = Vec3::Constant(std::numeric_limits<double>::infinity());
       r.max_W = -r.min_W;
       mark[static_cast<size_t>(seed)] |= kReached;
+      reached_.push_back(seed);
       open.assign(1, seed);
       covered.clear();
       while (!open.empty() && r.volume_m3 < volume_cap_m3) {
@@ -127,14 +138,21 @@ std::vector<UnknownRegion> ExplorableSpace::Regions(std::span<const std::int64_t
           const std::int64_t j = g.Linear(v);
           if ((mark[static_cast<size_t>(j)] & kReached) != 0 || !IsPlace(j)) continue;
           mark[static_cast<size_t>(j)] |= kReached;
+          reached_.push_back(j);
           open.push_back(j);
         }
       }
       for (std::int64_t j : covered) mark[static_cast<size_t>(j)] &= ~kCovered;
       out.push_back(r);
-      if (r.volume_m3 >= volume_cap_m3) return out;  // a region cut short holds the rest
+      if (r.volume_m3 >= min_volume_m3_) total_m3 += r.volume_m3;
+      // A region cut short holds the rest; past the total cap, more is not asked for.
+      if (r.volume_m3 >= volume_cap_m3 || total_m3 >= total_cap_m3) break;
+    }
+    if (!out.empty() && (out.back().volume_m3 >= volume_cap_m3 || total_m3 >= total_cap_m3)) {
+      break;
     }
   }
+  for (std::int64_t j : reached_) mark[static_cast<size_t>(j)] = 0;
   return out;
 }
 
@@ -143,6 +161,17 @@ bool ExplorableSpace::AnyExplorable(std::span<const std::int64_t> frontier) cons
     if (r.volume_m3 >= min_volume_m3_) return true;
   }
   return false;
+}
+
+double ExplorableSpace::ExplorableVolumeM3(std::span<const std::int64_t> frontier,
+                                           double cap_m3) const {
+  // A region is counted whole up to the least explorable volume at least.
+  const double region_cap_m3 = std::max(cap_m3, min_volume_m3_);
+  double sum = 0.0;
+  for (const UnknownRegion& r : Regions(frontier, region_cap_m3, cap_m3)) {
+    if (r.volume_m3 >= min_volume_m3_) sum += r.volume_m3;
+  }
+  return sum;
 }
 
 double ExplorableSpace::UnexploredVolumeM3(std::span<const std::int64_t> frontier) const {

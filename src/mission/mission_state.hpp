@@ -70,6 +70,8 @@ struct MissionState {
         cluster_rng(seed, "clustering"),
         latency_rng(seed, "latency"),
         visits(static_cast<size_t>(voxels), 0),
+        dormant(static_cast<size_t>(voxels), 0),
+        was_occupied(static_cast<size_t>(voxels), 0),
         first_occupied_s(static_cast<size_t>(voxels), kNeverOccupied) {}
   /// first_occupied_s of a voxel never seen occupied.
   static constexpr float kNeverOccupied = -1.0f;
@@ -98,6 +100,13 @@ struct MissionState {
   /// Per voxel: how often a goal aimed at it ended near its viewpoint with it unseen, or its
   /// cluster could not be planned to; at kIgnoreAfterVisits it is left out of decisions.
   std::vector<std::uint8_t> visits;
+  /// Per voxel, 1: a goal ended at its cluster's viewpoint and left it a frontier voxel (what
+  /// FUEL calls a dormant frontier); cleared when the voxel or a 6-neighbour changes state. The
+  /// ending's test of explorable space leaves dormant voxels out (decisions do not read it).
+  std::vector<std::uint8_t> dormant;
+  std::vector<std::int64_t> awake_frontier;  // scratch of ExplorableLeft
+  /// Per voxel, 1: the map has held it occupied (the ending's test keeps the body clear of it).
+  std::vector<std::uint8_t> was_occupied;
   std::vector<std::int64_t> candidate_voxels;  // scratch of Decide
   /// Per voxel: the mission time it first became occupied, for the replay's growing map.
   std::vector<float> first_occupied_s;

@@ -140,8 +140,10 @@ void Mission::SenseAndMap(MissionState& st) {
       float& first = st.first_occupied_s[static_cast<size_t>(i)];
       if (first == MissionState::kNeverOccupied && map_->State(i) == VoxelState::kOccupied) {
         first = t_s;
+        st.was_occupied[static_cast<size_t>(i)] = 1;
       }
     }
+    WakeAround(st, u.changed);
     const Stopwatch fw;
     frontiers_->Update(*map_, u.changed);
     st.timing.frontiers.Add(fw.ElapsedMs());
@@ -155,6 +157,7 @@ void Mission::SenseAndMap(MissionState& st) {
     if (inside_m > 0.0) map_->ClearOccupied(s.p_WB, inside_m, &body);
     st.decisions.NoteMapUpdate(map_->geometry(), body);
     if (!body.changed.empty()) {
+      WakeAround(st, body.changed);
       frontiers_->Update(*map_, body.changed);
       esdf_->MarkDirty(*map_, body);
     }
@@ -186,7 +189,7 @@ std::optional<Termination> Mission::CheckProgress(MissionState& st) {
     st.last_gain_t_s = t;
   }
   if (t - st.last_gain_t_s > config_.mission.stuck_time_s) {
-    return EndOrReturn(st, Termination::kStuck);
+    return EndOrReturn(st, ExplorableLeft(st) ? Termination::kStuck : Termination::kComplete);
   }
   return std::nullopt;
 }
@@ -295,16 +298,28 @@ std::optional<Termination> Mission::Decide(MissionState& st) {
   const double t = st.sim.time_s();
   const FlatState from = ReferenceAhead(st);
   const Stopwatch dw;
-  FlushEsdf(st);
+  // Explored: whatever frontier is left borders no space the body could enter.
+  if (!ExplorableLeft(st)) return EndOrReturn(st, Termination::kComplete);
   st.candidate_voxels.clear();
   for (std::int64_t i : frontiers_->voxels()) {
     if (st.visits[static_cast<size_t>(i)] < kIgnoreAfterVisits) st.candidate_voxels.push_back(i);
   }
   const EnergyBudget budget =
       battery_ ? battery_->Budget(st.battery.soc, st.prediction_error.Get()) : EnergyBudget{};
+  // Clusters beside no explorable space (dormant voxels left out) are retired for this decision.
+  const ExplorableSpace space(*map_, *esdf_, config_.quad.collision_radius_m, st.was_occupied);
+  std::vector<std::int64_t> awake;
+  const ClusterFilter explorable = [&](std::span<const std::int64_t> voxels) {
+    awake.clear();
+    for (std::int64_t i : voxels) {
+      if (st.dormant[static_cast<size_t>(i)] == 0) awake.push_back(i);
+    }
+    return space.AnyExplorable(awake);
+  };
   const Decision d =
       maker_->Decide(*map_, st.candidate_voxels, *esdf_, st.sim.state(), from, *policy_,
-                     st.cluster_rng, battery_ ? &budget : nullptr, &st.decisions);
+                     st.cluster_rng, battery_ ? &budget : nullptr, &st.decisions,
+                     M.retire_unexplorable_clusters ? explorable : ClusterFilter{});
   if (d.tour) st.out.tours.push_back(TourRecord{t, d.tour->points_W});
   st.out.decision_log.push_back(Record(d, t, st.sim.state().p_WB));
   double latency = M.decision_latency_s >= 0.0 ? M.decision_latency_s : dw.ElapsedS();
@@ -330,7 +345,7 @@ std::optional<Termination> Mission::Decide(MissionState& st) {
       d.status == DecisionStatus::kNoFrontier || d.status == DecisionStatus::kNoFeasibleCluster;
   const bool look_around = nothing && !st.start_scan_done &&
                            (!st.any_goal_chosen || st.yaw_sectors_seen != kAllYawSectors);
-  if (nothing && !look_around) return EndOrReturn(st, ExplorationEnd());
+  if (nothing && !look_around) return EndOrReturn(st, ExplorationEnd(st));
   // No candidate fits in the battery: home.
   if (d.status == DecisionStatus::kBatteryLow) return EndOrReturn(st, Termination::kReturnedHome);
   if (look_around) st.start_scan_done = true;
@@ -353,7 +368,7 @@ std::optional<Termination> Mission::Decide(MissionState& st) {
   }
   // Nothing reachable now: look around in place (it often reveals a way), then retry.
   if (!look_around && ++st.failed_decisions > M.max_failed_decisions) {
-    return EndOrReturn(st, Termination::kStuck);
+    return EndOrReturn(st, ExplorableLeft(st) ? Termination::kStuck : Termination::kComplete);
   }
   ScheduleScan(st, from, switch_t);
   return std::nullopt;
@@ -399,6 +414,8 @@ void Mission::FinishGoal(MissionState& st, bool reached, double t_s) const {
         static_cast<double>(still) >= kUnseenShare * g.voxels.size()) {
       CountVisit(st, g.voxels);
     }
+    // What is left of the cluster was in view from its viewpoint and stayed a frontier.
+    for (std::int64_t i : g.voxels) st.dormant[static_cast<size_t>(i)] = 1;
   }
   g.record.t_end_s = t_s;
   g.record.executed_j = st.sim.energy_exact_j() - st.goal_start_energy_j;
@@ -486,24 +503,37 @@ void Mission::ScheduleCandidate(MissionState& st, const Candidate& c, const Flat
   Schedule(st, trajectory, switch_t_s, g);
 }
 
-// No goal left to decide on: complete when no frontier cluster of min_cluster_size voxels is
-// left at all (those given up on included), unreachable otherwise.
-Termination Mission::ExplorationEnd() const {
-  const std::vector<std::int64_t>& voxels = frontiers_->voxels();
-  if (voxels.size() < static_cast<size_t>(config_.decision.min_cluster_size)) {
-    return Termination::kComplete;
+bool Mission::ExplorableLeft(MissionState& st) {
+  FlushEsdf(st);
+  const ExplorableSpace space(*map_, *esdf_, config_.quad.collision_radius_m, st.was_occupied);
+  const Aabb& b = map_->geometry().bounds();
+  const double tolerance_m3 =
+      config_.mission.complete_tolerance_fraction * (b.max_W - b.min_W).prod();
+  const double left_m3 = space.ExplorableVolumeM3(AwakeFrontier(st), tolerance_m3);
+  return left_m3 > 0.0 && left_m3 >= tolerance_m3;
+}
+
+const std::vector<std::int64_t>& Mission::AwakeFrontier(MissionState& st) const {
+  st.awake_frontier.clear();
+  for (std::int64_t i : frontiers_->voxels()) {
+    if (st.dormant[static_cast<size_t>(i)] == 0) st.awake_frontier.push_back(i);
   }
-  std::vector<Vec3> points;
-  points.reserve(voxels.size());
-  for (std::int64_t i : voxels) points.push_back(map_->geometry().Center(i));
-  RandomStream rng(config_.seed, "termination");
-  const std::vector<std::int64_t> all(voxels.begin(), voxels.end());
-  for (const FrontierCluster& c : DivisiveKMeans(points, all, config_.decision.clustering, rng)) {
-    if (c.size() >= static_cast<size_t>(config_.decision.min_cluster_size)) {
-      return Termination::kUnreachable;
+  return st.awake_frontier;
+}
+
+void Mission::WakeAround(MissionState& st, std::span<const std::int64_t> changed) const {
+  const GridGeometry& g = map_->geometry();
+  const std::int64_t sx = 1, sy = g.dims().x(), sz = sy * g.dims().y();
+  for (std::int64_t i : changed) {
+    for (std::int64_t step : {std::int64_t{0}, sx, -sx, sy, -sy, sz, -sz}) {
+      const std::int64_t j = i + step;  // a step off the grid's edge wraps: waking more is safe
+      if (j >= 0 && j < g.size()) st.dormant[static_cast<size_t>(j)] = 0;
     }
   }
-  return Termination::kComplete;
+}
+
+Termination Mission::ExplorationEnd(MissionState& st) {
+  return ExplorableLeft(st) ? Termination::kUnreachable : Termination::kComplete;
 }
 
 }  // namespace eaae

@@ -32,16 +32,36 @@ std::string FixedLatency(const std::string& dir) {
   return " --config " + dir + "/fixed_latency.yaml";
 }
 
-// The exploration ran out of goals: `complete`, or `unreachable` when clusters are left that
-// the feasibility filter or the planner cannot serve (corners, gaps between pillars); the
-// frontier left is then reported.
-void ExpectExplorationEnded(const nlohmann::json& s) {
-  const std::string t = s["termination"];
-  EXPECT_TRUE(t == "complete" || t == "unreachable") << s.dump();
-  ASSERT_TRUE(s.contains("frontier_voxels_left")) << s.dump();
-  if (t == "unreachable") {
-    EXPECT_GT(s["frontier_voxels_left"].get<int>(), 0) << s.dump();
+// Flown after the last gain, s: from the first timeline row whose explored fraction is within
+// 0.05 % of the final one to the last row.
+double TailAfterLastGain(const std::string& timeline_csv) {
+  std::istringstream in(timeline_csv);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::pair<double, double>> rows;  // t, explored fraction
+  while (std::getline(in, line)) {
+    std::vector<double> f;
+    std::istringstream cells(line);
+    std::string cell;
+    while (std::getline(cells, cell, ',')) f.push_back(std::stod(cell));
+    if (f.size() >= 11) rows.emplace_back(f[0], f[10]);
   }
+  if (rows.empty()) return 0.0;
+  constexpr double kWithin = 0.0005;
+  for (const auto& [t, explored] : rows) {
+    if (explored >= rows.back().second - kWithin) return rows.back().first - t;
+  }
+  return 0.0;
+}
+
+// Explored: `complete` (what explorable space is left is within mission.complete_tolerance_
+// fraction, 0.05 % of the bounds' volume, which the mission tests hold it to), and no tail of
+// goals that gain nothing longer than max_tail_s.
+void ExpectExplored(const nlohmann::json& s, const std::string& dir, double max_tail_s = 15.0) {
+  EXPECT_EQ(s["termination"], "complete") << s.dump();
+  ASSERT_TRUE(s.contains("frontier_voxels_left")) << s.dump();
+  EXPECT_GE(s["unexplored_volume_m3"].get<double>(), 0.0) << s.dump();
+  EXPECT_LE(TailAfterLastGain(ReadFile(dir + "/timeline.csv")), max_tail_s) << s.dump();
 }
 
 void ExpectOutputs(const std::string& dir) {
@@ -65,7 +85,7 @@ TEST_P(MissionCompletes, WithoutCollisionAndMostOfTheVolumeExplored) {
   ASSERT_EQ(r.status, 0) << r.err;
   ExpectOutputs(dir);
   const auto s = Summary(dir);
-  ExpectExplorationEnded(s);
+  ExpectExplored(s, dir);
   EXPECT_EQ(s["collisions"], 0);
   EXPECT_GE(s["explored_fraction"].get<double>(), 0.9);
   EXPECT_EQ(s["world"], world);
@@ -122,7 +142,7 @@ TEST_P(OtherWorldsComplete, WithoutCollisionAndMostOfTheVolumeExplored) {
   const CliResult r = RunCli("run --world " + world + " --seed 1 --out " + dir + FixedLatency(dir));
   ASSERT_EQ(r.status, 0) << r.err;
   const auto s = Summary(dir);
-  ExpectExplorationEnded(s);
+  ExpectExplored(s, dir);
   EXPECT_EQ(s["collisions"], 0);
   EXPECT_GE(s["explored_fraction"].get<double>(), 0.85);
 }
@@ -139,7 +159,7 @@ TEST(CliRun, ExampleMeshAndSdfWorldsComplete) {
                                " --seed 1 --no-picture --out " + dir + FixedLatency(dir));
     ASSERT_EQ(r.status, 0) << file << ": " << r.err;
     const auto s = Summary(dir);
-    ExpectExplorationEnded(s);
+    ExpectExplored(s, dir);
     EXPECT_EQ(s["collisions"], 0) << file;
     EXPECT_GE(s["explored_fraction"].get<double>(), 0.85) << file;
   }
@@ -159,7 +179,7 @@ TEST(CliRun, PcdSceneCompletes) {
       RunCli("run --world " + dir + "/pcd.yaml --seed 1 --out " + dir + "/out" + FixedLatency(dir));
   ASSERT_EQ(r.status, 0) << r.err;
   const auto s = Summary(dir + "/out");
-  ExpectExplorationEnded(s);
+  ExpectExplored(s, dir + "/out");
   EXPECT_EQ(s["collisions"], 0);
   EXPECT_GE(s["explored_fraction"].get<double>(), 0.85);
 }

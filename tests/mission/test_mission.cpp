@@ -15,10 +15,15 @@ MissionConfig Config(double max_time_s) {
   return c;
 }
 
-// Out of goals: complete, or unreachable with the frontier left reported.
-bool ExplorationEnded(const MissionResult& r) {
-  return r.termination == Termination::kComplete ||
-         (r.termination == Termination::kUnreachable && r.frontier_voxels_left > 0);
+// Explored: what unknown space the body could enter is left is within the tolerance, a
+// fraction of the bounds' volume.
+void ExpectComplete(const MissionResult& r, const Aabb& bounds) {
+  const double tolerance_m3 =
+      MissionParams{}.complete_tolerance_fraction * (bounds.max_W - bounds.min_W).prod();
+  EXPECT_EQ(r.termination, Termination::kComplete)
+      << ToString(r.termination) << " after " << r.explore_time_s << " s, "
+      << r.unexplored_volume_m3 << " m^3 unexplored";
+  EXPECT_LE(r.unexplored_volume_m3, tolerance_m3);
 }
 
 void ExpectSafeEnd(const MissionResult& r, double max_time_s) {
@@ -33,8 +38,9 @@ void ExpectSafeEnd(const MissionResult& r, double max_time_s) {
 }
 
 TEST(MissionFailures, NothingToExploreEndsAtOnce) {
-  // A closed box barely larger than the start's free sphere: no frontier worth a goal (what is
-  // left, in corners no viewpoint sees, ends it unreachable rather than complete).
+  // A closed box barely larger than the start's free sphere, too small for any viewpoint: the
+  // corners by the floor and ceiling the camera never faces are left unknown, room enough for
+  // the body, so it ends unreachable at once, with that space reported.
   WorldSpec s;
   s.bounds = Aabb{Vec3(-1, -1, 0), Vec3(1, 1, 2)};
   s.enclosed = true;
@@ -43,7 +49,10 @@ TEST(MissionFailures, NothingToExploreEndsAtOnce) {
   Mission m(w, Config(120.0));
   const MissionResult r = m.Run(nullptr, {});
   ExpectSafeEnd(r, 120.0);
-  EXPECT_TRUE(ExplorationEnded(r)) << r.termination;
+  EXPECT_EQ(r.termination, Termination::kUnreachable) << ToString(r.termination);
+  // Less than the box without the free sphere round the start (8 - 4.19 m^3).
+  EXPECT_GT(r.unexplored_volume_m3, 0.0);
+  EXPECT_LT(r.unexplored_volume_m3, 8.0 - 4.0 / 3.0 * M_PI);
   EXPECT_LT(r.explore_time_s, 60.0);
 }
 
@@ -60,7 +69,7 @@ TEST(MissionFailures, StartBesideAnObstacleFliesOutSafely) {
   Mission m(w, Config(300.0));
   const MissionResult r = m.Run(nullptr, {});
   ExpectSafeEnd(r, 300.0);
-  EXPECT_TRUE(ExplorationEnded(r)) << r.termination;
+  ExpectComplete(r, s.bounds);
   EXPECT_GE(r.explored_fraction, 0.85)
       << r.termination << " after " << r.explore_time_s << " s, " << r.decisions << " decisions";
 }
@@ -81,8 +90,8 @@ TEST(MissionFailures, SlowDecisionsCostTimeButNotSafety) {
   const MissionResult b = Mission(w, slow).Run(nullptr, {});
   ExpectSafeEnd(a, 300.0);
   ExpectSafeEnd(b, 300.0);
-  EXPECT_TRUE(ExplorationEnded(a)) << a.termination;
-  EXPECT_TRUE(ExplorationEnded(b)) << b.termination;
+  ExpectComplete(a, s.bounds);
+  ExpectComplete(b, s.bounds);
   // The latency is charged to the UAV: a goal starts no sooner than the decision's latency after
   // the goal before it ended (whole missions differ too much in their paths to compare times).
   auto expect_gaps = [](const MissionResult& r, double latency_s) {
@@ -119,6 +128,11 @@ TEST(MissionFailures, FrontiersBehindATooNarrowGapEndUnreachable) {
   EXPECT_GE(r.explored_fraction, 0.40);
   EXPECT_LT(r.explored_fraction, 0.75);
   EXPECT_GT(r.frontier_voxels_left, 500);
+  // What is left to explore is the far room, x in [0.1, 4]: most of it, never more (what was
+  // seen through the window is known; the window itself is too narrow to be a place).
+  const double far_room_m3 = (4.0 - 0.1) * 6.0 * 2.5;
+  EXPECT_GT(r.unexplored_volume_m3, 0.6 * far_room_m3);
+  EXPECT_LT(r.unexplored_volume_m3, far_room_m3);
   EXPECT_LT(r.decisions, 300);
   for (const TimelineRow& row : r.timeline)
     ASSERT_LT(row.p_W.x(), -0.1) << "through the window at " << row.t_s;

@@ -19,9 +19,12 @@ struct ResultRow {
   double explored_fraction{0.0}, entropy_bits_per_cell{0.0};
   int collisions{0}, decisions{0};
   double wall_time_s{0.0};
+  /// Explorable unknown space left, m^3; none for a run whose summary predates the field.
+  std::optional<double> unexplored_volume_m3;
 };
 
-/// The SPEC's header line of results.csv, without the newline.
+/// The SPEC's header line of results.csv, without the newline (its columns, then
+/// unexplored_volume_m3; a file without that column still reads).
 const std::string& ResultsHeader();
 /// One CSV line (newline included). World and policy names never hold commas (checked).
 std::string FormatResultRow(const ResultRow& row);

@@ -134,6 +134,9 @@ struct DecisionTimings {
   double total_ms{0.0};
 };
 
+/// Whether a frontier cluster (its voxels) still borders space worth exploring.
+using ClusterFilter = std::function<bool(std::span<const std::int64_t> voxels)>;
+
 /// kBatteryLow: candidates were planned, but none fits in the battery's budget.
 enum class DecisionStatus { kOk, kNoFrontier, kNoFeasibleCluster, kNoPlan, kBatteryLow };
 const char* ToString(DecisionStatus s);
@@ -227,10 +230,12 @@ class DecisionMaker {
   /// `context` (may be null): what decisions keep between them (a fresh one when null: no
   /// incremental clusters, a tour policy's leg model calibrated anew).
   /// A tour policy's candidates are the first legs of its tour, not the top_k by gain.
+  /// `explorable` (may be empty): clusters it refuses are retired, left out before the picking.
   Decision Decide(const OccupancyMap& map, std::span<const std::int64_t> frontier_voxels,
                   const Esdf& esdf, const QuadState& uav, const FlatState& reference,
                   const SelectionPolicy& policy, RandomStream& rng,
-                  const EnergyBudget* budget = nullptr, DecisionContext* context = nullptr) const;
+                  const EnergyBudget* budget = nullptr, DecisionContext* context = nullptr,
+                  const ClusterFilter& explorable = {}) const;
   /// The way home from a state (at its time) and its predicted rotor energy from `uav`, or a
   /// failed plan's status. Used for the candidates' check and by the mission in flight.
   struct HomeLeg {

@@ -28,6 +28,7 @@ struct UnknownRegion {
   Vec3 min_W{Vec3::Zero()}, max_W{Vec3::Zero()};  ///< box round its places' centres
 };
 
+/// Not for concurrent calls: the queries share scratch memory.
 class ExplorableSpace {
  public:
   /// `esdf` must measure the distance to occupied voxels only (unknown not counted) and be
@@ -50,8 +51,14 @@ class ExplorableSpace {
   /// region is all its unknown space).
   std::vector<UnknownRegion> Regions(std::span<const std::int64_t> frontier,
                                      double volume_cap_m3) const;
+  /// The same, stopping once the explorable regions found add up to `total_cap_m3`.
+  std::vector<UnknownRegion> Regions(std::span<const std::int64_t> frontier, double volume_cap_m3,
+                                     double total_cap_m3) const;
   /// Some region beside `frontier` is explorable (stops at the first).
   bool AnyExplorable(std::span<const std::int64_t> frontier) const;
+  /// The volume of the explorable regions beside `frontier`, m^3, counted until it reaches
+  /// `cap_m3` (then at least cap_m3 is returned).
+  double ExplorableVolumeM3(std::span<const std::int64_t> frontier, double cap_m3) const;
   /// The volume of the explorable regions beside `frontier`, m^3. Costs a pass over their
   /// places (all of an unexplored world's unknown space).
   double UnexploredVolumeM3(std::span<const std::int64_t> frontier) const;
@@ -67,6 +74,9 @@ class ExplorableSpace {
   Index3 margin_lo_{Index3::Zero()}, margin_hi_{Index3::Zero()};
   std::vector<Index3> ball_;  ///< offsets of the voxels the body overlaps round a place
   std::span<const std::uint8_t> was_occupied_;
+  // Scratch of Regions, a byte a voxel, cleared after each call (so one caller at a time).
+  mutable std::vector<std::uint8_t> mark_;
+  mutable std::vector<std::int64_t> reached_;
 };
 
 }  // namespace eaae

@@ -10,11 +10,13 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "eaae/dynamics/battery.hpp"
 #include "eaae/exploration/decision.hpp"
+#include "eaae/mapping/explorable.hpp"
 #include "eaae/mission/battery_budget.hpp"
 #include "eaae/mission/termination.hpp"
 #include "eaae/planning/collision_checker.hpp"
@@ -49,6 +51,12 @@ struct MissionParams {
   double local_replan_period_s{0.25};
   int max_replans_per_goal{3};
   int max_failed_decisions{6};  ///< then stuck, after in-place yaw scans
+  /// Explored (`complete`) once the explorable space left (eaae/mapping/explorable.hpp) is at
+  /// most this fraction of the bounds' volume: pockets that small are not worth the flight.
+  double complete_tolerance_fraction{5e-4};
+  /// Decisions leave out frontier clusters beside no space the body could enter: slivers by
+  /// walls and floors, dormant frontiers. Off by default: it changes the paper's flights.
+  bool retire_unexplorable_clusters{false};
   /// Around the start: free (it took off through it) though unseen.
   double vehicle_free_radius_m{1.0};
   double timeline_dt_s{0.1};
@@ -97,6 +105,11 @@ struct MissionParams {
                    "global re-plans to one goal when its way is blocked"});
     a->Visit(Param{"max_failed_decisions", &max_failed_decisions, Ge(1),
                    "decisions in a row with no plan (each followed by a yaw scan) before stuck"});
+    a->Visit(Param{"complete_tolerance_fraction", &complete_tolerance_fraction, Closed(0, 0.1),
+                   "explorable space left, as a fraction of the bounds' volume, that counts as "
+                   "explored"});
+    a->Visit(Param{"retire_unexplorable_clusters", &retire_unexplorable_clusters, Finite(),
+                   "decisions leave out frontier clusters beside no space the body could enter"});
     a->Visit(Param{"vehicle_free_radius_m", &vehicle_free_radius_m, ClosedOpen(0, 3),
                    "ball round the start taken as free at take-off, m"});
     a->Visit(Param{"timeline_dt_s", &timeline_dt_s, Ge(0.001), "timeline.csv row period, s"});
@@ -226,6 +239,9 @@ struct MissionResult {
   Termination termination{Termination::kTimeLimit};
   /// Frontier voxels inside the bounds at the end (every one, those given up on included).
   std::int64_t frontier_voxels_left{0};
+  /// Unknown space the body could still enter beside the frontier (ExplorableSpace), m^3: 0
+  /// when complete; what was left when unreachable.
+  double unexplored_volume_m3{0.0};
   /// A tour policy's leg model: mean relative energy error against the full estimator over
   /// the candidates it priced before they were planned (-1 without a tour policy).
   double tour_surrogate_error{-1.0};
@@ -298,7 +314,14 @@ class Mission {
   void ScheduleScan(MissionState& st, const FlatState& from, double switch_t_s) const;
   void ScheduleCandidate(MissionState& st, const Candidate& c, const FlatState& from,
                          double switch_t_s) const;
-  Termination ExplorationEnd() const;
+  /// The frontier, dormant voxels left out, borders unknown space the body could enter
+  /// (eaae/mapping/explorable.hpp).
+  bool ExplorableLeft(MissionState& st);
+  const std::vector<std::int64_t>& AwakeFrontier(MissionState& st) const;
+  /// Frontier voxels whose surroundings changed are no longer dormant.
+  void WakeAround(MissionState& st, std::span<const std::int64_t> changed) const;
+  /// No goal left to decide on: complete, or unreachable while explorable space is left.
+  Termination ExplorationEnd(MissionState& st);
   MissionResult Finish(MissionState& st, Termination end) const;
   // The battery (mission_battery.cpp).
   std::optional<Termination> NextAfterGoal(MissionState& st);
