@@ -52,7 +52,12 @@ class Object {
   const std::string& file() const { return file_; }
   std::string Where(const char* key) const { return path_.empty() ? key : path_ + "." + key; }
   [[noreturn]] void Fail(const char* key, const std::string& message) const {
-    throw InputError(file_, 0, fmt::format("field '{}' {}", Where(key), message));
+    // One line, whatever a value it quotes holds (a JSON string may hold a newline).
+    std::string line = fmt::format("field '{}' {}", Where(key), message);
+    for (char& c : line) {
+      if (static_cast<unsigned char>(c) < 0x20) c = '?';
+    }
+    throw InputError(file_, 0, line);
   }
 
   /// Absent and null alike: a writer puts null for what does not apply (and for NaN).

@@ -252,10 +252,17 @@ TEST(SummaryJson, ReadBackNamesTheFieldOfAWrongValue) {
   EXPECT_EQ(row.seed, 7u);
   EXPECT_EQ(row.collisions, 2);
   EXPECT_EQ(row.decisions, 42);
-  const std::vector<std::pair<std::string, nlohmann::json>> bad = {
-      {"energy_j", "much"}, {"energy_j", nullptr},      {"collisions", 1e300}, {"collisions", 2.5},
-      {"collisions", -1},   {"decisions", "many"},      {"seed", -1},          {"seed", 1.5},
-      {"world", 3},         {"termination", "exploded"}};
+  const std::vector<std::pair<std::string, nlohmann::json>> bad = {{"energy_j", "much"},
+                                                                   {"energy_j", nullptr},
+                                                                   {"collisions", 1e300},
+                                                                   {"collisions", 2.5},
+                                                                   {"collisions", -1},
+                                                                   {"decisions", "many"},
+                                                                   {"seed", -1},
+                                                                   {"seed", 1.5},
+                                                                   {"world", 3},
+                                                                   {"termination", "exploded"},
+                                                                   {"termination", "two\nlines"}};
   for (const auto& [key, value] : bad) {
     std::string quoted(1, '\''), trace = key;  // built by += (GCC 12's -Wrestrict on a + chain)
     quoted += key;
@@ -271,6 +278,7 @@ TEST(SummaryJson, ReadBackNamesTheFieldOfAWrongValue) {
     } catch (const InputError& e) {
       EXPECT_EQ(e.file(), "s.json");
       EXPECT_NE(e.message().find(quoted), std::string::npos) << e.what();
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << "not one line";
     }
   }
   for (const std::string& text :
