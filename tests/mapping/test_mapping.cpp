@@ -303,6 +303,11 @@ class ExplorableMaps : public ::testing::Test {
     const ExplorableSpace space(*map_, esdf, kBody_m);
     return {space.AnyExplorable(f.voxels()), space.UnexploredVolumeM3(f.voxels())};
   }
+  void ExpectNothingToExplore() {
+    const Answer a = Ask();
+    EXPECT_FALSE(a.any);
+    EXPECT_EQ(a.volume_m3, 0.0);
+  }
   std::unique_ptr<OccupancyMap> map_;
 };
 
@@ -316,9 +321,7 @@ TEST_F(ExplorableMaps, AnUnknownCubeInFreeSpaceIsExploredWhole) {
 TEST_F(ExplorableMaps, ALoneUnseenVoxelIsNothingToExplore) {
   // A place (the body fits round it), but it holds 1e-3 m^3 of unknown space, not a body's.
   map_->SetLogOdds(g().Linear(Index3(20, 20, 20)), kUnknown);
-  const Answer a = Ask();
-  EXPECT_FALSE(a.any);
-  EXPECT_EQ(a.volume_m3, 0.0);
+  ExpectNothingToExplore();
   // Five voxels of a row: still less than the body's 0.065 m^3; a 5 x 5 x 3 block is more.
   Fill(Index3(18, 20, 20), Index3(22, 20, 20), kUnknown);
   EXPECT_FALSE(Ask().any);
@@ -330,9 +333,7 @@ TEST_F(ExplorableMaps, SliversAgainstAWallAreNot) {
   // A wall at x = 2 with 0.2 m of unknown space along it on one side: too thin for the body.
   Fill(Index3(20, 0, 0), Index3(20, 39, 39), kOccupied);
   Fill(Index3(18, 0, 0), Index3(19, 39, 39), kUnknown);
-  const Answer a = Ask();
-  EXPECT_FALSE(a.any);
-  EXPECT_EQ(a.volume_m3, 0.0);
+  ExpectNothingToExplore();
   // 0.5 m of it: places 0.3 m from the wall (centres 0.25 m from every occupied centre).
   Fill(Index3(15, 0, 0), Index3(19, 39, 39), kUnknown);
   EXPECT_TRUE(Ask().any);
@@ -344,9 +345,7 @@ TEST_F(ExplorableMaps, AnObstacleInteriorSeenThroughAGapIsNot) {
   Fill(Index3(15, 15, 15), Index3(24, 24, 24), kOccupied);
   Fill(Index3(16, 16, 16), Index3(23, 23, 23), kUnknown);
   map_->SetLogOdds(g().Linear(Index3(15, 20, 20)), kUnknown);
-  const Answer a = Ask();
-  EXPECT_FALSE(a.any);
-  EXPECT_EQ(a.volume_m3, 0.0);
+  ExpectNothingToExplore();
   // The whole face open: the interior is a room the body could enter.
   Fill(Index3(15, 16, 16), Index3(15, 23, 23), kUnknown);
   EXPECT_TRUE(Ask().any);
