@@ -52,12 +52,12 @@ ExplorableSpace::ExplorableSpace(const OccupancyMap& map, const Esdf& esdf, doub
 }
 
 ExplorableSpace::ExplorableSpace(const OccupancyMap& map, const Esdf& esdf, double body_radius_m,
-                                 std::span<const std::uint8_t> was_occupied)
+                                 std::span<const float> occupied_since_s)
     : ExplorableSpace(map, esdf, body_radius_m) {
-  Require(static_cast<std::int64_t>(was_occupied.size()) == map.geometry().size(),
-          "was_occupied.size()", static_cast<double>(was_occupied.size()),
-          "one byte per voxel of the map");
-  was_occupied_ = was_occupied;
+  Require(static_cast<std::int64_t>(occupied_since_s.size()) == map.geometry().size(),
+          "occupied_since_s.size()", static_cast<double>(occupied_since_s.size()),
+          "one value per voxel of the map");
+  occupied_since_s_ = occupied_since_s;
 }
 
 bool ExplorableSpace::BodyFits(std::int64_t index) const {
@@ -67,10 +67,10 @@ bool ExplorableSpace::BodyFits(std::int64_t index) const {
   if (!(c.array() >= margin_lo_.array()).all() || !(c.array() <= margin_hi_.array()).all()) {
     return false;
   }
-  if (was_occupied_.empty()) return true;
+  if (occupied_since_s_.empty()) return true;
   for (const Index3& b : ball_) {
     const Index3 v = c + b;
-    if (g.InGrid(v) && was_occupied_[static_cast<size_t>(g.Linear(v))] != 0) return false;
+    if (g.InGrid(v) && occupied_since_s_[static_cast<size_t>(g.Linear(v))] >= 0.0f) return false;
   }
   return true;
 }

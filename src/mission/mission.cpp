@@ -110,7 +110,7 @@ MissionResult Mission::Finish(MissionState& st, Termination end) const {
   out.frontier_voxels_left = static_cast<std::int64_t>(frontiers_->voxels().size());
   if (esdf_->dirty()) esdf_->Flush(*map_);
   out.unexplored_volume_m3 =
-      ExplorableSpace(*map_, *esdf_, config_.quad.collision_radius_m, st.was_occupied)
+      ExplorableSpace(*map_, *esdf_, config_.quad.collision_radius_m, st.first_occupied_s)
           .UnexploredVolumeM3(AwakeFrontier(st));
   if (policy_->tour_objective() != TourObjective::kNone) {
     out.tour_surrogate_error = st.decisions.tour.model.mean_relative_error();

@@ -71,7 +71,6 @@ struct MissionState {
         latency_rng(seed, "latency"),
         visits(static_cast<size_t>(voxels), 0),
         dormant(static_cast<size_t>(voxels), 0),
-        was_occupied(static_cast<size_t>(voxels), 0),
         first_occupied_s(static_cast<size_t>(voxels), kNeverOccupied) {}
   /// first_occupied_s of a voxel never seen occupied.
   static constexpr float kNeverOccupied = -1.0f;
@@ -104,11 +103,10 @@ struct MissionState {
   /// FUEL calls a dormant frontier); cleared when the voxel or a 6-neighbour changes state. The
   /// ending's test of explorable space leaves dormant voxels out (decisions do not read it).
   std::vector<std::uint8_t> dormant;
-  std::vector<std::int64_t> awake_frontier;  // scratch of ExplorableLeft
-  /// Per voxel, 1: the map has held it occupied (the ending's test keeps the body clear of it).
-  std::vector<std::uint8_t> was_occupied;
+  std::vector<std::int64_t> awake_frontier;    // scratch of ExplorableLeft
   std::vector<std::int64_t> candidate_voxels;  // scratch of Decide
-  /// Per voxel: the mission time it first became occupied, for the replay's growing map.
+  /// Per voxel: the mission time it first became occupied, for the replay's growing map (and
+  /// the ending's test, which keeps the body clear of every voxel once occupied).
   std::vector<float> first_occupied_s;
   TimingMeans timing;
   MissionResult out;

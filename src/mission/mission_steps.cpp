@@ -140,7 +140,6 @@ void Mission::SenseAndMap(MissionState& st) {
       float& first = st.first_occupied_s[static_cast<size_t>(i)];
       if (first == MissionState::kNeverOccupied && map_->State(i) == VoxelState::kOccupied) {
         first = t_s;
-        st.was_occupied[static_cast<size_t>(i)] = 1;
       }
     }
     WakeAround(st, u.changed);
@@ -307,19 +306,22 @@ std::optional<Termination> Mission::Decide(MissionState& st) {
   const EnergyBudget budget =
       battery_ ? battery_->Budget(st.battery.soc, st.prediction_error.Get()) : EnergyBudget{};
   // Clusters beside no explorable space (dormant voxels left out) are retired for this decision.
-  const ExplorableSpace space(*map_, *esdf_, config_.quad.collision_radius_m, st.was_occupied);
+  ClusterFilter explorable;
+  std::optional<ExplorableSpace> space;
   std::vector<std::int64_t> awake;
-  const ClusterFilter explorable = [&](std::span<const std::int64_t> voxels) {
-    awake.clear();
-    for (std::int64_t i : voxels) {
-      if (st.dormant[static_cast<size_t>(i)] == 0) awake.push_back(i);
-    }
-    return space.AnyExplorable(awake);
-  };
+  if (M.retire_unexplorable_clusters) {
+    space.emplace(*map_, *esdf_, config_.quad.collision_radius_m, st.first_occupied_s);
+    explorable = [&](std::span<const std::int64_t> voxels) {
+      awake.clear();
+      for (std::int64_t i : voxels) {
+        if (st.dormant[static_cast<size_t>(i)] == 0) awake.push_back(i);
+      }
+      return space->AnyExplorable(awake);
+    };
+  }
   const Decision d =
       maker_->Decide(*map_, st.candidate_voxels, *esdf_, st.sim.state(), from, *policy_,
-                     st.cluster_rng, battery_ ? &budget : nullptr, &st.decisions,
-                     M.retire_unexplorable_clusters ? explorable : ClusterFilter{});
+                     st.cluster_rng, battery_ ? &budget : nullptr, &st.decisions, explorable);
   if (d.tour) st.out.tours.push_back(TourRecord{t, d.tour->points_W});
   st.out.decision_log.push_back(Record(d, t, st.sim.state().p_WB));
   double latency = M.decision_latency_s >= 0.0 ? M.decision_latency_s : dw.ElapsedS();
@@ -345,7 +347,8 @@ std::optional<Termination> Mission::Decide(MissionState& st) {
       d.status == DecisionStatus::kNoFrontier || d.status == DecisionStatus::kNoFeasibleCluster;
   const bool look_around = nothing && !st.start_scan_done &&
                            (!st.any_goal_chosen || st.yaw_sectors_seen != kAllYawSectors);
-  if (nothing && !look_around) return EndOrReturn(st, ExplorationEnd(st));
+  // Explorable space is left (the decision began by asking), yet nothing reaches it.
+  if (nothing && !look_around) return EndOrReturn(st, Termination::kUnreachable);
   // No candidate fits in the battery: home.
   if (d.status == DecisionStatus::kBatteryLow) return EndOrReturn(st, Termination::kReturnedHome);
   if (look_around) st.start_scan_done = true;
@@ -368,7 +371,7 @@ std::optional<Termination> Mission::Decide(MissionState& st) {
   }
   // Nothing reachable now: look around in place (it often reveals a way), then retry.
   if (!look_around && ++st.failed_decisions > M.max_failed_decisions) {
-    return EndOrReturn(st, ExplorableLeft(st) ? Termination::kStuck : Termination::kComplete);
+    return EndOrReturn(st, Termination::kStuck);  // with explorable space left, as asked above
   }
   ScheduleScan(st, from, switch_t);
   return std::nullopt;
@@ -505,7 +508,7 @@ void Mission::ScheduleCandidate(MissionState& st, const Candidate& c, const Flat
 
 bool Mission::ExplorableLeft(MissionState& st) {
   FlushEsdf(st);
-  const ExplorableSpace space(*map_, *esdf_, config_.quad.collision_radius_m, st.was_occupied);
+  const ExplorableSpace space(*map_, *esdf_, config_.quad.collision_radius_m, st.first_occupied_s);
   const Aabb& b = map_->geometry().bounds();
   const double tolerance_m3 =
       config_.mission.complete_tolerance_fraction * (b.max_W - b.min_W).prod();
@@ -530,10 +533,6 @@ void Mission::WakeAround(MissionState& st, std::span<const std::int64_t> changed
       if (j >= 0 && j < g.size()) st.dormant[static_cast<size_t>(j)] = 0;
     }
   }
-}
-
-Termination Mission::ExplorationEnd(MissionState& st) {
-  return ExplorableLeft(st) ? Termination::kUnreachable : Termination::kComplete;
 }
 
 }  // namespace eaae

@@ -34,12 +34,12 @@ class ExplorableSpace {
   /// `esdf` must measure the distance to occupied voxels only (unknown not counted) and be
   /// current; both must outlive this. Throws ParameterError unless `body_radius_m` > 0.
   ExplorableSpace(const OccupancyMap& map, const Esdf& esdf, double body_radius_m);
-  /// Also keeps the body clear of every voxel `was_occupied` names (by grid index, one byte a
-  /// voxel, non-zero: the map once held it occupied): rays that graze a surface can clear its
-  /// voxels again, which would open a way into the obstacle behind it. `was_occupied` must
-  /// outlive this and hold a byte per voxel.
+  /// Also keeps the body clear of every voxel the map once held occupied: `occupied_since_s`
+  /// gives, by grid index, the time each voxel first became occupied (negative: never). Rays
+  /// that graze a surface can clear its voxels again, which would open a way into the obstacle
+  /// behind it. It must outlive this and hold a value per voxel.
   ExplorableSpace(const OccupancyMap& map, const Esdf& esdf, double body_radius_m,
-                  std::span<const std::uint8_t> was_occupied);
+                  std::span<const float> occupied_since_s);
 
   /// The body fits round the voxel's centre: inside the bounds by its radius, and no occupied
   /// voxel centre within its radius.
@@ -73,7 +73,7 @@ class ExplorableSpace {
   // The grid coordinates a place's centre may take: radius_m from the bounds (they are walls).
   Index3 margin_lo_{Index3::Zero()}, margin_hi_{Index3::Zero()};
   std::vector<Index3> ball_;  ///< offsets of the voxels the body overlaps round a place
-  std::span<const std::uint8_t> was_occupied_;
+  std::span<const float> occupied_since_s_;
   // Scratch of Regions, a byte a voxel, cleared after each call (so one caller at a time).
   mutable std::vector<std::uint8_t> mark_;
   mutable std::vector<std::int64_t> reached_;

@@ -320,8 +320,6 @@ class Mission {
   const std::vector<std::int64_t>& AwakeFrontier(MissionState& st) const;
   /// Frontier voxels whose surroundings changed are no longer dormant.
   void WakeAround(MissionState& st, std::span<const std::int64_t> changed) const;
-  /// No goal left to decide on: complete, or unreachable while explorable space is left.
-  Termination ExplorationEnd(MissionState& st);
   MissionResult Finish(MissionState& st, Termination end) const;
   // The battery (mission_battery.cpp).
   std::optional<Termination> NextAfterGoal(MissionState& st);
