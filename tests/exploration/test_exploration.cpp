@@ -170,6 +170,36 @@ struct SweptPillarsStart {
   }
 };
 
+TEST(DecisionMaker, RetiredClustersAreLeftOutBeforeThePicking) {
+  // The cluster filter (mission.retire_unexplorable_clusters): clusters it refuses never
+  // become candidates; one that keeps every cluster decides as no filter does.
+  const SweptPillarsStart swept;
+  const auto& [world, map, frontiers, esdf, quad, uav, ref] = swept;
+  const DecisionMaker maker(DecisionParams{}, quad);
+  const auto policy = MakePolicy("eaae");
+  auto decide = [&](const ClusterFilter& filter) {
+    RandomStream rng(1, "clustering");
+    return maker.Decide(*map, frontiers.voxels(), esdf, uav, ref, *policy, rng, nullptr, nullptr,
+                        filter);
+  };
+  const Decision all = decide({});
+  ASSERT_EQ(all.status, DecisionStatus::kOk);
+  const Decision kept = decide([](std::span<const std::int64_t>) { return true; });
+  EXPECT_EQ(kept.clusters, all.clusters);
+  EXPECT_EQ(kept.chosen, all.chosen);
+  EXPECT_EQ(decide([](std::span<const std::int64_t>) { return false; }).status,
+            DecisionStatus::kNoFeasibleCluster);
+  // Refusing the chosen candidate's cluster: it is never a candidate again.
+  const Vec3 chosen_W = all.candidates[*all.chosen].centroid_W;
+  const Decision without = decide([&](std::span<const std::int64_t> voxels) {
+    Vec3 sum = Vec3::Zero();
+    for (std::int64_t i : voxels) sum += map->geometry().Center(i);
+    return (sum / static_cast<double>(voxels.size()) - chosen_W).norm() > 1e-6;
+  });
+  EXPECT_EQ(without.clusters, all.clusters - 1);
+  for (const Candidate& c : without.candidates) EXPECT_GT((c.centroid_W - chosen_W).norm(), 1e-6);
+}
+
 TEST(DecisionMaker, PillarsStartGivesPlannedCandidatesAndEachPolicyItsOwnChoice) {
   const SweptPillarsStart swept;
   const auto& [world, map, frontiers, esdf, quad, uav, ref] = swept;
