@@ -58,6 +58,10 @@ int Mesh(const std::uint8_t* data, std::size_t size, io::MeshFormat format) {
 // cannot read within them is refused, as LoadMesh refuses it past its own limits.
 constexpr io::ImporterLimits kFuzzImporterLimits{2.0, 256ull << 20};
 
+// An SDF world's start search, coarser than the CLI's: it visits the floor as often as a world
+// the size of the seeds' (10 x 8 m at 0.25 m), whatever size a mutated world has.
+constexpr io::StartSearch kFuzzStartSearch{.max_points = 1280};
+
 }  // namespace
 
 int MeshStl(const std::uint8_t* data, std::size_t size) {
@@ -79,7 +83,7 @@ int MeshDae(const std::uint8_t* data, std::size_t size) {
 int SdfWorld(const std::uint8_t* data, std::size_t size) {
   const std::string path = AsFile(data, size, ".world");
   Expect([&] {
-    const WorldSpec spec = io::LoadWorldSpec(path, 0.1, 5e7);
+    const WorldSpec spec = io::LoadWorldSpec(path, 0.1, 5e7, std::nullopt, kFuzzStartSearch);
     const World world(spec);
     (void)world.Raycast(world.start_p_W(), Vec3::UnitX(), 5.0);
   });

@@ -447,16 +447,31 @@ std::vector<std::string> ModelSearchPaths(const std::string& world_file) {
 namespace {
 
 // libsdformat builds its description of SDF (every element it knows, from its embedded spec)
-// anew for each file it reads, most of the time a small world takes: built once here, and each
-// load fills a copy.
+// anew for each file it reads: built once here. Each load gets a root of its own whose element
+// descriptions are the shared ones: libsdformat only reads those (it clones the description of
+// each element a file holds before filling it in), and a deep copy of the whole spec per file was
+// most of what a small or a bad file cost.
 sdf::SDFPtr FreshDescription() {
   static const sdf::SDFPtr description = [] {
     auto d = std::make_shared<sdf::SDF>();
     sdf::init(d);
     return d;
   }();
+  const sdf::ElementPtr spec = description->Root();
+  auto root = std::make_shared<sdf::Element>();
+  root->SetName(spec->GetName());
+  root->SetRequired(spec->GetRequired());
+  root->SetDescription(spec->GetDescription());
+  for (size_t i = 0; i < spec->GetAttributeCount(); ++i) {
+    const sdf::ParamPtr a = spec->GetAttribute(static_cast<unsigned>(i));
+    root->AddAttribute(a->GetKey(), a->GetTypeName(), a->GetDefaultAsString(), a->GetRequired(),
+                       a->GetDescription());
+  }
+  for (size_t i = 0; i < spec->GetElementDescriptionCount(); ++i) {
+    root->AddElementDescription(spec->GetElementDescription(static_cast<unsigned>(i)));
+  }
   auto copy = std::make_shared<sdf::SDF>();
-  copy->Root(description->Root()->Clone());
+  copy->Root(root);
   return copy;
 }
 

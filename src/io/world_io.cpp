@@ -106,20 +106,23 @@ void AddSdf(SdfObstacles sdf, WorldSpec* spec) {
 
 // The lattice point of most clearance (capped) at flying height, nearest the middle among
 // equals: a start for a world that names none.
-Vec3 FreeStart(const WorldSpec& spec) {
-  constexpr double kStep_m = 0.25, kEnough_m = 1.5, kHeight_m = 1.0;
+Vec3 FreeStart(const WorldSpec& spec, const StartSearch& search) {
   WorldSpec probe = spec;
   probe.start_p_W = 0.5 * (spec.bounds.min_W + spec.bounds.max_W);
   probe.start_clearance_m = 0.0;
   const World world(probe);
   const Vec3 lo = spec.bounds.min_W, hi = spec.bounds.max_W, mid = 0.5 * (lo + hi);
-  const double z = lo.z() + std::min(kHeight_m, 0.5 * (hi.z() - lo.z()));
+  const double z = lo.z() + std::min(search.height_m, 0.5 * (hi.z() - lo.z()));
+  // A coarser lattice over a floor wider than max_points steps: one distance query per point.
+  const double area_m2 = (hi.x() - lo.x()) * (hi.y() - lo.y());
+  const double step_m =
+      std::max(search.step_m, std::sqrt(area_m2 / std::max(search.max_points, 1.0)));
   Vec3 best = mid;
   double best_clear = -1.0, best_off = 0.0;
-  for (double x = lo.x() + kStep_m; x < hi.x(); x += kStep_m) {
-    for (double y = lo.y() + kStep_m; y < hi.y(); y += kStep_m) {
+  for (double x = lo.x() + step_m; x < hi.x(); x += step_m) {
+    for (double y = lo.y() + step_m; y < hi.y(); y += step_m) {
       const Vec3 p(x, y, z);
-      const double clear = std::min(world.Distance(p, kEnough_m), (p - lo).minCoeff());
+      const double clear = std::min(world.Distance(p, search.enough_m), (p - lo).minCoeff());
       const double edge = std::min(clear, (hi - p).minCoeff());
       const double off = (p - mid).head<2>().norm();
       if (edge > best_clear + 1e-9 || (std::abs(edge - best_clear) <= 1e-9 && off < best_off)) {
@@ -131,7 +134,7 @@ Vec3 FreeStart(const WorldSpec& spec) {
 }
 
 WorldSpec SdfWorldSpec(const std::string& path, const std::optional<StartPose>& start,
-                       double map_resolution_m, double max_voxels) {
+                       double map_resolution_m, double max_voxels, const StartSearch& search) {
   SdfObstacles sdf = LoadSdfWorld(path);
   WorldSpec spec;
   spec.name = std::filesystem::path(path).stem().string();
@@ -146,14 +149,19 @@ WorldSpec SdfWorldSpec(const std::string& path, const std::optional<StartPose>& 
   spec.point_resolution_m = map_resolution_m;
   AddSdf(std::move(sdf), &spec);
   try {
+    // The voxel budget before the world is built or a start searched for over its floor.
+    (void)GridGeometry(spec.bounds, map_resolution_m, max_voxels);
+  } catch (const ParameterError& e) {
+    throw InputError(path, 0, e.what());
+  }
+  try {
     if (start) {
       spec.start_p_W = start->p_W;
       spec.start_yaw_rad = start->yaw_rad;
     } else {
-      spec.start_p_W = FreeStart(spec);
+      spec.start_p_W = FreeStart(spec, search);
     }
     spec.Validate();
-    (void)GridGeometry(spec.bounds, map_resolution_m, max_voxels);
     World world(spec);
   } catch (const ParameterError& e) {
     throw InputError(path, 0, start ? fmt::format("the start given: {}", e.what()) : e.what());
@@ -267,7 +275,7 @@ WorldSpec ParseWorldYaml(const std::string& text, const std::string& file,
 }
 
 WorldSpec LoadWorldSpec(const std::string& name_or_path, double map_resolution_m, double max_voxels,
-                        const std::optional<StartPose>& start) {
+                        const std::optional<StartPose>& start, const StartSearch& search) {
   // A start given replaces the file's; the world is validated with it.
   auto with_start = [&](WorldSpec spec, const std::string& file) {
     if (!start) return spec;
@@ -295,7 +303,7 @@ WorldSpec LoadWorldSpec(const std::string& name_or_path, double map_resolution_m
                      fmt::format("no such world file or built-in world ({})", names));
   }
   if (IsSdfFile(name_or_path)) {
-    return SdfWorldSpec(name_or_path, start, map_resolution_m, max_voxels);
+    return SdfWorldSpec(name_or_path, start, map_resolution_m, max_voxels, search);
   }
   const std::string text = ReadTextFile(name_or_path);
   const std::string dir = std::filesystem::path(name_or_path).parent_path().string();

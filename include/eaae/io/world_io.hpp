@@ -32,13 +32,23 @@ struct StartPose {
   double yaw_rad{0.0};
 };
 
+/// How a start is found for an SDF world that names none: the lattice point of most clearance
+/// (clearances past `enough_m` count as equal) at `height_m` above the bounds' floor, nearest
+/// their middle.
+struct StartSearch {
+  double step_m{0.25};     ///< lattice spacing
+  double enough_m{1.5};    ///< clearance past which points count as equal
+  double height_m{1.0};    ///< above the bounds' floor (at most half their height)
+  double max_points{2e5};  ///< past this many points the spacing grows: the search stays bounded
+};
+
 /// A built-in name, a world file (YAML), or a Gazebo SDF world (.world or .sdf: bounds from its
-/// collision geometry, planes aside; the start `start` or, without one, the free point of most
-/// clearance at 1 m above the bounds' floor, nearest their middle). `start` replaces a YAML
-/// world's own. InputError naming the file for any defect, a start too near an obstacle
-/// included.
+/// collision geometry, planes aside; the start `start` or, without one, the one `search` finds).
+/// `start` replaces a YAML world's own. InputError naming the file for any defect, a start too
+/// near an obstacle included.
 WorldSpec LoadWorldSpec(const std::string& name_or_path, double map_resolution_m = 0.1,
                         double max_voxels = 2e9,
-                        const std::optional<StartPose>& start = std::nullopt);
+                        const std::optional<StartPose>& start = std::nullopt,
+                        const StartSearch& search = {});
 
 }  // namespace eaae::io
