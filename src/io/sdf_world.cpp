@@ -85,6 +85,13 @@ std::vector<std::string> SplitPath(const char* env) {
   return out;
 }
 
+// Whether a path names a file or directory; one the system cannot look up (too long, say) does
+// not, where fs::exists would throw.
+bool Exists(const fs::path& p) {
+  std::error_code ec;
+  return fs::exists(p, ec);
+}
+
 struct Resolver {
   std::vector<std::string> paths;
   std::vector<std::string> unresolved;
@@ -93,14 +100,14 @@ struct Resolver {
   std::string Find(const std::string& uri) {
     const std::string scheme = "model://";
     if (uri.rfind(scheme, 0) != 0) {
-      if (uri.rfind("file://", 0) == 0 && fs::exists(uri.substr(7))) return uri.substr(7);
+      if (uri.rfind("file://", 0) == 0 && Exists(uri.substr(7))) return uri.substr(7);
       unresolved.push_back(uri);
       return "";
     }
     const std::string rest = uri.substr(scheme.size());
     for (const std::string& dir : paths) {
       const fs::path p = fs::path(dir) / rest;
-      if (fs::exists(p)) return p.string();
+      if (Exists(p)) return p.string();
     }
     if (rest == "ground_plane" || rest == "sun") return StockModelDir(rest);
     unresolved.push_back(uri);
@@ -174,7 +181,7 @@ void CheckIncludes(const fs::path& file, Resolver& resolver, std::vector<std::st
     std::string found = resolver.Find(uri);
     if (found.empty() && uri.rfind("model://", 0) != 0) {
       const fs::path local = file.parent_path() / uri;
-      if (fs::exists(local)) found = local.string();
+      if (Exists(local)) found = local.string();
     }
     if (found.empty()) {
       throw InputError(file.string(), 0,
@@ -512,6 +519,10 @@ SdfObstacles LoadSdfWorld(const std::string& path) {
         const sdf::Errors loaded = root.Load(parsed, config);
         errors.insert(errors.end(), loaded.begin(), loaded.end());
       }
+    } catch (const std::exception& e) {
+      // libsdformat throws on some bad values it converts (std::stoi on a version "1.x"): bad
+      // input, refused as its errors are.
+      errors.push_back({sdf::ErrorCode::FILE_READ, fmt::format("libsdformat threw: {}", e.what())});
     } catch (...) {
       global = saved;
       throw;
