@@ -91,6 +91,7 @@ json CandidateJson(const Candidate& c, bool with_budget, bool with_tour) {
           {"dropped_for", *c.dropped_for ? json(c.dropped_for) : nullptr},
           {"home_energy_j", Nullable(with_budget && c.home_duration_s > 0.0, c.home_energy_j)},
           {"battery_need_j", Nullable(with_budget && c.home_duration_s > 0.0, c.battery_need_j)},
+          {"home_retraced", with_budget ? json(c.home_retraced) : json(nullptr)},
           {"tour_rest_cost", Nullable(with_tour, c.tour_rest_cost)}};
 }
 

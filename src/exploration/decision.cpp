@@ -1,7 +1,9 @@
 #include "eaae/exploration/decision.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <string_view>
 #include <thread>
 
 #include "eaae/core/error.hpp"
@@ -45,13 +47,30 @@ PlannerParams HomeSearch(PlannerParams p) {
 
 }  // namespace
 
+namespace {
+
+bool Usable(const Candidate& c) {
+  return c.status == PlanStatus::kOk && !c.energy.diverged && c.fits_battery;
+}
+
+}  // namespace
+
+bool OnlyBatteryDropped(const Decision& d) {
+  bool over_budget = false;
+  for (const Candidate& c : d.candidates) {
+    if (Usable(c)) return false;
+    over_budget = over_budget || std::string_view(c.dropped_for) == kDroppedForBattery;
+  }
+  return over_budget;
+}
+
 std::vector<CandidateSummary> Summaries(std::span<const Candidate> candidates) {
   std::vector<CandidateSummary> summaries;
   for (const Candidate& c : candidates) {
     CandidateSummary s;
     s.centroid_W = c.centroid_W;
     s.cluster_size = c.cluster_size;
-    s.planned = c.status == PlanStatus::kOk && !c.energy.diverged && c.fits_battery;
+    s.planned = Usable(c);
     s.return_energy_j = c.home_energy_j;
     s.predicted_energy_j = c.energy.energy_j;
     s.duration_s = c.energy.duration_s;
@@ -145,7 +164,12 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
   d.timings.trajectory_generation_ms = sw.ElapsedMs();
   sw.Reset();
   EstimateCandidates(uav, &d);
-  if (budget != nullptr) CheckBudget(free_space, *budget, &d);
+  if (budget != nullptr) {
+    CheckBudget(free_space, *budget, reference, &d);
+    if (objective == TourObjective::kNone && OnlyBatteryDropped(d)) {
+      TryNearer(map, esdf, clusters, picks, free_space, *budget, uav, reference, rng, &d);
+    }
+  }
   d.timings.energy_estimation_ms = sw.ElapsedMs();
   if (objective != TourObjective::kNone) CostTours(plan, ctx.tour, &d);
   if (const DetailedPolicy* detailed = policy.AsDetailed()) {
@@ -153,7 +177,7 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
     std::vector<size_t> index;
     for (size_t i = 0; i < d.candidates.size(); ++i) {
       const Candidate& c = d.candidates[i];
-      if (c.status == PlanStatus::kOk && !c.energy.diverged && c.fits_battery) {
+      if (Usable(c)) {
         usable.push_back(&c);
         index.push_back(i);
       }
@@ -168,11 +192,9 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
   if (objective != TourObjective::kNone && d.chosen) {
     d.tour = SummarizeTour(plan, *d.chosen, d, ctx.tour, budget);
   }
-  bool any_planned = false;
-  for (const Candidate& c : d.candidates) any_planned = any_planned || c.status == PlanStatus::kOk;
-  d.status = d.chosen                           ? DecisionStatus::kOk
-             : budget != nullptr && any_planned ? DecisionStatus::kBatteryLow
-                                                : DecisionStatus::kNoPlan;
+  d.status = d.chosen                                     ? DecisionStatus::kOk
+             : budget != nullptr && OnlyBatteryDropped(d) ? DecisionStatus::kBatteryLow
+                                                          : DecisionStatus::kNoPlan;
   d.timings.total_ms = total.ElapsedMs();
   return d;
 }
@@ -339,9 +361,14 @@ DecisionMaker::HomeLeg DecisionMaker::PlanHome(const CollisionChecker& free_spac
 }
 
 // For each planned candidate: the way home from its viewpoint (at rest there, hovering), and
-// whether the trip there, the way home and the landing fit in the budget.
+// whether the trip there, the way home and the landing fit in the budget. Where no way home is
+// found from a viewpoint (the search ran out of its budget, or the viewpoint's free space is
+// not yet joined to the known free space round home by a path the planner finds), the way home
+// is back along the candidate's own trajectory, known to be free, and home from the decision's
+// start, as the mission retraces its goals when the way home fails in flight.
 void DecisionMaker::CheckBudget(const CollisionChecker& free_space, const EnergyBudget& budget,
-                                Decision* d) const {
+                                const FlatState& reference, Decision* d) const {
+  std::vector<char> without_way(d->candidates.size(), 0);
   ParallelFor(static_cast<int>(d->candidates.size()), params_.threads, [&](int i) {
     Candidate& cand = d->candidates[static_cast<size_t>(i)];
     if (cand.status != PlanStatus::kOk || cand.energy.diverged) return;
@@ -353,18 +380,75 @@ void DecisionMaker::CheckBudget(const CollisionChecker& free_space, const Energy
     const HomeLeg home =
         PlanHome(free_space, at_viewpoint, hover, budget.home_W, budget.home_yaw_rad);
     if (home.status != PlanStatus::kOk) {
-      cand.fits_battery = false;
-      cand.dropped_for = "no_way_home";
+      without_way[static_cast<size_t>(i)] = 1;
       return;
     }
     cand.home_energy_j = home.energy_j;
     cand.home_duration_s = home.duration_s;
-    cand.battery_need_j =
-        budget.safety_factor * (budget.cells_j(cand.energy.energy_j, cand.energy.duration_s) +
-                                budget.cells_j(home.energy_j, home.duration_s) + budget.landing_j);
-    cand.fits_battery = cand.battery_need_j <= budget.available_j;
-    if (!cand.fits_battery) cand.dropped_for = "battery";
+    Fit(budget, &cand);
   });
+  if (std::find(without_way.begin(), without_way.end(), 1) == without_way.end()) return;
+  FlatState start = reference;
+  start.v_W.setZero();
+  start.a_W.setZero();
+  start.yaw_rate_radps = 0.0;
+  const HomeLeg from_start =
+      PlanHome(free_space, start, HoverState(quad_, start.p_W, start.yaw_rad), budget.home_W,
+               budget.home_yaw_rad);
+  for (size_t i = 0; i < d->candidates.size(); ++i) {
+    if (!without_way[i]) continue;
+    Candidate& cand = d->candidates[i];
+    if (from_start.status != PlanStatus::kOk) {
+      cand.fits_battery = false;
+      cand.dropped_for = kDroppedForNoWayHome;
+      continue;
+    }
+    // Back along the same path at the same speeds: about the trip's own energy (the model's
+    // power does not depend on the direction of flight).
+    cand.home_retraced = true;
+    cand.home_energy_j = cand.energy.energy_j + from_start.energy_j;
+    cand.home_duration_s = cand.energy.duration_s + from_start.duration_s;
+    Fit(budget, &cand);
+  }
+}
+
+void DecisionMaker::Fit(const EnergyBudget& budget, Candidate* cand) {
+  cand->battery_need_j =
+      budget.safety_factor *
+      (budget.cells_j(cand->energy.energy_j, cand->energy.duration_s) +
+       budget.cells_j(cand->home_energy_j, cand->home_duration_s) + budget.landing_j);
+  cand->fits_battery = cand->battery_need_j <= budget.available_j;
+  cand->dropped_for = cand->fits_battery ? "" : kDroppedForBattery;
+}
+
+// The largest clusters lie beyond the charge left: before the UAV goes home, the others are
+// tried nearest first (by the trip there and home as the crow flies), planned and checked alike.
+void DecisionMaker::TryNearer(const OccupancyMap& map, const Esdf& esdf,
+                              const std::vector<FrontierCluster>& clusters,
+                              const std::vector<Pick>& tried, const CollisionChecker& free_space,
+                              const EnergyBudget& budget, const QuadState& uav,
+                              const FlatState& reference, RandomStream& rng, Decision* d) const {
+  std::vector<FrontierCluster> rest;
+  for (const FrontierCluster& c : clusters) {
+    if (static_cast<int>(c.size()) < params_.min_cluster_size) continue;
+    const bool was_tried =
+        std::any_of(tried.begin(), tried.end(), [&](const Pick& p) { return p.first == &c; });
+    if (!was_tried) rest.push_back(c);
+  }
+  const auto trip_m = [&](const FrontierCluster& c) {
+    return (c.centroid_W - uav.p_WB).norm() + (budget.home_W - c.centroid_W).norm();
+  };
+  std::stable_sort(
+      rest.begin(), rest.end(),
+      [&](const FrontierCluster& a, const FrontierCluster& b) { return trip_m(a) < trip_m(b); });
+  Decision nearer;
+  const std::vector<Pick> picks =
+      PickClusters(map, esdf, rest, uav.p_WB, params_.top_k, rng, nullptr, &nearer);
+  PlanCandidates(free_space, picks, reference, &nearer);
+  EstimateCandidates(uav, &nearer);
+  CheckBudget(free_space, budget, reference, &nearer);
+  d->feasible_clusters += nearer.feasible_clusters;
+  for (Candidate& c : nearer.candidates) d->candidates.push_back(std::move(c));
 }
 
 }  // namespace eaae

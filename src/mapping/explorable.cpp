@@ -9,6 +9,14 @@
 namespace eaae {
 namespace {
 
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr std::uint8_t kReached = 1;  // a place already in a region
+constexpr std::uint8_t kCovered = 2;  // an unknown voxel counted in the region being flooded
+constexpr std::uint8_t kOnWay = 4;    // a known free voxel on a way into a pocket
+
+const Index3 kFaces[6] = {Index3(1, 0, 0),  Index3(-1, 0, 0), Index3(0, 1, 0),
+                          Index3(0, -1, 0), Index3(0, 0, 1),  Index3(0, 0, -1)};
+
 // The 26 neighbours' coordinate offsets.
 const std::vector<Index3>& Neighbours26() {
   static const std::vector<Index3> kOffsets = [] {
@@ -87,18 +95,26 @@ std::vector<UnknownRegion> ExplorableSpace::Regions(std::span<const std::int64_t
 std::vector<UnknownRegion> ExplorableSpace::Regions(std::span<const std::int64_t> frontier,
                                                     double volume_cap_m3,
                                                     double total_cap_m3) const {
+  return Search(frontier, volume_cap_m3, total_cap_m3, /*pockets=*/true);
+}
+
+std::vector<UnknownRegion> ExplorableSpace::Search(std::span<const std::int64_t> frontier,
+                                                   double volume_cap_m3, double total_cap_m3,
+                                                   bool pockets) const {
   double total_m3 = 0.0;  // of the explorable regions found
   const GridGeometry& g = map_.geometry();
   const double voxel_m3 = std::pow(g.resolution_m(), 3);
-  // Bit 0: a place already in a region; bit 1: an unknown voxel counted in the region's volume
-  // (cleared per region: neighbouring regions may overlap the same voxels).
-  constexpr std::uint8_t kReached = 1, kCovered = 2;
+  // A region small enough to be a pocket is flooded whole before it is judged.
+  const double flood_cap_m3 = pockets ? std::max(volume_cap_m3, kMaxPocket_m3) : volume_cap_m3;
   if (mark_.empty()) mark_.assign(static_cast<size_t>(g.size()), 0);
   std::vector<std::uint8_t>& mark = mark_;
-  std::vector<std::int64_t> open, covered;
+  std::vector<std::int64_t> open;
+  std::vector<std::int64_t>& covered = covered_;
   std::vector<UnknownRegion> out;
   reached_.clear();
+  bool done = false;
   for (std::int64_t f : frontier) {
+    if (done) break;
     if (!BodyFits(f)) continue;  // not a way in: the body cannot be there
     const Index3 cf = g.Coord(f);
     for (const Index3& o : Neighbours26()) {
@@ -110,18 +126,18 @@ std::vector<UnknownRegion> ExplorableSpace::Regions(std::span<const std::int64_t
       UnknownRegion r;
       r.min_W = Vec3::Constant(std::numeric_limits<double>::infinity());
       r.max_W = -r.min_W;
+      Index3 lo = g.Coord(seed), hi = lo;
       mark[static_cast<size_t>(seed)] |= kReached;
       reached_.push_back(seed);
       open.assign(1, seed);
       covered.clear();
-      while (!open.empty() && r.volume_m3 < volume_cap_m3) {
+      while (!open.empty() && r.volume_m3 < flood_cap_m3) {
         const std::int64_t i = open.back();
         open.pop_back();
         ++r.places;
         const Index3 c = g.Coord(i);
-        const Vec3 p = g.Center(c);
-        r.min_W = r.min_W.cwiseMin(p);
-        r.max_W = r.max_W.cwiseMax(p);
+        lo = lo.cwiseMin(c);
+        hi = hi.cwiseMax(c);
         for (const Index3& b : ball_) {
           const Index3 v = c + b;
           if (!g.InGrid(v)) continue;
@@ -142,22 +158,84 @@ std::vector<UnknownRegion> ExplorableSpace::Regions(std::span<const std::int64_t
           open.push_back(j);
         }
       }
+      r.min_W = g.Center(lo);
+      r.max_W = g.Center(hi);
+      const bool whole = open.empty();
+      const bool pocket = pockets && whole && r.volume_m3 >= min_volume_m3_ && IsPocket(lo, hi);
       for (std::int64_t j : covered) mark[static_cast<size_t>(j)] &= ~kCovered;
+      if (pocket) continue;  // its places stay reached: not seeded again
       out.push_back(r);
       if (r.volume_m3 >= min_volume_m3_) total_m3 += r.volume_m3;
       // A region cut short holds the rest; past the total cap, more is not asked for.
-      if (r.volume_m3 >= volume_cap_m3 || total_m3 >= total_cap_m3) break;
-    }
-    if (!out.empty() && (out.back().volume_m3 >= volume_cap_m3 || total_m3 >= total_cap_m3)) {
-      break;
+      if (r.volume_m3 >= volume_cap_m3 || total_m3 >= total_cap_m3) {
+        done = true;
+        break;
+      }
     }
   }
   for (std::int64_t j : reached_) mark[static_cast<size_t>(j)] = 0;
   return out;
 }
 
+// The region just flooded (its unknown voxels in covered_, marked kCovered; its places' grid
+// box lo-hi) is a pocket when at least kMinKnownShare of the faces round its unknown voxels are
+// voxels the map knows (the rest: unknown voxels the body does not reach, and the bounds), and
+// no known free voxel beside them where the body fits joins, through known free voxels where
+// it fits, the space outside its box grown by the body's radius and a voxel (beyond which the
+// body is clear of the region).
+bool ExplorableSpace::IsPocket(const Index3& lo, const Index3& hi) const {
+  const GridGeometry& g = map_.geometry();
+  std::vector<std::uint8_t>& mark = mark_;
+  double known = 0.0, faces = 0.0;
+  std::vector<std::int64_t> way, open;
+  for (std::int64_t i : covered_) {
+    const Index3 c = g.Coord(i);
+    for (const Index3& o : kFaces) {
+      const Index3 v = c + o;
+      if (!g.InGrid(v)) {
+        faces += 1.0;
+        continue;
+      }
+      const std::int64_t j = g.Linear(v);
+      std::uint8_t& m = mark[static_cast<size_t>(j)];
+      if ((m & kCovered) != 0) continue;
+      faces += 1.0;
+      if (map_.State(j) == VoxelState::kUnknown) continue;
+      known += 1.0;
+      if ((m & kOnWay) == 0 && map_.State(j) == VoxelState::kFree && BodyFits(j)) {
+        m |= kOnWay;
+        way.push_back(j);
+      }
+    }
+  }
+  bool sealed = known >= kMinKnownShare * faces;
+  const int grow = static_cast<int>(std::ceil(radius_m_ / g.resolution_m())) + 1;
+  const Index3 way_lo = lo - Index3::Constant(grow), way_hi = hi + Index3::Constant(grow);
+  open = way;
+  while (sealed && !open.empty()) {
+    const Index3 c = g.Coord(open.back());
+    open.pop_back();
+    for (const Index3& o : Neighbours26()) {
+      const Index3 v = c + o;
+      if (!g.InGrid(v)) continue;
+      const std::int64_t j = g.Linear(v);
+      std::uint8_t& m = mark[static_cast<size_t>(j)];
+      if ((m & kOnWay) != 0 || map_.State(j) != VoxelState::kFree || !BodyFits(j)) continue;
+      if ((v.array() <= way_lo.array()).any() || (v.array() >= way_hi.array()).any()) {
+        sealed = false;
+        break;
+      }
+      m |= kOnWay;
+      way.push_back(j);
+      open.push_back(j);
+    }
+  }
+  for (std::int64_t j : way) mark[static_cast<size_t>(j)] &= ~kOnWay;
+  return sealed;
+}
+
 bool ExplorableSpace::AnyExplorable(std::span<const std::int64_t> frontier) const {
-  for (const UnknownRegion& r : Regions(frontier, min_volume_m3_)) {
+  for (const UnknownRegion& r : Search(frontier, min_volume_m3_, kInf, /*pockets=*/false)) {
     if (r.volume_m3 >= min_volume_m3_) return true;
   }
   return false;

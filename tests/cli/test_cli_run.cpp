@@ -378,7 +378,9 @@ TEST(CliRunBattery, PillarsOnASmallBatteryReturnsHomeAndLandsWithTheReserve) {
 }
 
 // A 40 x 40 x 4 m hall (not built in) of pillars and crates, more than one 50 kJ battery's
-// worth: explored in sorties, each landed at home with the reserve left, none run out.
+// worth, 6 sorties allowed: explored to its end within 5, each sortie but the last using its
+// battery (landed at home with the reserve left, and no more than 10 % of the capacity above
+// it), none run out.
 TEST(CliRunBattery, AHallTooBigForOneBatteryIsExploredInSorties) {
   const std::string dir = TempDir("run_hall");
   std::string world =
@@ -406,16 +408,24 @@ TEST(CliRunBattery, AHallTooBigForOneBatteryIsExploredInSorties) {
                              dir + "/b.yaml --out " + dir + "/out");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto s = Summary(dir + "/out");
-  EXPECT_NE(s["termination"], "battery_depleted") << s.dump();
-  EXPECT_NE(s["termination"], "time_limit") << s.dump();
+  const std::string end = s["termination"];
+  EXPECT_TRUE(end == "complete" || end == "unreachable") << s.dump();
+  if (end == "unreachable") {
+    EXPECT_GT(s["unexplored_volume_m3"].get<double>(), 0.0);
+  }
   EXPECT_EQ(s["collisions"], 0);
-  EXPECT_GE(s["explored_fraction"].get<double>(), 0.9) << s.dump();
+  EXPECT_GE(s["explored_fraction"].get<double>(), 0.98) << s.dump();
   EXPECT_GT(s["sorties"].size(), 1u);
+  EXPECT_LE(s["sorties"].size(), 5u);
   EXPECT_TRUE(s["battery"]["landed_home"].get<bool>());
   const double reserve = s["battery"]["reserve_fraction"].get<double>();
-  for (const auto& sortie : s["sorties"]) {
+  for (size_t k = 0; k < s["sorties"].size(); ++k) {
+    const auto& sortie = s["sorties"][k];
     EXPECT_TRUE(sortie["landed_home"].get<bool>()) << sortie.dump();
     EXPECT_GE(sortie["soc_at_landing"].get<double>(), reserve) << sortie.dump();
+    if (k + 1 < s["sorties"].size()) {
+      EXPECT_LE(sortie["soc_at_landing"].get<double>(), reserve + 0.1) << sortie.dump();
+    }
   }
   // The timeline numbers its sorties.
   EXPECT_EQ(ReadFile(dir + "/out/timeline.csv")

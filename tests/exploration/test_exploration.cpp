@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <memory>
+#include <optional>
 #include <set>
 
 #include "eaae/core/error.hpp"
@@ -7,6 +9,7 @@
 #include "eaae/exploration/decision.hpp"
 #include "eaae/exploration/policies.hpp"
 #include "eaae/io/world_io.hpp"
+#include "eaae/planning/kinodynamic_planner.hpp"
 #include "eaae/sensing/depth_camera.hpp"
 
 namespace eaae {
@@ -279,12 +282,92 @@ TEST(DecisionMaker, BatteryBudgetNeedsTheTripPlusTheWayHome) {
   const Decision just = decide(tight);
   ASSERT_EQ(just.status, DecisionStatus::kOk);
   EXPECT_DOUBLE_EQ(just.candidates[*just.chosen].battery_need_j, least_need);
+  // A joule less than the least need of the largest clusters: the nearer ones are tried.
   tight.available_j = least_need - 1.0;
+  const Decision nearer = decide(tight);
+  ASSERT_GT(nearer.candidates.size(), all.candidates.size());
+  for (size_t i = 0; i < all.candidates.size(); ++i) {
+    const Candidate& c = nearer.candidates[i];
+    if (c.status == PlanStatus::kOk) {
+      EXPECT_STREQ(c.dropped_for, kDroppedForBattery);
+    }
+  }
+  const Vec3 home_W = budget.home_W;
+  auto trip_m = [&](const Candidate& c) {
+    return (c.centroid_W - uav.p_WB).norm() + (home_W - c.centroid_W).norm();
+  };
+  for (size_t i = all.candidates.size() + 1; i < nearer.candidates.size(); ++i) {
+    EXPECT_LE(trip_m(nearer.candidates[i - 1]), trip_m(nearer.candidates[i]) + 1e-9);
+  }
+  if (nearer.status == DecisionStatus::kOk) {
+    EXPECT_GE(*nearer.chosen, all.candidates.size());
+    EXPECT_LE(nearer.candidates[*nearer.chosen].battery_need_j, tight.available_j);
+  } else {
+    EXPECT_EQ(nearer.status, DecisionStatus::kBatteryLow);
+  }
+  tight.available_j = 1.0;  // less than any flight
   const Decision none = decide(tight);
   EXPECT_EQ(none.status, DecisionStatus::kBatteryLow);
   for (const Candidate& c : none.candidates) {
     if (c.status == PlanStatus::kOk) {
-      EXPECT_STREQ(c.dropped_for, "battery");
+      EXPECT_STREQ(c.dropped_for, kDroppedForBattery);
+    }
+  }
+}
+
+// The way home planned from the decision's start only (as where a viewpoint's own search runs
+// out): each candidate's way home is back along its trajectory, then that plan.
+class HomeOnlyFrom : public GlobalPlanner {
+ public:
+  HomeOnlyFrom(const PlannerParams& params, std::optional<Vec3> from_W)
+      : planner_(params), from_W_(from_W) {}
+  std::string name() const override { return "home-only-from"; }
+  PlanResult Plan(const CollisionChecker& map, const GlobalPlanRequest& r) const override {
+    if (!from_W_ || (r.start.p_W - *from_W_).norm() > 1e-9) return PlanResult{};
+    return planner_.Plan(map, r);
+  }
+
+ private:
+  KinodynamicPlanner planner_;
+  std::optional<Vec3> from_W_;
+};
+
+TEST(DecisionMaker, WithoutAWayHomeFromTheViewpointItRetracesTheTrip) {
+  const SweptPillarsStart swept;
+  const auto& [world, map, frontiers, esdf, quad, uav, ref] = swept;
+  const DecisionParams params;
+  EnergyBudget budget;
+  budget.home_W = world.start_p_W() + Vec3(-1.0, 0.0, 0.0);
+  budget.available_j = 1e9;
+  budget.cells_j = [](double rotor_j, double) { return rotor_j; };
+  const MapCollisionChecker free_space(*map, esdf, quad.collision_radius_m,
+                                       params.clearance_margin_m);
+  auto decide = [&](std::optional<Vec3> from_W) {
+    const DecisionMaker maker(params, quad, nullptr,
+                              std::make_shared<HomeOnlyFrom>(params.planner, from_W));
+    RandomStream rng(1, "clustering");
+    return maker.Decide(*map, frontiers.voxels(), esdf, uav, ref, *MakePolicy("eaae"), rng,
+                        &budget);
+  };
+  const Decision d = decide(ref.p_W);
+  ASSERT_EQ(d.status, DecisionStatus::kOk) << ToString(d.status);
+  const DecisionMaker maker(params, quad);
+  const auto leg = maker.PlanHome(free_space, ref, uav, budget.home_W, 0.0);
+  ASSERT_EQ(leg.status, PlanStatus::kOk);
+  EXPECT_GT(leg.energy_j, 100.0);
+  for (const Candidate& c : d.candidates) {
+    if (c.status != PlanStatus::kOk) continue;
+    EXPECT_TRUE(c.home_retraced);
+    EXPECT_TRUE(c.fits_battery);
+    EXPECT_NEAR(c.home_energy_j, c.energy.energy_j + leg.energy_j, 1e-6 * leg.energy_j);
+    EXPECT_NEAR(c.battery_need_j, 2.0 * c.energy.energy_j + leg.energy_j, 1e-6 * leg.energy_j);
+  }
+  // No way home from anywhere: no candidate is usable, and that is not the battery's doing.
+  const Decision none = decide(std::nullopt);
+  EXPECT_EQ(none.status, DecisionStatus::kNoPlan);
+  for (const Candidate& c : none.candidates) {
+    if (c.status == PlanStatus::kOk) {
+      EXPECT_STREQ(c.dropped_for, kDroppedForNoWayHome);
     }
   }
 }

@@ -351,6 +351,25 @@ TEST_F(ExplorableMaps, AnObstacleInteriorSeenThroughAGapIsNot) {
   EXPECT_TRUE(Ask().any);
 }
 
+TEST_F(ExplorableMaps, AHollowPillarIsAPocketUntilADoorOpensIt) {
+  // A 0.8 m square pillar floor to ceiling: occupied faces, unknown inside (0.6 m: room for the
+  // body at its centre), and a ray through a missing face voxel that carved free voxels across
+  // the inside, where the body fits: frontier voxels inside it. The inside is a pocket: bounded,
+  // known faces round it but for the floor and ceiling, and no way in for the body.
+  Fill(Index3(15, 15, 0), Index3(22, 22, 39), kOccupied);
+  Fill(Index3(16, 16, 0), Index3(21, 21, 39), kUnknown);
+  Fill(Index3(15, 18, 20), Index3(21, 18, 20), kFree);
+  const Answer pocket = Ask();
+  EXPECT_EQ(pocket.volume_m3, 0.0);
+  EXPECT_TRUE(pocket.any);  // the cheap test does not tell pockets apart
+  // A 0.6 m door in a face: the body gets in from outside, and the inside is explorable.
+  Fill(Index3(15, 16, 17), Index3(15, 21, 22), kFree);
+  const Answer a = Ask();
+  EXPECT_TRUE(a.any);
+  EXPECT_GT(a.volume_m3, 0.5);  // most of the 1.44 m^3 inside (places keep 0.25 m off the faces)
+  EXPECT_LT(a.volume_m3, 1.44);
+}
+
 TEST_F(ExplorableMaps, TheBoundsAreWalls) {
   // Unknown space along an edge of the bounds, 0.2 m deep: its voxel centres lie 0.05 and
   // 0.15 m from the faces, too near for the body.

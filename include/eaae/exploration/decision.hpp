@@ -73,6 +73,11 @@ struct DecisionParams {
   void Validate() const;
 };
 
+/// Candidate::dropped_for: the trip there, home and the landing need more than the charge left.
+inline constexpr const char* kDroppedForBattery = "battery";
+/// Candidate::dropped_for: no way home from the viewpoint, nor from the decision's start.
+inline constexpr const char* kDroppedForNoWayHome = "no_way_home";
+
 struct Candidate {
   size_t cluster_size{0};
   Vec3 centroid_W{Vec3::Zero()};
@@ -91,7 +96,10 @@ struct Candidate {
   double home_duration_s{0.0};  ///< of that flight
   double battery_need_j{0.0};   ///< cells' energy there, home and landing, with the margin
   bool fits_battery{true};      ///< always true without a budget
-  const char* dropped_for{""};  ///< "battery" or "no_way_home" when it does not fit
+  const char* dropped_for{""};  ///< kDroppedForBattery or kDroppedForNoWayHome when it does not fit
+  /// No way home was found from the viewpoint: the way home is back along the trajectory and
+  /// home from the decision's start (home_energy_j and home_duration_s are of both).
+  bool home_retraced{false};
   /// A tour policy's cost (s or J) of the rest of its tour after this viewpoint (0 otherwise).
   double tour_rest_cost{0.0};
 };
@@ -137,7 +145,9 @@ struct DecisionTimings {
 /// Whether a frontier cluster (its voxels) still borders space worth exploring.
 using ClusterFilter = std::function<bool(std::span<const std::int64_t> voxels)>;
 
-/// kBatteryLow: candidates were planned, but none fits in the battery's budget.
+/// kBatteryLow: no candidate fits in the battery's budget, and one at least was planned and
+/// left out for the charge alone (kDroppedForBattery), nearer clusters tried too. kNoPlan: no
+/// candidate is usable, and none for the charge (plans failed, or no way home at all).
 enum class DecisionStatus { kOk, kNoFrontier, kNoFeasibleCluster, kNoPlan, kBatteryLow };
 const char* ToString(DecisionStatus s);
 
@@ -209,6 +219,8 @@ struct Decision {
 /// What a selection policy sees of each candidate: planned only when its plan succeeded, its
 /// estimate converged and it fits the battery.
 std::vector<CandidateSummary> Summaries(std::span<const Candidate> candidates);
+/// No candidate is usable, and one at least was left out for the charge alone.
+bool OnlyBatteryDropped(const Decision& d);
 
 class DecisionMaker {
  public:
@@ -285,7 +297,13 @@ class DecisionMaker {
                       const FlatState& reference, Decision* d) const;
   void EstimateCandidates(const QuadState& uav, Decision* d) const;
   void CheckBudget(const CollisionChecker& free_space, const EnergyBudget& budget,
-                   Decision* d) const;
+                   const FlatState& reference, Decision* d) const;
+  static void Fit(const EnergyBudget& budget, Candidate* cand);
+  void TryNearer(const OccupancyMap& map, const Esdf& esdf,
+                 const std::vector<FrontierCluster>& clusters, const std::vector<Pick>& tried,
+                 const CollisionChecker& free_space, const EnergyBudget& budget,
+                 const QuadState& uav, const FlatState& reference, RandomStream& rng,
+                 Decision* d) const;
   DecisionParams params_;
   QuadrotorParams quad_;
   std::shared_ptr<const GlobalPlanner> planner_;

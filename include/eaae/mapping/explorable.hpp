@@ -9,8 +9,10 @@
 //
 // Slivers of unknown space against walls, pillars and the floor, which the body cannot enter and
 // no viewpoint sees, fail the test; so does the inside of an obstacle seen through a hole in its
-// mapped surface (a face on a voxel boundary leaves such holes), whose frontier voxels lie in
-// the hole, where the body does not fit. A room behind a gap too narrow to fly, whose frontier
+// mapped surface (a face on a voxel boundary leaves such holes): its frontier voxels lie in the
+// hole, where the body does not fit, or, when the inside is wider than the body, it is a pocket
+// (a bounded unknown space that known voxels enclose, with no way in for the body through
+// known free space). A room behind a gap too narrow to fly, whose frontier
 // was seen through the gap, passes it (what is left there is unreachable, not explored).
 #include <cstdint>
 #include <span>
@@ -46,15 +48,17 @@ class ExplorableSpace {
   bool BodyFits(std::int64_t index) const;
   /// The voxel is unknown and the body fits round its centre.
   bool IsPlace(std::int64_t index) const;
-  /// The unknown regions beside `frontier`, explorable or not. A region's volume is counted to
-  /// at most `volume_cap_m3` (the search of a region stops there: an unexplored world's first
+  /// The unknown regions beside `frontier`, explorable or not, pockets (an obstacle's inside,
+  /// kMaxPocket_m3) left out. A region's volume is counted to at least `volume_cap_m3` (the
+  /// search of a region stops there, or at kMaxPocket_m3 if larger: an unexplored world's first
   /// region is all its unknown space).
   std::vector<UnknownRegion> Regions(std::span<const std::int64_t> frontier,
                                      double volume_cap_m3) const;
   /// The same, stopping once the explorable regions found add up to `total_cap_m3`.
   std::vector<UnknownRegion> Regions(std::span<const std::int64_t> frontier, double volume_cap_m3,
                                      double total_cap_m3) const;
-  /// Some region beside `frontier` is explorable (stops at the first).
+  /// Some region beside `frontier` is explorable (stops at the first). Pockets are not told
+  /// apart here (that needs each region flooded whole): a cheap test for every cluster.
   bool AnyExplorable(std::span<const std::int64_t> frontier) const;
   /// The volume of the explorable regions beside `frontier`, m^3, counted until it reaches
   /// `cap_m3` (then at least cap_m3 is returned).
@@ -64,6 +68,17 @@ class ExplorableSpace {
   double UnexploredVolumeM3(std::span<const std::int64_t> frontier) const;
   /// The least volume of an explorable region: the body's, m^3.
   double min_volume_m3() const { return min_volume_m3_; }
+
+  /// Unknown pockets up to this volume, m^3, may be the inside of an obstacle whose mapped
+  /// surface has holes (faces on voxel boundaries, rays grazing them): a 4 m pillar of 0.4 m
+  /// radius holds 2 m^3, a crate of 2 x 1.2 x 1.5 m 3.6 m^3. Larger unknown space is never one.
+  static constexpr double kMaxPocket_m3 = 20.0;
+  /// A region is an obstacle's inside when at least this share of the faces round its unknown
+  /// voxels are voxels the map knows (the rest: the bounds, as the floor under a crate, and
+  /// unknown voxels the body does not reach), and no way in for the body joins it to the known
+  /// free space outside. An unseen room behind a slot is bounded by its unseen walls and the
+  /// bounds, not by known voxels.
+  static constexpr double kMinKnownShare = 0.5;
 
  private:
   const OccupancyMap& map_;
@@ -77,6 +92,13 @@ class ExplorableSpace {
   // Scratch of Regions, a byte a voxel, cleared after each call (so one caller at a time).
   mutable std::vector<std::uint8_t> mark_;
   mutable std::vector<std::int64_t> reached_;
+  mutable std::vector<std::int64_t> covered_;  ///< the unknown voxels of the region flooded
+  // Regions, with pockets left out when `pockets` (each region of at most kMaxPocket_m3 is
+  // then flooded whole).
+  std::vector<UnknownRegion> Search(std::span<const std::int64_t> frontier, double volume_cap_m3,
+                                    double total_cap_m3, bool pockets) const;
+  // The region just flooded is the inside of an obstacle: known voxels round it, no way in.
+  bool IsPocket(const Index3& lo, const Index3& hi) const;
 };
 
 }  // namespace eaae
