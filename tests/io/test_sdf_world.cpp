@@ -205,6 +205,46 @@ TEST(SdfWorld, BadWorldsAreRefusedNamingWhat) {
   EXPECT_NE(e.find("no volume"), std::string::npos) << e;
 }
 
+// Two posts 2 km apart: 6.4e7 lattice points at the 0.25 m step, so the start search coarsens
+// to its max_points; a world past the voxel budget is refused before any search.
+TEST(SdfWorld, AWideFloorsStartSearchStaysBounded) {
+  const fs::path dir = FreshDir("sdf_wide");
+  const std::string posts =
+      "<model name=\"m\"><static>true</static><link name=\"l\">"
+      "<collision name=\"a\"><pose>0.5 0.5 1 0 0 0</pose><geometry><box><size>1 1 2</size></box>"
+      "</geometry></collision>"
+      "<collision name=\"b\"><pose>1999.5 1999.5 1 0 0 0</pose><geometry><box><size>1 1 2</size>"
+      "</box></geometry></collision></link></model>\n";
+  WriteText(dir / "wide.world", WorldSdf(posts));
+  const std::string wide = (dir / "wide.world").string();
+  const io::StartSearch search;
+  const WorldSpec spec = io::LoadWorldSpec(wide, 0.5, 2e9, std::nullopt, search);
+  // Every point away from the posts is equally clear: the lattice point nearest the middle.
+  const double step_m = std::sqrt(2000.0 * 2000.0 / search.max_points);
+  EXPECT_LE((spec.start_p_W.head<2>() - Vec3(1000, 1000, 0).head<2>()).norm(), step_m);
+  EXPECT_NEAR(spec.start_p_W.z(), search.height_m, 1e-9);
+  // At 0.1 m the floor holds 8e9 voxels, past the default budget.
+  const std::string e = test::LoadError(dir / "wide.world");
+  EXPECT_NE(e.find("max_voxels"), std::string::npos) << e;
+  EXPECT_NE(e.find("wide.world"), std::string::npos) << e;
+}
+
+// The SDF fuzzer's findings, kept in fuzz/regressions/sdf_world/: a version libsdformat's
+// std::stoi throws on, an include path too long for the system to look up (std::filesystem
+// throws). Each is bad input, refused naming the file.
+TEST(SdfWorld, FuzzFindingsAreRefusedNamingTheFile) {
+  const fs::path regressions = fs::path(EAAE_SOURCE_DIR) / "fuzz" / "regressions" / "sdf_world";
+  for (const char* name : {"version_not_a_number.world", "include_path_too_long.world"}) {
+    const std::string path = (regressions / name).string();
+    try {
+      (void)io::LoadWorldSpec(path);
+      ADD_FAILURE() << name << " was read";
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(path, 0), 0u) << e.what();
+    }
+  }
+}
+
 TEST(SdfWorld, ModelPathsComeFromTheEnvironmentInOrder) {
   setenv("SDF_PATH", "/a:/b", 1);
   setenv("GAZEBO_MODEL_PATH", "/c", 1);
