@@ -309,7 +309,7 @@ std::optional<Termination> Mission::Decide(MissionState& st) {
   ClusterFilter explorable;
   std::optional<ExplorableSpace> space;
   std::vector<std::int64_t> awake;
-  if (M.retire_unexplorable_clusters) {
+  if (M.RetiresClusters(battery_ != nullptr)) {
     space.emplace(*map_, *esdf_, config_.quad.collision_radius_m, st.first_occupied_s);
     explorable = [&](std::span<const std::int64_t> voxels) {
       awake.clear();

@@ -55,8 +55,16 @@ struct MissionParams {
   /// most this fraction of the bounds' volume: pockets that small are not worth the flight.
   double complete_tolerance_fraction{5e-4};
   /// Decisions leave out frontier clusters beside no space the body could enter: slivers by
-  /// walls and floors, dormant frontiers. Off by default: it changes the paper's flights.
-  bool retire_unexplorable_clusters{false};
+  /// walls and floors, dormant frontiers. kAuto: with the battery (a sortie would spend its
+  /// charge on them), off without it (it changes the paper's flights).
+  enum class Retire { kAuto, kOn, kOff };
+  Retire retire_unexplorable_clusters{Retire::kAuto};
+  static constexpr Choice<Retire> kRetire[] = {
+      {Retire::kAuto, "auto"}, {Retire::kOn, "true"}, {Retire::kOff, "false"}};
+  bool RetiresClusters(bool battery) const {
+    return retire_unexplorable_clusters == Retire::kOn ||
+           (retire_unexplorable_clusters == Retire::kAuto && battery);
+  }
   /// Around the start: free (it took off through it) though unseen.
   double vehicle_free_radius_m{1.0};
   double timeline_dt_s{0.1};
@@ -108,8 +116,10 @@ struct MissionParams {
     a->Visit(Param{"complete_tolerance_fraction", &complete_tolerance_fraction, Closed(0, 0.1),
                    "explorable space left, as a fraction of the bounds' volume, that counts as "
                    "explored"});
-    a->Visit(Param{"retire_unexplorable_clusters", &retire_unexplorable_clusters, Finite(),
-                   "decisions leave out frontier clusters beside no space the body could enter"});
+    a->Visit(ChoiceParam<Retire>{
+        "retire_unexplorable_clusters", &retire_unexplorable_clusters, kRetire,
+        "decisions leave out frontier clusters beside no space the body could enter; auto: with "
+        "the battery"});
     a->Visit(Param{"vehicle_free_radius_m", &vehicle_free_radius_m, ClosedOpen(0, 3),
                    "ball round the start taken as free at take-off, m"});
     a->Visit(Param{"timeline_dt_s", &timeline_dt_s, Ge(0.001), "timeline.csv row period, s"});
