@@ -59,8 +59,10 @@ def span(values, digits, unit=""):
     if not values:
         return "-"
     lo, hi = min(values), max(values)
-    return f"{lo:.{digits}f}{unit}" if f"{lo:.{digits}f}" == f"{hi:.{digits}f}" else \
-        f"{lo:.{digits}f}-{hi:.{digits}f}{unit}"
+    a, b = f"{lo:.{digits}f}", f"{hi:.{digits}f}"
+    if a == b:
+        return f"{a}{unit}"
+    return f"{a} to {b}{unit}" if lo < 0 else f"{a}-{b}{unit}"
 
 
 def verdict(ok):

@@ -47,7 +47,9 @@ def change(a, b):
 
 def span(values, digits, unit=""):
     lo, hi = f"{min(values):.{digits}f}", f"{max(values):.{digits}f}"
-    return f"{lo}{unit}" if lo == hi else f"{lo}-{hi}{unit}"
+    if lo == hi:
+        return f"{lo}{unit}"
+    return f"{lo} to {hi}{unit}" if min(values) < 0 else f"{lo}-{hi}{unit}"
 
 
 def main():
