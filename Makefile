@@ -41,11 +41,14 @@ test: test-release test-sanitizers
 demo: build
 	@bash scripts/demo.sh $(BUILD_DIR)/bin/eaae
 
-# The paper's evaluation: 30 missions, then docs/results.md and docs/figures/.
+# The paper's evaluation (30 missions) and the table beyond it (75 missions, scripts/beyond_paper.sh),
+# then docs/results.md, the tables' raw data in docs/data/ and the report's figures in docs/figures/.
+# At 93bdd88 on the 2-core machine, shared, one mission at a time (JOBS=1): 23 + 88 minutes.
 reproduce: build
 	@bash scripts/reproduce.sh $(BUILD_DIR)/bin/eaae
 
-# Beyond the paper: tour and eaae-tour beside eaae in the four rooms, RUNS seeds; docs/results_beyond*.
+# Beyond the paper: tour and eaae-tour beside eaae in five worlds, RUNS seeds (75 missions at 5);
+# docs/results_beyond*, docs/data/beyond_paper/.
 beyond-paper: build
 	@bash scripts/beyond_paper.sh $(BUILD_DIR)/bin/eaae
 
