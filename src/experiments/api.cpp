@@ -171,6 +171,7 @@ DecideOutcome DecideAtPose(const World& world, const MissionConfig& config,
     j["choices"][name] = choice ? json(*choice) : json(nullptr);
   }
   j["timing_ms"] = DecisionTimingJson(d.timings);
+  j["past_filter"] = d.past_filter;
   j["frontier_voxels"] = d.frontier_voxels;
   j["clusters"] = d.clusters;
   j["feasible_clusters"] = d.feasible_clusters;

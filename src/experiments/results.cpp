@@ -350,12 +350,14 @@ std::string DecisionsJson(const MissionResult& r) {
       if (!c.dropped_for.empty()) j["dropped_for"] = c.dropped_for;
       cands.push_back(std::move(j));
     }
-    all.push_back({{"t", d.t_s},
-                   {"position", xyz(d.p_W)},
-                   {"status", d.status},
-                   {"chosen", d.chosen >= 0 ? nlohmann::json(d.chosen) : nlohmann::json()},
-                   {"timing_ms", DecisionTimingJson(d.timings)},
-                   {"candidates", std::move(cands)}});
+    nlohmann::json j = {{"t", d.t_s},
+                        {"position", xyz(d.p_W)},
+                        {"status", d.status},
+                        {"chosen", d.chosen >= 0 ? nlohmann::json(d.chosen) : nlohmann::json()},
+                        {"timing_ms", DecisionTimingJson(d.timings)},
+                        {"candidates", std::move(cands)}};
+    if (d.past_filter) j["past_filter"] = true;
+    all.push_back(std::move(j));
   }
   return all.dump() + "\n";
 }

@@ -98,7 +98,8 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
                                const QuadState& uav, const FlatState& reference,
                                const SelectionPolicy& policy, RandomStream& rng,
                                const EnergyBudget* budget, DecisionContext* context,
-                               const ClusterFilter& explorable) const {
+                               const ClusterFilter& explorable,
+                               const ClusterFilter& worth_a_look) const {
   Decision d;
   const Stopwatch total;
   // Frontier voxels (kept incrementally by the map's consumer).
@@ -142,8 +143,9 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
   d.timings.clustering_ms = sw.ElapsedMs();
   sw.Reset();
   const int wanted = objective == TourObjective::kNone ? params_.top_k : params_.tour.max_nodes;
-  std::vector<Pick> picks = PickClusters(map, esdf, clusters, uav.p_WB, wanted, rng,
-                                         keep && ctx.changes ? &ctx : nullptr, &d);
+  std::vector<Pick> picks =
+      PickClusters(map, esdf, clusters, uav.p_WB, wanted, rng, keep && ctx.changes ? &ctx : nullptr,
+                   &d, worth_a_look ? &worth_a_look : nullptr);
   d.timings.viewpoints_ms = sw.ElapsedMs();
   if (picks.empty()) {
     d.status = DecisionStatus::kNoFeasibleCluster;
@@ -210,7 +212,8 @@ MapCollisionChecker DecisionMaker::ViewpointSpace(const OccupancyMap& map, const
 // the parts of rejected clusters split again.
 std::vector<DecisionMaker::Pick> DecisionMaker::PickClusters(
     const OccupancyMap& map, const Esdf& esdf, std::vector<FrontierCluster>& clusters,
-    const Vec3& uav_p_W, int wanted, RandomStream& rng, DecisionContext* views, Decision* d) const {
+    const Vec3& uav_p_W, int wanted, RandomStream& rng, DecisionContext* views, Decision* d,
+    const ClusterFilter* worth_a_look) const {
   // A viewpoint is where the UAV hovers, often beside space not yet seen and with its camera
   // turned elsewhere on the way: its known-free sphere reaches past any unseen obstacle's
   // carved surface (a pillars run touched a pillar whose near side it had never looked at), and
@@ -222,6 +225,7 @@ std::vector<DecisionMaker::Pick> DecisionMaker::PickClusters(
   // spans a wall (a room seen through a doorway and the corridor before it) is split again,
   // and its parts take their turn by size, rather than the mission ending with rooms unseen.
   const double min_split_radius_m = 2.0 * params_.viewpoints.feasibility_radius_m;
+  std::vector<char> split(clusters.size(), 0);  // grows with the parts: a parent is not a goal
   auto pick_splitting = [&] {
     for (size_t i = 0; i < clusters.size(); ++i) {
       if (static_cast<int>(picked.size()) >= wanted) break;
@@ -236,7 +240,9 @@ std::vector<DecisionMaker::Pick> DecisionMaker::PickClusters(
         ClusteringParams finer = params_.clustering;
         finer.max_radius_m = 0.999 * c.radius_m;
         std::vector<FrontierCluster> parts = DivisiveKMeans(c.points_W, c.voxels, finer, rng);
+        split[i] = 1;
         for (FrontierCluster& part : parts) clusters.push_back(std::move(part));
+        split.resize(clusters.size(), 0);
         std::stable_sort(
             clusters.begin() + static_cast<long>(i) + 1, clusters.end(),
             [](const FrontierCluster& a, const FrontierCluster& b) { return a.size() > b.size(); });
@@ -297,6 +303,29 @@ std::vector<DecisionMaker::Pick> DecisionMaker::PickClusters(
     }
   }
   if (picked.empty()) pick_splitting();
+  // Nothing passed the filter: the refused clusters (the parts, not what was split) beside
+  // explorable space, largest first.
+  if (picked.empty() && worth_a_look != nullptr && params_.look_at_refused_clusters) {
+    std::vector<size_t> order;
+    for (size_t i = 0; i < clusters.size(); ++i) {
+      if (split[i] == 0 && static_cast<int>(clusters[i].size()) >= params_.min_cluster_size) {
+        order.push_back(i);
+      }
+    }
+    std::stable_sort(order.begin(), order.end(),
+                     [&](size_t a, size_t b) { return clusters[a].size() > clusters[b].size(); });
+    for (size_t i : order) {
+      if (static_cast<int>(picked.size()) >= wanted) break;
+      const FrontierCluster& c = clusters[i];
+      if (ClusterFeasible(map, c, params_.viewpoints.feasibility_radius_m)) continue;  // no views
+      if (!(*worth_a_look)(c.voxels)) continue;
+      std::vector<Viewpoint> vps = RingViewpoints(map, viewpoint_space, c, params_.viewpoints);
+      if (vps.empty()) continue;
+      SortViewpoints(&vps, uav_p_W);
+      picked.emplace_back(i, std::move(vps));
+    }
+    d->past_filter = !picked.empty();
+  }
   std::vector<Pick> chosen;
   for (auto& [i, vps] : picked) chosen.emplace_back(&clusters[i], std::move(vps));
   return chosen;

@@ -71,6 +71,7 @@ struct MissionState {
         latency_rng(seed, "latency"),
         visits(static_cast<size_t>(voxels), 0),
         dormant(static_cast<size_t>(voxels), 0),
+        looked_at(static_cast<size_t>(voxels), 0),
         first_occupied_s(static_cast<size_t>(voxels), kNeverOccupied) {}
   /// first_occupied_s of a voxel never seen occupied.
   static constexpr float kNeverOccupied = -1.0f;
@@ -103,6 +104,10 @@ struct MissionState {
   /// FUEL calls a dormant frontier); cleared when the voxel or a 6-neighbour changes state. The
   /// ending's test of explorable space leaves dormant voxels out (decisions do not read it).
   std::vector<std::uint8_t> dormant;
+  /// Per voxel, 1: a goal once ended at its cluster's viewpoint and left it a frontier voxel
+  /// (never cleared). Once decisions leave it out too (visits), the ending's test does as well:
+  /// looked at and given up, it is dormant for good; given up unplanned only, it is unreachable.
+  std::vector<std::uint8_t> looked_at;
   std::vector<std::int64_t> awake_frontier;    // scratch of ExplorableLeft
   std::vector<std::int64_t> candidate_voxels;  // scratch of Decide
   /// Per voxel: the mission time it first became occupied, for the replay's growing map (and

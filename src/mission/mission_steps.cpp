@@ -57,6 +57,12 @@ Trajectory YawScan(const FlatState& from, double max_yaw_rate) {
 }
 
 // What a replay shows of a decision.
+// Left out of the ending's test of explorable space (MissionState::dormant, looked_at).
+bool Asleep(const MissionState& st, std::int64_t i) {
+  const auto k = static_cast<size_t>(i);
+  return st.dormant[k] != 0 || (st.looked_at[k] != 0 && st.visits[k] >= kIgnoreAfterVisits);
+}
+
 DecisionRecord Record(const Decision& d, double t_s, const Vec3& p_W) {
   DecisionRecord r;
   r.t_s = t_s;
@@ -64,6 +70,7 @@ DecisionRecord Record(const Decision& d, double t_s, const Vec3& p_W) {
   r.status = ToString(d.status);
   r.chosen = d.chosen ? static_cast<int>(*d.chosen) : -1;
   r.timings = d.timings;
+  r.past_filter = d.past_filter;
   for (const Candidate& c : d.candidates) {
     CandidateRecord cr;
     cr.viewpoint_W = c.viewpoint.p_W;
@@ -305,23 +312,24 @@ std::optional<Termination> Mission::Decide(MissionState& st) {
   }
   const EnergyBudget budget =
       battery_ ? battery_->Budget(st.battery.soc, st.prediction_error.Get()) : EnergyBudget{};
-  // Clusters beside no explorable space (dormant voxels left out) are retired for this decision.
-  ClusterFilter explorable;
+  // Whether a cluster borders explorable space (dormant voxels left out). Those that do not are
+  // retired for this decision when the mission retires clusters; a cluster the centroid filter
+  // refused is looked at only if it does.
   std::optional<ExplorableSpace> space;
   std::vector<std::int64_t> awake;
-  if (M.RetiresClusters(battery_ != nullptr)) {
-    space.emplace(*map_, *esdf_, config_.quad.collision_radius_m, st.first_occupied_s);
-    explorable = [&](std::span<const std::int64_t> voxels) {
-      awake.clear();
-      for (std::int64_t i : voxels) {
-        if (st.dormant[static_cast<size_t>(i)] == 0) awake.push_back(i);
-      }
-      return space->AnyExplorable(awake);
-    };
-  }
-  const Decision d =
-      maker_->Decide(*map_, st.candidate_voxels, *esdf_, st.sim.state(), from, *policy_,
-                     st.cluster_rng, battery_ ? &budget : nullptr, &st.decisions, explorable);
+  const ClusterFilter borders_explorable = [&](std::span<const std::int64_t> voxels) {
+    if (!space) space.emplace(*map_, *esdf_, config_.quad.collision_radius_m, st.first_occupied_s);
+    awake.clear();
+    for (std::int64_t i : voxels) {
+      if (!Asleep(st, i)) awake.push_back(i);
+    }
+    return space->AnyExplorable(awake);
+  };
+  const ClusterFilter retire =
+      M.RetiresClusters(battery_ != nullptr) ? borders_explorable : ClusterFilter{};
+  const Decision d = maker_->Decide(*map_, st.candidate_voxels, *esdf_, st.sim.state(), from,
+                                    *policy_, st.cluster_rng, battery_ ? &budget : nullptr,
+                                    &st.decisions, retire, borders_explorable);
   if (d.tour) st.out.tours.push_back(TourRecord{t, d.tour->points_W});
   st.out.decision_log.push_back(Record(d, t, st.sim.state().p_WB));
   double latency = M.decision_latency_s >= 0.0 ? M.decision_latency_s : dw.ElapsedS();
@@ -418,7 +426,10 @@ void Mission::FinishGoal(MissionState& st, bool reached, double t_s) const {
       CountVisit(st, g.voxels);
     }
     // What is left of the cluster was in view from its viewpoint and stayed a frontier.
-    for (std::int64_t i : g.voxels) st.dormant[static_cast<size_t>(i)] = 1;
+    for (std::int64_t i : g.voxels) {
+      st.dormant[static_cast<size_t>(i)] = 1;
+      st.looked_at[static_cast<size_t>(i)] = 1;
+    }
   }
   g.record.t_end_s = t_s;
   g.record.executed_j = st.sim.energy_exact_j() - st.goal_start_energy_j;
@@ -519,7 +530,7 @@ bool Mission::ExplorableLeft(MissionState& st) {
 const std::vector<std::int64_t>& Mission::AwakeFrontier(MissionState& st) const {
   st.awake_frontier.clear();
   for (std::int64_t i : frontiers_->voxels()) {
-    if (st.dormant[static_cast<size_t>(i)] == 0) st.awake_frontier.push_back(i);
+    if (!Asleep(st, i)) st.awake_frontier.push_back(i);
   }
   return st.awake_frontier;
 }

@@ -63,17 +63,13 @@ struct Ending {
   double max_unexplored_m3{0.0};  ///< for `unreachable`: the map's unknown space left
 };
 Ending ExpectedEnding(const std::string& world, const std::string& policy) {
-  // Pillars: faces carved by grazing rays leave some pillars' insides open in the map (0.9-2.0
-  // m^3 left for classic and the tour policies); tails of 24-36 s on the next-hop policies.
+  // Pillars: the last goals gain little (0.05 % of the volume over the last 24-44 s) on the
+  // next-hop policies.
   if (world == "pillars") {
     if (policy == "eaae") return {"complete", 25.0, 0.0};
     if (policy == "nearest") return {"complete", 40.0, 0.0};
-    if (policy == "classic") return {"unreachable", 40.0, 1.5};
-    if (policy == "tour") return {"unreachable", 15.0, 2.5};
-    if (policy == "eaae-tour") return {"unreachable", 15.0, 1.5};
+    if (policy == "classic") return {"complete", 50.0, 0.0};
   }
-  // Office: the floor beside and under two desks is never seen (1.4 m^3).
-  if (world == "office") return {"unreachable", 15.0, 2.0};
   if (world == "warehouse") return {"complete", 50.0, 0.0};  // 45 s after the last gain
   return {};
 }
@@ -197,10 +193,11 @@ TEST(CliRun, ExampleMeshAndSdfWorldsComplete) {
   }
 }
 
-TEST(CliRun, PcdSceneLeavesOnlyItsHollowPillarsUnexplored) {
+TEST(CliRun, PcdSceneCompletesWithItsHollowPillarsGivenUp) {
   // A point-cloud world made here: six pillars sampled on their mantles (binary PCD), no walls.
   // The pillars are hollow: rays slip between the mantle's voxels into the widest, so the map
-  // shows unknown space there the body would fit in, and nothing reaches it.
+  // shows unknown space there the body would fit in. Goals look at it from outside, it stays
+  // unknown, and once given up on it is not what is left to explore: the world is explored.
   const std::string dir = TempDir("run_pcd");
   const std::vector<SampledPillar> pillars = {{Vec3(3, 0, 0), 0.4},    {Vec3(-3, 1, 0), 0.4},
                                               {Vec3(0, -3.5, 0), 0.3}, {Vec3(1, 3, 0), 0.5},
@@ -213,12 +210,8 @@ TEST(CliRun, PcdSceneLeavesOnlyItsHollowPillarsUnexplored) {
       RunCli("run --world " + dir + "/pcd.yaml --seed 1 --out " + dir + "/out" + FixedLatency(dir));
   ASSERT_EQ(r.status, 0) << r.err;
   const auto s = Summary(dir + "/out");
-  EXPECT_EQ(s["termination"], "unreachable") << s.dump();
-  // Inside the pillars: at most their volume, pi * sum(r^2) * 2 m = 5.7 m^3.
-  double inside_m3 = 0.0;
-  for (const SampledPillar& p : pillars) inside_m3 += M_PI * p.radius_m * p.radius_m * 2.0;
-  EXPECT_GT(s["unexplored_volume_m3"].get<double>(), 0.0) << s.dump();
-  EXPECT_LT(s["unexplored_volume_m3"].get<double>(), inside_m3) << s.dump();
+  ExpectEnding(s, dir + "/out", Ending{});
+  EXPECT_GT(s["frontier_voxels_left"].get<int>(), 0) << s.dump();  // the pillars' insides
   EXPECT_EQ(s["collisions"], 0);
   EXPECT_GE(s["explored_fraction"].get<double>(), 0.85);
 }

@@ -145,6 +145,51 @@ TEST(DecisionMaker, AClusterSpanningAWallIsSplitNotLost) {
   }
 }
 
+TEST(DecisionMaker, ARefusedClusterBesideExplorableSpaceIsAGoalWhenNoOtherIs) {
+  // Frontier on a desk's top (an occupied slab 0.7-0.8 m up): the centroid lies 0.05 m above
+  // occupied voxels, so the paper's filter refuses the cluster, and it is too small to split.
+  auto map = MakeOccupancyMap(MapParams{}, Aabb{Vec3(-4, -4, 0), Vec3(4, 4, 3)});
+  const GridGeometry& g = map->geometry();
+  const Aabb desk{Vec3(-0.8, -0.4, 0.7), Vec3(0.8, 0.4, 0.8)};
+  std::vector<std::int64_t> frontier;
+  for (std::int64_t i = 0; i < g.size(); ++i) {
+    const Vec3 c = g.Center(i);
+    map->SetLogOdds(i, desk.Contains(c) ? 3.5f : -2.0f);
+    if (std::abs(c.z() - 0.85) < 0.01 && std::abs(c.x()) < 0.3 && std::abs(c.y()) < 0.3) {
+      frontier.push_back(i);
+    }
+  }
+  ASSERT_EQ(frontier.size(), 36u);
+  Esdf esdf(g, EsdfParams{});
+  esdf.Recompute(*map);
+  const QuadrotorParams quad;
+  QuadState uav = HoverState(quad, Vec3(2.5, 0, 1.5), 0.0);
+  FlatState ref;
+  ref.p_W = uav.p_WB;
+  const auto decide = [&](const DecisionParams& params, const ClusterFilter& worth_a_look) {
+    RandomStream rng(1, "clustering");
+    return DecisionMaker(params, quad)
+        .Decide(*map, frontier, esdf, uav, ref, *MakePolicy("eaae"), rng, nullptr, nullptr, {},
+                worth_a_look);
+  };
+  const ClusterFilter yes = [](std::span<const std::int64_t>) { return true; };
+  const ClusterFilter no = [](std::span<const std::int64_t>) { return false; };
+  // The paper's decision: nothing feasible.
+  EXPECT_EQ(decide(DecisionParams{}, {}).status, DecisionStatus::kNoFeasibleCluster);
+  EXPECT_EQ(decide(DecisionParams{}, no).status, DecisionStatus::kNoFeasibleCluster);
+  DecisionParams off;
+  off.look_at_refused_clusters = false;
+  EXPECT_EQ(decide(off, yes).status, DecisionStatus::kNoFeasibleCluster);
+  const Decision d = decide(DecisionParams{}, yes);
+  ASSERT_EQ(d.status, DecisionStatus::kOk) << ToString(d.status);
+  EXPECT_TRUE(d.past_filter);
+  ASSERT_EQ(d.candidates.size(), 1u);
+  const Candidate& c = d.candidates[*d.chosen];
+  EXPECT_EQ(c.cluster_size, 36u);
+  EXPECT_NEAR(c.centroid_W.z(), 0.85, 1e-9);
+  EXPECT_GT(c.viewpoint.visible, 0);
+}
+
 // The pillars world mapped by a full yaw sweep at its start, as `eaae decide` maps it.
 struct SweptPillarsStart {
   World world{io::LoadWorldSpec("pillars")};

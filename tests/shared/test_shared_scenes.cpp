@@ -52,7 +52,7 @@ TEST(SharedScenes, FuelPillarMissionCompletes) {
                              "/out --config " + dir + "/fixed_latency.yaml");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto s = nlohmann::json::parse(ReadFile(dir + "/out/summary.json"));
-  EXPECT_TRUE(s["termination"] == "complete" || s["termination"] == "unreachable") << s.dump();
+  EXPECT_EQ(s["termination"], "complete") << s.dump();
   EXPECT_EQ(s["collisions"], 0);
   EXPECT_GE(s["explored_fraction"].get<double>(), 0.85);
 }

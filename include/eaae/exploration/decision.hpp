@@ -50,6 +50,11 @@ struct DecisionParams {
   /// Added to the collision radius for planning: half a voxel diagonal of map discretisation
   /// (the ESDF measures between voxel centres) plus the controller's tracking error.
   double clearance_margin_m{0.15};
+  /// When the paper's centroid filter (ViewpointParams::feasibility_radius_m) refuses every
+  /// cluster left, clusters it refused that border explorable space are goals after all: their
+  /// centroids lie on surfaces (the floor beside a desk, a face seen edge-on), yet a viewpoint
+  /// can see them. Until then decisions are the paper's; off, such a mission ends `unreachable`.
+  bool look_at_refused_clusters{true};
   /// The `exploration` section's fields (eaae/core/params.hpp), with the viewpoint and
   /// clustering fields it holds.
   template <typename Archive>
@@ -69,6 +74,9 @@ struct DecisionParams {
     tour.Serialize(a);
     a->Visit(Param{"clearance_margin_m", &clearance_margin_m, ClosedOpen(0, 2),
                    "added to the collision radius for planning, m"});
+    a->Visit(Param{"look_at_refused_clusters", &look_at_refused_clusters, Finite(),
+                   "when the centroid filter refuses every cluster, take those beside "
+                   "explorable space"});
   }
   void Validate() const;
 };
@@ -213,6 +221,9 @@ struct Decision {
   size_t clusters{0};
   size_t feasible_clusters{0};
   size_t views_reused{0};  ///< clusters whose feasibility and viewpoints were kept
+  /// The centroid filter refused every cluster; the candidates are clusters it refused
+  /// (DecisionParams::look_at_refused_clusters).
+  bool past_filter{false};
   DecisionTimings timings;
 };
 
@@ -243,11 +254,14 @@ class DecisionMaker {
   /// incremental clusters, a tour policy's leg model calibrated anew).
   /// A tour policy's candidates are the first legs of its tour, not the top_k by gain.
   /// `explorable` (may be empty): clusters it refuses are retired, left out before the picking.
+  /// `worth_a_look` (may be empty: none is): whether a cluster the centroid filter refused
+  /// borders explorable space, for look_at_refused_clusters.
   Decision Decide(const OccupancyMap& map, std::span<const std::int64_t> frontier_voxels,
                   const Esdf& esdf, const QuadState& uav, const FlatState& reference,
                   const SelectionPolicy& policy, RandomStream& rng,
                   const EnergyBudget* budget = nullptr, DecisionContext* context = nullptr,
-                  const ClusterFilter& explorable = {}) const;
+                  const ClusterFilter& explorable = {},
+                  const ClusterFilter& worth_a_look = {}) const;
   /// The way home from a state (at its time) and its predicted rotor energy from `uav`, or a
   /// failed plan's status. Used for the candidates' check and by the mission in flight.
   struct HomeLeg {
@@ -267,10 +281,11 @@ class DecisionMaker {
   using Pick = std::pair<const FrontierCluster*, std::vector<Viewpoint>>;
   // The steps of Decide, in order.
   // `views` (may be null): the kept clusters' viewpoints, reused and refreshed.
+  // `worth_a_look` (may be null): refused clusters taken when no other is.
   std::vector<Pick> PickClusters(const OccupancyMap& map, const Esdf& esdf,
                                  std::vector<FrontierCluster>& clusters, const Vec3& uav_p_W,
-                                 int wanted, RandomStream& rng, DecisionContext* views,
-                                 Decision* d) const;
+                                 int wanted, RandomStream& rng, DecisionContext* views, Decision* d,
+                                 const ClusterFilter* worth_a_look = nullptr) const;
   // The tour policies (decision_tour.cpp): the first legs worth planning, and after planning
   // the rest of the tour from each.
   struct TourPlan {

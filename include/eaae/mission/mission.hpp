@@ -242,6 +242,7 @@ struct DecisionRecord {
   std::string status;  ///< DecisionStatus as text
   int chosen{-1};      ///< index into candidates, -1 for none
   std::vector<CandidateRecord> candidates;
+  bool past_filter{false};  ///< candidates the centroid filter refused (Decision::past_filter)
   DecisionTimings timings;  ///< the decision cycle's wall times by step
 };
 
