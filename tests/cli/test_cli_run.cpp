@@ -255,6 +255,7 @@ map: {resolution_m: 0.15, backend: octomap, max_voxels: 1e8, threads: 1}
 exploration: {top_k: 4, min_cluster_size: 12, viewpoints_per_candidate: 2, threads: 1,
               feasibility_radius_m: 0.35, samples_per_ring: 6, max_scored_points: 30,
               lloyd_iterations: 10, clearance_margin_m: 0.18, incremental_clusters: true,
+              look_at_refused_clusters: false,
               tour_max_nodes: 20, tour_exact_up_to: 8, tour_restarts: 6, tour_grid_m: 0.25,
               tour_max_expansions: 2000, tour_search_weight: 1.2, tour_path_max_age: 4,
               tour_join_paths: false}
