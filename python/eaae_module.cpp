@@ -22,6 +22,7 @@
 #include "eaae/io/quadrotor_yaml.hpp"
 #include "eaae/io/world_io.hpp"
 #include "eaae/io/yaml_reader.hpp"
+#include "eaae/mission/mission_state.hpp"
 
 namespace py = pybind11;
 using nlohmann::json;
@@ -262,7 +263,8 @@ py::dict RunMission(const py::object& world_arg, const py::object& policy_arg, s
   const std::string policy = PolicyArg(policy_arg);
   const MissionConfig config = MakeConfig(config_arg, policy, seed, false);
   const std::shared_ptr<const World> world = WorldArg(world_arg, config);
-  Mission mission(*world, config);
+  const Mission mission(*world, config);
+  MissionState st = mission.NewState();
   RunContext ctx;
   MissionResult r;
   {
@@ -271,13 +273,14 @@ py::dict RunMission(const py::object& world_arg, const py::object& policy_arg, s
     const py::gil_scoped_release release;
     try {
       // About once a simulated second: a pending Ctrl-C ends the mission as interrupted.
-      r = mission.Run(&ctx.interrupt, [&](double, double, double) {
+      mission.Step(st, StepUntil{}, &ctx.interrupt, [&](double, double, double) {
         const py::gil_scoped_acquire gil;
         if (PyErr_CheckSignals() != 0) {
           ctx.error.emplace();  // holds the KeyboardInterrupt just raised
           ctx.interrupt = true;
         }
       });
+      r = mission.Finish(st);
     } catch (...) {
       g_run = outer;
       throw;
@@ -287,7 +290,7 @@ py::dict RunMission(const py::object& world_arg, const py::object& policy_arg, s
   if (ctx.error) throw std::move(*ctx.error);
   if (!out.is_none()) {
     const std::filesystem::path dir(out.cast<std::string>());
-    WriteRunFiles(dir, config, mission.map(), r);
+    WriteRunFiles(dir, config, *st.map, r);
     WriteFileAtomically(dir / "summary.json", SummaryJson(world->name(), config, r));
   }
   py::dict summary = ToPy(json::parse(SummaryJson(world->name(), config, r)));

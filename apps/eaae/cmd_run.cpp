@@ -18,6 +18,7 @@
 #include "eaae/io/world_io.hpp"
 #include "eaae/io/yaml_reader.hpp"
 #include "eaae/mission/mission.hpp"
+#include "eaae/mission/mission_state.hpp"
 #include "parse_util.hpp"
 
 namespace eaae::cli {
@@ -80,24 +81,25 @@ Runner AddRunCommand(CLI::App& app) {
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
 
-    Mission mission(world, config);
+    const Mission mission(world, config);
+    MissionState st = mission.NewState();
     const bool tty = ::isatty(STDOUT_FILENO) != 0;
-    const MissionResult r =
-        mission.Run(&g_interrupted, [&](double t, double explored, double energy) {
-          if (tty)
-            fmt::print("\r  t {:6.1f} s   explored {:5.1f} %   energy {:8.1f} J", t,
-                       100.0 * explored, energy);
-          if (tty) std::fflush(stdout);
-        });
+    mission.Step(st, StepUntil{}, &g_interrupted, [&](double t, double explored, double energy) {
+      if (tty)
+        fmt::print("\r  t {:6.1f} s   explored {:5.1f} %   energy {:8.1f} J", t, 100.0 * explored,
+                   energy);
+      if (tty) std::fflush(stdout);
+    });
+    const MissionResult r = mission.Finish(st);
     if (tty) fmt::print("\n");
-    std::string files = WriteRunFiles(dir, config, mission.map(), r);
+    std::string files = WriteRunFiles(dir, config, *st.map, r);
     if (o->picture) {
       const std::string title =
           fmt::format("{} / {} / seed {}: {}, explored {:.1f} %, {:.1f} kJ in {:.0f} s",
                       world.name(), config.policy, config.seed, ToString(r.termination),
                       100.0 * r.explored_fraction, 1e-3 * r.energy_j, r.explore_time_s);
       const PlotOutcome png =
-          RenderMapPicture(MapPictureJson(mission.map(), r, title, o->tour_at), dir / "map.png");
+          RenderMapPicture(MapPictureJson(*st.map, r, title, o->tour_at), dir / "map.png");
       if (png.ok) {
         files += " map.png";
       } else {

@@ -16,6 +16,11 @@ class NativeMap final : public OccupancyMap {
   NativeMap(const GridGeometry& geometry, const SensorModel& model, int threads = 1,
             std::shared_ptr<ThreadPool> pool = nullptr);
   std::string backend_name() const override { return "native"; }
+  std::unique_ptr<OccupancyMap> Clone() const override {
+    std::unique_ptr<NativeMap> copy(new NativeMap(*this));
+    copy->dense_state_ = copy->state_.data();
+    return copy;
+  }
   float LogOdds(std::int64_t index) const override { return log_odds_[static_cast<size_t>(index)]; }
   void Integrate(const Vec3& origin_W, std::span<const Vec3> hits_W,
                  std::span<const Vec3> free_ends_W, ScanUpdate* update) override;
@@ -26,6 +31,7 @@ class NativeMap final : public OccupancyMap {
   }
 
  private:
+  NativeMap(const NativeMap&) = default;  // Clone's, which points dense_state_ at the copy
   void Apply(std::int64_t index, float delta, ScanUpdate* update);
   /// Apply to each of distinct voxels, in parallel shares when there are many.
   void ApplyAll(std::span<const std::int64_t> voxels, float delta, ScanUpdate* update);

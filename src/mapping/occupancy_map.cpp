@@ -44,6 +44,16 @@ OccupancyMap::OccupancyMap(const GridGeometry& geometry, const SensorModel& mode
   occupied_log_ = static_cast<float>(ProbabilityToLogOdds(model_.occupancy_threshold));
 }
 
+OccupancyMap::OccupancyMap(const OccupancyMap& other)
+    : geometry_(other.geometry_),
+      model_(other.model_),
+      hit_log_(other.hit_log_),
+      miss_log_(other.miss_log_),
+      clamp_min_log_(other.clamp_min_log_),
+      clamp_max_log_(other.clamp_max_log_),
+      occupied_log_(other.occupied_log_),
+      end_keys_(std::make_unique<KeySet64>()) {}
+
 OccupancyMap::~OccupancyMap() = default;
 
 void OccupancyMap::Discretize(std::span<const Vec3> hits_W, std::span<const Vec3> free_ends_W,

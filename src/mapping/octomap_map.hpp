@@ -11,6 +11,9 @@ class OctomapMap final : public OccupancyMap {
  public:
   OctomapMap(const GridGeometry& geometry, const SensorModel& model);
   std::string backend_name() const override { return "octomap"; }
+  std::unique_ptr<OccupancyMap> Clone() const override {
+    return std::unique_ptr<OctomapMap>(new OctomapMap(*this));
+  }
   float LogOdds(std::int64_t index) const override;
   void Integrate(const Vec3& origin_W, std::span<const Vec3> hits_W,
                  std::span<const Vec3> free_ends_W, ScanUpdate* update) override;
@@ -19,6 +22,7 @@ class OctomapMap final : public OccupancyMap {
   const octomap::OcTree& tree() const { return tree_; }
 
  private:
+  OctomapMap(const OctomapMap&) = default;
   octomap::OcTreeKey KeyOfIndex(std::int64_t index) const;
   bool IndexOfKey(const octomap::OcTreeKey& key, std::int64_t* index) const;
   octomap::OcTree tree_;

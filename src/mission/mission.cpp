@@ -2,10 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "eaae/core/error.hpp"
 #include "eaae/core/timing.hpp"
-#include "mission_state.hpp"
+#include "eaae/mission/mission_state.hpp"
 
 namespace eaae {
 
@@ -56,20 +57,12 @@ Mission::Mission(const World& world, const MissionConfig& config) : world_(world
   // One pool for the map's ray walks and the ESDF (and the camera when it has as many threads):
   // they take turns, so separate pools would only leave idle workers waking up.
   pool_ = std::make_shared<ThreadPool>(C.map.threads);
-  map_ = MakeOccupancyMap(C.map, world_.bounds(), pool_);
-  frontiers_ = std::make_unique<FrontierSet>(map_->geometry());
-  esdf_ = std::make_unique<Esdf>(map_->geometry(), C.esdf, pool_);
   camera_ = std::make_unique<DepthCamera>(C.sensor,
                                           C.sensor.threads == pool_->threads() ? pool_ : nullptr);
   global_planner_ = MakeGlobalPlanner(C.mission.global_planner, C.decision.planner);
   local_planner_ = MakeLocalPlanner(C.mission.local_planner, C.local);
   maker_ = std::make_unique<DecisionMaker>(C.decision, C.quad, global_planner_);
   policy_ = MakePolicy(C.policy);
-  checker_ = std::make_unique<MapCollisionChecker>(*map_, *esdf_, C.quad.collision_radius_m,
-                                                   C.decision.clearance_margin_m);
-  map_checker_ =
-      std::make_unique<MapCollisionChecker>(*map_, *esdf_, C.quad.collision_radius_m,
-                                            C.decision.clearance_margin_m, ClearanceSource::kMap);
   estimator_ = std::make_unique<EnergyEstimator>(C.quad, C.decision.estimator);
   home_W_ = world_.start_p_W();
   if (C.battery.enabled) {
@@ -79,23 +72,88 @@ Mission::Mission(const World& world, const MissionConfig& config) : world_(world
 
 Mission::~Mission() = default;
 
-MissionResult Mission::Run(const std::atomic<bool>* interrupt, const Progress& progress) {
-  const Stopwatch wall;
-  MissionState st(config_.quad, config_.sim, config_.seed, map_->geometry().size());
+MissionMap::MissionMap(std::unique_ptr<OccupancyMap> map_in, const EsdfParams& esdf_params,
+                       std::shared_ptr<ThreadPool> pool, double radius_m, double margin_m)
+    : map(std::move(map_in)),
+      frontiers(std::make_unique<FrontierSet>(map->geometry())),
+      esdf(std::make_unique<Esdf>(map->geometry(), esdf_params, std::move(pool))),
+      radius_m_(radius_m),
+      margin_m_(margin_m) {
+  BindCheckers();
+}
+
+MissionMap::MissionMap(const MissionMap& other)
+    : map(other.map->Clone()),
+      frontiers(std::make_unique<FrontierSet>(*other.frontiers)),
+      esdf(std::make_unique<Esdf>(*other.esdf)),
+      radius_m_(other.radius_m_),
+      margin_m_(other.margin_m_) {
+  BindCheckers();
+}
+
+void MissionMap::BindCheckers() {
+  checker = std::make_unique<MapCollisionChecker>(*map, *esdf, radius_m_, margin_m_);
+  map_checker = std::make_unique<MapCollisionChecker>(*map, *esdf, radius_m_, margin_m_,
+                                                      ClearanceSource::kMap);
+}
+
+MissionState Mission::NewState() const {
+  const MissionConfig& C = config_;
+  MissionState st(C.quad, C.sim, C.seed,
+                  MissionMap(MakeOccupancyMap(C.map, world_.bounds(), pool_), C.esdf, pool_,
+                             C.quad.collision_radius_m, C.decision.clearance_margin_m));
   Start(st);
-  std::optional<Termination> end;
+  return st;
+}
+
+StepEvent Mission::Step(MissionState& st, const StepUntil& until,
+                        const std::atomic<bool>* interrupt, const Progress& progress) const {
+  if (st.finished) throw std::logic_error("Mission::Step: the state was finished");
+  if (st.end) return StepEvent::kEnd;
+  const Stopwatch wall;
+  StepEvent event = StepEvent::kTime;
   while (true) {
-    if ((end = CheckLimits(st, interrupt))) break;
+    const int decisions = st.out.decisions;
+    const size_t goals = st.out.goals.size();
+    const int landings = st.landings;
+    if ((st.end = CheckLimits(st, interrupt))) break;
     SenseAndMap(st);
     SwitchToPendingPlan(st);
-    if ((end = CheckProgress(st))) break;
-    if (!st.pending && MonitorGoal(st) && (end = NextAfterGoal(st))) break;
+    if ((st.end = CheckProgress(st))) break;
+    if (!st.pending && MonitorGoal(st) && (st.end = NextAfterGoal(st))) break;
     Advance(st, progress);
+    if (until.to_event) {
+      if (st.landings != landings)
+        event = StepEvent::kLanded;
+      else if (st.out.goals.size() != goals)
+        event = StepEvent::kGoalEnded;
+      else if (st.out.decisions != decisions)
+        event = StepEvent::kDecision;
+      if (event != StepEvent::kTime) break;
+    }
+    if (st.sim.time_s() + 1e-9 >= until.t_s) break;
   }
-  MissionResult out = Finish(st, *end);
-  out.wall_time_s = wall.ElapsedS();
+  st.wall_s += wall.ElapsedS();
+  return st.end ? StepEvent::kEnd : event;
+}
+
+MissionResult Mission::Finish(MissionState& st) const {
+  if (!st.end || st.finished) {
+    throw std::logic_error("Mission::Finish: the state is not done, or was finished");
+  }
+  st.finished = true;
+  MissionResult out = Finish(st, *st.end);
+  out.wall_time_s = st.wall_s;
   out.real_time_factor = out.wall_time_s > 0.0 ? out.explore_time_s / out.wall_time_s : 0.0;
   return out;
+}
+
+bool Mission::Done(const MissionState& st) { return st.end.has_value(); }
+
+MissionResult Mission::Run(const std::atomic<bool>* interrupt, const Progress& progress) const {
+  MissionState st = NewState();
+  Step(st, StepUntil{}, interrupt, progress);
+  return Finish(st);
 }
 
 MissionResult Mission::Finish(MissionState& st, Termination end) const {
@@ -107,10 +165,10 @@ MissionResult Mission::Finish(MissionState& st, Termination end) const {
   out.home_W = home_W_;
   out.battery = battery;
   out.collisions = end == Termination::kCollision ? 1 : 0;
-  out.frontier_voxels_left = static_cast<std::int64_t>(frontiers_->voxels().size());
-  if (esdf_->dirty()) esdf_->Flush(*map_);
+  out.frontier_voxels_left = static_cast<std::int64_t>(st.frontiers->voxels().size());
+  if (st.esdf->dirty()) st.esdf->Flush(*st.map);
   out.unexplored_volume_m3 =
-      ExplorableSpace(*map_, *esdf_, config_.quad.collision_radius_m, st.first_occupied_s)
+      ExplorableSpace(*st.map, *st.esdf, config_.quad.collision_radius_m, st.first_occupied_s)
           .UnexploredVolumeM3(AwakeFrontier(st));
   if (policy_->tour_objective() != TourObjective::kNone) {
     out.tour_surrogate_error = st.decisions.tour.model.mean_relative_error();
@@ -119,14 +177,14 @@ MissionResult Mission::Finish(MissionState& st, Termination end) const {
   out.explore_time_s = st.sim.time_s();
   out.energy_j = st.sim.energy_exact_j();
   out.mean_power_w = out.explore_time_s > 0.0 ? out.energy_j / out.explore_time_s : 0.0;
-  out.explored_fraction = ExploredFraction(*map_);
-  for (std::int64_t i = 0; i < map_->geometry().size(); ++i) {
-    if (map_->State(i) != VoxelState::kOccupied) continue;
+  out.explored_fraction = ExploredFraction(*st.map);
+  for (std::int64_t i = 0; i < st.map->geometry().size(); ++i) {
+    if (st.map->State(i) != VoxelState::kOccupied) continue;
     const float first = st.first_occupied_s[static_cast<size_t>(i)];
-    out.occupied.push_back(OccupiedVoxel{map_->geometry().Center(i),
+    out.occupied.push_back(OccupiedVoxel{st.map->geometry().Center(i),
                                          first == MissionState::kNeverOccupied ? 0.0f : first});
   }
-  out.entropy_bits_per_cell = EntropyBitsPerCell(*map_);
+  out.entropy_bits_per_cell = EntropyBitsPerCell(*st.map);
   const TimingMeans& m = st.timing;
   out.timing_ms = MissionTimings{m.frontiers.Get(),
                                  m.clustering.Get(),

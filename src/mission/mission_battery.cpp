@@ -6,7 +6,7 @@
 
 #include "eaae/core/timing.hpp"
 #include "eaae/mission/mission.hpp"
-#include "mission_state.hpp"
+#include "eaae/mission/mission_state.hpp"
 
 namespace eaae {
 namespace {
@@ -57,7 +57,7 @@ Mission::HomeOption Mission::HomeAfterTrajectory(MissionState& st) const {
   o.from.yaw_rate_radps = 0.0;
   o.from.t_s = end_t;
   const QuadState hover = HoverState(config_.quad, o.from.p_W, o.from.yaw_rad);
-  o.leg = maker_->PlanHome(*checker_, o.from, hover, home_W_, world_.start_yaw_rad());
+  o.leg = maker_->PlanHome(*st.checker, o.from, hover, home_W_, world_.start_yaw_rad());
   o.need_j += o.leg.status == PlanStatus::kOk ? CellsEnergy(st, o.leg.energy_j, o.leg.duration_s) +
                                                     battery_->LandingJ(st.battery.soc)
                                               : std::numeric_limits<double>::infinity();
@@ -68,7 +68,7 @@ Mission::HomeOption Mission::HomeAfterTrajectory(MissionState& st) const {
 Mission::HomeOption Mission::HomeNow(MissionState& st) const {
   HomeOption o;
   o.from = ReferenceAhead(st);
-  o.leg = maker_->PlanHome(*checker_, o.from, st.sim.state(), home_W_, world_.start_yaw_rad());
+  o.leg = maker_->PlanHome(*st.checker, o.from, st.sim.state(), home_W_, world_.start_yaw_rad());
   o.need_j = o.leg.status == PlanStatus::kOk ? CellsEnergy(st, o.leg.energy_j, o.leg.duration_s) +
                                                    battery_->LandingJ(st.battery.soc)
                                              : std::numeric_limits<double>::infinity();
@@ -77,7 +77,7 @@ Mission::HomeOption Mission::HomeNow(MissionState& st) const {
 
 // Home by the cheaper way: now, or after the present trajectory (a plan from the UAV's motion
 // may loop round; a yaw scan's rest is long). False when there is no way home yet.
-bool Mission::TakeCheaperWayHome(MissionState& st, const HomeOption& after) {
+bool Mission::TakeCheaperWayHome(MissionState& st, const HomeOption& after) const {
   const HomeOption now = HomeNow(st);
   if (now.leg.status != PlanStatus::kOk && after.leg.status != PlanStatus::kOk) return false;
   st.phase = Phase::kReturning;
@@ -100,7 +100,7 @@ bool Mission::TakeCheaperWayHome(MissionState& st, const HomeOption& after) {
 // At the check's period: what finishing the current goal and going home from its end costs.
 // When the battery would no longer pay for it by the next check, the UAV goes home by the
 // cheaper way.
-void Mission::CheckBatteryForHome(MissionState& st) {
+void Mission::CheckBatteryForHome(MissionState& st) const {
   const double t = st.sim.time_s();
   const double period_s = config_.battery.home_check_period_s;
   st.home_check_s = t + period_s;
@@ -124,7 +124,7 @@ void Mission::CheckBatteryForHome(MissionState& st) {
   }
 }
 
-std::optional<Termination> Mission::EndOrReturn(MissionState& st, Termination end) {
+std::optional<Termination> Mission::EndOrReturn(MissionState& st, Termination end) const {
   if (!battery_) return end;
   if (st.phase != Phase::kExploring) return std::nullopt;  // already on the way home
   st.end_after_landing = end;
@@ -134,7 +134,7 @@ std::optional<Termination> Mission::EndOrReturn(MissionState& st, Termination en
 
 // Home by the cheaper way; at home already, the landing; with no way found, a yaw scan in
 // place that re-observes the surroundings before the next try.
-void Mission::BeginReturn(MissionState& st) {
+void Mission::BeginReturn(MissionState& st) const {
   const double t = st.sim.time_s();
   st.phase = Phase::kReturning;
   const FlatState ahead = ReferenceAhead(st);
@@ -154,7 +154,7 @@ void Mission::BeginReturn(MissionState& st) {
 
 // No way home found from here: back along the goals flown, to the latest start of one that
 // lies nearer home by kRetraceStep_m (known free, flown through), and home again from there.
-bool Mission::Retrace(MissionState& st) {
+bool Mission::Retrace(MissionState& st) const {
   constexpr double kRetraceStep_m = 2.0;
   const FlatState from = ReferenceAhead(st);
   const double here_m = (from.p_W - home_W_).norm();
@@ -162,7 +162,7 @@ bool Mission::Retrace(MissionState& st) {
     const Vec3 target = it->start_state.p_WB;
     if ((target - home_W_).norm() > here_m - kRetraceStep_m) continue;
     const DecisionMaker::HomeLeg leg =
-        maker_->PlanHome(*checker_, from, st.sim.state(), target, world_.start_yaw_rad());
+        maker_->PlanHome(*st.checker, from, st.sim.state(), target, world_.start_yaw_rad());
     if (leg.status != PlanStatus::kOk) continue;
     ScheduleHome(st, leg, from, target);
     return true;
@@ -171,7 +171,7 @@ bool Mission::Retrace(MissionState& st) {
 }
 
 void Mission::ScheduleHome(MissionState& st, const DecisionMaker::HomeLeg& leg,
-                           const FlatState& from, const Vec3& target_W) {
+                           const FlatState& from, const Vec3& target_W) const {
   st.phase = Phase::kReturning;
   st.home_retries = 0;
   SortieRecord& sortie = st.out.sorties.back();
@@ -194,7 +194,7 @@ void Mission::ScheduleHome(MissionState& st, const DecisionMaker::HomeLeg& leg,
 }
 
 // Straight down from where the UAV hovers at home to touchdown above the floor, at rest.
-void Mission::ScheduleLanding(MissionState& st) {
+void Mission::ScheduleLanding(MissionState& st) const {
   const double t = st.sim.time_s();
   st.phase = Phase::kLanding;
   const FlatState at = st.reference.Sample(t);
@@ -211,7 +211,7 @@ void Mission::ScheduleLanding(MissionState& st) {
   Schedule(st, descent, t, g);
 }
 
-std::optional<Termination> Mission::NextAfterGoal(MissionState& st) {
+std::optional<Termination> Mission::NextAfterGoal(MissionState& st) const {
   switch (st.phase) {
     case Phase::kExploring:
       if (st.return_after_goal) {
@@ -250,7 +250,7 @@ void Mission::CloseSortie(MissionState& st) const {
   SortieRecord& s = st.out.sorties.back();
   if (s.end_s > 0.0) return;  // closed at its landing
   const double explored =
-      static_cast<double>(st.known_voxels) / static_cast<double>(map_->geometry().size());
+      static_cast<double>(st.known_voxels) / static_cast<double>(st.map->geometry().size());
   s.end_s = st.sim.time_s();
   s.rotor_energy_j = st.sim.energy_exact_j() - st.sortie_start_energy_j;
   s.drawn_j = st.battery.drawn_j;
@@ -261,7 +261,8 @@ void Mission::CloseSortie(MissionState& st) const {
 
 // Touchdown: the sortie ends; a fresh battery and another take-off while the exploration goes
 // on and sorties are left, otherwise the mission ends as it was going to.
-std::optional<Termination> Mission::OnLanded(MissionState& st) {
+std::optional<Termination> Mission::OnLanded(MissionState& st) const {
+  ++st.landings;
   CloseSortie(st);
   const Termination end = st.end_after_landing.value_or(Termination::kReturnedHome);
   if (end != Termination::kReturnedHome ||
@@ -272,7 +273,7 @@ std::optional<Termination> Mission::OnLanded(MissionState& st) {
   return std::nullopt;
 }
 
-void Mission::StartSortie(MissionState& st) {
+void Mission::StartSortie(MissionState& st) const {
   const double t = st.sim.time_s();
   st.drawn_before_j += st.battery.drawn_j;
   st.battery = BatteryState{};
@@ -283,7 +284,7 @@ void Mission::StartSortie(MissionState& st) {
   st.out.sorties.push_back(next);
   st.sortie_start_energy_j = st.sim.energy_exact_j();
   st.sortie_start_explored =
-      static_cast<double>(st.known_voxels) / static_cast<double>(map_->geometry().size());
+      static_cast<double>(st.known_voxels) / static_cast<double>(st.map->geometry().size());
   st.last_gain_t_s = t;
   st.home_check_s = t;
   // Up from touchdown to the start's height, then exploring again.

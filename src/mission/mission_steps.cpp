@@ -4,7 +4,7 @@
 
 #include "eaae/core/timing.hpp"
 #include "eaae/mission/mission.hpp"
-#include "mission_state.hpp"
+#include "eaae/mission/mission_state.hpp"
 
 namespace eaae {
 namespace {
@@ -88,7 +88,7 @@ DecisionRecord Record(const Decision& d, double t_s, const Vec3& p_W) {
 
 }  // namespace
 
-void Mission::Start(MissionState& st) {
+void Mission::Start(MissionState& st) const {
   const MissionParams& M = config_.mission;
   QuadState s0;
   s0.p_WB = world_.start_p_W();
@@ -101,16 +101,16 @@ void Mission::Start(MissionState& st) {
       M.decision_latency_s >= 0.0 ? M.decision_latency_s : kFirstLatencyEstimate_s;
   st.due.progress_s = kProgressPeriod_s;
   ScanUpdate u;
-  map_->MarkFree(s0.p_WB, M.vehicle_free_radius_m, &u);
-  st.decisions.NoteMapUpdate(map_->geometry(), u);
-  frontiers_->Update(*map_, u.changed);
-  esdf_->Update(*map_, u);
+  st.map->MarkFree(s0.p_WB, M.vehicle_free_radius_m, &u);
+  st.decisions.NoteMapUpdate(st.map->geometry(), u);
+  st.frontiers->Update(*st.map, u.changed);
+  st.esdf->Update(*st.map, u);
   st.known_voxels += u.newly_known;
   if (battery_) st.out.sorties.push_back(SortieRecord{});
 }
 
 std::optional<Termination> Mission::CheckLimits(MissionState& st,
-                                                const std::atomic<bool>* interrupt) {
+                                                const std::atomic<bool>* interrupt) const {
   // With the battery the time limit sends the UAV home; a way home this much longer ends it.
   constexpr double kReturnAllowance_s = 600.0;
   const QuadState& s = st.sim.state();
@@ -131,7 +131,7 @@ std::optional<Termination> Mission::CheckLimits(MissionState& st,
   return std::nullopt;
 }
 
-void Mission::SenseAndMap(MissionState& st) {
+void Mission::SenseAndMap(MissionState& st) const {
   if (st.sim.time_s() + kTimeEpsilon_s < st.due.frame_s) return;
   st.due.frame_s += 1.0 / config_.sensor.rate_hz;
   const QuadState& s = st.sim.state();
@@ -140,32 +140,32 @@ void Mission::SenseAndMap(MissionState& st) {
   st.yaw_sectors_seen |= 1u << YawSector(s.q_WB);
   if (!f.dropped) {
     ScanUpdate u;
-    map_->Integrate(f.origin_W, f.hits_W, f.free_ends_W, &u);
-    st.decisions.NoteMapUpdate(map_->geometry(), u);
+    st.map->Integrate(f.origin_W, f.hits_W, f.free_ends_W, &u);
+    st.decisions.NoteMapUpdate(st.map->geometry(), u);
     const auto t_s = static_cast<float>(st.sim.time_s());
     for (std::int64_t i : u.changed) {
       float& first = st.first_occupied_s[static_cast<size_t>(i)];
-      if (first == MissionState::kNeverOccupied && map_->State(i) == VoxelState::kOccupied) {
+      if (first == MissionState::kNeverOccupied && st.map->State(i) == VoxelState::kOccupied) {
         first = t_s;
       }
     }
     WakeAround(st, u.changed);
     const Stopwatch fw;
-    frontiers_->Update(*map_, u.changed);
+    st.frontiers->Update(*st.map, u.changed);
     st.timing.frontiers.Add(fw.ElapsedMs());
-    esdf_->MarkDirty(*map_, u);  // recomputed when next read
+    st.esdf->MarkDirty(*st.map, u);  // recomputed when next read
     st.known_voxels += u.newly_known;
     // Whatever the frame marked occupied wholly inside the body is false: the vehicle is there
     // (a voxel merely touching the body sphere may be a real surface beside it).
     ScanUpdate body;
     const double inside_m =
-        config_.quad.collision_radius_m - 0.5 * std::sqrt(3.0) * map_->geometry().resolution_m();
-    if (inside_m > 0.0) map_->ClearOccupied(s.p_WB, inside_m, &body);
-    st.decisions.NoteMapUpdate(map_->geometry(), body);
+        config_.quad.collision_radius_m - 0.5 * std::sqrt(3.0) * st.map->geometry().resolution_m();
+    if (inside_m > 0.0) st.map->ClearOccupied(s.p_WB, inside_m, &body);
+    st.decisions.NoteMapUpdate(st.map->geometry(), body);
     if (!body.changed.empty()) {
       WakeAround(st, body.changed);
-      frontiers_->Update(*map_, body.changed);
-      esdf_->MarkDirty(*map_, body);
+      st.frontiers->Update(*st.map, body.changed);
+      st.esdf->MarkDirty(*st.map, body);
     }
   }
   st.timing.mapping.Add(sw.ElapsedMs());
@@ -185,11 +185,11 @@ void Mission::SwitchToPendingPlan(MissionState& st) const {
   st.replans = 0;
 }
 
-std::optional<Termination> Mission::CheckProgress(MissionState& st) {
+std::optional<Termination> Mission::CheckProgress(MissionState& st) const {
   const double t = st.sim.time_s();
   if (st.phase != Phase::kExploring) st.last_gain_t_s = t;  // flying home gains nothing
   const double explored =
-      static_cast<double>(st.known_voxels) / static_cast<double>(map_->geometry().size());
+      static_cast<double>(st.known_voxels) / static_cast<double>(st.map->geometry().size());
   if (explored > st.last_explored + config_.mission.stuck_min_gain) {
     st.last_explored = explored;
     st.last_gain_t_s = t;
@@ -200,7 +200,7 @@ std::optional<Termination> Mission::CheckProgress(MissionState& st) {
   return std::nullopt;
 }
 
-bool Mission::MonitorGoal(MissionState& st) {
+bool Mission::MonitorGoal(MissionState& st) const {
   if (HomeCheckDue(st)) {
     CheckBatteryForHome(st);
     if (st.phase != Phase::kExploring) return false;  // the way home is scheduled
@@ -214,7 +214,7 @@ bool Mission::MonitorGoal(MissionState& st) {
 
 // The goal's trajectory flown to its end (there, or given up after the overrun), or its cluster
 // mostly seen on the way: the goal is finished, and the next decision is due.
-bool Mission::GoalEnded(MissionState& st) {
+bool Mission::GoalEnded(MissionState& st) const {
   const MissionParams& M = config_.mission;
   const double t = st.sim.time_s();
   const ActiveGoal& g = *st.goal;
@@ -233,7 +233,7 @@ bool Mission::GoalEnded(MissionState& st) {
   }
   st.due.seen_check_s = t + M.seen_check_period_s;
   size_t seen = 0;
-  for (std::int64_t i : g.voxels) seen += frontiers_->Contains(i) ? 0 : 1;
+  for (std::int64_t i : g.voxels) seen += st.frontiers->Contains(i) ? 0 : 1;
   if (g.voxels.empty() || static_cast<double>(seen) < M.cluster_seen_fraction * g.voxels.size()) {
     return false;
   }
@@ -244,10 +244,10 @@ bool Mission::GoalEnded(MissionState& st) {
 // Newly seen obstacles on the rest of the trajectory: the local planner bends the horizon round
 // them; when it cannot, the global planner re-plans to the same goal. Otherwise the periodic
 // local re-plan of the horizon (smoother, clear of what the map now shows).
-bool Mission::CheckTrajectoryAhead(MissionState& st) {
+bool Mission::CheckTrajectoryAhead(MissionState& st) const {
   const MissionParams& M = config_.mission;
   const double t = st.sim.time_s();
-  if (FreeFrom(st.reference, t, st.sim.state().p_WB)) {
+  if (FreeFrom(st, st.reference, t, st.sim.state().p_WB)) {
     if (M.use_local_planner && t >= st.due.local_replan_s) {
       FlushEsdf(st);
       const Stopwatch lw;
@@ -269,14 +269,14 @@ bool Mission::CheckTrajectoryAhead(MissionState& st) {
 
 // The local planner's re-plan of the reference from from_t_s, scheduled when it is free.
 // `started_wall_s`: compute time spent on this re-plan before the call.
-bool Mission::ReplanLocally(MissionState& st, double from_t_s, double started_wall_s) {
+bool Mission::ReplanLocally(MissionState& st, double from_t_s, double started_wall_s) const {
   const Stopwatch lw;
   st.due.local_replan_s = st.sim.time_s() + config_.mission.local_replan_period_s;
   const LocalPlanResult lr =
-      local_planner_->Plan(*checker_, LocalPlanRequest{&st.reference, from_t_s});
+      local_planner_->Plan(*st.checker, LocalPlanRequest{&st.reference, from_t_s});
   ++st.out.local_plans;
   if (lr.status != LocalPlanStatus::kOk ||
-      !FreeFrom(lr.trajectory, from_t_s, st.reference.Sample(from_t_s).p_W)) {
+      !FreeFrom(st, lr.trajectory, from_t_s, st.reference.Sample(from_t_s).p_W)) {
     return false;
   }
   const double ready_t = ReadyAt(st, from_t_s, started_wall_s + lw.ElapsedS());
@@ -286,20 +286,20 @@ bool Mission::ReplanLocally(MissionState& st, double from_t_s, double started_wa
 }
 
 // The global planner's new way to the current goal, within max_replans_per_goal.
-bool Mission::ReplanGlobally(MissionState& st, const FlatState& from, double started_wall_s) {
+bool Mission::ReplanGlobally(MissionState& st, const FlatState& from, double started_wall_s) const {
   if (st.replans >= config_.mission.max_replans_per_goal) return false;
   ++st.replans;
   const Stopwatch gw;
   const GlobalPlanRequest request{from, st.goal->record.viewpoint_W,
                                   st.reference.Sample(st.reference.EndTime()).yaw_rad};
-  const PlanResult r = global_planner_->Plan(*checker_, request);
+  const PlanResult r = global_planner_->Plan(*st.checker, request);
   if (r.status != PlanStatus::kOk) return false;
   const double ready_t = ReadyAt(st, from.t_s, started_wall_s + gw.ElapsedS());
   Schedule(st, ArrivingLate(st, r.trajectory, from.t_s, ready_t), ready_t, *st.goal);
   return true;
 }
 
-std::optional<Termination> Mission::Decide(MissionState& st) {
+std::optional<Termination> Mission::Decide(MissionState& st) const {
   const MissionParams& M = config_.mission;
   const double t = st.sim.time_s();
   const FlatState from = ReferenceAhead(st);
@@ -307,7 +307,7 @@ std::optional<Termination> Mission::Decide(MissionState& st) {
   // Explored: whatever frontier is left borders no space the body could enter.
   if (!ExplorableLeft(st)) return EndOrReturn(st, Termination::kComplete);
   st.candidate_voxels.clear();
-  for (std::int64_t i : frontiers_->voxels()) {
+  for (std::int64_t i : st.frontiers->voxels()) {
     if (st.visits[static_cast<size_t>(i)] < kIgnoreAfterVisits) st.candidate_voxels.push_back(i);
   }
   const EnergyBudget budget =
@@ -318,7 +318,8 @@ std::optional<Termination> Mission::Decide(MissionState& st) {
   std::optional<ExplorableSpace> space;
   std::vector<std::int64_t> awake;
   const ClusterFilter borders_explorable = [&](std::span<const std::int64_t> voxels) {
-    if (!space) space.emplace(*map_, *esdf_, config_.quad.collision_radius_m, st.first_occupied_s);
+    if (!space)
+      space.emplace(*st.map, *st.esdf, config_.quad.collision_radius_m, st.first_occupied_s);
     awake.clear();
     for (std::int64_t i : voxels) {
       if (!Asleep(st, i)) awake.push_back(i);
@@ -327,7 +328,7 @@ std::optional<Termination> Mission::Decide(MissionState& st) {
   };
   const ClusterFilter retire =
       M.RetiresClusters(battery_ != nullptr) ? borders_explorable : ClusterFilter{};
-  const Decision d = maker_->Decide(*map_, st.candidate_voxels, *esdf_, st.sim.state(), from,
+  const Decision d = maker_->Decide(*st.map, st.candidate_voxels, *st.esdf, st.sim.state(), from,
                                     *policy_, st.cluster_rng, battery_ ? &budget : nullptr,
                                     &st.decisions, retire, borders_explorable);
   if (d.tour) st.out.tours.push_back(TourRecord{t, d.tour->points_W});
@@ -394,7 +395,7 @@ void Mission::Advance(MissionState& st, const Progress& progress) const {
   st.out.distance_m += (s.p_WB - st.p_prev_W).norm();
   st.p_prev_W = s.p_WB;
   const double explored =
-      static_cast<double>(st.known_voxels) / static_cast<double>(map_->geometry().size());
+      static_cast<double>(st.known_voxels) / static_cast<double>(st.map->geometry().size());
   if (t + kTimeEpsilon_s >= st.due.timeline_row_s) {
     st.due.timeline_row_s += config_.mission.timeline_dt_s;
     const Mat3 R = s.q_WB.toRotationMatrix();
@@ -420,7 +421,7 @@ void Mission::FinishGoal(MissionState& st, bool reached, double t_s) const {
     // Flown to its end and hardly any of it seen: those voxels cannot be seen from where a
     // viewpoint can be; left out at once (a second visit would only spend time).
     size_t still = 0;
-    for (std::int64_t i : g.voxels) still += frontiers_->Contains(i) ? 1 : 0;
+    for (std::int64_t i : g.voxels) still += st.frontiers->Contains(i) ? 1 : 0;
     if (reached && !g.voxels.empty() &&
         static_cast<double>(still) >= kUnseenShare * g.voxels.size()) {
       CountVisit(st, g.voxels);
@@ -450,7 +451,7 @@ void Mission::FinishGoal(MissionState& st, bool reached, double t_s) const {
 void Mission::CountVisit(MissionState& st, const std::vector<std::int64_t>& voxels) const {
   for (std::int64_t i : voxels) {
     std::uint8_t& v = st.visits[static_cast<size_t>(i)];
-    if (frontiers_->Contains(i) && v < kIgnoreAfterVisits) ++v;
+    if (st.frontiers->Contains(i) && v < kIgnoreAfterVisits) ++v;
   }
 }
 
@@ -478,18 +479,19 @@ double Mission::ReadyAt(const MissionState& st, double from_t_s, double compute_
 }
 
 // The trajectory from from_t_s on is free (beside p_body only obstacles count).
-bool Mission::FreeFrom(const Trajectory& traj, double from_t_s, const Vec3& p_body_W) const {
+bool Mission::FreeFrom(const MissionState& st, const Trajectory& traj, double from_t_s,
+                       const Vec3& p_body_W) const {
   for (double x = from_t_s; x <= traj.EndTime(); x += config_.mission.path_check_dt_s) {
-    if (!IsFreeBesideBody(*map_checker_, traj.Sample(x).p_W, p_body_W)) return false;
+    if (!IsFreeBesideBody(*st.map_checker, traj.Sample(x).p_W, p_body_W)) return false;
   }
   return true;
 }
 
 // The distance field is recomputed lazily, when read after frames changed it.
-void Mission::FlushEsdf(MissionState& st) {
-  if (!esdf_->dirty()) return;
+void Mission::FlushEsdf(MissionState& st) const {
+  if (!st.esdf->dirty()) return;
   const Stopwatch ew;
-  esdf_->Flush(*map_);
+  st.esdf->Flush(*st.map);
   st.timing.esdf.Add(ew.ElapsedMs());
 }
 
@@ -517,10 +519,11 @@ void Mission::ScheduleCandidate(MissionState& st, const Candidate& c, const Flat
   Schedule(st, trajectory, switch_t_s, g);
 }
 
-bool Mission::ExplorableLeft(MissionState& st) {
+bool Mission::ExplorableLeft(MissionState& st) const {
   FlushEsdf(st);
-  const ExplorableSpace space(*map_, *esdf_, config_.quad.collision_radius_m, st.first_occupied_s);
-  const Aabb& b = map_->geometry().bounds();
+  const ExplorableSpace space(*st.map, *st.esdf, config_.quad.collision_radius_m,
+                              st.first_occupied_s);
+  const Aabb& b = st.map->geometry().bounds();
   const double tolerance_m3 =
       config_.mission.complete_tolerance_fraction * (b.max_W - b.min_W).prod();
   const double left_m3 = space.ExplorableVolumeM3(AwakeFrontier(st), tolerance_m3);
@@ -529,14 +532,14 @@ bool Mission::ExplorableLeft(MissionState& st) {
 
 const std::vector<std::int64_t>& Mission::AwakeFrontier(MissionState& st) const {
   st.awake_frontier.clear();
-  for (std::int64_t i : frontiers_->voxels()) {
+  for (std::int64_t i : st.frontiers->voxels()) {
     if (!Asleep(st, i)) st.awake_frontier.push_back(i);
   }
   return st.awake_frontier;
 }
 
 void Mission::WakeAround(MissionState& st, std::span<const std::int64_t> changed) const {
-  const GridGeometry& g = map_->geometry();
+  const GridGeometry& g = st.map->geometry();
   const std::int64_t sx = 1, sy = g.dims().x(), sz = sy * g.dims().y();
   for (std::int64_t i : changed) {
     for (std::int64_t step : {std::int64_t{0}, sx, -sx, sy, -sy, sz, -sz}) {

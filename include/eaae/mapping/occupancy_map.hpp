@@ -77,6 +77,8 @@ class OccupancyMap {
   virtual ~OccupancyMap();
 
   virtual std::string backend_name() const = 0;
+  /// An independent copy of the map (the same backend; a ray-walking pool is shared).
+  virtual std::unique_ptr<OccupancyMap> Clone() const = 0;
   const GridGeometry& geometry() const { return geometry_; }
   const SensorModel& model() const { return model_; }
 
@@ -129,6 +131,9 @@ class OccupancyMap {
   float clamp_max_log() const { return clamp_max_log_; }
 
  protected:
+  /// For Clone: the scratch is fresh, and a dense backend points dense_state_ at its copy.
+  OccupancyMap(const OccupancyMap& other);
+  OccupancyMap& operator=(const OccupancyMap&) = delete;
   GridGeometry geometry_;
   SensorModel model_;
   /// Sets every voxel in state `from` within radius of center to one miss (free).

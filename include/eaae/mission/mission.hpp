@@ -8,6 +8,7 @@
 // short loop over named steps, each a member function of the state it reads and writes.
 #include <atomic>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <span>
@@ -287,32 +288,58 @@ struct MissionResult {
 struct MissionState;
 struct ActiveGoal;
 
+/// Where Mission::Step stops: at a mission time, or (to_event) at the first event before it.
+struct StepUntil {
+  double t_s{std::numeric_limits<double>::infinity()};
+  bool to_event{false};
+};
+/// What Mission::Step stopped at: the time asked for, a decision taken, a goal ended (reached
+/// or given up), a landing at home (battery), or the end of the mission.
+enum class StepEvent { kTime, kDecision, kGoalEnded, kLanded, kEnd };
+
+/// A mission as a system: its parts (world model, camera, planners, decision maker, policy,
+/// battery budgeter) are const after construction; all that changes is in a MissionState
+/// (eaae/mission/mission_state.hpp) that the caller holds: NewState, Step until Done, Finish.
 class Mission {
  public:
-  /// Validates the configuration (ParameterError) and builds the parts. `world` must outlive it.
+  /// Validates the configuration (ParameterError) and builds the parts. `world` must outlive it
+  /// and every state it makes.
   Mission(const World& world, const MissionConfig& config);
   ~Mission();
   using Progress = std::function<void(double t_s, double explored, double energy_j)>;
-  /// Flies until a termination; call once. `interrupt` (may be null) ends it at once with
-  /// kInterrupted; `progress` (may be empty) is called about once per simulated second.
-  MissionResult Run(const std::atomic<bool>* interrupt, const Progress& progress);
-  const OccupancyMap& map() const { return *map_; }
+  /// A mission at its start: the UAV hovering at the world's start, the map empty but for the
+  /// free sphere round it.
+  MissionState NewState() const;
+  /// Flies `st` until `until` (a mission time, or the next event) or the end. `interrupt` (may
+  /// be null) ends it at once with kInterrupted; `progress` (may be empty) is called about once
+  /// per simulated second. Throws std::logic_error for a finished state.
+  StepEvent Step(MissionState& st, const StepUntil& until,
+                 const std::atomic<bool>* interrupt = nullptr, const Progress& progress = {}) const;
+  /// The mission has ended (a termination is set).
+  static bool Done(const MissionState& st);
+  /// The result of a done mission: the open goal and sortie closed, the summaries made. Once
+  /// per state (std::logic_error otherwise); its records move into the result.
+  MissionResult Finish(MissionState& st) const;
+  /// NewState, Step to the end, Finish.
+  MissionResult Run(const std::atomic<bool>* interrupt, const Progress& progress) const;
+  const MissionConfig& config() const { return config_; }
 
  private:
-  // The steps of Run, in loop order.
-  std::optional<Termination> CheckLimits(MissionState& st, const std::atomic<bool>* interrupt);
-  void SenseAndMap(MissionState& st);
+  // The steps of Step, in loop order.
+  std::optional<Termination> CheckLimits(MissionState& st,
+                                         const std::atomic<bool>* interrupt) const;
+  void SenseAndMap(MissionState& st) const;
   void SwitchToPendingPlan(MissionState& st) const;
-  std::optional<Termination> CheckProgress(MissionState& st);
-  bool MonitorGoal(MissionState& st);  ///< true: decide now
-  std::optional<Termination> Decide(MissionState& st);
+  std::optional<Termination> CheckProgress(MissionState& st) const;
+  bool MonitorGoal(MissionState& st) const;  ///< true: decide now
+  std::optional<Termination> Decide(MissionState& st) const;
   void Advance(MissionState& st, const Progress& progress) const;
   // Parts of the steps.
-  void Start(MissionState& st);
-  bool GoalEnded(MissionState& st);
-  bool CheckTrajectoryAhead(MissionState& st);  ///< true: blocked beyond re-planning
-  bool ReplanLocally(MissionState& st, double from_t_s, double started_wall_s);
-  bool ReplanGlobally(MissionState& st, const FlatState& from, double started_wall_s);
+  void Start(MissionState& st) const;
+  bool GoalEnded(MissionState& st) const;
+  bool CheckTrajectoryAhead(MissionState& st) const;  ///< true: blocked beyond re-planning
+  bool ReplanLocally(MissionState& st, double from_t_s, double started_wall_s) const;
+  bool ReplanGlobally(MissionState& st, const FlatState& from, double started_wall_s) const;
   void FinishGoal(MissionState& st, bool reached, double t_s) const;
   void CountVisit(MissionState& st, const std::vector<std::int64_t>& voxels) const;
   void Schedule(MissionState& st, const Trajectory& trajectory, double switch_t_s,
@@ -320,42 +347,44 @@ class Mission {
   Trajectory ArrivingLate(const MissionState& st, const Trajectory& traj, double from_t_s,
                           double switch_t_s) const;
   double ReadyAt(const MissionState& st, double from_t_s, double started_wall_s) const;
-  bool FreeFrom(const Trajectory& traj, double from_t_s, const Vec3& p_body_W) const;
-  void FlushEsdf(MissionState& st);
+  bool FreeFrom(const MissionState& st, const Trajectory& traj, double from_t_s,
+                const Vec3& p_body_W) const;
+  void FlushEsdf(MissionState& st) const;
   void ScheduleScan(MissionState& st, const FlatState& from, double switch_t_s) const;
   void ScheduleCandidate(MissionState& st, const Candidate& c, const FlatState& from,
                          double switch_t_s) const;
   /// The frontier, dormant voxels left out, borders unknown space the body could enter
   /// (eaae/mapping/explorable.hpp).
-  bool ExplorableLeft(MissionState& st);
+  bool ExplorableLeft(MissionState& st) const;
   const std::vector<std::int64_t>& AwakeFrontier(MissionState& st) const;
   /// Frontier voxels whose surroundings changed are no longer dormant.
   void WakeAround(MissionState& st, std::span<const std::int64_t> changed) const;
   MissionResult Finish(MissionState& st, Termination end) const;
   // The battery (mission_battery.cpp).
-  std::optional<Termination> NextAfterGoal(MissionState& st);
-  std::optional<Termination> EndOrReturn(MissionState& st, Termination end);
-  void BeginReturn(MissionState& st);
-  void ScheduleLanding(MissionState& st);
-  std::optional<Termination> OnLanded(MissionState& st);
+  std::optional<Termination> NextAfterGoal(MissionState& st) const;
+  std::optional<Termination> EndOrReturn(MissionState& st, Termination end) const;
+  void BeginReturn(MissionState& st) const;
+  void ScheduleLanding(MissionState& st) const;
+  std::optional<Termination> OnLanded(MissionState& st) const;
   bool HomeCheckDue(const MissionState& st) const;
-  void CheckBatteryForHome(MissionState& st);
+  void CheckBatteryForHome(MissionState& st) const;
   /// The battery's answers at the present charge and prediction error.
   double CellsEnergy(const MissionState& st, double rotor_j, double duration_s) const;
   double AvailableJ(const MissionState& st) const;
   double SafetyFactor(const MissionState& st) const;
-  void StartSortie(MissionState& st);
+  void StartSortie(MissionState& st) const;
   void CloseSortie(MissionState& st) const;
   BatteryOutcome BatteryOutcomeOf(const MissionState& st) const;
   bool LandedHome(const MissionState& st) const;
   void DrainBattery(MissionState& st, double dt_s) const;
   /// The flight home (or, retracing, to target_W on the way home).
   void ScheduleHome(MissionState& st, const DecisionMaker::HomeLeg& leg, const FlatState& from,
-                    const Vec3& target_W);
-  void ScheduleHome(MissionState& st, const DecisionMaker::HomeLeg& leg, const FlatState& from) {
+                    const Vec3& target_W) const;
+  void ScheduleHome(MissionState& st, const DecisionMaker::HomeLeg& leg,
+                    const FlatState& from) const {
     ScheduleHome(st, leg, from, home_W_);
   }
-  bool Retrace(MissionState& st);
+  bool Retrace(MissionState& st) const;
   /// A way home: from where, the leg, and the cells' energy it needs with the landing.
   struct HomeOption {
     FlatState from;
@@ -365,22 +394,16 @@ class Mission {
   };
   HomeOption HomeAfterTrajectory(MissionState& st) const;
   HomeOption HomeNow(MissionState& st) const;
-  bool TakeCheaperWayHome(MissionState& st, const HomeOption& after);
+  bool TakeCheaperWayHome(MissionState& st, const HomeOption& after) const;
 
   const World& world_;
   MissionConfig config_;
-  std::shared_ptr<ThreadPool> pool_;  // declared before the map, which uses it
-  std::unique_ptr<OccupancyMap> map_;
-  std::unique_ptr<FrontierSet> frontiers_;
-  std::unique_ptr<Esdf> esdf_;
+  std::shared_ptr<ThreadPool> pool_;  // the map's, the ESDF's and the camera's
   std::unique_ptr<DepthCamera> camera_;
   std::shared_ptr<const GlobalPlanner> global_planner_;
   std::unique_ptr<LocalPlanner> local_planner_;
   std::unique_ptr<DecisionMaker> maker_;
   std::unique_ptr<SelectionPolicy> policy_;
-  // Planning reads a current ESDF; the frequent checks of the flown trajectory read the map
-  // (the same answers), so the field is recomputed only when a planner is about to read it.
-  std::unique_ptr<MapCollisionChecker> checker_, map_checker_;
   std::unique_ptr<BatteryBudgeter> battery_;    ///< null unless battery.enabled
   std::unique_ptr<EnergyEstimator> estimator_;  ///< goals' predictions over the part flown
   Vec3 home_W_{Vec3::Zero()};                   ///< the start: where every sortie ends

@@ -1,8 +1,11 @@
 #pragma once
 // Everything that changes while a mission flies (the Context to the Mission's System): the
-// vehicle, the trajectory it follows, the goal and the plan waiting to replace it, the timers of
-// the periodic steps, the record of clusters visited, the random streams and the counters.
+// vehicle, the map with its frontier and distance field, the trajectory it follows, the goal and
+// the plan waiting to replace it, the timers of the periodic steps, the record of clusters
+// visited, the random streams, the battery and the records. Made by Mission::NewState, stepped
+// by Mission::Step; the caller holds it. Read it freely; change it only through the Mission.
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -62,19 +65,52 @@ struct TimingMeans {
 /// Headings the camera is tracked in: the exploration does not end before it faced each.
 inline constexpr int kYawSectors = 8;
 
-struct MissionState {
+/// The UAV's map of the world: occupancy, frontier, distance field and the collision checkers
+/// that read them. A copy is independent (its own map, field and checkers bound to them).
+struct MissionMap {
+  /// Planning reads a current ESDF (`checker`); the frequent checks of the flown trajectory
+  /// read the map (`map_checker`: the same answers), so the field is recomputed only when a
+  /// planner is about to read it. Both keep radius_m plus margin_m clear.
+  MissionMap(std::unique_ptr<OccupancyMap> map, const EsdfParams& esdf,
+             std::shared_ptr<ThreadPool> pool, double radius_m, double margin_m);
+  MissionMap(const MissionMap& other);
+  MissionMap(MissionMap&&) = default;
+  MissionMap& operator=(const MissionMap&) = delete;
+  MissionMap& operator=(MissionMap&&) = default;
+
+  std::unique_ptr<OccupancyMap> map;
+  std::unique_ptr<FrontierSet> frontiers;
+  std::unique_ptr<Esdf> esdf;
+  std::unique_ptr<MapCollisionChecker> checker, map_checker;
+
+ private:
+  void BindCheckers();
+  double radius_m_, margin_m_;
+};
+
+/// Copyable: a copy flies on as an independent mission of the same Mission.
+struct MissionState : MissionMap {
   MissionState(const QuadrotorParams& quad, const SimulationParams& sim, std::uint64_t seed,
-               std::int64_t voxels)
-      : sim(quad, sim),
+               MissionMap map)
+      : MissionMap(std::move(map)),
+        sim(quad, sim),
         sensor_rng(seed, "sensor"),
         cluster_rng(seed, "clustering"),
-        latency_rng(seed, "latency"),
-        visits(static_cast<size_t>(voxels), 0),
-        dormant(static_cast<size_t>(voxels), 0),
-        looked_at(static_cast<size_t>(voxels), 0),
-        first_occupied_s(static_cast<size_t>(voxels), kNeverOccupied) {}
+        latency_rng(seed, "latency") {
+    const auto n = static_cast<size_t>(this->map->geometry().size());
+    visits.assign(n, 0);
+    dormant.assign(n, 0);
+    looked_at.assign(n, 0);
+    first_occupied_s.assign(n, kNeverOccupied);
+  }
   /// first_occupied_s of a voxel never seen occupied.
   static constexpr float kNeverOccupied = -1.0f;
+
+  /// The termination, once the mission has ended (Mission::Done).
+  std::optional<Termination> end;
+  bool finished{false};  ///< Mission::Finish has made its result
+  double wall_s{0.0};    ///< wall time spent in Mission::Step
+  int landings{0};       ///< with the battery: touchdowns at home
 
   QuadrotorSimulator sim;
   Trajectory reference;
