@@ -298,6 +298,164 @@ py::dict RunMission(const py::object& world_arg, const py::object& policy_arg, s
   return summary;
 }
 
+// ------------------------------------------------------------------------------------------
+// A mission stepped from Python: the Mission's const parts shared by copies, the state each
+// copy's own.
+
+const char* EventName(StepEvent e) {
+  switch (e) {
+    case StepEvent::kTime:
+      return "time";
+    case StepEvent::kDecision:
+      return "decision";
+    case StepEvent::kGoalEnded:
+      return "goal_ended";
+    case StepEvent::kLanded:
+      return "landed";
+    case StepEvent::kEnd:
+      return "end";
+  }
+  return "end";
+}
+
+class PyMission {
+ public:
+  PyMission(const py::object& world_arg, const py::object& policy_arg, std::uint64_t seed,
+            const py::object& config_arg)
+      : config_(MakeConfig(config_arg, PolicyArg(policy_arg), seed, false)),
+        world_(WorldArg(world_arg, config_)),
+        mission_(std::make_shared<const Mission>(*world_, config_)),
+        st_(std::make_shared<MissionState>(mission_->NewState())) {}
+
+  // To the next event (dt_s None) or by dt_s of mission time; the event's name.
+  std::string Step(const std::optional<double>& dt_s) {
+    if (dt_s && !(std::isfinite(*dt_s) && *dt_s > 0.0)) {
+      throw InputError("dt_s", 0, "must be a finite time > 0, s");
+    }
+    if (result_) return EventName(StepEvent::kEnd);
+    StepUntil until;
+    if (dt_s) {
+      until.t_s = st_->sim.time_s() + *dt_s;
+    } else {
+      until.to_event = true;
+    }
+    RunContext ctx;
+    StepEvent event = StepEvent::kEnd;
+    {
+      RunContext* const outer = g_run;
+      g_run = &ctx;
+      const py::gil_scoped_release release;
+      try {
+        event = mission_->Step(*st_, until, &ctx.interrupt, [&](double, double, double) {
+          const py::gil_scoped_acquire gil;
+          if (PyErr_CheckSignals() != 0) {
+            ctx.error.emplace();
+            ctx.interrupt = true;
+          }
+        });
+      } catch (...) {
+        g_run = outer;
+        throw;
+      }
+      g_run = outer;
+    }
+    if (ctx.error) throw std::move(*ctx.error);
+    return EventName(event);
+  }
+
+  py::dict State() const {
+    const MissionState& st = *st_;
+    const QuadState& s = st.sim.state();
+    const Mat3 R = s.q_WB.toRotationMatrix();
+    py::dict d;
+    d["t"] = st.sim.time_s();
+    d["position"] = Vec(s.p_WB);
+    d["velocity"] = Vec(s.v_WB_W);
+    d["yaw"] = std::atan2(R(1, 0), R(0, 0));
+    d["soc"] = config_.battery.enabled ? py::object(py::float_(st.battery.soc)) : py::none();
+    d["explored_fraction"] = ExploredFraction(*st.map);
+    d["energy_j"] = st.sim.energy_exact_j();
+    d["decisions"] = st.out.decisions;
+    d["termination"] = st.end ? py::object(py::str(ToString(*st.end))) : py::none();
+    return d;
+  }
+
+  // The map over the grid, [i, j, k] from the bounds' minimum corner: -1 unknown, 0 free,
+  // 1 occupied.
+  py::array_t<std::int8_t> Map() const {
+    const GridGeometry& g = st_->map->geometry();
+    const Index3 n = g.dims();
+    py::array_t<std::int8_t> a({static_cast<py::ssize_t>(n.x()), static_cast<py::ssize_t>(n.y()),
+                                static_cast<py::ssize_t>(n.z())},
+                               {static_cast<py::ssize_t>(1), static_cast<py::ssize_t>(n.x()),
+                                static_cast<py::ssize_t>(n.x()) * static_cast<py::ssize_t>(n.y())});
+    std::int8_t* out = a.mutable_data();
+    for (std::int64_t i = 0; i < g.size(); ++i) {
+      const VoxelState v = st_->map->State(i);
+      out[i] = v == VoxelState::kUnknown ? -1 : v == VoxelState::kOccupied ? 1 : 0;
+    }
+    return a;
+  }
+
+  // Frontier voxel centres, N x 3 (m, world frame).
+  py::array_t<double> Frontiers() const {
+    const GridGeometry& g = st_->map->geometry();
+    std::vector<double> xyz;
+    for (std::int64_t i : st_->frontiers->voxels()) {
+      const Vec3 c = g.Center(i);
+      xyz.insert(xyz.end(), {c.x(), c.y(), c.z()});
+    }
+    const auto rows = static_cast<py::ssize_t>(xyz.size() / 3);
+    return ToNumpy(std::move(xyz)).reshape({rows, static_cast<py::ssize_t>(3)});
+  }
+
+  // The last decision's candidates, as decide's JSON gives them (empty before any decision).
+  py::list Candidates() const {
+    py::list out;
+    if (!st_->last_decision) return out;
+    const Decision& d = *st_->last_decision;
+    for (const Candidate& c : d.candidates) {
+      out.append(ToPy(CandidateJson(c, config_.battery.enabled, d.tour.has_value())));
+    }
+    return out;
+  }
+
+  // The state flown on by the parts of another policy.
+  void SetPolicy(const py::object& policy_arg) {
+    MissionConfig c = config_;
+    c.policy = PolicyArg(policy_arg);
+    auto mission = std::make_shared<const Mission>(*world_, c);
+    config_ = c;
+    mission_ = std::move(mission);
+  }
+
+  PyMission Copy() const {
+    PyMission copy(*this);
+    copy.st_ = std::make_shared<MissionState>(*st_);
+    return copy;
+  }
+
+  // The summary dict with 'timeline', as run_mission returns it (the mission must have ended).
+  py::dict Result() {
+    if (!result_) {
+      if (!Mission::Done(*st_)) {
+        throw InputError("result", 0, "the mission has not ended: step it to the end first");
+      }
+      result_ = std::make_shared<const MissionResult>(mission_->Finish(*st_));
+    }
+    py::dict summary = ToPy(json::parse(SummaryJson(world_->name(), config_, *result_)));
+    summary["timeline"] = TimelineArrays(*result_);
+    return summary;
+  }
+
+ private:
+  MissionConfig config_;
+  std::shared_ptr<const World> world_;
+  std::shared_ptr<const Mission> mission_;
+  std::shared_ptr<MissionState> st_;
+  std::shared_ptr<const MissionResult> result_;
+};
+
 py::dict ColumnsOf(const std::filesystem::path& csv) {
   NumericCsv c = ReadNumericCsv(csv);
   py::dict d;
@@ -496,6 +654,33 @@ PYBIND11_MODULE(eaae, m) {
         "into candidates (those usable, as decide's dicts). config: a dict of sections as "
         "--config holds. out: a folder to write as `eaae run` does. The GIL is released while it "
         "flies; Ctrl-C ends it (KeyboardInterrupt).");
+
+  py::class_<PyMission>(m, "Mission",
+                        "A mission stepped from Python: its state held here, copied by copy().")
+      .def(py::init<const py::object&, const py::object&, std::uint64_t, const py::object&>(),
+           py::arg("world"), py::arg("policy") = "eaae", py::arg("seed") = 1,
+           py::arg("config") = py::none(),
+           "As run_mission's arguments; the UAV hovers at the world's start, nothing flown yet.")
+      .def("step", &PyMission::Step, py::arg("dt_s") = py::none(),
+           "Fly to the next event (a decision, a goal ended, a landing, the end), or by dt_s of "
+           "mission time; returns the event: 'decision', 'goal_ended', 'landed', 'end' or "
+           "'time'. The GIL is released; Ctrl-C ends the mission (KeyboardInterrupt).")
+      .def_property_readonly("state", &PyMission::State,
+                             "t, position, velocity, yaw, soc (None without the battery), "
+                             "explored_fraction, energy_j, decisions, termination (None while "
+                             "the mission goes on).")
+      .def("map", &PyMission::Map,
+           "The UAV's map as an int8 array [i, j, k] over the grid from the bounds' minimum "
+           "corner: -1 unknown, 0 free, 1 occupied.")
+      .def("frontiers", &PyMission::Frontiers, "Frontier voxel centres, an N x 3 array, m.")
+      .def("candidates", &PyMission::Candidates,
+           "The last decision's candidates as decide's dicts ([] before the first).")
+      .def("set_policy", &PyMission::SetPolicy, py::arg("policy"),
+           "Decide on with another policy: a registered name or a callable.")
+      .def("copy", &PyMission::Copy, "An independent mission from this state.")
+      .def("result", &PyMission::Result,
+           "The summary dict with 'timeline', as run_mission returns it, once the mission "
+           "ended.");
 
   m.def("register_policy", &RegisterPython, py::arg("name"), py::arg("policy"),
         "Register a callable f(candidates, state) -> index as a policy by name (for run_mission, "

@@ -123,12 +123,13 @@ StepEvent Mission::Step(MissionState& st, const StepUntil& until,
     if (!st.pending && MonitorGoal(st) && (st.end = NextAfterGoal(st))) break;
     Advance(st, progress);
     if (until.to_event) {
-      if (st.landings != landings)
+      if (st.landings != landings) {
         event = StepEvent::kLanded;
-      else if (st.out.goals.size() != goals)
+      } else if (st.out.decisions != decisions) {
+        event = StepEvent::kDecision;  // often right after a goal ended: the decision is news
+      } else if (st.out.goals.size() != goals) {
         event = StepEvent::kGoalEnded;
-      else if (st.out.decisions != decisions)
-        event = StepEvent::kDecision;
+      }
       if (event != StepEvent::kTime) break;
     }
     if (st.sim.time_s() + 1e-9 >= until.t_s) break;

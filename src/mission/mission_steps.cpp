@@ -333,6 +333,7 @@ std::optional<Termination> Mission::Decide(MissionState& st) const {
                                     &st.decisions, retire, borders_explorable);
   if (d.tour) st.out.tours.push_back(TourRecord{t, d.tour->points_W});
   st.out.decision_log.push_back(Record(d, t, st.sim.state().p_WB));
+  st.last_decision = d;
   double latency = M.decision_latency_s >= 0.0 ? M.decision_latency_s : dw.ElapsedS();
   if (M.latency_spike_probability > 0.0 && st.latency_rng.Bernoulli(M.latency_spike_probability)) {
     latency += M.latency_spike_s;

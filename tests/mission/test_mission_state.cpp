@@ -64,11 +64,9 @@ TEST(MissionState, SteppedEventByEventItFliesTheMissionRunFlies) {
   EXPECT_EQ(m.Step(st, StepUntil{}), StepEvent::kEnd);
   const MissionResult stepped = m.Finish(st);
   ExpectSameFlight(whole, stepped);
-  // A decision and the end of a goal in the same period are one stop (the goal's), so at most
-  // as many stops as either.
-  EXPECT_GT(decisions, 0);
-  EXPECT_LE(decisions, stepped.decisions);
-  EXPECT_GT(goals, 0);
+  // A decision and the end of a goal in the same period are one stop, the decision's.
+  EXPECT_EQ(decisions, stepped.decisions);
+  EXPECT_LE(goals, static_cast<int>(stepped.goals.size()));
   EXPECT_THROW(m.Step(st, StepUntil{}), std::logic_error);
   EXPECT_THROW(m.Finish(st), std::logic_error);
 }

@@ -294,7 +294,8 @@ struct StepUntil {
   bool to_event{false};
 };
 /// What Mission::Step stopped at: the time asked for, a decision taken, a goal ended (reached
-/// or given up), a landing at home (battery), or the end of the mission.
+/// or given up) without a decision in the same control period, a landing at home (battery), or
+/// the end of the mission.
 enum class StepEvent { kTime, kDecision, kGoalEnded, kLanded, kEnd };
 
 /// A mission as a system: its parts (world model, camera, planners, decision maker, policy,

@@ -155,10 +155,11 @@ struct MissionState : MissionMap {
   Phase phase{Phase::kExploring};
   std::optional<Termination> end_after_landing;  ///< the termination the landing completes
   BatteryState battery;
-  double home_check_s{0.0};       ///< the next in-flight check of the way home
-  bool return_after_goal{false};  ///< the battery pays for this goal, then the way home
-  Mean prediction_error;          ///< per goal flown, for the safety factor
-  DecisionContext decisions;      ///< what decisions keep between them
+  double home_check_s{0.0};               ///< the next in-flight check of the way home
+  bool return_after_goal{false};          ///< the battery pays for this goal, then the way home
+  Mean prediction_error;                  ///< per goal flown, for the safety factor
+  DecisionContext decisions;              ///< what decisions keep between them
+  std::optional<Decision> last_decision;  ///< in full: candidates, trajectories, estimates
   double sortie_start_energy_j{0.0}, sortie_start_drawn_j{0.0}, sortie_start_explored{0.0};
   double drawn_before_j{0.0};  ///< by the batteries of the sorties before
 };
