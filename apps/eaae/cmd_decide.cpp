@@ -1,6 +1,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -18,24 +19,82 @@
 #include "parse_util.hpp"
 
 namespace eaae::cli {
+namespace {
+
+struct DecideOptions {
+  std::string world;
+  std::string start;
+  std::string pose;
+  std::string policy{"eaae"};
+  std::string backend{"native"};
+  std::string config;
+  std::uint64_t seed{1};
+  int top_k{5};
+  double soc{1.0};
+  bool json{false};
+  std::string run;
+  int at{0};
+};
+
+// decide --run DIR --at N: the run flown again to its decision N.
+int ReplayDecision(const DecideOptions& o, bool world_given) {
+  const std::filesystem::path dir(o.run);
+  const std::filesystem::path config_file = dir / "config.yaml";
+  if (!std::filesystem::is_regular_file(config_file)) {
+    throw InputError(config_file.string(), 0,
+                     "missing (is this a run folder written by eaae run?)");
+  }
+  const MissionConfig config = LoadMissionConfig(config_file.string(), [](MissionConfig&) {});
+  std::string world_name = o.world;
+  if (!world_given) {
+    const std::filesystem::path summary_file = dir / "summary.json";
+    const std::string file = summary_file.string();
+    nlohmann::json s;
+    try {
+      s = nlohmann::json::parse(io::ReadTextFile(file));
+    } catch (const nlohmann::json::exception&) {
+      throw InputError(file, 0, "not JSON: give the run's world with --world");
+    }
+    if (!s.is_object() || !s.contains("world") || !s["world"].is_string()) {
+      throw InputError(file, 0, "field 'world' is missing or not a string: give --world");
+    }
+    world_name = s["world"].get<std::string>();
+  }
+  if (config.mission.decision_latency_s < 0.0) {
+    fmt::print(stderr,
+               "eaae: warning: {} timed its decisions by the machine "
+               "(mission.decision_latency_s < 0): the replay is another flight\n",
+               o.run);
+  }
+  const World world(io::LoadWorldSpec(world_name, config.map.resolution_m, config.map.max_voxels));
+  const DecideOutcome out = ReplayToDecision(world, config, o.at);
+  const Decision& d = out.decision;
+  if (o.json) {
+    fmt::print("{}\n", out.json.dump());
+    return 0;
+  }
+  fmt::print("{} decision {} at t {:.3f} s, ({:.2f}, {:.2f}, {:.2f}), policy {} -> {}\n", o.run,
+             o.at, out.json["t"].get<double>(), out.json["position"][0].get<double>(),
+             out.json["position"][1].get<double>(), out.json["position"][2].get<double>(),
+             config.policy, ToString(d.status));
+  for (size_t i = 0; i < d.candidates.size(); ++i) {
+    const Candidate& c = d.candidates[i];
+    fmt::print("{} {:2d} {:5d}  viewpoint ({:6.2f},{:6.2f},{:5.2f})  {:<10} {:8.1f} J\n",
+               d.chosen && *d.chosen == i ? '*' : ' ', i, c.cluster_size, c.viewpoint.p_W.x(),
+               c.viewpoint.p_W.y(), c.viewpoint.p_W.z(), ToString(c.status),
+               c.status == PlanStatus::kOk ? c.energy.energy_j : 0.0);
+  }
+  return 0;
+}
+
+}  // namespace
+
 Runner AddDecideCommand(CLI::App& app) {
-  struct Options {
-    std::string world;
-    std::string start;
-    std::string pose;
-    std::string policy{"eaae"};
-    std::string backend{"native"};
-    std::string config;
-    std::uint64_t seed{1};
-    int top_k{5};
-    double soc{1.0};
-    bool json{false};
-  };
-  auto o = std::make_shared<Options>();
+  auto o = std::make_shared<DecideOptions>();
   CLI::App* cmd = app.add_subcommand(
       "decide",
       "Map a full yaw sweep at a pose, then run one EAAE decision cycle and show the candidates");
-  cmd->add_option("--world", o->world, kWorldOptionHelp)->required();
+  CLI::Option* world = cmd->add_option("--world", o->world, kWorldOptionHelp);
   cmd->add_option("--start", o->start,
                   "start X,Y,Z,YAW (m, m, m, rad) instead of the world's (an SDF world without "
                   "one starts at its most open point 1 m up)");
@@ -54,7 +113,23 @@ Runner AddDecideCommand(CLI::App& app) {
                   "(as with battery.enabled; default 1 then)")
       ->check(FiniteRange(0.0, 1.0));
   cmd->add_flag("--json", o->json, "print one JSON object");
-  return [o, cmd]() {
+  CLI::Option* run =
+      cmd->add_option("--run", o->run,
+                      "a run folder: fly its run again from its config.yaml (with --world, or "
+                      "the built-in world its summary.json names) to decision --at, and show it");
+  CLI::Option* at = cmd->add_option("--at", o->at,
+                                    "with --run: the decision's index in "
+                                    "decisions.json, from 0")
+                        ->check(CLI::Range(0, 1000000));
+  run->needs(at);
+  at->needs(run);
+  for (const char* other :
+       {"--start", "--pose", "--policy", "--backend", "--seed", "--top-k", "--config", "--soc"}) {
+    run->excludes(other);
+  }
+  return [o, cmd, world, run]() {
+    if (run->count() > 0) return ReplayDecision(*o, world->count() > 0);
+    if (world->count() == 0) throw InputError("--world", 0, "is required (or --run DIR --at N)");
     // The same derived parameters a mission uses (clustering cut-off and viewpoint FoV from the
     // camera), so that `decide` shows the decision `run` would take.
     const MissionConfig config = LoadMissionConfig(o->config, [&](MissionConfig& c) {

@@ -1,5 +1,7 @@
 #include "eaae/experiments/api.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 
 #include "eaae/core/error.hpp"
@@ -7,6 +9,7 @@
 #include "eaae/mapping/esdf.hpp"
 #include "eaae/mapping/frontiers.hpp"
 #include "eaae/mission/battery_budget.hpp"
+#include "eaae/mission/mission_state.hpp"
 #include "eaae/sensing/depth_camera.hpp"
 
 namespace eaae {
@@ -95,6 +98,38 @@ json CandidateJson(const Candidate& c, bool with_budget, bool with_tour) {
           {"tour_rest_cost", Nullable(with_tour, c.tour_rest_cost)}};
 }
 
+json DecisionJson(const Decision& d, const std::string& policy, const Vec3& p, bool with_budget) {
+  json j;
+  j["policy"] = policy;
+  j["status"] = ToString(d.status);
+  j["chosen"] = d.chosen ? json(*d.chosen) : json(nullptr);
+  j["candidates"] = json::array();
+  for (const Candidate& c : d.candidates) {
+    j["candidates"].push_back(CandidateJson(c, with_budget, d.tour.has_value()));
+  }
+  // What each rule would pick among these same candidates (those that fit the battery).
+  const std::vector<CandidateSummary> summaries = Summaries(d.candidates);
+  for (const std::string& name : PolicyNames()) {
+    const auto rule = MakePolicy(name);
+    // A tour rule's choice needs its own tour, a detailed rule the candidates in full: shown
+    // for the policy that decided only.
+    if ((rule->tour_objective() != TourObjective::kNone || rule->AsDetailed() != nullptr) &&
+        name != policy) {
+      j["choices"][name] = nullptr;
+      continue;
+    }
+    const std::optional<size_t> choice =
+        rule->AsDetailed() != nullptr ? d.chosen : rule->Choose(summaries, p);
+    j["choices"][name] = choice ? json(*choice) : json(nullptr);
+  }
+  j["timing_ms"] = DecisionTimingJson(d.timings);
+  j["past_filter"] = d.past_filter;
+  j["frontier_voxels"] = d.frontier_voxels;
+  j["clusters"] = d.clusters;
+  j["feasible_clusters"] = d.feasible_clusters;
+  return j;
+}
+
 DecideOutcome DecideAtPose(const World& world, const MissionConfig& config,
                            const DecideRequest& request) {
   const Vec3& p = request.p_W;
@@ -105,7 +140,7 @@ DecideOutcome DecideAtPose(const World& world, const MissionConfig& config,
   }
   auto map = MakeOccupancyMap(config.map, world.bounds());
   FrontierSet frontiers(map->geometry());
-  Esdf esdf(map->geometry(), EsdfParams{});
+  Esdf esdf(map->geometry(), config.esdf);
   const DepthCamera camera{config.sensor};
   RandomStream sensor_rng(request.seed, "sensor");
   DecideOutcome out;
@@ -126,7 +161,9 @@ DecideOutcome DecideAtPose(const World& world, const MissionConfig& config,
   }
   out.sweep_mapping_ms = mapping.ElapsedMs();
 
-  const DecisionMaker maker(config.decision, quad);
+  const DecisionMaker maker(
+      config.decision, quad,
+      MakeGlobalPlanner(config.mission.global_planner, config.decision.planner));  // as run
   QuadState uav;
   uav.p_WB = p;
   uav.q_WB = YawAttitude(yaw);
@@ -146,35 +183,8 @@ DecideOutcome DecideAtPose(const World& world, const MissionConfig& config,
   out.decision = maker.Decide(*map, frontiers.voxels(), esdf, uav, ref, *policy, rng,
                               out.budget ? &*out.budget : nullptr);
   const Decision& d = out.decision;
-
   json& j = out.json;
-  j["policy"] = request.policy;
-  j["status"] = ToString(d.status);
-  j["chosen"] = d.chosen ? json(*d.chosen) : json(nullptr);
-  j["candidates"] = json::array();
-  for (const Candidate& c : d.candidates) {
-    j["candidates"].push_back(CandidateJson(c, out.budget.has_value(), d.tour.has_value()));
-  }
-  // What each rule would pick among these same candidates (those that fit the battery).
-  const std::vector<CandidateSummary> summaries = Summaries(d.candidates);
-  for (const std::string& name : PolicyNames()) {
-    const auto rule = MakePolicy(name);
-    // A tour rule's choice needs its own tour, a detailed rule the candidates in full: shown
-    // for the policy that decided only.
-    if ((rule->tour_objective() != TourObjective::kNone || rule->AsDetailed() != nullptr) &&
-        name != request.policy) {
-      j["choices"][name] = nullptr;
-      continue;
-    }
-    const std::optional<size_t> choice =
-        rule->AsDetailed() != nullptr ? d.chosen : rule->Choose(summaries, p);
-    j["choices"][name] = choice ? json(*choice) : json(nullptr);
-  }
-  j["timing_ms"] = DecisionTimingJson(d.timings);
-  j["past_filter"] = d.past_filter;
-  j["frontier_voxels"] = d.frontier_voxels;
-  j["clusters"] = d.clusters;
-  j["feasible_clusters"] = d.feasible_clusters;
+  j = DecisionJson(d, request.policy, p, out.budget.has_value());
   j["sweep_mapping_ms"] = out.sweep_mapping_ms;
   j["tour"] = d.tour ? TourJson(*d.tour) : json(nullptr);
   j["battery"] = nullptr;
@@ -188,6 +198,27 @@ DecideOutcome DecideAtPose(const World& world, const MissionConfig& config,
                     {"landing_j", b.landing_j},
                     {"home", {b.home_W.x(), b.home_W.y(), b.home_W.z()}}};
   }
+  return out;
+}
+
+DecideOutcome ReplayToDecision(const World& world, const MissionConfig& config, int n) {
+  if (n < 0) throw InputError("--at", 0, "must be a decision's index, >= 0");
+  const Mission mission(world, config);
+  MissionState st = mission.NewState();
+  while (!Mission::Done(st) && st.out.decisions <= n) mission.Step(st, StepUntil{.to_event = true});
+  if (st.out.decisions <= n) {
+    throw InputError("--at", 0,
+                     fmt::format("the run makes {} decisions (0 to {})", st.out.decisions,
+                                 st.out.decisions - 1));
+  }
+  DecideOutcome out;
+  out.decision = *st.last_decision;
+  const DecisionRecord& record = st.out.decision_log[static_cast<size_t>(n)];
+  out.json = DecisionJson(out.decision, config.policy, record.p_W, config.battery.enabled);
+  out.json["index"] = n;
+  out.json["t"] = record.t_s;
+  out.json["position"] = {record.p_W.x(), record.p_W.y(), record.p_W.z()};
+  out.json["battery"] = config.battery.enabled ? json{{"soc", st.battery.soc}} : json(nullptr);
   return out;
 }
 

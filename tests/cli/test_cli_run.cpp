@@ -216,6 +216,45 @@ TEST(CliRun, PcdSceneCompletesWithItsHollowPillarsGivenUp) {
   EXPECT_GE(s["explored_fraction"].get<double>(), 0.85);
 }
 
+TEST(CliDecide, ARunReplayedToItsDecisionNIsDecisionsJsonsEntryN) {
+  const std::string dir = TempDir("decide_run");
+  WriteFile(dir + "/c.yaml", "mission: {decision_latency_s: 0.03, max_time_s: 60}\n");
+  ASSERT_EQ(RunCli("run --world pillars --seed 1 --no-picture --config " + dir + "/c.yaml --out " +
+                   dir + "/r")
+                .status,
+            0);
+  const auto decisions = nlohmann::json::parse(ReadFile(dir + "/r/decisions.json"));
+  const int n = static_cast<int>(decisions.size());
+  ASSERT_GT(n, 10);
+  for (const int k : {0, n / 2, n - 1}) {
+    SCOPED_TRACE(k);
+    const CliResult r = RunCli(fmt::format("decide --run {}/r --at {} --json", dir, k));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto got = nlohmann::json::parse(r.out);
+    const auto& want = decisions[static_cast<size_t>(k)];
+    EXPECT_EQ(got["t"], want["t"]);
+    EXPECT_EQ(got["status"], want["status"]);
+    EXPECT_EQ(got["chosen"], want["chosen"]);
+    ASSERT_EQ(got["candidates"].size(), want["candidates"].size());
+    for (size_t i = 0; i < want["candidates"].size(); ++i) {
+      const auto &a = got["candidates"][i], &b = want["candidates"][i];
+      EXPECT_EQ(a["status"], b["status"]) << i;
+      EXPECT_EQ(a["cluster_size"], b["cluster_size"]) << i;
+      if (b["usable"].get<bool>()) {
+        const double e = b["predicted_energy_j"].get<double>();
+        EXPECT_NEAR(a["predicted_energy_j"].get<double>(), e, 1e-9 * e) << i;
+      }
+    }
+  }
+  // Past the last decision, and a folder that is not a run: exit 2, one line naming them.
+  const CliResult past = RunCli(fmt::format("decide --run {}/r --at {}", dir, n));
+  EXPECT_EQ(past.status, 2);
+  EXPECT_NE(past.err.find("--at"), std::string::npos) << past.err;
+  const CliResult none = RunCli("decide --run " + dir + " --at 0");
+  EXPECT_EQ(none.status, 2);
+  EXPECT_NE(none.err.find("config.yaml"), std::string::npos) << none.err;
+}
+
 TEST(CliRun, FixedLatencyIsRepeatableAndConfigRoundTrips) {
   const std::string dir = TempDir("run_repeat");
   WriteFile(dir + "/fixed.yaml", "mission: {decision_latency_s: 0.05, max_time_s: 40}\n");

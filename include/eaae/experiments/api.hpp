@@ -42,6 +42,15 @@ struct DecideOutcome {
 /// InputError naming the pose when it is outside the bounds or in collision.
 DecideOutcome DecideAtPose(const World& world, const MissionConfig& config,
                            const DecideRequest& request);
+/// `eaae decide --run DIR --at N`: the run flown again from its configuration to its decision
+/// `n` (0-based, as decisions.json counts), that decision in full with its time and position.
+/// A run with a fixed decision latency is deterministic, so this is decisions.json's entry n;
+/// a run timed by the machine is not. InputError naming --at when the run makes fewer.
+DecideOutcome ReplayToDecision(const World& world, const MissionConfig& config, int n);
+/// The fields of `eaae decide --json` for a decision taken at `p_W` under `policy` (the
+/// battery's and the sweep's are the caller's).
+nlohmann::json DecisionJson(const Decision& d, const std::string& policy, const Vec3& p_W,
+                            bool with_budget);
 /// One candidate as `eaae decide --json` and Python policies see it.
 nlohmann::json CandidateJson(const Candidate& c, bool with_budget, bool with_tour);
 
