@@ -115,27 +115,9 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
   sw.Reset();
   DecisionContext fresh;
   DecisionContext& ctx = context != nullptr ? *context : fresh;
-  std::vector<FrontierCluster> clusters;
   const TourObjective objective = policy.tour_objective();
   const bool keep = params_.KeepsClusters(objective) && context != nullptr;
-  if (keep) {
-    if (!ctx.clusters) {
-      ctx.clusters.emplace([g = map.geometry()](std::int64_t i) { return g.Center(i); });
-    }
-    ctx.clusters->Update(voxels, params_.clustering, rng);
-    clusters = ctx.clusters->clusters();  // a copy: the picking splits parts into it
-    // Viewpoints of clusters no longer kept are of no further use.
-    std::unordered_map<std::uint64_t, CachedViews> live;
-    for (const FrontierCluster& c : clusters) {
-      if (auto it = ctx.views.find(c.id); it != ctx.views.end()) live.emplace(*it);
-    }
-    ctx.views = std::move(live);
-  } else {
-    std::vector<Vec3> points;
-    points.reserve(voxels.size());
-    for (std::int64_t i : voxels) points.push_back(map.geometry().Center(i));
-    clusters = DivisiveKMeans(points, voxels, params_.clustering, rng);
-  }
+  std::vector<FrontierCluster> clusters = Cluster(map, voxels, keep, rng, ctx);
   if (explorable) {
     std::erase_if(clusters, [&](const FrontierCluster& c) { return !explorable(c.voxels); });
   }
@@ -174,23 +156,7 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
   }
   d.timings.energy_estimation_ms = sw.ElapsedMs();
   if (objective != TourObjective::kNone) CostTours(plan, ctx.tour, &d);
-  if (const DetailedPolicy* detailed = policy.AsDetailed()) {
-    std::vector<const Candidate*> usable;
-    std::vector<size_t> index;
-    for (size_t i = 0; i < d.candidates.size(); ++i) {
-      const Candidate& c = d.candidates[i];
-      if (Usable(c)) {
-        usable.push_back(&c);
-        index.push_back(i);
-      }
-    }
-    if (!usable.empty()) {
-      const std::optional<size_t> k = detailed->ChooseFrom(usable, uav);
-      if (k && *k < index.size()) d.chosen = index[*k];
-    }
-  } else {
-    d.chosen = policy.Choose(Summaries(d.candidates), uav.p_WB);
-  }
+  d.chosen = Choose(policy, d.candidates, uav);
   if (objective != TourObjective::kNone && d.chosen) {
     d.tour = SummarizeTour(plan, *d.chosen, d, ctx.tour, budget);
   }
@@ -201,12 +167,73 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
   return d;
 }
 
+// The frontier's clusters: kept ones updated where the frontier changed (`keep`, with their
+// cached viewpoints pruned to the clusters still kept), or clustered afresh (the paper's).
+std::vector<FrontierCluster> DecisionMaker::Cluster(const OccupancyMap& map,
+                                                    const std::vector<std::int64_t>& voxels,
+                                                    bool keep, RandomStream& rng,
+                                                    DecisionContext& ctx) const {
+  if (!keep) {
+    std::vector<Vec3> points;
+    points.reserve(voxels.size());
+    for (std::int64_t i : voxels) points.push_back(map.geometry().Center(i));
+    return DivisiveKMeans(points, voxels, params_.clustering, rng);
+  }
+  if (!ctx.clusters) {
+    ctx.clusters.emplace([g = map.geometry()](std::int64_t i) { return g.Center(i); });
+  }
+  ctx.clusters->Update(voxels, params_.clustering, rng);
+  std::vector<FrontierCluster> clusters = ctx.clusters->clusters();  // the picking splits parts
+  // Viewpoints of clusters no longer kept are of no further use.
+  std::unordered_map<std::uint64_t, CachedViews> live;
+  for (const FrontierCluster& c : clusters) {
+    if (auto it = ctx.views.find(c.id); it != ctx.views.end()) live.emplace(*it);
+  }
+  ctx.views = std::move(live);
+  return clusters;
+}
+
+// The policy's choice among the usable candidates: an index into `candidates`.
+std::optional<size_t> DecisionMaker::Choose(const SelectionPolicy& policy,
+                                            const std::vector<Candidate>& candidates,
+                                            const QuadState& uav) {
+  const DetailedPolicy* detailed = policy.AsDetailed();
+  if (detailed == nullptr) return policy.Choose(Summaries(candidates), uav.p_WB);
+  std::vector<const Candidate*> usable;
+  std::vector<size_t> index;
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    if (Usable(candidates[i])) {
+      usable.push_back(&candidates[i]);
+      index.push_back(i);
+    }
+  }
+  if (usable.empty()) return std::nullopt;
+  const std::optional<size_t> k = detailed->ChooseFrom(usable, uav);
+  return k && *k < index.size() ? std::optional<size_t>(index[*k]) : std::nullopt;
+}
+
 MapCollisionChecker DecisionMaker::ViewpointSpace(const OccupancyMap& map, const Esdf& esdf) const {
   return MapCollisionChecker(
       map, esdf, quad_.collision_radius_m, params_.clearance_margin_m, ClearanceSource::kEsdf,
       MapCollisionChecker::UnseenObstacleGrowth(map.geometry(), params_.clearance_margin_m),
       /*ray_confirmed_only=*/true);
 }
+
+// What the picking of one decision works on: the clusters (growing by the parts of those split
+// again), the picks so far, and which clusters were split.
+struct DecisionMaker::Picking {
+  const OccupancyMap& map;
+  const MapCollisionChecker& viewpoint_space;
+  std::vector<FrontierCluster>& clusters;
+  const Vec3& uav_p_W;
+  int wanted;
+  RandomStream& rng;
+  DecisionContext* views;
+  Decision* d;
+  std::vector<std::pair<size_t, std::vector<Viewpoint>>> picked;
+  std::vector<char> split;  // by cluster: split into parts, so not a goal itself
+  bool full() const { return static_cast<int>(picked.size()) >= wanted; }
+};
 
 // Feasible clusters with viewpoints, largest first, until `wanted` are found. `clusters` grows by
 // the parts of rejected clusters split again.
@@ -219,63 +246,42 @@ std::vector<DecisionMaker::Pick> DecisionMaker::PickClusters(
   // carved surface (a pillars run touched a pillar whose near side it had never looked at), and
   // only rays confirm it (the free ball assumed around the start may hold an obstacle).
   const MapCollisionChecker viewpoint_space = ViewpointSpace(map, esdf);
-  std::vector<std::pair<size_t, std::vector<Viewpoint>>> picked;
-  // A cluster whose centroid has an occupied voxel near it is not a goal (the paper's filter).
-  // When that leaves no goal at all, the rejected clusters' voxels are still frontier: one that
-  // spans a wall (a room seen through a doorway and the corridor before it) is split again,
-  // and its parts take their turn by size, rather than the mission ending with rooms unseen.
-  const double min_split_radius_m = 2.0 * params_.viewpoints.feasibility_radius_m;
-  std::vector<char> split(clusters.size(), 0);  // grows with the parts: a parent is not a goal
-  auto pick_splitting = [&] {
-    for (size_t i = 0; i < clusters.size(); ++i) {
-      if (static_cast<int>(picked.size()) >= wanted) break;
-      const FrontierCluster& c = clusters[i];
-      if (static_cast<int>(c.size()) < params_.min_cluster_size) break;  // sorted by size
-      if (!ClusterFeasible(map, c, params_.viewpoints.feasibility_radius_m)) {
-        if (c.radius_m < min_split_radius_m ||
-            static_cast<int>(c.size()) < 2 * params_.min_cluster_size) {
-          continue;
-        }
-        // One level of the divisive split: halves that are still infeasible come back here.
-        ClusteringParams finer = params_.clustering;
-        finer.max_radius_m = 0.999 * c.radius_m;
-        std::vector<FrontierCluster> parts = DivisiveKMeans(c.points_W, c.voxels, finer, rng);
-        split[i] = 1;
-        for (FrontierCluster& part : parts) clusters.push_back(std::move(part));
-        split.resize(clusters.size(), 0);
-        std::stable_sort(
-            clusters.begin() + static_cast<long>(i) + 1, clusters.end(),
-            [](const FrontierCluster& a, const FrontierCluster& b) { return a.size() > b.size(); });
-        continue;
-      }
-      std::vector<Viewpoint> vps =
-          SampleViewpoints(map, viewpoint_space, clusters[i], uav_p_W, params_.viewpoints);
-      if (vps.empty()) continue;
-      ++d->feasible_clusters;
-      picked.emplace_back(i, std::move(vps));
-    }
-  };
-  // The first pass, without splitting, in parallel: batches of as many clusters as picks are
-  // still wanted (taken one by one, the pass could stop at a batch's last at the earliest),
-  // tried at once and taken in order, so the picks are those of one cluster at a time.
-  for (size_t next = 0; static_cast<int>(picked.size()) < wanted;) {
+  Picking k{map, viewpoint_space, clusters, uav_p_W, wanted, rng, views, d, {}, {}};
+  k.split.assign(clusters.size(), 0);
+  PickFeasible(k);
+  if (k.picked.empty()) PickSplitting(k);
+  if (k.picked.empty() && worth_a_look != nullptr && params_.look_at_refused_clusters) {
+    PickRefused(k, *worth_a_look);
+  }
+  std::vector<Pick> chosen;
+  for (auto& [i, vps] : k.picked) chosen.emplace_back(&clusters[i], std::move(vps));
+  return chosen;
+}
+
+// The first pass, without splitting, in parallel: batches of as many clusters as picks are still
+// wanted (taken one by one, the pass could stop at a batch's last at the earliest), tried at once
+// and taken in order, so the picks are those of one cluster at a time.
+void DecisionMaker::PickFeasible(Picking& k) const {
+  const double radius_m = params_.viewpoints.feasibility_radius_m;
+  for (size_t next = 0; !k.full();) {
     std::vector<size_t> batch;
-    while (next < clusters.size() && static_cast<int>(batch.size() + picked.size()) < wanted &&
-           static_cast<int>(clusters[next].size()) >= params_.min_cluster_size) {
+    while (next < k.clusters.size() &&
+           static_cast<int>(batch.size() + k.picked.size()) < k.wanted &&
+           static_cast<int>(k.clusters[next].size()) >= params_.min_cluster_size) {
       batch.push_back(next++);
     }
     if (batch.empty()) break;
     std::vector<std::vector<Viewpoint>> found(batch.size());
     std::vector<char> reused(batch.size(), 0), feasible(batch.size(), 0);
-    ParallelFor(static_cast<int>(batch.size()), params_.threads, [&](int k) {
-      const auto kk = static_cast<size_t>(k);
-      const FrontierCluster& c = clusters[batch[kk]];
-      if (views != nullptr && c.id != 0) {
-        const auto it = views->views.find(c.id);
-        if (it != views->views.end()) {
-          const Aabb reach = ViewpointReach(c, params_.viewpoints, viewpoint_space.reach_m(),
-                                            map.geometry().resolution_m());
-          if (!views->changes->ChangedSince(reach.min_W, reach.max_W, it->second.stamp)) {
+    ParallelFor(static_cast<int>(batch.size()), params_.threads, [&](int b) {
+      const auto kk = static_cast<size_t>(b);
+      const FrontierCluster& c = k.clusters[batch[kk]];
+      if (k.views != nullptr && c.id != 0) {
+        const auto it = k.views->views.find(c.id);
+        if (it != k.views->views.end()) {
+          const Aabb reach = ViewpointReach(c, params_.viewpoints, k.viewpoint_space.reach_m(),
+                                            k.map.geometry().resolution_m());
+          if (!k.views->changes->ChangedSince(reach.min_W, reach.max_W, it->second.stamp)) {
             reused[kk] = 1;
             feasible[kk] = it->second.feasible ? 1 : 0;
             if (feasible[kk]) found[kk] = it->second.viewpoints;
@@ -283,52 +289,87 @@ std::vector<DecisionMaker::Pick> DecisionMaker::PickClusters(
         }
       }
       if (!reused[kk]) {
-        feasible[kk] = ClusterFeasible(map, c, params_.viewpoints.feasibility_radius_m) ? 1 : 0;
-        if (feasible[kk]) found[kk] = RingViewpoints(map, viewpoint_space, c, params_.viewpoints);
-      }
-    });
-    for (size_t k = 0; k < batch.size(); ++k) {
-      const FrontierCluster& c = clusters[batch[k]];
-      if (views != nullptr && c.id != 0) {
-        if (reused[k]) {
-          ++d->views_reused;
-        } else {
-          views->views[c.id] = CachedViews{views->changes->now(), feasible[k] != 0, found[k]};
+        feasible[kk] = ClusterFeasible(k.map, c, radius_m) ? 1 : 0;
+        if (feasible[kk]) {
+          found[kk] = RingViewpoints(k.map, k.viewpoint_space, c, params_.viewpoints);
         }
       }
-      SortViewpoints(&found[k], uav_p_W);
-      if (found[k].empty()) continue;
-      ++d->feasible_clusters;
-      picked.emplace_back(batch[k], std::move(found[k]));
-    }
-  }
-  if (picked.empty()) pick_splitting();
-  // Nothing passed the filter: the refused clusters (the parts, not what was split) beside
-  // explorable space, largest first.
-  if (picked.empty() && worth_a_look != nullptr && params_.look_at_refused_clusters) {
-    std::vector<size_t> order;
-    for (size_t i = 0; i < clusters.size(); ++i) {
-      if (split[i] == 0 && static_cast<int>(clusters[i].size()) >= params_.min_cluster_size) {
-        order.push_back(i);
+    });
+    for (size_t b = 0; b < batch.size(); ++b) {
+      const FrontierCluster& c = k.clusters[batch[b]];
+      if (k.views != nullptr && c.id != 0) {
+        if (reused[b]) {
+          ++k.d->views_reused;
+        } else {
+          k.views->views[c.id] = CachedViews{k.views->changes->now(), feasible[b] != 0, found[b]};
+        }
       }
+      SortViewpoints(&found[b], k.uav_p_W);
+      if (found[b].empty()) continue;
+      ++k.d->feasible_clusters;
+      k.picked.emplace_back(batch[b], std::move(found[b]));
     }
-    std::stable_sort(order.begin(), order.end(),
-                     [&](size_t a, size_t b) { return clusters[a].size() > clusters[b].size(); });
-    for (size_t i : order) {
-      if (static_cast<int>(picked.size()) >= wanted) break;
-      const FrontierCluster& c = clusters[i];
-      if (ClusterFeasible(map, c, params_.viewpoints.feasibility_radius_m)) continue;  // no views
-      if (!(*worth_a_look)(c.voxels)) continue;
-      std::vector<Viewpoint> vps = RingViewpoints(map, viewpoint_space, c, params_.viewpoints);
-      if (vps.empty()) continue;
-      SortViewpoints(&vps, uav_p_W);
-      picked.emplace_back(i, std::move(vps));
-    }
-    d->past_filter = !picked.empty();
   }
-  std::vector<Pick> chosen;
-  for (auto& [i, vps] : picked) chosen.emplace_back(&clusters[i], std::move(vps));
-  return chosen;
+}
+
+// A cluster whose centroid has an occupied voxel near it is not a goal (the paper's filter).
+// When that leaves no goal at all, the rejected clusters' voxels are still frontier: one that
+// spans a wall (a room seen through a doorway and the corridor before it) is split again, and
+// its parts take their turn by size, rather than the mission ending with rooms unseen.
+void DecisionMaker::PickSplitting(Picking& k) const {
+  const double radius_m = params_.viewpoints.feasibility_radius_m;
+  const double min_split_radius_m = 2.0 * radius_m;
+  for (size_t i = 0; i < k.clusters.size() && !k.full(); ++i) {
+    const FrontierCluster& c = k.clusters[i];
+    if (static_cast<int>(c.size()) < params_.min_cluster_size) break;  // sorted by size
+    if (!ClusterFeasible(k.map, c, radius_m)) {
+      if (c.radius_m < min_split_radius_m ||
+          static_cast<int>(c.size()) < 2 * params_.min_cluster_size) {
+        continue;
+      }
+      // One level of the divisive split: halves that are still infeasible come back here.
+      ClusteringParams finer = params_.clustering;
+      finer.max_radius_m = 0.999 * c.radius_m;
+      std::vector<FrontierCluster> parts = DivisiveKMeans(c.points_W, c.voxels, finer, k.rng);
+      k.split[i] = 1;
+      for (FrontierCluster& part : parts) k.clusters.push_back(std::move(part));
+      k.split.resize(k.clusters.size(), 0);
+      std::stable_sort(
+          k.clusters.begin() + static_cast<long>(i) + 1, k.clusters.end(),
+          [](const FrontierCluster& a, const FrontierCluster& b) { return a.size() > b.size(); });
+      continue;
+    }
+    std::vector<Viewpoint> vps =
+        SampleViewpoints(k.map, k.viewpoint_space, c, k.uav_p_W, params_.viewpoints);
+    if (vps.empty()) continue;
+    ++k.d->feasible_clusters;
+    k.picked.emplace_back(i, std::move(vps));
+  }
+}
+
+// Nothing passed the filter: the refused clusters (the parts, not what was split) beside
+// explorable space, largest first.
+void DecisionMaker::PickRefused(Picking& k, const ClusterFilter& worth_a_look) const {
+  std::vector<size_t> order;
+  for (size_t i = 0; i < k.clusters.size(); ++i) {
+    if (k.split[i] == 0 && static_cast<int>(k.clusters[i].size()) >= params_.min_cluster_size) {
+      order.push_back(i);
+    }
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return k.clusters[a].size() > k.clusters[b].size(); });
+  for (size_t i : order) {
+    if (k.full()) break;
+    const FrontierCluster& c = k.clusters[i];
+    // A feasible cluster here had no viewpoints.
+    if (ClusterFeasible(k.map, c, params_.viewpoints.feasibility_radius_m)) continue;
+    if (!worth_a_look(c.voxels)) continue;
+    std::vector<Viewpoint> vps = RingViewpoints(k.map, k.viewpoint_space, c, params_.viewpoints);
+    if (vps.empty()) continue;
+    SortViewpoints(&vps, k.uav_p_W);
+    k.picked.emplace_back(i, std::move(vps));
+  }
+  k.d->past_filter = !k.picked.empty();
 }
 
 // A kinodynamic trajectory to each pick's viewpoints, tried in order, in parallel.

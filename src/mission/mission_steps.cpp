@@ -299,13 +299,9 @@ bool Mission::ReplanGlobally(MissionState& st, const FlatState& from, double sta
   return true;
 }
 
-std::optional<Termination> Mission::Decide(MissionState& st) const {
-  const MissionParams& M = config_.mission;
-  const double t = st.sim.time_s();
-  const FlatState from = ReferenceAhead(st);
-  const Stopwatch dw;
-  // Explored: whatever frontier is left borders no space the body could enter.
-  if (!ExplorableLeft(st)) return EndOrReturn(st, Termination::kComplete);
+// One decision cycle on the mission's map from `from`: the frontier not given up on, the
+// battery's budget, and the test of explorable space for retiring and for refused clusters.
+Decision Mission::MakeDecision(MissionState& st, const FlatState& from) const {
   st.candidate_voxels.clear();
   for (std::int64_t i : st.frontiers->voxels()) {
     if (st.visits[static_cast<size_t>(i)] < kIgnoreAfterVisits) st.candidate_voxels.push_back(i);
@@ -327,14 +323,20 @@ std::optional<Termination> Mission::Decide(MissionState& st) const {
     return space->AnyExplorable(awake);
   };
   const ClusterFilter retire =
-      M.RetiresClusters(battery_ != nullptr) ? borders_explorable : ClusterFilter{};
-  const Decision d = maker_->Decide(*st.map, st.candidate_voxels, *st.esdf, st.sim.state(), from,
-                                    *policy_, st.cluster_rng, battery_ ? &budget : nullptr,
-                                    &st.decisions, retire, borders_explorable);
-  if (d.tour) st.out.tours.push_back(TourRecord{t, d.tour->points_W});
-  st.out.decision_log.push_back(Record(d, t, st.sim.state().p_WB));
+      config_.mission.RetiresClusters(battery_ != nullptr) ? borders_explorable : ClusterFilter{};
+  return maker_->Decide(*st.map, st.candidate_voxels, *st.esdf, st.sim.state(), from, *policy_,
+                        st.cluster_rng, battery_ ? &budget : nullptr, &st.decisions, retire,
+                        borders_explorable);
+}
+
+// The decision into the records and timings; the latency charged to the UAV, s.
+double Mission::RecordDecision(MissionState& st, const Decision& d, double t_s,
+                               double compute_s) const {
+  const MissionParams& M = config_.mission;
+  if (d.tour) st.out.tours.push_back(TourRecord{t_s, d.tour->points_W});
+  st.out.decision_log.push_back(Record(d, t_s, st.sim.state().p_WB));
   st.last_decision = d;
-  double latency = M.decision_latency_s >= 0.0 ? M.decision_latency_s : dw.ElapsedS();
+  double latency = M.decision_latency_s >= 0.0 ? M.decision_latency_s : compute_s;
   if (M.latency_spike_probability > 0.0 && st.latency_rng.Bernoulli(M.latency_spike_probability)) {
     latency += M.latency_spike_s;
   }
@@ -348,6 +350,18 @@ std::optional<Termination> Mission::Decide(MissionState& st) const {
   st.timing.trajectories.Add(d.timings.trajectory_generation_ms);
   st.timing.energy.Add(d.timings.energy_estimation_ms);
   st.timing.decision.Add(d.timings.total_ms);
+  return latency;
+}
+
+std::optional<Termination> Mission::Decide(MissionState& st) const {
+  const MissionParams& M = config_.mission;
+  const double t = st.sim.time_s();
+  const FlatState from = ReferenceAhead(st);
+  const Stopwatch dw;
+  // Explored: whatever frontier is left borders no space the body could enter.
+  if (!ExplorableLeft(st)) return EndOrReturn(st, Termination::kComplete);
+  const Decision d = MakeDecision(st, from);
+  const double latency = RecordDecision(st, d, t, dw.ElapsedS());
   const double switch_t = std::max(from.t_s, t + latency);
   // Nothing to go to before any goal was flown, or before the camera has faced every way: it has
   // seen little more than what was in front of it (an obstacle closer than its minimum range

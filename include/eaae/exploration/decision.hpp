@@ -286,6 +286,17 @@ class DecisionMaker {
                                  std::vector<FrontierCluster>& clusters, const Vec3& uav_p_W,
                                  int wanted, RandomStream& rng, DecisionContext* views, Decision* d,
                                  const ClusterFilter* worth_a_look = nullptr) const;
+  std::vector<FrontierCluster> Cluster(const OccupancyMap& map,
+                                       const std::vector<std::int64_t>& voxels, bool keep,
+                                       RandomStream& rng, DecisionContext& ctx) const;
+  static std::optional<size_t> Choose(const SelectionPolicy& policy,
+                                      const std::vector<Candidate>& candidates,
+                                      const QuadState& uav);
+  // PickClusters' steps (decision.cpp): the filter's picks, split clusters', refused clusters'.
+  struct Picking;
+  void PickFeasible(Picking& k) const;
+  void PickSplitting(Picking& k) const;
+  void PickRefused(Picking& k, const ClusterFilter& worth_a_look) const;
   // The tour policies (decision_tour.cpp): the first legs worth planning, and after planning
   // the rest of the tour from each.
   struct TourPlan {

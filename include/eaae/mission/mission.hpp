@@ -334,6 +334,8 @@ class Mission {
   std::optional<Termination> CheckProgress(MissionState& st) const;
   bool MonitorGoal(MissionState& st) const;  ///< true: decide now
   std::optional<Termination> Decide(MissionState& st) const;
+  Decision MakeDecision(MissionState& st, const FlatState& from) const;
+  double RecordDecision(MissionState& st, const Decision& d, double t_s, double compute_s) const;
   void Advance(MissionState& st, const Progress& progress) const;
   // Parts of the steps.
   void Start(MissionState& st) const;
