@@ -96,6 +96,35 @@ TEST(OccupancyMap, OneFrameFacingAWall) {
   }
 }
 
+TEST(OccupancyMap, ACloneIsIndependentAndIntegratesAsTheOriginal) {
+  WorldSpec s;
+  s.bounds = kBox;
+  s.boxes.push_back(Box{Vec3(3.5, 0, 1.5), Vec3(1, 10, 3), 0.0});
+  const World w(s);
+  const DepthCamera cam{CameraParams{}};
+  RandomStream rng(1, "sensor");
+  const DepthFrame f0 = cam.Capture(w, Vec3(0, 0, 1.5), YawAttitude(0.0), rng);
+  const DepthFrame f1 = cam.Capture(w, Vec3(0, 0, 1.5), YawAttitude(M_PI / 2), rng);
+  for (MapBackend b : {MapBackend::kNative, MapBackend::kOctomap}) {
+    auto map = Map(b);
+    map->Integrate(f0.origin_W, f0.hits_W, f0.free_ends_W, nullptr);
+    const std::unique_ptr<OccupancyMap> copy = map->Clone();
+    EXPECT_EQ(copy->backend_name(), map->backend_name());
+    const MapCounts before = map->Counts();
+    // The next frame into the copy only: the original keeps what it held.
+    copy->Integrate(f1.origin_W, f1.hits_W, f1.free_ends_W, nullptr);
+    EXPECT_EQ(map->Counts().free, before.free) << map->backend_name();
+    EXPECT_GT(copy->Counts().free, before.free);
+    // And the original given the same frame agrees with the copy voxel by voxel.
+    map->Integrate(f1.origin_W, f1.hits_W, f1.free_ends_W, nullptr);
+    for (std::int64_t i = 0; i < map->geometry().size(); ++i) {
+      ASSERT_EQ(map->State(i), copy->State(i)) << i;
+      const float a = map->LogOdds(i), c = copy->LogOdds(i);
+      ASSERT_TRUE(std::isnan(a) ? std::isnan(c) : a == c) << i;  // NaN: unknown
+    }
+  }
+}
+
 TEST(OccupancyMap, ClearOccupiedFreesTheBodyAndReportsIt) {
   auto map = Map();
   const GridGeometry& g = map->geometry();
