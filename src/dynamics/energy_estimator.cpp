@@ -7,12 +7,8 @@
 namespace eaae {
 
 void SimulationParams::Validate() const {
-  Require(std::isfinite(physics_dt_s) && physics_dt_s > 0.0 && physics_dt_s <= 0.01,
-          "simulation.physics_dt_s", physics_dt_s, "in (0, 0.01]");
-  Require(std::isfinite(control_rate_hz) && control_rate_hz >= 10.0 && control_rate_hz <= 10000.0,
-          "simulation.control_rate_hz", control_rate_hz, "in [10, 10000]");
-  Require(std::isfinite(energy_dt_s) && energy_dt_s >= physics_dt_s && energy_dt_s <= 1.0,
-          "simulation.energy_dt_s", energy_dt_s, "in [physics_dt_s, 1]");
+  ValidateFields(*this, "simulation");
+  Require(energy_dt_s >= physics_dt_s, "simulation.energy_dt_s", energy_dt_s, ">= physics_dt_s");
 }
 
 QuadrotorSimulator::QuadrotorSimulator(const QuadrotorParams& quad, const SimulationParams& sim)

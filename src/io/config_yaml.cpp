@@ -18,11 +18,13 @@ template <typename Config, typename F>
 void ForEachSection(Config& c, F&& f) {
   f("sensor", c.sensor);
   f("map", c.map);
+  f("esdf", c.esdf);
   f("exploration", c.decision);
   f("planner", c.decision.planner);
   f("mission", c.mission);
   f("local_planner", c.local);
   f("battery", c.battery);
+  f("simulation", c.sim);
 }
 
 constexpr const char* kPolicyKey = "policy";

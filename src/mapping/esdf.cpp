@@ -12,8 +12,7 @@ constexpr float kFar = 1e20f;
 }
 
 void EsdfParams::Validate() const {
-  Require(std::isfinite(max_distance_m) && max_distance_m > 0.0 && max_distance_m <= 20.0,
-          "esdf.max_distance_m", max_distance_m, "in (0, 20]");
+  ValidateFields(*this, "esdf");
   Require(threads >= 1 && threads <= 64, "esdf.threads", threads, "in [1, 64]");
 }
 

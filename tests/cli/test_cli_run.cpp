@@ -291,6 +291,8 @@ sensor: {width: 120, height: 90, hfov_rad: 1.1, range_min_m: 0.4, range_max_m: 4
          depth_noise_k: 0.001, dropout_probability: 0.05, spurious_points_per_frame: 3,
          offset_m: [0.05, 0.01, 0.02], pitch_rad: 0.05, threads: 1}
 map: {resolution_m: 0.15, backend: octomap, max_voxels: 1e8, threads: 1}
+esdf: {max_distance_m: 1.5}
+simulation: {physics_dt_s: 0.002, control_rate_hz: 250, energy_dt_s: 0.04}
 exploration: {top_k: 4, min_cluster_size: 12, viewpoints_per_candidate: 2, threads: 1,
               feasibility_radius_m: 0.35, samples_per_ring: 6, max_scored_points: 30,
               lloyd_iterations: 10, clearance_margin_m: 0.18, incremental_clusters: true,

@@ -3,6 +3,7 @@
 // controller fly it in simulation and the rotor speeds give power and energy.
 #include <limits>
 
+#include "eaae/core/params.hpp"
 #include "eaae/core/trajectory.hpp"
 #include "eaae/dynamics/controller.hpp"
 #include "eaae/dynamics/models.hpp"
@@ -13,6 +14,17 @@ struct SimulationParams {
   double physics_dt_s{0.001};     ///< RK4 step (1 kHz)
   double control_rate_hz{300.0};  ///< controller update rate; commands held in between
   double energy_dt_s{0.02};       ///< the paper's energy integration step
+  /// The `simulation` section's fields (the mission's plant; the decisions' estimator has its
+  /// own, exploration's).
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Param{"physics_dt_s", &physics_dt_s, OpenClosed(0, 0.01), "RK4 physics step, s"});
+    a->Visit(Param{"control_rate_hz", &control_rate_hz, Closed(10, 10000),
+                   "controller update rate, Hz (commands held in between)"});
+    a->Visit(Param{"energy_dt_s", &energy_dt_s, OpenClosed(0, 1),
+                   "the paper's energy integration step, s (>= physics_dt_s)"});
+  }
+  /// ParameterError naming the field; energy_dt_s must not be under physics_dt_s.
   void Validate() const;
 };
 

@@ -6,16 +6,25 @@
 #include <vector>
 
 #include "eaae/core/parallel.hpp"
+#include "eaae/core/params.hpp"
 #include "eaae/mapping/occupancy_map.hpp"
 
 namespace eaae {
 
 struct EsdfParams {
-  double max_distance_m{1.0};
+  double max_distance_m{1.0};  ///< distances are capped here, m
+  /// Unknown voxels count as obstacles for the distance. Not a key of the `esdf` section: a
+  /// mission's explorable-space test needs the distance to occupied voxels only.
   bool unknown_is_occupied{false};
   /// Threads of the distance transforms (the field does not depend on it); a mission takes
-  /// map.threads.
+  /// map.threads, so it is not a key of the `esdf` section.
   int threads{2};
+  /// The `esdf` section's fields.
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Param{"max_distance_m", &max_distance_m, OpenClosed(0, 20),
+                   "distances from obstacles are capped here, m"});
+  }
   void Validate() const;
 };
 
