@@ -86,36 +86,15 @@ json Rounded(const std::vector<double>& v, double scale) {
   return a;
 }
 
-}  // namespace
-
-ReplayOutcome WriteReplayPage(const fs::path& dir) {
-  const json summary = ReadJson(dir / "summary.json");
-  // The summary's fields the page shows: each may be missing, none may be of another type.
-  const json_fields::Object s(summary, (dir / "summary.json").string(), "");
-  MissionConfig config;
-  const fs::path config_file = dir / "config.yaml";
-  if (!fs::is_regular_file(config_file)) throw InputError(config_file.string(), 0, "missing");
-  io::ApplyConfigYaml(io::ReadTextFile(config_file.string()), config_file.string(), &config);
-  const NumericCsv tl = ReadNumericCsv(dir / "timeline.csv",
-                                       {"t", "x", "y", "z", "yaw", "power_w", "explored_fraction"});
-  const NumericCsv vox = ReadNumericCsv(dir / "voxels.csv", {"x", "y", "z", "t"});
-  for (const char* c : {"x", "y", "z"}) {
-    CheckRange(vox, dir / "voxels.csv", c, -kMaxCoord_m, kMaxCoord_m);
-    CheckRange(tl, dir / "timeline.csv", c, -kMaxCoord_m, kMaxCoord_m);
-  }
-  CheckRange(vox, dir / "voxels.csv", "t", 0.0, kMaxVoxelTime_s);
-  const json decisions = ReadJson(dir / "decisions.json");
-  CheckDecisions(decisions, (dir / "decisions.json").string());
-
-  const std::string world = s.String("world", "world");
-  const std::string policy = s.String("policy", "?");
+// The ground truth of a built-in world (boxes and cylinders) and its bounds; none for others.
+json GroundTruth(const std::string& world, const MissionConfig& config,
+                 std::optional<Aabb>* bounds) {
   const double res = config.map.resolution_m;
   json truth = {{"boxes", json::array()}, {"cylinders", json::array()}};
-  std::optional<Aabb> bounds;
   for (const io::BuiltinWorld& w : io::BuiltinWorlds()) {
     if (world != w.name) continue;
     const WorldSpec spec = io::LoadWorldSpec(w.name, res, config.map.max_voxels);
-    bounds = spec.bounds;
+    *bounds = spec.bounds;
     for (const Box& b : spec.boxes) {
       truth["boxes"].push_back({b.center_W.x(), b.center_W.y(), b.center_W.z(), b.size_m.x(),
                                 b.size_m.y(), b.size_m.z(), b.yaw_rad});
@@ -125,6 +104,12 @@ ReplayOutcome WriteReplayPage(const fs::path& dir) {
           {c.center_W.x(), c.center_W.y(), c.center_W.z(), c.radius_m, c.height_m});
     }
   }
+  return truth;
+}
+
+// The voxels as the page reads them; `bounds`, when unknown, the box round them and the path.
+json VoxelKeys(const NumericCsv& vox, const NumericCsv& tl, double res,
+               std::optional<Aabb>* bounds) {
   // Voxels as integer keys from the lowest corner, times in tenths of a second: a quarter of
   // the size of their decimals.
   const std::vector<double>&vx = *vox.Find("x"), &vy = *vox.Find("y"), &vz = *vox.Find("z"),
@@ -138,7 +123,7 @@ ReplayOutcome WriteReplayPage(const fs::path& dir) {
     const Vec3 p((*tl.Find("x"))[i], (*tl.Find("y"))[i], (*tl.Find("z"))[i]);
     lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   }
-  if (!bounds) bounds = Aabb{lo, hi};
+  if (!*bounds) *bounds = Aabb{lo, hi};
   const Vec3 origin = vox.rows > 0 ? lo : Vec3::Zero();
   std::vector<int> keys, times;
   keys.reserve(3 * vox.rows);
@@ -147,33 +132,14 @@ ReplayOutcome WriteReplayPage(const fs::path& dir) {
     for (int a = 0; a < 3; ++a) keys.push_back(static_cast<int>(std::floor(k[a])));
     times.push_back(static_cast<int>(std::lround(10.0 * vt[i])));
   }
-  json timeline = {{"t", Rounded(*tl.Find("t"), 1e3)},
-                   {"x", Rounded(*tl.Find("x"), 1e3)},
-                   {"y", Rounded(*tl.Find("y"), 1e3)},
-                   {"z", Rounded(*tl.Find("z"), 1e3)},
-                   {"yaw", Rounded(*tl.Find("yaw"), 1e3)},
-                   {"power", Rounded(*tl.Find("power_w"), 10)},
-                   {"explored", Rounded(*tl.Find("explored_fraction"), 1e4)},
-                   {"soc", tl.Find("soc") ? Rounded(*tl.Find("soc"), 1e4) : json()}};
-  const std::string seed = s.Has("seed") ? std::to_string(s.Unsigned("seed")) : "?";
-  const std::string subtitle =
-      fmt::format("{} / {} / seed {}: {}, explored {:.1f} %, {:.1f} kJ in {:.0f} s", world, policy,
-                  seed, s.String("termination", "?"), 100.0 * s.Number("explored_fraction", 0.0),
-                  1e-3 * s.Number("energy_j", 0.0), s.Number("explore_time_s", 0.0));
-  const json data = {
-      {"subtitle", subtitle},
-      {"bounds",
-       {{bounds->min_W.x(), bounds->min_W.y(), bounds->min_W.z()},
-        {bounds->max_W.x(), bounds->max_W.y(), bounds->max_W.z()}}},
-      {"ground_truth", truth},
-      {"voxels",
-       {{"resolution", res},
-        {"origin", {origin.x(), origin.y(), origin.z()}},
-        {"key", keys},
-        {"t", times}}},
-      {"timeline", timeline},
-      {"decisions", decisions},
-      {"camera", {{"hfov_rad", config.sensor.hfov_rad}, {"vfov_rad", config.sensor.VfovRad()}}}};
+  return {{"resolution", res},
+          {"origin", {origin.x(), origin.y(), origin.z()}},
+          {"key", keys},
+          {"t", times}};
+}
+
+// The page with its title (the run's names as text, never as markup) and data.
+std::string FillPage(const json& data, const std::string& world, const std::string& policy) {
   // Inside <script> a "</" would end it early.
   std::string data_text = data.dump();
   for (size_t at = data_text.find("</"); at != std::string::npos;
@@ -200,6 +166,60 @@ ReplayOutcome WriteReplayPage(const fs::path& dir) {
   }
   const size_t data_at = page.rfind("@DATA@");
   page.replace(data_at, 6, data_text);
+  return page;
+}
+
+}  // namespace
+
+ReplayOutcome WriteReplayPage(const fs::path& dir) {
+  const json summary = ReadJson(dir / "summary.json");
+  // The summary's fields the page shows: each may be missing, none may be of another type.
+  const json_fields::Object s(summary, (dir / "summary.json").string(), "");
+  MissionConfig config;
+  const fs::path config_file = dir / "config.yaml";
+  if (!fs::is_regular_file(config_file)) throw InputError(config_file.string(), 0, "missing");
+  io::ApplyConfigYaml(io::ReadTextFile(config_file.string()), config_file.string(), &config);
+  const NumericCsv tl = ReadNumericCsv(dir / "timeline.csv",
+                                       {"t", "x", "y", "z", "yaw", "power_w", "explored_fraction"});
+  const NumericCsv vox = ReadNumericCsv(dir / "voxels.csv", {"x", "y", "z", "t"});
+  for (const char* c : {"x", "y", "z"}) {
+    CheckRange(vox, dir / "voxels.csv", c, -kMaxCoord_m, kMaxCoord_m);
+    CheckRange(tl, dir / "timeline.csv", c, -kMaxCoord_m, kMaxCoord_m);
+  }
+  CheckRange(vox, dir / "voxels.csv", "t", 0.0, kMaxVoxelTime_s);
+  const json decisions = ReadJson(dir / "decisions.json");
+  CheckDecisions(decisions, (dir / "decisions.json").string());
+
+  const std::string world = s.String("world", "world");
+  const std::string policy = s.String("policy", "?");
+  const double res = config.map.resolution_m;
+  std::optional<Aabb> bounds;
+  const json truth = GroundTruth(world, config, &bounds);
+  const json voxels = VoxelKeys(vox, tl, res, &bounds);
+  json timeline = {{"t", Rounded(*tl.Find("t"), 1e3)},
+                   {"x", Rounded(*tl.Find("x"), 1e3)},
+                   {"y", Rounded(*tl.Find("y"), 1e3)},
+                   {"z", Rounded(*tl.Find("z"), 1e3)},
+                   {"yaw", Rounded(*tl.Find("yaw"), 1e3)},
+                   {"power", Rounded(*tl.Find("power_w"), 10)},
+                   {"explored", Rounded(*tl.Find("explored_fraction"), 1e4)},
+                   {"soc", tl.Find("soc") ? Rounded(*tl.Find("soc"), 1e4) : json()}};
+  const std::string seed = s.Has("seed") ? std::to_string(s.Unsigned("seed")) : "?";
+  const std::string subtitle =
+      fmt::format("{} / {} / seed {}: {}, explored {:.1f} %, {:.1f} kJ in {:.0f} s", world, policy,
+                  seed, s.String("termination", "?"), 100.0 * s.Number("explored_fraction", 0.0),
+                  1e-3 * s.Number("energy_j", 0.0), s.Number("explore_time_s", 0.0));
+  const json data = {
+      {"subtitle", subtitle},
+      {"bounds",
+       {{bounds->min_W.x(), bounds->min_W.y(), bounds->min_W.z()},
+        {bounds->max_W.x(), bounds->max_W.y(), bounds->max_W.z()}}},
+      {"ground_truth", truth},
+      {"voxels", voxels},
+      {"timeline", timeline},
+      {"decisions", decisions},
+      {"camera", {{"hfov_rad", config.sensor.hfov_rad}, {"vfov_rad", config.sensor.VfovRad()}}}};
+  const std::string page = FillPage(data, world, policy);
   ReplayOutcome out;
   out.page = dir / "replay.html";
   WriteFileAtomically(out.page, page);
