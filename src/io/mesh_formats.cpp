@@ -616,12 +616,9 @@ void CheckPlySizes(const PlyHeader& h, std::size_t body_bytes, const Builder& ou
   }
 }
 
-TriangleMesh ReadPly(std::string_view s, const std::string& file) {
-  Builder out(file);
-  if (s.empty()) out.Fail(0, "the file is empty");
-  const PlyHeader h = ReadPlyHeader(s, out);
-  CheckPlySizes(h, s.size() - h.body, out);
-  // Where x, y, z and the face's indices are; the declared vertex count bounds every index.
+// The vertices the header declares, each vertex element checked for x, y and z: the count
+// bounds every face's index.
+std::uint64_t PlyVertexCount(const PlyHeader& h, const Builder& out) {
   std::uint64_t vertices = 0;
   for (const PlyElement& e : h.elements) {
     if (e.name != "vertex") continue;
@@ -636,6 +633,15 @@ TriangleMesh ReadPly(std::string_view s, const std::string& file) {
     }
     vertices += e.count;
   }
+  return vertices;
+}
+
+TriangleMesh ReadPly(std::string_view s, const std::string& file) {
+  Builder out(file);
+  if (s.empty()) out.Fail(0, "the file is empty");
+  const PlyHeader h = ReadPlyHeader(s, out);
+  CheckPlySizes(h, s.size() - h.body, out);
+  const std::uint64_t vertices = PlyVertexCount(h, out);
   PlyValues in(s, h.body, h.body_line, h.encoding, out);
   std::vector<std::int64_t> face;
   for (const PlyElement& e : h.elements) {
