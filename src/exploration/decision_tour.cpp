@@ -64,30 +64,11 @@ void DecisionMaker::Calibrate(TourContext* ctx) const {
   ctx->calibrated = true;
 }
 
-std::vector<DecisionMaker::Pick> DecisionMaker::PlanTour(const CollisionChecker& free_space,
-                                                         std::vector<Pick> picks,
-                                                         const FlatState& reference,
-                                                         const EnergyBudget* budget,
-                                                         TourObjective objective, TourContext& ctx,
-                                                         RandomStream& rng, TourPlan* plan) const {
+// Every leg's features (free path length, yaw change) between the plan's points and its cost
+// by the leg model; never back to the UAV, nothing on from home.
+void DecisionMaker::PriceLegs(const CollisionChecker& free_space, const std::vector<double>& yaws,
+                              TourObjective objective, TourContext& ctx, TourPlan* plan) const {
   const TourParams& T = params_.tour;
-  if (!ctx.calibrated) {
-    Calibrate(&ctx);
-    ctx.paths = PathLengthCache(T.path_max_age);
-  }
-  const Stopwatch sw;
-  plan->objective = objective;
-  std::vector<double> yaws = {reference.yaw_rad};
-  plan->points_W = {reference.p_W};
-  for (const Pick& p : picks) {
-    plan->points_W.push_back(p.second.front().p_W);
-    yaws.push_back(p.second.front().yaw_rad);
-  }
-  if (budget != nullptr) {
-    plan->home = static_cast<int>(plan->points_W.size());
-    plan->points_W.push_back(budget->home_W);
-    yaws.push_back(budget->home_yaw_rad);
-  }
   const size_t n = plan->points_W.size();
   // Free path lengths are symmetric: between each pair once, over one lattice of cells tested
   // once, those of earlier decisions reused while still free, long ones joined through nearer
@@ -113,6 +94,34 @@ std::vector<DecisionMaker::Pick> DecisionMaker::PlanTour(const CollisionChecker&
       }
     }
   }
+}
+
+std::vector<DecisionMaker::Pick> DecisionMaker::PlanTour(const CollisionChecker& free_space,
+                                                         std::vector<Pick> picks,
+                                                         const FlatState& reference,
+                                                         const EnergyBudget* budget,
+                                                         TourObjective objective, TourContext& ctx,
+                                                         RandomStream& rng, TourPlan* plan) const {
+  const TourParams& T = params_.tour;
+  if (!ctx.calibrated) {
+    Calibrate(&ctx);
+    ctx.paths = PathLengthCache(T.path_max_age);
+  }
+  const Stopwatch sw;
+  plan->objective = objective;
+  std::vector<double> yaws = {reference.yaw_rad};
+  plan->points_W = {reference.p_W};
+  for (const Pick& p : picks) {
+    plan->points_W.push_back(p.second.front().p_W);
+    yaws.push_back(p.second.front().yaw_rad);
+  }
+  if (budget != nullptr) {
+    plan->home = static_cast<int>(plan->points_W.size());
+    plan->points_W.push_back(budget->home_W);
+    yaws.push_back(budget->home_yaw_rad);
+  }
+  PriceLegs(free_space, yaws, objective, ctx, plan);
+  const size_t n = plan->points_W.size();
   // The whole tour, then the first legs worth planning: its own first, then the cheapest to
   // reach, top_k in all.
   const OpenTour whole = SolveOpenTour(plan->cost, 0, plan->home, T.exact_up_to, T.restarts, rng);

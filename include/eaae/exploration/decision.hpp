@@ -315,6 +315,8 @@ class DecisionMaker {
                              const FlatState& reference, const EnergyBudget* budget,
                              TourObjective objective, TourContext& ctx, RandomStream& rng,
                              TourPlan* plan) const;
+  void PriceLegs(const CollisionChecker& free_space, const std::vector<double>& yaws,
+                 TourObjective objective, TourContext& ctx, TourPlan* plan) const;
   void CostTours(const TourPlan& plan, TourContext& ctx, Decision* d) const;
   void Calibrate(TourContext* ctx) const;
   TourSummary SummarizeTour(const TourPlan& plan, size_t chosen, const Decision& d,
