@@ -258,29 +258,23 @@ py::dict TimelineArrays(const MissionResult& r) {
   return d;
 }
 
-py::dict RunMission(const py::object& world_arg, const py::object& policy_arg, std::uint64_t seed,
-                    const py::object& config_arg, const py::object& out) {
-  const std::string policy = PolicyArg(policy_arg);
-  const MissionConfig config = MakeConfig(config_arg, policy, seed, false);
-  const std::shared_ptr<const World> world = WorldArg(world_arg, config);
-  const Mission mission(*world, config);
-  MissionState st = mission.NewState();
+// Mission::Step with the GIL released: a Python policy's error ends the mission and is raised
+// here; about once a simulated second a pending Ctrl-C ends it as interrupted.
+StepEvent StepFromPython(const Mission& mission, MissionState& st, const StepUntil& until) {
   RunContext ctx;
-  MissionResult r;
+  StepEvent event = StepEvent::kEnd;
   {
     RunContext* const outer = g_run;
     g_run = &ctx;
     const py::gil_scoped_release release;
     try {
-      // About once a simulated second: a pending Ctrl-C ends the mission as interrupted.
-      mission.Step(st, StepUntil{}, &ctx.interrupt, [&](double, double, double) {
+      event = mission.Step(st, until, &ctx.interrupt, [&](double, double, double) {
         const py::gil_scoped_acquire gil;
         if (PyErr_CheckSignals() != 0) {
           ctx.error.emplace();  // holds the KeyboardInterrupt just raised
           ctx.interrupt = true;
         }
       });
-      r = mission.Finish(st);
     } catch (...) {
       g_run = outer;
       throw;
@@ -288,6 +282,18 @@ py::dict RunMission(const py::object& world_arg, const py::object& policy_arg, s
     g_run = outer;
   }
   if (ctx.error) throw std::move(*ctx.error);
+  return event;
+}
+
+py::dict RunMission(const py::object& world_arg, const py::object& policy_arg, std::uint64_t seed,
+                    const py::object& config_arg, const py::object& out) {
+  const std::string policy = PolicyArg(policy_arg);
+  const MissionConfig config = MakeConfig(config_arg, policy, seed, false);
+  const std::shared_ptr<const World> world = WorldArg(world_arg, config);
+  const Mission mission(*world, config);
+  MissionState st = mission.NewState();
+  StepFromPython(mission, st, StepUntil{});
+  const MissionResult r = mission.Finish(st);
   if (!out.is_none()) {
     const std::filesystem::path dir(out.cast<std::string>());
     WriteRunFiles(dir, config, *st.map, r);
@@ -339,27 +345,7 @@ class PyMission {
     } else {
       until.to_event = true;
     }
-    RunContext ctx;
-    StepEvent event = StepEvent::kEnd;
-    {
-      RunContext* const outer = g_run;
-      g_run = &ctx;
-      const py::gil_scoped_release release;
-      try {
-        event = mission_->Step(*st_, until, &ctx.interrupt, [&](double, double, double) {
-          const py::gil_scoped_acquire gil;
-          if (PyErr_CheckSignals() != 0) {
-            ctx.error.emplace();
-            ctx.interrupt = true;
-          }
-        });
-      } catch (...) {
-        g_run = outer;
-        throw;
-      }
-      g_run = outer;
-    }
-    if (ctx.error) throw std::move(*ctx.error);
+    const StepEvent event = StepFromPython(*mission_, *st_, until);
     return EventName(event);
   }
 
