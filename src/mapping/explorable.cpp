@@ -32,12 +32,17 @@ const std::vector<Index3>& Neighbours26() {
 
 }  // namespace
 
-ExplorableSpace::ExplorableSpace(const OccupancyMap& map, const Esdf& esdf, double body_radius_m)
+ExplorableSpace::ExplorableSpace(const OccupancyMap& map, const Esdf& esdf,
+                                 const ExplorableParams& params)
     : map_(map),
       esdf_(esdf),
-      radius_m_(body_radius_m),
-      min_volume_m3_(4.0 / 3.0 * M_PI * body_radius_m * body_radius_m * body_radius_m) {
-  Require(body_radius_m > 0.0, "body_radius_m", body_radius_m, "> 0");
+      radius_m_(params.body_radius_m),
+      clearance_m_(params.clearance_m),
+      min_volume_m3_(4.0 / 3.0 * M_PI * std::pow(radius_m_, 3)) {
+  Require(radius_m_ > 0.0, "body_radius_m", radius_m_, "> 0");
+  Require(clearance_m_ >= radius_m_, "clearance_m", clearance_m_, ">= body_radius_m");
+  Require(clearance_m_ <= esdf.params().max_distance_m, "clearance_m", clearance_m_,
+          "<= esdf.max_distance_m (farther distances are not measured)");
   Require(!esdf.params().unknown_is_occupied, "esdf.unknown_is_occupied", 1.0,
           "false for the explorable-space test (it measures the distance to occupied voxels)");
   const GridGeometry& g = map_.geometry();
@@ -59,9 +64,10 @@ ExplorableSpace::ExplorableSpace(const OccupancyMap& map, const Esdf& esdf, doub
           ball_.emplace_back(x, y, z);
 }
 
-ExplorableSpace::ExplorableSpace(const OccupancyMap& map, const Esdf& esdf, double body_radius_m,
+ExplorableSpace::ExplorableSpace(const OccupancyMap& map, const Esdf& esdf,
+                                 const ExplorableParams& params,
                                  std::span<const float> occupied_since_s)
-    : ExplorableSpace(map, esdf, body_radius_m) {
+    : ExplorableSpace(map, esdf, params) {
   Require(static_cast<std::int64_t>(occupied_since_s.size()) == map.geometry().size(),
           "occupied_since_s.size()", static_cast<double>(occupied_since_s.size()),
           "one value per voxel of the map");
@@ -69,7 +75,7 @@ ExplorableSpace::ExplorableSpace(const OccupancyMap& map, const Esdf& esdf, doub
 }
 
 bool ExplorableSpace::BodyFits(std::int64_t index) const {
-  if (esdf_.Distance(index) < radius_m_) return false;
+  if (esdf_.Distance(index) < clearance_m_) return false;
   const GridGeometry& g = map_.geometry();
   const Index3 c = g.Coord(index);
   if (!(c.array() >= margin_lo_.array()).all() || !(c.array() <= margin_hi_.array()).all()) {

@@ -168,9 +168,7 @@ MissionResult Mission::Finish(MissionState& st, Termination end) const {
   out.collisions = end == Termination::kCollision ? 1 : 0;
   out.frontier_voxels_left = static_cast<std::int64_t>(st.frontiers->voxels().size());
   if (st.esdf->dirty()) st.esdf->Flush(*st.map);
-  out.unexplored_volume_m3 =
-      ExplorableSpace(*st.map, *st.esdf, config_.quad.collision_radius_m, st.first_occupied_s)
-          .UnexploredVolumeM3(AwakeFrontier(st));
+  out.unexplored_volume_m3 = Explorable(st).UnexploredVolumeM3(AwakeFrontier(st));
   if (policy_->tour_objective() != TourObjective::kNone) {
     out.tour_surrogate_error = st.decisions.tour.model.mean_relative_error();
     out.tour_surrogate_scored = st.decisions.tour.model.scored();

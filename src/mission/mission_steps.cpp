@@ -314,8 +314,7 @@ Decision Mission::MakeDecision(MissionState& st, const FlatState& from) const {
   std::optional<ExplorableSpace> space;
   std::vector<std::int64_t> awake;
   const ClusterFilter borders_explorable = [&](std::span<const std::int64_t> voxels) {
-    if (!space)
-      space.emplace(*st.map, *st.esdf, config_.quad.collision_radius_m, st.first_occupied_s);
+    if (!space) space.emplace(Explorable(st));
     awake.clear();
     for (std::int64_t i : voxels) {
       if (!Asleep(st, i)) awake.push_back(i);
@@ -536,13 +535,18 @@ void Mission::ScheduleCandidate(MissionState& st, const Candidate& c, const Flat
 
 bool Mission::ExplorableLeft(MissionState& st) const {
   FlushEsdf(st);
-  const ExplorableSpace space(*st.map, *st.esdf, config_.quad.collision_radius_m,
-                              st.first_occupied_s);
+  const ExplorableSpace space = Explorable(st);
   const Aabb& b = st.map->geometry().bounds();
   const double tolerance_m3 =
       config_.mission.complete_tolerance_fraction * (b.max_W - b.min_W).prod();
   const double left_m3 = space.ExplorableVolumeM3(AwakeFrontier(st), tolerance_m3);
   return left_m3 > 0.0 && left_m3 >= tolerance_m3;
+}
+
+ExplorableSpace Mission::Explorable(const MissionState& st) const {
+  const double r = config_.quad.collision_radius_m;
+  const ExplorableParams p{r, r + config_.decision.clearance_margin_m};
+  return ExplorableSpace(*st.map, *st.esdf, p, st.first_occupied_s);
 }
 
 const std::vector<std::int64_t>& Mission::AwakeFrontier(MissionState& st) const {

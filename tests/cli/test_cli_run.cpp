@@ -63,14 +63,12 @@ struct Ending {
   double max_unexplored_m3{0.0};  ///< for `unreachable`: the map's unknown space left
 };
 Ending ExpectedEnding(const std::string& world, const std::string& policy) {
-  // Pillars: the last goals gain little (0.05 % of the volume over the last 24-44 s) on the
-  // next-hop policies.
-  if (world == "pillars") {
-    if (policy == "eaae") return {"complete", 25.0, 0.0};
-    if (policy == "nearest") return {"complete", 40.0, 0.0};
-    if (policy == "classic") return {"complete", 50.0, 0.0};
-  }
-  if (world == "warehouse") return {"complete", 50.0, 0.0};  // 45 s after the last gain
+  // The last goal flies across the room to a small unseen region (an obstacle's unseen face,
+  // the floor behind a desk), which it resolves gaining less than 0.05 % of the volume: 17.4 s
+  // on office, 18.5 s on pillars under classic (which ignores distance), 19.4 s on warehouse.
+  if (world == "pillars" && policy == "classic") return {"complete", 20.0, 0.0};
+  if (world == "office") return {"complete", 20.0, 0.0};
+  if (world == "warehouse") return {"complete", 22.0, 0.0};
   return {};
 }
 
@@ -313,7 +311,7 @@ mission: {max_time_s: 8, stuck_time_s: 50, stuck_min_gain: 2e-4, goal_tolerance_
           vehicle_free_radius_m: 0.9, timeline_dt_s: 0.2, global_planner: kinodynamic,
           local_planner: bspline, sorties: 2, battery_swap_s: 60, landing_speed_mps: 0.4,
           touchdown_height_m: 0.29, complete_tolerance_fraction: 1e-3,
-          retire_unexplorable_clusters: true}
+          retire_unexplorable_clusters: auto}
 battery: {enabled: true, capacity_j: 50000, reserve_fraction: 0.25, avionics_power_w: 12,
           cell_count: 6, cell_resistance_ohm: 0.008, safety_margin: 0.1, home_check_period_s: 1.5}
 local_planner: {horizon_m: 6, knot_interval_s: 0.2, smoothness_weight: 2, collision_weight: 40,

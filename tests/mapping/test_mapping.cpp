@@ -329,7 +329,7 @@ class ExplorableMaps : public ::testing::Test {
     f.Recompute(*map_);
     Esdf esdf(g(), EsdfParams{});
     esdf.Recompute(*map_);
-    const ExplorableSpace space(*map_, esdf, kBody_m);
+    const ExplorableSpace space(*map_, esdf, ExplorableParams{kBody_m, clearance_m_});
     return {space.AnyExplorable(f.voxels()), space.UnexploredVolumeM3(f.voxels())};
   }
   void ExpectNothingToExplore() {
@@ -338,6 +338,7 @@ class ExplorableMaps : public ::testing::Test {
     EXPECT_EQ(a.volume_m3, 0.0);
   }
   std::unique_ptr<OccupancyMap> map_;
+  double clearance_m_{kBody_m};
 };
 
 TEST_F(ExplorableMaps, AnUnknownCubeInFreeSpaceIsExploredWhole) {
@@ -397,6 +398,27 @@ TEST_F(ExplorableMaps, AHollowPillarIsAPocketUntilADoorOpensIt) {
   EXPECT_TRUE(a.any);
   EXPECT_GT(a.volume_m3, 0.5);  // most of the 1.44 m^3 inside (places keep 0.25 m off the faces)
   EXPECT_LT(a.volume_m3, 1.44);
+}
+
+TEST_F(ExplorableMaps, OnlySpaceWithThePlannersClearanceCounts) {
+  // The hollow pillar with its door (above): 0.6 m inside, so a centre keeps at most 0.3 m
+  // from the occupied faces' centres. The body (0.25 m) fits; a planner keeping 0.4 m does not.
+  Fill(Index3(15, 15, 0), Index3(22, 22, 39), kOccupied);
+  Fill(Index3(16, 16, 0), Index3(21, 21, 39), kUnknown);
+  Fill(Index3(15, 16, 17), Index3(15, 21, 22), kFree);
+  EXPECT_TRUE(Ask().any);
+  clearance_m_ = 0.3;  // exactly the most there is
+  EXPECT_TRUE(Ask().any);
+  clearance_m_ = 0.4;
+  ExpectNothingToExplore();
+  // A 1 m wide inside (8 voxels between the faces' centres 0.9 m apart): 0.4 m fits at its
+  // middle two rows of voxel centres, 0.4 and 0.5 m from the faces.
+  Fill(Index3(15, 15, 0), Index3(24, 24, 39), kOccupied);
+  Fill(Index3(16, 16, 0), Index3(23, 23, 39), kUnknown);
+  Fill(Index3(15, 16, 10), Index3(15, 23, 29), kFree);
+  EXPECT_TRUE(Ask().any);
+  clearance_m_ = 0.45;
+  ExpectNothingToExplore();
 }
 
 TEST_F(ExplorableMaps, TheBoundsAreWalls) {

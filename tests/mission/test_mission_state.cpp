@@ -86,12 +86,13 @@ TEST(MissionState, ACopyMidMissionFliesOnAsTheOriginalDoes) {
   const Mission m(w, Config(2));
   const MissionResult whole = m.Run(nullptr, {});
   MissionState st = m.NewState();
-  m.Step(st, StepUntil{.t_s = 20.0});
+  m.Step(st, StepUntil{.t_s = 6.0});
   MissionState copy = st;
   EXPECT_NE(copy.map.get(), st.map.get());
-  m.Step(st, StepUntil{});
+  m.Step(st, StepUntil{.t_s = 9.0});
   // The original has flown on: the copy's map is its own.
   EXPECT_LT(ExploredFraction(*copy.map), ExploredFraction(*st.map));
+  m.Step(st, StepUntil{});
   m.Step(copy, StepUntil{});
   ExpectSameFlight(m.Finish(st), m.Finish(copy));
   // And both are the mission flown at once (the copy's records were copied).

@@ -30,21 +30,29 @@ struct UnknownRegion {
   Vec3 min_W{Vec3::Zero()}, max_W{Vec3::Zero()};  ///< box round its places' centres
 };
 
+/// What space counts as explorable.
+struct ExplorableParams {
+  double body_radius_m{0.25};  ///< the body's sphere: its volume is the least region's
+  /// The body's centre keeps this from occupied voxel centres: at least the body's radius; the
+  /// planners' radius plus margin, so that only space they would fly into counts.
+  double clearance_m{0.25};
+};
+
 /// Not for concurrent calls: the queries share scratch memory.
 class ExplorableSpace {
  public:
   /// `esdf` must measure the distance to occupied voxels only (unknown not counted) and be
-  /// current; both must outlive this. Throws ParameterError unless `body_radius_m` > 0.
-  ExplorableSpace(const OccupancyMap& map, const Esdf& esdf, double body_radius_m);
+  /// current; both must outlive this. Throws ParameterError on parameters out of range.
+  ExplorableSpace(const OccupancyMap& map, const Esdf& esdf, const ExplorableParams& params);
   /// Also keeps the body clear of every voxel the map once held occupied: `occupied_since_s`
   /// gives, by grid index, the time each voxel first became occupied (negative: never). Rays
   /// that graze a surface can clear its voxels again, which would open a way into the obstacle
   /// behind it. It must outlive this and hold a value per voxel.
-  ExplorableSpace(const OccupancyMap& map, const Esdf& esdf, double body_radius_m,
+  ExplorableSpace(const OccupancyMap& map, const Esdf& esdf, const ExplorableParams& params,
                   std::span<const float> occupied_since_s);
 
-  /// The body fits round the voxel's centre: inside the bounds by its radius, and no occupied
-  /// voxel centre within its radius.
+  /// The body fits round the voxel's centre: inside the bounds by its radius, no occupied voxel
+  /// centre within the clearance, and none once occupied within its radius.
   bool BodyFits(std::int64_t index) const;
   /// The voxel is unknown and the body fits round its centre.
   bool IsPlace(std::int64_t index) const;
@@ -84,6 +92,7 @@ class ExplorableSpace {
   const OccupancyMap& map_;
   const Esdf& esdf_;
   double radius_m_;
+  double clearance_m_;
   double min_volume_m3_;
   // The grid coordinates a place's centre may take: radius_m from the bounds (they are walls).
   Index3 margin_lo_{Index3::Zero()}, margin_hi_{Index3::Zero()};

@@ -56,10 +56,10 @@ struct MissionParams {
   /// most this fraction of the bounds' volume: pockets that small are not worth the flight.
   double complete_tolerance_fraction{5e-4};
   /// Decisions leave out frontier clusters beside no space the body could enter: slivers by
-  /// walls and floors, dormant frontiers. kAuto: with the battery (a sortie would spend its
-  /// charge on them), off without it (it changes the paper's flights).
+  /// walls and floors, dormant frontiers (without it a mission's last goals fly to them and
+  /// gain nothing). kAuto: only with the battery; kOff: the paper's flights to their end.
   enum class Retire { kAuto, kOn, kOff };
-  Retire retire_unexplorable_clusters{Retire::kAuto};
+  Retire retire_unexplorable_clusters{Retire::kOn};
   static constexpr Choice<Retire> kRetire[] = {
       {Retire::kAuto, "auto"}, {Retire::kOn, "true"}, {Retire::kOff, "false"}};
   bool RetiresClusters(bool battery) const {
@@ -119,8 +119,8 @@ struct MissionParams {
                    "explored"});
     a->Visit(ChoiceParam<Retire>{
         "retire_unexplorable_clusters", &retire_unexplorable_clusters, kRetire,
-        "decisions leave out frontier clusters beside no space the body could enter; auto: with "
-        "the battery"});
+        "decisions leave out frontier clusters beside no space the body could enter; auto: only "
+        "with the battery"});
     a->Visit(Param{"vehicle_free_radius_m", &vehicle_free_radius_m, ClosedOpen(0, 3),
                    "ball round the start taken as free at take-off, m"});
     a->Visit(Param{"timeline_dt_s", &timeline_dt_s, Ge(0.001), "timeline.csv row period, s"});
@@ -359,6 +359,8 @@ class Mission {
   /// The frontier, dormant voxels left out, borders unknown space the body could enter
   /// (eaae/mapping/explorable.hpp).
   bool ExplorableLeft(MissionState& st) const;
+  // The unknown space the UAV could fly into: its body, with the clearance its planners keep.
+  ExplorableSpace Explorable(const MissionState& st) const;
   const std::vector<std::int64_t>& AwakeFrontier(MissionState& st) const;
   /// Frontier voxels whose surroundings changed are no longer dormant.
   void WakeAround(MissionState& st, std::span<const std::int64_t> changed) const;
