@@ -98,8 +98,8 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
                                const QuadState& uav, const FlatState& reference,
                                const SelectionPolicy& policy, RandomStream& rng,
                                const EnergyBudget* budget, DecisionContext* context,
-                               const ClusterFilter& explorable,
-                               const ClusterFilter& worth_a_look) const {
+                               const ClusterFilter& explorable, const ClusterFilter& worth_a_look,
+                               const PlanControl& control) const {
   Decision d;
   const Stopwatch total;
   // Frontier voxels (kept incrementally by the map's consumer).
@@ -144,14 +144,14 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
     d.timings.tour_ms = sw.ElapsedMs();
   }
   sw.Reset();
-  PlanCandidates(free_space, picks, reference, &d);
+  PlanCandidates(free_space, picks, reference, control, &d);
   d.timings.trajectory_generation_ms = sw.ElapsedMs();
   sw.Reset();
   EstimateCandidates(uav, &d);
   if (budget != nullptr) {
-    CheckBudget(free_space, *budget, reference, &d);
+    CheckBudget(free_space, *budget, reference, control, &d);
     if (objective == TourObjective::kNone && OnlyBatteryDropped(d)) {
-      TryNearer(map, esdf, clusters, picks, free_space, *budget, uav, reference, rng, &d);
+      TryNearer(map, esdf, clusters, picks, free_space, *budget, uav, reference, rng, control, &d);
     }
   }
   d.timings.energy_estimation_ms = sw.ElapsedMs();
@@ -375,7 +375,7 @@ void DecisionMaker::PickRefused(Picking& k, const ClusterFilter& worth_a_look) c
 // A kinodynamic trajectory to each pick's viewpoints, tried in order, in parallel.
 void DecisionMaker::PlanCandidates(const CollisionChecker& free_space,
                                    const std::vector<Pick>& picks, const FlatState& reference,
-                                   Decision* d) const {
+                                   const PlanControl& control, Decision* d) const {
   d->candidates.resize(picks.size());
   ParallelFor(static_cast<int>(picks.size()), params_.threads, [&](int i) {
     Candidate& cand = d->candidates[static_cast<size_t>(i)];
@@ -389,7 +389,8 @@ void DecisionMaker::PlanCandidates(const CollisionChecker& free_space,
     for (int k = 0; k < tries; ++k) {
       cand.viewpoint = vps[static_cast<size_t>(k)];
       const PlanResult r = planner_->Plan(
-          free_space, GlobalPlanRequest{reference, cand.viewpoint.p_W, cand.viewpoint.yaw_rad});
+          free_space,
+          GlobalPlanRequest{reference, cand.viewpoint.p_W, cand.viewpoint.yaw_rad, control});
       cand.status = r.status;
       if (r.status != PlanStatus::kOk) continue;
       cand.trajectory = r.trajectory;
@@ -413,10 +414,11 @@ void DecisionMaker::EstimateCandidates(const QuadState& uav, Decision* d) const 
 
 DecisionMaker::HomeLeg DecisionMaker::PlanHome(const CollisionChecker& free_space,
                                                const FlatState& from, const QuadState& uav,
-                                               const Vec3& home_W, double home_yaw_rad) const {
+                                               const Vec3& home_W, double home_yaw_rad,
+                                               const PlanControl& control) const {
   HomeLeg leg;
   const PlanResult r =
-      home_planner_->Plan(free_space, GlobalPlanRequest{from, home_W, home_yaw_rad});
+      home_planner_->Plan(free_space, GlobalPlanRequest{from, home_W, home_yaw_rad, control});
   leg.status = r.status;
   if (r.status != PlanStatus::kOk) return leg;
   const EnergyEstimate e = estimator_.Estimate(uav, r.trajectory);
@@ -437,7 +439,8 @@ DecisionMaker::HomeLeg DecisionMaker::PlanHome(const CollisionChecker& free_spac
 // is back along the candidate's own trajectory, known to be free, and home from the decision's
 // start, as the mission retraces its goals when the way home fails in flight.
 void DecisionMaker::CheckBudget(const CollisionChecker& free_space, const EnergyBudget& budget,
-                                const FlatState& reference, Decision* d) const {
+                                const FlatState& reference, const PlanControl& control,
+                                Decision* d) const {
   std::vector<char> without_way(d->candidates.size(), 0);
   ParallelFor(static_cast<int>(d->candidates.size()), params_.threads, [&](int i) {
     Candidate& cand = d->candidates[static_cast<size_t>(i)];
@@ -448,7 +451,7 @@ void DecisionMaker::CheckBudget(const CollisionChecker& free_space, const Energy
     at_viewpoint.t_s = cand.trajectory.EndTime();
     const QuadState hover = HoverState(quad_, cand.viewpoint.p_W, cand.viewpoint.yaw_rad);
     const HomeLeg home =
-        PlanHome(free_space, at_viewpoint, hover, budget.home_W, budget.home_yaw_rad);
+        PlanHome(free_space, at_viewpoint, hover, budget.home_W, budget.home_yaw_rad, control);
     if (home.status != PlanStatus::kOk) {
       without_way[static_cast<size_t>(i)] = 1;
       return;
@@ -464,7 +467,7 @@ void DecisionMaker::CheckBudget(const CollisionChecker& free_space, const Energy
   start.yaw_rate_radps = 0.0;
   const HomeLeg from_start =
       PlanHome(free_space, start, HoverState(quad_, start.p_W, start.yaw_rad), budget.home_W,
-               budget.home_yaw_rad);
+               budget.home_yaw_rad, control);
   for (size_t i = 0; i < d->candidates.size(); ++i) {
     if (!without_way[i]) continue;
     Candidate& cand = d->candidates[i];
@@ -497,7 +500,8 @@ void DecisionMaker::TryNearer(const OccupancyMap& map, const Esdf& esdf,
                               const std::vector<FrontierCluster>& clusters,
                               const std::vector<Pick>& tried, const CollisionChecker& free_space,
                               const EnergyBudget& budget, const QuadState& uav,
-                              const FlatState& reference, RandomStream& rng, Decision* d) const {
+                              const FlatState& reference, RandomStream& rng,
+                              const PlanControl& control, Decision* d) const {
   std::vector<FrontierCluster> rest;
   for (const FrontierCluster& c : clusters) {
     if (static_cast<int>(c.size()) < params_.min_cluster_size) continue;
@@ -514,9 +518,9 @@ void DecisionMaker::TryNearer(const OccupancyMap& map, const Esdf& esdf,
   Decision nearer;
   const std::vector<Pick> picks =
       PickClusters(map, esdf, rest, uav.p_WB, params_.top_k, rng, nullptr, &nearer);
-  PlanCandidates(free_space, picks, reference, &nearer);
+  PlanCandidates(free_space, picks, reference, control, &nearer);
   EstimateCandidates(uav, &nearer);
-  CheckBudget(free_space, budget, reference, &nearer);
+  CheckBudget(free_space, budget, reference, control, &nearer);
   d->feasible_clusters += nearer.feasible_clusters;
   for (Candidate& c : nearer.candidates) d->candidates.push_back(std::move(c));
 }

@@ -111,6 +111,7 @@ StepEvent Mission::Step(MissionState& st, const StepUntil& until,
   if (st.finished) throw std::logic_error("Mission::Step: the state was finished");
   if (st.end) return StepEvent::kEnd;
   const Stopwatch wall;
+  st.interrupt = interrupt;
   StepEvent event = StepEvent::kTime;
   while (true) {
     const int decisions = st.out.decisions;
@@ -135,6 +136,7 @@ StepEvent Mission::Step(MissionState& st, const StepUntil& until,
     if (st.sim.time_s() + 1e-9 >= until.t_s) break;
   }
   st.wall_s += wall.ElapsedS();
+  st.interrupt = nullptr;
   return st.end ? StepEvent::kEnd : event;
 }
 

@@ -57,7 +57,8 @@ Mission::HomeOption Mission::HomeAfterTrajectory(MissionState& st) const {
   o.from.yaw_rate_radps = 0.0;
   o.from.t_s = end_t;
   const QuadState hover = HoverState(config_.quad, o.from.p_W, o.from.yaw_rad);
-  o.leg = maker_->PlanHome(*st.checker, o.from, hover, home_W_, world_.start_yaw_rad());
+  o.leg =
+      maker_->PlanHome(*st.checker, o.from, hover, home_W_, world_.start_yaw_rad(), Control(st));
   o.need_j += o.leg.status == PlanStatus::kOk ? CellsEnergy(st, o.leg.energy_j, o.leg.duration_s) +
                                                     battery_->LandingJ(st.battery.soc)
                                               : std::numeric_limits<double>::infinity();
@@ -68,7 +69,8 @@ Mission::HomeOption Mission::HomeAfterTrajectory(MissionState& st) const {
 Mission::HomeOption Mission::HomeNow(MissionState& st) const {
   HomeOption o;
   o.from = ReferenceAhead(st);
-  o.leg = maker_->PlanHome(*st.checker, o.from, st.sim.state(), home_W_, world_.start_yaw_rad());
+  o.leg = maker_->PlanHome(*st.checker, o.from, st.sim.state(), home_W_, world_.start_yaw_rad(),
+                           Control(st));
   o.need_j = o.leg.status == PlanStatus::kOk ? CellsEnergy(st, o.leg.energy_j, o.leg.duration_s) +
                                                    battery_->LandingJ(st.battery.soc)
                                              : std::numeric_limits<double>::infinity();
@@ -161,8 +163,8 @@ bool Mission::Retrace(MissionState& st) const {
   for (auto it = st.out.goals.rbegin(); it != st.out.goals.rend(); ++it) {
     const Vec3 target = it->start_state.p_WB;
     if ((target - home_W_).norm() > here_m - kRetraceStep_m) continue;
-    const DecisionMaker::HomeLeg leg =
-        maker_->PlanHome(*st.checker, from, st.sim.state(), target, world_.start_yaw_rad());
+    const DecisionMaker::HomeLeg leg = maker_->PlanHome(*st.checker, from, st.sim.state(), target,
+                                                        world_.start_yaw_rad(), Control(st));
     if (leg.status != PlanStatus::kOk) continue;
     ScheduleHome(st, leg, from, target);
     return true;

@@ -291,7 +291,7 @@ bool Mission::ReplanGlobally(MissionState& st, const FlatState& from, double sta
   ++st.replans;
   const Stopwatch gw;
   const GlobalPlanRequest request{from, st.goal->record.viewpoint_W,
-                                  st.reference.Sample(st.reference.EndTime()).yaw_rad};
+                                  st.reference.Sample(st.reference.EndTime()).yaw_rad, Control(st)};
   const PlanResult r = global_planner_->Plan(*st.checker, request);
   if (r.status != PlanStatus::kOk) return false;
   const double ready_t = ReadyAt(st, from.t_s, started_wall_s + gw.ElapsedS());
@@ -325,7 +325,7 @@ Decision Mission::MakeDecision(MissionState& st, const FlatState& from) const {
       config_.mission.RetiresClusters(battery_ != nullptr) ? borders_explorable : ClusterFilter{};
   return maker_->Decide(*st.map, st.candidate_voxels, *st.esdf, st.sim.state(), from, *policy_,
                         st.cluster_rng, battery_ ? &budget : nullptr, &st.decisions, retire,
-                        borders_explorable);
+                        borders_explorable, Control(st));
 }
 
 // The decision into the records and timings; the latency charged to the UAV, s.
@@ -541,6 +541,15 @@ bool Mission::ExplorableLeft(MissionState& st) const {
       config_.mission.complete_tolerance_fraction * (b.max_W - b.min_W).prod();
   const double left_m3 = space.ExplorableVolumeM3(AwakeFrontier(st), tolerance_m3);
   return left_m3 > 0.0 && left_m3 >= tolerance_m3;
+}
+
+PlanControl Mission::Control(const MissionState& st) const {
+  PlanControl c;
+  if (st.interrupt != nullptr) {
+    c.stop = [flag = st.interrupt] { return flag->load(std::memory_order_relaxed); };
+  }
+  c.wall_clock_guard = config_.mission.decision_latency_s < 0.0;
+  return c;
 }
 
 ExplorableSpace Mission::Explorable(const MissionState& st) const {

@@ -182,13 +182,15 @@ constexpr double kTightenBelow = 0.8, kTightenTarget = 0.95, kMaxSpeedUp = 0.5;
 class Attempt {
  public:
   Attempt(const PlannerParams& params, const CollisionChecker& map, const FlatState& start,
-          const Vec3& goal, double goal_yaw, const Stopwatch& clock, PlanResult* result)
+          const Vec3& goal, double goal_yaw, const Stopwatch& clock, const PlanControl& control,
+          PlanResult* result)
       : P_(params),
         map_(map),
         start_(start),
         goal_(goal),
         goal_yaw_(goal_yaw),
         clock_(clock),
+        control_(control),
         result_(*result) {
     const double axy = kPrimitiveAccXy * P_.max_acc_mps2, az = kPrimitiveAccZ * P_.max_acc_mps2;
     for (int i = -1; i <= 1; ++i)
@@ -242,6 +244,7 @@ class Attempt {
   const Vec3 goal_;
   const double goal_yaw_;
   const Stopwatch& clock_;
+  const PlanControl& control_;
   PlanResult& result_;
   std::vector<Vec3> inputs_;
   std::vector<Node> nodes_;
@@ -268,7 +271,9 @@ int Attempt::Search(double tau, double cell_m) {
       return idx;
     }
     if (++result_.expansions > P_.max_expansions ||
-        ((result_.expansions & 127) == 0 && clock_.ElapsedMs() > P_.timeout_ms)) {
+        ((result_.expansions & 127) == 0 &&
+         ((control_.wall_clock_guard && clock_.ElapsedMs() > P_.timeout_ms) ||
+          control_.Stopped()))) {
       return kSearchOverBudget;
     }
     Expand(idx, tau, cell_m, &open, &best, closed);
@@ -399,7 +404,7 @@ Trajectory Attempt::Smooth(const std::vector<Vec3>& path, const KinodynamicPlann
   for (size_t i : kept) wp.push_back(path[i]);
   std::vector<double> T = Allocate(wp);
   bool tightened = false;
-  for (int it = 0; it < P_.max_refinements; ++it) {
+  for (int it = 0; it < P_.max_refinements && !control_.Stopped(); ++it) {
     double total = 0.0;
     for (double t : T) total += t;
     if (!(total <= kMaxDuration_s)) break;
@@ -590,7 +595,7 @@ Trajectory Attempt::StopAndGo(const std::vector<Vec3>& path) const {
   }
   // Straight legs are checked at points; the trajectory is checked as every plan is, at times.
   // A leg that fails there is split at its middle path point.
-  for (int it = 0; it < P_.max_refinements; ++it) {
+  for (int it = 0; it < P_.max_refinements && !control_.Stopped(); ++it) {
     Trajectory traj = head;
     std::vector<double> leg_end_s;
     for (size_t i = 0; i + 1 < ends.size(); ++i) {
@@ -650,7 +655,8 @@ bool KinodynamicPlanner::IsValid(const CollisionChecker& map, const Trajectory& 
 }
 
 PlanResult KinodynamicPlanner::Plan(const CollisionChecker& checker, const FlatState& start,
-                                    const Vec3& goal, double goal_yaw) const {
+                                    const Vec3& goal, double goal_yaw,
+                                    const PlanControl& control) const {
   PlanResult result;
   const EscapeChecker escape(checker, start.p_W, kEscape_m);
   const bool start_free = !start.p_W.allFinite() || checker.IsFree(start.p_W);
@@ -671,7 +677,7 @@ PlanResult KinodynamicPlanner::Plan(const CollisionChecker& checker, const FlatS
     return result;
   }
   const PlannerParams& P = params_;
-  Attempt attempt(P, map, start, goal, goal_yaw, clock, &result);
+  Attempt attempt(P, map, start, goal, goal_yaw, clock, control, &result);
   const int reached = attempt.Search(P.primitive_duration_s, P.closed_set_resolution_m);
   std::vector<Vec3> path;
   if (reached >= 0) {
@@ -703,7 +709,11 @@ PlanResult KinodynamicPlanner::Plan(const CollisionChecker& checker, const FlatS
     result.stop_and_go = !result.trajectory.empty();
   }
   result.optimisation_ms = opt_clock.ElapsedMs();
-  result.status = result.trajectory.empty() ? PlanStatus::kOptimizationFailed : PlanStatus::kOk;
+  if (result.trajectory.empty()) {
+    result.status = control.Stopped() ? PlanStatus::kTimedOut : PlanStatus::kOptimizationFailed;
+  } else {
+    result.status = PlanStatus::kOk;
+  }
   return result;
 }
 

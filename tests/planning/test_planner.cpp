@@ -110,6 +110,35 @@ TEST(KinodynamicPlanner, GoesAroundAWallWithinTheLimits) {
   EXPECT_GT(r.trajectory.PathLength(), 7.0 + 2 * 4.0);  // it went round the wall's end at y = 2.5
 }
 
+TEST(KinodynamicPlanner, AStopConditionEndsTheSearchAndTheGuardCanBeLeftToIt) {
+  const KnownMap m({Aabb{Vec3(3, -4, 0), Vec3(3.4, 2.5, 3)}});
+  FlatState start;
+  start.p_W = Vec3(0, -2, 1);
+  const Vec3 goal(7, -2, 1.2);
+  const KinodynamicPlanner planner{TestParams()};
+  // Asked every 128 expansions: a condition true from the start stops the search at the first
+  // ask, where the way round the wall takes thousands.
+  int asked = 0;
+  PlanControl stop_now;
+  stop_now.stop = [&asked] { return ++asked > 0; };
+  const PlanResult stopped =
+      planner.Plan(*m.checker, GlobalPlanRequest{start, goal, 1.0, stop_now});
+  EXPECT_EQ(stopped.status, PlanStatus::kTimedOut) << ToString(stopped.status);
+  EXPECT_EQ(stopped.expansions, 128);
+  EXPECT_EQ(asked, 1);
+  // A wall-clock guard of a nanosecond times the search out; with the guard left to the
+  // caller's condition (never true here) the same search plans the way round.
+  PlannerParams hurried = TestParams();
+  hurried.timeout_ms = 1e-6;
+  const KinodynamicPlanner quick{hurried};
+  EXPECT_EQ(quick.Plan(*m.checker, start, goal, 1.0).status, PlanStatus::kTimedOut);
+  PlanControl no_guard;
+  no_guard.wall_clock_guard = false;
+  const PlanResult r = quick.Plan(*m.checker, GlobalPlanRequest{start, goal, 1.0, no_guard});
+  ASSERT_EQ(r.status, PlanStatus::kOk) << ToString(r.status);
+  EXPECT_EQ(r.expansions, planner.Plan(*m.checker, start, goal, 1.0).expansions);
+}
+
 TEST(KinodynamicPlanner, StartsFromAMovingState) {
   const KnownMap m({});
   const KinodynamicPlanner planner{TestParams()};

@@ -255,13 +255,14 @@ class DecisionMaker {
   /// A tour policy's candidates are the first legs of its tour, not the top_k by gain.
   /// `explorable` (may be empty): clusters it refuses are retired, left out before the picking.
   /// `worth_a_look` (may be empty: none is): whether a cluster the centroid filter refused
-  /// borders explorable space, for look_at_refused_clusters.
+  /// borders explorable space, for look_at_refused_clusters. `control` reaches every planner
+  /// search of the decision (a stopped one is a candidate with status kTimedOut).
   Decision Decide(const OccupancyMap& map, std::span<const std::int64_t> frontier_voxels,
                   const Esdf& esdf, const QuadState& uav, const FlatState& reference,
                   const SelectionPolicy& policy, RandomStream& rng,
                   const EnergyBudget* budget = nullptr, DecisionContext* context = nullptr,
-                  const ClusterFilter& explorable = {},
-                  const ClusterFilter& worth_a_look = {}) const;
+                  const ClusterFilter& explorable = {}, const ClusterFilter& worth_a_look = {},
+                  const PlanControl& control = {}) const;
   /// The way home from a state (at its time) and its predicted rotor energy from `uav`, or a
   /// failed plan's status. Used for the candidates' check and by the mission in flight.
   struct HomeLeg {
@@ -271,7 +272,7 @@ class DecisionMaker {
     double duration_s{0.0};
   };
   HomeLeg PlanHome(const CollisionChecker& free_space, const FlatState& from, const QuadState& uav,
-                   const Vec3& home_W, double home_yaw_rad) const;
+                   const Vec3& home_W, double home_yaw_rad, const PlanControl& control = {}) const;
   /// The free-space test of viewpoints: where the UAV will hover, in ray-confirmed free space
   /// grown against obstacles not yet seen (map and esdf must outlive it).
   MapCollisionChecker ViewpointSpace(const OccupancyMap& map, const Esdf& esdf) const;
@@ -322,16 +323,16 @@ class DecisionMaker {
   TourSummary SummarizeTour(const TourPlan& plan, size_t chosen, const Decision& d,
                             const TourContext& ctx, const EnergyBudget* budget) const;
   void PlanCandidates(const CollisionChecker& free_space, const std::vector<Pick>& picks,
-                      const FlatState& reference, Decision* d) const;
+                      const FlatState& reference, const PlanControl& control, Decision* d) const;
   void EstimateCandidates(const QuadState& uav, Decision* d) const;
   void CheckBudget(const CollisionChecker& free_space, const EnergyBudget& budget,
-                   const FlatState& reference, Decision* d) const;
+                   const FlatState& reference, const PlanControl& control, Decision* d) const;
   static void Fit(const EnergyBudget& budget, Candidate* cand);
   void TryNearer(const OccupancyMap& map, const Esdf& esdf,
                  const std::vector<FrontierCluster>& clusters, const std::vector<Pick>& tried,
                  const CollisionChecker& free_space, const EnergyBudget& budget,
                  const QuadState& uav, const FlatState& reference, RandomStream& rng,
-                 Decision* d) const;
+                 const PlanControl& control, Decision* d) const;
   DecisionParams params_;
   QuadrotorParams quad_;
   std::shared_ptr<const GlobalPlanner> planner_;

@@ -359,6 +359,9 @@ class Mission {
   /// The frontier, dormant voxels left out, borders unknown space the body could enter
   /// (eaae/mapping/explorable.hpp).
   bool ExplorableLeft(MissionState& st) const;
+  // What ends the planners' searches early: the step's interrupt flag; the wall-clock guard
+  // only where the decision latency is measured (fixed-latency runs repeat under any load).
+  PlanControl Control(const MissionState& st) const;
   // The unknown space the UAV could fly into: its body, with the clearance its planners keep.
   ExplorableSpace Explorable(const MissionState& st) const;
   const std::vector<std::int64_t>& AwakeFrontier(MissionState& st) const;

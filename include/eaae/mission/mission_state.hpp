@@ -4,6 +4,7 @@
 // the plan waiting to replace it, the timers of the periodic steps, the record of clusters
 // visited, the random streams, the battery and the records. Made by Mission::NewState, stepped
 // by Mission::Step; the caller holds it. Read it freely; change it only through the Mission.
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -110,7 +111,10 @@ struct MissionState : MissionMap {
   std::optional<Termination> end;
   bool finished{false};  ///< Mission::Finish has made its result
   double wall_s{0.0};    ///< wall time spent in Mission::Step
-  int landings{0};       ///< with the battery: touchdowns at home
+  /// The interrupt flag of the Mission::Step in progress (not owned; null between steps): it
+  /// reaches the planners' searches as their PlanControl.
+  const std::atomic<bool>* interrupt{nullptr};
+  int landings{0};  ///< with the battery: touchdowns at home
 
   QuadrotorSimulator sim;
   Trajectory reference;

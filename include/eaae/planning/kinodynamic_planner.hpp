@@ -75,12 +75,13 @@ class KinodynamicPlanner final : public GlobalPlanner {
   const PlannerParams& params() const { return params_; }
   std::string name() const override { return "kinodynamic"; }
   PlanResult Plan(const CollisionChecker& map, const GlobalPlanRequest& request) const override {
-    return Plan(map, request.start, request.goal_W, request.goal_yaw_rad);
+    return Plan(map, request.start, request.goal_W, request.goal_yaw_rad, request.control);
   }
   /// Plans from `start` (position, velocity, acceleration, yaw; at its time) to rest at `goal`
-  /// with `goal_yaw`. Thread-safe: const, all state local.
+  /// with `goal_yaw`; kTimedOut when the expansions, the wall-clock guard or `control` ended the
+  /// search. Thread-safe: const, all state local.
   PlanResult Plan(const CollisionChecker& map, const FlatState& start, const Vec3& goal_W,
-                  double goal_yaw_rad) const;
+                  double goal_yaw_rad, const PlanControl& control = {}) const;
   /// True when the trajectory keeps the limits and is free, sampled every check_dt_s (limits
   /// are checked at a finer step).
   bool IsValid(const CollisionChecker& map, const Trajectory& t) const;

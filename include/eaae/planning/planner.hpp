@@ -3,6 +3,7 @@
 // object that takes a request and returns a result carrying a status; an expected failure (no
 // path, a blocked horizon) is a status, never an exception. Implementations register in
 // eaae/planning/planner_registry.hpp.
+#include <functional>
 #include <string>
 
 #include "eaae/core/trajectory.hpp"
@@ -30,12 +31,25 @@ struct PlanResult {
   double optimisation_ms{0.0};
 };
 
+/// When a search gives up early (after OMPL's PlannerTerminationCondition): the caller's flag
+/// (SIGINT, Ctrl-C in Python) or budget. Planners ask it every few hundred expansions and
+/// between refinements, from their own thread: it must be cheap and thread-safe.
+struct PlanControl {
+  std::function<bool()> stop;  ///< true: give up now (status kTimedOut); empty: never
+  /// The planner's own wall-clock guard (PlannerParams::timeout_ms) applies. Repeatable runs
+  /// turn it off: their searches then end by expansions (max_expansions) or `stop` alone, the
+  /// same however loaded the machine is.
+  bool wall_clock_guard{true};
+  bool Stopped() const { return stop && stop(); }
+};
+
 /// A goal for the global planner: from a reference state (position, velocity, acceleration and
 /// yaw at start.t_s) to rest at goal_W with goal_yaw_rad.
 struct GlobalPlanRequest {
   FlatState start;
   Vec3 goal_W{Vec3::Zero()};
   double goal_yaw_rad{0.0};
+  PlanControl control{};
 };
 
 class GlobalPlanner {
