@@ -268,7 +268,7 @@ StepEvent StepFromPython(const Mission& mission, MissionState& st, const StepUnt
     g_run = &ctx;
     const py::gil_scoped_release release;
     try {
-      event = mission.Step(st, until, &ctx.interrupt, [&](double, double, double) {
+      event = mission.Step(st, until, &ctx.interrupt, [&](double, double, double, double) {
         const py::gil_scoped_acquire gil;
         if (PyErr_CheckSignals() != 0) {
           ctx.error.emplace();  // holds the KeyboardInterrupt just raised

@@ -84,12 +84,20 @@ Runner AddRunCommand(CLI::App& app) {
     const Mission mission(world, config);
     MissionState st = mission.NewState();
     const bool tty = ::isatty(STDOUT_FILENO) != 0;
-    mission.Step(st, StepUntil{}, &g_interrupted, [&](double t, double explored, double energy) {
-      if (tty)
-        fmt::print("\r  t {:6.1f} s   explored {:5.1f} %   energy {:8.1f} J", t, 100.0 * explored,
-                   energy);
-      if (tty) std::fflush(stdout);
-    });
+    const auto print = [&](double t, double explored, double energy, double left_m3) {
+      if (!tty) return;
+      // The explorable space left, once the ending test has counted it and while some is.
+      std::string left;
+      if (left_m3 >= Mission::kCountedExplorable_m3) {
+        left = fmt::format("   unexplored > {:.0f} m^3", Mission::kCountedExplorable_m3);
+      } else if (left_m3 > 0.0) {
+        left = fmt::format("   unexplored {:5.2f} m^3", left_m3);
+      }
+      fmt::print("\r  t {:6.1f} s   explored {:5.1f} %   energy {:8.1f} J{:<28}", t,
+                 100.0 * explored, energy, left);
+      std::fflush(stdout);
+    };
+    mission.Step(st, StepUntil{}, &g_interrupted, print);
     const MissionResult r = mission.Finish(st);
     if (tty) fmt::print("\n");
     std::string files = WriteRunFiles(dir, config, *st.map, r);

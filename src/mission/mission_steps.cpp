@@ -420,7 +420,7 @@ void Mission::Advance(MissionState& st, const Progress& progress) const {
   }
   if (progress && t >= st.due.progress_s) {
     st.due.progress_s += kProgressPeriod_s;
-    progress(t, explored, st.sim.energy_exact_j());
+    progress(t, explored, st.sim.energy_exact_j(), st.explorable_left_m3);
   }
 }
 
@@ -539,7 +539,9 @@ bool Mission::ExplorableLeft(MissionState& st) const {
   const Aabb& b = st.map->geometry().bounds();
   const double tolerance_m3 =
       config_.mission.complete_tolerance_fraction * (b.max_W - b.min_W).prod();
-  const double left_m3 = space.ExplorableVolumeM3(AwakeFrontier(st), tolerance_m3);
+  const double left_m3 =
+      space.ExplorableVolumeM3(AwakeFrontier(st), std::max(tolerance_m3, kCountedExplorable_m3));
+  st.explorable_left_m3 = left_m3;
   return left_m3 > 0.0 && left_m3 >= tolerance_m3;
 }
 

@@ -307,7 +307,14 @@ class Mission {
   /// and every state it makes.
   Mission(const World& world, const MissionConfig& config);
   ~Mission();
-  using Progress = std::function<void(double t_s, double explored, double energy_j)>;
+  /// Every second of simulated time: the time, the explored fraction, the rotor energy, and the
+  /// explorable space left (MissionState::explorable_left_m3).
+  using Progress =
+      std::function<void(double t_s, double explored, double energy_j, double explorable_left_m3)>;
+  /// The ending test counts explorable space up to this, m^3, for the progress line: the
+  /// test's answer is the same for any count past the tolerance, and counting a whole unexplored
+  /// world at every decision would cost its whole unknown space.
+  static constexpr double kCountedExplorable_m3 = 20.0;
   /// A mission at its start: the UAV hovering at the world's start, the map empty but for the
   /// free sphere round it.
   MissionState NewState() const;

@@ -135,6 +135,9 @@ struct MissionState : MissionMap {
   std::int64_t known_voxels{0};
   double last_gain_t_s{0.0};
   double last_explored{0.0};
+  /// The explorable space left (ExplorableSpace) at the last decision's ending test, m^3,
+  /// counted up to Mission::kCountedExplorable_m3 (then at least that); < 0 before the first.
+  double explorable_left_m3{-1.0};
   Vec3 p_prev_W{Vec3::Zero()};
   RandomStream sensor_rng, cluster_rng, latency_rng;
   /// Per voxel: how often a goal aimed at it ended near its viewpoint with it unseen, or its
