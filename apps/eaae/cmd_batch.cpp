@@ -67,8 +67,7 @@ Runner AddBatchCommand(CLI::App& app) {
   cmd->add_option("--out", o->out, "batch folder: DIR/<world>/<policy>/<seed>/ and DIR/results.csv")
       ->required();
   cmd->add_option("--config", o->config, "YAML overrides passed to every run");
-  cmd->add_option("--max-time", o->max_time, "mission time limit per run, s")
-      ->check(FiniteRange(0.001, 1e6));
+  AddFieldOption(cmd, "--max-time", &o->max_time, MissionParams{}, "mission.max_time_s");
   cmd->add_flag("--list", o->list,
                 "print one self-contained `eaae run` command per pending run instead");
   return [o]() {

@@ -104,8 +104,7 @@ Runner AddDecideCommand(CLI::App& app) {
   cmd->add_option("--backend", o->backend, "map backend: native or octomap")
       ->check(CLI::IsMember({"native", "octomap"}));
   cmd->add_option("--seed", o->seed, "seed of the clustering stream");
-  cmd->add_option("--top-k", o->top_k, "candidates planned (exploration.top_k)")
-      ->check(CLI::Range(1, 100));
+  AddFieldOption(cmd, "--top-k", &o->top_k, DecisionParams{}, "exploration.top_k");
   cmd->add_option("--config", o->config,
                   "YAML overrides by module, as for run (its battery section included)");
   cmd->add_option("--soc", o->soc,

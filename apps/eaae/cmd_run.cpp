@@ -61,8 +61,7 @@ Runner AddRunCommand(CLI::App& app) {
                   "with a tour policy, map.png draws the tour planned at the last decision at or "
                   "before this mission time, s (default: the last tour)")
       ->check(FiniteRange(0.0, 1e9));
-  cmd->add_option("--max-time", o->max_time, "mission time limit, s (mission.max_time_s)")
-      ->check(FiniteRange(0.001, 1e6));
+  AddFieldOption(cmd, "--max-time", &o->max_time, MissionParams{}, "mission.max_time_s");
   return [o, cmd]() {
     const MissionConfig config = LoadMissionConfig(o->config, [&](MissionConfig& c) {
       if (!o->policy.empty()) c.policy = o->policy;

@@ -1,9 +1,14 @@
 #pragma once
 // Small parsers for command-line values, and the configuration the commands run with.
+#include <fmt/format.h>
 #include <CLI/CLI.hpp>
+
+#include <charconv>
+#include <cmath>
 #include <functional>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "eaae/io/world_io.hpp"
@@ -19,6 +24,33 @@ std::vector<double> ParseNumberList(const std::string& text, size_t count,
 /// CLI::Range(lo, hi) that also refuses nan and inf: CLI::Range lets NaN through (no comparison
 /// with it fails), and a NaN option would reach the arithmetic (a step count cast from it).
 CLI::Validator FiniteRange(double lo, double hi);
+
+/// A flag that sets the configuration field `key` (SECTION.NAME): its description and the
+/// check of its value are the field list's (FindField), so they cannot drift from config files.
+template <typename P, typename T>
+CLI::Option* AddFieldOption(CLI::App* cmd, const std::string& flag, T* value, const P& params,
+                            const std::string& key) {
+  const FieldInfo f = FindField(params, key.substr(key.find('.') + 1));
+  const Range r = f.range;
+  CLI::Validator check(
+      [r](std::string& input) -> std::string {
+        double v = 0.0;
+        const char* first = input.data();
+        const char* last = input.data() + input.size();
+        if (first != last && *first == '+') ++first;
+        const auto [p, ec] = std::from_chars(first, last, v);
+        if (input.empty() || ec != std::errc() || p != last || !std::isfinite(v)) {
+          return fmt::format("'{}' is not a finite number", input);
+        }
+        if (std::is_integral_v<T> && v != std::floor(v)) {
+          return fmt::format("'{}' is not a whole number", input);
+        }
+        if (!r.Contains(v)) return fmt::format("'{}' must be {}", input, r.Describe());
+        return std::string();
+      },
+      r.Describe());
+  return cmd->add_option(flag, *value, fmt::format("{} ({})", f.doc, key))->check(check);
+}
 
 /// InputError naming `option` unless p is inside the world's bounds and clear of its obstacles by
 /// radius_m: a pose past the bounds would reach the map's integer voxel keys.

@@ -474,5 +474,24 @@ TEST(Hostile, NonFiniteOptionValuesAreUsageErrors) {
   }
 }
 
+TEST(Hostile, FlagsSettingConfigFieldsCheckThemAsTheFieldListDoes) {
+  // mission.max_time_s is in (0, 1e6], exploration.top_k a whole number in [1, 100].
+  for (const auto& [args, says] : std::vector<std::pair<std::string, std::string>>{
+           {"run --world simple --max-time 0 --out /nonexistent/x", "'0' must be in (0, 1000000]"},
+           {"batch --worlds simple --policies eaae --runs 1 --max-time 2e6 --out /nonexistent/x",
+            "'2e6' must be in (0, 1000000]"},
+           {"decide --world simple --top-k 101", "'101' must be in [1, 100]"},
+           {"decide --world simple --top-k 2.5", "'2.5' is not a whole number"}}) {
+    SCOPED_TRACE(args);
+    const CliResult r = RunCli(args);
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find(says), std::string::npos) << r.err;
+  }
+  // And the field's own description in the help.
+  const CliResult help = RunCli("run --help");
+  EXPECT_NE(help.out.find("mission time limit, s (mission.max_time_s)"), std::string::npos)
+      << help.out;
+}
+
 }  // namespace
 }  // namespace eaae::test

@@ -10,7 +10,9 @@
 // and the reference table in io. A field therefore cannot be read but not written, or checked
 // under another name than the one it is read by.
 #include <limits>
+#include <optional>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -135,6 +137,38 @@ std::vector<std::string> FieldNames(const P& params) {
   NamesArchive archive;
   copy.Serialize(&archive);
   return archive.names;
+}
+
+/// A number field's range and description, for what takes a field's value from elsewhere
+/// (a command-line flag) and must check it as the field list does.
+struct FieldInfo {
+  Range range;
+  const char* doc{nullptr};
+};
+class FindArchive {
+ public:
+  explicit FindArchive(std::string name) : name_(std::move(name)) {}
+  void Visit(const Param<double>& p) { Take(p.name, p.range, p.doc); }
+  void Visit(const Param<int>& p) { Take(p.name, p.range, p.doc); }
+  template <typename F>
+  void Visit(const F&) {}
+  std::optional<FieldInfo> found;
+
+ private:
+  void Take(const char* name, const Range& range, const char* doc) {
+    if (name_ == name) found = FieldInfo{range, doc};
+  }
+  std::string name_;
+};
+/// The number field `name` of a struct's field list; std::logic_error if it has none (a
+/// misspelt name in our own code).
+template <typename P>
+FieldInfo FindField(const P& params, const std::string& name) {
+  P copy = params;
+  FindArchive archive(name);
+  copy.Serialize(&archive);
+  if (!archive.found) throw std::logic_error("no number field " + name);
+  return *archive.found;
 }
 
 }  // namespace eaae
