@@ -11,10 +11,12 @@ void SimulationParams::Validate() const {
   Require(energy_dt_s >= physics_dt_s, "simulation.energy_dt_s", energy_dt_s, ">= physics_dt_s");
 }
 
-QuadrotorSimulator::QuadrotorSimulator(const QuadrotorParams& quad, const SimulationParams& sim)
-    : quad_(quad), sim_(sim), model_(quad), controller_(quad) {
+QuadrotorSimulator::QuadrotorSimulator(const QuadrotorParams& quad, const SimulationParams& sim,
+                                       const PlantParams& plant)
+    : quad_(quad), sim_(sim), model_(plant.Vehicle(quad), plant.wind_W_mps), controller_(quad) {
   quad_.Validate();
   sim_.Validate();
+  plant.Validate();
 }
 
 void QuadrotorSimulator::Reset(const QuadState& state, double t_s) {

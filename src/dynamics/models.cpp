@@ -27,8 +27,13 @@ RigidBody::State RigidBody::Pack(const Vec3& p, const Vec3& v, const Quat& q, co
   return x;
 }
 
-QuadrotorModel::QuadrotorModel(const QuadrotorParams& p)
-    : params_(p), motors_(p), allocation_(p), drag_(p), body_(p.mass_kg, p.inertia_kgm2) {}
+QuadrotorModel::QuadrotorModel(const QuadrotorParams& p, const Vec3& wind_W_mps)
+    : params_(p),
+      motors_(p),
+      allocation_(p),
+      drag_(p),
+      body_(p.mass_kg, p.inertia_kgm2),
+      wind_W_(wind_W_mps) {}
 
 QuadrotorModel::Vector QuadrotorModel::Pack(const QuadState& s, double energy_j) {
   Vector x;
@@ -55,8 +60,8 @@ QuadrotorModel::Vector QuadrotorModel::Derivative(const Vector& x, const Vec4& o
   const Vec4 wrench = allocation_.Wrench(thrusts);
   // The quaternion drifts off unit length inside a step; normalise for the rotation only.
   const Mat3 R = Quat(x[6], x[7], x[8], x[9]).normalized().toRotationMatrix();
-  const Vec3 v_W = x.segment<3>(3);
-  const Vec3 f_B = Vec3(0.0, 0.0, wrench[0]) + drag_.Force_B(R.transpose() * v_W);
+  const Vec3 v_air_W = x.segment<3>(3) - wind_W_;  // exactly v in still air
+  const Vec3 f_B = Vec3(0.0, 0.0, wrench[0]) + drag_.Force_B(R.transpose() * v_air_W);
   const Vec3 f_W = R * f_B - Vec3(0.0, 0.0, params_.mass_kg * kGravity_mps2);
   Vector dx;
   dx.head<13>() = body_.Derivative(x.head<13>(), f_W, wrench.tail<3>());

@@ -25,6 +25,7 @@ void ForEachSection(Config& c, F&& f) {
   f("local_planner", c.local);
   f("battery", c.battery);
   f("simulation", c.sim);
+  f("plant", c.plant);
 }
 
 constexpr const char* kPolicyKey = "policy";

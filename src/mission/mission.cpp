@@ -46,6 +46,8 @@ void MissionConfig::Finalize() {
   local.Validate();
   mission.Validate();
   battery.Validate();
+  plant.Validate();
+  (void)plant.Vehicle(quad);  // a payload that leaves a positive mass
   Require(mission.touchdown_height_m > quad.collision_radius_m, "mission.touchdown_height_m",
           mission.touchdown_height_m, "> quadrotor.collision_radius_m");
   (void)MakePolicy(policy);
@@ -99,7 +101,7 @@ void MissionMap::BindCheckers() {
 
 MissionState Mission::NewState() const {
   const MissionConfig& C = config_;
-  MissionState st(C.quad, C.sim, C.seed,
+  MissionState st(C.quad, C.sim, C.plant, C.seed,
                   MissionMap(MakeOccupancyMap(C.map, world_.bounds(), pool_), C.esdf, pool_,
                              C.quad.collision_radius_m, C.decision.clearance_margin_m));
   Start(st);

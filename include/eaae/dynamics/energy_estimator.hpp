@@ -7,6 +7,7 @@
 #include "eaae/core/trajectory.hpp"
 #include "eaae/dynamics/controller.hpp"
 #include "eaae/dynamics/models.hpp"
+#include "eaae/dynamics/plant.hpp"
 
 namespace eaae {
 
@@ -41,9 +42,13 @@ struct EnergyEstimate {
 };
 
 /// Physics plus controller stepped together: the simulator both the estimator and missions use.
+/// The vehicle and its controller stepped in time. The controller knows the model (`quad`); the
+/// vehicle flies as the plant says (its true mass, the wind): with the default plant the two
+/// are one.
 class QuadrotorSimulator {
  public:
-  QuadrotorSimulator(const QuadrotorParams& quad, const SimulationParams& sim);
+  QuadrotorSimulator(const QuadrotorParams& quad, const SimulationParams& sim,
+                     const PlantParams& plant = {});
   void Reset(const QuadState& state, double t_s);
   /// Advances one physics step tracking `ref`; the controller runs when its period is due.
   void Step(const Trajectory& reference);
@@ -59,6 +64,7 @@ class QuadrotorSimulator {
   const FlatState& last_reference() const { return reference_; }
   /// Position error against the reference at the last controller update (same instant), m.
   double last_tracking_error_m() const { return tracking_error_m_; }
+  /// The model the controller knows.
   const QuadrotorParams& quad() const { return quad_; }
 
  private:

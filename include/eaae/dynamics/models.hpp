@@ -102,11 +102,12 @@ class RigidBody {
 };
 
 /// The whole vehicle as one ODE, for an integrator. Layout: rigid body (13), rotor speeds (4),
-/// consumed energy (1, J, the exact integral of rotor power).
+/// consumed energy (1, J, the exact integral of rotor power). Body drag acts on the airspeed:
+/// the velocity less a steady wind (world frame, m/s).
 class QuadrotorModel {
  public:
   using Vector = Eigen::Matrix<double, 18, 1>;
-  explicit QuadrotorModel(const QuadrotorParams& p);
+  explicit QuadrotorModel(const QuadrotorParams& p, const Vec3& wind_W_mps = Vec3::Zero());
   Vector Derivative(const Vector& x, const Vec4& omega_cmd_radps) const;
   static Vector Pack(const QuadState& s, double energy_j);
   static QuadState Unpack(const Vector& x);
@@ -119,6 +120,7 @@ class QuadrotorModel {
   Allocation allocation_;
   BodyDragModel drag_;
   RigidBody body_;
+  Vec3 wind_W_;
 };
 
 /// Classic fourth-order Runge-Kutta step of dx/dt = f(x) over dt.

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "eaae/dynamics/battery.hpp"
+#include "eaae/dynamics/plant.hpp"
 #include "eaae/exploration/decision.hpp"
 #include "eaae/mapping/explorable.hpp"
 #include "eaae/mission/battery_budget.hpp"
@@ -150,6 +151,7 @@ struct MissionConfig {
   LocalPlannerParams local;  ///< speed and acceleration limits are the global planner's
   MissionParams mission;
   BatteryParams battery;
+  PlantParams plant;  ///< what the UAV flies in; the planner predicts with `quad` alone
   std::string policy{"eaae"};
   std::uint64_t seed{1};
   /// Sets the parts that follow from others (the clustering cut-off and the viewpoint FoV from

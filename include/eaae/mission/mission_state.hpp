@@ -91,10 +91,10 @@ struct MissionMap {
 
 /// Copyable: a copy flies on as an independent mission of the same Mission.
 struct MissionState : MissionMap {
-  MissionState(const QuadrotorParams& quad, const SimulationParams& sim, std::uint64_t seed,
-               MissionMap map)
+  MissionState(const QuadrotorParams& quad, const SimulationParams& sim, const PlantParams& plant,
+               std::uint64_t seed, MissionMap map)
       : MissionMap(std::move(map)),
-        sim(quad, sim),
+        sim(quad, sim, plant),
         sensor_rng(seed, "sensor"),
         cluster_rng(seed, "clustering"),
         latency_rng(seed, "latency") {

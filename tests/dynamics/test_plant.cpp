@@ -1,0 +1,132 @@
+// The plant (what the UAV flies in) apart from the model (what its controller and planner know).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "eaae/dynamics/energy_estimator.hpp"
+#include "eaae/dynamics/plant.hpp"
+
+namespace eaae {
+namespace {
+
+Trajectory Constant(const Vec3& p, const Vec3& v, double duration_s) {
+  PolynomialSegment s;
+  s.duration_s = duration_s;
+  s.coeffs.col(0) << p, 0.0;
+  s.coeffs.col(1) << v, 0.0;
+  return Trajectory({s}, 0.0);
+}
+
+// Mean rotor power over [from_s, to_s] of a flight along `reference` from a level hover at its
+// start, and the last state.
+struct Flown {
+  double mean_power_w{0.0};
+  QuadState end;
+};
+Flown Fly(const PlantParams& plant, const Trajectory& reference, double from_s, double to_s) {
+  const QuadrotorParams model;
+  QuadrotorSimulator sim(model, SimulationParams{}, plant);
+  QuadState s0 = HoverState(model, reference.Sample(0.0).p_W, 0.0);
+  s0.v_WB_W = reference.Sample(0.0).v_W;
+  sim.Reset(s0, 0.0);
+  double sum = 0.0;
+  int n = 0;
+  while (sim.time_s() < to_s - 1e-9) {
+    sim.Step(reference);
+    if (sim.time_s() >= from_s) {
+      sum += sim.power_w();
+      ++n;
+    }
+  }
+  return {sum / n, sim.state()};
+}
+
+// Hover of a vehicle of mass m in a steady horizontal airspeed V, by hand: the pitch and
+// thrust at which thrust, body drag (on the airspeed in the body frame) and weight balance;
+// four equal rotor thrusts (the symmetric cross layout needs no torque), the rotor power model.
+double EquilibriumPower(const QuadrotorParams& q, double m, double V) {
+  double theta = 0.0, T = m * kGravity_mps2;
+  for (int it = 0; it < 100; ++it) {
+    const double vbx = V * std::cos(theta), vbz = V * std::sin(theta);
+    const double dx = q.drag_linear.x() * vbx + q.drag_quadratic.x() * vbx * std::abs(vbx);
+    const double dz = q.drag_linear.z() * vbz + q.drag_quadratic.z() * vbz * std::abs(vbz);
+    const double fx = -dx * std::cos(theta) - dz * std::sin(theta);
+    const double fz_drag = dx * std::sin(theta) - dz * std::cos(theta);
+    theta = std::atan2(-fx, m * kGravity_mps2 - fz_drag);
+    T = (m * kGravity_mps2 - fz_drag) / std::cos(theta);
+  }
+  return 4.0 * q.power.Power_W(q.OmegaForThrust(T / 4.0));
+}
+
+TEST(Plant, TheDefaultIsTheModelBitForBit) {
+  const QuadrotorParams model;
+  const Trajectory t = Constant(Vec3(0, 0, 1), Vec3(2, 0.5, 0), 3.0);
+  QuadrotorSimulator a(model, SimulationParams{}), b(model, SimulationParams{}, PlantParams{});
+  const QuadState s0 = HoverState(model, Vec3(0, 0, 1), 0.0);
+  a.Reset(s0, 0.0);
+  b.Reset(s0, 0.0);
+  for (int i = 0; i < 3000; ++i) {
+    a.Step(t);
+    b.Step(t);
+  }
+  EXPECT_EQ(a.state().p_WB, b.state().p_WB);
+  EXPECT_EQ(a.state().omega_radps, b.state().omega_radps);
+  EXPECT_EQ(a.energy_exact_j(), b.energy_exact_j());
+}
+
+TEST(Plant, HoverInASteadyWindDrawsTheEquilibriumPower) {
+  const QuadrotorParams q;
+  for (const double wind : {0.0, 3.0, 6.0, 9.0}) {
+    SCOPED_TRACE(wind);
+    PlantParams plant;
+    plant.wind_W_mps = Vec3(wind, 0, 0);
+    const Flown f = Fly(plant, Constant(Vec3(0, 0, 1), Vec3::Zero(), 12.0), 8.0, 12.0);
+    const double expected = EquilibriumPower(q, q.mass_kg, wind);
+    EXPECT_NEAR(f.mean_power_w, expected, 0.01 * expected);
+    // The controller does not know the wind: it holds station blown downwind, at rest.
+    EXPECT_LT(f.end.v_WB_W.norm(), 1e-3);
+    if (wind > 0.0) {
+      EXPECT_GT(f.end.p_WB.x(), 0.0);
+    }
+  }
+  // The drag makes a 9 m/s wind cost power: more than 3 % over still air.
+  EXPECT_GT(EquilibriumPower(q, q.mass_kg, 9.0), 1.03 * EquilibriumPower(q, q.mass_kg, 0.0));
+}
+
+TEST(Plant, AirspeedIsWhatMattersHoveringInWindCostsWhatFlyingThroughStillAirDoes) {
+  PlantParams windy;
+  windy.wind_W_mps = Vec3(0, 4, 0);
+  const double hover_in_wind =
+      Fly(windy, Constant(Vec3(0, 0, 1), Vec3::Zero(), 12.0), 8.0, 12.0).mean_power_w;
+  const double flying =
+      Fly(PlantParams{}, Constant(Vec3(0, 0, 1), Vec3(0, -4, 0), 12.0), 8.0, 12.0).mean_power_w;
+  EXPECT_NEAR(hover_in_wind, flying, 0.02 * flying);
+}
+
+TEST(Plant, APayloadTheModelDoesNotKnowIsLiftedAtItsOwnCost) {
+  const QuadrotorParams q;
+  PlantParams loaded;
+  loaded.payload_kg = 0.15;  // 20 % of the reference quadrotor
+  const Flown f = Fly(loaded, Constant(Vec3(0, 0, 1), Vec3::Zero(), 10.0), 6.0, 10.0);
+  const double expected = EquilibriumPower(q, q.mass_kg + 0.15, 0.0);
+  EXPECT_NEAR(f.mean_power_w, expected, 0.005 * expected);
+  // The model's prediction of the same hover is short by the payload's power.
+  const EnergyEstimator model(q, SimulationParams{});
+  const Trajectory hover = Constant(Vec3(0, 0, 1), Vec3::Zero(), 10.0);
+  const double predicted = model.Estimate(model.TrimmedStart(hover), hover).mean_power_w;
+  EXPECT_LT(predicted, 0.8 * f.mean_power_w);
+  // It sags below its reference until the position error pays for the weight the controller's
+  // feed-forward leaves out: 0.15 g / (m kp_acc).
+  EXPECT_NEAR(f.end.p_WB.z(), 1.0 - 0.15 * kGravity_mps2 / (q.mass_kg * q.controller.kp_acc), 0.02);
+}
+
+TEST(Plant, RefusesAPayloadThatLeavesNoMass) {
+  PlantParams p;
+  p.payload_kg = -0.8;
+  EXPECT_THROW(p.Vehicle(QuadrotorParams{}), ParameterError);
+  p.payload_kg = 11.0;
+  EXPECT_THROW(p.Validate(), ParameterError);
+}
+
+}  // namespace
+}  // namespace eaae
