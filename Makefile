@@ -43,7 +43,7 @@ demo: build
 
 # The paper's evaluation (30 missions) and the table beyond it (75 missions, scripts/beyond_paper.sh),
 # then docs/results.md, the tables' raw data in docs/data/ and the report's figures in docs/figures/.
-# At 93bdd88 on the 2-core machine, shared, one mission at a time (JOBS=1): 23 + 88 minutes.
+# With the binary of dde7f23 on the 2-core machine, shared, JOBS=2: about 10 + 30 minutes.
 reproduce: build
 	@bash scripts/reproduce.sh $(BUILD_DIR)/bin/eaae
 
