@@ -1,3 +1,4 @@
 eaae_module(dynamics
   SOURCES quadrotor_params.cpp models.cpp controller.cpp energy_estimator.cpp battery.cpp
+          turbulence.cpp
   DEPS eaae_core)

@@ -12,11 +12,19 @@ void SimulationParams::Validate() const {
 }
 
 QuadrotorSimulator::QuadrotorSimulator(const QuadrotorParams& quad, const SimulationParams& sim,
-                                       const PlantParams& plant)
-    : quad_(quad), sim_(sim), model_(plant.Vehicle(quad), plant.wind_W_mps), controller_(quad) {
+                                       const PlantParams& plant, std::uint64_t seed)
+    : quad_(quad),
+      sim_(sim),
+      model_(plant.Vehicle(quad), plant.wind_W_mps),
+      steady_wind_W_(plant.wind_W_mps),
+      controller_(quad) {
   quad_.Validate();
   sim_.Validate();
   plant.Validate();
+  if (plant.Turbulent()) {
+    turbulence_.emplace(plant.Wind20ftMps(), plant.turbulence_sigma_mps,
+                        plant.turbulence_min_airspeed_mps, plant.turbulence_step_s, seed);
+  }
 }
 
 void QuadrotorSimulator::Reset(const QuadState& state, double t_s) {
@@ -33,6 +41,11 @@ void QuadrotorSimulator::Reset(const QuadState& state, double t_s) {
 }
 
 void QuadrotorSimulator::StepOpenLoop(const Vec4& omega_cmd_radps) {
+  // The gusts held over the step; the height above the floor at z = 0 sets their scales.
+  if (turbulence_) {
+    model_.set_wind(steady_wind_W_ +
+                    turbulence_->At(t_s_, state_.p_WB.z(), state_.v_WB_W - steady_wind_W_));
+  }
   const auto f = [&](const QuadrotorModel::Vector& x) {
     return model_.Derivative(x, omega_cmd_radps);
   };

@@ -314,6 +314,9 @@ mission: {max_time_s: 8, stuck_time_s: 50, stuck_min_gain: 2e-4, goal_tolerance_
           retire_unexplorable_clusters: auto}
 battery: {enabled: true, capacity_j: 50000, reserve_fraction: 0.25, avionics_power_w: 12,
           cell_count: 6, cell_resistance_ohm: 0.008, safety_margin: 0.1, home_check_period_s: 1.5}
+plant: {wind_W_mps: [0.5, -0.3, 0], payload_kg: 0.05, turbulence: light,
+        turbulence_sigma_mps: [0.3, 0.3, 0.1], turbulence_min_airspeed_mps: 1.5,
+        turbulence_step_s: 0.02}
 local_planner: {horizon_m: 6, knot_interval_s: 0.2, smoothness_weight: 2, collision_weight: 40,
                 feasibility_weight: 12, fidelity_weight: 3, safe_distance_m: 0.6,
                 max_iterations: 50, max_reallocations: 2, check_dt_s: 0.04}

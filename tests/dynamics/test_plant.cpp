@@ -2,9 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "eaae/dynamics/energy_estimator.hpp"
 #include "eaae/dynamics/plant.hpp"
+#include "eaae/dynamics/turbulence.hpp"
 
 namespace eaae {
 namespace {
@@ -126,6 +128,68 @@ TEST(Plant, RefusesAPayloadThatLeavesNoMass) {
   EXPECT_THROW(p.Vehicle(QuadrotorParams{}), ParameterError);
   p.payload_kg = 11.0;
   EXPECT_THROW(p.Validate(), ParameterError);
+}
+
+TEST(Dryden, MilF8785cLowAltitudeScalesAndIntensities) {
+  // At 100 ft: L_w = 100 ft, L_u = L_v = 100 / (0.177 + 0.0823)^1.2 ft = 505.2 ft;
+  // moderate (W20 = 30 kt): sigma_w = 3 kt = 1.5433 m/s, sigma_u = sigma_w / 0.2593^0.4.
+  const DrydenScales s = MilF8785cLowAltitude(30.48, 30.0 * 0.514444);
+  EXPECT_NEAR(s.length_m.x(), 153.98, 0.05);
+  EXPECT_NEAR(s.length_m.y(), 153.98, 0.05);
+  EXPECT_NEAR(s.length_m.z(), 30.48, 1e-9);
+  EXPECT_NEAR(s.sigma_mps.z(), 1.5433, 1e-4);
+  EXPECT_NEAR(s.sigma_mps.x(), 2.6481, 1e-4);
+  // Under 10 ft the form's lowest height holds: at 1 m, L_w = 10 ft and L_u = 23.05 m.
+  const DrydenScales low = MilF8785cLowAltitude(1.0, 30.0 * 0.514444);
+  EXPECT_NEAR(low.length_m.z(), 3.048, 1e-9);
+  EXPECT_NEAR(low.length_m.x(), 23.055, 0.005);
+  EXPECT_NEAR(low.sigma_mps.x(), 3.0295, 1e-4);
+}
+
+// 20 minutes of moderate turbulence at 1 m, the air passing at 5 m/s: each component's
+// standard deviation is its sigma, and its autocorrelation at the lag L/V the Dryden form's:
+// exp(-1) along the airspeed, (1 - 1/2) exp(-1) across it and vertically.
+TEST(Dryden, TwentyMinutesHaveTheModelsSpreadAndCorrelation) {
+  const PlantParams moderate{.turbulence = PlantParams::Turbulence::kModerate};
+  DrydenTurbulence field(moderate.Wind20ftMps(), Vec3::Zero(), 1.0, 0.01, 1);
+  const Vec3 airspeed(5.0, 0.0, 0.0);
+  const double height = 1.0, dt = 0.01;
+  const int n = 120000;
+  std::vector<Vec3> g(n);
+  for (int k = 0; k < n; ++k) g[k] = field.At(k * dt, height, airspeed);
+  const DrydenScales s = field.Scales(height);
+  for (int axis = 0; axis < 3; ++axis) {
+    SCOPED_TRACE(axis);
+    double mean = 0.0;
+    for (const Vec3& v : g) mean += v[axis] / n;
+    double var = 0.0;
+    for (const Vec3& v : g) var += (v[axis] - mean) * (v[axis] - mean) / n;
+    EXPECT_NEAR(std::sqrt(var), s.sigma_mps[axis], 0.1 * s.sigma_mps[axis]);
+    const int lag = static_cast<int>(std::lround(s.length_m[axis] / airspeed.norm() / dt));
+    double cov = 0.0;
+    for (int k = 0; k + lag < n; ++k) cov += (g[k][axis] - mean) * (g[k + lag][axis] - mean);
+    cov /= (n - lag);
+    const double expected = axis == 0 ? std::exp(-1.0) : 0.5 * std::exp(-1.0);
+    EXPECT_NEAR(cov / var, expected, 0.1);
+  }
+  // Along the airspeed is world x here; across it y.
+  EXPECT_GT(std::abs(g[100].x()), 0.0);
+}
+
+TEST(Dryden, ASeededFieldRepeatsAndAnotherSeedDiffers) {
+  PlantParams p;
+  p.turbulence = PlantParams::Turbulence::kLight;
+  const Trajectory hover = Constant(Vec3(0, 0, 1), Vec3::Zero(), 5.0);
+  auto fly = [&](std::uint64_t seed) {
+    QuadrotorSimulator sim(QuadrotorParams{}, SimulationParams{}, p, seed);
+    sim.Reset(HoverState(QuadrotorParams{}, Vec3(0, 0, 1), 0.0), 0.0);
+    for (int i = 0; i < 5000; ++i) sim.Step(hover);
+    return sim.state().p_WB;
+  };
+  const Vec3 a = fly(1), b = fly(1), c = fly(2);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+  EXPECT_GT((a - Vec3(0, 0, 1)).norm(), 1e-3);  // the gusts push it off its reference
 }
 
 }  // namespace

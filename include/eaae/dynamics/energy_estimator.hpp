@@ -2,12 +2,14 @@
 // Offline execution of a reference trajectory (paper, section III-C): the quadrotor model and its
 // controller fly it in simulation and the rotor speeds give power and energy.
 #include <limits>
+#include <optional>
 
 #include "eaae/core/params.hpp"
 #include "eaae/core/trajectory.hpp"
 #include "eaae/dynamics/controller.hpp"
 #include "eaae/dynamics/models.hpp"
 #include "eaae/dynamics/plant.hpp"
+#include "eaae/dynamics/turbulence.hpp"
 
 namespace eaae {
 
@@ -47,8 +49,9 @@ struct EnergyEstimate {
 /// are one.
 class QuadrotorSimulator {
  public:
+  /// `seed`: the plant's random streams (turbulence).
   QuadrotorSimulator(const QuadrotorParams& quad, const SimulationParams& sim,
-                     const PlantParams& plant = {});
+                     const PlantParams& plant = {}, std::uint64_t seed = 1);
   void Reset(const QuadState& state, double t_s);
   /// Advances one physics step tracking `ref`; the controller runs when its period is due.
   void Step(const Trajectory& reference);
@@ -66,11 +69,15 @@ class QuadrotorSimulator {
   double last_tracking_error_m() const { return tracking_error_m_; }
   /// The model the controller knows.
   const QuadrotorParams& quad() const { return quad_; }
+  /// The wind the vehicle flies in now (steady and gusts), W, m/s.
+  const Vec3& wind_W() const { return model_.wind_W(); }
 
  private:
   QuadrotorParams quad_;
   SimulationParams sim_;
   QuadrotorModel model_;
+  Vec3 steady_wind_W_;
+  std::optional<DrydenTurbulence> turbulence_;
   GeometricController controller_;
   QuadState state_;
   ControlOutput control_;

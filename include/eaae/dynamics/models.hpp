@@ -113,6 +113,8 @@ class QuadrotorModel {
   static QuadState Unpack(const Vector& x);
   const QuadrotorParams& params() const { return params_; }
   const Allocation& allocation() const { return allocation_; }
+  void set_wind(const Vec3& wind_W_mps) { wind_W_ = wind_W_mps; }
+  const Vec3& wind_W() const { return wind_W_; }
 
  private:
   QuadrotorParams params_;

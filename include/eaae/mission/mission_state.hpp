@@ -94,7 +94,7 @@ struct MissionState : MissionMap {
   MissionState(const QuadrotorParams& quad, const SimulationParams& sim, const PlantParams& plant,
                std::uint64_t seed, MissionMap map)
       : MissionMap(std::move(map)),
-        sim(quad, sim, plant),
+        sim(quad, sim, plant, seed),
         sensor_rng(seed, "sensor"),
         cluster_rng(seed, "clustering"),
         latency_rng(seed, "latency") {
