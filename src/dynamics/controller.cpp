@@ -60,11 +60,13 @@ Vec4 GeometricController::Mix(double collective_n, const Vec3& torque_B, bool* s
   return f;
 }
 
-ControlOutput GeometricController::Compute(const QuadState& s, const FlatState& ref) const {
+ControlOutput GeometricController::Compute(const QuadState& s, const FlatState& ref,
+                                           const Vec3* integral_acc_W) const {
   const ControllerParams& k = params_.controller;
   const double m = params_.mass_kg;
   const Mat3 R = s.q_WB.toRotationMatrix();
-  const Vec3 a_des = ref.a_W + k.kp_acc * (ref.p_W - s.p_WB) + k.kd_acc * (ref.v_W - s.v_WB_W);
+  Vec3 a_des = ref.a_W + k.kp_acc * (ref.p_W - s.p_WB) + k.kd_acc * (ref.v_W - s.v_WB_W);
+  if (integral_acc_W != nullptr) a_des += *integral_acc_W;
   Vec3 f_des_W = m * (a_des + Vec3(0.0, 0.0, kGravity_mps2));
   if (k.compensate_drag) f_des_W -= R * drag_.Force_B(R.transpose() * s.v_WB_W);
   // Never ask for thrust pointing down: keep a minimum upward component.

@@ -37,6 +37,7 @@ void QuadrotorSimulator::Reset(const QuadState& state, double t_s) {
   saturated_ = false;
   control_ = ControlOutput{};
   tracking_error_m_ = 0.0;
+  integral_acc_W_.setZero();
   control_.omega_cmd_radps = state.omega_radps;
 }
 
@@ -62,7 +63,16 @@ void QuadrotorSimulator::Step(const Trajectory& reference) {
   if (t_s_ >= next_control_s_ - 0.5 * sim_.physics_dt_s) {
     reference_ = reference.Sample(t_s_);
     tracking_error_m_ = (state_.p_WB - reference_.p_W).norm();
-    control_ = controller_.Compute(state_, reference_);
+    const ControllerParams& k = quad_.controller;
+    if (k.ki_acc > 0.0) {
+      // The position error integrated over the control period, its norm held to the limit.
+      integral_acc_W_ += k.ki_acc * (reference_.p_W - state_.p_WB) / sim_.control_rate_hz;
+      const double n = integral_acc_W_.norm();
+      if (n > k.integral_limit_mps2) integral_acc_W_ *= k.integral_limit_mps2 / n;
+      control_ = controller_.Compute(state_, reference_, &integral_acc_W_);
+    } else {
+      control_ = controller_.Compute(state_, reference_);
+    }
     saturated_ = saturated_ || control_.saturated;
     next_control_s_ += 1.0 / sim_.control_rate_hz;
   }

@@ -26,6 +26,10 @@ void RotorPowerModel::Validate() const {
 }
 
 void ControllerParams::Validate() const {
+  Require(std::isfinite(ki_acc) && ki_acc >= 0.0 && ki_acc <= 100.0, "quadrotor.controller.ki_acc",
+          ki_acc, "in [0, 100]");
+  Require(std::isfinite(integral_limit_mps2) && integral_limit_mps2 >= 0.0,
+          "quadrotor.controller.integral_limit_mps2", integral_limit_mps2, ">= 0");
   Require(std::isfinite(kp_acc) && kp_acc > 0.0, "quadrotor.controller.kp_acc", kp_acc, "> 0");
   Require(std::isfinite(kd_acc) && kd_acc > 0.0, "quadrotor.controller.kd_acc", kd_acc, "> 0");
   Require(std::isfinite(kp_att_xy) && kp_att_xy > 0.0, "quadrotor.controller.kp_att_xy", kp_att_xy,

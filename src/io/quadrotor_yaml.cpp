@@ -54,7 +54,8 @@ QuadrotorParams ReadQuadrotor(const YamlMap& m) {
   q.collision_radius_m = m.Double("collision_radius_m", q.collision_radius_m);
   if (m.Has("controller")) {
     const YamlMap c = m.Map("controller");
-    c.AllowOnly({"kp_acc", "kd_acc", "kp_att_xy", "kp_att_z", "kp_rate", "compensate_drag"});
+    c.AllowOnly({"kp_acc", "kd_acc", "kp_att_xy", "kp_att_z", "kp_rate", "compensate_drag",
+                 "ki_acc", "integral_limit_mps2"});
     ControllerParams& k = q.controller;
     k.kp_acc = c.Double("kp_acc", k.kp_acc);
     k.kd_acc = c.Double("kd_acc", k.kd_acc);
@@ -62,6 +63,8 @@ QuadrotorParams ReadQuadrotor(const YamlMap& m) {
     k.kp_att_z = c.Double("kp_att_z", k.kp_att_z);
     if (c.Has("kp_rate")) k.kp_rate = c.Vector3("kp_rate");
     k.compensate_drag = c.Bool("compensate_drag", k.compensate_drag);
+    k.ki_acc = c.Double("ki_acc", k.ki_acc);
+    k.integral_limit_mps2 = c.Double("integral_limit_mps2", k.integral_limit_mps2);
   }
   ValidateAt(m, "quadrotor", [&] { q.Validate(); });
   return q;
@@ -117,6 +120,8 @@ YAML::Node QuadrotorToYaml(const QuadrotorParams& q) {
   n["controller"]["kp_att_z"] = q.controller.kp_att_z;
   n["controller"]["kp_rate"] = Seq(q.controller.kp_rate);
   n["controller"]["compensate_drag"] = q.controller.compensate_drag;
+  n["controller"]["ki_acc"] = q.controller.ki_acc;
+  n["controller"]["integral_limit_mps2"] = q.controller.integral_limit_mps2;
   return n;
 }
 

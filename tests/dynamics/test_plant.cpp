@@ -130,6 +130,38 @@ TEST(Plant, RefusesAPayloadThatLeavesNoMass) {
   EXPECT_THROW(p.Validate(), ParameterError);
 }
 
+TEST(Plant, AnIntegralTermHoldsStationInASteadyWind) {
+  PlantParams windy;
+  windy.wind_W_mps = Vec3(3, 0, 0);
+  const Trajectory hover = Constant(Vec3(0, 0, 1), Vec3::Zero(), 30.0);
+  auto offset = [&](double ki) {
+    QuadrotorParams model;
+    model.controller.ki_acc = ki;
+    QuadrotorSimulator sim(model, SimulationParams{}, windy);
+    sim.Reset(HoverState(model, Vec3(0, 0, 1), 0.0), 0.0);
+    while (sim.time_s() < 30.0 - 1e-9) sim.Step(hover);
+    const QuadState end = sim.state();
+    return Vec3(end.p_WB.x(), end.p_WB.y(), end.p_WB.z() - 1.0);
+  };
+  // Without it (the paper's controller) the position error pays for the drag: the thrust's
+  // horizontal part m kp_acc e balances it. The drag at 3 m/s airspeed, pitched into it, by the
+  // same balance as above.
+  const QuadrotorParams q;
+  double theta = 0.0, drag = 0.0;
+  for (int it = 0; it < 100; ++it) {
+    const double vbx = 3.0 * std::cos(theta), vbz = 3.0 * std::sin(theta);
+    const double dx = q.drag_linear.x() * vbx + q.drag_quadratic.x() * vbx * std::abs(vbx);
+    const double dz = q.drag_linear.z() * vbz + q.drag_quadratic.z() * vbz * std::abs(vbz);
+    drag = dx * std::cos(theta) + dz * std::sin(theta);
+    const double lift = q.mass_kg * kGravity_mps2 - (dx * std::sin(theta) - dz * std::cos(theta));
+    theta = std::atan2(drag, lift);
+  }
+  const Vec3 p0 = offset(0.0);
+  EXPECT_NEAR(p0.x(), drag / (q.mass_kg * q.controller.kp_acc), 0.05 * p0.x());
+  // With ki_acc = 2 / s^3 the integral takes the drag over and the error goes.
+  EXPECT_LT(offset(2.0).norm(), 0.01);
+}
+
 TEST(Dryden, MilF8785cLowAltitudeScalesAndIntensities) {
   // At 100 ft: L_w = 100 ft, L_u = L_v = 100 / (0.177 + 0.0823)^1.2 ft = 505.2 ft;
   // moderate (W20 = 30 kt): sigma_w = 3 kt = 1.5433 m/s, sigma_u = sigma_w / 0.2593^0.4.

@@ -18,7 +18,10 @@ class GeometricController {
  public:
   explicit GeometricController(const QuadrotorParams& params);
   /// Rotor speed commands that track `ref` from `state`. Thread-safe (const, no state kept).
-  ControlOutput Compute(const QuadState& state, const FlatState& ref) const;
+  /// `integral_acc_W` (may be null: none): the integral term the caller keeps, m/s^2, added to
+  /// the commanded acceleration.
+  ControlOutput Compute(const QuadState& state, const FlatState& ref,
+                        const Vec3* integral_acc_W = nullptr) const;
   /// Attitude and per-rotor speeds that hold `ref`'s acceleration and yaw in steady state.
   void Trim(const FlatState& ref, Quat* q_WB, Vec4* omega_radps) const;
 

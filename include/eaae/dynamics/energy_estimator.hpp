@@ -78,6 +78,7 @@ class QuadrotorSimulator {
   QuadrotorModel model_;
   Vec3 steady_wind_W_;
   std::optional<DrydenTurbulence> turbulence_;
+  Vec3 integral_acc_W_{Vec3::Zero()};  // the controller's integral term (ki_acc > 0)
   GeometricController controller_;
   QuadState state_;
   ControlOutput control_;

@@ -32,6 +32,10 @@ struct ControllerParams {
   double kp_att_z{3.0};           ///< 1/s, yaw error to body rate
   Vec3 kp_rate{20.0, 20.0, 8.0};  ///< 1/s, body-rate error to angular acceleration
   bool compensate_drag{true};     ///< feed the body-drag model forward into the thrust
+  /// 1/s^3, the integral of the position error to acceleration, as flight stacks have against
+  /// a steady disturbance (wind, an unknown payload); 0: none, the paper's controller.
+  double ki_acc{0.0};
+  double integral_limit_mps2{3.0};  ///< anti-windup: the integral term's norm at most, m/s^2
   void Validate() const;
 };
 
