@@ -2,6 +2,7 @@
 
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "commands.hpp"
 #include "eaae/core/error.hpp"
@@ -17,6 +18,7 @@ Runner AddEnergyCommand(CLI::App& app) {
   struct Options {
     std::string trajectory;
     std::string quad;
+    std::string config;
     bool json{false};
     double physics_hz{1000.0};
   };
@@ -27,23 +29,45 @@ Runner AddEnergyCommand(CLI::App& app) {
       "and print the predicted energy");
   cmd->add_option("--trajectory", o->trajectory, "trajectory CSV: t,x,y,z,vx,vy,vz,ax,ay,az,yaw")
       ->required();
-  cmd->add_option("--quad", o->quad, "quadrotor YAML (default: the built-in 0.752 kg reference)");
+  CLI::Option* quad_option = cmd->add_option(
+      "--quad", o->quad, "quadrotor YAML (default: the built-in 0.752 kg reference)");
+  cmd->add_option("--config", o->config,
+                  "a run's config: its quadrotor is the model, and the trajectory is flown in its "
+                  "plant too (the plant's energy beside the prediction)")
+      ->excludes(quad_option);
   cmd->add_flag("--json", o->json, "print one JSON object");
   cmd->add_option("--physics-hz", o->physics_hz,
                   "RK4 physics rate, at least the 300 Hz control rate (default 1000)")
       ->check(FiniteRange(300.0, 100000.0));
   return [o]() {
-    const QuadrotorParams quad =
-        o->quad.empty() ? QuadrotorParams{} : io::LoadQuadrotorYaml(o->quad);
+    const std::optional<MissionConfig> config =
+        o->config.empty()
+            ? std::nullopt
+            : std::optional<MissionConfig>(LoadMissionConfig(o->config, [](MissionConfig&) {}));
+    const QuadrotorParams quad = config            ? config->quad
+                                 : o->quad.empty() ? QuadrotorParams{}
+                                                   : io::LoadQuadrotorYaml(o->quad);
     const auto samples = ReadTrajectoryCsv(o->trajectory);
     EnergyEstimate e;
+    std::optional<PlantFlight> plant;
     try {
       e = PredictEnergy(quad, samples, o->physics_hz);
+      if (config) plant = FlyInPlant(quad, config->plant, config->seed, samples, o->physics_hz);
     } catch (const ParameterError& err) {
       throw InputError(o->trajectory, 0, err.what());
     }
+    // The plant's energy against the prediction's exact integral (the same integration).
+    const double relative_error = plant && plant->energy_j > 0.0
+                                      ? (e.energy_exact_j - plant->energy_j) / plant->energy_j
+                                      : 0.0;
     if (o->json) {
-      const nlohmann::json j = EnergyJson(e);
+      nlohmann::json j = EnergyJson(e);
+      if (plant) {
+        j["plant"] = {{"energy_j", plant->energy_j},
+                      {"mean_power_w", plant->mean_power_w},
+                      {"max_position_error_m", plant->max_position_error_m},
+                      {"prediction_relative_error", relative_error}};
+      }
       fmt::print("{}\n", j.dump());
     } else {
       fmt::print("trajectory          {}\n", o->trajectory);
@@ -55,6 +79,11 @@ Runner AddEnergyCommand(CLI::App& app) {
       fmt::print("rotor saturated     {}\n", e.rotor_saturated ? "yes" : "no");
       if (e.diverged)
         fmt::print("WARNING: the controller diverged; energy covers the flight until then\n");
+      if (plant) {
+        fmt::print("plant energy        {:.1f} J  ({:.1f} W mean; the prediction is {:+.1f} %)\n",
+                   plant->energy_j, plant->mean_power_w, 100.0 * relative_error);
+        fmt::print("plant position error {:.3f} m at most\n", plant->max_position_error_m);
+      }
     }
     return e.diverged ? 1 : 0;
   };

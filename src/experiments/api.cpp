@@ -64,6 +64,26 @@ EnergyEstimate PredictEnergy(const QuadrotorParams& quad, std::span<const Trajec
   return estimator.Estimate(estimator.TrimmedStart(trajectory), trajectory);
 }
 
+PlantFlight FlyInPlant(const QuadrotorParams& quad, const PlantParams& plant, std::uint64_t seed,
+                       std::span<const TrajectorySample> samples, double physics_hz) {
+  const Trajectory trajectory = TrajectoryFromSamples(samples);
+  SimulationParams sim;
+  sim.physics_dt_s = 1.0 / physics_hz;
+  const EnergyEstimator model(quad, sim);
+  QuadrotorSimulator truth(quad, sim, plant, seed);
+  truth.Reset(model.TrimmedStart(trajectory), trajectory.StartTime());
+  PlantFlight out;
+  while (truth.time_s() < trajectory.EndTime() - 0.5 * sim.physics_dt_s) {
+    truth.Step(trajectory);
+    const double error = (truth.state().p_WB - trajectory.Sample(truth.time_s()).p_W).norm();
+    out.max_position_error_m = std::max(out.max_position_error_m, error);
+  }
+  out.energy_j = truth.energy_exact_j();
+  const double duration_s = truth.time_s() - trajectory.StartTime();
+  out.mean_power_w = duration_s > 0.0 ? out.energy_j / duration_s : 0.0;
+  return out;
+}
+
 json EnergyJson(const EnergyEstimate& e) {
   json j;
   j["energy_j"] = e.energy_j;

@@ -73,6 +73,29 @@ TEST(CliEnergy, ShippedExampleFlies) {
   EXPECT_LT(j["max_position_error_m"].get<double>(), 0.15);
 }
 
+TEST(CliEnergy, AConfigsPlantFliesTheTrajectoryBesideThePrediction) {
+  const std::string dir = TempDir("energy_plant");
+  WriteFile(dir + "/hover.csv", kHeader + "0,0,0,1,0,0,0,0,0,0,0\n10,0,0,1,0,0,0,0,0,0,0\n");
+  WriteFile(dir + "/model.yaml", "{}\n");
+  WriteFile(dir + "/loaded.yaml", "plant: {payload_kg: 0.15}\n");
+  const std::string fly = "energy --trajectory " + dir + "/hover.csv --json --config " + dir;
+  // The default plant is the model: the same flight, the same energy.
+  CliResult r = RunCli(fly + "/model.yaml");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  const double predicted = j["energy_exact_j"].get<double>();
+  EXPECT_NEAR(j["plant"]["energy_j"].get<double>(), predicted, 1e-9 * predicted);
+  // 0.15 kg the model does not know: the hover of m + 0.15 kg, 4 P(w((m + 0.15) g / 4)) for 10 s
+  // (156.2 W), against the model's 123.1 W.
+  r = RunCli(fly + "/loaded.yaml");
+  ASSERT_EQ(r.status, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["plant"]["mean_power_w"].get<double>(), 156.2, 0.01 * 156.2);
+  EXPECT_NEAR(j["plant"]["prediction_relative_error"].get<double>(), 123.1 / 156.2 - 1.0, 0.01);
+  // One model only: --quad and --config together are a usage error.
+  EXPECT_EQ(RunCli(fly + "/loaded.yaml --quad " + dir + "/q.yaml").status, 2);
+}
+
 TEST(CliEnergy, BadTrajectoryFilesExit2NamingFileAndLine) {
   const std::string dir = TempDir("energy_bad");
   const std::string good_row = "0,0,0,1,0,0,0,0,0,0,0\n";

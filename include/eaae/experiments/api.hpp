@@ -22,6 +22,16 @@ EnergyEstimate PredictEnergy(const QuadrotorParams& quad, std::span<const Trajec
                              double physics_hz = 1000.0);
 /// The fields of `eaae energy --json`.
 nlohmann::json EnergyJson(const EnergyEstimate& e);
+/// The same trajectory flown in a plant (the truth: wind, turbulence from the seed's stream,
+/// payload) by the model's controller, from the model's trimmed start. Rotor energy (the exact
+/// integral), J; mean power, W; the largest position error against the reference, m.
+struct PlantFlight {
+  double energy_j{0.0};
+  double mean_power_w{0.0};
+  double max_position_error_m{0.0};
+};
+PlantFlight FlyInPlant(const QuadrotorParams& quad, const PlantParams& plant, std::uint64_t seed,
+                       std::span<const TrajectorySample> samples, double physics_hz = 1000.0);
 /// A decision's wall times by step, ms (decide --json and decisions.json `timing_ms`).
 nlohmann::json DecisionTimingJson(const DecisionTimings& t);
 
