@@ -37,17 +37,22 @@ std::vector<double> ParseNumberList(const std::string& text, size_t count,
   return out;
 }
 
+std::optional<double> ParseFinite(const std::string& input) {
+  double v = 0.0;
+  const char* first = input.data();
+  const char* last = input.data() + input.size();
+  if (first != last && *first == '+') ++first;
+  const auto [p, ec] = std::from_chars(first, last, v);
+  if (input.empty() || ec != std::errc() || p != last || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
 CLI::Validator FiniteRange(double lo, double hi) {
   return CLI::Validator(
       [lo, hi](std::string& input) -> std::string {
-        double v = 0.0;
-        const char* first = input.data();
-        const char* last = input.data() + input.size();
-        if (first != last && *first == '+') ++first;
-        const auto [p, ec] = std::from_chars(first, last, v);
-        if (input.empty() || ec != std::errc() || p != last || !std::isfinite(v)) {
-          return fmt::format("'{}' is not a finite number", input);
-        }
+        const std::optional<double> parsed = ParseFinite(input);
+        if (!parsed) return fmt::format("'{}' is not a finite number", input);
+        const double v = *parsed;
         if (v < lo || v > hi) return fmt::format("{} is not in [{}, {}]", input, lo, hi);
         return std::string();
       },

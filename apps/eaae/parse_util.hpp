@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
-#include <charconv>
 #include <cmath>
 #include <functional>
 #include <optional>
@@ -25,6 +24,9 @@ std::vector<double> ParseNumberList(const std::string& text, size_t count,
 /// with it fails), and a NaN option would reach the arithmetic (a step count cast from it).
 CLI::Validator FiniteRange(double lo, double hi);
 
+/// The whole of `input` as a finite number (a leading '+' allowed); nullopt otherwise.
+std::optional<double> ParseFinite(const std::string& input);
+
 /// A flag that sets the configuration field `key` (SECTION.NAME): its description and the
 /// check of its value are the field list's (FindField), so they cannot drift from config files.
 template <typename P, typename T>
@@ -34,14 +36,9 @@ CLI::Option* AddFieldOption(CLI::App* cmd, const std::string& flag, T* value, co
   const Range r = f.range;
   CLI::Validator check(
       [r](std::string& input) -> std::string {
-        double v = 0.0;
-        const char* first = input.data();
-        const char* last = input.data() + input.size();
-        if (first != last && *first == '+') ++first;
-        const auto [p, ec] = std::from_chars(first, last, v);
-        if (input.empty() || ec != std::errc() || p != last || !std::isfinite(v)) {
-          return fmt::format("'{}' is not a finite number", input);
-        }
+        const std::optional<double> parsed = ParseFinite(input);
+        if (!parsed) return fmt::format("'{}' is not a finite number", input);
+        const double v = *parsed;
         if (std::is_integral_v<T> && v != std::floor(v)) {
           return fmt::format("'{}' is not a whole number", input);
         }

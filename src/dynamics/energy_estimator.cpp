@@ -38,6 +38,7 @@ void QuadrotorSimulator::Reset(const QuadState& state, double t_s) {
   control_ = ControlOutput{};
   tracking_error_m_ = 0.0;
   integral_acc_W_.setZero();
+  if (turbulence_) turbulence_->Restart();
   control_.omega_cmd_radps = state.omega_radps;
 }
 

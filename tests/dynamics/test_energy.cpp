@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "eaae/dynamics/energy_estimator.hpp"
+#include "level_balance.hpp"
 
 namespace eaae {
 namespace {
@@ -59,20 +60,10 @@ TEST(EnergyEstimator, ConstantVelocityCostsTheDragBalancingThrust) {
   const double V = 3.0;
   const EnergyEstimate e = Fly(Constant(Vec3(0, 0, 1), Vec3(V, 0, 0), 0.0, 10.0));
   const EnergyEstimate hover = Fly(Constant(Vec3(0, 0, 1), Vec3::Zero(), 0.0, 10.0));
-  // Hand computation: pitch theta and thrust T balance gravity and body drag at speed V.
-  double theta = 0.0, T = q.mass_kg * 9.81, drag_x = 0.0;
-  for (int it = 0; it < 50; ++it) {
-    const double vbx = V * std::cos(theta), vbz = V * std::sin(theta);
-    const double dx = q.drag_linear.x() * vbx + q.drag_quadratic.x() * vbx * std::abs(vbx);
-    const double dz = q.drag_linear.z() * vbz + q.drag_quadratic.z() * vbz * std::abs(vbz);
-    // Body x = (cos, 0, -sin), z = (sin, 0, cos); world balance of thrust, drag and weight.
-    const double fx = -dx * std::cos(theta) - dz * std::sin(theta);
-    const double fz_drag = dx * std::sin(theta) - dz * std::cos(theta);
-    theta = std::atan2(-fx, q.mass_kg * 9.81 - fz_drag);
-    T = (q.mass_kg * 9.81 - fz_drag) / std::cos(theta);
-    drag_x = -fx;
-  }
-  const double expected_power = 4.0 * q.power.Power_W(q.OmegaForThrust(T / 4.0));
+  // Hand computation: pitch and thrust balance gravity and body drag at speed V.
+  const test::LevelBalance b = test::BalanceAt(q, q.mass_kg, V);
+  const double drag_x = b.drag_n;
+  const double expected_power = b.power_w;
   EXPECT_NEAR(e.mean_power_w, expected_power, expected_power * 0.003);
   const double extra = e.mean_power_w - hover.mean_power_w;
   EXPECT_GT(extra, 0.5);

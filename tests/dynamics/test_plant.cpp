@@ -7,6 +7,7 @@
 #include "eaae/dynamics/energy_estimator.hpp"
 #include "eaae/dynamics/plant.hpp"
 #include "eaae/dynamics/turbulence.hpp"
+#include "level_balance.hpp"
 
 namespace eaae {
 namespace {
@@ -43,21 +44,8 @@ Flown Fly(const PlantParams& plant, const Trajectory& reference, double from_s, 
   return {sum / n, sim.state()};
 }
 
-// Hover of a vehicle of mass m in a steady horizontal airspeed V, by hand: the pitch and
-// thrust at which thrust, body drag (on the airspeed in the body frame) and weight balance;
-// four equal rotor thrusts (the symmetric cross layout needs no torque), the rotor power model.
 double EquilibriumPower(const QuadrotorParams& q, double m, double V) {
-  double theta = 0.0, T = m * kGravity_mps2;
-  for (int it = 0; it < 100; ++it) {
-    const double vbx = V * std::cos(theta), vbz = V * std::sin(theta);
-    const double dx = q.drag_linear.x() * vbx + q.drag_quadratic.x() * vbx * std::abs(vbx);
-    const double dz = q.drag_linear.z() * vbz + q.drag_quadratic.z() * vbz * std::abs(vbz);
-    const double fx = -dx * std::cos(theta) - dz * std::sin(theta);
-    const double fz_drag = dx * std::sin(theta) - dz * std::cos(theta);
-    theta = std::atan2(-fx, m * kGravity_mps2 - fz_drag);
-    T = (m * kGravity_mps2 - fz_drag) / std::cos(theta);
-  }
-  return 4.0 * q.power.Power_W(q.OmegaForThrust(T / 4.0));
+  return test::BalanceAt(q, m, V).power_w;
 }
 
 TEST(Plant, TheDefaultIsTheModelBitForBit) {
@@ -144,18 +132,9 @@ TEST(Plant, AnIntegralTermHoldsStationInASteadyWind) {
     return Vec3(end.p_WB.x(), end.p_WB.y(), end.p_WB.z() - 1.0);
   };
   // Without it (the paper's controller) the position error pays for the drag: the thrust's
-  // horizontal part m kp_acc e balances it. The drag at 3 m/s airspeed, pitched into it, by the
-  // same balance as above.
+  // horizontal part m kp_acc e balances it.
   const QuadrotorParams q;
-  double theta = 0.0, drag = 0.0;
-  for (int it = 0; it < 100; ++it) {
-    const double vbx = 3.0 * std::cos(theta), vbz = 3.0 * std::sin(theta);
-    const double dx = q.drag_linear.x() * vbx + q.drag_quadratic.x() * vbx * std::abs(vbx);
-    const double dz = q.drag_linear.z() * vbz + q.drag_quadratic.z() * vbz * std::abs(vbz);
-    drag = dx * std::cos(theta) + dz * std::sin(theta);
-    const double lift = q.mass_kg * kGravity_mps2 - (dx * std::sin(theta) - dz * std::cos(theta));
-    theta = std::atan2(drag, lift);
-  }
+  const double drag = test::BalanceAt(q, q.mass_kg, 3.0).drag_n;
   const Vec3 p0 = offset(0.0);
   EXPECT_NEAR(p0.x(), drag / (q.mass_kg * q.controller.kp_acc), 0.05 * p0.x());
   // With ki_acc = 2 / s^3 the integral takes the drag over and the error goes.
@@ -222,6 +201,21 @@ TEST(Dryden, ASeededFieldRepeatsAndAnotherSeedDiffers) {
   EXPECT_EQ(a, b);
   EXPECT_NE(a, c);
   EXPECT_GT((a - Vec3(0, 0, 1)).norm(), 1e-3);  // the gusts push it off its reference
+}
+
+TEST(Dryden, AResetToAnEarlierTimeKeepsTheGustsComing) {
+  PlantParams p;
+  p.turbulence = PlantParams::Turbulence::kLight;
+  const Trajectory hover = Constant(Vec3(0, 0, 1), Vec3::Zero(), 5.0);
+  QuadrotorSimulator sim(QuadrotorParams{}, SimulationParams{}, p, 3);
+  const QuadState s0 = HoverState(QuadrotorParams{}, Vec3(0, 0, 1), 0.0);
+  sim.Reset(s0, 0.0);
+  for (int i = 0; i < 2000; ++i) sim.Step(hover);
+  sim.Reset(s0, 0.0);
+  sim.Step(hover);
+  const Vec3 first = sim.wind_W();
+  for (int i = 0; i < 100; ++i) sim.Step(hover);  // 0.1 s: ten gust steps
+  EXPECT_NE(sim.wind_W(), first);
 }
 
 }  // namespace

@@ -33,6 +33,9 @@ class DrydenTurbulence {
   /// t_s must not decrease), for a UAV at `height_m` moving through the air at `airspeed_W`
   /// (its velocity less the steady wind).
   Vec3 At(double t_s, double height_m, const Vec3& airspeed_W);
+  /// The field's clock starts again at the next At (after the simulator's Reset to another
+  /// time); its random state goes on.
+  void Restart() { started_ = false; }
   /// The scales used for a UAV at that height.
   DrydenScales Scales(double height_m) const;
 
