@@ -49,8 +49,12 @@ Range Noted(Range r, const char* note) {
   return r;
 }
 
+std::string JoinKey(const std::string& prefix, const char* name) {
+  return prefix.empty() ? std::string(name) : prefix + "." + name;
+}
+
 void ValidateArchive::Check(const char* name, double value, const Range& range) const {
-  Require(range.Contains(value), prefix_ + "." + name, value, range.Describe());
+  Require(range.Contains(value), JoinKey(prefix_, name), value, range.Describe());
 }
 
 void ValidateArchive::Visit(const Param<Vec3>& p) {
@@ -59,13 +63,27 @@ void ValidateArchive::Visit(const Param<Vec3>& p) {
   }
 }
 
+void ValidateArchive::Visit(const Param<Vec4>& p) {
+  for (int i = 0; i < 4; ++i) {
+    Check(fmt::format("{}[{}]", p.name, i).c_str(), (*p.value)[i], p.range);
+  }
+}
+
+void ValidateArchive::Visit(const Param<std::array<Vec3, 4>>& p) {
+  for (size_t i = 0; i < p.value->size(); ++i) {
+    for (int j = 0; j < 3; ++j) {
+      Check(fmt::format("{}[{}][{}]", p.name, i, j).c_str(), (*p.value)[i][j], p.range);
+    }
+  }
+}
+
 void ValidateArchive::Visit(const NameParam& p) {
-  const std::vector<std::string>& names = p.names();
+  const std::vector<std::string> names = p.names();
   if (std::find(names.begin(), names.end(), *p.value) == names.end()) {
     std::string all;
     for (const std::string& n : names) all += (all.empty() ? "" : ", ") + n;
-    throw ParameterError(
-        fmt::format("{}.{} '{}' is unknown ({})", prefix_, p.name, p.value->substr(0, 40), all));
+    throw ParameterError(fmt::format("{} '{}' is unknown ({})", JoinKey(prefix_, p.name),
+                                     p.value->substr(0, 40), all));
   }
 }
 

@@ -155,9 +155,32 @@ std::vector<double> YamlMap::Doubles(const char* key, size_t expected) const {
   return out;
 }
 
+std::uint64_t YamlMap::Count(const char* key) const {
+  constexpr double kMaxExact = 9e15;  // integers a double holds exactly
+  const double v = Double(key);
+  if (v < 0.0 || v != std::floor(v) || v > kMaxExact) Fail(key, "must be a non-negative integer");
+  return static_cast<std::uint64_t>(v);
+}
+
 Vec3 YamlMap::Vector3(const char* key) const {
   const auto v = Doubles(key, 3);
   return Vec3(v[0], v[1], v[2]);
+}
+
+std::vector<Vec3> YamlMap::Vector3s(const char* key, size_t expected) const {
+  const std::vector<YAML::Node> items = Sequence(key);
+  if (items.size() != expected) Fail(key, fmt::format("must list exactly {} points", expected));
+  std::vector<Vec3> out;
+  for (size_t i = 0; i < items.size(); ++i) {
+    const std::string what = fmt::format("{}[{}]", KeyPath(key), i);
+    if (!items[i].IsSequence() || items[i].size() != 3) {
+      FailAt(items[i], fmt::format("'{}' must be a list of 3 numbers", what));
+    }
+    Vec3 p;
+    for (int j = 0; j < 3; ++j) p[j] = ToDouble(items[i][j], what);
+    out.push_back(p);
+  }
+  return out;
 }
 
 YamlMap YamlMap::Map(const char* key) const { return YamlMap(Get(key), file_, KeyPath(key)); }

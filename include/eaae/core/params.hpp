@@ -9,6 +9,8 @@
 // and every archive walks that one list: validation here, YAML reading, writing, key checking
 // and the reference table in io. A field therefore cannot be read but not written, or checked
 // under another name than the one it is read by.
+#include <array>
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <span>
@@ -44,17 +46,39 @@ Range Open(double lo, double hi);
 /// The same range, described with a note.
 Range Noted(Range r, const char* note);
 
-/// One named field of a parameter struct. Numbers (double, int) and vectors (each component)
-/// are checked against `range`; bools take any value.
+/// One named field of a parameter struct. Numbers (double, int, std::uint64_t: integers a
+/// double holds) and vectors (Vec3, Vec4, four Vec3: each component) are checked against
+/// `range`; bools take any value. A `required` field must be given when its section is read
+/// (a quadrotor, read whole); the others keep their value when absent.
 template <typename T>
 struct Param {
   const char* name;
   T* value;
   Range range;
   const char* doc;
+  bool required{false};
 };
 template <typename T>
 Param(const char*, T*, Range, const char*) -> Param<T>;
+template <typename T>
+Param(const char*, T*, Range, const char*, bool) -> Param<T>;
+
+/// A nested struct with its own field list (a config file's section, the quadrotor's
+/// controller): its keys are `name.field`. A `required` section must be given.
+template <typename P>
+struct Section {
+  const char* name;
+  P* value;
+  const char* doc;
+  bool required{false};
+};
+template <typename P>
+Section(const char*, P*, const char*) -> Section<P>;
+template <typename P>
+Section(const char*, P*, const char*, bool) -> Section<P>;
+
+/// `prefix.name`, or `name` at the top level (an empty prefix).
+std::string JoinKey(const std::string& prefix, const char* name);
 
 /// A field that takes one of a few named values.
 template <typename E>
@@ -88,7 +112,7 @@ ChoiceParam(const char*, E*, std::span<const Choice<E>, N>, const char*) -> Choi
 struct NameParam {
   const char* name;
   std::string* value;
-  const std::vector<std::string>& (*names)();
+  std::vector<std::string> (*names)();  ///< by value: a registry may grow at run time
   const char* doc;
 };
 
@@ -99,12 +123,23 @@ class ValidateArchive {
   explicit ValidateArchive(std::string prefix) : prefix_(std::move(prefix)) {}
   void Visit(const Param<double>& p) { Check(p.name, *p.value, p.range); }
   void Visit(const Param<int>& p) { Check(p.name, *p.value, p.range); }
+  void Visit(const Param<std::uint64_t>& p) {
+    Check(p.name, static_cast<double>(*p.value), p.range);
+  }
   void Visit(const Param<bool>&) {}
   void Visit(const Param<Vec3>& p);
+  void Visit(const Param<Vec4>& p);
+  void Visit(const Param<std::array<Vec3, 4>>& p);
+  /// A section's fields, under `prefix.name` (its cross-field checks are its owner's Validate).
+  template <typename P>
+  void Visit(const Section<P>& p) {
+    ValidateArchive inner(JoinKey(prefix_, p.name));
+    p.value->Serialize(&inner);
+  }
   template <typename E>
   void Visit(const ChoiceParam<E>& p) {
     if (p.Current() == nullptr) {
-      throw ParameterError(prefix_ + "." + p.name + " must be one of " + p.Names());
+      throw ParameterError(JoinKey(prefix_, p.name) + " must be one of " + p.Names());
     }
   }
   void Visit(const NameParam& p);

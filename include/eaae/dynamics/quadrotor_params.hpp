@@ -4,6 +4,7 @@
 // sources. Rotor order is fr, bl, br, fl; body frame x forward, y left, z up.
 #include <array>
 
+#include "eaae/core/params.hpp"
 #include "eaae/core/types.hpp"
 
 namespace eaae {
@@ -21,6 +22,12 @@ struct RotorPowerModel {
     return Power_W(omega_radps[0]) + Power_W(omega_radps[1]) + Power_W(omega_radps[2]) +
            Power_W(omega_radps[3]);
   }
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Param{"c1", &c1, Ge(0), "W s/rad, the linear term", true});
+    a->Visit(Param{"c3", &c3, Ge(0), "W s^3/rad^3, the cubic term", true});
+    a->Visit(Param{"c6", &c6, Ge(0), "W s^6/rad^6, the sixth-power term", true});
+  }
   void Validate() const;
 };
 
@@ -36,6 +43,20 @@ struct ControllerParams {
   /// a steady disturbance (wind, an unknown payload); 0: none, the paper's controller.
   double ki_acc{0.0};
   double integral_limit_mps2{3.0};  ///< anti-windup: the integral term's norm at most, m/s^2
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Param{"kp_acc", &kp_acc, Gt(0), "1/s^2, position error to acceleration"});
+    a->Visit(Param{"kd_acc", &kd_acc, Gt(0), "1/s, velocity error to acceleration"});
+    a->Visit(Param{"kp_att_xy", &kp_att_xy, Gt(0), "1/s, tilt error to body rate"});
+    a->Visit(Param{"kp_att_z", &kp_att_z, Gt(0), "1/s, yaw error to body rate"});
+    a->Visit(Param{"kp_rate", &kp_rate, Gt(0), "1/s, body-rate error to angular acceleration"});
+    a->Visit(Param{"compensate_drag", &compensate_drag, Finite(),
+                   "feed the body-drag model forward into the thrust"});
+    a->Visit(Param{"ki_acc", &ki_acc, Closed(0, 100),
+                   "1/s^3, integral of the position error to acceleration (0: none, the paper's)"});
+    a->Visit(Param{"integral_limit_mps2", &integral_limit_mps2, Ge(0),
+                   "m/s^2, the integral term's norm at most (anti-windup)"});
+  }
   void Validate() const;
 };
 
@@ -60,6 +81,36 @@ struct QuadrotorParams {
   double collision_radius_m{0.25};
   ControllerParams controller;
 
+  /// The keys of a quadrotor file: all required but the controller (its gains default) and the
+  /// collision radius. The checks between fields are Validate's.
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Param{"mass", &mass_kg, Gt(0), "kg", true});
+    a->Visit(Param{"inertia", &inertia_kgm2, Gt(0), "kg m^2, the diagonal, body frame", true});
+    a->Visit(Param{"rotor_positions", &rotor_positions_B, Finite(),
+                   "m, body frame, in the order fr, bl, br, fl", true});
+    a->Visit(Param{"rotor_spin", &rotor_spin, Closed(-1, 1),
+                   "+1 or -1 each: yaw torque = spin kappa thrust", true});
+    a->Visit(Param{"thrust_map", &thrust_map, Finite(),
+                   "[c2 > 0, c1 >= 0, c0]: thrust = c2 w^2 + c1 w + c0, N", true});
+    a->Visit(Param{"kappa", &kappa_m, Gt(0), "N m / N, rotor drag torque per thrust", true});
+    a->Visit(Param{"motor_omega_min", &motor_omega_min_radps, Ge(0), "rad/s", true});
+    a->Visit(Param{"motor_omega_max", &motor_omega_max_radps, Gt(0), "rad/s, above motor_omega_min",
+                   true});
+    a->Visit(Param{"motor_tau", &motor_tau_s, Gt(0), "s, first-order motor time constant", true});
+    a->Visit(Param{"thrust_min", &thrust_min_n, Ge(0), "N, per rotor", true});
+    a->Visit(Param{"thrust_max", &thrust_max_n, Gt(0),
+                   "N, per rotor, above thrust_min; four lift the mass", true});
+    a->Visit(Param{"body_rate_max", &body_rate_max_radps, Gt(0), "rad/s, body frame", true});
+    a->Visit(Param{"drag_linear", &drag_linear, Ge(0),
+                   "N s/m: F_B = -(lin .* v_B) - (quad .* v_B .* abs(v_B))", true});
+    a->Visit(Param{"drag_quadratic", &drag_quadratic, Ge(0), "N s^2/m^2", true});
+    a->Visit(Section{"power_coefficients", &power, "P(w) = c1 w + c3 w^3 + c6 w^6, W", true});
+    a->Visit(Param{"battery_energy_j", &battery_energy_j, Gt(0), "J, the reference pack", true});
+    a->Visit(Param{"collision_radius_m", &collision_radius_m, Open(0, 5),
+                   "m, sphere used for collision checks and planning clearance"});
+    a->Visit(Section{"controller", &controller, "geometric controller gains"});
+  }
   /// Throws ParameterError naming the first offending value.
   void Validate() const;
   /// Rotor speed that produces `thrust_n` (inverse of the thrust map), unclamped.

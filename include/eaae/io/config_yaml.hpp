@@ -11,11 +11,12 @@ namespace eaae::io {
 
 /// Applies the file's overrides to `config` (then validated by the caller's Finalize()).
 void ApplyConfigYaml(const std::string& text, const std::string& file, MissionConfig* config);
-/// Every parameter of the configuration, in the format ApplyConfigYaml reads back.
+/// Every parameter of the configuration, in the format ApplyConfigYaml reads back; each number
+/// in the shortest text that reads back as the same double.
 std::string ConfigToYaml(const MissionConfig& config);
-/// Every key of the config file but the quadrotor's (a whole quadrotor file) as a markdown
-/// table: key, default (after Finalize), allowed values, meaning. The README's reference is
-/// this table.
+/// Every key of the config file, the quadrotor's included, as a markdown table: key, default
+/// (after Finalize), allowed values, meaning; from MissionConfig's field list, as the reader
+/// and the writer are. The README's reference is this table.
 std::string ConfigReferenceMarkdown();
 
 }  // namespace eaae::io

@@ -7,13 +7,12 @@
 
 namespace eaae::io {
 
-/// Reads every key of a quadrotor mapping (all required but `controller` and
-/// `collision_radius_m`), then validates; InputError naming file and line on any defect.
+/// Reads a quadrotor mapping by QuadrotorParams' field list (every key required but
+/// `controller` and `collision_radius_m`), then validates; InputError naming file and line on
+/// any defect. io/params_yaml's WriteSection writes the same format.
 QuadrotorParams ReadQuadrotor(const YamlMap& map);
 QuadrotorParams ParseQuadrotorYaml(const std::string& text, const std::string& file);
 QuadrotorParams LoadQuadrotorYaml(const std::string& path);
-/// The parameters as YAML in the same format, which ReadQuadrotor accepts back.
-YAML::Node QuadrotorToYaml(const QuadrotorParams& q);
 
 /// Runs validate(); converts a ParameterError "PREFIX.key... = v must be ..." into an InputError
 /// at the line of `key` in `map`.

@@ -3,6 +3,7 @@
 // error, every error an InputError naming the file and line.
 #include <yaml-cpp/yaml.h>
 
+#include <cstdint>
 #include <initializer_list>
 #include <string>
 #include <vector>
@@ -24,6 +25,8 @@ class YamlMap {
   void AllowOnly(std::initializer_list<const char*> allowed) const;
   void AllowOnly(const std::vector<std::string>& allowed) const;
   bool Has(const char* key) const;
+  /// InputError "missing key 'PATH.key'" at this map's line unless the key is present.
+  void Require(const char* key) const { (void)Get(key); }
   int Line() const;  ///< 1-based line of this map
   int LineOf(const char* key) const;
 
@@ -34,12 +37,17 @@ class YamlMap {
   bool Bool(const char* key, bool fallback) const;
   std::string String(const char* key) const;
   std::string String(const char* key, const std::string& fallback) const;
+  /// A non-negative integer that a double holds exactly (at most 9e15).
+  std::uint64_t Count(const char* key) const;
   Vec3 Vector3(const char* key) const;
+  /// A list of `expected` lists of 3 numbers.
+  std::vector<Vec3> Vector3s(const char* key, size_t expected) const;
   std::vector<double> Doubles(const char* key, size_t expected) const;
   YamlMap Map(const char* key) const;
   std::vector<YAML::Node> Sequence(const char* key) const;
 
   const std::string& file() const { return file_; }
+  const std::string& path() const { return path_; }  ///< dotted key path; empty at the top
   const YAML::Node& node() const { return node_; }
   [[noreturn]] void Fail(const char* key, const std::string& message) const;
   [[noreturn]] void FailAt(const YAML::Node& at, const std::string& message) const;

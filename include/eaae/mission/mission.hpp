@@ -125,9 +125,9 @@ struct MissionParams {
     a->Visit(Param{"vehicle_free_radius_m", &vehicle_free_radius_m, ClosedOpen(0, 3),
                    "ball round the start taken as free at take-off, m"});
     a->Visit(Param{"timeline_dt_s", &timeline_dt_s, Ge(0.001), "timeline.csv row period, s"});
-    a->Visit(NameParam{"global_planner", &global_planner, &GlobalPlannerNames,
+    a->Visit(NameParam{"global_planner", &global_planner, +[] { return GlobalPlannerNames(); },
                        "the planner to each goal (registered name)"});
-    a->Visit(NameParam{"local_planner", &local_planner, &LocalPlannerNames,
+    a->Visit(NameParam{"local_planner", &local_planner, +[] { return LocalPlannerNames(); },
                        "the reactive planner of the horizon ahead (registered name)"});
     a->Visit(Param{"sorties", &sorties, Closed(1, 100),
                    "with the battery: flights from home on fresh batteries, the map kept"});
@@ -154,6 +154,25 @@ struct MissionConfig {
   PlantParams plant;  ///< what the UAV flies in; the planner predicts with `quad` alone
   std::string policy{"eaae"};
   std::uint64_t seed{1};
+  /// The config file's field list: the top-level keys, then a section per part, in the order
+  /// config.yaml is written.
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(NameParam{"policy", &policy, &PolicyNames, "the selection rule"});
+    a->Visit(Param{"seed", &seed, Closed(0, 9e15), "drives every random stream"});
+    a->Visit(Section{"quadrotor", &quad,
+                     "the model the planner predicts with; when given, a whole quadrotor file"});
+    a->Visit(Section{"sensor", &sensor, "the depth camera"});
+    a->Visit(Section{"map", &map, "the occupancy map"});
+    a->Visit(Section{"esdf", &esdf, "the distance field"});
+    a->Visit(Section{"exploration", &decision, "the decision layer"});
+    a->Visit(Section{"planner", &decision.planner, "the kinodynamic planner"});
+    a->Visit(Section{"mission", &mission, "the mission's loop"});
+    a->Visit(Section{"local_planner", &local, "the reactive planner"});
+    a->Visit(Section{"battery", &battery, "the battery and its budget"});
+    a->Visit(Section{"simulation", &sim, "the simulator and the energy estimator"});
+    a->Visit(Section{"plant", &plant, "what the UAV flies in (the truth)"});
+  }
   /// Sets the parts that follow from others (the clustering cut-off and the viewpoint FoV from
   /// the camera), then validates everything.
   void Finalize();
