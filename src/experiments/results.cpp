@@ -80,19 +80,120 @@ nlohmann::json Nullable(bool applies, double v) {
 
 }  // namespace
 
-const std::string& ResultsHeader() {
-  static const std::string kHeader =
-      "world,policy,seed,termination,explore_time_s,energy_j,mean_power_w,distance_m,explored_"
-      "fraction,"
-      "entropy_bits_per_cell,collisions,decisions,wall_time_s,unexplored_volume_m3";
-  return kHeader;
+namespace {
+
+constexpr double kMaxCount = 1e9;  // a row's collisions, decisions
+constexpr double kMaxSeed = 1e15;
+
+// ResultRow's field list, walked for its names.
+struct ColumnNames {
+  std::vector<std::string> names;
+  template <typename T>
+  void Visit(const Column<T>& c) {
+    names.emplace_back(c.name);
+  }
+};
+
+std::vector<std::string> ResultColumns() {
+  ResultRow row;
+  ColumnNames names;
+  row.Serialize(&names);
+  return names.names;
 }
 
-namespace {
-// The header before unexplored_volume_m3 was added (read, never written).
-constexpr std::string_view kLastColumn = ",unexplored_volume_m3";
-constexpr size_t kColumnsBefore = 13;
+// Writes a row's fields, comma-separated.
+class CsvWriter {
+ public:
+  template <typename T>
+  void Visit(const Column<T>& c) {
+    if (!line.empty()) line += ',';
+    line += Text(*c.value, c.decimals);
+  }
+  std::string line;
+
+ private:
+  static std::string Text(const std::string& v, int) { return v; }
+  static std::string Text(std::uint64_t v, int) { return fmt::format("{}", v); }
+  static std::string Text(int v, int) { return fmt::format("{}", v); }
+  static std::string Text(Termination v, int) { return ToString(v); }
+  static std::string Text(double v, int decimals) { return fmt::format("{:.{}f}", v, decimals); }
+  static std::string Text(const std::optional<double>& v, int decimals) {
+    return v ? Text(*v, decimals) : std::string();
+  }
+};
+
+// Reads a row's fields from a CSV line's fields; the last column may be missing (a file made
+// before it was added).
+class CsvReader {
+ public:
+  CsvReader(const std::vector<std::string>& fields, const std::string& file, int line)
+      : f_(fields), file_(file), line_(line) {}
+  template <typename T>
+  void Visit(const Column<T>& c) {
+    if (next_ < f_.size()) Read(f_[next_], c.name, c.value);
+    ++next_;
+  }
+
+ private:
+  void Read(const std::string& s, const char*, std::string* v) const { *v = s; }
+  void Read(const std::string& s, const char* name, std::uint64_t* v) const {
+    const double x = ParseNumber(s, file_, line_, name);
+    if (x < 0 || x != std::floor(x) || x > kMaxSeed)
+      throw InputError(file_, line_, fmt::format("{} is not a whole number", name));
+    *v = static_cast<std::uint64_t>(x);
+  }
+  void Read(const std::string& s, const char* name, int* v) const {
+    *v = ParseCount(s, file_, line_, name);
+  }
+  void Read(const std::string& s, const char* name, Termination* v) const {
+    const auto t = ParseTermination(s);
+    if (!t) throw InputError(file_, line_, fmt::format("unknown {} '{}'", name, s.substr(0, 40)));
+    *v = *t;
+  }
+  void Read(const std::string& s, const char* name, double* v) const {
+    *v = ParseNumber(s, file_, line_, name);
+  }
+  void Read(const std::string& s, const char* name, std::optional<double>* v) const {
+    if (!s.empty()) *v = ParseNumber(s, file_, line_, name);
+  }
+  const std::vector<std::string>& f_;
+  const std::string& file_;
+  int line_;
+  size_t next_{0};
+};
+
+// Reads a row's fields from a run's summary.json, where each column is a field of that name.
+class SummaryReader {
+ public:
+  explicit SummaryReader(const json_fields::Object& o) : o_(o) {}
+  template <typename T>
+  void Visit(const Column<T>& c) {
+    Read(c.name, c.value);
+  }
+
+ private:
+  void Read(const char* key, std::string* v) const { *v = o_.String(key); }
+  void Read(const char* key, std::uint64_t* v) const { *v = o_.Unsigned(key); }
+  void Read(const char* key, int* v) const {
+    *v = static_cast<int>(o_.Integer(key, 0, static_cast<std::int64_t>(kMaxCount)));
+  }
+  void Read(const char* key, Termination* v) const {
+    const std::string name = o_.String(key);
+    const auto t = ParseTermination(name);
+    if (!t) o_.Fail(key, fmt::format("'{}' is unknown", name.substr(0, 40)));
+    *v = *t;
+  }
+  void Read(const char* key, double* v) const { *v = o_.Number(key); }
+  void Read(const char* key, std::optional<double>* v) const { *v = o_.NullableNumber(key); }
+  const json_fields::Object& o_;
+};
+
 }  // namespace
+
+const std::string& ResultsHeader() {
+  static const std::string kHeader = fmt::format("{}", fmt::join(ResultColumns(), ","));
+  return kHeader;
+}
 
 std::string FormatResultRow(const ResultRow& r) {
   for (const std::string* s : {&r.world, &r.policy}) {
@@ -100,28 +201,29 @@ std::string FormatResultRow(const ResultRow& r) {
       throw std::invalid_argument(fmt::format("'{}' cannot be a results.csv field", *s));
     }
   }
-  const std::string unexplored =
-      r.unexplored_volume_m3 ? fmt::format("{:.3f}", *r.unexplored_volume_m3) : std::string();
-  return fmt::format("{},{},{},{},{:.3f},{:.3f},{:.4f},{:.3f},{:.6f},{:.6f},{},{},{:.3f},{}\n",
-                     r.world, r.policy, r.seed, ToString(r.termination), r.explore_time_s,
-                     r.energy_j, r.mean_power_w, r.distance_m, r.explored_fraction,
-                     r.entropy_bits_per_cell, r.collisions, r.decisions, r.wall_time_s, unexplored);
+  ResultRow copy = r;
+  CsvWriter writer;
+  copy.Serialize(&writer);
+  return writer.line + "\n";
 }
 
 std::vector<ResultRow> ParseResultsCsv(const std::string& text, const std::string& file) {
+  const std::string& header = ResultsHeader();
+  // A file made before the last column was added reads too (that column then absent).
+  const std::string older = header.substr(0, header.rfind(','));
+  const size_t all = ResultColumns().size();
   std::vector<ResultRow> rows;
   std::istringstream in(text);
   std::string line;
   int n = 0;
-  size_t columns = kColumnsBefore + 1;
+  size_t columns = all;
   while (std::getline(in, line)) {
     ++n;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (n == 1) {
-      const std::string& h = ResultsHeader();
-      if (line == h.substr(0, h.size() - kLastColumn.size())) {
-        columns = kColumnsBefore;
-      } else if (line != h) {
+      if (line == older) {
+        columns = all - 1;
+      } else if (line != header) {
         throw InputError(file, 1, "not a results.csv header");
       }
       continue;
@@ -131,28 +233,8 @@ std::vector<ResultRow> ParseResultsCsv(const std::string& text, const std::strin
     if (f.size() != columns)
       throw InputError(file, n, fmt::format("{} fields, expected {}", f.size(), columns));
     ResultRow r;
-    r.world = f[0];
-    r.policy = f[1];
-    const double seed = ParseNumber(f[2], file, n, "seed");
-    if (seed < 0 || seed != std::floor(seed) || seed > 1e15)
-      throw InputError(file, n, "seed is not a whole number");
-    r.seed = static_cast<std::uint64_t>(seed);
-    const auto termination = ParseTermination(f[3]);
-    if (!termination)
-      throw InputError(file, n, fmt::format("unknown termination '{}'", f[3].substr(0, 40)));
-    r.termination = *termination;
-    r.explore_time_s = ParseNumber(f[4], file, n, "explore_time_s");
-    r.energy_j = ParseNumber(f[5], file, n, "energy_j");
-    r.mean_power_w = ParseNumber(f[6], file, n, "mean_power_w");
-    r.distance_m = ParseNumber(f[7], file, n, "distance_m");
-    r.explored_fraction = ParseNumber(f[8], file, n, "explored_fraction");
-    r.entropy_bits_per_cell = ParseNumber(f[9], file, n, "entropy_bits_per_cell");
-    r.collisions = ParseCount(f[10], file, n, "collisions");
-    r.decisions = ParseCount(f[11], file, n, "decisions");
-    r.wall_time_s = ParseNumber(f[12], file, n, "wall_time_s");
-    if (columns > kColumnsBefore && !f[13].empty()) {
-      r.unexplored_volume_m3 = ParseNumber(f[13], file, n, "unexplored_volume_m3");
-    }
+    CsvReader reader(f, file, n);
+    r.Serialize(&reader);
     if (r.world.empty() || r.policy.empty()) throw InputError(file, n, "empty world or policy");
     // The names go into JSON (the report's figures), which takes UTF-8 text only.
     for (const std::string* name : {&r.world, &r.policy}) {
@@ -385,25 +467,9 @@ std::string GoalsCsv(const MissionResult& r) {
 ResultRow RowFromSummaryJson(const std::string& text, const std::string& file) {
   const nlohmann::json j = json_fields::Parse(text, file);
   const json_fields::Object o(j, file, "");
-  constexpr std::int64_t kMaxCount = 1000000000;  // as results.csv's counts
   ResultRow r;
-  r.world = o.String("world");
-  r.policy = o.String("policy");
-  r.seed = o.Unsigned("seed");
-  const std::string termination = o.String("termination");
-  const auto parsed = ParseTermination(termination);
-  if (!parsed) o.Fail("termination", fmt::format("'{}' is unknown", termination.substr(0, 40)));
-  r.termination = *parsed;
-  r.explore_time_s = o.Number("explore_time_s");
-  r.energy_j = o.Number("energy_j");
-  r.mean_power_w = o.Number("mean_power_w");
-  r.distance_m = o.Number("distance_m");
-  r.explored_fraction = o.Number("explored_fraction");
-  r.entropy_bits_per_cell = o.Number("entropy_bits_per_cell");
-  r.collisions = static_cast<int>(o.Integer("collisions", 0, kMaxCount));
-  r.decisions = static_cast<int>(o.Integer("decisions", 0, kMaxCount));
-  r.wall_time_s = o.Number("wall_time_s");
-  r.unexplored_volume_m3 = o.NullableNumber("unexplored_volume_m3");
+  SummaryReader reader(o);
+  r.Serialize(&reader);
   return r;
 }
 

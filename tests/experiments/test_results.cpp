@@ -66,6 +66,33 @@ TEST(ResultsCsv, MalformedRowsNameFileAndLine) {
   EXPECT_THROW(ParseResultsCsv("world,policy\n", "r.csv"), InputError);
 }
 
+// The SPEC's columns, in its order, from ResultRow's field list; a file of the older header
+// (no unexplored_volume_m3) reads with that column absent, and an empty cell is absent too.
+TEST(ResultsCsv, TheHeaderIsTheSpecsAndTheOlderOneStillReads) {
+  EXPECT_EQ(ResultsHeader(),
+            "world,policy,seed,termination,explore_time_s,energy_j,mean_power_w,distance_m,"
+            "explored_fraction,entropy_bits_per_cell,collisions,decisions,wall_time_s,"
+            "unexplored_volume_m3");
+  ResultRow r = Row("simple", "eaae", 3, 1234.5678);
+  r.unexplored_volume_m3 = 0.4567;
+  EXPECT_EQ(FormatResultRow(r),
+            "simple,eaae,3,complete,150.250,1234.568,130.5000,300.125,0.975000,0.500000,0,42,"
+            "12.500,0.457\n");
+  const std::string older = ResultsHeader().substr(0, ResultsHeader().rfind(','));
+  const std::vector<ResultRow> rows =
+      ParseResultsCsv(older + "\nsimple,eaae,3,stuck,1,2,3,4,0.5,0.25,1,2,9.5\n", "r.csv");
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].termination, Termination::kStuck);
+  EXPECT_EQ(rows[0].collisions, 1);
+  EXPECT_EQ(rows[0].wall_time_s, 9.5);
+  EXPECT_FALSE(rows[0].unexplored_volume_m3.has_value());
+  r.unexplored_volume_m3.reset();
+  const std::vector<ResultRow> none =
+      ParseResultsCsv(ResultsHeader() + "\n" + FormatResultRow(r), "r.csv");
+  ASSERT_EQ(none.size(), 1u);
+  EXPECT_FALSE(none[0].unexplored_volume_m3.has_value());
+}
+
 TEST(ResultsCsv, FieldsWithCommasAreRefused) {
   EXPECT_THROW(FormatResultRow(Row("a,b", "eaae", 1, 1.0)), std::invalid_argument);
 }
