@@ -198,11 +198,15 @@ Runner AddDecideCommand(CLI::App& app) {
                  d.tour->exact ? "exact" : "local search", 100.0 * d.tour->surrogate_error,
                  d.tour->surrogate_samples);
     }
-    fmt::print(
-        "timing [ms]: frontiers {:.2f}, clustering {:.2f}, viewpoints {:.2f}, tour {:.2f}, "
-        "trajectories {:.2f}, energy {:.2f}, total {:.2f}\n",
-        t.frontiers_ms, t.clustering_ms, t.viewpoints_ms, t.tour_ms, t.trajectory_generation_ms,
-        t.energy_estimation_ms, t.total_ms);
+    struct Line {
+      std::string text;
+      void Visit(const Field<double>& f) {
+        text += fmt::format("{}{} {:.2f}", text.empty() ? "" : ", ", f.name, *f.value);
+      }
+    } line;
+    DecisionTimings timings = t;
+    timings.Serialize(&line);
+    fmt::print("timing [ms]: {}\n", line.text);
     return 0;
   };
 }

@@ -12,6 +12,8 @@
 #include "eaae/mission/mission_state.hpp"
 #include "eaae/sensing/depth_camera.hpp"
 
+#include "json_fields.hpp"
+
 namespace eaae {
 namespace {
 
@@ -21,15 +23,7 @@ json Nullable(bool ok, double v) { return ok ? json(v) : json(nullptr); }
 
 }  // namespace
 
-json DecisionTimingJson(const DecisionTimings& t) {
-  return {{"frontiers", t.frontiers_ms},
-          {"clustering", t.clustering_ms},
-          {"viewpoints", t.viewpoints_ms},
-          {"trajectory_generation", t.trajectory_generation_ms},
-          {"energy_estimation", t.energy_estimation_ms},
-          {"tour", t.tour_ms},
-          {"total", t.total_ms}};
-}
+json DecisionTimingJson(const DecisionTimings& t) { return json_fields::NumbersJson(t); }
 
 namespace {
 

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "eaae/core/error.hpp"
+#include "eaae/core/params.hpp"
 
 namespace eaae::json_fields {
 
@@ -166,5 +167,26 @@ class Object {
   std::string file_;
   std::string path_;
 };
+
+/// A result struct's Field list (its Serialize) as a JSON object of its numbers, in order.
+template <typename S>
+nlohmann::json NumbersJson(S s) {
+  struct Writer {
+    nlohmann::json j = nlohmann::json::object();
+    void Visit(const Field<double>& f) { j[f.name] = *f.value; }
+  } writer;
+  s.Serialize(&writer);
+  return writer.j;
+}
+
+/// The numbers of a result struct's Field list read from `o`; a field not there keeps its value.
+template <typename S>
+void ReadNumbers(const Object& o, S* s) {
+  struct Reader {
+    const Object& o;
+    void Visit(const Field<double>& f) { *f.value = o.Number(f.name, *f.value); }
+  } reader{o};
+  s->Serialize(&reader);
+}
 
 }  // namespace eaae::json_fields

@@ -51,10 +51,12 @@ void ReadSummaryDetails(const std::string& text, const std::string& file, RunRec
   const json_fields::Object o(j, file, "");
   constexpr std::int64_t kMaxCount = 1000000000;
   if (const auto t = o.Child("timing_ms")) {
-    rec->clustering_ms = t->Number("clustering", 0.0);
-    rec->trajectory_ms = t->Number("trajectory_generation", 0.0);
-    rec->energy_ms = t->Number("energy_estimation", 0.0);
-    rec->decision_ms = t->Number("decision_total", 0.0);
+    MissionTimings timings;
+    json_fields::ReadNumbers(*t, &timings);
+    rec->clustering_ms = timings.clustering;
+    rec->trajectory_ms = timings.trajectory_generation;
+    rec->energy_ms = timings.energy_estimation;
+    rec->decision_ms = timings.decision_total;
   }
   if (const auto e = o.Child("energy_prediction")) {
     rec->prediction_error = e->Number("mean_abs_rel_error", 0.0);

@@ -89,7 +89,7 @@ constexpr double kMaxSeed = 1e15;
 struct ColumnNames {
   std::vector<std::string> names;
   template <typename T>
-  void Visit(const Column<T>& c) {
+  void Visit(const Field<T>& c) {
     names.emplace_back(c.name);
   }
 };
@@ -105,7 +105,7 @@ std::vector<std::string> ResultColumns() {
 class CsvWriter {
  public:
   template <typename T>
-  void Visit(const Column<T>& c) {
+  void Visit(const Field<T>& c) {
     if (!line.empty()) line += ',';
     line += Text(*c.value, c.decimals);
   }
@@ -129,7 +129,7 @@ class CsvReader {
   CsvReader(const std::vector<std::string>& fields, const std::string& file, int line)
       : f_(fields), file_(file), line_(line) {}
   template <typename T>
-  void Visit(const Column<T>& c) {
+  void Visit(const Field<T>& c) {
     if (next_ < f_.size()) Read(f_[next_], c.name, c.value);
     ++next_;
   }
@@ -167,7 +167,7 @@ class SummaryReader {
  public:
   explicit SummaryReader(const json_fields::Object& o) : o_(o) {}
   template <typename T>
-  void Visit(const Column<T>& c) {
+  void Visit(const Field<T>& c) {
     Read(c.name, c.value);
   }
 
@@ -271,17 +271,7 @@ std::string SummaryJson(const std::string& world_name, const MissionConfig& c,
   j["collisions"] = r.collisions;
   j["decisions"] = r.decisions;
   j["local_plans"] = {{"calls", r.local_plans}, {"flown", r.local_plans_used}};
-  j["timing_ms"] = {{"frontiers", r.timing_ms.frontiers},
-                    {"clustering", r.timing_ms.clustering},
-                    {"trajectory_generation", r.timing_ms.trajectory_generation},
-                    {"energy_estimation", r.timing_ms.energy_estimation},
-                    {"local_planning", r.timing_ms.local_planning},
-                    {"mapping", r.timing_ms.mapping},
-                    {"decision_total", r.timing_ms.decision_total},
-                    {"esdf", r.timing_ms.esdf},
-                    {"viewpoints", r.timing_ms.viewpoints},
-                    {"tour", r.timing_ms.tour},
-                    {"decision_median", r.timing_ms.decision_median}};
+  j["timing_ms"] = json_fields::NumbersJson(r.timing_ms);
   j["energy_prediction"] = {{"predicted_j", r.predicted_j},
                             {"executed_j", r.executed_j},
                             {"mean_abs_rel_error", r.mean_abs_rel_error},

@@ -116,6 +116,20 @@ struct NameParam {
   const char* doc;
 };
 
+/// One named field of a result a file is written from (results.csv's columns, summary.json's
+/// timings): its name in the file and, for a number, the decimals a table writes it with.
+/// Result structs list theirs in a Serialize of Field visits, as parameters do with Param.
+template <typename T>
+struct Field {
+  const char* name;
+  T* value;
+  int decimals{0};
+};
+template <typename T>
+Field(const char*, T*) -> Field<T>;
+template <typename T>
+Field(const char*, T*, int) -> Field<T>;
+
 /// Walks a field list and throws ParameterError("PREFIX.NAME = VALUE must be ...") at the first
 /// value outside its range.
 class ValidateArchive {

@@ -10,19 +10,6 @@
 
 namespace eaae {
 
-/// One column of results.csv (and the summary.json field of the same name): for a number, the
-/// decimals it is written with.
-template <typename T>
-struct Column {
-  const char* name;
-  T* value;
-  int decimals{0};
-};
-template <typename T>
-Column(const char*, T*) -> Column<T>;
-template <typename T>
-Column(const char*, T*, int) -> Column<T>;
-
 /// A row of results.csv; `seed` with world and policy is the run's key.
 struct ResultRow {
   std::string world, policy;
@@ -39,20 +26,20 @@ struct ResultRow {
   /// run's summary.json all walk this list.
   template <typename Archive>
   void Serialize(Archive* a) {
-    a->Visit(Column{"world", &world});
-    a->Visit(Column{"policy", &policy});
-    a->Visit(Column{"seed", &seed});
-    a->Visit(Column{"termination", &termination});
-    a->Visit(Column{"explore_time_s", &explore_time_s, 3});
-    a->Visit(Column{"energy_j", &energy_j, 3});
-    a->Visit(Column{"mean_power_w", &mean_power_w, 4});
-    a->Visit(Column{"distance_m", &distance_m, 3});
-    a->Visit(Column{"explored_fraction", &explored_fraction, 6});
-    a->Visit(Column{"entropy_bits_per_cell", &entropy_bits_per_cell, 6});
-    a->Visit(Column{"collisions", &collisions});
-    a->Visit(Column{"decisions", &decisions});
-    a->Visit(Column{"wall_time_s", &wall_time_s, 3});
-    a->Visit(Column{"unexplored_volume_m3", &unexplored_volume_m3, 3});  // the last: may be absent
+    a->Visit(Field{"world", &world});
+    a->Visit(Field{"policy", &policy});
+    a->Visit(Field{"seed", &seed});
+    a->Visit(Field{"termination", &termination});
+    a->Visit(Field{"explore_time_s", &explore_time_s, 3});
+    a->Visit(Field{"energy_j", &energy_j, 3});
+    a->Visit(Field{"mean_power_w", &mean_power_w, 4});
+    a->Visit(Field{"distance_m", &distance_m, 3});
+    a->Visit(Field{"explored_fraction", &explored_fraction, 6});
+    a->Visit(Field{"entropy_bits_per_cell", &entropy_bits_per_cell, 6});
+    a->Visit(Field{"collisions", &collisions});
+    a->Visit(Field{"decisions", &decisions});
+    a->Visit(Field{"wall_time_s", &wall_time_s, 3});
+    a->Visit(Field{"unexplored_volume_m3", &unexplored_volume_m3, 3});  // the last: may be absent
   }
 };
 

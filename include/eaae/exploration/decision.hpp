@@ -148,6 +148,17 @@ struct DecisionTimings {
   double energy_estimation_ms{0.0};
   double tour_ms{0.0};  ///< a tour policy's leg costs and tours, before the candidates are planned
   double total_ms{0.0};
+  /// The names decisions.json and `eaae decide` give them, in order.
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Field{"frontiers", &frontiers_ms});
+    a->Visit(Field{"clustering", &clustering_ms});
+    a->Visit(Field{"viewpoints", &viewpoints_ms});
+    a->Visit(Field{"trajectory_generation", &trajectory_generation_ms});
+    a->Visit(Field{"energy_estimation", &energy_estimation_ms});
+    a->Visit(Field{"tour", &tour_ms});
+    a->Visit(Field{"total", &total_ms});
+  }
 };
 
 /// Whether a frontier cluster (its voxels) still borders space worth exploring.

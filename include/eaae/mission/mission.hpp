@@ -230,6 +230,21 @@ struct MissionTimings {  ///< mean per call, ms
   double viewpoints{0.0};       ///< feasibility and viewpoints of the clusters tried
   double tour{0.0};             ///< a tour policy's leg costs and tours (0 otherwise)
   double decision_median{0.0};  ///< the median decision cycle, ms
+  /// summary.json's `timing_ms`, in order.
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Field{"frontiers", &frontiers});
+    a->Visit(Field{"clustering", &clustering});
+    a->Visit(Field{"trajectory_generation", &trajectory_generation});
+    a->Visit(Field{"energy_estimation", &energy_estimation});
+    a->Visit(Field{"local_planning", &local_planning});
+    a->Visit(Field{"mapping", &mapping});
+    a->Visit(Field{"decision_total", &decision_total});
+    a->Visit(Field{"esdf", &esdf});
+    a->Visit(Field{"viewpoints", &viewpoints});
+    a->Visit(Field{"tour", &tour});
+    a->Visit(Field{"decision_median", &decision_median});
+  }
 };
 
 /// A tour policy's tour at one decision: from the UAV's position, in the order it would fly.
