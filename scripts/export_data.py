@@ -1,6 +1,6 @@
 """The raw data behind a batch's tables, small enough to commit: docs/data/<batch>/.
 
-Usage: export_data.py OUT_DIR DATA_DIR VERSION [--decisions]
+Usage: export_data.py OUT_DIR DATA_DIR VERSION [--decisions] [--sorties]
 
 Writes into DATA_DIR
   results.csv    the batch's own results.csv, as `eaae batch` wrote it;
@@ -9,6 +9,8 @@ Writes into DATA_DIR
                  t_explored_90_s, the first timeline time at which 90 % of the volume was known;
   decisions.csv  with --decisions: one row per decision of every run (decisions.json's t,
                  status and timing_ms.total, the decision's wall time);
+  sorties.csv    with --sorties: one row per sortie of every battery run (summary.json's
+                 "sorties": times, energy, explored gain, landing charge actual and predicted);
   about.json     the binary's version line (`eaae --version`: version and commit), the batch's
                  config and the number of runs.
 No maps, timelines or pictures. The tables' scripts read these files, so every number in a
@@ -108,7 +110,28 @@ def write_csv(path, fields, rows):
     os.replace(path + ".tmp", path)
 
 
-def export(out, data, version, decisions=False):
+SORTIE_FIELDS = [
+    "world", "policy", "seed", "sortie", "start_s", "end_s", "rotor_energy_j", "drawn_j",
+    "explored_gain", "soc_at_landing", "predicted_soc_at_landing", "landed_home",
+    "return_triggered",
+]
+
+
+def sortie_rows(runs):
+    rows = []
+    for world, policy, seed, d in runs:
+        with open(os.path.join(d, "summary.json")) as f:
+            s = json.load(f)
+        for i, so in enumerate(s.get("sorties") or [], start=1):
+            row = {"world": world, "policy": policy, "seed": seed, "sortie": i}
+            for k in SORTIE_FIELDS[4:]:
+                v = so.get(k)
+                row[k] = "" if v is None else (str(v).lower() if isinstance(v, bool) else v)
+            rows.append(row)
+    return rows
+
+
+def export(out, data, version, decisions=False, sorties=False):
     os.makedirs(data, exist_ok=True)
     runs = run_dirs(out)
     shutil.copyfile(os.path.join(out, "results.csv"), os.path.join(data, "results.csv"))
@@ -125,6 +148,8 @@ def export(out, data, version, decisions=False):
                   ["world", "policy", "seed", "index", "t_s", "status", "total_ms"], rows)
     elif os.path.exists(os.path.join(data, "decisions.csv")):
         os.remove(os.path.join(data, "decisions.csv"))
+    if sorties:
+        write_csv(os.path.join(data, "sorties.csv"), SORTIE_FIELDS, sortie_rows(runs))
     config = ""
     if os.path.exists(os.path.join(out, "batch.json")):
         with open(os.path.join(out, "batch.json")) as f:
@@ -164,10 +189,11 @@ def read_decisions(data):
 
 
 def main():
-    args = [a for a in sys.argv[1:] if a != "--decisions"]
+    flags = ("--decisions", "--sorties")
+    args = [a for a in sys.argv[1:] if a not in flags]
     if len(args) != 3:
         sys.exit(__doc__)
-    runs = export(args[0], args[1], args[2], "--decisions" in sys.argv)
+    runs = export(args[0], args[1], args[2], "--decisions" in sys.argv, "--sorties" in sys.argv)
     print(f"export_data: {len(runs)} runs from {args[0]} into {args[1]}")
 
 
