@@ -108,6 +108,52 @@ std::vector<FrontierCluster> DivisiveKMeans(const std::vector<Vec3>& pts,
   return out;
 }
 
+namespace {
+
+// Points by cells of a given size, for the question whether any lies within that size of a
+// point: those are among the 27 cells round the point's own.
+class PointsByCell {
+ public:
+  PointsByCell(const std::vector<Vec3>& points_W, double cell_m)
+      : points_W_(points_W), cell_m_(cell_m) {
+    for (size_t k = 0; k < points_W.size(); ++k) by_cell_[Key(CellOf(points_W[k]))].push_back(k);
+  }
+  bool AnyWithin(const Vec3& p_W, double radius_m) const {
+    const Eigen::Vector3i c = CellOf(p_W);
+    for (int dz = -1; dz <= 1; ++dz) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const auto it = by_cell_.find(Key(c + Eigen::Vector3i(dx, dy, dz)));
+          if (it == by_cell_.end()) continue;
+          for (size_t k : it->second) {
+            if ((points_W_[k] - p_W).norm() <= radius_m) return true;
+          }
+        }
+      }
+    }
+    return false;
+  }
+
+ private:
+  Eigen::Vector3i CellOf(const Vec3& p) const {
+    return Eigen::Vector3i(static_cast<int>(std::floor(p.x() / cell_m_)),
+                           static_cast<int>(std::floor(p.y() / cell_m_)),
+                           static_cast<int>(std::floor(p.z() / cell_m_)));
+  }
+  static std::int64_t Key(const Eigen::Vector3i& c) {
+    constexpr std::int64_t kSpan = 1 << 20;  // cells a side, offset to stay non-negative
+    return ((static_cast<std::int64_t>(c.x()) + kSpan / 2) * kSpan +
+            (static_cast<std::int64_t>(c.y()) + kSpan / 2)) *
+               kSpan +
+           (static_cast<std::int64_t>(c.z()) + kSpan / 2);
+  }
+  const std::vector<Vec3>& points_W_;
+  double cell_m_;
+  std::unordered_map<std::int64_t, std::vector<size_t>> by_cell_;
+};
+
+}  // namespace
+
 IncrementalClusters::IncrementalClusters(std::function<Vec3(std::int64_t)> center)
     : center_(std::move(center)) {}
 
@@ -152,41 +198,12 @@ void IncrementalClusters::Update(std::span<const std::int64_t> voxels,
       fresh_points.push_back(center_(v));
     }
   }
-  // New voxels near a cluster dissolve it, so that a growing frontier is clustered whole. The
-  // new voxels by cells of the cut-off: a centroid's are among the 27 cells round its own.
-  const double cell_m = params.max_radius_m;
-  auto cell_of = [cell_m](const Vec3& p) {
-    return Eigen::Vector3i(static_cast<int>(std::floor(p.x() / cell_m)),
-                           static_cast<int>(std::floor(p.y() / cell_m)),
-                           static_cast<int>(std::floor(p.z() / cell_m)));
-  };
-  auto key = [](const Eigen::Vector3i& c) {
-    constexpr std::int64_t kSpan = 1 << 20;  // cells a side, offset to stay non-negative
-    return ((static_cast<std::int64_t>(c.x()) + kSpan / 2) * kSpan +
-            (static_cast<std::int64_t>(c.y()) + kSpan / 2)) *
-               kSpan +
-           (static_cast<std::int64_t>(c.z()) + kSpan / 2);
-  };
-  std::unordered_map<std::int64_t, std::vector<size_t>> by_cell;
-  for (size_t k = 0; k < fresh_points.size(); ++k)
-    by_cell[key(cell_of(fresh_points[k]))].push_back(k);
-  auto fresh_near = [&](const Vec3& centroid_W) {
-    const Eigen::Vector3i c = cell_of(centroid_W);
-    for (int dz = -1; dz <= 1; ++dz) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
-          auto it = by_cell.find(key(c + Eigen::Vector3i(dx, dy, dz)));
-          if (it == by_cell.end()) continue;
-          for (size_t k : it->second) {
-            if ((fresh_points[k] - centroid_W).norm() <= params.max_radius_m) return true;
-          }
-        }
-      }
+  // New voxels near a cluster dissolve it, so that a growing frontier is clustered whole.
+  {
+    const PointsByCell near(fresh_points, params.max_radius_m);
+    for (size_t c = 0; c < clusters_.size(); ++c) {
+      if (keep[c] && near.AnyWithin(clusters_[c].centroid_W, params.max_radius_m)) keep[c] = false;
     }
-    return false;
-  };
-  for (size_t c = 0; c < clusters_.size(); ++c) {
-    if (keep[c] && fresh_near(clusters_[c].centroid_W)) keep[c] = false;
   }
   std::vector<FrontierCluster> next;
   kept_ = 0;

@@ -308,106 +308,27 @@ class Collector {
   void Geometry(const sdf::Geometry& g, const Pose& X, const std::string& where) {
     const std::string source = fmt::format("{} ({})", file_, where);
     switch (g.Type()) {
-      case sdf::GeometryType::BOX: {
-        const Vec3 size = V(g.BoxShape()->Size());
-        if (Tilt(X) < kUpright) {
-          const Box b{X.p, size, std::atan2(X.R(1, 0), X.R(0, 0))};
-          out.boxes.push_back(b);
-          const Vec3 h = 0.5 * size;
-          for (int k = 0; k < 8; ++k) {
-            Grow(X * Vec3((k & 1) ? h.x() : -h.x(), (k & 2) ? h.y() : -h.y(),
-                          (k & 4) ? h.z() : -h.z()));
-          }
-        } else {
-          TriangleMesh m;
-          m.source = source;
-          const Vec3 h = 0.5 * size;
-          for (int k = 0; k < 8; ++k) {
-            m.vertices_W.push_back(X * Vec3((k & 1) ? h.x() : -h.x(), (k & 2) ? h.y() : -h.y(),
-                                            (k & 4) ? h.z() : -h.z()));
-          }
-          const int faces[6][4] = {{0, 2, 6, 4}, {1, 5, 7, 3}, {0, 4, 5, 1},
-                                   {2, 3, 7, 6}, {0, 1, 3, 2}, {4, 6, 7, 5}};
-          for (const auto& f : faces) {
-            m.triangles.emplace_back(f[0], f[1], f[2]);
-            m.triangles.emplace_back(f[0], f[2], f[3]);
-          }
-          Grow(m);
-          out.meshes.push_back(std::move(m));
-        }
-        return;
-      }
-      case sdf::GeometryType::CYLINDER: {
-        const double r = g.CylinderShape()->Radius(), len = g.CylinderShape()->Length();
-        if (Tilt(X) < kUpright) {
-          out.cylinders.push_back(Cylinder{X.p, r, len});
-          Grow(X.p - Vec3(r, r, 0.5 * len));
-          Grow(X.p + Vec3(r, r, 0.5 * len));
-        } else {
-          TriangleMesh m = Revolved(source, X, {{r, -0.5 * len}, {r, 0.5 * len}});
-          Grow(m);
-          out.meshes.push_back(std::move(m));
-        }
-        return;
-      }
+      case sdf::GeometryType::BOX:
+        return AddBox(V(g.BoxShape()->Size()), X, source);
+      case sdf::GeometryType::CYLINDER:
+        return AddCylinder(g.CylinderShape()->Radius(), g.CylinderShape()->Length(), X, source);
       case sdf::GeometryType::SPHERE: {
         std::vector<std::pair<double, double>> profile;
-        const double r = g.SphereShape()->Radius();
-        SphereRings(r, 0.0, -0.5 * M_PI, 0.5 * M_PI, kSdfSegments / 2, &profile);
-        TriangleMesh m = Revolved(source, X, profile);
-        Grow(m);
-        out.meshes.push_back(std::move(m));
-        return;
+        SphereRings(g.SphereShape()->Radius(), 0.0, -0.5 * M_PI, 0.5 * M_PI, kSdfSegments / 2,
+                    &profile);
+        return AddMesh(Revolved(source, X, profile));
       }
       case sdf::GeometryType::CAPSULE: {
         std::vector<std::pair<double, double>> profile;
         const double r = g.CapsuleShape()->Radius(), h = 0.5 * g.CapsuleShape()->Length();
         SphereRings(r, -h, -0.5 * M_PI, 0.0, kSdfSegments / 4, &profile);
         SphereRings(r, h, 0.0, 0.5 * M_PI, kSdfSegments / 4, &profile);
-        TriangleMesh m = Revolved(source, X, profile);
-        Grow(m);
-        out.meshes.push_back(std::move(m));
-        return;
+        return AddMesh(Revolved(source, X, profile));
       }
-      case sdf::GeometryType::PLANE: {
-        const sdf::Plane& p = *g.PlaneShape();
-        const Vec3 n = V(p.Normal()).normalized();
-        const Vec3 u = n.unitOrthogonal(), w = n.cross(u);
-        const double a = 0.5 * p.Size().X(), b = 0.5 * p.Size().Y();
-        TriangleMesh m;
-        m.source = source;
-        for (const Vec3& c :
-             std::vector<Vec3>{-a * u - b * w, a * u - b * w, a * u + b * w, -a * u + b * w}) {
-          m.vertices_W.push_back(X * c);
-        }
-        m.triangles = {{0, 1, 2}, {0, 2, 3}};
-        out.meshes.push_back(std::move(m));
-        ++out.planes;
-        return;
-      }
-      case sdf::GeometryType::MESH: {
-        const sdf::Mesh& mesh = *g.MeshShape();
-        const std::string path = MeshPath(mesh, where);
-        MeshPlacement placement;
-        placement.scale = V(mesh.Scale());
-        placement.R_WM = X.R;
-        placement.p_WM = X.p;
-        if (!(placement.scale.array() > 0.0).all()) {
-          throw InputError(
-              file_, 0,
-              fmt::format("{}: mesh scale {} {} {} is not > 0", where, placement.scale.x(),
-                          placement.scale.y(), placement.scale.z()));
-        }
-        TriangleMesh m;
-        try {
-          m = Placed(LoadMesh(path), placement);
-        } catch (const InputError& e) {
-          throw InputError(file_, 0, fmt::format("{}: {}", where, e.what()));
-        }
-        Grow(m);
-        out.meshes.push_back(std::move(m));
-        return;
-      }
+      case sdf::GeometryType::PLANE:
+        return AddPlane(*g.PlaneShape(), X, source);
+      case sdf::GeometryType::MESH:
+        return AddMeshFile(*g.MeshShape(), X, where);
       case sdf::GeometryType::EMPTY:
         return;
       default:
@@ -416,6 +337,80 @@ class Collector {
                                      "sphere, capsule, plane, mesh)",
                                      where, static_cast<int>(g.Type())));
     }
+  }
+
+  void AddMesh(TriangleMesh m) {
+    Grow(m);
+    out.meshes.push_back(std::move(m));
+  }
+
+  // An upright box is a yawed Box obstacle; a tilted one, its 12 triangles.
+  void AddBox(const Vec3& size, const Pose& X, const std::string& source) {
+    const Vec3 h = 0.5 * size;
+    std::vector<Vec3> corners_W;
+    for (int k = 0; k < 8; ++k) {
+      corners_W.push_back(
+          X * Vec3((k & 1) ? h.x() : -h.x(), (k & 2) ? h.y() : -h.y(), (k & 4) ? h.z() : -h.z()));
+    }
+    if (Tilt(X) < kUpright) {
+      out.boxes.push_back(Box{X.p, size, std::atan2(X.R(1, 0), X.R(0, 0))});
+      for (const Vec3& c : corners_W) Grow(c);
+      return;
+    }
+    TriangleMesh m;
+    m.source = source;
+    m.vertices_W = corners_W;
+    const int faces[6][4] = {{0, 2, 6, 4}, {1, 5, 7, 3}, {0, 4, 5, 1},
+                             {2, 3, 7, 6}, {0, 1, 3, 2}, {4, 6, 7, 5}};
+    for (const auto& f : faces) {
+      m.triangles.emplace_back(f[0], f[1], f[2]);
+      m.triangles.emplace_back(f[0], f[2], f[3]);
+    }
+    AddMesh(std::move(m));
+  }
+
+  // An upright cylinder is a Cylinder obstacle; a tilted one, a revolved mesh.
+  void AddCylinder(double r, double len, const Pose& X, const std::string& source) {
+    if (Tilt(X) >= kUpright) return AddMesh(Revolved(source, X, {{r, -0.5 * len}, {r, 0.5 * len}}));
+    out.cylinders.push_back(Cylinder{X.p, r, len});
+    Grow(X.p - Vec3(r, r, 0.5 * len));
+    Grow(X.p + Vec3(r, r, 0.5 * len));
+  }
+
+  // A plane is its finite rectangle (it does not grow the bounds: a ground plane is the floor).
+  void AddPlane(const sdf::Plane& p, const Pose& X, const std::string& source) {
+    const Vec3 n = V(p.Normal()).normalized();
+    const Vec3 u = n.unitOrthogonal(), w = n.cross(u);
+    const double a = 0.5 * p.Size().X(), b = 0.5 * p.Size().Y();
+    TriangleMesh m;
+    m.source = source;
+    for (const Vec3& c :
+         std::vector<Vec3>{-a * u - b * w, a * u - b * w, a * u + b * w, -a * u + b * w}) {
+      m.vertices_W.push_back(X * c);
+    }
+    m.triangles = {{0, 1, 2}, {0, 2, 3}};
+    out.meshes.push_back(std::move(m));
+    ++out.planes;
+  }
+
+  void AddMeshFile(const sdf::Mesh& mesh, const Pose& X, const std::string& where) {
+    const std::string path = MeshPath(mesh, where);
+    MeshPlacement placement;
+    placement.scale = V(mesh.Scale());
+    placement.R_WM = X.R;
+    placement.p_WM = X.p;
+    if (!(placement.scale.array() > 0.0).all()) {
+      throw InputError(file_, 0,
+                       fmt::format("{}: mesh scale {} {} {} is not > 0", where, placement.scale.x(),
+                                   placement.scale.y(), placement.scale.z()));
+    }
+    TriangleMesh m;
+    try {
+      m = Placed(LoadMesh(path), placement);
+    } catch (const InputError& e) {
+      throw InputError(file_, 0, fmt::format("{}: {}", where, e.what()));
+    }
+    AddMesh(std::move(m));
   }
 
   std::string MeshPath(const sdf::Mesh& mesh, const std::string& where) const {

@@ -174,30 +174,14 @@ bool IsSdfFile(const std::string& path) {
   return ext == ".world" || ext == ".sdf";
 }
 
-}  // namespace
-
-WorldSpec ParseWorldYaml(const std::string& text, const std::string& file,
-                         const std::string& base_dir, double map_resolution_m, double max_voxels) {
-  const YAML::Node node = ParseYaml(text, file);
-  const YamlMap root(node, file, "");
-  root.AllowOnly(
-      {"name", "bounds", "enclosed", "start", "obstacles", "pointcloud", "meshes", "sdf"});
-  WorldSpec spec;
-  spec.name = root.String("name", std::filesystem::path(file).stem().string());
-  const YamlMap bounds = root.Map("bounds");
-  bounds.AllowOnly({"min", "max"});
-  spec.bounds.min_W = bounds.Vector3("min");
-  spec.bounds.max_W = bounds.Vector3("max");
-  spec.enclosed = root.Bool("enclosed", false);
-  const YamlMap start = root.Map("start");
-  start.AllowOnly({"position", "yaw"});
-  spec.start_p_W = start.Vector3("position");
-  spec.start_yaw_rad = start.Double("yaw", 0.0);
-
+// The obstacles of a world file into `spec`: boxes first, then cylinders, as WorldSpec stores
+// them; returns each one's node in that order, for messages.
+std::vector<YAML::Node> ReadObstacles(const YamlMap& root, WorldSpec* out) {
+  WorldSpec& spec = *out;
+  const std::string& file = root.file();
   std::vector<YAML::Node> obstacles;
   if (root.Has("obstacles") && !root.node()["obstacles"].IsNull())
     obstacles = root.Sequence("obstacles");
-  // Boxes first, then cylinders, as WorldSpec stores them; keep each one's node for messages.
   std::vector<YAML::Node> box_nodes, cylinder_nodes;
   for (size_t i = 0; i < obstacles.size(); ++i) {
     const YamlMap o(obstacles[i], file, fmt::format("obstacles[{}]", i));
@@ -218,21 +202,13 @@ WorldSpec ParseWorldYaml(const std::string& text, const std::string& file,
   }
   std::vector<YAML::Node> ordered = box_nodes;
   ordered.insert(ordered.end(), cylinder_nodes.begin(), cylinder_nodes.end());
+  return ordered;
+}
 
-  spec.point_resolution_m = map_resolution_m;
-  if (root.Has("pointcloud")) {
-    const YamlMap pc = root.Map("pointcloud");
-    pc.AllowOnly({"file"});
-    std::filesystem::path p = pc.String("file");
-    if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
-    try {
-      spec.points_W = LoadPcd(p.string());
-    } catch (const InputError& e) {
-      // The PCD's own message already names its file and line; say which world wanted it.
-      throw InputError(file, pc.LineOf("file"), e.what());
-    }
-  }
-
+// The meshes of a world file, placed, into `spec`; relative paths from `base_dir`.
+void ReadMeshes(const YamlMap& root, const std::string& base_dir, WorldSpec* out) {
+  WorldSpec& spec = *out;
+  const std::string& file = root.file();
   std::vector<YAML::Node> mesh_nodes;
   if (root.Has("meshes") && !root.node()["meshes"].IsNull()) mesh_nodes = root.Sequence("meshes");
   for (size_t i = 0; i < mesh_nodes.size(); ++i) {
@@ -248,7 +224,44 @@ WorldSpec ParseWorldYaml(const std::string& text, const std::string& file,
       throw InputError(file, m.LineOf("file"), fmt::format("meshes[{}]: {}", i, e.what()));
     }
   }
+}
 
+}  // namespace
+
+WorldSpec ParseWorldYaml(const std::string& text, const std::string& file,
+                         const std::string& base_dir, double map_resolution_m, double max_voxels) {
+  const YAML::Node node = ParseYaml(text, file);
+  const YamlMap root(node, file, "");
+  root.AllowOnly(
+      {"name", "bounds", "enclosed", "start", "obstacles", "pointcloud", "meshes", "sdf"});
+  WorldSpec spec;
+  spec.name = root.String("name", std::filesystem::path(file).stem().string());
+  const YamlMap bounds = root.Map("bounds");
+  bounds.AllowOnly({"min", "max"});
+  spec.bounds.min_W = bounds.Vector3("min");
+  spec.bounds.max_W = bounds.Vector3("max");
+  spec.enclosed = root.Bool("enclosed", false);
+  const YamlMap start = root.Map("start");
+  start.AllowOnly({"position", "yaw"});
+  spec.start_p_W = start.Vector3("position");
+  spec.start_yaw_rad = start.Double("yaw", 0.0);
+
+  const std::vector<YAML::Node> ordered = ReadObstacles(root, &spec);
+  spec.point_resolution_m = map_resolution_m;
+  if (root.Has("pointcloud")) {
+    const YamlMap pc = root.Map("pointcloud");
+    pc.AllowOnly({"file"});
+    std::filesystem::path p = pc.String("file");
+    if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
+    try {
+      spec.points_W = LoadPcd(p.string());
+    } catch (const InputError& e) {
+      // The PCD's own message already names its file and line; say which world wanted it.
+      throw InputError(file, pc.LineOf("file"), e.what());
+    }
+  }
+
+  ReadMeshes(root, base_dir, &spec);
   if (root.Has("sdf")) {
     const YamlMap m = root.Map("sdf");
     m.AllowOnly({"file"});
