@@ -22,7 +22,7 @@ function(eaae_test name)
 endfunction()
 
 eaae_test(test_core SOURCES core/test_trajectory.cpp core/test_trajectory_csv.cpp core/test_parallel.cpp DEPS eaae_core)
-eaae_test(test_dynamics SOURCES dynamics/test_models.cpp dynamics/test_energy.cpp dynamics/test_battery.cpp dynamics/test_plant.cpp
+eaae_test(test_dynamics SOURCES dynamics/test_models.cpp dynamics/test_energy.cpp dynamics/test_battery.cpp dynamics/test_plant.cpp dynamics/test_cells.cpp
           DEPS eaae_dynamics eaae_io)
 # The CLI and mission tests run the Release binary; the sanitizer build runs the unit tests only.
 if(NOT EAAE_SANITIZE)

@@ -16,5 +16,6 @@ Runner AddBatchCommand(CLI::App& app);
 Runner AddReportCommand(CLI::App& app);
 Runner AddConfigCommand(CLI::App& app);
 Runner AddViewCommand(CLI::App& app);
+Runner AddPlantCommand(CLI::App& app);
 
 }  // namespace eaae::cli

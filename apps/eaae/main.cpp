@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   add(&eaae::cli::AddReportCommand);
   add(&eaae::cli::AddConfigCommand);
   add(&eaae::cli::AddViewCommand);
+  add(&eaae::cli::AddPlantCommand);
 
   try {
     app.parse(argc, argv);

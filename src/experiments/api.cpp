@@ -6,6 +6,7 @@
 
 #include "eaae/core/error.hpp"
 #include "eaae/core/timing.hpp"
+#include "eaae/dynamics/cells.hpp"
 #include "eaae/mapping/esdf.hpp"
 #include "eaae/mapping/frontiers.hpp"
 #include "eaae/mission/battery_budget.hpp"
@@ -76,6 +77,40 @@ PlantFlight FlyInPlant(const QuadrotorParams& quad, const PlantParams& plant, st
   const double duration_s = truth.time_s() - trajectory.StartTime();
   out.mean_power_w = duration_s > 0.0 ? out.energy_j / duration_s : 0.0;
   return out;
+}
+
+PlantHover HoverInPlant(const MissionConfig& config, double hover_s) {
+  constexpr double kHoverHeight_m = 1.0;
+  constexpr double kStep_s = 0.01;  // of the pack's constant draw
+  std::vector<TrajectorySample> samples(2);
+  samples[0].p_W = samples[1].p_W = Vec3(0.0, 0.0, kHoverHeight_m);
+  samples[1].t_s = hover_s;
+  PlantHover h;
+  h.hover_s = hover_s;
+  h.model_power_w = FlyInPlant(config.quad, PlantParams{}, config.seed, samples).mean_power_w;
+  h.plant_power_w = FlyInPlant(config.quad, config.plant, config.seed, samples).mean_power_w;
+  h.load_w = h.plant_power_w + config.battery.avionics_power_w;
+  h.cells = config.plant.cells.enabled;
+  if (!h.cells) {
+    h.endurance_s = config.battery.capacity_j / h.load_w;
+    return h;
+  }
+  const EquivalentCircuit pack(config.plant.cells);
+  CellState s = pack.Full();
+  double t = 0.0;
+  bool first = true;
+  while (!s.cut_off && t < 1e6) {
+    pack.Step(h.load_w, kStep_s, &s);
+    if (first) h.voltage_full_v = s.voltage_v, h.current_full_a = s.current_a, first = false;
+    if (s.cut_off) break;
+    t += kStep_s;
+    if (t <= hover_s + 0.5 * kStep_s) {
+      h.voltage_end_v = s.voltage_v, h.current_end_a = s.current_a;
+      h.soc_end = pack.StateOfCharge(s);
+    }
+  }
+  h.endurance_s = t;
+  return h;
 }
 
 json EnergyJson(const EnergyEstimate& e) {

@@ -96,6 +96,51 @@ TEST(CliEnergy, AConfigsPlantFliesTheTrajectoryBesideThePrediction) {
   EXPECT_EQ(RunCli(fly + "/loaded.yaml --quad " + dir + "/q.yaml").status, 2);
 }
 
+// eaae plant: the hover's power as predicted and as flown, and the pack at that draw. With no
+// resistance the time to cut-off has a closed form (tests/dynamics/test_cells.cpp); here the
+// reference pack's, against the model battery's energy-basis endurance.
+TEST(CliPlant, AHoverGivesThePowerBothWaysAndThePacksEndurance) {
+  const std::string dir = TempDir("plant_hover");
+  WriteFile(dir + "/cells.yaml", "plant: {cells: {enabled: true}}\n");
+  WriteFile(dir + "/loaded.yaml",
+            "plant: {payload_kg: 0.15, cells: {enabled: true, capacity_factor: 0.8}}\n"
+            "battery: {avionics_power_w: 15}\n");
+  WriteFile(dir + "/none.yaml", "{}\n");
+  CliResult r = RunCli("plant --hover 20 --json --config " + dir + "/cells.yaml");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  const double p = j["model_power_w"].get<double>();
+  EXPECT_NEAR(p, 123.1, 0.01 * 123.1);  // the reference hover, 4 P(w(m g / 4))
+  EXPECT_NEAR(j["plant_power_w"].get<double>(), p, 1e-9 * p);
+  EXPECT_TRUE(j["cells"].get<bool>());
+  // Full: 4 x 4.20 V open-circuit, sagged by I R0 (R0 = 4 x 0.01 ohm) at the current P / V.
+  const double v = j["full"]["voltage_v"].get<double>(), i = j["full"]["current_a"].get<double>();
+  EXPECT_NEAR(v * i, p, 1e-6 * p);
+  EXPECT_NEAR(16.8 - v, i * 0.04, 1e-9);
+  const double with_cells = j["endurance_s"].get<double>();
+  r = RunCli("plant --hover 20 --json --config " + dir + "/none.yaml");
+  ASSERT_EQ(r.status, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j["cells"].get<bool>());
+  EXPECT_NEAR(j["endurance_s"].get<double>(), 95904.0 / p, 1e-6 * 95904.0 / p);
+  // The cut-off comes before the energy basis's empty (resistive loss, charge left at cut-off).
+  EXPECT_LT(with_cells, j["endurance_s"].get<double>());
+  EXPECT_GT(with_cells, 0.9 * j["endurance_s"].get<double>());
+  // A payload, avionics and an aged pack: more power, a shorter flight.
+  r = RunCli("plant --hover 20 --json --config " + dir + "/loaded.yaml");
+  ASSERT_EQ(r.status, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["plant_power_w"].get<double>(), 156.2, 0.01 * 156.2);
+  EXPECT_NEAR(j["load_w"].get<double>(), j["plant_power_w"].get<double>() + 15.0, 1e-9);
+  EXPECT_LT(j["endurance_s"].get<double>(), 0.8 * with_cells * p / j["load_w"].get<double>());
+  // Bad input: the file and key named, exit 2.
+  WriteFile(dir + "/bad.yaml", "plant: {cells: {capacity_factor: 1.5}}\n");
+  r = RunCli("plant --config " + dir + "/bad.yaml");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("plant.cells.capacity_factor"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("bad.yaml:1"), std::string::npos) << r.err;
+}
+
 TEST(CliEnergy, BadTrajectoryFilesExit2NamingFileAndLine) {
   const std::string dir = TempDir("energy_bad");
   const std::string good_row = "0,0,0,1,0,0,0,0,0,0,0\n";

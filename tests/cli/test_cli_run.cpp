@@ -1,14 +1,17 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <functional>
 
 #include <yaml-cpp/yaml.h>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -316,7 +319,9 @@ battery: {enabled: true, capacity_j: 50000, reserve_fraction: 0.25, avionics_pow
           cell_count: 6, cell_resistance_ohm: 0.008, safety_margin: 0.1, home_check_period_s: 1.5}
 plant: {wind_W_mps: [0.5, -0.3, 0], payload_kg: 0.05, turbulence: light,
         turbulence_sigma_mps: [0.3, 0.3, 0.1], turbulence_min_airspeed_mps: 1.5,
-        turbulence_step_s: 0.02}
+        turbulence_step_s: 0.02,
+        cells: {enabled: true, series: 6, capacity_ah: 3.0, r0_ohm: 0.008, r1_ohm: 0.004,
+                c1_f: 2500, cutoff_v: 3.4, capacity_factor: 0.9, resistance_factor: 1.2}}
 local_planner: {horizon_m: 6, knot_interval_s: 0.2, smoothness_weight: 2, collision_weight: 40,
                 feasibility_weight: 12, fidelity_weight: 3, safe_distance_m: 0.6,
                 max_iterations: 50, max_reallocations: 2, check_dt_s: 0.04}
@@ -352,18 +357,28 @@ local_planner: {horizon_m: 6, knot_interval_s: 0.2, smoothness_weight: 2, collis
       EXPECT_FALSE(same(base[name], section.second)) << name << " is at its default";
       continue;
     }
-    size_t keys = 0;
-    for (const auto& kv : section.second) {
-      const std::string key = name + "." + kv.first.Scalar();
-      ++keys;
-      const YAML::Node in = given[name][kv.first.Scalar()];
-      ASSERT_TRUE(in) << key << " is written but not set by the test";
-      EXPECT_TRUE(same(in, kv.second)) << key << ": set " << in << ", written " << kv.second;
-      if (!single_choice.count(key)) {
-        EXPECT_FALSE(same(base[name][kv.first.Scalar()], kv.second)) << key << " is at its default";
-      }
-    }
-    EXPECT_EQ(keys, given[name].size()) << "section " << name << " lost a key";
+    // Every key of the section, and of the sections nested in it (plant.cells).
+    std::function<void(const std::string&, const YAML::Node&, const YAML::Node&, const YAML::Node&)>
+        check = [&](const std::string& path, const YAML::Node& set, const YAML::Node& out,
+                    const YAML::Node& def) {
+          size_t keys = 0;
+          for (const auto& kv : out) {
+            const std::string key = path + "." + kv.first.Scalar();
+            ++keys;
+            const YAML::Node in = set[kv.first.Scalar()];
+            ASSERT_TRUE(in) << key << " is written but not set by the test";
+            if (kv.second.IsMap()) {
+              check(key, in, kv.second, def[kv.first.Scalar()]);
+              continue;
+            }
+            EXPECT_TRUE(same(in, kv.second)) << key << ": set " << in << ", written " << kv.second;
+            if (!single_choice.count(key)) {
+              EXPECT_FALSE(same(def[kv.first.Scalar()], kv.second)) << key << " is at its default";
+            }
+          }
+          EXPECT_EQ(keys, set.size()) << "section " << path << " lost a key";
+        };
+    check(name, given[name], section.second, base[name]);
   }
 }
 

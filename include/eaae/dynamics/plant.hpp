@@ -3,6 +3,7 @@
 // (docs/plant.md). The defaults are the model itself, bit for bit.
 #include "eaae/core/params.hpp"
 #include "eaae/core/types.hpp"
+#include "eaae/dynamics/cells.hpp"
 #include "eaae/dynamics/quadrotor_params.hpp"
 
 namespace eaae {
@@ -26,6 +27,7 @@ struct PlantParams {
   Vec3 turbulence_sigma_mps{Vec3::Zero()};
   double turbulence_min_airspeed_mps{1.0};  ///< the frozen field passes the UAV at least this fast
   double turbulence_step_s{0.01};           ///< gusts drawn at this period, held between
+  CellParams cells{};  ///< the pack the UAV flies on (off: the model's battery, energy basis)
 
   /// The wind at 20 ft of the intensity, m/s.
   double Wind20ftMps() const {
@@ -62,6 +64,7 @@ struct PlantParams {
                    "the least speed the frozen turbulence field passes the UAV at, m/s"});
     a->Visit(Param{"turbulence_step_s", &turbulence_step_s, Closed(0.001, 0.1),
                    "period the gusts are drawn at, s"});
+    a->Visit(Section{"cells", &cells, "the pack as an equivalent circuit (cells.hpp)"});
   }
   /// ParameterError naming the field; the vehicle's true mass must stay positive (checked
   /// against the model by Vehicle).

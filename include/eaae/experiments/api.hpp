@@ -32,6 +32,23 @@ struct PlantFlight {
 };
 PlantFlight FlyInPlant(const QuadrotorParams& quad, const PlantParams& plant, std::uint64_t seed,
                        std::span<const TrajectorySample> samples, double physics_hz = 1000.0);
+/// `eaae plant --hover S`: a hover of S s at 1 m flown by the model and in the config's plant,
+/// and what the plant's pack gives at the plant's draw (the rotors' mean power plus the
+/// battery's avionics power, held constant).
+struct PlantHover {
+  double hover_s{0.0};
+  double model_power_w{0.0};  ///< the rotors, as the planner predicts them
+  double plant_power_w{0.0};  ///< the rotors, as flown in the plant
+  double load_w{0.0};         ///< drawn from the pack: plant_power_w plus avionics
+  bool cells{false};          ///< the plant has an equivalent-circuit pack (plant.cells)
+  /// With cells: the pack at the start of the draw and after hover_s of it (V, A, charge left).
+  double voltage_full_v{0.0}, current_full_a{0.0};
+  double voltage_end_v{0.0}, current_end_a{0.0}, soc_end{1.0};
+  /// From full at load_w: with cells, until the voltage under load reaches cut-off; without,
+  /// the model's battery (battery.capacity_j on an energy basis, no cut-off), s.
+  double endurance_s{0.0};
+};
+PlantHover HoverInPlant(const MissionConfig& config, double hover_s);
 /// A decision's wall times by step, ms (decide --json and decisions.json `timing_ms`).
 nlohmann::json DecisionTimingJson(const DecisionTimings& t);
 
