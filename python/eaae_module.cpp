@@ -240,7 +240,10 @@ std::string PolicyArg(const py::object& policy) {
 
 py::dict TimelineArrays(const MissionResult& r) {
   std::vector<double> t, x, y, z, yaw, vx, vy, vz, power, energy, explored, soc;
+  std::vector<double> voltage, current, soc_charge;
   for (const TimelineRow& row : r.timeline) {
+    voltage.push_back(row.voltage_v), current.push_back(row.current_a);
+    soc_charge.push_back(row.soc_charge);
     t.push_back(row.t_s), x.push_back(row.p_W.x()), y.push_back(row.p_W.y());
     z.push_back(row.p_W.z()), yaw.push_back(row.yaw_rad), vx.push_back(row.v_W.x());
     vy.push_back(row.v_W.y()), vz.push_back(row.v_W.z()), power.push_back(row.power_w);
@@ -255,6 +258,10 @@ py::dict TimelineArrays(const MissionResult& r) {
   d["energy_j"] = ToNumpy(std::move(energy));
   d["explored_fraction"] = ToNumpy(std::move(explored));
   if (r.battery.enabled) d["soc"] = ToNumpy(std::move(soc));
+  if (r.pack.enabled) {
+    d["voltage"] = ToNumpy(std::move(voltage)), d["current"] = ToNumpy(std::move(current));
+    d["soc_charge"] = ToNumpy(std::move(soc_charge));
+  }
   return d;
 }
 

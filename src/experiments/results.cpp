@@ -272,6 +272,12 @@ std::string SummaryJson(const std::string& world_name, const MissionConfig& c,
   j["decisions"] = r.decisions;
   j["local_plans"] = {{"calls", r.local_plans}, {"flown", r.local_plans_used}};
   j["timing_ms"] = json_fields::NumbersJson(r.timing_ms);
+  if (r.pack.enabled) {
+    j["pack"] = {{"min_voltage_v", r.pack.min_voltage_v},
+                 {"soc_charge_end", r.pack.soc_charge_end},
+                 {"drawn_ah", r.pack.drawn_ah},
+                 {"cut_off", r.pack.cut_off}};
+  }
   j["energy_prediction"] = {{"predicted_j", r.predicted_j},
                             {"executed_j", r.executed_j},
                             {"mean_abs_rel_error", r.mean_abs_rel_error},
@@ -312,15 +318,19 @@ std::string SummaryJson(const std::string& world_name, const MissionConfig& c,
 
 std::string TimelineCsv(const MissionResult& r) {
   // With the battery its charge follows; with several sorties, the sortie.
-  const bool soc = r.battery.enabled, sortie = r.sorties.size() > 1;
+  // With the plant's cells, the pack's voltage, current and charge left.
+  const bool soc = r.battery.enabled, sortie = r.sorties.size() > 1, pack = r.pack.enabled;
   std::string s = "t,x,y,z,yaw,vx,vy,vz,power_w,energy_j,explored_fraction";
-  s += std::string(soc ? ",soc" : "") + (sortie ? ",sortie" : "") + "\n";
+  s += std::string(soc ? ",soc" : "") + (sortie ? ",sortie" : "") +
+       (pack ? ",voltage,current,soc_charge" : "") + "\n";
   for (const TimelineRow& row : r.timeline) {
     s += fmt::format("{:.3f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},{:.6f}",
                      row.t_s, row.p_W.x(), row.p_W.y(), row.p_W.z(), row.yaw_rad, row.v_W.x(),
                      row.v_W.y(), row.v_W.z(), row.power_w, row.energy_j, row.explored_fraction);
     if (soc) s += fmt::format(",{:.6f}", row.soc);
     if (sortie) s += fmt::format(",{}", row.sortie);
+    if (pack)
+      s += fmt::format(",{:.4f},{:.4f},{:.6f}", row.voltage_v, row.current_a, row.soc_charge);
     s += "\n";
   }
   return s;

@@ -66,6 +66,7 @@ Mission::Mission(const World& world, const MissionConfig& config) : world_(world
   maker_ = std::make_unique<DecisionMaker>(C.decision, C.quad, global_planner_);
   policy_ = MakePolicy(C.policy);
   estimator_ = std::make_unique<EnergyEstimator>(C.quad, C.decision.estimator);
+  if (C.plant.cells.enabled) pack_ = std::make_unique<EquivalentCircuit>(C.plant.cells);
   home_W_ = world_.start_p_W();
   if (C.battery.enabled) {
     battery_ = std::make_unique<BatteryBudgeter>(C.battery, C.mission, C.quad, world_);
@@ -104,6 +105,7 @@ MissionState Mission::NewState() const {
   MissionState st(C.quad, C.sim, C.plant, C.seed,
                   MissionMap(MakeOccupancyMap(C.map, world_.bounds(), pool_), C.esdf, pool_,
                              C.quad.collision_radius_m, C.decision.clearance_margin_m));
+  if (pack_) st.pack = pack_->Full();
   Start(st);
   return st;
 }
@@ -169,6 +171,11 @@ MissionResult Mission::Finish(MissionState& st, Termination end) const {
   out.termination = end;
   out.home_W = home_W_;
   out.battery = battery;
+  if (pack_) {
+    out.pack =
+        PackOutcome{true, st.pack_min_voltage_v, pack_->StateOfCharge(st.pack),
+                    (st.pack_drawn_before_c + st.pack.charge_used_c) / 3600.0, st.pack.cut_off};
+  }
   out.collisions = end == Termination::kCollision ? 1 : 0;
   out.frontier_voxels_left = static_cast<std::int64_t>(st.frontiers->voxels().size());
   if (st.esdf->dirty()) st.esdf->Flush(*st.map);

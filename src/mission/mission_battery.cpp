@@ -279,6 +279,10 @@ void Mission::StartSortie(MissionState& st) const {
   const double t = st.sim.time_s();
   st.drawn_before_j += st.battery.drawn_j;
   st.battery = BatteryState{};
+  if (pack_) {
+    st.pack_drawn_before_c += st.pack.charge_used_c;
+    st.pack = pack_->Full();
+  }
   st.out.battery.ground_time_s += config_.mission.battery_swap_s;
   st.end_after_landing.reset();
   SortieRecord next;

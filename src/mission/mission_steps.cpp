@@ -115,7 +115,7 @@ std::optional<Termination> Mission::CheckLimits(MissionState& st,
   constexpr double kReturnAllowance_s = 600.0;
   const QuadState& s = st.sim.state();
   if (interrupt != nullptr && interrupt->load()) return Termination::kInterrupted;
-  if (st.battery.collapsed) return Termination::kBatteryDepleted;
+  if (st.battery.collapsed || st.pack.cut_off) return Termination::kBatteryDepleted;
   const double limit_s = config_.mission.max_time_s;
   if (st.sim.time_s() >= limit_s) {
     if (!battery_ || st.sim.time_s() >= limit_s + kReturnAllowance_s) {
@@ -404,6 +404,12 @@ void Mission::Advance(MissionState& st, const Progress& progress) const {
   const double t_before = st.sim.time_s();
   st.sim.Step(st.reference);
   if (battery_) DrainBattery(st, st.sim.time_s() - t_before);
+  if (pack_) {
+    pack_->Step(st.sim.power_w() + config_.battery.avionics_power_w, st.sim.time_s() - t_before,
+                &st.pack);
+    if (!st.pack.cut_off)
+      st.pack_min_voltage_v = std::min(st.pack_min_voltage_v, st.pack.voltage_v);
+  }
   const QuadState& s = st.sim.state();
   const double t = st.sim.time_s();
   st.out.distance_m += (s.p_WB - st.p_prev_W).norm();
@@ -413,10 +419,11 @@ void Mission::Advance(MissionState& st, const Progress& progress) const {
   if (t + kTimeEpsilon_s >= st.due.timeline_row_s) {
     st.due.timeline_row_s += config_.mission.timeline_dt_s;
     const Mat3 R = s.q_WB.toRotationMatrix();
-    st.out.timeline.push_back(TimelineRow{t, s.p_WB, s.v_WB_W, std::atan2(R(1, 0), R(0, 0)),
-                                          st.sim.power_w(), st.sim.energy_exact_j(), explored,
-                                          st.battery.soc,
-                                          std::max(1, static_cast<int>(st.out.sorties.size()))});
+    st.out.timeline.push_back(
+        TimelineRow{t, s.p_WB, s.v_WB_W, std::atan2(R(1, 0), R(0, 0)), st.sim.power_w(),
+                    st.sim.energy_exact_j(), explored, st.battery.soc,
+                    std::max(1, static_cast<int>(st.out.sorties.size())), st.pack.voltage_v,
+                    st.pack.current_a, pack_ ? pack_->StateOfCharge(st.pack) : 1.0});
   }
   if (progress && t >= st.due.progress_s) {
     st.due.progress_s += kProgressPeriod_s;

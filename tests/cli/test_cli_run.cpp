@@ -385,6 +385,37 @@ local_planner: {horizon_m: 6, knot_interval_s: 0.2, smoothness_weight: 2, collis
 // A battery too small for the room: the mission takes its way home in time, lands within
 // 0.5 m of the start with the reserve left and not much more (the battery was used, not
 // wasted), and the state of charge in the timeline only falls.
+// The plant's pack at 5 % of its capacity, the battery budget off (the UAV does not know): the
+// mission ends battery_depleted when the voltage under load reaches the 4 x 3.3 V cut-off, at
+// the time the charge drawn says (the charge at cut-off is what the chart leaves, a few per cent),
+// and the timeline carries the pack's voltage, current and charge.
+TEST(CliRunPlant, APackThatCutsOffInFlightEndsTheMissionBatteryDepleted) {
+  const std::string dir = TempDir("run_pack");
+  WriteFile(dir + "/p.yaml",
+            "mission: {decision_latency_s: 0.05}\n"
+            "plant: {cells: {enabled: true, capacity_factor: 0.05}}\n");
+  const CliResult r = RunCli("run --world simple --seed 1 --no-picture --config " + dir +
+                             "/p.yaml --out " + dir + "/out");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto s = Summary(dir + "/out");
+  EXPECT_EQ(s["termination"], "battery_depleted") << s.dump();
+  EXPECT_TRUE(s["pack"]["cut_off"].get<bool>());
+  EXPECT_NEAR(s["pack"]["min_voltage_v"].get<double>(), 13.2, 0.05);
+  // 5 % of 1.8 Ah is 324 C; at about 8 A that is about 40 s, less what the cut-off leaves.
+  const double drawn_ah = s["pack"]["drawn_ah"].get<double>();
+  EXPECT_GT(drawn_ah, 0.85 * 0.09);
+  EXPECT_LT(drawn_ah, 0.09);
+  const double t = s["explore_time_s"].get<double>();
+  EXPECT_GT(t, 25.0);
+  EXPECT_LT(t, 45.0);
+  const std::string timeline = ReadFile(dir + "/out/timeline.csv");
+  EXPECT_EQ(
+      timeline.rfind(
+          "t,x,y,z,yaw,vx,vy,vz,power_w,energy_j,explored_fraction,voltage,current,soc_charge\n",
+          0),
+      0u);
+}
+
 TEST(CliRunBattery, PillarsOnASmallBatteryReturnsHomeAndLandsWithTheReserve) {
   const std::string dir = TempDir("run_battery");
   WriteFile(dir + "/b.yaml",

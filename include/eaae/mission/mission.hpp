@@ -184,6 +184,9 @@ struct TimelineRow {
   double yaw_rad, power_w, energy_j, explored_fraction;
   double soc{1.0};  ///< with the battery: the charge left, fraction of capacity_j
   int sortie{1};
+  /// With the plant's cells (plant.cells): the pack's terminal voltage, V, current, A, and
+  /// charge left, share of its capacity.
+  double voltage_v{0.0}, current_a{0.0}, soc_charge{1.0};
 };
 
 /// One flight from home and back (with the battery enabled).
@@ -283,6 +286,15 @@ struct DecisionRecord {
   DecisionTimings timings;  ///< the decision cycle's wall times by step
 };
 
+/// With the plant's cells: the pack over the mission.
+struct PackOutcome {
+  bool enabled{false};
+  double min_voltage_v{0.0};  ///< the least terminal voltage under load, V
+  double soc_charge_end{1.0};
+  double drawn_ah{0.0};  ///< charge drawn, over every sortie, Ah
+  bool cut_off{false};   ///< the voltage under load reached cut-off in flight
+};
+
 struct MissionResult {
   Termination termination{Termination::kTimeLimit};
   /// Frontier voxels inside the bounds at the end (every one, those given up on included).
@@ -317,6 +329,7 @@ struct MissionResult {
   std::vector<DecisionRecord> decision_log;  ///< every decision cycle, in order
   std::vector<OccupiedVoxel> occupied;       ///< the final map's occupied voxels
   BatteryOutcome battery;
+  PackOutcome pack;
   std::vector<SortieRecord> sorties;  ///< with the battery enabled
   Vec3 home_W{Vec3::Zero()};
 };
@@ -457,7 +470,10 @@ class Mission {
   std::unique_ptr<SelectionPolicy> policy_;
   std::unique_ptr<BatteryBudgeter> battery_;    ///< null unless battery.enabled
   std::unique_ptr<EnergyEstimator> estimator_;  ///< goals' predictions over the part flown
-  Vec3 home_W_{Vec3::Zero()};                   ///< the start: where every sortie ends
+  /// The plant's pack (plant.cells.enabled): the truth the UAV flies on, world-side; its
+  /// cut-off in flight ends the mission battery_depleted. Null otherwise.
+  std::unique_ptr<EquivalentCircuit> pack_;
+  Vec3 home_W_{Vec3::Zero()};  ///< the start: where every sortie ends
 };
 
 }  // namespace eaae
