@@ -7,6 +7,8 @@
 #include <pybind11/stl.h>
 
 #include <fmt/format.h>
+#include <signal.h>
+
 #include <atomic>
 #include <filesystem>
 #include <memory>
@@ -265,12 +267,62 @@ py::dict TimelineArrays(const MissionResult& r) {
   return d;
 }
 
+// The flag a SIGINT sets while a step runs with the GIL released (null otherwise).
+std::atomic<std::atomic<bool>*> g_sigint_flag{nullptr};
+std::atomic<bool> g_sigint_seen{false};
+static_assert(std::atomic<std::atomic<bool>*>::is_always_lock_free &&
+              std::atomic<bool>::is_always_lock_free);  // so the handler may touch them
+extern "C" void SetInterruptFlag(int) {
+  g_sigint_seen = true;
+  if (std::atomic<bool>* f = g_sigint_flag.load()) f->store(true);
+}
+
+// For one step from Python's main thread: a SIGINT sets the mission's interrupt flag at once,
+// which the planners' searches poll (PlanControl), instead of waiting for Python's handler to
+// run between decisions; Python's own handler is back afterwards, and a SIGINT seen is raised
+// as KeyboardInterrupt. Elsewhere (another thread, where Python never runs signal handlers, or
+// under a SIGINT handler of the user's) it does nothing.
+class SigintToInterrupt {
+ public:
+  explicit SigintToInterrupt(std::atomic<bool>* flag) {
+    const py::module_ threading = py::module_::import("threading");
+    const py::module_ signal = py::module_::import("signal");
+    // Only over Python's default handler: one of the user's own keeps the signal.
+    active_ = threading.attr("current_thread")().is(threading.attr("main_thread")()) &&
+              signal.attr("getsignal")(SIGINT).is(signal.attr("default_int_handler"));
+    if (!active_) return;
+    g_sigint_seen = false;
+    g_sigint_flag = flag;
+    struct sigaction sa {};
+    sa.sa_handler = &SetInterruptFlag;
+    sigemptyset(&sa.sa_mask);
+    active_ = ::sigaction(SIGINT, &sa, &previous_) == 0;
+    if (!active_) g_sigint_flag = nullptr;
+  }
+  ~SigintToInterrupt() {
+    if (!active_) return;
+    ::sigaction(SIGINT, &previous_, nullptr);
+    g_sigint_flag = nullptr;
+  }
+  SigintToInterrupt(const SigintToInterrupt&) = delete;
+  SigintToInterrupt& operator=(const SigintToInterrupt&) = delete;
+  /// A SIGINT arrived during the step.
+  bool seen() const { return active_ && g_sigint_seen; }
+
+ private:
+  bool active_{false};
+  struct sigaction previous_ {};
+};
+
 // Mission::Step with the GIL released: a Python policy's error ends the mission and is raised
-// here; about once a simulated second a pending Ctrl-C ends it as interrupted.
+// here; a Ctrl-C reaches the step at once (SigintToInterrupt) and is raised as
+// KeyboardInterrupt; off the main thread, a pending one is seen about once a simulated second.
 StepEvent StepFromPython(const Mission& mission, MissionState& st, const StepUntil& until) {
   RunContext ctx;
   StepEvent event = StepEvent::kEnd;
+  bool sigint = false;
   {
+    const SigintToInterrupt to_flag(&ctx.interrupt);
     RunContext* const outer = g_run;
     g_run = &ctx;
     const py::gil_scoped_release release;
@@ -287,8 +339,13 @@ StepEvent StepFromPython(const Mission& mission, MissionState& st, const StepUnt
       throw;
     }
     g_run = outer;
+    sigint = to_flag.seen();
   }
   if (ctx.error) throw std::move(*ctx.error);
+  if (sigint) {
+    PyErr_SetNone(PyExc_KeyboardInterrupt);
+    throw py::error_already_set();
+  }
   return event;
 }
 

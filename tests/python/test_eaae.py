@@ -161,6 +161,34 @@ def test_ctrl_c_interrupts_a_mission():
     assert time.monotonic() - t0 < 20
 
 
+def test_ctrl_c_reaches_the_step_at_once_and_leaves_pythons_handler():
+    before = signal.getsignal(signal.SIGINT)
+    assert before is signal.default_int_handler
+    timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    t0 = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        eaae.run_mission(world="pillars", config={"mission": {"max_time_s": 3000}})
+    timer.join()
+    assert time.monotonic() - t0 < 5
+    assert signal.getsignal(signal.SIGINT) is before
+    with pytest.raises(KeyboardInterrupt):  # Python's own handler again
+        os.kill(os.getpid(), signal.SIGINT)
+        time.sleep(2)
+    # A handler of the user's keeps the signal: the mission runs on to its end.
+    seen = []
+    signal.signal(signal.SIGINT, lambda *_: seen.append(1))
+    try:
+        timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+        timer.start()
+        r = eaae.run_mission(world="simple", config={"mission": {"max_time_s": 5}})
+        timer.join()
+        assert r["termination"] == "time_limit"
+        assert seen == [1]
+    finally:
+        signal.signal(signal.SIGINT, before)
+
+
 def test_the_example_policy_runs():
     env = dict(os.environ, PYTHONPATH=os.path.dirname(eaae.__file__))
     r = subprocess.run([sys.executable, os.path.join(ROOT, "examples", "gain_per_energy_policy.py"),
