@@ -35,17 +35,15 @@ const char* ToString(DecisionStatus s) {
   return "unknown";
 }
 
-namespace {
-
-PlannerParams HomeSearch(PlannerParams p) {
-  p.max_expansions *= DecisionMaker::kHomeSearchBudget;
-  p.max_refinements *= DecisionMaker::kHomeSearchBudget;
-  p.timeout_ms *= DecisionMaker::kHomeSearchBudget;
+PlannerParams DecisionMaker::HomeSearch(PlannerParams p) {
+  p.max_expansions *= kHomeSearchBudget;
+  p.max_refinements *= kHomeSearchBudget;
+  p.timeout_ms *= kHomeSearchBudget;
   p.stop_and_go_fallback = true;
   return p;
 }
 
-}  // namespace
+namespace {}  // namespace
 
 namespace {
 

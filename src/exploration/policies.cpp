@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <limits>
-#include <mutex>
 
 #include "eaae/core/error.hpp"
 
@@ -21,76 +20,19 @@ std::optional<size_t> CostPolicy::Choose(const std::vector<CandidateSummary>& c,
   return best;
 }
 
-namespace {
-
-struct Registered {
-  std::string name, description;
-  std::function<std::unique_ptr<SelectionPolicy>()> make;
-};
-
-std::mutex& RegistryMutex() {
-  static std::mutex m;
-  return m;
-}
-std::vector<Registered>& Registry() {
-  static std::vector<Registered> r;
-  return r;
-}
-
-}  // namespace
-
-std::vector<std::string> PolicyNames() {
-  std::vector<std::string> n;
-  for (const PolicyEntry& e : Policies()) n.emplace_back(e.name);
-  const std::lock_guard<std::mutex> lock(RegistryMutex());
-  for (const Registered& r : Registry()) n.push_back(r.name);
-  return n;
-}
+std::vector<std::string> PolicyNames() { return Policies().Names(); }
 
 void RegisterPolicy(const std::string& name, const std::string& description,
-                    std::function<std::unique_ptr<SelectionPolicy>()> make) {
-  if (name.empty()) throw ParameterError("a policy needs a name");
-  for (const PolicyEntry& e : Policies()) {
-    if (name == e.name) {
-      throw ParameterError(fmt::format("policy '{}' is built in; give another name", name));
-    }
-  }
-  const std::lock_guard<std::mutex> lock(RegistryMutex());
-  for (Registered& r : Registry()) {
-    if (r.name == name) {
-      r = Registered{name, description, std::move(make)};
-      return;
-    }
-  }
-  Registry().push_back(Registered{name, description, std::move(make)});
+                    PolicyRegistry::Factory make) {
+  Policies().Register(name, description, std::move(make));
 }
 
-void ClearRegisteredPolicies() {
-  std::vector<Registered> gone;  // destroyed outside the lock
-  const std::lock_guard<std::mutex> lock(RegistryMutex());
-  gone.swap(Registry());
-}
+void ClearRegisteredPolicies() { Policies().ClearRegistered(); }
 
-std::string PolicyHelp() {
-  std::string s;
-  for (const PolicyEntry& e : Policies()) {
-    s += fmt::format("{}{} ({})", s.empty() ? "" : ", ", e.name, e.description);
-  }
-  return s;
-}
+std::string PolicyHelp() { return Policies().Help(); }
 
 std::unique_ptr<SelectionPolicy> MakePolicy(const std::string& name) {
-  for (const PolicyEntry& e : Policies()) {
-    if (name == e.name) return e.make();
-  }
-  {
-    const std::lock_guard<std::mutex> lock(RegistryMutex());
-    for (const Registered& r : Registry()) {
-      if (r.name == name) return r.make();
-    }
-  }
-  throw ParameterError(
-      fmt::format("unknown policy '{}' ({})", name.substr(0, 40), fmt::join(PolicyNames(), ", ")));
+  return Policies().Make(name);
 }
 
 }  // namespace eaae

@@ -4,26 +4,21 @@
 #include "policies/paper_policies.hpp"
 
 namespace eaae {
-namespace {
 
-template <typename P>
-std::unique_ptr<SelectionPolicy> Make() {
-  return std::make_unique<P>();
-}
-
-}  // namespace
-
-const std::vector<PolicyEntry>& Policies() {
-  static const std::vector<PolicyEntry> entries = {
-      {"eaae", "least predicted energy", &Make<LeastEnergyPolicy>},
-      {"nearest", "nearest cluster centroid", &Make<NearestPolicy>},
-      {"classic", "largest frontier count", &Make<LargestGainPolicy>},
-      {"eaae-gain", "most frontier voxels per predicted joule", &Make<GainPerEnergyPolicy>},
-      {"tour", "the whole tour over the clusters, least time", &Make<TourTimePolicy>},
-      {"eaae-tour", "the whole tour over the clusters, least predicted energy",
-       &Make<TourEnergyPolicy>},
-  };
-  return entries;
+PolicyRegistry& Policies() {
+  using R = PolicyRegistry;
+  static R registry(
+      "policy",
+      {
+          {"eaae", "least predicted energy", R::Of<LeastEnergyPolicy>()},
+          {"nearest", "nearest cluster centroid", R::Of<NearestPolicy>()},
+          {"classic", "largest frontier count", R::Of<LargestGainPolicy>()},
+          {"eaae-gain", "most frontier voxels per predicted joule", R::Of<GainPerEnergyPolicy>()},
+          {"tour", "the whole tour over the clusters, least time", R::Of<TourTimePolicy>()},
+          {"eaae-tour", "the whole tour over the clusters, least predicted energy",
+           R::Of<TourEnergyPolicy>()},
+      });
+  return registry;
 }
 
 }  // namespace eaae

@@ -63,7 +63,10 @@ Mission::Mission(const World& world, const MissionConfig& config) : world_(world
                                           C.sensor.threads == pool_->threads() ? pool_ : nullptr);
   global_planner_ = MakeGlobalPlanner(C.mission.global_planner, C.decision.planner);
   local_planner_ = MakeLocalPlanner(C.mission.local_planner, C.local);
-  maker_ = std::make_unique<DecisionMaker>(C.decision, C.quad, global_planner_);
+  // The way home by the same registered planner, with the larger search a whole map needs.
+  maker_ = std::make_unique<DecisionMaker>(
+      C.decision, C.quad, global_planner_,
+      MakeGlobalPlanner(C.mission.global_planner, DecisionMaker::HomeSearch(C.decision.planner)));
   policy_ = MakePolicy(C.policy);
   estimator_ = std::make_unique<EnergyEstimator>(C.quad, C.decision.estimator);
   if (C.plant.cells.enabled) pack_ = std::make_unique<EquivalentCircuit>(C.plant.cells);

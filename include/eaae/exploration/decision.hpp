@@ -256,6 +256,9 @@ class DecisionMaker {
                 std::shared_ptr<const GlobalPlanner> home_planner = nullptr);
   /// The way home crosses the explored space, not a view's distance: a larger search budget.
   static constexpr int kHomeSearchBudget = 8;
+  /// The way-home planner's parameters from the goals' planner's: kHomeSearchBudget times the
+  /// search, and the stop-and-go fallback on.
+  static PlannerParams HomeSearch(PlannerParams p);
   const DecisionParams& params() const { return params_; }
   /// Runs one cycle from the UAV's full state and its current reference (the planner starts
   /// from the reference's position, velocity, acceleration and yaw).

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "eaae/core/registry.hpp"
 #include "eaae/core/types.hpp"
 
 namespace eaae {
@@ -53,22 +54,18 @@ class CostPolicy : public SelectionPolicy {
   virtual double Cost(const CandidateSummary& candidate, const Vec3& uav_p_W) const = 0;
 };
 
-/// One registered policy: its name (the CLI's --policy, summary.json's "policy"), a line for
-/// the help text, and its factory.
-struct PolicyEntry {
-  const char* name;
-  const char* description;
-  std::unique_ptr<SelectionPolicy> (*make)();
-};
-/// Every registered policy, in the order the CLI lists them (src/exploration/policy_registry.cpp).
-const std::vector<PolicyEntry>& Policies();
+/// The selection policies by name (the CLI's --policy, summary.json's "policy"): the built-in
+/// ones, in the order the CLI lists them (src/exploration/policy_registry.cpp), then those
+/// registered at run time (a Python callable, through the bindings).
+using PolicyRegistry = Registry<SelectionPolicy>;
+PolicyRegistry& Policies();
 /// The registered names, in order: the built-in ones, then those registered at run time.
 std::vector<std::string> PolicyNames();
-/// Registers a policy made at run time (a Python callable, through the bindings) under a name
-/// MakePolicy, PolicyNames and the configuration's check know from then on; registering the
-/// name again replaces it. ParameterError for a built-in name or an empty one. Thread-safe.
+/// Registers a policy made at run time under a name MakePolicy, PolicyNames and the
+/// configuration's check know from then on; registering the name again replaces it.
+/// ParameterError for a built-in name or an empty one. Thread-safe.
 void RegisterPolicy(const std::string& name, const std::string& description,
-                    std::function<std::unique_ptr<SelectionPolicy>()> make);
+                    PolicyRegistry::Factory make);
 /// Forgets every policy registered at run time.
 void ClearRegisteredPolicies();
 /// "eaae (least predicted energy), nearest (...)": for help texts.

@@ -125,9 +125,9 @@ struct MissionParams {
     a->Visit(Param{"vehicle_free_radius_m", &vehicle_free_radius_m, ClosedOpen(0, 3),
                    "ball round the start taken as free at take-off, m"});
     a->Visit(Param{"timeline_dt_s", &timeline_dt_s, Ge(0.001), "timeline.csv row period, s"});
-    a->Visit(NameParam{"global_planner", &global_planner, +[] { return GlobalPlannerNames(); },
+    a->Visit(NameParam{"global_planner", &global_planner, &GlobalPlannerNames,
                        "the planner to each goal (registered name)"});
-    a->Visit(NameParam{"local_planner", &local_planner, +[] { return LocalPlannerNames(); },
+    a->Visit(NameParam{"local_planner", &local_planner, &LocalPlannerNames,
                        "the reactive planner of the horizon ahead (registered name)"});
     a->Visit(Param{"sorties", &sorties, Closed(1, 100),
                    "with the battery: flights from home on fresh batteries, the map kept"});
