@@ -5,8 +5,9 @@ Usage: plant_study.py OUT_DIR TABLE_MD VERSION DATA_DIR
 Per run: the ending, mean power, the predictor's energy over the goals flown against the
 plant's, and the per-goal relative error (predicted over flown, minus 1) of every goal flown for
 at least a second (goals.csv predicted_flown_j > 0): mean, mean absolute, 95th percentile of the
-absolute. With the cells, the pack's least voltage; with the battery, each sortie's landing
-charge as the model's battery counted it and as the pack had it (timeline.csv soc_charge).
+absolute. With the cells, the pack's least voltage; with the battery, each sortie's charge at
+its end (its landing, or where it ended) as the model's battery counted it and as the pack had
+it (timeline.csv soc, soc_charge).
 """
 import csv
 import json
@@ -41,17 +42,15 @@ def p95(xs):
 
 
 def landings(run, summary):
-    """(model soc, pack soc_charge) at each sortie's landing."""
+    """(model soc, pack soc_charge, landed) at each sortie's end: its landing, or where it ended."""
     out = []
     rows = list(csv.DictReader(open(os.path.join(run, "timeline.csv"))))
     for so in summary.get("sorties") or []:
-        if so.get("soc_at_landing") is None:
-            out.append((None, None))
-            continue
         end = so["end_s"]
         row = min(rows, key=lambda r: abs(float(r["t"]) - end))
         charge = float(row["soc_charge"]) if "soc_charge" in row else None
-        out.append((so["soc_at_landing"], charge))
+        model = so["soc_at_landing"] if so.get("soc_at_landing") is not None else float(row["soc"])
+        out.append((model, charge, so.get("landed_home", False)))
     return out
 
 
@@ -68,7 +67,7 @@ def main():
              "flown; flown: the plant's rotor energy over it. `ki`: controller.ki_acc 2.", "",
              "| plant | controller | world | ending | mean power (W) | predicted / flown over "
              "the goals (kJ) | per-goal error: mean, mean abs, p95 abs (%) | goals | pack's least "
-             "voltage (V) | landings: model's charge / pack's charge (%) |",
+             "voltage (V) | each sortie's end: model's charge / pack's charge (%) |",
              "|---|---|---|---|---|---|---|---|---|---|"]
     for case, label in CASES:
         for ki in ("", "_ki"):
@@ -85,7 +84,8 @@ def main():
                 pack = s.get("pack")
                 volts = f"{pack['min_voltage_v']:.2f}" + (" (cut off)" if pack["cut_off"] else "") \
                     if pack else "-"
-                land = " ; ".join(f"{pct(m)} / {pct(c)}" for m, c in landings(run, s)) or "-"
+                land = " ; ".join(f"{pct(m)} / {pct(c)}" + ("" if ok else " (no landing)")
+                                  for m, c, ok in landings(run, s)) or "-"
                 lines.append(
                     f"| {label} | {'ki' if ki else 'paper'} | {world} | {s['termination']} after "
                     f"{s['explore_time_s']:.1f} s | {s['mean_power_w']:.1f} | "
