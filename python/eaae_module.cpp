@@ -625,14 +625,22 @@ PYBIND11_MODULE(eaae, m) {
       "predict_energy",
       [](const Doubles& t, const Doubles& position, const Doubles& velocity,
          const Doubles& acceleration, const Doubles& yaw, const py::object& quadrotor,
-         double physics_hz) {
+         double physics_hz, const py::object& config_arg) {
         const py::ssize_t n = t.ndim() == 1 ? t.shape(0) : -1;
         CheckShape(t, "t", n, 0);
         CheckShape(position, "position", n, 3);
         CheckShape(velocity, "velocity", n, 3);
         CheckShape(acceleration, "acceleration", n, 3);
         CheckShape(yaw, "yaw", n, 0);
-        const QuadrotorParams quad = quadrotor.is_none()
+        if (!quadrotor.is_none() && !config_arg.is_none()) {
+          throw InputError("config", 0, "give a quadrotor or a config, not both");
+        }
+        const std::optional<MissionConfig> config =
+            config_arg.is_none() ? std::nullopt
+                                 : std::optional<MissionConfig>(
+                                       MakeConfig(config_arg, std::nullopt, std::nullopt, false));
+        const QuadrotorParams quad = config ? config->quad
+                                     : quadrotor.is_none()
                                          ? QuadrotorParams{}
                                          : io::LoadQuadrotorYaml(quadrotor.cast<std::string>());
         std::vector<TrajectorySample> samples(static_cast<size_t>(n));
@@ -648,21 +656,28 @@ PYBIND11_MODULE(eaae, m) {
           s.yaw_rad = Y(i);
         }
         EnergyEstimate e;
+        std::optional<PlantFlight> plant;
         {
           const py::gil_scoped_release release;
           try {
             e = PredictEnergy(quad, samples, physics_hz);
+            if (config) plant = FlyInPlant(quad, config->plant, config->seed, samples, physics_hz);
           } catch (const ParameterError& err) {
             throw InputError("trajectory", 0, err.what());
           }
         }
-        return ToPy(EnergyJson(e));
+        json j = EnergyJson(e);
+        if (plant) j["plant"] = PlantFlightJson(*plant, e);
+        return ToPy(j);
       },
       py::arg("t"), py::arg("position"), py::arg("velocity"), py::arg("acceleration"),
       py::arg("yaw"), py::arg("quadrotor") = py::none(), py::arg("physics_hz") = 1000.0,
+      py::arg("config") = py::none(),
       "The energy of a trajectory flown offline by the quadrotor model and its controller, as "
       "`eaae energy --json`: t (n,) s, position, velocity, acceleration (n, 3) in the world frame, "
-      "yaw (n,) rad; quadrotor: a quadrotor YAML file (default the built-in reference).");
+      "yaw (n,) rad; quadrotor: a quadrotor YAML file (default the built-in reference); config: "
+      "a config dict instead, whose quadrotor is the model and whose plant the trajectory is "
+      "flown in too (`plant` in the result, as `eaae energy --config`).");
 
   m.def(
       "decide",

@@ -56,18 +56,12 @@ Runner AddEnergyCommand(CLI::App& app) {
     } catch (const ParameterError& err) {
       throw InputError(o->trajectory, 0, err.what());
     }
-    // The plant's energy against the prediction's exact integral (the same integration).
-    const double relative_error = plant && plant->energy_j > 0.0
-                                      ? (e.energy_exact_j - plant->energy_j) / plant->energy_j
-                                      : 0.0;
+    const nlohmann::json plant_json = plant ? PlantFlightJson(*plant, e) : nlohmann::json();
+    const double relative_error =
+        plant ? plant_json["prediction_relative_error"].get<double>() : 0.0;
     if (o->json) {
       nlohmann::json j = EnergyJson(e);
-      if (plant) {
-        j["plant"] = {{"energy_j", plant->energy_j},
-                      {"mean_power_w", plant->mean_power_w},
-                      {"max_position_error_m", plant->max_position_error_m},
-                      {"prediction_relative_error", relative_error}};
-      }
+      if (plant) j["plant"] = plant_json;
       fmt::print("{}\n", j.dump());
     } else {
       fmt::print("trajectory          {}\n", o->trajectory);

@@ -113,6 +113,16 @@ PlantHover HoverInPlant(const MissionConfig& config, double hover_s) {
   return h;
 }
 
+json PlantFlightJson(const PlantFlight& plant, const EnergyEstimate& prediction) {
+  // The plant's energy against the prediction's exact integral (the same integration).
+  const double relative_error =
+      plant.energy_j > 0.0 ? (prediction.energy_exact_j - plant.energy_j) / plant.energy_j : 0.0;
+  return {{"energy_j", plant.energy_j},
+          {"mean_power_w", plant.mean_power_w},
+          {"max_position_error_m", plant.max_position_error_m},
+          {"prediction_relative_error", relative_error}};
+}
+
 json EnergyJson(const EnergyEstimate& e) {
   json j;
   j["energy_j"] = e.energy_j;

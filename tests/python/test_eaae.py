@@ -52,6 +52,20 @@ def test_energy_equals_the_cli(tmp_path):
     assert eaae.predict_energy(**h)["energy_j"] == pytest.approx(json.loads(out)["energy_j"], rel=1e-4)
 
 
+def test_a_configs_plant_flies_the_trajectory_beside_the_prediction():
+    model = eaae.predict_energy(**hover(10.0, 1001), config={})
+    assert model["plant"]["energy_j"] == pytest.approx(model["energy_exact_j"], rel=1e-9)
+    # 0.15 kg the model does not know: the hover of m + 0.15 kg (156.2 W), as the CLI's test.
+    loaded = eaae.predict_energy(**hover(10.0, 1001), config={"plant": {"payload_kg": 0.15}})
+    assert loaded["plant"]["mean_power_w"] == pytest.approx(156.2, rel=0.01)
+    assert loaded["plant"]["prediction_relative_error"] == pytest.approx(123.1 / 156.2 - 1, abs=0.01)
+    assert loaded["energy_j"] == pytest.approx(model["energy_j"], rel=1e-12)  # the model's, unchanged
+    with pytest.raises(eaae.InputError, match="not both"):
+        eaae.predict_energy(**hover(), config={}, quadrotor="q.yaml")
+    with pytest.raises(eaae.InputError, match="plant.payload_kg"):
+        eaae.predict_energy(**hover(), config={"plant": {"payload_kg": 99}})
+
+
 def test_bad_arrays_raise_with_the_name():
     h = hover()
     h["position"] = h["position"][:, :2]
