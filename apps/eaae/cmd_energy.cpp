@@ -56,12 +56,9 @@ Runner AddEnergyCommand(CLI::App& app) {
     } catch (const ParameterError& err) {
       throw InputError(o->trajectory, 0, err.what());
     }
-    const nlohmann::json plant_json = plant ? PlantFlightJson(*plant, e) : nlohmann::json();
-    const double relative_error =
-        plant ? plant_json["prediction_relative_error"].get<double>() : 0.0;
     if (o->json) {
       nlohmann::json j = EnergyJson(e);
-      if (plant) j["plant"] = plant_json;
+      if (plant) j["plant"] = PlantFlightJson(*plant, e);
       fmt::print("{}\n", j.dump());
     } else {
       fmt::print("trajectory          {}\n", o->trajectory);
@@ -75,7 +72,8 @@ Runner AddEnergyCommand(CLI::App& app) {
         fmt::print("WARNING: the controller diverged; energy covers the flight until then\n");
       if (plant) {
         fmt::print("plant energy        {:.1f} J  ({:.1f} W mean; the prediction is {:+.1f} %)\n",
-                   plant->energy_j, plant->mean_power_w, 100.0 * relative_error);
+                   plant->energy_j, plant->mean_power_w,
+                   100.0 * PredictionRelativeError(*plant, e));
         fmt::print("plant position error {:.3f} m at most\n", plant->max_position_error_m);
       }
     }

@@ -27,22 +27,27 @@ BatteryModel::BatteryModel(const BatteryParams& params, std::vector<double> cell
   }
 }
 
-double BatteryModel::OpenCircuitVoltage(double soc) const {
-  const double s = std::clamp(soc, 0.0, 1.0) * static_cast<double>(cell_ocv_V_.size() - 1);
-  const size_t i = std::min(static_cast<size_t>(s), cell_ocv_V_.size() - 2);
+double ChartVoltage(std::span<const double> cell_ocv_V, double soc) {
+  const double s = std::clamp(soc, 0.0, 1.0) * static_cast<double>(cell_ocv_V.size() - 1);
+  const size_t i = std::min(static_cast<size_t>(s), cell_ocv_V.size() - 2);
   const double f = s - static_cast<double>(i);
-  return params_.cell_count * (cell_ocv_V_[i] + f * (cell_ocv_V_[i + 1] - cell_ocv_V_[i]));
+  return cell_ocv_V[i] + f * (cell_ocv_V[i + 1] - cell_ocv_V[i]);
+}
+
+double LoadCurrent(double source_v, double resistance_ohm, double load_w) {
+  if (load_w <= 0.0) return 0.0;
+  if (resistance_ohm <= 0.0) return load_w / source_v;
+  const double disc = source_v * source_v - 4.0 * resistance_ohm * load_w;
+  if (disc < 0.0) return std::numeric_limits<double>::infinity();
+  return 2.0 * load_w / (source_v + std::sqrt(disc));
+}
+
+double BatteryModel::OpenCircuitVoltage(double soc) const {
+  return params_.cell_count * ChartVoltage(cell_ocv_V_, soc);
 }
 
 double BatteryModel::Current(double soc, double load_w) const {
-  const double v = OpenCircuitVoltage(soc);
-  const double r = PackResistance();
-  if (load_w <= 0.0) return 0.0;
-  if (r <= 0.0) return load_w / v;
-  const double disc = v * v - 4.0 * r * load_w;
-  if (disc < 0.0) return std::numeric_limits<double>::infinity();
-  // The smaller root: the stable operating point (the larger one wastes most power in R).
-  return 2.0 * load_w / (v + std::sqrt(disc));
+  return LoadCurrent(OpenCircuitVoltage(soc), PackResistance(), load_w);
 }
 
 double BatteryModel::CellPower(double soc, double load_w) const {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "eaae/dynamics/battery.hpp"
 
@@ -28,10 +29,7 @@ double EquivalentCircuit::StateOfCharge(const CellState& s) const {
 }
 
 double EquivalentCircuit::OpenCircuitVoltage(double soc) const {
-  const double x = std::clamp(soc, 0.0, 1.0) * static_cast<double>(kLipoCellOcv_V.size() - 1);
-  const auto i = std::min(static_cast<size_t>(x), kLipoCellOcv_V.size() - 2);
-  const double f = x - static_cast<double>(i);
-  return params_.series * (kLipoCellOcv_V[i] + f * (kLipoCellOcv_V[i + 1] - kLipoCellOcv_V[i]));
+  return params_.series * ChartVoltage(kLipoCellOcv_V, soc);
 }
 
 void EquivalentCircuit::Step(double power_w, double dt_s, CellState* s) const {
@@ -40,16 +38,13 @@ void EquivalentCircuit::Step(double power_w, double dt_s, CellState* s) const {
     return;
   }
   const double e = OpenCircuitVoltage(StateOfCharge(*s)) - s->v1_v;
-  const double p = std::max(power_w, 0.0);
-  // (e - I R0) I = P: the smaller root, the one a real pack sits on.
-  const double disc = e * e - 4.0 * r0_ * p;
-  if (disc < 0.0 || e <= 0.0) {
+  const double i = e > 0.0 ? LoadCurrent(e, r0_, power_w) : std::numeric_limits<double>::infinity();
+  if (!std::isfinite(i)) {  // the power cannot be drawn
     s->cut_off = true;
     s->current_a = 0.0;
     s->voltage_v = cutoff_v_;
     return;
   }
-  const double i = r0_ > 0.0 ? (e - std::sqrt(disc)) / (2.0 * r0_) : p / e;
   s->current_a = i;
   s->voltage_v = e - i * r0_;
   if (s->voltage_v <= cutoff_v_) {

@@ -95,32 +95,33 @@ PlantHover HoverInPlant(const MissionConfig& config, double hover_s) {
     h.endurance_s = config.battery.capacity_j / h.load_w;
     return h;
   }
+  constexpr double kLongest_s = 1e6;  // a draw no pack of the allowed capacities outlasts
   const EquivalentCircuit pack(config.plant.cells);
   CellState s = pack.Full();
-  double t = 0.0;
-  bool first = true;
-  while (!s.cut_off && t < 1e6) {
-    pack.Step(h.load_w, kStep_s, &s);
-    if (first) h.voltage_full_v = s.voltage_v, h.current_full_a = s.current_a, first = false;
-    if (s.cut_off) break;
+  pack.Step(h.load_w, kStep_s, &s);
+  h.voltage_full_v = s.voltage_v, h.current_full_a = s.current_a;
+  double t = 0.0;  // the draw held without cut-off so far
+  while (!s.cut_off && t < kLongest_s) {
     t += kStep_s;
     if (t <= hover_s + 0.5 * kStep_s) {
       h.voltage_end_v = s.voltage_v, h.current_end_a = s.current_a;
       h.soc_end = pack.StateOfCharge(s);
     }
+    pack.Step(h.load_w, kStep_s, &s);
   }
   h.endurance_s = t;
   return h;
 }
 
+double PredictionRelativeError(const PlantFlight& plant, const EnergyEstimate& prediction) {
+  return plant.energy_j > 0.0 ? (prediction.energy_exact_j - plant.energy_j) / plant.energy_j : 0.0;
+}
+
 json PlantFlightJson(const PlantFlight& plant, const EnergyEstimate& prediction) {
-  // The plant's energy against the prediction's exact integral (the same integration).
-  const double relative_error =
-      plant.energy_j > 0.0 ? (prediction.energy_exact_j - plant.energy_j) / plant.energy_j : 0.0;
   return {{"energy_j", plant.energy_j},
           {"mean_power_w", plant.mean_power_w},
           {"max_position_error_m", plant.max_position_error_m},
-          {"prediction_relative_error", relative_error}};
+          {"prediction_relative_error", PredictionRelativeError(plant, prediction)}};
 }
 
 json EnergyJson(const EnergyEstimate& e) {

@@ -108,7 +108,10 @@ MissionState Mission::NewState() const {
   MissionState st(C.quad, C.sim, C.plant, C.seed,
                   MissionMap(MakeOccupancyMap(C.map, world_.bounds(), pool_), C.esdf, pool_,
                              C.quad.collision_radius_m, C.decision.clearance_margin_m));
-  if (pack_) st.pack = pack_->Full();
+  if (pack_) {
+    st.pack = pack_->Full();
+    st.pack_min_voltage_v = st.pack.voltage_v;
+  }
   Start(st);
   return st;
 }

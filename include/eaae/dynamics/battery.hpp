@@ -8,6 +8,7 @@
 // reserve_fraction.
 #include <array>
 #include <limits>
+#include <span>
 #include <vector>
 
 #include "eaae/core/params.hpp"
@@ -60,6 +61,14 @@ struct BatteryParams {
 inline constexpr std::array<double, 21> kLipoCellOcv_V = {3.27, 3.61, 3.69, 3.71, 3.73, 3.75, 3.77,
                                                           3.79, 3.80, 3.82, 3.84, 3.85, 3.87, 3.91,
                                                           3.95, 3.98, 4.02, 4.08, 4.11, 4.15, 4.20};
+
+/// A cell's open-circuit voltage from a chart of equally spaced states of charge from 0 to 1
+/// (at least two points), joined linearly; soc clamped to [0, 1], V.
+double ChartVoltage(std::span<const double> cell_ocv_V, double soc);
+/// The current a load of `load_w` draws from a source of `source_v` behind `resistance_ohm`:
+/// the smaller root of (V - I R) I = P, the stable operating point (the larger one wastes most
+/// power in R), A. 0 for no load; +infinity when V^2 < 4 R P (the voltage would collapse).
+double LoadCurrent(double source_v, double resistance_ohm, double load_w);
 
 class BatteryModel {
  public:

@@ -32,8 +32,10 @@ struct PlantFlight {
 };
 PlantFlight FlyInPlant(const QuadrotorParams& quad, const PlantParams& plant, std::uint64_t seed,
                        std::span<const TrajectorySample> samples, double physics_hz = 1000.0);
-/// `"plant"` of `eaae energy --json` and Python's predict_energy(config=): the plant's flight
-/// and the prediction's exact integral against it (relative, 0 for a flight of no energy).
+/// The prediction's exact integral against the plant's energy (the same integration), relative;
+/// 0 for a flight of no energy.
+double PredictionRelativeError(const PlantFlight& plant, const EnergyEstimate& prediction);
+/// `"plant"` of `eaae energy --json` and Python's predict_energy(config=).
 nlohmann::json PlantFlightJson(const PlantFlight& plant, const EnergyEstimate& prediction);
 /// `eaae plant --hover S`: a hover of S s at 1 m flown by the model and in the config's plant,
 /// and what the plant's pack gives at the plant's draw (the rotors' mean power plus the

@@ -164,7 +164,7 @@ struct MissionState : MissionMap {
   BatteryState battery;
   CellState pack;                         ///< the plant's cells (Mission::pack_), world-side truth
   double pack_drawn_before_c{0.0};        ///< charge drawn in the sorties before this one, C
-  double pack_min_voltage_v{1e9};         ///< the least terminal voltage so far, V
+  double pack_min_voltage_v{0.0};         ///< the least terminal voltage so far, V
   double home_check_s{0.0};               ///< the next in-flight check of the way home
   bool return_after_goal{false};          ///< the battery pays for this goal, then the way home
   Mean prediction_error;                  ///< per goal flown, for the safety factor
