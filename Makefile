@@ -30,10 +30,12 @@ package: build
 test-release: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 
+# The unit tests alone, at -O1 with line tables only: half the compile time of -O2 -g, and the
+# sanitizers' reports still name file and line.
 test-sanitizers: deps
 	@cmake -S . -B $(SAN_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEAAE_SANITIZE=ON \
-	  -DEAAE_BUILD_BENCHMARKS=OFF > /dev/null
-	@cmake --build $(SAN_DIR) -j $(JOBS)
+	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DEAAE_BUILD_BENCHMARKS=OFF > /dev/null
+	@cmake --build $(SAN_DIR) -j $(JOBS) --target eaae_unit_tests
 	@cd $(SAN_DIR) && ctest --output-on-failure -j $(JOBS) -L unit
 
 test: test-release test-sanitizers

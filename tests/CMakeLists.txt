@@ -18,8 +18,19 @@ function(eaae_test name)
   if(NOT T_LABELS)
     set(T_LABELS unit)
   endif()
-  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+  # Whole missions start first, so that on a clean build (no timings kept from an earlier run)
+  # the short tests fill in round them rather than a long one starting last.
+  set(cost 0)
+  if(T_LABELS STREQUAL "integration")
+    set(cost 10)
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" COST ${cost} DISCOVERY_TIMEOUT 60)
+  if(T_LABELS STREQUAL "unit")
+    add_dependencies(eaae_unit_tests ${name})
+  endif()
 endfunction()
+# The unit tests alone, which is all the sanitizer build makes (`make test-sanitizers`).
+add_custom_target(eaae_unit_tests)
 
 eaae_test(test_core SOURCES core/test_trajectory.cpp core/test_trajectory_csv.cpp core/test_parallel.cpp core/test_registry.cpp DEPS eaae_core fmt::fmt)
 eaae_test(test_dynamics SOURCES dynamics/test_models.cpp dynamics/test_energy.cpp dynamics/test_battery.cpp dynamics/test_plant.cpp dynamics/test_cells.cpp
