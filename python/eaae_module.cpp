@@ -372,21 +372,7 @@ py::dict RunMission(const py::object& world_arg, const py::object& policy_arg, s
 // A mission stepped from Python: the Mission's const parts shared by copies, the state each
 // copy's own.
 
-const char* EventName(StepEvent e) {
-  switch (e) {
-    case StepEvent::kTime:
-      return "time";
-    case StepEvent::kDecision:
-      return "decision";
-    case StepEvent::kGoalEnded:
-      return "goal_ended";
-    case StepEvent::kLanded:
-      return "landed";
-    case StepEvent::kEnd:
-      return "end";
-  }
-  return "end";
-}
+const char* EventName(StepEvent e) { return NameIn(kStepEvents, e, "end"); }
 
 class PyMission {
  public:

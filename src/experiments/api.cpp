@@ -24,7 +24,10 @@ json Nullable(bool ok, double v) { return ok ? json(v) : json(nullptr); }
 
 }  // namespace
 
-json DecisionTimingJson(const DecisionTimings& t) { return json_fields::NumbersJson(t); }
+json DecisionTimingJson(const DecisionTimings& t) {
+  DecisionTimings copy = t;  // a field list is walked through pointers to non-const fields
+  return json_fields::JsonWriter::Of(copy);
+}
 
 namespace {
 

@@ -13,6 +13,8 @@
 
 #include "eaae/core/error.hpp"
 #include "eaae/core/params.hpp"
+#include "eaae/core/types.hpp"
+#include "eaae/mission/termination.hpp"
 
 namespace eaae::json_fields {
 
@@ -168,16 +170,47 @@ class Object {
   std::string path_;
 };
 
-/// A result struct's Field list (its Serialize) as a JSON object of its numbers, in order.
-template <typename S>
-nlohmann::json NumbersJson(S s) {
-  struct Writer {
-    nlohmann::json j = nlohmann::json::object();
-    void Visit(const Field<double>& f) { j[f.name] = *f.value; }
-  } writer;
-  s.Serialize(&writer);
-  return writer.j;
-}
+/// A result struct's whole field list (Field, Group, GroupList) as a JSON object.
+class JsonWriter {
+ public:
+  template <typename T>
+  void Visit(const Field<T>& f) {
+    j[f.name] = f.null ? nlohmann::json() : Value(*f.value);
+  }
+  template <typename T>
+  void Visit(const Group<T>& g) {
+    if (g.present) j[g.name] = Of(*g.value);
+  }
+  template <typename T>
+  void Visit(const GroupList<T>& g) {
+    if (!g.present) return;
+    nlohmann::json list = nlohmann::json::array();
+    for (T& item : *g.value) list.push_back(Of(item));
+    j[g.name] = std::move(list);
+  }
+  /// The object of `s`'s fields.
+  template <typename S>
+  static nlohmann::json Of(S& s) {
+    JsonWriter w;
+    s.Serialize(&w);
+    return std::move(w.j);
+  }
+
+ private:
+  template <typename T>
+  static nlohmann::json Value(const T& v) {
+    return v;
+  }
+  static nlohmann::json Value(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+  static nlohmann::json Value(const Termination& t) { return ToString(t); }
+  static nlohmann::json Value(const std::optional<double>& v) {
+    return v ? nlohmann::json(*v) : nlohmann::json();
+  }
+  nlohmann::json j = nlohmann::json::object();
+};
+
+/// A count no file of ours holds more of (collisions, decisions, goals).
+inline constexpr std::int64_t kMaxCount = 1000000000;
 
 /// The numbers of a result struct's Field list read from `o`; a field not there keeps its value.
 template <typename S>
@@ -185,6 +218,12 @@ void ReadNumbers(const Object& o, S* s) {
   struct Reader {
     const Object& o;
     void Visit(const Field<double>& f) { *f.value = o.Number(f.name, *f.value); }
+    void Visit(const Field<int>& f) {
+      *f.value = static_cast<int>(o.Integer(f.name, 0, kMaxCount, *f.value));
+    }
+    void Visit(const Field<std::int64_t>& f) {
+      *f.value = o.Integer(f.name, 0, kMaxCount, *f.value);
+    }
   } reader{o};
   s->Serialize(&reader);
 }

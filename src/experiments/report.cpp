@@ -49,7 +49,6 @@ void ReadTimeline(const fs::path& file, RunRecord* rec) {
 void ReadSummaryDetails(const std::string& text, const std::string& file, RunRecord* rec) {
   const nlohmann::json j = json_fields::Parse(text, file);
   const json_fields::Object o(j, file, "");
-  constexpr std::int64_t kMaxCount = 1000000000;
   if (const auto t = o.Child("timing_ms")) {
     MissionTimings timings;
     json_fields::ReadNumbers(*t, &timings);
@@ -59,13 +58,17 @@ void ReadSummaryDetails(const std::string& text, const std::string& file, RunRec
     rec->decision_ms = timings.decision_total;
   }
   if (const auto e = o.Child("energy_prediction")) {
-    rec->prediction_error = e->Number("mean_abs_rel_error", 0.0);
-    rec->goals_compared = static_cast<int>(e->Integer("goals_compared", 0, kMaxCount, 0));
+    RunSummary::EnergyPrediction p;
+    json_fields::ReadNumbers(*e, &p);
+    rec->prediction_error = p.mean_abs_rel_error;
+    rec->goals_compared = p.goals_compared;
   }
   rec->real_time_factor = o.Number("real_time_factor", 0.0);
   if (const auto t = o.Child("tour")) {
-    rec->leg_model_error = t->Number("surrogate_energy_error", -1.0);
-    rec->leg_model_scored = static_cast<int>(t->Integer("surrogate_legs_scored", 0, kMaxCount, 0));
+    RunSummary::Tour tour;
+    json_fields::ReadNumbers(*t, &tour);
+    rec->leg_model_error = tour.surrogate_energy_error;
+    rec->leg_model_scored = tour.surrogate_legs_scored;
   }
   rec->has_summary = true;
 }

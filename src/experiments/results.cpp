@@ -74,15 +74,10 @@ bool PlainUtf8(const std::string& s) {
   return true;
 }
 
-nlohmann::json Nullable(bool applies, double v) {
-  return applies ? nlohmann::json(v) : nlohmann::json();
-}
-
 }  // namespace
 
 namespace {
 
-constexpr double kMaxCount = 1e9;  // a row's collisions, decisions
 constexpr double kMaxSeed = 1e15;
 
 // ResultRow's field list, walked for its names.
@@ -175,7 +170,7 @@ class SummaryReader {
   void Read(const char* key, std::string* v) const { *v = o_.String(key); }
   void Read(const char* key, std::uint64_t* v) const { *v = o_.Unsigned(key); }
   void Read(const char* key, int* v) const {
-    *v = static_cast<int>(o_.Integer(key, 0, static_cast<std::int64_t>(kMaxCount)));
+    *v = static_cast<int>(o_.Integer(key, 0, json_fields::kMaxCount));
   }
   void Read(const char* key, Termination* v) const {
     const std::string name = o_.String(key);
@@ -249,71 +244,43 @@ std::vector<ResultRow> ParseResultsCsv(const std::string& text, const std::strin
   return rows;
 }
 
+RunSummary SummaryOf(const std::string& world_name, const MissionConfig& c,
+                     const MissionResult& r) {
+  RunSummary s;
+  ResultRow& row = s.row;
+  row.world = world_name;
+  row.policy = c.policy;
+  row.seed = c.seed;
+  row.termination = r.termination;
+  row.explore_time_s = r.explore_time_s;
+  row.energy_j = r.energy_j;
+  row.mean_power_w = r.mean_power_w;
+  row.distance_m = r.distance_m;
+  row.explored_fraction = r.explored_fraction;
+  row.entropy_bits_per_cell = r.entropy_bits_per_cell;
+  row.collisions = r.collisions;
+  row.decisions = r.decisions;
+  row.wall_time_s = r.wall_time_s;
+  row.unexplored_volume_m3 = r.unexplored_volume_m3;
+  s.frontier_voxels_left = r.frontier_voxels_left;
+  s.real_time_factor = r.real_time_factor;
+  s.local_plans = {r.local_plans, r.local_plans_used};
+  s.timing_ms = r.timing_ms;
+  s.energy_prediction = {r.predicted_j, r.executed_j, r.mean_abs_rel_error, r.goals_compared,
+                         static_cast<std::int64_t>(r.goals.size())};
+  s.has_tour = r.tour_surrogate_error >= 0.0;
+  s.tour = {r.tour_surrogate_error, r.tour_surrogate_scored};
+  s.pack = r.pack;
+  s.battery = r.battery;
+  s.sorties = r.sorties;
+  s.home_W = r.home_W;
+  return s;
+}
+
 std::string SummaryJson(const std::string& world_name, const MissionConfig& c,
                         const MissionResult& r) {
-  nlohmann::json j;
-  j["world"] = world_name;
-  j["policy"] = c.policy;
-  j["seed"] = c.seed;
-  j["termination"] = ToString(r.termination);
-  j["frontier_voxels_left"] = r.frontier_voxels_left;
-  j["unexplored_volume_m3"] = r.unexplored_volume_m3;
-  if (r.tour_surrogate_error >= 0.0) {
-    j["tour"] = {{"surrogate_energy_error", r.tour_surrogate_error},
-                 {"surrogate_legs_scored", r.tour_surrogate_scored}};
-  }
-  j["explore_time_s"] = r.explore_time_s;
-  j["energy_j"] = r.energy_j;
-  j["mean_power_w"] = r.mean_power_w;
-  j["distance_m"] = r.distance_m;
-  j["explored_fraction"] = r.explored_fraction;
-  j["entropy_bits_per_cell"] = r.entropy_bits_per_cell;
-  j["collisions"] = r.collisions;
-  j["decisions"] = r.decisions;
-  j["local_plans"] = {{"calls", r.local_plans}, {"flown", r.local_plans_used}};
-  j["timing_ms"] = json_fields::NumbersJson(r.timing_ms);
-  if (r.pack.enabled) {
-    j["pack"] = {{"min_voltage_v", r.pack.min_voltage_v},
-                 {"soc_charge_end", r.pack.soc_charge_end},
-                 {"drawn_ah", r.pack.drawn_ah},
-                 {"cut_off", r.pack.cut_off}};
-  }
-  j["energy_prediction"] = {{"predicted_j", r.predicted_j},
-                            {"executed_j", r.executed_j},
-                            {"mean_abs_rel_error", r.mean_abs_rel_error},
-                            {"goals_compared", r.goals_compared},
-                            {"goals", r.goals.size()}};
-  j["wall_time_s"] = r.wall_time_s;
-  j["real_time_factor"] = r.real_time_factor;
-  if (r.battery.enabled) {
-    const BatteryOutcome& b = r.battery;
-    j["battery"] = {{"capacity_j", b.capacity_j},
-                    {"drawn_j", b.drawn_j},
-                    {"soc_end", b.soc_end},
-                    {"reserve_fraction", b.reserve_fraction},
-                    {"landed_home", b.landed_home},
-                    {"home_distance_m", b.home_distance_m},
-                    {"home_plan_failures", b.home_plan_failures},
-                    {"ground_time_s", b.ground_time_s}};
-    j["sorties"] = nlohmann::json::array();
-    for (const SortieRecord& s : r.sorties) {
-      j["sorties"].push_back(
-          {{"start_s", s.start_s},
-           {"end_s", s.end_s},
-           {"rotor_energy_j", s.rotor_energy_j},
-           {"drawn_j", s.drawn_j},
-           {"explored_gain", s.explored_gain},
-           // null, not the record's -1, where there was no landing (SPEC: every soc in [0, 1]
-           // or null); the prediction is made when the return begins, so null without one.
-           {"soc_at_landing", Nullable(s.landed_home, s.soc_at_landing)},
-           {"predicted_soc_at_landing", Nullable(s.return_triggered, s.predicted_soc_at_landing)},
-           {"landed_home", s.landed_home},
-           {"return_triggered", s.return_triggered},
-           {"return_p", {s.return_p_W.x(), s.return_p_W.y(), s.return_p_W.z()}}});
-    }
-    j["home"] = {r.home_W.x(), r.home_W.y(), r.home_W.z()};
-  }
-  return j.dump(2) + "\n";
+  RunSummary s = SummaryOf(world_name, c, r);
+  return json_fields::JsonWriter::Of(s).dump(2) + "\n";
 }
 
 std::string TimelineCsv(const MissionResult& r) {

@@ -19,22 +19,6 @@ void DecisionParams::Validate() const {
   ValidateFields(*this, "exploration");
 }
 
-const char* ToString(DecisionStatus s) {
-  switch (s) {
-    case DecisionStatus::kOk:
-      return "ok";
-    case DecisionStatus::kNoFrontier:
-      return "no_frontier";
-    case DecisionStatus::kNoFeasibleCluster:
-      return "no_feasible_cluster";
-    case DecisionStatus::kNoPlan:
-      return "no_plan";
-    case DecisionStatus::kBatteryLow:
-      return "battery_low";
-  }
-  return "unknown";
-}
-
 PlannerParams DecisionMaker::HomeSearch(PlannerParams p) {
   p.max_expansions *= kHomeSearchBudget;
   p.max_refinements *= kHomeSearchBudget;

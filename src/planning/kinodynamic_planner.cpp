@@ -619,24 +619,6 @@ Trajectory Attempt::StopAndGo(const std::vector<Vec3>& path) const {
 
 void PlannerParams::Validate() const { ValidateFields(*this, "planner"); }
 
-const char* ToString(PlanStatus s) {
-  switch (s) {
-    case PlanStatus::kOk:
-      return "ok";
-    case PlanStatus::kNoPath:
-      return "no_path";
-    case PlanStatus::kStartInCollision:
-      return "start_in_collision";
-    case PlanStatus::kGoalInCollision:
-      return "goal_in_collision";
-    case PlanStatus::kTimedOut:
-      return "timed_out";
-    case PlanStatus::kOptimizationFailed:
-      return "optimization_failed";
-  }
-  return "unknown";
-}
-
 KinodynamicPlanner::KinodynamicPlanner(const PlannerParams& params) : params_(params) {
   params_.Validate();
 }

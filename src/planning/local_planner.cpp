@@ -221,20 +221,6 @@ void LocalPlannerParams::Validate() const {
           max_acc_mps2, "> 0.1");
 }
 
-const char* ToString(LocalPlanStatus s) {
-  switch (s) {
-    case LocalPlanStatus::kOk:
-      return "ok";
-    case LocalPlanStatus::kTooShort:
-      return "too_short";
-    case LocalPlanStatus::kInfeasible:
-      return "infeasible";
-    case LocalPlanStatus::kInCollision:
-      return "in_collision";
-  }
-  return "unknown";
-}
-
 BsplineLocalPlanner::BsplineLocalPlanner(const LocalPlannerParams& params) : params_(params) {
   params_.Validate();
 }

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "eaae/core/error.hpp"
 #include "eaae/experiments/batch.hpp"
@@ -263,6 +264,71 @@ TEST(SummaryJson, SocAtLandingIsNullWithoutALanding) {
   const nlohmann::json k = nlohmann::json::parse(SummaryJson("simple", c, r));
   EXPECT_TRUE(k["sorties"][0]["soc_at_landing"].is_null());
   EXPECT_EQ(k["sorties"][0]["predicted_soc_at_landing"], 0.3);
+}
+
+// summary.json is its field list: every name the list gives is in the file, at the nesting the
+// list gives, and nothing else is; the sections of a feature that is off are left out.
+namespace {
+struct Names {
+  std::set<std::string> top, nested;
+  std::string prefix;
+  template <typename T>
+  void Visit(const Field<T>& f) {
+    top.insert(prefix + f.name);
+  }
+  template <typename T>
+  void Visit(const Group<T>& g) {
+    if (!g.present) return;
+    top.insert(g.name);
+    Names inner{{}, {}, std::string(g.name) + "."};
+    g.value->Serialize(&inner);
+    nested.insert(inner.top.begin(), inner.top.end());
+  }
+  template <typename T>
+  void Visit(const GroupList<T>& g) {
+    if (!g.present) return;
+    top.insert(g.name);
+    Names inner{{}, {}, std::string(g.name) + "[]."};
+    T item;
+    item.Serialize(&inner);
+    nested.insert(inner.top.begin(), inner.top.end());
+  }
+};
+void Flatten(const nlohmann::json& j, Names* out) {
+  for (const auto& [key, v] : j.items()) {
+    out->top.insert(key);
+    if (v.is_object()) {
+      for (const auto& [k2, v2] : v.items()) out->nested.insert(key + "." + k2);
+    } else if (v.is_array() && !v.empty() && v[0].is_object()) {
+      for (const auto& [k2, v2] : v[0].items()) out->nested.insert(key + "[]." + k2);
+    }
+  }
+}
+}  // namespace
+
+TEST(SummaryJson, IsItsFieldListWholeAndNothingElse) {
+  MissionConfig c;
+  for (const bool features : {false, true}) {
+    MissionResult r;
+    r.termination = Termination::kComplete;
+    r.unexplored_volume_m3 = 0.5;
+    r.battery.enabled = features;
+    r.pack.enabled = features;
+    r.tour_surrogate_error = features ? 0.02 : -1.0;
+    if (features) r.sorties.resize(2);
+    RunSummary s = SummaryOf("simple", c, r);
+    Names listed;
+    s.Serialize(&listed);
+    Names written;
+    Flatten(nlohmann::json::parse(SummaryJson("simple", c, r)), &written);
+    EXPECT_EQ(written.top, listed.top) << features;
+    EXPECT_EQ(written.nested, listed.nested) << features;
+    EXPECT_EQ(listed.top.count("battery"), features ? 1u : 0u);
+    EXPECT_EQ(listed.top.count("tour"), features ? 1u : 0u);
+    EXPECT_EQ(listed.nested.count("sorties[].return_p"), features ? 1u : 0u);
+    // The results.csv row's fields are the summary's, by the same names.
+    EXPECT_TRUE(listed.top.count("unexplored_volume_m3") && listed.top.count("termination"));
+  }
 }
 
 // The summary's fields read back typed: a wrong type, a count that an int does not hold or a

@@ -16,6 +16,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "eaae/core/error.hpp"
@@ -86,6 +87,24 @@ struct Choice {
   E value;
   const char* name;
 };
+/// An enum's one table of names (Choice entries): the name of `value`, or `missing` when the
+/// table does not hold it.
+template <typename E, size_t N>
+constexpr const char* NameIn(const Choice<E> (&table)[N], E value,
+                             const char* missing = "unknown") {
+  for (const Choice<E>& c : table) {
+    if (c.value == value) return c.name;
+  }
+  return missing;
+}
+/// The value the table names `name`; nullopt for any other text.
+template <typename E, size_t N>
+constexpr std::optional<E> ValueIn(const Choice<E> (&table)[N], std::string_view name) {
+  for (const Choice<E>& c : table) {
+    if (name == c.name) return c.value;
+  }
+  return std::nullopt;
+}
 template <typename E>
 struct ChoiceParam {
   const char* name;
@@ -124,11 +143,39 @@ struct Field {
   const char* name;
   T* value;
   int decimals{0};
+  bool null{false};  ///< the value does not apply (no landing, say): written as null
 };
 template <typename T>
 Field(const char*, T*) -> Field<T>;
 template <typename T>
 Field(const char*, T*, int) -> Field<T>;
+template <typename T>
+Field(const char*, T*, int, bool) -> Field<T>;
+
+/// A nested result struct with its own Field list (summary.json's `battery`), written as an
+/// object under `name`; left out when `present` is false.
+template <typename T>
+struct Group {
+  const char* name;
+  T* value;
+  bool present{true};
+};
+template <typename T>
+Group(const char*, T*) -> Group<T>;
+template <typename T>
+Group(const char*, T*, bool) -> Group<T>;
+
+/// A list of result structs with Field lists (summary.json's `sorties`): an array of objects.
+template <typename T>
+struct GroupList {
+  const char* name;
+  std::vector<T>* value;
+  bool present{true};
+};
+template <typename T>
+GroupList(const char*, std::vector<T>*) -> GroupList<T>;
+template <typename T>
+GroupList(const char*, std::vector<T>*, bool) -> GroupList<T>;
 
 /// Walks a field list and throws ParameterError("PREFIX.NAME = VALUE must be ...") at the first
 /// value outside its range.

@@ -1,6 +1,7 @@
 #pragma once
 // One mission's files (summary.json, timeline.csv, goals.csv, config.yaml, map.bt, map.png) and
 // the one-row-per-run results.csv of a batch (SPEC "results.csv").
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -51,7 +52,76 @@ std::string FormatResultRow(const ResultRow& row);
 /// Parses a results.csv text: the header, then whole rows. InputError names file and line.
 std::vector<ResultRow> ParseResultsCsv(const std::string& text, const std::string& file);
 
+/// summary.json, all of it, from one field list that its writer walks. Its first part is the
+/// results.csv row (ResultRow's fields, which the batch reads back by the same names).
+struct RunSummary {
+  struct LocalPlans {
+    int calls{0}, flown{0};
+    template <typename Archive>
+    void Serialize(Archive* a) {
+      a->Visit(Field{"calls", &calls});
+      a->Visit(Field{"flown", &flown});
+    }
+  };
+  /// Prediction against execution over the goals flown long enough to compare (MissionResult).
+  struct EnergyPrediction {
+    double predicted_j{0.0}, executed_j{0.0}, mean_abs_rel_error{0.0};
+    int goals_compared{0};
+    std::int64_t goals{0};
+    template <typename Archive>
+    void Serialize(Archive* a) {
+      a->Visit(Field{"predicted_j", &predicted_j});
+      a->Visit(Field{"executed_j", &executed_j});
+      a->Visit(Field{"mean_abs_rel_error", &mean_abs_rel_error});
+      a->Visit(Field{"goals_compared", &goals_compared});
+      a->Visit(Field{"goals", &goals});
+    }
+  };
+  /// A tour policy's leg model against the full estimator.
+  struct Tour {
+    double surrogate_energy_error{-1.0};
+    int surrogate_legs_scored{0};
+    template <typename Archive>
+    void Serialize(Archive* a) {
+      a->Visit(Field{"surrogate_energy_error", &surrogate_energy_error});
+      a->Visit(Field{"surrogate_legs_scored", &surrogate_legs_scored});
+    }
+  };
+
+  ResultRow row;
+  std::int64_t frontier_voxels_left{0};
+  double real_time_factor{0.0};
+  LocalPlans local_plans;
+  MissionTimings timing_ms;
+  EnergyPrediction energy_prediction;
+  Tour tour;
+  bool has_tour{false};  ///< a tour policy flew
+  PackOutcome pack;      ///< with the plant's cells
+  BatteryOutcome battery;
+  std::vector<SortieRecord> sorties;  ///< with the battery, as `home`
+  Vec3 home_W{Vec3::Zero()};
+
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    row.Serialize(a);
+    a->Visit(Field{"frontier_voxels_left", &frontier_voxels_left});
+    a->Visit(Field{"real_time_factor", &real_time_factor});
+    a->Visit(Group{"local_plans", &local_plans});
+    a->Visit(Group{"timing_ms", &timing_ms});
+    a->Visit(Group{"energy_prediction", &energy_prediction});
+    a->Visit(Group{"tour", &tour, has_tour});
+    a->Visit(Group{"pack", &pack, pack.enabled});
+    a->Visit(Group{"battery", &battery, battery.enabled});
+    a->Visit(GroupList{"sorties", &sorties, battery.enabled});
+    if (battery.enabled) a->Visit(Field{"home", &home_W});
+  }
+};
+/// The summary of a run of `config` in the world of that name.
+RunSummary SummaryOf(const std::string& world_name, const MissionConfig& config,
+                     const MissionResult& result);
+
 /// Run outputs.
+/// summary.json's text: SummaryOf's fields as a JSON object.
 std::string SummaryJson(const std::string& world_name, const MissionConfig& config,
                         const MissionResult& result);
 std::string TimelineCsv(const MissionResult& result);

@@ -168,7 +168,13 @@ using ClusterFilter = std::function<bool(std::span<const std::int64_t> voxels)>;
 /// left out for the charge alone (kDroppedForBattery), nearer clusters tried too. kNoPlan: no
 /// candidate is usable, and none for the charge (plans failed, or no way home at all).
 enum class DecisionStatus { kOk, kNoFrontier, kNoFeasibleCluster, kNoPlan, kBatteryLow };
-const char* ToString(DecisionStatus s);
+inline constexpr Choice<DecisionStatus> kDecisionStatuses[] = {
+    {DecisionStatus::kOk, "ok"},
+    {DecisionStatus::kNoFrontier, "no_frontier"},
+    {DecisionStatus::kNoFeasibleCluster, "no_feasible_cluster"},
+    {DecisionStatus::kNoPlan, "no_plan"},
+    {DecisionStatus::kBatteryLow, "battery_low"}};
+inline const char* ToString(DecisionStatus s) { return NameIn(kDecisionStatuses, s); }
 
 /// A tour policy's tour at a decision: from the UAV through the chosen candidate's viewpoint
 /// and then every other tour viewpoint (and home, with a battery), in the order flown.

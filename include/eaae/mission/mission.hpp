@@ -200,6 +200,21 @@ struct SortieRecord {
   bool landed_home{false};
   bool return_triggered{false};   ///< the way home was taken for the battery (or the end)
   Vec3 return_p_W{Vec3::Zero()};  ///< where the return began
+  /// summary.json's `sorties` entries. A charge at landing is null without a landing (SPEC:
+  /// every soc in [0, 1] or null); the prediction, made when the return begins, without one.
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Field{"start_s", &start_s});
+    a->Visit(Field{"end_s", &end_s});
+    a->Visit(Field{"rotor_energy_j", &rotor_energy_j});
+    a->Visit(Field{"drawn_j", &drawn_j});
+    a->Visit(Field{"explored_gain", &explored_gain});
+    a->Visit(Field{"soc_at_landing", &soc_at_landing, 0, !landed_home});
+    a->Visit(Field{"predicted_soc_at_landing", &predicted_soc_at_landing, 0, !return_triggered});
+    a->Visit(Field{"landed_home", &landed_home});
+    a->Visit(Field{"return_triggered", &return_triggered});
+    a->Visit(Field{"return_p", &return_p_W});
+  }
 };
 
 struct BatteryOutcome {
@@ -209,6 +224,18 @@ struct BatteryOutcome {
   double home_distance_m{0.0};  ///< horizontal, at the end
   int home_plan_failures{0};    ///< plans home that failed (each retried)
   double ground_time_s{0.0};    ///< battery swaps between sorties
+  /// summary.json's `battery`.
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Field{"capacity_j", &capacity_j});
+    a->Visit(Field{"drawn_j", &drawn_j});
+    a->Visit(Field{"soc_end", &soc_end});
+    a->Visit(Field{"reserve_fraction", &reserve_fraction});
+    a->Visit(Field{"landed_home", &landed_home});
+    a->Visit(Field{"home_distance_m", &home_distance_m});
+    a->Visit(Field{"home_plan_failures", &home_plan_failures});
+    a->Visit(Field{"ground_time_s", &ground_time_s});
+  }
 };
 
 struct GoalRecord {
@@ -293,6 +320,14 @@ struct PackOutcome {
   double soc_charge_end{1.0};
   double drawn_ah{0.0};  ///< charge drawn, over every sortie, Ah
   bool cut_off{false};   ///< the voltage under load reached cut-off in flight
+  /// summary.json's `pack`.
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Field{"min_voltage_v", &min_voltage_v});
+    a->Visit(Field{"soc_charge_end", &soc_charge_end});
+    a->Visit(Field{"drawn_ah", &drawn_ah});
+    a->Visit(Field{"cut_off", &cut_off});
+  }
 };
 
 struct MissionResult {
@@ -346,6 +381,12 @@ struct StepUntil {
 /// or given up) without a decision in the same control period, a landing at home (battery), or
 /// the end of the mission.
 enum class StepEvent { kTime, kDecision, kGoalEnded, kLanded, kEnd };
+/// The events' names (Python's Mission.step returns them).
+inline constexpr Choice<StepEvent> kStepEvents[] = {{StepEvent::kTime, "time"},
+                                                    {StepEvent::kDecision, "decision"},
+                                                    {StepEvent::kGoalEnded, "goal_ended"},
+                                                    {StepEvent::kLanded, "landed"},
+                                                    {StepEvent::kEnd, "end"}};
 
 /// A mission as a system: its parts (world model, camera, planners, decision maker, policy,
 /// battery budgeter) are const after construction; all that changes is in a MissionState

@@ -5,6 +5,8 @@
 #include <string>
 #include <string_view>
 
+#include "eaae/core/params.hpp"
+
 namespace eaae {
 
 enum class Termination {
@@ -18,15 +20,23 @@ enum class Termination {
   kInterrupted,      ///< SIGINT or SIGTERM (or the caller's interrupt flag)
 };
 
+/// Every termination with the SPEC's name, in declaration order: the one list of them.
+inline constexpr Choice<Termination> kTerminations[] = {
+    {Termination::kComplete, "complete"},
+    {Termination::kUnreachable, "unreachable"},
+    {Termination::kReturnedHome, "returned_home"},
+    {Termination::kTimeLimit, "time_limit"},
+    {Termination::kStuck, "stuck"},
+    {Termination::kCollision, "collision"},
+    {Termination::kBatteryDepleted, "battery_depleted"},
+    {Termination::kInterrupted, "interrupted"}};
+
 /// The SPEC's name: "complete", "unreachable", "returned_home", ...
-const char* ToString(Termination t);
+inline const char* ToString(Termination t) { return NameIn(kTerminations, t); }
 /// The termination of that name; nullopt for any other text.
-std::optional<Termination> ParseTermination(std::string_view name);
+inline std::optional<Termination> ParseTermination(std::string_view name) {
+  return ValueIn(kTerminations, name);
+}
 inline std::ostream& operator<<(std::ostream& os, Termination t) { return os << ToString(t); }
-/// Every termination, in declaration order.
-inline constexpr Termination kTerminations[] = {
-    Termination::kComplete,        Termination::kUnreachable, Termination::kReturnedHome,
-    Termination::kTimeLimit,       Termination::kStuck,       Termination::kCollision,
-    Termination::kBatteryDepleted, Termination::kInterrupted};
 
 }  // namespace eaae

@@ -6,6 +6,7 @@
 #include <functional>
 #include <string>
 
+#include "eaae/core/params.hpp"
 #include "eaae/core/trajectory.hpp"
 #include "eaae/planning/collision_checker.hpp"
 
@@ -19,7 +20,15 @@ enum class PlanStatus {
   kTimedOut,
   kOptimizationFailed
 };
-const char* ToString(PlanStatus status);
+/// The statuses' names in decisions.json and decide's output: the one list of them.
+inline constexpr Choice<PlanStatus> kPlanStatuses[] = {
+    {PlanStatus::kOk, "ok"},
+    {PlanStatus::kNoPath, "no_path"},
+    {PlanStatus::kStartInCollision, "start_in_collision"},
+    {PlanStatus::kGoalInCollision, "goal_in_collision"},
+    {PlanStatus::kTimedOut, "timed_out"},
+    {PlanStatus::kOptimizationFailed, "optimization_failed"}};
+inline const char* ToString(PlanStatus status) { return NameIn(kPlanStatuses, status); }
 
 struct PlanResult {
   PlanStatus status{PlanStatus::kNoPath};
@@ -66,7 +75,12 @@ enum class LocalPlanStatus {
   kInfeasible,   ///< limits still broken after the re-allocations
   kInCollision,  ///< the optimised spline leaves known free space
 };
-const char* ToString(LocalPlanStatus status);
+inline constexpr Choice<LocalPlanStatus> kLocalPlanStatuses[] = {
+    {LocalPlanStatus::kOk, "ok"},
+    {LocalPlanStatus::kTooShort, "too_short"},
+    {LocalPlanStatus::kInfeasible, "infeasible"},
+    {LocalPlanStatus::kInCollision, "in_collision"}};
+inline const char* ToString(LocalPlanStatus status) { return NameIn(kLocalPlanStatuses, status); }
 
 struct LocalPlanResult {
   LocalPlanStatus status{LocalPlanStatus::kTooShort};
