@@ -242,8 +242,10 @@ std::string PolicyArg(const py::object& policy) {
 
 py::dict TimelineArrays(const MissionResult& r) {
   std::vector<double> t, x, y, z, yaw, vx, vy, vz, power, energy, explored, soc;
-  std::vector<double> voltage, current, soc_charge;
+  std::vector<double> voltage, current, soc_charge, wind_x, wind_y, wind_z, airspeed;
   for (const TimelineRow& row : r.timeline) {
+    wind_x.push_back(row.wind_W.x()), wind_y.push_back(row.wind_W.y());
+    wind_z.push_back(row.wind_W.z()), airspeed.push_back(row.airspeed_mps);
     voltage.push_back(row.voltage_v), current.push_back(row.current_a);
     soc_charge.push_back(row.soc_charge);
     t.push_back(row.t_s), x.push_back(row.p_W.x()), y.push_back(row.p_W.y());
@@ -263,6 +265,10 @@ py::dict TimelineArrays(const MissionResult& r) {
   if (r.pack.enabled) {
     d["voltage"] = ToNumpy(std::move(voltage)), d["current"] = ToNumpy(std::move(current));
     d["soc_charge"] = ToNumpy(std::move(soc_charge));
+  }
+  if (r.wind) {
+    d["wind_x"] = ToNumpy(std::move(wind_x)), d["wind_y"] = ToNumpy(std::move(wind_y));
+    d["wind_z"] = ToNumpy(std::move(wind_z)), d["airspeed"] = ToNumpy(std::move(airspeed));
   }
   return d;
 }

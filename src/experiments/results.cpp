@@ -266,7 +266,12 @@ RunSummary SummaryOf(const std::string& world_name, const MissionConfig& c,
   s.real_time_factor = r.real_time_factor;
   s.local_plans = {r.local_plans, r.local_plans_used};
   s.timing_ms = r.timing_ms;
-  s.energy_prediction = {r.predicted_j, r.executed_j, r.mean_abs_rel_error, r.goals_compared,
+  s.energy_prediction = {r.predicted_j,
+                         r.executed_j,
+                         r.mean_abs_rel_error,
+                         r.mean_rel_error,
+                         r.p95_abs_rel_error,
+                         r.goals_compared,
                          static_cast<std::int64_t>(r.goals.size())};
   s.has_tour = r.tour_surrogate_error >= 0.0;
   s.tour = {r.tour_surrogate_error, r.tour_surrogate_scored};
@@ -286,10 +291,12 @@ std::string SummaryJson(const std::string& world_name, const MissionConfig& c,
 std::string TimelineCsv(const MissionResult& r) {
   // With the battery its charge follows; with several sorties, the sortie.
   // With the plant's cells, the pack's voltage, current and charge left.
+  // With wind in the plant, the wind at the UAV and its airspeed.
   const bool soc = r.battery.enabled, sortie = r.sorties.size() > 1, pack = r.pack.enabled;
   std::string s = "t,x,y,z,yaw,vx,vy,vz,power_w,energy_j,explored_fraction";
   s += std::string(soc ? ",soc" : "") + (sortie ? ",sortie" : "") +
-       (pack ? ",voltage,current,soc_charge" : "") + "\n";
+       (pack ? ",voltage,current,soc_charge" : "") +
+       (r.wind ? ",wind_x,wind_y,wind_z,airspeed" : "") + "\n";
   for (const TimelineRow& row : r.timeline) {
     s += fmt::format("{:.3f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},{:.6f}",
                      row.t_s, row.p_W.x(), row.p_W.y(), row.p_W.z(), row.yaw_rad, row.v_W.x(),
@@ -298,6 +305,10 @@ std::string TimelineCsv(const MissionResult& r) {
     if (sortie) s += fmt::format(",{}", row.sortie);
     if (pack)
       s += fmt::format(",{:.4f},{:.4f},{:.6f}", row.voltage_v, row.current_a, row.soc_charge);
+    if (r.wind) {
+      s += fmt::format(",{:.4f},{:.4f},{:.4f},{:.4f}", row.wind_W.x(), row.wind_W.y(),
+                       row.wind_W.z(), row.airspeed_mps);
+    }
     s += "\n";
   }
   return s;

@@ -24,6 +24,16 @@ double MedianDecisionMs(const std::vector<DecisionRecord>& log) {
   return 0.5 * (*mid + *std::max_element(ms.begin(), mid));
 }
 
+// The q-quantile by nearest rank: the smallest value with at least q of the values at or below
+// it (0 for none).
+double NearestRankPercentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  const auto rank = static_cast<size_t>(std::ceil(q * static_cast<double>(v.size())));
+  const auto at = v.begin() + static_cast<long>(std::clamp<size_t>(rank, 1, v.size()) - 1);
+  std::nth_element(v.begin(), at, v.end());
+  return *at;
+}
+
 }  // namespace
 
 void MissionConfig::Finalize() {
@@ -215,18 +225,25 @@ MissionResult Mission::Finish(MissionState& st, Termination end) const {
                                  MedianDecisionMs(out.decision_log)};
   // The offline prediction of each goal's part actually flown, against what the loop spent.
   constexpr double kMinCompared_s = 1.0;
-  Mean err;
+  Mean err, signed_err;
+  std::vector<double> abs_errors;
   const EnergyEstimator& estimator = *estimator_;
   for (GoalRecord& r : out.goals) {
     if (r.t_end_s - r.t_start_s < kMinCompared_s || r.executed_j <= 0.0) continue;
     r.predicted_flown_j = estimator.Estimate(r.start_state, r.trajectory, r.t_end_s).energy_j;
     out.predicted_j += r.predicted_flown_j;
     out.executed_j += r.executed_j;
-    err.Add(std::abs(r.predicted_flown_j - r.executed_j) / r.executed_j);
+    const double e = (r.predicted_flown_j - r.executed_j) / r.executed_j;
+    err.Add(std::abs(e));
+    signed_err.Add(e);
+    abs_errors.push_back(std::abs(e));
     r.trajectory = Trajectory();
   }
   out.mean_abs_rel_error = err.Get();
+  out.mean_rel_error = signed_err.Get();
+  out.p95_abs_rel_error = NearestRankPercentile(abs_errors, 0.95);
   out.goals_compared = err.n;
+  out.wind = config_.plant.wind_W_mps != Vec3::Zero() || config_.plant.Turbulent();
   return out;
 }
 

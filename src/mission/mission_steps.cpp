@@ -423,7 +423,8 @@ void Mission::Advance(MissionState& st, const Progress& progress) const {
         TimelineRow{t, s.p_WB, s.v_WB_W, std::atan2(R(1, 0), R(0, 0)), st.sim.power_w(),
                     st.sim.energy_exact_j(), explored, st.battery.soc,
                     std::max(1, static_cast<int>(st.out.sorties.size())), st.pack.voltage_v,
-                    st.pack.current_a, pack_ ? pack_->StateOfCharge(st.pack) : 1.0});
+                    st.pack.current_a, pack_ ? pack_->StateOfCharge(st.pack) : 1.0, st.sim.wind_W(),
+                    (s.v_WB_W - st.sim.wind_W()).norm()});
   }
   if (progress && t >= st.due.progress_s) {
     st.due.progress_s += kProgressPeriod_s;

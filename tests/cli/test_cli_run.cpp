@@ -9,6 +9,7 @@
 #include <yaml-cpp/yaml.h>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -19,6 +20,7 @@
 #include <vector>
 
 #include "cli_runner.hpp"
+#include "eaae/core/types.hpp"
 #include "support/scene_files.hpp"
 
 namespace eaae::test {
@@ -414,6 +416,63 @@ TEST(CliRunPlant, APackThatCutsOffInFlightEndsTheMissionBatteryDepleted) {
           "t,x,y,z,yaw,vx,vy,vz,power_w,energy_j,explored_fraction,voltage,current,soc_charge\n",
           0),
       0u);
+}
+
+// In wind the timeline gives the plant's wind at the UAV and its airspeed, and the summary the
+// prediction's signed mean error and its 95th percentile, which goals.csv gives again.
+TEST(CliRunPlant, AWindyMissionWritesTheWindAndThePredictionsErrors) {
+  const std::string dir = TempDir("run_wind");
+  WriteFile(dir + "/w.yaml",
+            "mission: {decision_latency_s: 0.03}\nplant: {wind_W_mps: [3, -1, 0]}\n");
+  const CliResult r = RunCli("run --world pillars --seed 1 --no-picture --max-time 30 --config " +
+                             dir + "/w.yaml --out " + dir + "/out");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::istringstream timeline(ReadFile(dir + "/out/timeline.csv"));
+  std::string line;
+  std::getline(timeline, line);
+  ASSERT_EQ(
+      line,
+      "t,x,y,z,yaw,vx,vy,vz,power_w,energy_j,explored_fraction,wind_x,wind_y,wind_z,airspeed");
+  int rows = 0;
+  while (std::getline(timeline, line)) {
+    std::vector<double> f;
+    std::istringstream cells(line);
+    std::string cell;
+    while (std::getline(cells, cell, ',')) f.push_back(std::stod(cell));
+    ASSERT_EQ(f.size(), 15u) << line;
+    EXPECT_EQ(f[11], 3.0);  // a steady wind
+    EXPECT_EQ(f[12], -1.0);
+    const Vec3 air = Vec3(f[5], f[6], f[7]) - Vec3(f[11], f[12], f[13]);
+    EXPECT_NEAR(f[14], air.norm(), 2e-4) << line;  // as written, to 4 decimals
+    ++rows;
+  }
+  EXPECT_GT(rows, 100);
+  // The comparison over the goals flown for a second or more, from goals.csv.
+  std::istringstream goals(ReadFile(dir + "/out/goals.csv"));
+  std::getline(goals, line);
+  std::vector<double> errors;
+  while (std::getline(goals, line)) {
+    std::vector<double> f;
+    std::istringstream cells(line);
+    std::string cell;
+    while (std::getline(cells, cell, ',')) f.push_back(std::stod(cell));
+    // Compared goals (a second or more flown) carry the prediction of the part flown.
+    if (f[10] <= 0.0 || f[9] <= 0.0) continue;
+    errors.push_back((f[10] - f[9]) / f[9]);  // predicted_flown_j against executed_j
+  }
+  ASSERT_GE(errors.size(), 5u);
+  double mean = 0.0;
+  std::vector<double> abs_errors;
+  for (double e : errors) mean += e / static_cast<double>(errors.size());
+  for (double e : errors) abs_errors.push_back(std::abs(e));
+  std::sort(abs_errors.begin(), abs_errors.end());
+  const double p95 =
+      abs_errors[static_cast<size_t>(std::ceil(0.95 * static_cast<double>(errors.size()))) - 1];
+  const auto e = Summary(dir + "/out")["energy_prediction"];
+  EXPECT_EQ(e["goals_compared"].get<size_t>(), errors.size());
+  EXPECT_NEAR(e["mean_rel_error"].get<double>(), mean, 1e-4);
+  EXPECT_NEAR(e["p95_abs_rel_error"].get<double>(), p95, 1e-4);
+  EXPECT_LE(std::abs(mean), e["mean_abs_rel_error"].get<double>() + 1e-12);
 }
 
 TEST(CliRunBattery, PillarsOnASmallBatteryReturnsHomeAndLandsWithTheReserve) {

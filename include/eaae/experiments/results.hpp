@@ -66,6 +66,7 @@ struct RunSummary {
   /// Prediction against execution over the goals flown long enough to compare (MissionResult).
   struct EnergyPrediction {
     double predicted_j{0.0}, executed_j{0.0}, mean_abs_rel_error{0.0};
+    double mean_rel_error{0.0}, p95_abs_rel_error{0.0};
     int goals_compared{0};
     std::int64_t goals{0};
     template <typename Archive>
@@ -73,6 +74,8 @@ struct RunSummary {
       a->Visit(Field{"predicted_j", &predicted_j});
       a->Visit(Field{"executed_j", &executed_j});
       a->Visit(Field{"mean_abs_rel_error", &mean_abs_rel_error});
+      a->Visit(Field{"mean_rel_error", &mean_rel_error});
+      a->Visit(Field{"p95_abs_rel_error", &p95_abs_rel_error});
       a->Visit(Field{"goals_compared", &goals_compared});
       a->Visit(Field{"goals", &goals});
     }

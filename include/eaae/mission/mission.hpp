@@ -187,6 +187,10 @@ struct TimelineRow {
   /// With the plant's cells (plant.cells): the pack's terminal voltage, V, current, A, and
   /// charge left, share of its capacity.
   double voltage_v{0.0}, current_a{0.0}, soc_charge{1.0};
+  /// With wind in the plant (MissionResult::wind): the wind at the UAV, world frame, m/s, and
+  /// its airspeed, m/s. The plant's truth, written out; nothing on board reads it.
+  Vec3 wind_W{Vec3::Zero()};
+  double airspeed_mps{0.0};
 };
 
 /// One flight from home and back (with the battery enabled).
@@ -355,7 +359,11 @@ struct MissionResult {
   /// Prediction against execution over the goals flown for at least a second: the offline
   /// estimate of the part flown against the energy the closed loop spent on it.
   double predicted_j{0.0}, executed_j{0.0}, mean_abs_rel_error{0.0};
+  /// The signed mean of (predicted - executed) / executed (< 0: the prediction falls short), and
+  /// the 95th percentile (nearest rank) of its absolute value, over the same goals.
+  double mean_rel_error{0.0}, p95_abs_rel_error{0.0};
   int goals_compared{0};
+  bool wind{false};  ///< the plant has wind: the timeline's wind columns apply
   double wall_time_s{0.0};
   double real_time_factor{0.0};
   std::vector<TimelineRow> timeline;
