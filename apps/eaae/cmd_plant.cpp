@@ -32,6 +32,7 @@ Runner AddPlantCommand(CLI::App& app) {
       nlohmann::json j = {{"hover_s", h.hover_s},
                           {"model_power_w", h.model_power_w},
                           {"plant_power_w", h.plant_power_w},
+                          {"rotors_drawn_w", h.rotors_drawn_w},
                           {"load_w", h.load_w},
                           {"cells", h.cells},
                           {"endurance_s", h.endurance_s}};
@@ -47,8 +48,8 @@ Runner AddPlantCommand(CLI::App& app) {
         "hover {:.0f} s at 1 m: rotors {:.1f} W predicted, {:.1f} W in the plant ({:+.1f} %)\n",
         h.hover_s, h.model_power_w, h.plant_power_w,
         100.0 * (h.plant_power_w / h.model_power_w - 1.0));
-    fmt::print("drawn from the pack: {:.1f} W (with {:.1f} W of avionics)\n", h.load_w,
-               h.load_w - h.plant_power_w);
+    fmt::print("drawn from the pack: {:.1f} W ({:.1f} W for the rotors, {:.1f} W of avionics)\n",
+               h.load_w, h.rotors_drawn_w, h.load_w - h.rotors_drawn_w);
     if (h.cells) {
       fmt::print(
           "pack: {:.2f} V at {:.2f} A when full; {:.2f} V at {:.2f} A after {:.0f} s "

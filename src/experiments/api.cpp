@@ -92,7 +92,8 @@ PlantHover HoverInPlant(const MissionConfig& config, double hover_s) {
   h.hover_s = hover_s;
   h.model_power_w = FlyInPlant(config.quad, PlantParams{}, config.seed, samples).mean_power_w;
   h.plant_power_w = FlyInPlant(config.quad, config.plant, config.seed, samples).mean_power_w;
-  h.load_w = h.plant_power_w + config.battery.avionics_power_w;
+  h.rotors_drawn_w = config.plant.ElectricalW(h.plant_power_w);
+  h.load_w = h.rotors_drawn_w + config.battery.avionics_power_w;
   h.cells = config.plant.cells.enabled;
   if (!h.cells) {
     h.endurance_s = config.battery.capacity_j / h.load_w;

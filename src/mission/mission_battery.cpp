@@ -35,8 +35,9 @@ double Mission::SafetyFactor(const MissionState& st) const {
 }
 
 void Mission::DrainBattery(MissionState& st, double dt_s) const {
-  st.battery = eaae::StepBattery(battery_->model(), st.battery,
-                                 st.sim.power_w() + config_.battery.avionics_power_w, dt_s);
+  st.battery = eaae::StepBattery(
+      battery_->model(), st.battery,
+      config_.plant.ElectricalW(st.sim.power_w()) + config_.battery.avionics_power_w, dt_s);
 }
 
 // The way home after the present trajectory, from its end at rest (planned again each time:

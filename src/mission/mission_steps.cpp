@@ -405,8 +405,8 @@ void Mission::Advance(MissionState& st, const Progress& progress) const {
   st.sim.Step(st.reference);
   if (battery_) DrainBattery(st, st.sim.time_s() - t_before);
   if (pack_) {
-    pack_->Step(st.sim.power_w() + config_.battery.avionics_power_w, st.sim.time_s() - t_before,
-                &st.pack);
+    pack_->Step(config_.plant.ElectricalW(st.sim.power_w()) + config_.battery.avionics_power_w,
+                st.sim.time_s() - t_before, &st.pack);
     if (!st.pack.cut_off)
       st.pack_min_voltage_v = std::min(st.pack_min_voltage_v, st.pack.voltage_v);
   }

@@ -319,7 +319,8 @@ mission: {max_time_s: 8, stuck_time_s: 50, stuck_min_gain: 2e-4, goal_tolerance_
           retire_unexplorable_clusters: auto}
 battery: {enabled: true, capacity_j: 50000, reserve_fraction: 0.25, avionics_power_w: 12,
           cell_count: 6, cell_resistance_ohm: 0.008, safety_margin: 0.1, home_check_period_s: 1.5}
-plant: {wind_W_mps: [0.5, -0.3, 0], payload_kg: 0.05, turbulence: light,
+plant: {wind_W_mps: [0.5, -0.3, 0], payload_kg: 0.05, turbulence: light, thrust_map_scale: 1.05,
+        motor_efficiency_factor: 0.95,
         turbulence_sigma_mps: [0.3, 0.3, 0.1], turbulence_min_airspeed_mps: 1.5,
         turbulence_step_s: 0.02,
         cells: {enabled: true, series: 6, capacity_ah: 3.0, r0_ohm: 0.008, r1_ohm: 0.004,

@@ -110,6 +110,37 @@ TEST(Plant, APayloadTheModelDoesNotKnowIsLiftedAtItsOwnCost) {
   EXPECT_NEAR(f.end.p_WB.z(), 1.0 - 0.15 * kGravity_mps2 / (q.mass_kg * q.controller.kp_acc), 0.02);
 }
 
+// Rotors that give s times the model's thrust hover at the speed the true map gives for the
+// weight, w = sqrt(m g / (4 s c2)), and draw the paper's P(w) of it: a known answer.
+TEST(Plant, AThrustMapMismatchHoversAtTheTrueMapsSpeed) {
+  const QuadrotorParams q;
+  for (const double scale : {0.8, 1.0, 1.25}) {
+    SCOPED_TRACE(scale);
+    PlantParams plant;
+    plant.thrust_map_scale = scale;
+    const Flown f = Fly(plant, Constant(Vec3(0, 0, 1), Vec3::Zero(), 10.0), 6.0, 10.0);
+    const double omega = std::sqrt(q.mass_kg * kGravity_mps2 / (4.0 * scale * q.thrust_map[0]));
+    const double expected = 4.0 * q.power.Power_W(omega);
+    EXPECT_NEAR(f.mean_power_w, expected, 0.005 * expected);
+    EXPECT_NEAR(f.end.omega_radps.mean(), omega, 0.005 * omega);
+  }
+  // Stronger rotors reach the same thrust slower, and P(w) grows with w.
+  PlantParams strong;
+  strong.thrust_map_scale = 1.25;
+  EXPECT_LT(
+      Fly(strong, Constant(Vec3(0, 0, 1), Vec3::Zero(), 10.0), 6.0, 10.0).mean_power_w,
+      Fly(PlantParams{}, Constant(Vec3(0, 0, 1), Vec3::Zero(), 10.0), 6.0, 10.0).mean_power_w);
+}
+
+TEST(Plant, TheBatteryGivesTheRotorPowerOverTheMotorEfficiency) {
+  PlantParams plant;
+  EXPECT_EQ(plant.ElectricalW(123.4), 123.4);  // the model's own: bit for bit
+  plant.motor_efficiency_factor = 0.8;
+  EXPECT_DOUBLE_EQ(plant.ElectricalW(120.0), 150.0);
+  plant.motor_efficiency_factor = 0.4;
+  EXPECT_THROW(plant.Validate(), ParameterError);
+}
+
 TEST(Plant, RefusesAPayloadThatLeavesNoMass) {
   PlantParams p;
   p.payload_kg = -0.8;

@@ -27,7 +27,16 @@ struct PlantParams {
   Vec3 turbulence_sigma_mps{Vec3::Zero()};
   double turbulence_min_airspeed_mps{1.0};  ///< the frozen field passes the UAV at least this fast
   double turbulence_step_s{0.01};           ///< gusts drawn at this period, held between
+  /// The plant's rotors give this times the thrust the model's thrust map says at a speed
+  /// (all three coefficients scaled); the controller still allocates with the model's map.
+  double thrust_map_scale{1.0};
+  /// The motors' and ESCs' efficiency against the model's: the model's P(w) is electrical power
+  /// (the paper fits it to measured power), so the plant draws P(w) / this from the battery.
+  double motor_efficiency_factor{1.0};
   CellParams cells{};  ///< the pack the UAV flies on (off: the model's battery, energy basis)
+
+  /// The electrical power the plant draws for `rotor_power_w` of the model's P(w), W.
+  double ElectricalW(double rotor_power_w) const { return rotor_power_w / motor_efficiency_factor; }
 
   /// The wind at 20 ft of the intensity, m/s.
   double Wind20ftMps() const {
@@ -64,16 +73,22 @@ struct PlantParams {
                    "the least speed the frozen turbulence field passes the UAV at, m/s"});
     a->Visit(Param{"turbulence_step_s", &turbulence_step_s, Closed(0.001, 0.1),
                    "period the gusts are drawn at, s"});
+    a->Visit(Param{"thrust_map_scale", &thrust_map_scale, Closed(0.5, 2),
+                   "the rotors' true thrust over the model's thrust map at any speed"});
+    a->Visit(Param{"motor_efficiency_factor", &motor_efficiency_factor, Closed(0.5, 1.5),
+                   "the motors' and ESCs' true efficiency over the model's: the battery gives "
+                   "P(w) / this"});
     a->Visit(Section{"cells", &cells, "the pack as an equivalent circuit (cells.hpp)"});
   }
   /// ParameterError naming the field; the vehicle's true mass must stay positive (checked
   /// against the model by Vehicle).
   void Validate() const { ValidateFields(*this, "plant"); }
-  /// The vehicle the plant flies: the model's with the payload added. ParameterError when the
-  /// true mass would not be positive.
+  /// The vehicle the plant flies: the model's with the payload added and its thrust map
+  /// scaled. ParameterError when the true mass would not be positive.
   QuadrotorParams Vehicle(const QuadrotorParams& model) const {
     QuadrotorParams q = model;
     q.mass_kg = model.mass_kg + payload_kg;
+    q.thrust_map = thrust_map_scale * model.thrust_map;
     Require(q.mass_kg > 0.0, "plant.payload_kg", payload_kg, "> -quadrotor.mass");
     return q;
   }

@@ -42,10 +42,11 @@ nlohmann::json PlantFlightJson(const PlantFlight& plant, const EnergyEstimate& p
 /// battery's avionics power, held constant).
 struct PlantHover {
   double hover_s{0.0};
-  double model_power_w{0.0};  ///< the rotors, as the planner predicts them
-  double plant_power_w{0.0};  ///< the rotors, as flown in the plant
-  double load_w{0.0};         ///< drawn from the pack: plant_power_w plus avionics
-  bool cells{false};          ///< the plant has an equivalent-circuit pack (plant.cells)
+  double model_power_w{0.0};   ///< the rotors, as the planner predicts them
+  double plant_power_w{0.0};   ///< the rotors, as flown in the plant
+  double rotors_drawn_w{0.0};  ///< plant_power_w over the plant's motor efficiency factor
+  double load_w{0.0};          ///< drawn from the pack: rotors_drawn_w plus avionics
+  bool cells{false};           ///< the plant has an equivalent-circuit pack (plant.cells)
   /// With cells: the pack at the start of the draw and after hover_s of it (V, A, charge left).
   double voltage_full_v{0.0}, current_full_a{0.0};
   double voltage_end_v{0.0}, current_end_a{0.0}, soc_end{1.0};
