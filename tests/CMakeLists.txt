@@ -79,7 +79,7 @@ endif()
 if(NOT EAAE_SANITIZE)
   add_test(NAME replay_page_in_chromium
            COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/viewer)
-  set_tests_properties(replay_page_in_chromium PROPERTIES LABELS browser TIMEOUT 900 COST 10
+  set_tests_properties(replay_page_in_chromium PROPERTIES LABELS browser TIMEOUT 900 COST 90
                        ENVIRONMENT "EAAE_CLI=$<TARGET_FILE:eaae>")
 endif()
 
@@ -87,7 +87,7 @@ endif()
 if(EAAE_BUILD_PYTHON AND NOT EAAE_SANITIZE)
   add_test(NAME python_module
            COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
-  set_tests_properties(python_module PROPERTIES LABELS python TIMEOUT 1200 COST 10
+  set_tests_properties(python_module PROPERTIES LABELS python TIMEOUT 1200 COST 100
                        ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;EAAE_CLI=$<TARGET_FILE:eaae>")
 endif()
 

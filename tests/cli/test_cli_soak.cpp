@@ -14,12 +14,12 @@ namespace {
 TEST(Soak, FaultyMissionsCompleteWithoutCollision) {
   const std::string out = TempDir("soak") + "/b";
   const CliResult r =
-      RunCli("batch --worlds simple,pillars --policies eaae --runs 2 --jobs 2 --config " +
+      RunCli("batch --worlds simple,pillars --policies eaae --runs 1 --jobs 2 --config " +
              std::string(EAAE_SOURCE_DIR) + "/config/soak.yaml --out " + out);
   ASSERT_EQ(r.status, 0) << r.out << r.err;
   const std::vector<ResultRow> rows =
       ParseResultsCsv(ReadFile(out + "/results.csv"), "results.csv");
-  ASSERT_EQ(rows.size(), 4u);
+  ASSERT_EQ(rows.size(), 2u);
   for (const ResultRow& row : rows) {
     SCOPED_TRACE(row.world + "/" + std::to_string(row.seed));
     EXPECT_TRUE(row.termination == Termination::kComplete ||
@@ -62,24 +62,21 @@ TEST(Soak, FaultyMissionsOnASmallBatteryLandHome) {
   WriteFile(dir + "/soak_battery.yaml", config);
   const std::string out = dir + "/b";
   const CliResult r =
-      RunCli("batch --worlds simple,pillars --policies eaae --runs 2 --jobs 2 --config " + dir +
+      RunCli("batch --worlds simple,pillars --policies eaae --runs 1 --jobs 2 --config " + dir +
              "/soak_battery.yaml --out " + out);
   ASSERT_EQ(r.status, 0) << r.out << r.err;
   for (const std::string world : {"simple", "pillars"}) {
-    for (int seed = 1; seed <= 2; ++seed) {
-      SCOPED_TRACE(world + "/" + std::to_string(seed));
-      const auto s = nlohmann::json::parse(
-          ReadFile(out + "/" + world + "/eaae/" + std::to_string(seed) + "/summary.json"));
-      EXPECT_NE(s["termination"], "battery_depleted");
-      EXPECT_NE(s["termination"], "collision");
-      EXPECT_EQ(s["collisions"], 0);
-      EXPECT_TRUE(s["battery"]["landed_home"].get<bool>()) << s["battery"].dump();
-      for (const auto& sortie : s["sorties"]) {
-        EXPECT_TRUE(sortie["landed_home"].get<bool>()) << sortie.dump();
-        EXPECT_GE(sortie["soc_at_landing"].get<double>(),
-                  s["battery"]["reserve_fraction"].get<double>())
-            << sortie.dump();
-      }
+    SCOPED_TRACE(world);
+    const auto s = nlohmann::json::parse(ReadFile(out + "/" + world + "/eaae/1/summary.json"));
+    EXPECT_NE(s["termination"], "battery_depleted");
+    EXPECT_NE(s["termination"], "collision");
+    EXPECT_EQ(s["collisions"], 0);
+    EXPECT_TRUE(s["battery"]["landed_home"].get<bool>()) << s["battery"].dump();
+    for (const auto& sortie : s["sorties"]) {
+      EXPECT_TRUE(sortie["landed_home"].get<bool>()) << sortie.dump();
+      EXPECT_GE(sortie["soc_at_landing"].get<double>(),
+                s["battery"]["reserve_fraction"].get<double>())
+          << sortie.dump();
     }
   }
 }

@@ -93,6 +93,14 @@ FlatState FreeStart(const KnownHall& hall, double speed_mps, RandomStream& rng) 
   }
 }
 
+// Under AddressSanitizer (ten times slower) the first of every kSanitizedShare starts only: the
+// same code paths for the sanitizers, and the Release build flies every start.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr int kSanitizedShare = 4;
+#else
+constexpr int kSanitizedShare = 1;
+#endif
+
 // 40 seeded starts at least 10 m from home, at rest: before the stop-and-go fallback 2 of them
 // had no way home (the smoothing's refinements ran out).
 TEST(WayHome, FromAnywhereFreeInTheHallAtRest) {
@@ -102,7 +110,7 @@ TEST(WayHome, FromAnywhereFreeInTheHallAtRest) {
   params.planner.timeout_ms = 1e6;  // the expansion budget bounds the search, not the clock
   const DecisionMaker maker(params, quad);
   RandomStream rng(1, "way-home");
-  for (int i = 0; i < 40; ++i) {
+  for (int i = 0; i < 40 / kSanitizedShare; ++i) {
     const FlatState from = FreeStart(hall, 0.0, rng);
     const auto leg = maker.PlanHome(*hall.checker, from, HoverState(quad, from.p_W, from.yaw_rad),
                                     hall.world.start_p_W(), hall.world.start_yaw_rad());
@@ -118,7 +126,7 @@ TEST(WayHome, FromAnywhereFreeInTheHallInMotion) {
   params.planner.timeout_ms = 1e6;
   const DecisionMaker maker(params, quad);
   RandomStream rng(2, "way-home");
-  for (int i = 0; i < 20; ++i) {
+  for (int i = 0; i < 20 / kSanitizedShare; ++i) {
     const FlatState from = FreeStart(hall, 2.0, rng);
     QuadState uav = HoverState(quad, from.p_W, from.yaw_rad);
     uav.v_WB_W = from.v_W;
