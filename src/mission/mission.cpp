@@ -7,6 +7,7 @@
 #include "eaae/core/error.hpp"
 #include "eaae/core/timing.hpp"
 #include "eaae/mission/mission_state.hpp"
+#include "sortie_battery.hpp"
 
 namespace eaae {
 
@@ -81,9 +82,7 @@ Mission::Mission(const World& world, const MissionConfig& config) : world_(world
   estimator_ = std::make_unique<EnergyEstimator>(C.quad, C.decision.estimator);
   if (C.plant.cells.enabled) pack_ = std::make_unique<EquivalentCircuit>(C.plant.cells);
   home_W_ = world_.start_p_W();
-  if (C.battery.enabled) {
-    battery_ = std::make_unique<BatteryBudgeter>(C.battery, C.mission, C.quad, world_);
-  }
+  battery_ = MakeBattery(*this, config_, world_);
 }
 
 Mission::~Mission() = default;
@@ -181,8 +180,8 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt, const Progress& p
 
 MissionResult Mission::Finish(MissionState& st, Termination end) const {
   FinishGoal(st, false, st.sim.time_s());
-  if (battery_) CloseSortie(st);
-  const BatteryOutcome battery = battery_ ? BatteryOutcomeOf(st) : BatteryOutcome{};
+  BatteryOutcome battery;
+  battery_->OnFinish(st, &battery);
   MissionResult out = std::move(st.out);
   out.termination = end;
   out.home_W = home_W_;

@@ -23,7 +23,6 @@ constexpr double kLatencyPad_s = 0.005;
 constexpr double kProgressPeriod_s = 1.0;
 constexpr double kTimeEpsilon_s = 1e-9;  // "due now" despite rounding of summed periods
 constexpr double kRestSpeed_mps = 0.1;   // a landing has ended below this speed
-constexpr double kMinCompared_s = 1.0;   // goals flown shorter are not compared
 constexpr std::uint32_t kAllYawSectors = (1u << kYawSectors) - 1u;
 
 // The camera's heading sector (of kYawSectors round the vertical) for a body attitude.
@@ -106,24 +105,16 @@ void Mission::Start(MissionState& st) const {
   st.frontiers->Update(*st.map, u.changed);
   st.esdf->Update(*st.map, u);
   st.known_voxels += u.newly_known;
-  if (battery_) st.out.sorties.push_back(SortieRecord{});
+  battery_->OnStart(st);
 }
 
 std::optional<Termination> Mission::CheckLimits(MissionState& st,
                                                 const std::atomic<bool>* interrupt) const {
-  // With the battery the time limit sends the UAV home; a way home this much longer ends it.
-  constexpr double kReturnAllowance_s = 600.0;
   const QuadState& s = st.sim.state();
   if (interrupt != nullptr && interrupt->load()) return Termination::kInterrupted;
-  if (st.battery.collapsed || st.pack.cut_off) return Termination::kBatteryDepleted;
-  const double limit_s = config_.mission.max_time_s;
-  if (st.sim.time_s() >= limit_s) {
-    if (!battery_ || st.sim.time_s() >= limit_s + kReturnAllowance_s) {
-      return Termination::kTimeLimit;
-    }
-    if (st.phase == Phase::kExploring) {
-      if (auto end = EndOrReturn(st, Termination::kTimeLimit)) return end;
-    }
+  if (battery_->Depleted(st) || st.pack.cut_off) return Termination::kBatteryDepleted;
+  if (st.sim.time_s() >= config_.mission.max_time_s) {
+    if (auto end = battery_->OnTimeLimit(st)) return end;
   }
   if (!s.p_WB.allFinite() || world_.InCollision(s.p_WB, config_.quad.collision_radius_m)) {
     return Termination::kCollision;
@@ -187,7 +178,7 @@ void Mission::SwitchToPendingPlan(MissionState& st) const {
 
 std::optional<Termination> Mission::CheckProgress(MissionState& st) const {
   const double t = st.sim.time_s();
-  if (st.phase != Phase::kExploring) st.last_gain_t_s = t;  // flying home gains nothing
+  if (!battery_->Exploring(st)) st.last_gain_t_s = t;  // flying home gains nothing
   const double explored =
       static_cast<double>(st.known_voxels) / static_cast<double>(st.map->geometry().size());
   if (explored > st.last_explored + config_.mission.stuck_min_gain) {
@@ -195,16 +186,14 @@ std::optional<Termination> Mission::CheckProgress(MissionState& st) const {
     st.last_gain_t_s = t;
   }
   if (t - st.last_gain_t_s > config_.mission.stuck_time_s) {
-    return EndOrReturn(st, ExplorableLeft(st) ? Termination::kStuck : Termination::kComplete);
+    return battery_->OnEnding(st,
+                              ExplorableLeft(st) ? Termination::kStuck : Termination::kComplete);
   }
   return std::nullopt;
 }
 
 bool Mission::MonitorGoal(MissionState& st) const {
-  if (HomeCheckDue(st)) {
-    CheckBatteryForHome(st);
-    if (st.phase != Phase::kExploring) return false;  // the way home is scheduled
-  }
+  if (battery_->CheckInFlight(st)) return false;  // the way home is scheduled
   if (!st.goal) return true;
   if (GoalEnded(st)) return true;
   if (!st.goal->checked() || st.sim.time_s() < st.due.trajectory_check_s) return false;
@@ -228,7 +217,7 @@ bool Mission::GoalEnded(MissionState& st) const {
     return true;
   }
   // Once the battery pays for this goal and the way home only, it is flown to its end.
-  if (g.kind != GoalKind::kViewpoint || st.return_after_goal || t < st.due.seen_check_s) {
+  if (g.kind != GoalKind::kViewpoint || battery_->FlyGoalOut(st) || t < st.due.seen_check_s) {
     return false;
   }
   st.due.seen_check_s = t + M.seen_check_period_s;
@@ -306,8 +295,7 @@ Decision Mission::MakeDecision(MissionState& st, const FlatState& from) const {
   for (std::int64_t i : st.frontiers->voxels()) {
     if (st.visits[static_cast<size_t>(i)] < kIgnoreAfterVisits) st.candidate_voxels.push_back(i);
   }
-  const EnergyBudget budget =
-      battery_ ? battery_->Budget(st.battery.soc, st.prediction_error.Get()) : EnergyBudget{};
+  const std::optional<EnergyBudget> budget = battery_->BudgetBeforeDecision(st);
   // Whether a cluster borders explorable space (dormant voxels left out). Those that do not are
   // retired for this decision when the mission retires clusters; a cluster the centroid filter
   // refused is looked at only if it does.
@@ -322,9 +310,9 @@ Decision Mission::MakeDecision(MissionState& st, const FlatState& from) const {
     return space->AnyExplorable(awake);
   };
   const ClusterFilter retire =
-      config_.mission.RetiresClusters(battery_ != nullptr) ? borders_explorable : ClusterFilter{};
+      config_.mission.RetiresClusters(battery_->limited()) ? borders_explorable : ClusterFilter{};
   return maker_->Decide(*st.map, st.candidate_voxels, *st.esdf, st.sim.state(), from, *policy_,
-                        st.cluster_rng, battery_ ? &budget : nullptr, &st.decisions, retire,
+                        st.cluster_rng, budget ? &*budget : nullptr, &st.decisions, retire,
                         borders_explorable, Control(st));
 }
 
@@ -358,7 +346,7 @@ std::optional<Termination> Mission::Decide(MissionState& st) const {
   const FlatState from = ReferenceAhead(st);
   const Stopwatch dw;
   // Explored: whatever frontier is left borders no space the body could enter.
-  if (!ExplorableLeft(st)) return EndOrReturn(st, Termination::kComplete);
+  if (!ExplorableLeft(st)) return battery_->OnEnding(st, Termination::kComplete);
   const Decision d = MakeDecision(st, from);
   const double latency = RecordDecision(st, d, t, dw.ElapsedS());
   const double switch_t = std::max(from.t_s, t + latency);
@@ -371,9 +359,11 @@ std::optional<Termination> Mission::Decide(MissionState& st) const {
   const bool look_around = nothing && !st.start_scan_done &&
                            (!st.any_goal_chosen || st.yaw_sectors_seen != kAllYawSectors);
   // Explorable space is left (the decision began by asking), yet nothing reaches it.
-  if (nothing && !look_around) return EndOrReturn(st, Termination::kUnreachable);
+  if (nothing && !look_around) return battery_->OnEnding(st, Termination::kUnreachable);
   // No candidate fits in the battery: home.
-  if (d.status == DecisionStatus::kBatteryLow) return EndOrReturn(st, Termination::kReturnedHome);
+  if (d.status == DecisionStatus::kBatteryLow) {
+    return battery_->OnEnding(st, Termination::kReturnedHome);
+  }
   if (look_around) st.start_scan_done = true;
   st.battery_dropped = 0;
   for (const Candidate& c : d.candidates) st.battery_dropped += c.fits_battery ? 0 : 1;
@@ -394,16 +384,23 @@ std::optional<Termination> Mission::Decide(MissionState& st) const {
   }
   // Nothing reachable now: look around in place (it often reveals a way), then retry.
   if (!look_around && ++st.failed_decisions > M.max_failed_decisions) {
-    return EndOrReturn(st, Termination::kStuck);  // with explorable space left, as asked above
+    // With explorable space left, as asked above.
+    return battery_->OnEnding(st, Termination::kStuck);
   }
   ScheduleScan(st, from, switch_t);
   return std::nullopt;
 }
 
+std::optional<Termination> Mission::NextAfterGoal(MissionState& st) const {
+  const AfterGoal next = battery_->OnGoalEnded(st);
+  if (next.decide) return Decide(st);
+  return next.end;
+}
+
 void Mission::Advance(MissionState& st, const Progress& progress) const {
   const double t_before = st.sim.time_s();
   st.sim.Step(st.reference);
-  if (battery_) DrainBattery(st, st.sim.time_s() - t_before);
+  battery_->OnFlown(st, st.sim.time_s() - t_before);
   if (pack_) {
     pack_->Step(config_.plant.ElectricalW(st.sim.power_w()) + config_.battery.avionics_power_w,
                 st.sim.time_s() - t_before, &st.pack);
@@ -457,13 +454,7 @@ void Mission::FinishGoal(MissionState& st, bool reached, double t_s) const {
   g.record.t_end_s = t_s;
   g.record.executed_j = st.sim.energy_exact_j() - st.goal_start_energy_j;
   g.record.reached = reached;
-  if (battery_ && (g.kind == GoalKind::kViewpoint || g.kind == GoalKind::kHome) &&
-      t_s - g.record.t_start_s >= kMinCompared_s && g.record.executed_j > 0.0) {
-    // The measured prediction error, for the battery's safety factor.
-    const double predicted =
-        estimator_->Estimate(g.record.start_state, g.record.trajectory, t_s).energy_j;
-    st.prediction_error.Add(std::abs(predicted - g.record.executed_j) / g.record.executed_j);
-  }
+  battery_->OnGoalFinished(st, g, t_s);
   if (g.kind == GoalKind::kViewpoint || g.kind == GoalKind::kHome) {
     st.out.goals.push_back(std::move(g.record));
   }

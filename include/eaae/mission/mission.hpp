@@ -20,6 +20,7 @@
 #include "eaae/exploration/decision.hpp"
 #include "eaae/mapping/explorable.hpp"
 #include "eaae/mission/battery_budget.hpp"
+#include "eaae/mission/battery_hooks.hpp"
 #include "eaae/mission/termination.hpp"
 #include "eaae/planning/collision_checker.hpp"
 #include "eaae/planning/local_planner.hpp"
@@ -397,8 +398,9 @@ inline constexpr Choice<StepEvent> kStepEvents[] = {{StepEvent::kTime, "time"},
                                                     {StepEvent::kEnd, "end"}};
 
 /// A mission as a system: its parts (world model, camera, planners, decision maker, policy,
-/// battery budgeter) are const after construction; all that changes is in a MissionState
-/// (eaae/mission/mission_state.hpp) that the caller holds: NewState, Step until Done, Finish.
+/// battery, eaae/mission/battery_hooks.hpp) are const after construction; all that changes is in a
+/// MissionState (eaae/mission/mission_state.hpp) that the caller holds: NewState, Step until Done,
+/// Finish.
 class Mission {
  public:
   /// Validates the configuration (ParameterError) and builds the parts. `world` must outlive it
@@ -473,41 +475,9 @@ class Mission {
   /// Frontier voxels whose surroundings changed are no longer dormant.
   void WakeAround(MissionState& st, std::span<const std::int64_t> changed) const;
   MissionResult Finish(MissionState& st, Termination end) const;
-  // The battery (mission_battery.cpp).
+  // The next step after a finished goal: the battery's, or a decision.
   std::optional<Termination> NextAfterGoal(MissionState& st) const;
-  std::optional<Termination> EndOrReturn(MissionState& st, Termination end) const;
-  void BeginReturn(MissionState& st) const;
-  void ScheduleLanding(MissionState& st) const;
-  std::optional<Termination> OnLanded(MissionState& st) const;
-  bool HomeCheckDue(const MissionState& st) const;
-  void CheckBatteryForHome(MissionState& st) const;
-  /// The battery's answers at the present charge and prediction error.
-  double CellsEnergy(const MissionState& st, double rotor_j, double duration_s) const;
-  double AvailableJ(const MissionState& st) const;
-  double SafetyFactor(const MissionState& st) const;
-  void StartSortie(MissionState& st) const;
-  void CloseSortie(MissionState& st) const;
-  BatteryOutcome BatteryOutcomeOf(const MissionState& st) const;
-  bool LandedHome(const MissionState& st) const;
-  void DrainBattery(MissionState& st, double dt_s) const;
-  /// The flight home (or, retracing, to target_W on the way home).
-  void ScheduleHome(MissionState& st, const DecisionMaker::HomeLeg& leg, const FlatState& from,
-                    const Vec3& target_W) const;
-  void ScheduleHome(MissionState& st, const DecisionMaker::HomeLeg& leg,
-                    const FlatState& from) const {
-    ScheduleHome(st, leg, from, home_W_);
-  }
-  bool Retrace(MissionState& st) const;
-  /// A way home: from where, the leg, and the cells' energy it needs with the landing.
-  struct HomeOption {
-    FlatState from;
-    DecisionMaker::HomeLeg leg;
-    double need_j{0.0};
-    bool coast{false};  ///< after the rest of the present trajectory
-  };
-  HomeOption HomeAfterTrajectory(MissionState& st) const;
-  HomeOption HomeNow(MissionState& st) const;
-  bool TakeCheaperWayHome(MissionState& st, const HomeOption& after) const;
+  friend class SortieBattery;  // flies the battery's goals: home, landing, take-off
 
   const World& world_;
   MissionConfig config_;
@@ -517,8 +487,8 @@ class Mission {
   std::unique_ptr<LocalPlanner> local_planner_;
   std::unique_ptr<DecisionMaker> maker_;
   std::unique_ptr<SelectionPolicy> policy_;
-  std::unique_ptr<BatteryBudgeter> battery_;    ///< null unless battery.enabled
-  std::unique_ptr<EnergyEstimator> estimator_;  ///< goals' predictions over the part flown
+  std::unique_ptr<const BatteryHooks> battery_;  ///< never null (NoBattery without one)
+  std::unique_ptr<EnergyEstimator> estimator_;   ///< goals' predictions over the part flown
   /// The plant's pack (plant.cells.enabled): the truth the UAV flies on, world-side; its
   /// cut-off in flight ends the mission battery_depleted. Null otherwise.
   std::unique_ptr<EquivalentCircuit> pack_;

@@ -1,11 +1,10 @@
 // The battery's part of the mission: the energy budget of decisions, the in-flight check that
 // the battery still pays for the way home, the return, the landing and the sorties.
+#include "sortie_battery.hpp"
+
 #include <cmath>
-#include <cstdlib>
 #include <limits>
 
-#include "eaae/core/timing.hpp"
-#include "eaae/mission/mission.hpp"
 #include "eaae/mission/mission_state.hpp"
 
 namespace eaae {
@@ -14,42 +13,95 @@ namespace {
 constexpr double kLandedHeight_m = 0.3;  // body centre above the floor, at most, when landed
 constexpr double kLandedOffset_m = 0.5;  // from the start horizontally, at most
 constexpr double kAtRest_mps = 0.1;
-constexpr int kMaxHomeRetries = 5;  // plans home failing in a row (a yaw scan between each)
+constexpr int kMaxHomeRetries = 5;      // plans home failing in a row (a yaw scan between each)
+constexpr double kMinCompared_s = 1.0;  // goals flown shorter are not compared
+// With the battery the time limit sends the UAV home; a way home this much longer ends it.
+constexpr double kReturnAllowance_s = 600.0;
 
 }  // namespace
 
-bool Mission::HomeCheckDue(const MissionState& st) const {
-  return battery_ && st.phase == Phase::kExploring && st.sim.time_s() >= st.home_check_s;
+std::unique_ptr<const BatteryHooks> MakeBattery(const Mission& mission, const MissionConfig& config,
+                                                const World& world) {
+  if (!config.battery.enabled) return std::make_unique<NoBattery>();
+  return std::make_unique<SortieBattery>(mission, config, world);
 }
 
-double Mission::CellsEnergy(const MissionState& st, double rotor_j, double duration_s) const {
-  return battery_->CellsEnergyAt(st.battery.soc, rotor_j, duration_s);
-}
+SortieBattery::SortieBattery(const Mission& mission, const MissionConfig& config,
+                             const World& world)
+    : mission_(mission),
+      config_(config),
+      budgeter_(config.battery, config.mission, config.quad, world),
+      home_W_(world.start_p_W()),
+      home_yaw_rad_(world.start_yaw_rad()) {}
 
-double Mission::AvailableJ(const MissionState& st) const {
-  return battery_->AvailableJ(st.battery.soc);
-}
+void SortieBattery::OnStart(MissionState& st) const { st.out.sorties.push_back(SortieRecord{}); }
 
-double Mission::SafetyFactor(const MissionState& st) const {
-  return battery_->SafetyFactor(st.prediction_error.Get());
-}
-
-void Mission::DrainBattery(MissionState& st, double dt_s) const {
+void SortieBattery::OnFlown(MissionState& st, double dt_s) const {
   st.battery = eaae::StepBattery(
-      battery_->model(), st.battery,
+      budgeter_.model(), st.battery,
       config_.plant.ElectricalW(st.sim.power_w()) + config_.battery.avionics_power_w, dt_s);
+}
+
+bool SortieBattery::Depleted(const MissionState& st) const { return st.battery.collapsed; }
+
+bool SortieBattery::Exploring(const MissionState& st) const {
+  return st.phase == Phase::kExploring;
+}
+
+std::optional<EnergyBudget> SortieBattery::BudgetBeforeDecision(const MissionState& st) const {
+  return budgeter_.Budget(st.battery.soc, st.prediction_error.Get());
+}
+
+bool SortieBattery::CheckInFlight(MissionState& st) const {
+  if (st.phase != Phase::kExploring || st.sim.time_s() < st.home_check_s) return false;
+  CheckForHome(st);
+  return st.phase != Phase::kExploring;  // the way home is scheduled
+}
+
+bool SortieBattery::FlyGoalOut(const MissionState& st) const { return st.return_after_goal; }
+
+void SortieBattery::OnGoalFinished(MissionState& st, const ActiveGoal& g, double t_s) const {
+  if ((g.kind != GoalKind::kViewpoint && g.kind != GoalKind::kHome) ||
+      t_s - g.record.t_start_s < kMinCompared_s || g.record.executed_j <= 0.0) {
+    return;
+  }
+  // The measured prediction error, for the battery's safety factor.
+  const double predicted =
+      mission_.estimator_->Estimate(g.record.start_state, g.record.trajectory, t_s).energy_j;
+  st.prediction_error.Add(std::abs(predicted - g.record.executed_j) / g.record.executed_j);
+}
+
+std::optional<Termination> SortieBattery::OnTimeLimit(MissionState& st) const {
+  if (st.sim.time_s() >= config_.mission.max_time_s + kReturnAllowance_s) {
+    return Termination::kTimeLimit;
+  }
+  if (st.phase == Phase::kExploring) return OnEnding(st, Termination::kTimeLimit);
+  return std::nullopt;
+}
+
+double SortieBattery::CellsEnergy(const MissionState& st, double rotor_j, double duration_s) const {
+  return budgeter_.CellsEnergyAt(st.battery.soc, rotor_j, duration_s);
+}
+
+double SortieBattery::AvailableJ(const MissionState& st) const {
+  return budgeter_.AvailableJ(st.battery.soc);
+}
+
+double SortieBattery::SafetyFactor(const MissionState& st) const {
+  return budgeter_.SafetyFactor(st.prediction_error.Get());
 }
 
 // The way home after the present trajectory, from its end at rest (planned again each time:
 // the map grows), with the cells' energy of the rest of that trajectory (flown offline from
 // the UAV's state) and of the leg and landing; the need is +inf without a way.
-Mission::HomeOption Mission::HomeAfterTrajectory(MissionState& st) const {
+SortieBattery::HomeOption SortieBattery::HomeAfterTrajectory(MissionState& st) const {
   const double t = st.sim.time_s();
   const double end_t = std::max(t, st.reference.EndTime());
   HomeOption o;
   o.coast = end_t > t;
   if (o.coast) {
-    const EnergyEstimate rest = estimator_->Estimate(st.sim.state(), st.reference.Slice(t, end_t));
+    const EnergyEstimate rest =
+        mission_.estimator_->Estimate(st.sim.state(), st.reference.Slice(t, end_t));
     o.need_j = CellsEnergy(st, rest.energy_j, rest.duration_s);
   }
   o.from = st.reference.Sample(end_t);
@@ -58,39 +110,39 @@ Mission::HomeOption Mission::HomeAfterTrajectory(MissionState& st) const {
   o.from.yaw_rate_radps = 0.0;
   o.from.t_s = end_t;
   const QuadState hover = HoverState(config_.quad, o.from.p_W, o.from.yaw_rad);
-  o.leg =
-      maker_->PlanHome(*st.checker, o.from, hover, home_W_, world_.start_yaw_rad(), Control(st));
+  o.leg = mission_.maker_->PlanHome(*st.checker, o.from, hover, home_W_, home_yaw_rad_,
+                                    mission_.Control(st));
   o.need_j += o.leg.status == PlanStatus::kOk ? CellsEnergy(st, o.leg.energy_j, o.leg.duration_s) +
-                                                    battery_->LandingJ(st.battery.soc)
+                                                    budgeter_.LandingJ(st.battery.soc)
                                               : std::numeric_limits<double>::infinity();
   return o;
 }
 
 // The way home from the reference ahead, in the UAV's motion.
-Mission::HomeOption Mission::HomeNow(MissionState& st) const {
+SortieBattery::HomeOption SortieBattery::HomeNow(MissionState& st) const {
   HomeOption o;
   o.from = ReferenceAhead(st);
-  o.leg = maker_->PlanHome(*st.checker, o.from, st.sim.state(), home_W_, world_.start_yaw_rad(),
-                           Control(st));
+  o.leg = mission_.maker_->PlanHome(*st.checker, o.from, st.sim.state(), home_W_, home_yaw_rad_,
+                                    mission_.Control(st));
   o.need_j = o.leg.status == PlanStatus::kOk ? CellsEnergy(st, o.leg.energy_j, o.leg.duration_s) +
-                                                   battery_->LandingJ(st.battery.soc)
+                                                   budgeter_.LandingJ(st.battery.soc)
                                              : std::numeric_limits<double>::infinity();
   return o;
 }
 
 // Home by the cheaper way: now, or after the present trajectory (a plan from the UAV's motion
 // may loop round; a yaw scan's rest is long). False when there is no way home yet.
-bool Mission::TakeCheaperWayHome(MissionState& st, const HomeOption& after) const {
+bool SortieBattery::TakeCheaperWayHome(MissionState& st, const HomeOption& after) const {
   const HomeOption now = HomeNow(st);
   if (now.leg.status != PlanStatus::kOk && after.leg.status != PlanStatus::kOk) return false;
   st.phase = Phase::kReturning;
   if (now.need_j <= after.need_j) {
-    ScheduleHome(st, now.leg, now.from);
+    ScheduleHome(st, now.leg, now.from, home_W_);
   } else if (!after.coast) {
-    ScheduleHome(st, after.leg, after.from);
+    ScheduleHome(st, after.leg, after.from, home_W_);
   } else {
     // The present trajectory flown out, as a goal of its own; home from its end.
-    FinishGoal(st, false, st.sim.time_s());
+    mission_.FinishGoal(st, false, st.sim.time_s());
     ActiveGoal coast;
     coast.kind = GoalKind::kScan;
     coast.record.t_start_s = st.sim.time_s();
@@ -103,12 +155,12 @@ bool Mission::TakeCheaperWayHome(MissionState& st, const HomeOption& after) cons
 // At the check's period: what finishing the current goal and going home from its end costs.
 // When the battery would no longer pay for it by the next check, the UAV goes home by the
 // cheaper way.
-void Mission::CheckBatteryForHome(MissionState& st) const {
+void SortieBattery::CheckForHome(MissionState& st) const {
   const double t = st.sim.time_s();
   const double period_s = config_.battery.home_check_period_s;
   st.home_check_s = t + period_s;
   if (st.return_after_goal) return;
-  FlushEsdf(st);
+  mission_.FlushEsdf(st);
   const HomeOption after = HomeAfterTrajectory(st);
   // Until the next check the UAV spends about its present power.
   const double until_next_j = CellsEnergy(st, st.sim.power_w() * period_s, period_s);
@@ -117,7 +169,7 @@ void Mission::CheckBatteryForHome(MissionState& st) const {
     // No way home from there now (blocked by something newly seen): retried at the next check,
     // and home at once when the charge is nearly down to the reserve.
     ++st.out.battery.home_plan_failures;
-    need_j = battery_->LandingJ(st.battery.soc) + until_next_j;
+    need_j = budgeter_.LandingJ(st.battery.soc) + until_next_j;
   }
   if (AvailableJ(st) - until_next_j > SafetyFactor(st) * need_j) return;
   st.end_after_landing = Termination::kReturnedHome;
@@ -127,8 +179,7 @@ void Mission::CheckBatteryForHome(MissionState& st) const {
   }
 }
 
-std::optional<Termination> Mission::EndOrReturn(MissionState& st, Termination end) const {
-  if (!battery_) return end;
+std::optional<Termination> SortieBattery::OnEnding(MissionState& st, Termination end) const {
   if (st.phase != Phase::kExploring) return std::nullopt;  // already on the way home
   st.end_after_landing = end;
   BeginReturn(st);
@@ -137,7 +188,7 @@ std::optional<Termination> Mission::EndOrReturn(MissionState& st, Termination en
 
 // Home by the cheaper way; at home already, the landing; with no way found, a yaw scan in
 // place that re-observes the surroundings before the next try.
-void Mission::BeginReturn(MissionState& st) const {
+void SortieBattery::BeginReturn(MissionState& st) const {
   const double t = st.sim.time_s();
   st.phase = Phase::kReturning;
   const FlatState ahead = ReferenceAhead(st);
@@ -146,26 +197,26 @@ void Mission::BeginReturn(MissionState& st) const {
     ScheduleLanding(st);
     return;
   }
-  FlushEsdf(st);
+  mission_.FlushEsdf(st);
   if (TakeCheaperWayHome(st, HomeAfterTrajectory(st))) return;
   ++st.out.battery.home_plan_failures;
   if (Retrace(st)) return;
   ++st.home_retries;
-  FinishGoal(st, false, t);
-  ScheduleScan(st, ahead, ahead.t_s);
+  mission_.FinishGoal(st, false, t);
+  mission_.ScheduleScan(st, ahead, ahead.t_s);
 }
 
 // No way home found from here: back along the goals flown, to the latest start of one that
 // lies nearer home by kRetraceStep_m (known free, flown through), and home again from there.
-bool Mission::Retrace(MissionState& st) const {
+bool SortieBattery::Retrace(MissionState& st) const {
   constexpr double kRetraceStep_m = 2.0;
   const FlatState from = ReferenceAhead(st);
   const double here_m = (from.p_W - home_W_).norm();
   for (auto it = st.out.goals.rbegin(); it != st.out.goals.rend(); ++it) {
     const Vec3 target = it->start_state.p_WB;
     if ((target - home_W_).norm() > here_m - kRetraceStep_m) continue;
-    const DecisionMaker::HomeLeg leg = maker_->PlanHome(*st.checker, from, st.sim.state(), target,
-                                                        world_.start_yaw_rad(), Control(st));
+    const DecisionMaker::HomeLeg leg = mission_.maker_->PlanHome(
+        *st.checker, from, st.sim.state(), target, home_yaw_rad_, mission_.Control(st));
     if (leg.status != PlanStatus::kOk) continue;
     ScheduleHome(st, leg, from, target);
     return true;
@@ -173,8 +224,8 @@ bool Mission::Retrace(MissionState& st) const {
   return false;
 }
 
-void Mission::ScheduleHome(MissionState& st, const DecisionMaker::HomeLeg& leg,
-                           const FlatState& from, const Vec3& target_W) const {
+void SortieBattery::ScheduleHome(MissionState& st, const DecisionMaker::HomeLeg& leg,
+                                 const FlatState& from, const Vec3& target_W) const {
   st.phase = Phase::kReturning;
   st.home_retries = 0;
   SortieRecord& sortie = st.out.sorties.back();
@@ -182,7 +233,7 @@ void Mission::ScheduleHome(MissionState& st, const DecisionMaker::HomeLeg& leg,
     sortie.return_triggered = true;
     sortie.return_p_W = st.sim.state().p_WB;
     const double need_j =
-        CellsEnergy(st, leg.energy_j, leg.duration_s) + battery_->LandingJ(st.battery.soc);
+        CellsEnergy(st, leg.energy_j, leg.duration_s) + budgeter_.LandingJ(st.battery.soc);
     sortie.predicted_soc_at_landing = st.battery.soc - need_j / config_.battery.capacity_j;
   }
   ActiveGoal g;
@@ -193,63 +244,63 @@ void Mission::ScheduleHome(MissionState& st, const DecisionMaker::HomeLeg& leg,
   g.record.predicted_j = leg.energy_j;
   g.record.start_state = st.sim.state();
   g.record.trajectory = leg.trajectory;
-  Schedule(st, leg.trajectory, from.t_s, g);
+  mission_.Schedule(st, leg.trajectory, from.t_s, g);
 }
 
 // Straight down from where the UAV hovers at home to touchdown above the floor, at rest.
-void Mission::ScheduleLanding(MissionState& st) const {
+void SortieBattery::ScheduleLanding(MissionState& st) const {
   const double t = st.sim.time_s();
   st.phase = Phase::kLanding;
   const FlatState at = st.reference.Sample(t);
-  const double dz = std::max(0.0, at.p_W.z() - battery_->touchdown_W().z());
+  const double dz = std::max(0.0, at.p_W.z() - budgeter_.touchdown_W().z());
   const double duration_s =
       std::max(BatteryBudgeter::kMinLanding_s, dz / config_.mission.landing_speed_mps);
-  const std::vector<Vec3> points = {at.p_W, battery_->touchdown_W()};
+  const std::vector<Vec3> points = {at.p_W, budgeter_.touchdown_W()};
   const std::vector<double> yaws = {at.yaw_rad, at.yaw_rad}, durations = {duration_s};
   const Trajectory descent = MinimumSnapThrough(points, yaws, durations).Retimed(t);
   ActiveGoal g;
   g.kind = GoalKind::kLanding;
   g.record.t_start_s = t;
-  g.record.viewpoint_W = battery_->touchdown_W();
-  Schedule(st, descent, t, g);
+  g.record.viewpoint_W = budgeter_.touchdown_W();
+  mission_.Schedule(st, descent, t, g);
 }
 
-std::optional<Termination> Mission::NextAfterGoal(MissionState& st) const {
+AfterGoal SortieBattery::OnGoalEnded(MissionState& st) const {
   switch (st.phase) {
     case Phase::kExploring:
       if (st.return_after_goal) {
         st.return_after_goal = false;
         BeginReturn(st);
-        return std::nullopt;
+        return {};
       }
-      return Decide(st);
+      return {true, std::nullopt};
     case Phase::kTakingOff:
       st.phase = Phase::kExploring;
-      return Decide(st);
+      return {true, std::nullopt};
     case Phase::kReturning:
       if ((st.sim.state().p_WB - home_W_).norm() < config_.mission.goal_tolerance_m) {
         ScheduleLanding(st);
-        return std::nullopt;
+        return {};
       }
       // Not there (the way home was blocked past re-planning, or no way was found): again,
       // and reported as stuck away from home when it keeps failing.
-      if (st.home_retries >= kMaxHomeRetries) return Termination::kStuck;
+      if (st.home_retries >= kMaxHomeRetries) return {false, Termination::kStuck};
       st.phase = Phase::kExploring;
       BeginReturn(st);
-      return std::nullopt;
+      return {};
     case Phase::kLanding:
-      return OnLanded(st);
+      return {false, OnLanded(st)};
   }
-  return std::nullopt;
+  return {};
 }
 
-bool Mission::LandedHome(const MissionState& st) const {
+bool SortieBattery::LandedHome(const MissionState& st) const {
   const QuadState& s = st.sim.state();
   return (s.p_WB - home_W_).head<2>().norm() <= kLandedOffset_m &&
-         s.p_WB.z() - battery_->floor_z_m() <= kLandedHeight_m && s.v_WB_W.norm() < kAtRest_mps;
+         s.p_WB.z() - budgeter_.floor_z_m() <= kLandedHeight_m && s.v_WB_W.norm() < kAtRest_mps;
 }
 
-void Mission::CloseSortie(MissionState& st) const {
+void SortieBattery::CloseSortie(MissionState& st) const {
   SortieRecord& s = st.out.sorties.back();
   if (s.end_s > 0.0) return;  // closed at its landing
   const double explored =
@@ -264,7 +315,7 @@ void Mission::CloseSortie(MissionState& st) const {
 
 // Touchdown: the sortie ends; a fresh battery and another take-off while the exploration goes
 // on and sorties are left, otherwise the mission ends as it was going to.
-std::optional<Termination> Mission::OnLanded(MissionState& st) const {
+std::optional<Termination> SortieBattery::OnLanded(MissionState& st) const {
   ++st.landings;
   CloseSortie(st);
   const Termination end = st.end_after_landing.value_or(Termination::kReturnedHome);
@@ -276,13 +327,13 @@ std::optional<Termination> Mission::OnLanded(MissionState& st) const {
   return std::nullopt;
 }
 
-void Mission::StartSortie(MissionState& st) const {
+void SortieBattery::StartSortie(MissionState& st) const {
   const double t = st.sim.time_s();
   st.drawn_before_j += st.battery.drawn_j;
   st.battery = BatteryState{};
-  if (pack_) {
+  if (mission_.pack_) {
     st.pack_drawn_before_c += st.pack.charge_used_c;
-    st.pack = pack_->Full();
+    st.pack = mission_.pack_->Full();
   }
   st.out.battery.ground_time_s += config_.mission.battery_swap_s;
   st.end_after_landing.reset();
@@ -306,11 +357,13 @@ void Mission::StartSortie(MissionState& st) const {
   g.record.viewpoint_W = home_W_;
   const std::vector<Vec3> points = {at.p_W, home_W_};
   const std::vector<double> yaws = {at.yaw_rad, at.yaw_rad}, durations = {duration_s};
-  Schedule(st, MinimumSnapThrough(points, yaws, durations).Retimed(t), t, g);
+  mission_.Schedule(st, MinimumSnapThrough(points, yaws, durations).Retimed(t), t, g);
 }
 
-BatteryOutcome Mission::BatteryOutcomeOf(const MissionState& st) const {
-  BatteryOutcome b = st.out.battery;
+void SortieBattery::OnFinish(MissionState& st, BatteryOutcome* out) const {
+  CloseSortie(st);
+  BatteryOutcome& b = *out;
+  b = st.out.battery;
   b.enabled = true;
   b.capacity_j = config_.battery.capacity_j;
   b.drawn_j = st.drawn_before_j + st.battery.drawn_j;
@@ -318,7 +371,6 @@ BatteryOutcome Mission::BatteryOutcomeOf(const MissionState& st) const {
   b.reserve_fraction = config_.battery.reserve_fraction;
   b.landed_home = !st.out.sorties.empty() && st.out.sorties.back().landed_home;
   b.home_distance_m = (st.sim.state().p_WB - home_W_).head<2>().norm();
-  return b;
 }
 
 }  // namespace eaae
