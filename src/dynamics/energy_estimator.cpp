@@ -12,19 +12,16 @@ void SimulationParams::Validate() const {
 }
 
 QuadrotorSimulator::QuadrotorSimulator(const QuadrotorParams& quad, const SimulationParams& sim,
-                                       const PlantParams& plant, std::uint64_t seed)
+                                       const PlantParams& plant, std::uint64_t seed,
+                                       std::span<const WindZone> zones)
     : quad_(quad),
       sim_(sim),
       model_(plant.Vehicle(quad), plant.wind_W_mps),
-      steady_wind_W_(plant.wind_W_mps),
+      wind_(plant, zones, seed),
       controller_(quad) {
   quad_.Validate();
   sim_.Validate();
   plant.Validate();
-  if (plant.Turbulent()) {
-    turbulence_.emplace(plant.Wind20ftMps(), plant.turbulence_sigma_mps,
-                        plant.turbulence_min_airspeed_mps, plant.turbulence_step_s, seed);
-  }
 }
 
 void QuadrotorSimulator::Reset(const QuadState& state, double t_s) {
@@ -38,16 +35,14 @@ void QuadrotorSimulator::Reset(const QuadState& state, double t_s) {
   control_ = ControlOutput{};
   tracking_error_m_ = 0.0;
   integral_acc_W_.setZero();
-  if (turbulence_) turbulence_->Restart();
+  wind_.Restart();
   control_.omega_cmd_radps = state.omega_radps;
 }
 
 void QuadrotorSimulator::StepOpenLoop(const Vec4& omega_cmd_radps) {
-  // The gusts held over the step; the height above the floor at z = 0 sets their scales.
-  if (turbulence_) {
-    model_.set_wind(steady_wind_W_ +
-                    turbulence_->At(t_s_, state_.p_WB.z(), state_.v_WB_W - steady_wind_W_));
-  }
+  // The wind at the step's start held over it (the height above the floor at z = 0 sets the
+  // profile and the turbulence scales).
+  if (wind_.varies()) model_.set_wind(wind_.At(t_s_, state_.p_WB, state_.v_WB_W));
   const auto f = [&](const QuadrotorModel::Vector& x) {
     return model_.Derivative(x, omega_cmd_radps);
   };

@@ -17,13 +17,20 @@ namespace {
 // The line a ParameterError from WorldSpec/World validation refers to.
 int LineForWorldError(const YamlMap& root, const std::vector<YAML::Node>& obstacles,
                       const std::string& message) {
-  const std::string prefix = "world.obstacles[";
-  if (message.rfind(prefix, 0) == 0) {
+  // The entry of a list the message names (world.<list>[i]...), if it has one.
+  const auto entry = [&](const std::string& prefix, const std::vector<YAML::Node>& nodes) {
+    if (message.rfind(prefix, 0) != 0) return -1;
     size_t i = 0, pos = prefix.size();
     while (pos < message.size() && std::isdigit(static_cast<unsigned char>(message[pos]))) {
       i = i * 10 + static_cast<size_t>(message[pos++] - '0');
     }
-    if (i < obstacles.size()) return obstacles[i].Mark().line + 1;
+    return i < nodes.size() ? nodes[i].Mark().line + 1 : -1;
+  };
+  if (const int line = entry("world.obstacles[", obstacles); line >= 0) return line;
+  if (root.Has("wind_zones") && root.node()["wind_zones"].IsSequence()) {
+    if (const int line = entry("world.wind_zones[", root.Sequence("wind_zones")); line >= 0) {
+      return line;
+    }
   }
   if (message.rfind("world.start", 0) == 0) return root.LineOf("start");
   if (message.rfind("world.bounds", 0) == 0 || message.rfind("world bounds", 0) == 0) {
@@ -205,6 +212,28 @@ std::vector<YAML::Node> ReadObstacles(const YamlMap& root, WorldSpec* out) {
   return ordered;
 }
 
+// The wind zones of a world file into `spec`: {min, max, wind} or {min, max, sheltered: true}.
+void ReadWindZones(const YamlMap& root, WorldSpec* out) {
+  if (!root.Has("wind_zones") || root.node()["wind_zones"].IsNull()) return;
+  const std::vector<YAML::Node> nodes = root.Sequence("wind_zones");
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    const YamlMap z(nodes[i], root.file(), fmt::format("wind_zones[{}]", i));
+    z.AllowOnly({"min", "max", "wind", "sheltered"});
+    WindZone zone;
+    zone.box.min_W = z.Vector3("min");
+    zone.box.max_W = z.Vector3("max");
+    zone.sheltered = z.Bool("sheltered", false);
+    if (zone.sheltered == z.Has("wind")) {
+      z.Fail(zone.sheltered ? "wind" : "sheltered",
+             "a wind zone has either its own wind or sheltered: true");
+    }
+    if (!zone.sheltered) zone.wind_W_mps = z.Vector3("wind");
+    const Vec3 size = zone.box.Size();
+    if (!(size.array() > 0.0).all()) z.Fail("max", "each coordinate must be above min's");
+    out->wind_zones.push_back(zone);
+  }
+}
+
 // The meshes of a world file, placed, into `spec`; relative paths from `base_dir`.
 void ReadMeshes(const YamlMap& root, const std::string& base_dir, WorldSpec* out) {
   WorldSpec& spec = *out;
@@ -232,8 +261,8 @@ WorldSpec ParseWorldYaml(const std::string& text, const std::string& file,
                          const std::string& base_dir, double map_resolution_m, double max_voxels) {
   const YAML::Node node = ParseYaml(text, file);
   const YamlMap root(node, file, "");
-  root.AllowOnly(
-      {"name", "bounds", "enclosed", "start", "obstacles", "pointcloud", "meshes", "sdf"});
+  root.AllowOnly({"name", "bounds", "enclosed", "start", "obstacles", "pointcloud", "meshes", "sdf",
+                  "wind_zones"});
   WorldSpec spec;
   spec.name = root.String("name", std::filesystem::path(file).stem().string());
   const YamlMap bounds = root.Map("bounds");
@@ -262,6 +291,7 @@ WorldSpec ParseWorldYaml(const std::string& text, const std::string& file,
   }
 
   ReadMeshes(root, base_dir, &spec);
+  ReadWindZones(root, &spec);
   if (root.Has("sdf")) {
     const YamlMap m = root.Map("sdf");
     m.AllowOnly({"file"});

@@ -116,7 +116,8 @@ MissionState Mission::NewState() const {
   const MissionConfig& C = config_;
   MissionState st(C.quad, C.sim, C.plant, C.seed,
                   MissionMap(MakeOccupancyMap(C.map, world_.bounds(), pool_), C.esdf, pool_,
-                             C.quad.collision_radius_m, C.decision.clearance_margin_m));
+                             C.quad.collision_radius_m, C.decision.clearance_margin_m),
+                  world_.wind_zones());
   if (pack_) {
     st.pack = pack_->Full();
     st.pack_min_voltage_v = st.pack.voltage_v;
@@ -242,7 +243,7 @@ MissionResult Mission::Finish(MissionState& st, Termination end) const {
   out.mean_rel_error = signed_err.Get();
   out.p95_abs_rel_error = NearestRankPercentile(abs_errors, 0.95);
   out.goals_compared = err.n;
-  out.wind = config_.plant.wind_W_mps != Vec3::Zero() || config_.plant.Turbulent();
+  out.wind = !st.sim.wind_still();
   return out;
 }
 

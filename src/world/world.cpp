@@ -48,6 +48,17 @@ void WorldSpec::Validate() const {
   }
   Require(std::isfinite(point_resolution_m) && point_resolution_m >= 0.01,
           "world.pointcloud.resolution", point_resolution_m, ">= 0.01");
+  constexpr double kMaxZoneWind_mps = 30.0;
+  for (size_t i = 0; i < wind_zones.size(); ++i) {
+    const WindZone& z = wind_zones[i];
+    for (int k = 0; k < 3; ++k) {
+      Require(z.box.min_W.allFinite() && z.box.max_W.allFinite() && z.box.Size()[k] > 0.0,
+              fmt::format("world.wind_zones[{}] size[{}]", i, k), z.box.Size()[k],
+              "finite and > 0 (max above min)");
+    }
+    Require(z.wind_W_mps.allFinite() && z.wind_W_mps.norm() <= kMaxZoneWind_mps,
+            fmt::format("world.wind_zones[{}].wind", i), z.wind_W_mps.norm(), "<= 30 m/s");
+  }
   Require(start_p_W.allFinite() && std::isfinite(start_yaw_rad), "world.start.position",
           start_p_W.norm(), "finite");
   if (!bounds.Contains(start_p_W)) {

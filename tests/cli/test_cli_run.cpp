@@ -322,7 +322,9 @@ battery: {enabled: true, capacity_j: 50000, reserve_fraction: 0.25, avionics_pow
 plant: {wind_W_mps: [0.5, -0.3, 0], payload_kg: 0.05, turbulence: light, thrust_map_scale: 1.05,
         motor_efficiency_factor: 0.95,
         turbulence_sigma_mps: [0.3, 0.3, 0.1], turbulence_min_airspeed_mps: 1.5,
-        turbulence_step_s: 0.02,
+        turbulence_step_s: 0.02, wind_profile: power, wind_reference_height_m: 5,
+        wind_profile_exponent: 0.2, wind_roughness_m: 0.05, wind_zone_blend_m: 0.3,
+        gust_amplitude_mps: 1.2, gust_length_m: 6, gust_mean_interval_s: 20,
         cells: {enabled: true, series: 6, capacity_ah: 3.0, r0_ohm: 0.008, r1_ohm: 0.004,
                 c1_f: 2500, cutoff_v: 3.4, capacity_factor: 0.9, resistance_factor: 1.2}}
 local_planner: {horizon_m: 6, knot_interval_s: 0.2, smoothness_weight: 2, collision_weight: 40,
@@ -421,6 +423,51 @@ TEST(CliRunPlant, APackThatCutsOffInFlightEndsTheMissionBatteryDepleted) {
 
 // In wind the timeline gives the plant's wind at the UAV and its airspeed, and the summary the
 // prediction's signed mean error and its 95th percentile, which goals.csv gives again.
+// A world with a calm room (sheltered) beside a yard with its own wind, in a plant with wind
+// and gusts: the timeline's wind is nil deep in the room and the yard's, gusts on top, deep in
+// the yard.
+TEST(CliRunPlant, WindZonesOfAWorldFileShelterARoomAndBlowInAYard) {
+  const std::string dir = TempDir("run_wind_zones");
+  WriteFile(dir + "/yard.yaml",
+            "bounds: {min: [-5, -5, 0], max: [5, 5, 2.5]}\nenclosed: true\n"
+            "start: {position: [-2, 0, 1], yaw: 0}\n"
+            "obstacles:\n  - {type: box, center: [0, 2.5, 1.25], size: [0.2, 5, 2.5]}\n"
+            "wind_zones:\n  - {min: [-6, -6, -1], max: [0, 6, 4], sheltered: true}\n"
+            "  - {min: [0, -6, -1], max: [6, 6, 4], wind: [0, 2, 0]}\n");
+  WriteFile(dir + "/w.yaml",
+            "mission: {decision_latency_s: 0.03}\nplant: {wind_W_mps: [3, 0, 0], "
+            "gust_amplitude_mps: 1.5, gust_mean_interval_s: 4, gust_length_m: 3}\n");
+  const CliResult r = RunCli("run --world " + dir + "/yard.yaml --seed 1 --no-picture " +
+                             "--max-time 40 --config " + dir + "/w.yaml --out " + dir + "/out");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::istringstream timeline(ReadFile(dir + "/out/timeline.csv"));
+  std::string line;
+  std::getline(timeline, line);
+  ASSERT_NE(line.find(",wind_x,wind_y,wind_z,airspeed"), std::string::npos) << line;
+  int calm = 0, yard = 0, gusts = 0;
+  const double blend_m = 0.5;  // the plant's default wind_zone_blend_m
+  while (std::getline(timeline, line)) {
+    std::vector<double> f;
+    std::istringstream cells(line);
+    std::string cell;
+    while (std::getline(cells, cell, ',')) f.push_back(std::stod(cell));
+    ASSERT_EQ(f.size(), 15u) << line;
+    const Vec3 wind(f[11], f[12], f[13]);
+    if (f[1] < -blend_m) {
+      EXPECT_EQ(wind, Vec3::Zero()) << line;
+      ++calm;
+    } else if (f[1] > blend_m) {
+      EXPECT_GE(wind.y(), 2.0 - 1e-4) << line;  // the yard's wind and a gust along it
+      EXPECT_LE((wind - Vec3(0, 2, 0)).norm(), 1.5 + 1e-4) << line;
+      gusts += wind.y() > 2.1 ? 1 : 0;
+      ++yard;
+    }
+  }
+  EXPECT_GT(calm, 50);
+  EXPECT_GT(yard, 50);
+  EXPECT_GT(gusts, 5);
+}
+
 TEST(CliRunPlant, AWindyMissionWritesTheWindAndThePredictionsErrors) {
   const std::string dir = TempDir("run_wind");
   WriteFile(dir + "/w.yaml",

@@ -203,5 +203,37 @@ TEST(WorldYaml, MeshTransformNestedEqualsFlat) {
   fs::remove_all(dir);
 }
 
+TEST(WorldYaml, WindZonesAreReadAndTheirDefectsNameTheLine) {
+  const std::string head =
+      "bounds: {min: [-5, -5, 0], max: [5, 5, 3]}\nstart: {position: [0, 0, 1]}\nwind_zones:\n";
+  const WorldSpec w =
+      io::ParseWorldYaml(head +
+                             "  - {min: [0, 0, 0], max: [5, 5, 3], sheltered: true}\n"
+                             "  - {min: [-5, -5, 0], max: [0, 0, 3], wind: [2, 0, 0]}\n",
+                         "w.yaml", ".", 0.1, 2e9);
+  ASSERT_EQ(w.wind_zones.size(), 2u);
+  EXPECT_TRUE(w.wind_zones[0].sheltered);
+  EXPECT_EQ(w.wind_zones[0].box.max_W, Vec3(5, 5, 3));
+  EXPECT_FALSE(w.wind_zones[1].sheltered);
+  EXPECT_EQ(w.wind_zones[1].wind_W_mps, Vec3(2, 0, 0));
+  // Both or neither of wind and sheltered, a box turned inside out, a wind beyond 30 m/s, an
+  // unknown key: InputError naming the zone and its line.
+  for (const std::string& zone :
+       {std::string("{min: [0, 0, 0], max: [1, 1, 1], wind: [1, 0, 0], sheltered: true}"),
+        std::string("{min: [0, 0, 0], max: [1, 1, 1]}"),
+        std::string("{min: [0, 0, 0], max: [1, -1, 1], sheltered: true}"),
+        std::string("{min: [0, 0, 0], max: [1, 1, 1], wind: [40, 0, 0]}"),
+        std::string("{min: [0, 0, 0], max: [1, 1, 1], gusts: 2, sheltered: true}")}) {
+    SCOPED_TRACE(zone);
+    try {
+      io::ParseWorldYaml(head + "  - " + zone + "\n", "w.yaml", ".", 0.1, 2e9);
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.line(), 4) << e.what();
+      EXPECT_NE(e.message().find("wind_zones[0]"), std::string::npos) << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace eaae

@@ -25,4 +25,12 @@ struct Aabb {
   Vec3 Size() const { return max_W - min_W; }
 };
 
+/// A box of a world with its own steady wind, or sheltered (still air: no wind, no turbulence,
+/// no gusts), as a world file's `wind_zones` give them: a calm room beside a windy doorway.
+struct WindZone {
+  Aabb box;
+  Vec3 wind_W_mps{Vec3::Zero()};  ///< replaces the plant's steady wind inside (unless sheltered)
+  bool sheltered{false};
+};
+
 }  // namespace eaae

@@ -3,13 +3,14 @@
 // controller fly it in simulation and the rotor speeds give power and energy.
 #include <limits>
 #include <optional>
+#include <span>
 
 #include "eaae/core/params.hpp"
 #include "eaae/core/trajectory.hpp"
 #include "eaae/dynamics/controller.hpp"
 #include "eaae/dynamics/models.hpp"
 #include "eaae/dynamics/plant.hpp"
-#include "eaae/dynamics/turbulence.hpp"
+#include "eaae/dynamics/wind.hpp"
 
 namespace eaae {
 
@@ -49,9 +50,10 @@ struct EnergyEstimate {
 /// are one.
 class QuadrotorSimulator {
  public:
-  /// `seed`: the plant's random streams (turbulence).
+  /// `seed`: the plant's random streams (turbulence, gusts); `zones`: the world's wind zones.
   QuadrotorSimulator(const QuadrotorParams& quad, const SimulationParams& sim,
-                     const PlantParams& plant = {}, std::uint64_t seed = 1);
+                     const PlantParams& plant = {}, std::uint64_t seed = 1,
+                     std::span<const WindZone> zones = {});
   void Reset(const QuadState& state, double t_s);
   /// Advances one physics step tracking `ref`; the controller runs when its period is due.
   void Step(const Trajectory& reference);
@@ -71,13 +73,16 @@ class QuadrotorSimulator {
   const QuadrotorParams& quad() const { return quad_; }
   /// The wind the vehicle flies in now (steady and gusts), W, m/s.
   const Vec3& wind_W() const { return model_.wind_W(); }
+  /// No wind anywhere, ever (the plant's and the world's zones).
+  bool wind_still() const { return wind_.still(); }
+  /// The wind field the vehicle flies in (its gusts' count, its steady wind at a place).
+  const WindField& wind() const { return wind_; }
 
  private:
   QuadrotorParams quad_;
   SimulationParams sim_;
   QuadrotorModel model_;
-  Vec3 steady_wind_W_;
-  std::optional<DrydenTurbulence> turbulence_;
+  WindField wind_;
   Vec3 integral_acc_W_{Vec3::Zero()};  // the controller's integral term (ki_acc > 0)
   GeometricController controller_;
   QuadState state_;

@@ -11,6 +11,24 @@ namespace eaae {
 struct PlantParams {
   /// Steady wind, world frame, m/s. Body drag acts on the airspeed v_WB_W - wind_W_mps.
   Vec3 wind_W_mps{Vec3::Zero()};
+  /// How the steady wind changes with height z above the floor (z = 0): uniform, or the given
+  /// wind at the reference height with a power law (z / z_ref)^exponent or a log law
+  /// ln(z / z0) / ln(z_ref / z0), z0 the roughness length (docs/plant.md).
+  enum class WindProfile { kUniform, kPower, kLog };
+  WindProfile wind_profile{WindProfile::kUniform};
+  static constexpr Choice<WindProfile> kWindProfiles[] = {{WindProfile::kUniform, "uniform"},
+                                                          {WindProfile::kPower, "power"},
+                                                          {WindProfile::kLog, "log"}};
+  double wind_reference_height_m{10.0};     ///< where wind_W_mps blows, with a profile
+  double wind_profile_exponent{1.0 / 7.0};  ///< the power law's (neutral air, open ground)
+  double wind_roughness_m{0.03};            ///< the log law's z0 (open flat terrain)
+  /// A world's wind zones ramp in over this depth inside their faces, m (0: a step).
+  double wind_zone_blend_m{0.5};
+  /// Discrete 1-cosine gusts (eaae/dynamics/wind.hpp): amplitude (0: none), length, and the
+  /// mean interval between onsets.
+  double gust_amplitude_mps{0.0};
+  double gust_length_m{10.0};
+  double gust_mean_interval_s{30.0};
   /// Mass the model does not know, kg: a point load at the body origin (the inertia about the
   /// origin is unchanged). Negative: the vehicle is lighter than the model says.
   double payload_kg{0.0};
@@ -56,11 +74,31 @@ struct PlantParams {
   bool Turbulent() const {
     return Wind20ftMps() > 0.0 || (turbulence_sigma_mps.array() > 0.0).any();
   }
+  bool Gusty() const { return gust_amplitude_mps > 0.0; }
+  /// Some wind blows, the world's zones aside.
+  bool Windy() const { return wind_W_mps != Vec3::Zero() || Turbulent() || Gusty(); }
 
   template <typename Archive>
   void Serialize(Archive* a) {
     a->Visit(Param{"wind_W_mps", &wind_W_mps, Closed(-30, 30),
                    "steady wind in the world frame, m/s (drag acts on the airspeed)"});
+    a->Visit(ChoiceParam<WindProfile>{"wind_profile", &wind_profile, kWindProfiles,
+                                      "the steady wind against height: uniform, power or log "
+                                      "law"});
+    a->Visit(Param{"wind_reference_height_m", &wind_reference_height_m, Closed(0.1, 500),
+                   "height at which wind_W_mps blows under a profile, m"});
+    a->Visit(Param{"wind_profile_exponent", &wind_profile_exponent, Closed(0, 1),
+                   "the power law's exponent"});
+    a->Visit(Param{"wind_roughness_m", &wind_roughness_m, Closed(1e-4, 2),
+                   "the log law's roughness length z0, m"});
+    a->Visit(Param{"wind_zone_blend_m", &wind_zone_blend_m, Closed(0, 5),
+                   "depth inside a world's wind zone over which its wind ramps in, m"});
+    a->Visit(Param{"gust_amplitude_mps", &gust_amplitude_mps, Closed(0, 30),
+                   "discrete 1-cosine gusts: peak speed, m/s (0: none)"});
+    a->Visit(Param{"gust_length_m", &gust_length_m, Closed(0.1, 1000),
+                   "a gust's length along the airspeed, m"});
+    a->Visit(Param{"gust_mean_interval_s", &gust_mean_interval_s, Closed(0.1, 1e5),
+                   "mean time between gust onsets (Poisson), s"});
     a->Visit(Param{"payload_kg", &payload_kg, Closed(-10, 10),
                    "mass the planner's model does not know, kg (a point load at the body "
                    "origin)"});

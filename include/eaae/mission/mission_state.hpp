@@ -92,9 +92,9 @@ struct MissionMap {
 /// Copyable: a copy flies on as an independent mission of the same Mission.
 struct MissionState : MissionMap {
   MissionState(const QuadrotorParams& quad, const SimulationParams& sim, const PlantParams& plant,
-               std::uint64_t seed, MissionMap map)
+               std::uint64_t seed, MissionMap map, std::span<const WindZone> wind_zones = {})
       : MissionMap(std::move(map)),
-        sim(quad, sim, plant, seed),
+        sim(quad, sim, plant, seed, wind_zones),
         sensor_rng(seed, "sensor"),
         cluster_rng(seed, "clustering"),
         latency_rng(seed, "latency") {

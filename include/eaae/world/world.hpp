@@ -40,6 +40,9 @@ struct WorldSpec {
   double point_resolution_m{0.1};    ///< voxel size of the point cloud
   std::vector<TriangleMesh> meshes;  ///< in the world frame; may reach past the bounds
   double start_clearance_m{0.3};     ///< the start must be this far from any obstacle
+  /// Boxes of their own steady wind or of still air, for a plant with wind (first containing
+  /// zone wins).
+  std::vector<WindZone> wind_zones;
   /// Throws ParameterError naming the offending value (bounds, sizes, start placement).
   void Validate() const;
 };
@@ -81,6 +84,7 @@ class World {
   const WorldSpec& spec() const { return spec_; }
   Vec3 start_p_W() const { return spec_.start_p_W; }
   double start_yaw_rad() const { return spec_.start_yaw_rad; }
+  const std::vector<WindZone>& wind_zones() const { return spec_.wind_zones; }
   size_t ObstacleCount() const;
   /// Triangles in all the meshes.
   size_t TriangleCount() const { return triangles_->triangles(); }
