@@ -18,10 +18,12 @@ QuadrotorSimulator::QuadrotorSimulator(const QuadrotorParams& quad, const Simula
       sim_(sim),
       model_(plant.Vehicle(quad), plant.wind_W_mps),
       wind_(plant, zones, seed),
+      reset_mass_kg_(model_.params().mass_kg),
       controller_(quad) {
   quad_.Validate();
   sim_.Validate();
   plant.Validate();
+  for (const PayloadEvent& e : plant.payload_events) events_.emplace_back(e, false);
 }
 
 void QuadrotorSimulator::Reset(const QuadState& state, double t_s) {
@@ -36,6 +38,12 @@ void QuadrotorSimulator::Reset(const QuadState& state, double t_s) {
   tracking_error_m_ = 0.0;
   integral_acc_W_.setZero();
   wind_.Restart();
+  // A new flight: the plant's own mass again, its events still to come.
+  if (!events_.empty()) {
+    model_.set_mass(reset_mass_kg_);
+    for (auto& [event, done] : events_) done = false;
+    events_done_ = 0;
+  }
   control_.omega_cmd_radps = state.omega_radps;
 }
 
@@ -43,6 +51,14 @@ void QuadrotorSimulator::StepOpenLoop(const Vec4& omega_cmd_radps) {
   // The wind at the step's start held over it (the height above the floor at z = 0 sets the
   // profile and the turbulence scales).
   if (wind_.varies()) model_.set_wind(wind_.At(t_s_, state_.p_WB, state_.v_WB_W));
+  for (auto& [event, done] : events_) {
+    if (done) continue;
+    if (event.ByTime() ? t_s_ >= event.t_s : (state_.p_WB - event.at_W).norm() <= event.radius_m) {
+      model_.set_mass(model_.params().mass_kg + event.delta_kg);
+      done = true;
+      ++events_done_;
+    }
+  }
   const auto f = [&](const QuadrotorModel::Vector& x) {
     return model_.Derivative(x, omega_cmd_radps);
   };

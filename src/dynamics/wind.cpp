@@ -7,6 +7,19 @@
 
 namespace eaae {
 
+void PayloadEvent::Validate() const {
+  ValidateFields(*this, "payload_event");
+  if (ByTime() == (radius_m > 0.0)) {
+    throw ParameterError(
+        "a payload event happens either at a time (t_s >= 0) or at a place (radius_m > 0)");
+  }
+}
+
+void PlantParams::Validate() const {
+  ValidateFields(*this, "plant");
+  for (const PayloadEvent& e : payload_events) e.Validate();
+}
+
 DiscreteGusts::DiscreteGusts(double amplitude_mps, double length_m, double mean_interval_s,
                              double min_airspeed_mps, std::uint64_t seed)
     : amplitude_mps_(amplitude_mps),

@@ -291,12 +291,13 @@ std::string SummaryJson(const std::string& world_name, const MissionConfig& c,
 std::string TimelineCsv(const MissionResult& r) {
   // With the battery its charge follows; with several sorties, the sortie.
   // With the plant's cells, the pack's voltage, current and charge left.
-  // With wind in the plant, the wind at the UAV and its airspeed.
+  // With wind in the plant, the wind at the UAV and its airspeed; with payload events, the mass.
   const bool soc = r.battery.enabled, sortie = r.sorties.size() > 1, pack = r.pack.enabled;
   std::string s = "t,x,y,z,yaw,vx,vy,vz,power_w,energy_j,explored_fraction";
   s += std::string(soc ? ",soc" : "") + (sortie ? ",sortie" : "") +
        (pack ? ",voltage,current,soc_charge" : "") +
-       (r.wind ? ",wind_x,wind_y,wind_z,airspeed" : "") + "\n";
+       (r.wind ? ",wind_x,wind_y,wind_z,airspeed" : "") + (r.payload_events ? ",mass_kg" : "") +
+       "\n";
   for (const TimelineRow& row : r.timeline) {
     s += fmt::format("{:.3f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},{:.6f}",
                      row.t_s, row.p_W.x(), row.p_W.y(), row.p_W.z(), row.yaw_rad, row.v_W.x(),
@@ -309,6 +310,7 @@ std::string TimelineCsv(const MissionResult& r) {
       s += fmt::format(",{:.4f},{:.4f},{:.4f},{:.4f}", row.wind_W.x(), row.wind_W.y(),
                        row.wind_W.z(), row.airspeed_mps);
     }
+    if (r.payload_events) s += fmt::format(",{:.4f}", row.mass_kg);
     s += "\n";
   }
   return s;

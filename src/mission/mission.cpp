@@ -244,6 +244,7 @@ MissionResult Mission::Finish(MissionState& st, Termination end) const {
   out.p95_abs_rel_error = NearestRankPercentile(abs_errors, 0.95);
   out.goals_compared = err.n;
   out.wind = !st.sim.wind_still();
+  out.payload_events = !config_.plant.payload_events.empty();
   return out;
 }
 

@@ -421,7 +421,7 @@ void Mission::Advance(MissionState& st, const Progress& progress) const {
                     st.sim.energy_exact_j(), explored, st.battery.soc,
                     std::max(1, static_cast<int>(st.out.sorties.size())), st.pack.voltage_v,
                     st.pack.current_a, pack_ ? pack_->StateOfCharge(st.pack) : 1.0, st.sim.wind_W(),
-                    (s.v_WB_W - st.sim.wind_W()).norm()});
+                    (s.v_WB_W - st.sim.wind_W()).norm(), st.sim.mass_kg()});
   }
   if (progress && t >= st.due.progress_s) {
     st.due.progress_s += kProgressPeriod_s;

@@ -325,6 +325,7 @@ plant: {wind_W_mps: [0.5, -0.3, 0], payload_kg: 0.05, turbulence: light, thrust_
         turbulence_step_s: 0.02, wind_profile: power, wind_reference_height_m: 5,
         wind_profile_exponent: 0.2, wind_roughness_m: 0.05, wind_zone_blend_m: 0.3,
         gust_amplitude_mps: 1.2, gust_length_m: 6, gust_mean_interval_s: 20,
+        payload_events: [{t_s: 30, delta_kg: -0.02}],
         cells: {enabled: true, series: 6, capacity_ah: 3.0, r0_ohm: 0.008, r1_ohm: 0.004,
                 c1_f: 2500, cutoff_v: 3.4, capacity_factor: 0.9, resistance_factor: 1.2}}
 local_planner: {horizon_m: 6, knot_interval_s: 0.2, smoothness_weight: 2, collision_weight: 40,
@@ -374,6 +375,19 @@ local_planner: {horizon_m: 6, knot_interval_s: 0.2, smoothness_weight: 2, collis
             ASSERT_TRUE(in) << key << " is written but not set by the test";
             if (kv.second.IsMap()) {
               check(key, in, kv.second, def[kv.first.Scalar()]);
+              continue;
+            }
+            if (kv.second.IsSequence() && kv.second.size() > 0 && kv.second[0].IsMap()) {
+              // A list of maps (plant.payload_events): every key set is written back as set;
+              // the default list is empty.
+              ASSERT_EQ(in.size(), kv.second.size()) << key;
+              for (size_t i = 0; i < in.size(); ++i) {
+                for (const auto& field : in[i]) {
+                  EXPECT_TRUE(same(field.second, kv.second[i][field.first.Scalar()]))
+                      << key << "[" << i << "]." << field.first.Scalar();
+                }
+              }
+              EXPECT_EQ(def[kv.first.Scalar()].size(), 0u) << key;
               continue;
             }
             EXPECT_TRUE(same(in, kv.second)) << key << ": set " << in << ", written " << kv.second;
@@ -466,6 +480,50 @@ TEST(CliRunPlant, WindZonesOfAWorldFileShelterARoomAndBlowInAYard) {
   EXPECT_GT(calm, 50);
   EXPECT_GT(yard, 50);
   EXPECT_GT(gusts, 5);
+}
+
+// Payload events: a pick-up on reaching a place (the start, so at once) and a drop at a time;
+// the timeline's mass follows both, and a defective event is refused naming its line.
+TEST(CliRunPlant, PayloadEventsChangeTheTrueMassAtTheirTimeAndPlace) {
+  const std::string dir = TempDir("run_payload_events");
+  WriteFile(dir + "/p.yaml",
+            "mission: {decision_latency_s: 0.03}\nplant:\n  payload_kg: 0.15\n"
+            "  payload_events:\n    - {t_s: 10, delta_kg: -0.1}\n"
+            "    - {at_W: [0, 0, 1], radius_m: 0.3, delta_kg: 0.05}\n");
+  const CliResult r = RunCli("run --world pillars --seed 1 --no-picture --max-time 20 --config " +
+                             dir + "/p.yaml --out " + dir + "/out");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::istringstream timeline(ReadFile(dir + "/out/timeline.csv"));
+  std::string line;
+  std::getline(timeline, line);
+  ASSERT_EQ(line, "t,x,y,z,yaw,vx,vy,vz,power_w,energy_j,explored_fraction,mass_kg");
+  const double model_kg = 0.752;  // the reference quadrotor's mass
+  int before = 0, after = 0;
+  while (std::getline(timeline, line)) {
+    double t = 0.0, mass = 0.0;
+    ASSERT_EQ(std::sscanf(line.c_str(),
+                          "%lf,%*[^,],%*[^,],%*[^,],%*[^,],%*[^,],%*[^,],%*[^,],"
+                          "%*[^,],%*[^,],%*[^,],%lf",
+                          &t, &mass),
+              2)
+        << line;
+    // The drop happens in the physics step that starts at 10 s; the row at 10 s precedes it.
+    if (std::abs(t - 10.0) < 0.002) continue;
+    const double expected = model_kg + 0.15 + 0.05 + (t > 10.0 ? -0.1 : 0.0);
+    EXPECT_NEAR(mass, expected, 1e-9) << line;
+    (t < 10.0 ? before : after) += 1;
+  }
+  EXPECT_GT(before, 90);
+  EXPECT_GT(after, 90);
+  // Both triggers, or none: exit 2 naming the file and the event's line.
+  WriteFile(dir + "/bad.yaml",
+            "plant:\n  payload_events:\n    - {t_s: 5, at_W: [1, 0, 1], radius_m: 1, "
+            "delta_kg: 0.1}\n");
+  const CliResult bad = RunCli("run --world pillars --max-time 5 --config " + dir +
+                               "/bad.yaml --out " + dir + "/bad");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("bad.yaml:3"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/bad/timeline.csv"));
 }
 
 TEST(CliRunPlant, AWindyMissionWritesTheWindAndThePredictionsErrors) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "eaae/core/error.hpp"
 #include "eaae/dynamics/energy_estimator.hpp"
 #include "eaae/dynamics/plant.hpp"
 #include "eaae/dynamics/turbulence.hpp"
@@ -139,6 +140,30 @@ TEST(Plant, TheBatteryGivesTheRotorPowerOverTheMotorEfficiency) {
   EXPECT_DOUBLE_EQ(plant.ElectricalW(120.0), 150.0);
   plant.motor_efficiency_factor = 0.4;
   EXPECT_THROW(plant.Validate(), ParameterError);
+}
+
+TEST(Plant, APayloadDroppedInAHoverLowersThePowerToTheLighterVehiclesWithinAPercent) {
+  const QuadrotorParams q;
+  PlantParams plant;
+  plant.payload_kg = 0.15;
+  plant.payload_events = {PayloadEvent{6.0, Vec3::Zero(), 0.0, -0.15}};
+  const Trajectory hover = Constant(Vec3(0, 0, 1), Vec3::Zero(), 14.0);
+  const double loaded = Fly(plant, hover, 3.0, 6.0).mean_power_w;
+  const double dropped = Fly(plant, hover, 10.0, 14.0).mean_power_w;
+  EXPECT_NEAR(loaded, EquilibriumPower(q, q.mass_kg + 0.15, 0.0),
+              0.01 * EquilibriumPower(q, q.mass_kg + 0.15, 0.0));
+  EXPECT_NEAR(dropped, EquilibriumPower(q, q.mass_kg, 0.0),
+              0.01 * EquilibriumPower(q, q.mass_kg, 0.0));
+  // A drop larger than the vehicle is refused.
+  plant.payload_events.push_back(PayloadEvent{8.0, Vec3::Zero(), 0.0, -0.8});
+  EXPECT_THROW((void)plant.Vehicle(q), ParameterError);
+  // An event with both triggers, or none, is refused.
+  PlantParams both;
+  both.payload_events = {PayloadEvent{1.0, Vec3(1, 0, 1), 0.5, 0.1}};
+  EXPECT_THROW(both.Validate(), ParameterError);
+  PlantParams none;
+  none.payload_events = {PayloadEvent{-1.0, Vec3::Zero(), 0.0, 0.1}};
+  EXPECT_THROW(none.Validate(), ParameterError);
 }
 
 TEST(Plant, RefusesAPayloadThatLeavesNoMass) {

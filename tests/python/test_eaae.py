@@ -135,6 +135,22 @@ def test_a_builtin_policy_by_name_equals_the_cli(tmp_path):
         assert s[k] == pytest.approx(c[k], rel=1e-9), k
 
 
+def test_a_plants_wind_and_mass_come_back_as_timeline_arrays():
+    s = eaae.run_mission(world="simple", seed=1, config={
+        "mission": {"decision_latency_s": 0.05, "max_time_s": 12},
+        "plant": {"wind_W_mps": [2, -1, 0], "payload_kg": 0.1,
+                  "payload_events": [{"t_s": 6, "delta_kg": -0.1}]}})
+    tl = s["timeline"]
+    assert np.all(tl["wind_x"] == 2.0) and np.all(tl["wind_y"] == -1.0)
+    air = np.hypot(np.hypot(tl["vx"] - 2.0, tl["vy"] + 1.0), tl["vz"])
+    assert np.allclose(tl["airspeed"], air, atol=1e-9)
+    before, after = tl["t"] < 5.99, tl["t"] > 6.01
+    assert np.allclose(tl["mass_kg"][before], 0.852) and np.allclose(tl["mass_kg"][after], 0.752)
+    # A still plant has neither.
+    still = eaae.run_mission(world="simple", seed=1, config={"mission": {"max_time_s": 3}})
+    assert "wind_x" not in still["timeline"] and "mass_kg" not in still["timeline"]
+
+
 def test_a_policy_error_ends_the_mission_and_is_raised():
     def broken(candidates, state):
         raise RuntimeError("policy bug")

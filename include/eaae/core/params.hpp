@@ -135,6 +135,17 @@ struct NameParam {
   const char* doc;
 };
 
+/// A list of nested structs, each with its own field list (the plant's payload events): a
+/// config file's sequence of maps under `name`; each element's keys are `name[i].field`.
+template <typename P>
+struct SectionList {
+  const char* name;
+  std::vector<P>* value;
+  const char* doc;
+};
+template <typename P>
+SectionList(const char*, std::vector<P>*, const char*) -> SectionList<P>;
+
 /// One named field of a result a file is written from (results.csv's columns, summary.json's
 /// timings): its name in the file and, for a number, the decimals a table writes it with.
 /// Result structs list theirs in a Serialize of Field visits, as parameters do with Param.
@@ -196,6 +207,13 @@ class ValidateArchive {
   void Visit(const Section<P>& p) {
     ValidateArchive inner(JoinKey(prefix_, p.name));
     p.value->Serialize(&inner);
+  }
+  template <typename P>
+  void Visit(const SectionList<P>& p) {
+    for (size_t i = 0; i < p.value->size(); ++i) {
+      ValidateArchive inner(JoinKey(prefix_, p.name) + "[" + std::to_string(i) + "]");
+      (*p.value)[i].Serialize(&inner);
+    }
   }
   template <typename E>
   void Visit(const ChoiceParam<E>& p) {

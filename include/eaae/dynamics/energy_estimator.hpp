@@ -77,12 +77,20 @@ class QuadrotorSimulator {
   bool wind_still() const { return wind_.still(); }
   /// The wind field the vehicle flies in (its gusts' count, its steady wind at a place).
   const WindField& wind() const { return wind_; }
+  /// The vehicle's true mass now (payload events included), kg.
+  double mass_kg() const { return model_.params().mass_kg; }
+  /// The plant's payload events that have happened, in order.
+  int payload_events_done() const { return events_done_; }
 
  private:
   QuadrotorParams quad_;
   SimulationParams sim_;
   QuadrotorModel model_;
   WindField wind_;
+  // The plant's payload events, each with whether it has happened; the mass at Reset.
+  std::vector<std::pair<PayloadEvent, bool>> events_;
+  int events_done_{0};
+  double reset_mass_kg_;
   Vec3 integral_acc_W_{Vec3::Zero()};  // the controller's integral term (ki_acc > 0)
   GeometricController controller_;
   QuadState state_;

@@ -115,6 +115,11 @@ class QuadrotorModel {
   const Allocation& allocation() const { return allocation_; }
   void set_wind(const Vec3& wind_W_mps) { wind_W_ = wind_W_mps; }
   const Vec3& wind_W() const { return wind_W_; }
+  /// A load added or dropped at the body origin: the mass changes, the inertia does not.
+  void set_mass(double mass_kg) {
+    params_.mass_kg = mass_kg;
+    body_ = RigidBody(mass_kg, params_.inertia_kgm2);
+  }
 
  private:
   QuadrotorParams params_;

@@ -1,12 +1,35 @@
 #pragma once
 // The plant: the truth a mission flies in, apart from the model its planner predicts with
 // (docs/plant.md). The defaults are the model itself, bit for bit.
+#include <algorithm>
+#include <vector>
+
 #include "eaae/core/params.hpp"
 #include "eaae/core/types.hpp"
 #include "eaae/dynamics/cells.hpp"
 #include "eaae/dynamics/quadrotor_params.hpp"
 
 namespace eaae {
+
+/// A change of the vehicle's true mass mid-mission: a drop (delta_kg < 0) or a pick-up, as a
+/// point load at the body origin, at a mission time or on first coming within radius_m of a
+/// place (exactly one of the two). Each happens once.
+struct PayloadEvent {
+  double t_s{-1.0};         ///< >= 0: at this mission time, s
+  Vec3 at_W{Vec3::Zero()};  ///< with radius_m > 0: on reaching this place, m
+  double radius_m{0.0};     ///< > 0: within this of at_W, m
+  double delta_kg{0.0};     ///< the mass added, kg
+  bool ByTime() const { return t_s >= 0.0; }
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Param{"t_s", &t_s, Closed(-1, 1e6), "at this mission time, s (-1: by place)"});
+    a->Visit(Param{"at_W", &at_W, Closed(-1e4, 1e4), "on reaching this place, m (with radius_m)"});
+    a->Visit(Param{"radius_m", &radius_m, Closed(0, 100), "within this of at_W, m (0: by time)"});
+    a->Visit(Param{"delta_kg", &delta_kg, Closed(-10, 10), "mass added (negative: dropped), kg"});
+  }
+  /// Exactly one trigger (ParameterError otherwise).
+  void Validate() const;
+};
 
 struct PlantParams {
   /// Steady wind, world frame, m/s. Body drag acts on the airspeed v_WB_W - wind_W_mps.
@@ -52,6 +75,7 @@ struct PlantParams {
   /// (the paper fits it to measured power), so the plant draws P(w) / this from the battery.
   double motor_efficiency_factor{1.0};
   CellParams cells{};  ///< the pack the UAV flies on (off: the model's battery, energy basis)
+  std::vector<PayloadEvent> payload_events{};  ///< mass dropped or picked up mid-mission
 
   /// The electrical power the plant draws for `rotor_power_w` of the model's P(w), W.
   double ElectricalW(double rotor_power_w) const { return rotor_power_w / motor_efficiency_factor; }
@@ -117,10 +141,13 @@ struct PlantParams {
                    "the motors' and ESCs' true efficiency over the model's: the battery gives "
                    "P(w) / this"});
     a->Visit(Section{"cells", &cells, "the pack as an equivalent circuit (cells.hpp)"});
+    a->Visit(SectionList{"payload_events", &payload_events,
+                         "mass dropped or picked up mid-mission: {t_s, delta_kg} or {at_W, "
+                         "radius_m, delta_kg}"});
   }
   /// ParameterError naming the field; the vehicle's true mass must stay positive (checked
   /// against the model by Vehicle).
-  void Validate() const { ValidateFields(*this, "plant"); }
+  void Validate() const;
   /// The vehicle the plant flies: the model's with the payload added and its thrust map
   /// scaled. ParameterError when the true mass would not be positive.
   QuadrotorParams Vehicle(const QuadrotorParams& model) const {
@@ -128,6 +155,11 @@ struct PlantParams {
     q.mass_kg = model.mass_kg + payload_kg;
     q.thrust_map = thrust_map_scale * model.thrust_map;
     Require(q.mass_kg > 0.0, "plant.payload_kg", payload_kg, "> -quadrotor.mass");
+    // Whatever order the events come in, the mass stays positive.
+    double least_kg = q.mass_kg;
+    for (const PayloadEvent& e : payload_events) least_kg += std::min(0.0, e.delta_kg);
+    Require(least_kg > 0.0, "plant.payload_events", least_kg - q.mass_kg,
+            "(the drops) > -(quadrotor.mass + plant.payload_kg)");
     return q;
   }
 };

@@ -48,6 +48,8 @@ class YamlReadArchive {
   }
   template <typename P>
   void Visit(const Section<P>& p);
+  template <typename P>
+  void Visit(const SectionList<P>& p);
 
  private:
   void Read(const char* key, double* v) const { *v = map_.Double(key); }
@@ -85,6 +87,16 @@ class YamlWriteArchive {
     out_ << YAML::Key << p.name << YAML::Value << YAML::BeginMap;
     p.value->Serialize(this);
     out_ << YAML::EndMap;
+  }
+  template <typename P>
+  void Visit(const SectionList<P>& p) {
+    out_ << YAML::Key << p.name << YAML::Value << YAML::BeginSeq;
+    for (P& element : *p.value) {
+      out_ << YAML::Flow << YAML::BeginMap;
+      element.Serialize(this);
+      out_ << YAML::EndMap;
+    }
+    out_ << YAML::EndSeq;
   }
 
  private:
@@ -130,6 +142,15 @@ class MarkdownArchive {
   void Visit(const Section<P>& p) {
     MarkdownArchive inner(JoinKey(section_, p.name));
     p.value->Serialize(&inner);
+    rows_ += inner.rows();
+  }
+  /// The list's row (its default as a count), then its elements' fields under `name[]`.
+  template <typename P>
+  void Visit(const SectionList<P>& p) {
+    Row(p.name, fmt::format("{} entries", p.value->size()), "a list of maps", p.doc);
+    MarkdownArchive inner(JoinKey(section_, p.name) + "[]");
+    P element{};
+    element.Serialize(&inner);
     rows_ += inner.rows();
   }
   const std::string& rows() const { return rows_; }
@@ -187,6 +208,21 @@ void YamlReadArchive::Visit(const Section<P>& p) {
     return;
   }
   ReadSection(map_.Map(p.name), JoinKey(map_.path(), p.name), p.value);
+}
+
+template <typename P>
+void YamlReadArchive::Visit(const SectionList<P>& p) {
+  if (!map_.Has(p.name)) return;
+  p.value->clear();
+  if (map_.node()[p.name].IsNull()) return;
+  const std::vector<YAML::Node> nodes = map_.Sequence(p.name);
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    const std::string where = fmt::format("{}[{}]", p.name, i);
+    P element{};
+    ReadSection(YamlMap(nodes[i], map_.file(), JoinKey(map_.path(), where.c_str())),
+                JoinKey(map_.path(), where.c_str()), &element);
+    p.value->push_back(element);
+  }
 }
 
 /// Writes one section as `section: {every field}`.

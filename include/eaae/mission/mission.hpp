@@ -192,6 +192,8 @@ struct TimelineRow {
   /// its airspeed, m/s. The plant's truth, written out; nothing on board reads it.
   Vec3 wind_W{Vec3::Zero()};
   double airspeed_mps{0.0};
+  /// With payload events in the plant (MissionResult::payload_events): the true mass, kg.
+  double mass_kg{0.0};
 };
 
 /// One flight from home and back (with the battery enabled).
@@ -364,7 +366,8 @@ struct MissionResult {
   /// the 95th percentile (nearest rank) of its absolute value, over the same goals.
   double mean_rel_error{0.0}, p95_abs_rel_error{0.0};
   int goals_compared{0};
-  bool wind{false};  ///< the plant has wind: the timeline's wind columns apply
+  bool wind{false};            ///< the plant has wind: the timeline's wind columns apply
+  bool payload_events{false};  ///< the plant has payload events: the timeline's mass applies
   double wall_time_s{0.0};
   double real_time_factor{0.0};
   std::vector<TimelineRow> timeline;
