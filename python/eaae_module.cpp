@@ -243,8 +243,9 @@ std::string PolicyArg(const py::object& policy) {
 py::dict TimelineArrays(const MissionResult& r) {
   std::vector<double> t, x, y, z, yaw, vx, vy, vz, power, energy, explored, soc;
   std::vector<double> voltage, current, soc_charge, wind_x, wind_y, wind_z, airspeed, mass;
+  std::vector<double> model_power;
   for (const TimelineRow& row : r.timeline) {
-    mass.push_back(row.mass_kg);
+    mass.push_back(row.mass_kg), model_power.push_back(row.model_power_w);
     wind_x.push_back(row.wind_W.x()), wind_y.push_back(row.wind_W.y());
     wind_z.push_back(row.wind_W.z()), airspeed.push_back(row.airspeed_mps);
     voltage.push_back(row.voltage_v), current.push_back(row.current_a);
@@ -272,6 +273,7 @@ py::dict TimelineArrays(const MissionResult& r) {
     d["wind_z"] = ToNumpy(std::move(wind_z)), d["airspeed"] = ToNumpy(std::move(airspeed));
   }
   if (r.payload_events) d["mass_kg"] = ToNumpy(std::move(mass));
+  if (r.model_power) d["model_power_w"] = ToNumpy(std::move(model_power));
   return d;
 }
 

@@ -212,19 +212,25 @@ class JsonWriter {
 /// A count no file of ours holds more of (collisions, decisions, goals).
 inline constexpr std::int64_t kMaxCount = 1000000000;
 
-/// The numbers of a result struct's Field list read from `o`; a field not there keeps its value.
+/// Reads the numbers of a result struct's Field list from an object (ReadNumbers).
+struct NumbersReader {
+  const Object& o;
+  void Visit(const Field<double>& f) { *f.value = o.Number(f.name, *f.value); }
+  void Visit(const Field<int>& f) {
+    *f.value = static_cast<int>(o.Integer(f.name, 0, kMaxCount, *f.value));
+  }
+  void Visit(const Field<std::int64_t>& f) {
+    *f.value = o.Integer(f.name, 0, kMaxCount, *f.value);
+  }
+  template <typename T>
+  void Visit(const Group<T>&) {}  // the top level's numbers only
+};
+
+/// The numbers of a result struct's Field list read from `o` (its nested groups not); a field
+/// not there keeps its value.
 template <typename S>
 void ReadNumbers(const Object& o, S* s) {
-  struct Reader {
-    const Object& o;
-    void Visit(const Field<double>& f) { *f.value = o.Number(f.name, *f.value); }
-    void Visit(const Field<int>& f) {
-      *f.value = static_cast<int>(o.Integer(f.name, 0, kMaxCount, *f.value));
-    }
-    void Visit(const Field<std::int64_t>& f) {
-      *f.value = o.Integer(f.name, 0, kMaxCount, *f.value);
-    }
-  } reader{o};
+  NumbersReader reader{o};
   s->Serialize(&reader);
 }
 

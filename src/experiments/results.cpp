@@ -272,7 +272,9 @@ RunSummary SummaryOf(const std::string& world_name, const MissionConfig& c,
                          r.mean_rel_error,
                          r.p95_abs_rel_error,
                          r.goals_compared,
-                         static_cast<std::int64_t>(r.goals.size())};
+                         static_cast<std::int64_t>(r.goals.size()),
+                         r.metered,
+                         r.pack.enabled};
   s.has_tour = r.tour_surrogate_error >= 0.0;
   s.tour = {r.tour_surrogate_error, r.tour_surrogate_scored};
   s.pack = r.pack;
@@ -297,7 +299,7 @@ std::string TimelineCsv(const MissionResult& r) {
   s += std::string(soc ? ",soc" : "") + (sortie ? ",sortie" : "") +
        (pack ? ",voltage,current,soc_charge" : "") +
        (r.wind ? ",wind_x,wind_y,wind_z,airspeed" : "") + (r.payload_events ? ",mass_kg" : "") +
-       "\n";
+       (r.model_power ? ",model_power_w" : "") + "\n";
   for (const TimelineRow& row : r.timeline) {
     s += fmt::format("{:.3f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},{:.6f}",
                      row.t_s, row.p_W.x(), row.p_W.y(), row.p_W.z(), row.yaw_rad, row.v_W.x(),
@@ -311,6 +313,7 @@ std::string TimelineCsv(const MissionResult& r) {
                        row.wind_W.z(), row.airspeed_mps);
     }
     if (r.payload_events) s += fmt::format(",{:.4f}", row.mass_kg);
+    if (r.model_power) s += fmt::format(",{:.3f}", row.model_power_w);
     s += "\n";
   }
   return s;

@@ -35,6 +35,28 @@ double NearestRankPercentile(std::vector<double> v, double q) {
   return *at;
 }
 
+// The mean absolute, the signed mean and the 95th percentile of the absolute value of relative
+// errors, and their count.
+struct ErrorStats {
+  double mean_abs{0.0}, mean{0.0}, p95_abs{0.0};
+  int n{0};
+};
+ErrorStats Stats(const std::vector<double>& errors) {
+  ErrorStats out;
+  std::vector<double> abs_errors;
+  Mean abs_mean, mean;
+  for (double e : errors) {
+    abs_mean.Add(std::abs(e));
+    mean.Add(e);
+    abs_errors.push_back(std::abs(e));
+  }
+  out.mean_abs = abs_mean.Get();
+  out.mean = mean.Get();
+  out.p95_abs = NearestRankPercentile(std::move(abs_errors), 0.95);
+  out.n = abs_mean.n;
+  return out;
+}
+
 }  // namespace
 
 void MissionConfig::Finalize() {
@@ -122,6 +144,7 @@ MissionState Mission::NewState() const {
     st.pack = pack_->Full();
     st.pack_min_voltage_v = st.pack.voltage_v;
   }
+  if (!C.plant.IsModel()) st.model_sim.emplace(C.quad, C.sim);
   Start(st);
   return st;
 }
@@ -179,6 +202,33 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt, const Progress& p
   return Finish(st);
 }
 
+// The offline prediction of each goal's part actually flown, against what the loop spent: the
+// rotors' energy, and with the plant's cells the energy the pack metered (the prediction with
+// the avionics' share added, as the pack feeds both).
+void Mission::ComparePredictions(MissionResult& out) const {
+  constexpr double kMinCompared_s = 1.0;
+  std::vector<double> rotor_errors, metered_errors;
+  for (GoalRecord& r : out.goals) {
+    if (r.t_end_s - r.t_start_s < kMinCompared_s || r.executed_j <= 0.0) continue;
+    r.predicted_flown_j = estimator_->Estimate(r.start_state, r.trajectory, r.t_end_s).energy_j;
+    out.predicted_j += r.predicted_flown_j;
+    out.executed_j += r.executed_j;
+    rotor_errors.push_back((r.predicted_flown_j - r.executed_j) / r.executed_j);
+    if (pack_ && r.metered_j > 0.0) {
+      const double predicted_j =
+          r.predicted_flown_j + config_.battery.avionics_power_w * (r.t_end_s - r.t_start_s);
+      metered_errors.push_back((predicted_j - r.metered_j) / r.metered_j);
+    }
+    r.trajectory = Trajectory();
+  }
+  const ErrorStats rotors = Stats(rotor_errors), metered = Stats(metered_errors);
+  out.mean_abs_rel_error = rotors.mean_abs;
+  out.mean_rel_error = rotors.mean;
+  out.p95_abs_rel_error = rotors.p95_abs;
+  out.goals_compared = rotors.n;
+  out.metered = {metered.mean_abs, metered.mean, metered.p95_abs, metered.n};
+}
+
 MissionResult Mission::Finish(MissionState& st, Termination end) const {
   FinishGoal(st, false, st.sim.time_s());
   BatteryOutcome battery;
@@ -223,28 +273,10 @@ MissionResult Mission::Finish(MissionState& st, Termination end) const {
                                  m.viewpoints.Get(),
                                  m.tour.Get(),
                                  MedianDecisionMs(out.decision_log)};
-  // The offline prediction of each goal's part actually flown, against what the loop spent.
-  constexpr double kMinCompared_s = 1.0;
-  Mean err, signed_err;
-  std::vector<double> abs_errors;
-  const EnergyEstimator& estimator = *estimator_;
-  for (GoalRecord& r : out.goals) {
-    if (r.t_end_s - r.t_start_s < kMinCompared_s || r.executed_j <= 0.0) continue;
-    r.predicted_flown_j = estimator.Estimate(r.start_state, r.trajectory, r.t_end_s).energy_j;
-    out.predicted_j += r.predicted_flown_j;
-    out.executed_j += r.executed_j;
-    const double e = (r.predicted_flown_j - r.executed_j) / r.executed_j;
-    err.Add(std::abs(e));
-    signed_err.Add(e);
-    abs_errors.push_back(std::abs(e));
-    r.trajectory = Trajectory();
-  }
-  out.mean_abs_rel_error = err.Get();
-  out.mean_rel_error = signed_err.Get();
-  out.p95_abs_rel_error = NearestRankPercentile(abs_errors, 0.95);
-  out.goals_compared = err.n;
+  ComparePredictions(out);
   out.wind = !st.sim.wind_still();
   out.payload_events = !config_.plant.payload_events.empty();
+  out.model_power = st.model_sim.has_value();
   return out;
 }
 

@@ -94,6 +94,7 @@ void Mission::Start(MissionState& st) const {
   s0.q_WB = YawAttitude(world_.start_yaw_rad());
   s0.omega_radps.setConstant(config_.quad.HoverOmega());
   st.sim.Reset(s0, 0.0);
+  if (st.model_sim) st.model_sim->Reset(s0, 0.0);
   st.reference = Hold(s0.p_WB, world_.start_yaw_rad(), 0.0);
   st.p_prev_W = s0.p_WB;
   st.latency_estimate_s =
@@ -173,6 +174,8 @@ void Mission::SwitchToPendingPlan(MissionState& st) const {
   FinishGoal(st, false, t);
   st.goal = std::move(p.goal);
   st.goal_start_energy_j = st.sim.energy_exact_j();
+  st.goal_start_metered_j = st.pack_metered_j;
+  if (st.model_sim) st.model_sim->Reset(st.sim.state(), t);
   st.replans = 0;
 }
 
@@ -400,10 +403,13 @@ std::optional<Termination> Mission::NextAfterGoal(MissionState& st) const {
 void Mission::Advance(MissionState& st, const Progress& progress) const {
   const double t_before = st.sim.time_s();
   st.sim.Step(st.reference);
+  if (st.model_sim) st.model_sim->Step(st.reference);
   battery_->OnFlown(st, st.sim.time_s() - t_before);
   if (pack_) {
+    const double dt_s = st.sim.time_s() - t_before;
     pack_->Step(config_.plant.ElectricalW(st.sim.power_w()) + config_.battery.avionics_power_w,
-                st.sim.time_s() - t_before, &st.pack);
+                dt_s, &st.pack);
+    st.pack_metered_j += st.pack.voltage_v * st.pack.current_a * dt_s;
     if (!st.pack.cut_off)
       st.pack_min_voltage_v = std::min(st.pack_min_voltage_v, st.pack.voltage_v);
   }
@@ -421,7 +427,8 @@ void Mission::Advance(MissionState& st, const Progress& progress) const {
                     st.sim.energy_exact_j(), explored, st.battery.soc,
                     std::max(1, static_cast<int>(st.out.sorties.size())), st.pack.voltage_v,
                     st.pack.current_a, pack_ ? pack_->StateOfCharge(st.pack) : 1.0, st.sim.wind_W(),
-                    (s.v_WB_W - st.sim.wind_W()).norm(), st.sim.mass_kg()});
+                    (s.v_WB_W - st.sim.wind_W()).norm(), st.sim.mass_kg(),
+                    st.model_sim ? st.model_sim->power_w() : 0.0});
   }
   if (progress && t >= st.due.progress_s) {
     st.due.progress_s += kProgressPeriod_s;
@@ -453,6 +460,7 @@ void Mission::FinishGoal(MissionState& st, bool reached, double t_s) const {
   }
   g.record.t_end_s = t_s;
   g.record.executed_j = st.sim.energy_exact_j() - st.goal_start_energy_j;
+  g.record.metered_j = st.pack_metered_j - st.goal_start_metered_j;
   g.record.reached = reached;
   battery_->OnGoalFinished(st, g, t_s);
   if (g.kind == GoalKind::kViewpoint || g.kind == GoalKind::kHome) {

@@ -430,7 +430,8 @@ TEST(CliRunPlant, APackThatCutsOffInFlightEndsTheMissionBatteryDepleted) {
   const std::string timeline = ReadFile(dir + "/out/timeline.csv");
   EXPECT_EQ(
       timeline.rfind(
-          "t,x,y,z,yaw,vx,vy,vz,power_w,energy_j,explored_fraction,voltage,current,soc_charge\n",
+          "t,x,y,z,yaw,vx,vy,vz,power_w,energy_j,explored_fraction,voltage,current,soc_charge,"
+          "model_power_w\n",
           0),
       0u);
 }
@@ -465,7 +466,7 @@ TEST(CliRunPlant, WindZonesOfAWorldFileShelterARoomAndBlowInAYard) {
     std::istringstream cells(line);
     std::string cell;
     while (std::getline(cells, cell, ',')) f.push_back(std::stod(cell));
-    ASSERT_EQ(f.size(), 15u) << line;
+    ASSERT_EQ(f.size(), 16u) << line;  // and the model's power
     const Vec3 wind(f[11], f[12], f[13]);
     if (f[1] < -blend_m) {
       EXPECT_EQ(wind, Vec3::Zero()) << line;
@@ -496,7 +497,7 @@ TEST(CliRunPlant, PayloadEventsChangeTheTrueMassAtTheirTimeAndPlace) {
   std::istringstream timeline(ReadFile(dir + "/out/timeline.csv"));
   std::string line;
   std::getline(timeline, line);
-  ASSERT_EQ(line, "t,x,y,z,yaw,vx,vy,vz,power_w,energy_j,explored_fraction,mass_kg");
+  ASSERT_EQ(line, "t,x,y,z,yaw,vx,vy,vz,power_w,energy_j,explored_fraction,mass_kg,model_power_w");
   const double model_kg = 0.752;  // the reference quadrotor's mass
   int before = 0, after = 0;
   while (std::getline(timeline, line)) {
@@ -526,6 +527,54 @@ TEST(CliRunPlant, PayloadEventsChangeTheTrueMassAtTheirTimeAndPlace) {
   EXPECT_FALSE(std::filesystem::exists(dir + "/bad/timeline.csv"));
 }
 
+// Beside the plant's power the timeline has the model's (the planner's prediction flown along
+// the same reference from each goal's start); with cells, energy_prediction compares each goal's
+// prediction with the energy the pack metered. Motors 20 % less efficient than the model says
+// and 10 W of avionics: the rotors are the model's, so the model's power is the plant's, and
+// the prediction (P + 10 W) falls short of the metered P / 0.8 + 10 W by about
+// (P + 10) / (P / 0.8 + 10) - 1.
+TEST(CliRunPlant, TheModelsPowerAndTheMeteredEnergyStandBesideThePlants) {
+  const std::string dir = TempDir("run_model_power");
+  WriteFile(dir + "/p.yaml",
+            "mission: {decision_latency_s: 0.03}\nbattery: {avionics_power_w: 10}\n"
+            "plant: {motor_efficiency_factor: 0.8, cells: {enabled: true}}\n");
+  const CliResult r = RunCli("run --world pillars --seed 1 --no-picture --max-time 40 --config " +
+                             dir + "/p.yaml --out " + dir + "/out");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::istringstream timeline(ReadFile(dir + "/out/timeline.csv"));
+  std::string line;
+  std::getline(timeline, line);
+  ASSERT_EQ(line,
+            "t,x,y,z,yaw,vx,vy,vz,power_w,energy_j,explored_fraction,voltage,current,soc_charge,"
+            "model_power_w");
+  double plant_sum = 0.0, model_sum = 0.0;
+  while (std::getline(timeline, line)) {
+    std::vector<double> f;
+    std::istringstream cells(line);
+    std::string cell;
+    while (std::getline(cells, cell, ',')) f.push_back(std::stod(cell));
+    ASSERT_EQ(f.size(), 15u) << line;
+    plant_sum += f[8];
+    model_sum += f[14];
+  }
+  EXPECT_NEAR(model_sum, plant_sum, 0.01 * plant_sum);
+  const auto s = Summary(dir + "/out");
+  const auto& metered = s["energy_prediction"]["metered"];
+  ASSERT_GT(metered["goals_compared"].get<int>(), 5) << s.dump();
+  const double p_w = s["mean_power_w"].get<double>();
+  const double expected = (p_w + 10.0) / (p_w / 0.8 + 10.0) - 1.0;  // about -0.19
+  EXPECT_NEAR(metered["mean_rel_error"].get<double>(), expected, 0.01) << metered.dump();
+  EXPECT_NEAR(metered["mean_abs_rel_error"].get<double>(), -expected, 0.01) << metered.dump();
+  // The rotors' own comparison stays the model's.
+  EXPECT_LT(s["energy_prediction"]["mean_abs_rel_error"].get<double>(), 0.01) << s.dump();
+  // With the model as the plant, neither is there.
+  const CliResult d =
+      RunCli("run --world pillars --seed 1 --no-picture --max-time 5 --out " + dir + "/default");
+  ASSERT_EQ(d.status, 0) << d.err;
+  EXPECT_EQ(ReadFile(dir + "/default/timeline.csv").find("model_power_w"), std::string::npos);
+  EXPECT_FALSE(Summary(dir + "/default")["energy_prediction"].contains("metered"));
+}
+
 TEST(CliRunPlant, AWindyMissionWritesTheWindAndThePredictionsErrors) {
   const std::string dir = TempDir("run_wind");
   WriteFile(dir + "/w.yaml",
@@ -536,17 +585,17 @@ TEST(CliRunPlant, AWindyMissionWritesTheWindAndThePredictionsErrors) {
   std::istringstream timeline(ReadFile(dir + "/out/timeline.csv"));
   std::string line;
   std::getline(timeline, line);
-  ASSERT_EQ(
-      line,
-      "t,x,y,z,yaw,vx,vy,vz,power_w,energy_j,explored_fraction,wind_x,wind_y,wind_z,airspeed");
+  ASSERT_EQ(line,
+            "t,x,y,z,yaw,vx,vy,vz,power_w,energy_j,explored_fraction,wind_x,wind_y,wind_z,airspeed,"
+            "model_power_w");
   int rows = 0;
   while (std::getline(timeline, line)) {
     std::vector<double> f;
     std::istringstream cells(line);
     std::string cell;
     while (std::getline(cells, cell, ',')) f.push_back(std::stod(cell));
-    ASSERT_EQ(f.size(), 15u) << line;
-    EXPECT_EQ(f[11], 3.0);  // a steady wind
+    ASSERT_EQ(f.size(), 16u) << line;  // and the model's power
+    EXPECT_EQ(f[11], 3.0);             // a steady wind
     EXPECT_EQ(f[12], -1.0);
     const Vec3 air = Vec3(f[5], f[6], f[7]) - Vec3(f[11], f[12], f[13]);
     EXPECT_NEAR(f[14], air.norm(), 2e-4) << line;  // as written, to 4 decimals

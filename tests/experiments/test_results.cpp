@@ -279,7 +279,7 @@ struct Names {
   template <typename T>
   void Visit(const Group<T>& g) {
     if (!g.present) return;
-    top.insert(g.name);
+    top.insert(prefix + g.name);  // a group in a group: one level is flattened, as below
     Names inner{{}, {}, std::string(g.name) + "."};
     g.value->Serialize(&inner);
     nested.insert(inner.top.begin(), inner.top.end());

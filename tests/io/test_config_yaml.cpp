@@ -183,13 +183,17 @@ TEST(ConfigYaml, TheReferenceListsEveryKeyTheWriterWrites) {
         "`quadrotor.collision_radius_m`", "`plant.payload_kg`", "`mission.max_time_s`"}) {
     EXPECT_NE(md.find(std::string("| ") + key + " |"), std::string::npos) << key;
   }
-  // One row per key: as many rows as the written file has leaves.
+  // One row per key: as many rows as the written file has leaves. A list of maps (the
+  // plant's payload events, empty by default) is one leaf, and its elements' keys have rows of
+  // their own (`name[].field`).
   MissionConfig c;
   const std::string yaml = ConfigToYaml(c);
-  int rows = 0;
+  int rows = 0, element_rows = 0;
   for (size_t at = md.find("\n| `"); at != std::string::npos; at = md.find("\n| `", at + 1)) {
-    ++rows;
+    const std::string key = md.substr(at + 4, md.find('`', at + 4) - (at + 4));
+    (key.find("[].") != std::string::npos ? element_rows : rows) += 1;
   }
+  EXPECT_EQ(element_rows, 4);  // plant.payload_events[].t_s, at_W, radius_m, delta_kg
   // A leaf is `key: value`, or `key:` with a list under it (the rotor positions).
   int leaves = 0;
   for (size_t at = 0; at < yaml.size();) {

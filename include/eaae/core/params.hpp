@@ -253,6 +253,55 @@ std::vector<std::string> FieldNames(const P& params) {
   return archive.names;
 }
 
+/// Every value of a field list in order, numbers as doubles (a choice by its index, a list by
+/// its length then its elements), names apart: two structs are equal field by field when their
+/// flattenings are.
+class FlattenArchive {
+ public:
+  template <typename T>
+  void Visit(const Param<T>& p) {
+    Add(*p.value);
+  }
+  template <typename P>
+  void Visit(const Section<P>& p) {
+    p.value->Serialize(this);
+  }
+  template <typename P>
+  void Visit(const SectionList<P>& p) {
+    numbers.push_back(static_cast<double>(p.value->size()));
+    for (P& element : *p.value) element.Serialize(this);
+  }
+  template <typename E>
+  void Visit(const ChoiceParam<E>& p) {
+    numbers.push_back(static_cast<double>(static_cast<int>(*p.value)));
+  }
+  void Visit(const NameParam& p) { names.push_back(*p.value); }
+  std::vector<double> numbers;
+  std::vector<std::string> names;
+
+ private:
+  void Add(double v) { numbers.push_back(v); }
+  void Add(int v) { numbers.push_back(v); }
+  void Add(std::uint64_t v) { numbers.push_back(static_cast<double>(v)); }
+  void Add(bool v) { numbers.push_back(v ? 1.0 : 0.0); }
+  template <int N>
+  void Add(const Eigen::Matrix<double, N, 1>& v) {
+    for (int i = 0; i < N; ++i) numbers.push_back(v[i]);
+  }
+  void Add(const std::array<Vec3, 4>& v) {
+    for (const Vec3& x : v) Add(x);
+  }
+};
+/// `a` and `b` hold the same value in every field of their list.
+template <typename P>
+bool SameFields(const P& a, const P& b) {
+  P ca = a, cb = b;
+  FlattenArchive fa, fb;
+  ca.Serialize(&fa);
+  cb.Serialize(&fb);
+  return fa.numbers == fb.numbers && fa.names == fb.names;
+}
+
 /// A number field's range and description, for what takes a field's value from elsewhere
 /// (a command-line flag) and must check it as the field list does.
 struct FieldInfo {

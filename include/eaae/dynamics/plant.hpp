@@ -80,6 +80,9 @@ struct PlantParams {
   /// The electrical power the plant draws for `rotor_power_w` of the model's P(w), W.
   double ElectricalW(double rotor_power_w) const { return rotor_power_w / motor_efficiency_factor; }
 
+  /// The plant is the model itself: every field at its default.
+  bool IsModel() const { return SameFields(*this, PlantParams{}); }
+
   /// The wind at 20 ft of the intensity, m/s.
   double Wind20ftMps() const {
     constexpr double kKnot_mps = 0.514444;

@@ -69,6 +69,8 @@ struct RunSummary {
     double mean_rel_error{0.0}, p95_abs_rel_error{0.0};
     int goals_compared{0};
     std::int64_t goals{0};
+    MissionResult::Metered metered;  ///< with the plant's cells
+    bool has_metered{false};
     template <typename Archive>
     void Serialize(Archive* a) {
       a->Visit(Field{"predicted_j", &predicted_j});
@@ -78,6 +80,7 @@ struct RunSummary {
       a->Visit(Field{"p95_abs_rel_error", &p95_abs_rel_error});
       a->Visit(Field{"goals_compared", &goals_compared});
       a->Visit(Field{"goals", &goals});
+      a->Visit(Group{"metered", &metered, has_metered});
     }
   };
   /// A tour policy's leg model against the full estimator.

@@ -90,7 +90,9 @@ class YamlWriteArchive {
   }
   template <typename P>
   void Visit(const SectionList<P>& p) {
-    out_ << YAML::Key << p.name << YAML::Value << YAML::BeginSeq;
+    out_ << YAML::Key << p.name << YAML::Value;
+    if (p.value->empty()) out_ << YAML::Flow;  // `name: []` on one line
+    out_ << YAML::BeginSeq;
     for (P& element : *p.value) {
       out_ << YAML::Flow << YAML::BeginMap;
       element.Serialize(this);

@@ -194,6 +194,10 @@ struct TimelineRow {
   double airspeed_mps{0.0};
   /// With payload events in the plant (MissionResult::payload_events): the true mass, kg.
   double mass_kg{0.0};
+  /// With a plant that is not the model (MissionResult::model_power): the rotor power the
+  /// planner's model draws flying the same reference from the state the current goal began in
+  /// (what its prediction of the goal says at this moment), W.
+  double model_power_w{0.0};
 };
 
 /// One flight from home and back (with the battery enabled).
@@ -252,6 +256,7 @@ struct GoalRecord {
   double predicted_j{0.0};
   double executed_j{0.0};
   double predicted_flown_j{0.0};  ///< the prediction over the part actually flown
+  double metered_j{0.0};          ///< with the plant's cells: the pack's terminal energy over it
   bool reached{false};            ///< flown to its end
   bool home{false};               ///< a flight home (battery), not to a viewpoint
   int battery_dropped{0};         ///< candidates of its decision that did not fit the battery
@@ -368,6 +373,22 @@ struct MissionResult {
   int goals_compared{0};
   bool wind{false};            ///< the plant has wind: the timeline's wind columns apply
   bool payload_events{false};  ///< the plant has payload events: the timeline's mass applies
+  bool model_power{false};     ///< the plant is not the model: the timeline's model power applies
+  /// With the plant's cells: each compared goal's prediction (the model's energy plus the
+  /// avionics over its duration) against the energy the pack metered at its terminals (the
+  /// integral of voltage times current), over the same goals as mean_abs_rel_error.
+  struct Metered {
+    double mean_abs_rel_error{0.0}, mean_rel_error{0.0}, p95_abs_rel_error{0.0};
+    int goals_compared{0};
+    template <typename Archive>
+    void Serialize(Archive* a) {
+      a->Visit(Field{"mean_abs_rel_error", &mean_abs_rel_error});
+      a->Visit(Field{"mean_rel_error", &mean_rel_error});
+      a->Visit(Field{"p95_abs_rel_error", &p95_abs_rel_error});
+      a->Visit(Field{"goals_compared", &goals_compared});
+    }
+  };
+  Metered metered;
   double wall_time_s{0.0};
   double real_time_factor{0.0};
   std::vector<TimelineRow> timeline;
@@ -478,6 +499,7 @@ class Mission {
   /// Frontier voxels whose surroundings changed are no longer dormant.
   void WakeAround(MissionState& st, std::span<const std::int64_t> changed) const;
   MissionResult Finish(MissionState& st, Termination end) const;
+  void ComparePredictions(MissionResult& out) const;
   // The next step after a finished goal: the battery's, or a decision.
   std::optional<Termination> NextAfterGoal(MissionState& st) const;
   friend class SortieBattery;  // flies the battery's goals: home, landing, take-off

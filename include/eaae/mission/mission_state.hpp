@@ -120,6 +120,12 @@ struct MissionState : MissionMap {
   Trajectory reference;
   std::optional<ActiveGoal> goal;
   double goal_start_energy_j{0.0};
+  /// With a plant that is not the model: the model flying the reference from each goal's start
+  /// (TimelineRow::model_power_w); the vehicle's truth is `sim`.
+  std::optional<QuadrotorSimulator> model_sim;
+  /// With the plant's cells: the energy the pack gave at its terminals so far (voltage times
+  /// current, as a power module meters it), J; at the current goal's start.
+  double pack_metered_j{0.0}, goal_start_metered_j{0.0};
   int replans{0};  ///< global re-plans of the current goal
   std::optional<PendingPlan> pending;
   int failed_decisions{0};  ///< in a row, each followed by a yaw scan
