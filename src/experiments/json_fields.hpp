@@ -219,9 +219,7 @@ struct NumbersReader {
   void Visit(const Field<int>& f) {
     *f.value = static_cast<int>(o.Integer(f.name, 0, kMaxCount, *f.value));
   }
-  void Visit(const Field<std::int64_t>& f) {
-    *f.value = o.Integer(f.name, 0, kMaxCount, *f.value);
-  }
+  void Visit(const Field<std::int64_t>& f) { *f.value = o.Integer(f.name, 0, kMaxCount, *f.value); }
   template <typename T>
   void Visit(const Group<T>&) {}  // the top level's numbers only
 };
