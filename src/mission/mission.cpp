@@ -103,6 +103,7 @@ Mission::Mission(const World& world, const MissionConfig& config) : world_(world
   policy_ = MakePolicy(C.policy);
   estimator_ = std::make_unique<EnergyEstimator>(C.quad, C.decision.estimator);
   if (C.plant.cells.enabled) pack_ = std::make_unique<EquivalentCircuit>(C.plant.cells);
+  if (C.battery.enabled && !pack_) plant_battery_ = std::make_unique<BatteryModel>(C.battery);
   home_W_ = world_.start_p_W();
   battery_ = MakeBattery(*this, config_, world_);
 }
@@ -139,7 +140,7 @@ MissionState Mission::NewState() const {
   MissionState st(C.quad, C.sim, C.plant, C.seed,
                   MissionMap(MakeOccupancyMap(C.map, world_.bounds(), pool_), C.esdf, pool_,
                              C.quad.collision_radius_m, C.decision.clearance_margin_m),
-                  world_.wind_zones());
+                  world_.wind_zones(), C.battery.meter);
   if (pack_) {
     st.pack = pack_->Full();
     st.pack_min_voltage_v = st.pack.voltage_v;
@@ -233,6 +234,7 @@ MissionResult Mission::Finish(MissionState& st, Termination end) const {
   FinishGoal(st, false, st.sim.time_s());
   BatteryOutcome battery;
   battery_->OnFinish(st, &battery);
+  if (plant_battery_) battery.plant_soc_end = st.plant_battery.soc;
   MissionResult out = std::move(st.out);
   out.termination = end;
   out.home_W = home_W_;

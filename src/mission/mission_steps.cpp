@@ -113,7 +113,7 @@ std::optional<Termination> Mission::CheckLimits(MissionState& st,
                                                 const std::atomic<bool>* interrupt) const {
   const QuadState& s = st.sim.state();
   if (interrupt != nullptr && interrupt->load()) return Termination::kInterrupted;
-  if (battery_->Depleted(st) || st.pack.cut_off) return Termination::kBatteryDepleted;
+  if (st.plant_battery.collapsed || st.pack.cut_off) return Termination::kBatteryDepleted;
   if (st.sim.time_s() >= config_.mission.max_time_s) {
     if (auto end = battery_->OnTimeLimit(st)) return end;
   }
@@ -404,15 +404,10 @@ void Mission::Advance(MissionState& st, const Progress& progress) const {
   const double t_before = st.sim.time_s();
   st.sim.Step(st.reference);
   if (st.model_sim) st.model_sim->Step(st.reference);
-  battery_->OnFlown(st, st.sim.time_s() - t_before);
-  if (pack_) {
-    const double dt_s = st.sim.time_s() - t_before;
-    pack_->Step(config_.plant.ElectricalW(st.sim.power_w()) + config_.battery.avionics_power_w,
-                dt_s, &st.pack);
-    st.pack_metered_j += st.pack.voltage_v * st.pack.current_a * dt_s;
-    if (!st.pack.cut_off)
-      st.pack_min_voltage_v = std::min(st.pack_min_voltage_v, st.pack.voltage_v);
-  }
+  const double dt_s = st.sim.time_s() - t_before;
+  DrawFromThePack(
+      st, config_.plant.ElectricalW(st.sim.power_w()) + config_.battery.avionics_power_w, dt_s);
+  battery_->OnFlown(st, dt_s);
   const QuadState& s = st.sim.state();
   const double t = st.sim.time_s();
   st.out.distance_m += (s.p_WB - st.p_prev_W).norm();
@@ -437,6 +432,27 @@ void Mission::Advance(MissionState& st, const Progress& progress) const {
 }
 
 // --- Parts shared by the steps ---
+
+void Mission::DrawFromThePack(MissionState& st, double load_w, double dt_s) const {
+  double voltage_v = 0.0, current_a = 0.0;
+  if (pack_) {
+    pack_->Step(load_w, dt_s, &st.pack);
+    st.pack_metered_j += st.pack.voltage_v * st.pack.current_a * dt_s;
+    if (!st.pack.cut_off) {
+      st.pack_min_voltage_v = std::min(st.pack_min_voltage_v, st.pack.voltage_v);
+    }
+    voltage_v = st.pack.voltage_v;
+    current_a = st.pack.current_a;
+  } else if (plant_battery_) {
+    const double soc = st.plant_battery.soc;
+    current_a = plant_battery_->Current(soc, load_w);
+    voltage_v = current_a > 0.0 && std::isfinite(current_a)
+                    ? load_w / current_a
+                    : plant_battery_->OpenCircuitVoltage(soc);
+    st.plant_battery = StepBattery(*plant_battery_, st.plant_battery, load_w, dt_s);
+  }
+  if (battery_->limited()) st.meter.Read(st.sim.time_s(), voltage_v, current_a, load_w);
+}
 
 void Mission::FinishGoal(MissionState& st, bool reached, double t_s) const {
   if (!st.goal) return;

@@ -37,12 +37,9 @@ SortieBattery::SortieBattery(const Mission& mission, const MissionConfig& config
 void SortieBattery::OnStart(MissionState& st) const { st.out.sorties.push_back(SortieRecord{}); }
 
 void SortieBattery::OnFlown(MissionState& st, double dt_s) const {
-  st.battery = eaae::StepBattery(
-      budgeter_.model(), st.battery,
-      config_.plant.ElectricalW(st.sim.power_w()) + config_.battery.avionics_power_w, dt_s);
+  // The energy drawn as the power module reads it.
+  st.battery = eaae::StepBattery(budgeter_.model(), st.battery, st.meter.last().power_w, dt_s);
 }
-
-bool SortieBattery::Depleted(const MissionState& st) const { return st.battery.collapsed; }
 
 bool SortieBattery::Exploring(const MissionState& st) const {
   return st.phase == Phase::kExploring;
@@ -162,8 +159,9 @@ void SortieBattery::CheckForHome(MissionState& st) const {
   if (st.return_after_goal) return;
   mission_.FlushEsdf(st);
   const HomeOption after = HomeAfterTrajectory(st);
-  // Until the next check the UAV spends about its present power.
-  const double until_next_j = CellsEnergy(st, st.sim.power_w() * period_s, period_s);
+  // Until the next check the rotors draw about what the power module reads now.
+  const double rotors_w = st.meter.last().power_w - config_.battery.avionics_power_w;
+  const double until_next_j = CellsEnergy(st, rotors_w * period_s, period_s);
   double need_j = after.need_j;
   if (after.leg.status != PlanStatus::kOk) {
     // No way home from there now (blocked by something newly seen): retried at the next check,
@@ -331,6 +329,7 @@ void SortieBattery::StartSortie(MissionState& st) const {
   const double t = st.sim.time_s();
   st.drawn_before_j += st.battery.drawn_j;
   st.battery = BatteryState{};
+  st.plant_battery = BatteryState{};  // the swap: a fresh pack, and the budget knows it
   if (mission_.pack_) {
     st.pack_drawn_before_c += st.pack.charge_used_c;
     st.pack = mission_.pack_->Full();

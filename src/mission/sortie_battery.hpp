@@ -16,7 +16,6 @@ class NoBattery final : public BatteryHooks {
   bool limited() const override { return false; }
   void OnStart(MissionState&) const override {}
   void OnFlown(MissionState&, double) const override {}
-  bool Depleted(const MissionState&) const override { return false; }
   bool Exploring(const MissionState&) const override { return true; }
   std::optional<EnergyBudget> BudgetBeforeDecision(const MissionState&) const override {
     return std::nullopt;
@@ -45,7 +44,6 @@ class SortieBattery final : public BatteryHooks {
   bool limited() const override { return true; }
   void OnStart(MissionState& st) const override;
   void OnFlown(MissionState& st, double dt_s) const override;
-  bool Depleted(const MissionState& st) const override;
   bool Exploring(const MissionState& st) const override;
   std::optional<EnergyBudget> BudgetBeforeDecision(const MissionState& st) const override;
   bool CheckInFlight(MissionState& st) const override;

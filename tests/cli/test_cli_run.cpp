@@ -318,7 +318,8 @@ mission: {max_time_s: 8, stuck_time_s: 50, stuck_min_gain: 2e-4, goal_tolerance_
           touchdown_height_m: 0.29, complete_tolerance_fraction: 1e-3,
           retire_unexplorable_clusters: auto}
 battery: {enabled: true, capacity_j: 50000, reserve_fraction: 0.25, avionics_power_w: 12,
-          cell_count: 6, cell_resistance_ohm: 0.008, safety_margin: 0.1, home_check_period_s: 1.5}
+          cell_count: 6, cell_resistance_ohm: 0.008, safety_margin: 0.1, home_check_period_s: 1.5,
+          meter: {rate_hz: 100, voltage_noise_v: 0.01, current_noise_a: 0.05}}
 plant: {wind_W_mps: [0.5, -0.3, 0], payload_kg: 0.05, turbulence: light, thrust_map_scale: 1.05,
         motor_efficiency_factor: 0.95,
         turbulence_sigma_mps: [0.3, 0.3, 0.1], turbulence_min_airspeed_mps: 1.5,
@@ -628,6 +629,37 @@ TEST(CliRunPlant, AWindyMissionWritesTheWindAndThePredictionsErrors) {
   EXPECT_NEAR(e["mean_rel_error"].get<double>(), mean, 1e-4);
   EXPECT_NEAR(e["p95_abs_rel_error"].get<double>(), p95, 1e-4);
   EXPECT_LE(std::abs(mean), e["mean_abs_rel_error"].get<double>() + 1e-12);
+}
+
+// The budget counts the energy from the power module's readings: at 50 Hz with noise it still
+// brings the UAV home with the reserve, and its count ends within half a per cent of charge of
+// the plant's pack (the truth, in summary.json only); with the ideal meter the two are one.
+TEST(CliRunBattery, ABudgetReadingANoisyFiftyHertzMeterStillLandsWithTheReserve) {
+  const std::string dir = TempDir("run_battery_meter");
+  WriteFile(dir + "/b.yaml",
+            "mission: {decision_latency_s: 0.05}\nbattery: {enabled: true, capacity_j: 20000, "
+            "meter: {rate_hz: 50, voltage_noise_v: 0.05, current_noise_a: 0.2}}\n");
+  const CliResult r = RunCli("run --world pillars --seed 1 --no-picture --config " + dir +
+                             "/b.yaml --out " + dir + "/out");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto s = Summary(dir + "/out");
+  EXPECT_EQ(s["termination"], "returned_home") << s.dump();
+  const auto& b = s["battery"];
+  EXPECT_TRUE(b["landed_home"].get<bool>()) << b.dump();
+  EXPECT_GE(b["soc_end"].get<double>(), b["reserve_fraction"].get<double>()) << b.dump();
+  ASSERT_TRUE(b["plant_soc_end"].is_number()) << b.dump();
+  EXPECT_NEAR(b["soc_end"].get<double>(), b["plant_soc_end"].get<double>(), 0.005) << b.dump();
+  EXPECT_NE(b["soc_end"].get<double>(), b["plant_soc_end"].get<double>()) << b.dump();
+  EXPECT_GE(b["plant_soc_end"].get<double>(), b["reserve_fraction"].get<double>() - 0.005);
+  WriteFile(dir + "/i.yaml",
+            "mission: {decision_latency_s: 0.05, max_time_s: 30}\n"
+            "battery: {enabled: true, capacity_j: 20000}\n");
+  ASSERT_EQ(RunCli("run --world pillars --seed 1 --no-picture --config " + dir + "/i.yaml --out " +
+                   dir + "/ideal")
+                .status,
+            0);
+  const auto ideal = Summary(dir + "/ideal")["battery"];
+  EXPECT_EQ(ideal["soc_end"].get<double>(), ideal["plant_soc_end"].get<double>()) << ideal.dump();
 }
 
 TEST(CliRunBattery, PillarsOnASmallBatteryReturnsHomeAndLandsWithTheReserve) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "eaae/core/params.hpp"
+#include "eaae/dynamics/power_meter.hpp"
 
 namespace eaae {
 
@@ -33,6 +34,8 @@ struct BatteryParams {
   double safety_margin{0.05};
   /// How often, in flight, the plan home is re-made and checked against the battery, s.
   double home_check_period_s{1.0};
+  /// What the budget knows of the energy drawn: the power module's readings.
+  PowerMeterParams meter{};
 
   /// The `battery` section's fields (eaae/core/params.hpp).
   template <typename Archive>
@@ -50,6 +53,8 @@ struct BatteryParams {
                    "margin on predicted energies beyond the measured prediction error"});
     a->Visit(Param{"home_check_period_s", &home_check_period_s, Closed(0.1, 10),
                    "period of the in-flight check that the battery pays the way home, s"});
+    a->Visit(Section{"meter", &meter,
+                     "the power module: the pack's voltage and current as the budget reads them"});
   }
   void Validate() const;
 };

@@ -32,8 +32,6 @@ class BatteryHooks {
   virtual void OnStart(MissionState& st) const = 0;
   /// After each simulator step, dt_s long: the charge it drew.
   virtual void OnFlown(MissionState& st, double dt_s) const = 0;
-  /// The battery can no longer hold the UAV up: the mission ends battery_depleted.
-  virtual bool Depleted(const MissionState& st) const = 0;
   /// The UAV explores (not on its way home, landing or taking off): only then is progress
   /// measured.
   virtual bool Exploring(const MissionState& st) const = 0;

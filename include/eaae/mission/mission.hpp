@@ -235,6 +235,10 @@ struct BatteryOutcome {
   double home_distance_m{0.0};  ///< horizontal, at the end
   int home_plan_failures{0};    ///< plans home that failed (each retried)
   double ground_time_s{0.0};    ///< battery swaps between sorties
+  /// drawn_j and soc_end are the budget's count, from the power module's readings; this is the
+  /// plant's pack at the end when it has no cells of its own (the truth), null with cells
+  /// (their charge is `pack`).
+  std::optional<double> plant_soc_end;
   /// summary.json's `battery`.
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -246,6 +250,7 @@ struct BatteryOutcome {
     a->Visit(Field{"home_distance_m", &home_distance_m});
     a->Visit(Field{"home_plan_failures", &home_plan_failures});
     a->Visit(Field{"ground_time_s", &ground_time_s});
+    a->Visit(Field{"plant_soc_end", &plant_soc_end});
   }
 };
 
@@ -500,6 +505,8 @@ class Mission {
   void WakeAround(MissionState& st, std::span<const std::int64_t> changed) const;
   MissionResult Finish(MissionState& st, Termination end) const;
   void ComparePredictions(MissionResult& out) const;
+  // The plant's pack over the step just flown for `load_w`, and the power module's reading.
+  void DrawFromThePack(MissionState& st, double load_w, double dt_s) const;
   // The next step after a finished goal: the battery's, or a decision.
   std::optional<Termination> NextAfterGoal(MissionState& st) const;
   friend class SortieBattery;  // flies the battery's goals: home, landing, take-off
@@ -517,6 +524,9 @@ class Mission {
   /// The plant's pack (plant.cells.enabled): the truth the UAV flies on, world-side; its
   /// cut-off in flight ends the mission battery_depleted. Null otherwise.
   std::unique_ptr<EquivalentCircuit> pack_;
+  /// Without the plant's cells but with the battery: the pack the UAV truly flies on is the
+  /// budget's model (world-side; MissionState::plant_battery). Null otherwise.
+  std::unique_ptr<BatteryModel> plant_battery_;
   Vec3 home_W_{Vec3::Zero()};  ///< the start: where every sortie ends
 };
 

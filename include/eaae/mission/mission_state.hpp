@@ -92,12 +92,14 @@ struct MissionMap {
 /// Copyable: a copy flies on as an independent mission of the same Mission.
 struct MissionState : MissionMap {
   MissionState(const QuadrotorParams& quad, const SimulationParams& sim, const PlantParams& plant,
-               std::uint64_t seed, MissionMap map, std::span<const WindZone> wind_zones = {})
+               std::uint64_t seed, MissionMap map, std::span<const WindZone> wind_zones = {},
+               const PowerMeterParams& meter_params = {})
       : MissionMap(std::move(map)),
         sim(quad, sim, plant, seed, wind_zones),
         sensor_rng(seed, "sensor"),
         cluster_rng(seed, "clustering"),
-        latency_rng(seed, "latency") {
+        latency_rng(seed, "latency"),
+        meter(meter_params, seed) {
     const auto n = static_cast<size_t>(this->map->geometry().size());
     visits.assign(n, 0);
     dormant.assign(n, 0);
@@ -167,7 +169,12 @@ struct MissionState : MissionMap {
   // The battery (enabled only).
   Phase phase{Phase::kExploring};
   std::optional<Termination> end_after_landing;  ///< the termination the landing completes
-  BatteryState battery;
+  BatteryState battery;  ///< the budget's: counted from the meter's readings (UAV-side)
+  /// The battery's power module: what the budget reads of the pack (UAV-side measurement).
+  PowerMeter meter;
+  /// The plant's pack when it has no cells of its own (world-side truth): the budget's battery
+  /// model drained by the true load. Its collapse ends the mission battery_depleted.
+  BatteryState plant_battery;
   CellState pack;                         ///< the plant's cells (Mission::pack_), world-side truth
   double pack_drawn_before_c{0.0};        ///< charge drawn in the sorties before this one, C
   double pack_min_voltage_v{0.0};         ///< the least terminal voltage so far, V
