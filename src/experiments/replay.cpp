@@ -204,6 +204,11 @@ ReplayOutcome WriteReplayPage(const fs::path& dir) {
                    {"power", Rounded(*tl.Find("power_w"), 10)},
                    {"explored", Rounded(*tl.Find("explored_fraction"), 1e4)},
                    {"soc", tl.Find("soc") ? Rounded(*tl.Find("soc"), 1e4) : json()}};
+  // With wind in the plant, the wind at the UAV; with the plant's cells, the pack's voltage.
+  for (const char* c : {"wind_x", "wind_y", "wind_z"}) {
+    timeline[c] = tl.Find(c) ? Rounded(*tl.Find(c), 1e3) : json();
+  }
+  timeline["voltage"] = tl.Find("voltage") ? Rounded(*tl.Find("voltage"), 1e3) : json();
   const std::string seed = s.Has("seed") ? std::to_string(s.Unsigned("seed")) : "?";
   const std::string subtitle =
       fmt::format("{} / {} / seed {}: {}, explored {:.1f} %, {:.1f} kJ in {:.0f} s", world, policy,

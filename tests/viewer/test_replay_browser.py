@@ -100,3 +100,23 @@ def test_view_of_a_folder_that_is_no_run_exits_2_naming_the_file():
     assert r.returncode == 2
     assert r.stderr.count("\n") == 1 and "summary.json" in r.stderr, r.stderr
     assert not os.path.exists(os.path.join(d, "replay.html"))
+
+
+def test_a_windy_run_on_cells_shows_the_wind_and_the_voltage():
+    d = tempfile.mkdtemp(prefix="eaae_replay_wind_")
+    with open(os.path.join(d, "w.yaml"), "w") as f:
+        f.write("mission: {decision_latency_s: 0.05}\n"
+                "plant: {wind_W_mps: [3, 0, 0], cells: {enabled: true}}\n")
+    r = subprocess.run([CLI, "run", "--world", "simple", "--seed", "1", "--max-time", "15",
+                        "--no-picture", "--view", "--config", os.path.join(d, "w.yaml"),
+                        "--out", os.path.join(d, "run")], capture_output=True, text=True,
+                       timeout=600)
+    assert r.returncode == 0, r.stderr
+    dom, log = dom_at(os.path.join(d, "run"), 10)
+    assert 'data-rendered="1"' in dom
+    assert "data-errors" not in dom, re.findall(r'data-errors="[^"]*"', dom)
+    console = [line for line in log.splitlines() if "CONSOLE" in line]
+    assert not [line for line in console if "rror" in line or "Uncaught" in line], console
+    assert "wind 3.0 m/s" in dom
+    volts = float(re.search(r"voltage (\d+\.\d+) V", dom).group(1))
+    assert 13.0 < volts < 16.9  # a 4S pack under a hover's load
