@@ -24,6 +24,10 @@ QuadrotorSimulator::QuadrotorSimulator(const QuadrotorParams& quad, const Simula
   sim_.Validate();
   plant.Validate();
   for (const PayloadEvent& e : plant.payload_events) events_.emplace_back(e, false);
+  if (plant.rotor.model == RotorAeroParams::Model::kMomentum) {
+    model_.set_rotor_aero(RotorAero(plant.rotor, plant.Vehicle(quad).thrust_map[0]));
+    rotor_aero_ = true;
+  }
 }
 
 void QuadrotorSimulator::Reset(const QuadState& state, double t_s) {

@@ -53,20 +53,46 @@ QuadState QuadrotorModel::Unpack(const Vector& x) {
   return s;
 }
 
-QuadrotorModel::Vector QuadrotorModel::Derivative(const Vector& x, const Vec4& omega_cmd) const {
+Vec4 QuadrotorModel::Thrusts(const Vector& x, const Mat3& R, double* extra_power_w) const {
   const Vec4 omega = x.segment<4>(13);
   Vec4 thrusts;
   for (int i = 0; i < 4; ++i) thrusts[i] = params_.ThrustForOmega(omega[i]);
-  const Vec4 wrench = allocation_.Wrench(thrusts);
+  *extra_power_w = 0.0;
+  if (!aero_) return thrusts;
+  // The air each rotor meets: the body's airspeed (its rotation's share left out), edgewise
+  // along the disk and axially through it (positive: the vehicle rises through the air).
+  const Vec3 v_air_B = R.transpose() * (x.segment<3>(3) - wind_W_);
+  const double edgewise = v_air_B.head<2>().norm();
+  for (int i = 0; i < 4; ++i) {
+    const RotorAero::Flow f = aero_->At(omega[i], edgewise, v_air_B.z());
+    thrusts[i] *= f.thrust_ratio;
+    *extra_power_w += f.extra_power_w;
+  }
+  return thrusts;
+}
+
+double QuadrotorModel::RotorPower_W(const Vector& x) const {
+  const Vec4 omega = x.segment<4>(13).cwiseMax(0.0);
+  if (!aero_) return params_.power.TotalPower_W(omega);
+  double extra_w = 0.0;
+  (void)Thrusts(x, Quat(x[6], x[7], x[8], x[9]).normalized().toRotationMatrix(), &extra_w);
+  return params_.power.TotalPower_W(omega) + extra_w;
+}
+
+QuadrotorModel::Vector QuadrotorModel::Derivative(const Vector& x, const Vec4& omega_cmd) const {
+  const Vec4 omega = x.segment<4>(13);
   // The quaternion drifts off unit length inside a step; normalise for the rotation only.
   const Mat3 R = Quat(x[6], x[7], x[8], x[9]).normalized().toRotationMatrix();
+  double extra_power_w = 0.0;
+  const Vec4 thrusts = Thrusts(x, R, &extra_power_w);
+  const Vec4 wrench = allocation_.Wrench(thrusts);
   const Vec3 v_air_W = x.segment<3>(3) - wind_W_;  // exactly v in still air
   const Vec3 f_B = Vec3(0.0, 0.0, wrench[0]) + drag_.Force_B(R.transpose() * v_air_W);
   const Vec3 f_W = R * f_B - Vec3(0.0, 0.0, params_.mass_kg * kGravity_mps2);
   Vector dx;
   dx.head<13>() = body_.Derivative(x.head<13>(), f_W, wrench.tail<3>());
   dx.segment<4>(13) = motors_.Derivative(omega, omega_cmd);
-  dx[17] = params_.power.TotalPower_W(omega.cwiseMax(0.0));
+  dx[17] = params_.power.TotalPower_W(omega.cwiseMax(0.0)) + extra_power_w;
   return dx;
 }
 

@@ -327,6 +327,9 @@ plant: {wind_W_mps: [0.5, -0.3, 0], payload_kg: 0.05, turbulence: light, thrust_
         wind_profile_exponent: 0.2, wind_roughness_m: 0.05, wind_zone_blend_m: 0.3,
         gust_amplitude_mps: 1.2, gust_length_m: 6, gust_mean_interval_s: 20,
         payload_events: [{t_s: 30, delta_kg: -0.02}],
+        rotor: {model: momentum, radius_m: 0.07, blade_count: 2, chord_m: 0.015,
+                lift_slope_per_rad: 5.5, profile_drag_coefficient: 0.015,
+                induced_power_factor: 1.2, air_density_kgpm3: 1.2},
         cells: {enabled: true, series: 6, capacity_ah: 3.0, r0_ohm: 0.008, r1_ohm: 0.004,
                 c1_f: 2500, cutoff_v: 3.4, capacity_factor: 0.9, resistance_factor: 1.2}}
 local_planner: {horizon_m: 6, knot_interval_s: 0.2, smoothness_weight: 2, collision_weight: 40,

@@ -62,7 +62,11 @@ class QuadrotorSimulator {
   const QuadState& state() const { return state_; }
   double time_s() const { return t_s_; }
   double energy_exact_j() const { return energy_j_; }
-  double power_w() const { return quad_.power.TotalPower_W(state_.omega_radps); }
+  /// The rotors' power now, W: P(w), and with the plant's rotor model its airflow's share.
+  double power_w() const {
+    return rotor_aero_ ? model_.RotorPower_W(QuadrotorModel::Pack(state_, energy_j_))
+                       : quad_.power.TotalPower_W(state_.omega_radps);
+  }
   bool saturated_since_reset() const { return saturated_; }
   const ControlOutput& last_control() const { return control_; }
   /// The reference sample the controller last used.
@@ -90,6 +94,7 @@ class QuadrotorSimulator {
   // The plant's payload events, each with whether it has happened; the mass at Reset.
   std::vector<std::pair<PayloadEvent, bool>> events_;
   int events_done_{0};
+  bool rotor_aero_{false};
   double reset_mass_kg_;
   Vec3 integral_acc_W_{Vec3::Zero()};  // the controller's integral term (ki_acc > 0)
   GeometricController controller_;

@@ -1,10 +1,12 @@
 #pragma once
+#include <optional>
 // The quadrotor simulator as composable models (after agilib): motors, rotors, allocation, body
 // drag and a rigid body, combined by QuadrotorModel into one ODE that a separate integrator steps.
 #include <Eigen/Core>
 
 #include "eaae/core/types.hpp"
 #include "eaae/dynamics/quadrotor_params.hpp"
+#include "eaae/dynamics/rotor_aero.hpp"
 
 namespace eaae {
 
@@ -115,6 +117,11 @@ class QuadrotorModel {
   const Allocation& allocation() const { return allocation_; }
   void set_wind(const Vec3& wind_W_mps) { wind_W_ = wind_W_mps; }
   const Vec3& wind_W() const { return wind_W_; }
+  /// The plant's rotors as RotorAero (thrust and power with the airflow) instead of the thrust
+  /// map and P(w) alone.
+  void set_rotor_aero(const RotorAero& aero) { aero_ = aero; }
+  /// The rotors' power at state x, W: P(w), and with RotorAero its airflow's share.
+  double RotorPower_W(const Vector& x) const;
   /// A load added or dropped at the body origin: the mass changes, the inertia does not.
   void set_mass(double mass_kg) {
     params_.mass_kg = mass_kg;
@@ -128,6 +135,9 @@ class QuadrotorModel {
   BodyDragModel drag_;
   RigidBody body_;
   Vec3 wind_W_;
+  std::optional<RotorAero> aero_;
+  // Each rotor's thrust at state x (R: its attitude), N, and the airflow's extra power, W.
+  Vec4 Thrusts(const Vector& x, const Mat3& R, double* extra_power_w) const;
 };
 
 /// Classic fourth-order Runge-Kutta step of dx/dt = f(x) over dt.

@@ -8,6 +8,7 @@
 #include "eaae/core/types.hpp"
 #include "eaae/dynamics/cells.hpp"
 #include "eaae/dynamics/quadrotor_params.hpp"
+#include "eaae/dynamics/rotor_aero.hpp"
 
 namespace eaae {
 
@@ -74,7 +75,8 @@ struct PlantParams {
   /// The motors' and ESCs' efficiency against the model's: the model's P(w) is electrical power
   /// (the paper fits it to measured power), so the plant draws P(w) / this from the battery.
   double motor_efficiency_factor{1.0};
-  CellParams cells{};  ///< the pack the UAV flies on (off: the model's battery, energy basis)
+  CellParams cells{};       ///< the pack the UAV flies on (off: the model's battery, energy basis)
+  RotorAeroParams rotor{};  ///< the rotors' aerodynamics (paper: the model's)
   std::vector<PayloadEvent> payload_events{};  ///< mass dropped or picked up mid-mission
 
   /// The electrical power the plant draws for `rotor_power_w` of the model's P(w), W.
@@ -144,6 +146,8 @@ struct PlantParams {
                    "the motors' and ESCs' true efficiency over the model's: the battery gives "
                    "P(w) / this"});
     a->Visit(Section{"cells", &cells, "the pack as an equivalent circuit (cells.hpp)"});
+    a->Visit(
+        Section{"rotor", &rotor, "the rotors' thrust and power with airspeed (rotor_aero.hpp)"});
     a->Visit(SectionList{"payload_events", &payload_events,
                          "mass dropped or picked up mid-mission: {t_s, delta_kg} or {at_W, "
                          "radius_m, delta_kg}"});
