@@ -106,22 +106,23 @@ WindField::ZoneSay WindField::ZoneAt(const Vec3& p_W) const {
   return {};
 }
 
-Vec3 WindField::MeanAt(const Vec3& p_W) const {
+Vec3 WindField::MeanAt(const Vec3& p_W) const { return MeanIn(p_W, ZoneAt(p_W)); }
+
+Vec3 WindField::MeanIn(const Vec3& p_W, const ZoneSay& z) const {
   const Vec3 outside = ProfileAt(p_W);
-  const ZoneSay z = ZoneAt(p_W);
   if (z.zone == nullptr) return outside;
   const Vec3 inside = z.zone->sheltered ? Vec3::Zero() : z.zone->wind_W_mps;
   return (1.0 - z.weight) * outside + z.weight * inside;
 }
 
 Vec3 WindField::At(double t_s, const Vec3& p_W, const Vec3& v_W) {
-  const Vec3 mean = MeanAt(p_W);
+  const ZoneSay z = ZoneAt(p_W);
+  const Vec3 mean = MeanIn(p_W, z);
   if (!turbulence_ && !gusts_) return mean;
   const Vec3 airspeed_W = v_W - mean;
   Vec3 gust = Vec3::Zero();
   if (turbulence_) gust += turbulence_->At(t_s, p_W.z(), airspeed_W);
   if (gusts_) gust += gusts_->At(t_s, airspeed_W.norm(), mean);
-  const ZoneSay z = ZoneAt(p_W);
   const double shown = z.zone != nullptr && z.zone->sheltered ? 1.0 - z.weight : 1.0;
   return mean + shown * gust;
 }

@@ -207,10 +207,9 @@ MissionResult Mission::Run(const std::atomic<bool>* interrupt, const Progress& p
 // rotors' energy, and with the plant's cells the energy the pack metered (the prediction with
 // the avionics' share added, as the pack feeds both).
 void Mission::ComparePredictions(MissionResult& out) const {
-  constexpr double kMinCompared_s = 1.0;
   std::vector<double> rotor_errors, metered_errors;
   for (GoalRecord& r : out.goals) {
-    if (r.t_end_s - r.t_start_s < kMinCompared_s || r.executed_j <= 0.0) continue;
+    if (!r.Compared()) continue;
     r.predicted_flown_j = estimator_->Estimate(r.start_state, r.trajectory, r.t_end_s).energy_j;
     out.predicted_j += r.predicted_flown_j;
     out.executed_j += r.executed_j;

@@ -433,6 +433,14 @@ void Mission::Advance(MissionState& st, const Progress& progress) const {
 
 // --- Parts shared by the steps ---
 
+void Mission::SwapPacks(MissionState& st) const {
+  st.plant_battery = BatteryState{};
+  if (pack_) {
+    st.pack_drawn_before_c += st.pack.charge_used_c;
+    st.pack = pack_->Full();
+  }
+}
+
 void Mission::DrawFromThePack(MissionState& st, double load_w, double dt_s) const {
   double voltage_v = 0.0, current_a = 0.0;
   if (pack_) {

@@ -13,8 +13,7 @@ namespace {
 constexpr double kLandedHeight_m = 0.3;  // body centre above the floor, at most, when landed
 constexpr double kLandedOffset_m = 0.5;  // from the start horizontally, at most
 constexpr double kAtRest_mps = 0.1;
-constexpr int kMaxHomeRetries = 5;      // plans home failing in a row (a yaw scan between each)
-constexpr double kMinCompared_s = 1.0;  // goals flown shorter are not compared
+constexpr int kMaxHomeRetries = 5;  // plans home failing in a row (a yaw scan between each)
 // With the battery the time limit sends the UAV home; a way home this much longer ends it.
 constexpr double kReturnAllowance_s = 600.0;
 
@@ -58,11 +57,11 @@ bool SortieBattery::CheckInFlight(MissionState& st) const {
 bool SortieBattery::FlyGoalOut(const MissionState& st) const { return st.return_after_goal; }
 
 void SortieBattery::OnGoalFinished(MissionState& st, const ActiveGoal& g, double t_s) const {
-  if ((g.kind != GoalKind::kViewpoint && g.kind != GoalKind::kHome) ||
-      t_s - g.record.t_start_s < kMinCompared_s || g.record.executed_j <= 0.0) {
+  if ((g.kind != GoalKind::kViewpoint && g.kind != GoalKind::kHome) || !g.record.Compared()) {
     return;
   }
-  // The measured prediction error, for the battery's safety factor.
+  // The prediction error, for the battery's safety factor: against the rotors' energy over the
+  // goal, the plant's own count (not yet the power module's; docs/plant.md).
   const double predicted =
       mission_.estimator_->Estimate(g.record.start_state, g.record.trajectory, t_s).energy_j;
   st.prediction_error.Add(std::abs(predicted - g.record.executed_j) / g.record.executed_j);
@@ -328,12 +327,8 @@ std::optional<Termination> SortieBattery::OnLanded(MissionState& st) const {
 void SortieBattery::StartSortie(MissionState& st) const {
   const double t = st.sim.time_s();
   st.drawn_before_j += st.battery.drawn_j;
-  st.battery = BatteryState{};
-  st.plant_battery = BatteryState{};  // the swap: a fresh pack, and the budget knows it
-  if (mission_.pack_) {
-    st.pack_drawn_before_c += st.pack.charge_used_c;
-    st.pack = mission_.pack_->Full();
-  }
+  st.battery = BatteryState{};  // a fresh pack, and the budget knows it
+  mission_.SwapPacks(st);
   st.out.battery.ground_time_s += config_.mission.battery_swap_s;
   st.end_after_landing.reset();
   SortieRecord next;

@@ -37,6 +37,15 @@ std::string FixedLatency(const std::string& dir) {
   return " --config " + dir + "/fixed_latency.yaml";
 }
 
+// One CSV row's numbers.
+std::vector<double> Cells(const std::string& line) {
+  std::vector<double> f;
+  std::istringstream cells(line);
+  std::string cell;
+  while (std::getline(cells, cell, ',')) f.push_back(std::stod(cell));
+  return f;
+}
+
 // Flown after the last gain, s: from the first timeline row whose explored fraction is within
 // 0.05 % of the final one to the last row.
 double TailAfterLastGain(const std::string& timeline_csv) {
@@ -45,10 +54,7 @@ double TailAfterLastGain(const std::string& timeline_csv) {
   std::getline(in, line);
   std::vector<std::pair<double, double>> rows;  // t, explored fraction
   while (std::getline(in, line)) {
-    std::vector<double> f;
-    std::istringstream cells(line);
-    std::string cell;
-    while (std::getline(cells, cell, ',')) f.push_back(std::stod(cell));
+    const std::vector<double> f = Cells(line);
     if (f.size() >= 11) rows.emplace_back(f[0], f[10]);
   }
   if (rows.empty()) return 0.0;
@@ -466,10 +472,7 @@ TEST(CliRunPlant, WindZonesOfAWorldFileShelterARoomAndBlowInAYard) {
   int calm = 0, yard = 0, gusts = 0;
   const double blend_m = 0.5;  // the plant's default wind_zone_blend_m
   while (std::getline(timeline, line)) {
-    std::vector<double> f;
-    std::istringstream cells(line);
-    std::string cell;
-    while (std::getline(cells, cell, ',')) f.push_back(std::stod(cell));
+    const std::vector<double> f = Cells(line);
     ASSERT_EQ(f.size(), 16u) << line;  // and the model's power
     const Vec3 wind(f[11], f[12], f[13]);
     if (f[1] < -blend_m) {
@@ -553,10 +556,7 @@ TEST(CliRunPlant, TheModelsPowerAndTheMeteredEnergyStandBesideThePlants) {
             "model_power_w");
   double plant_sum = 0.0, model_sum = 0.0;
   while (std::getline(timeline, line)) {
-    std::vector<double> f;
-    std::istringstream cells(line);
-    std::string cell;
-    while (std::getline(cells, cell, ',')) f.push_back(std::stod(cell));
+    const std::vector<double> f = Cells(line);
     ASSERT_EQ(f.size(), 15u) << line;
     plant_sum += f[8];
     model_sum += f[14];
@@ -594,10 +594,7 @@ TEST(CliRunPlant, AWindyMissionWritesTheWindAndThePredictionsErrors) {
             "model_power_w");
   int rows = 0;
   while (std::getline(timeline, line)) {
-    std::vector<double> f;
-    std::istringstream cells(line);
-    std::string cell;
-    while (std::getline(cells, cell, ',')) f.push_back(std::stod(cell));
+    const std::vector<double> f = Cells(line);
     ASSERT_EQ(f.size(), 16u) << line;  // and the model's power
     EXPECT_EQ(f[11], 3.0);             // a steady wind
     EXPECT_EQ(f[12], -1.0);
@@ -611,10 +608,7 @@ TEST(CliRunPlant, AWindyMissionWritesTheWindAndThePredictionsErrors) {
   std::getline(goals, line);
   std::vector<double> errors;
   while (std::getline(goals, line)) {
-    std::vector<double> f;
-    std::istringstream cells(line);
-    std::string cell;
-    while (std::getline(cells, cell, ',')) f.push_back(std::stod(cell));
+    const std::vector<double> f = Cells(line);
     // Compared goals (a second or more flown) carry the prediction of the part flown.
     if (f[10] <= 0.0 || f[9] <= 0.0) continue;
     errors.push_back((f[10] - f[9]) / f[9]);  // predicted_flown_j against executed_j
@@ -701,9 +695,7 @@ TEST(CliRunBattery, PillarsOnASmallBatteryReturnsHomeAndLandsWithTheReserve) {
   }
   // Landed: the last rows are at rest, at most 0.3 m above the floor below the start.
   const size_t row = timeline.rfind('\n', timeline.size() - 2);
-  std::vector<double> f;
-  std::stringstream cells(timeline.substr(row + 1));
-  for (std::string c; std::getline(cells, c, ',');) f.push_back(std::stod(c));
+  const std::vector<double> f = Cells(timeline.substr(row + 1, timeline.size() - row - 2));
   EXPECT_LE(f[3], 0.3);
   EXPECT_LT(std::hypot(f[5], f[6], f[7]), 0.1);
 }

@@ -72,6 +72,7 @@ class WindField {
     const WindZone* zone{nullptr};
   };
   ZoneSay ZoneAt(const Vec3& p_W) const;
+  Vec3 MeanIn(const Vec3& p_W, const ZoneSay& zone) const;  // MeanAt with the zone found
 
   PlantParams::WindProfile profile_;
   double reference_height_m_, exponent_, roughness_m_, blend_m_;

@@ -268,6 +268,10 @@ struct GoalRecord {
   // What the decision predicted from, to re-run the prediction over the part flown.
   QuadState start_state;
   Trajectory trajectory;
+  /// Goals flown shorter than this are not compared with their prediction, s.
+  static constexpr double kMinCompared_s = 1.0;
+  /// Flown long enough, and spending energy, to be compared with its prediction.
+  bool Compared() const { return t_end_s - t_start_s >= kMinCompared_s && executed_j > 0.0; }
 };
 
 struct MissionTimings {  ///< mean per call, ms
@@ -505,6 +509,8 @@ class Mission {
   void WakeAround(MissionState& st, std::span<const std::int64_t> changed) const;
   MissionResult Finish(MissionState& st, Termination end) const;
   void ComparePredictions(MissionResult& out) const;
+  // A battery swap on the ground, world-side: the plant's pack (or cells) full again.
+  void SwapPacks(MissionState& st) const;
   // The plant's pack over the step just flown for `load_w`, and the power module's reading.
   void DrawFromThePack(MissionState& st, double load_w, double dt_s) const;
   // The next step after a finished goal: the battery's, or a decision.
