@@ -3,6 +3,7 @@ add_subdirectory(dynamics)
 add_subdirectory(world)
 add_subdirectory(sensing)
 add_subdirectory(mapping)
+add_subdirectory(estimation)
 
 add_subdirectory(planning)
 add_subdirectory(exploration)

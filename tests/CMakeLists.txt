@@ -33,7 +33,7 @@ endfunction()
 add_custom_target(eaae_unit_tests)
 
 eaae_test(test_core SOURCES core/test_trajectory.cpp core/test_trajectory_csv.cpp core/test_parallel.cpp core/test_registry.cpp DEPS eaae_core fmt::fmt)
-eaae_test(test_dynamics SOURCES dynamics/test_models.cpp dynamics/test_energy.cpp dynamics/test_battery.cpp dynamics/test_plant.cpp dynamics/test_cells.cpp dynamics/test_wind.cpp dynamics/test_power_meter.cpp dynamics/test_rotor_aero.cpp
+eaae_test(test_dynamics SOURCES dynamics/test_models.cpp dynamics/test_energy.cpp dynamics/test_battery.cpp dynamics/test_plant.cpp dynamics/test_cells.cpp dynamics/test_wind.cpp dynamics/test_power_meter.cpp dynamics/test_rotor_aero.cpp dynamics/test_imu.cpp
           DEPS eaae_dynamics eaae_io)
 # The CLI and mission tests run the Release binary; the sanitizer build runs the unit tests only.
 if(NOT EAAE_SANITIZE)
@@ -41,6 +41,7 @@ if(NOT EAAE_SANITIZE)
             DEPS eaae_core eaae_mapping LABELS cli)
   add_dependencies(test_cli eaae)
 endif()
+eaae_test(test_estimation SOURCES estimation/test_wind_mass_filter.cpp estimation/test_energy_calibration.cpp DEPS eaae_estimation)
 eaae_test(test_world SOURCES world/test_world.cpp DEPS eaae_world eaae_sensing)
 eaae_test(test_mapping SOURCES mapping/test_mapping.cpp DEPS eaae_mapping eaae_io eaae_sensing)
 add_library(eaae_test_rooms STATIC support/room_scenes.cpp)

@@ -1,5 +1,6 @@
 #include "eaae/dynamics/energy_estimator.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "eaae/core/error.hpp"
@@ -74,20 +75,25 @@ void QuadrotorSimulator::StepOpenLoop(const Vec4& omega_cmd_radps) {
   t_s_ = t0_s_ + static_cast<double>(steps_) * sim_.physics_dt_s;
 }
 
-void QuadrotorSimulator::Step(const Trajectory& reference) {
+Vec3 QuadrotorSimulator::acceleration_W() const {
+  return model_.Derivative(QuadrotorModel::Pack(state_, energy_j_), control_.omega_cmd_radps)
+      .segment<3>(3);
+}
+
+void QuadrotorSimulator::Step(const Trajectory& reference, const QuadState& estimate) {
   // Half a physics step of slack so that rounding never skips a control update.
   if (t_s_ >= next_control_s_ - 0.5 * sim_.physics_dt_s) {
     reference_ = reference.Sample(t_s_);
-    tracking_error_m_ = (state_.p_WB - reference_.p_W).norm();
+    tracking_error_m_ = (estimate.p_WB - reference_.p_W).norm();
     const ControllerParams& k = quad_.controller;
     if (k.ki_acc > 0.0) {
       // The position error integrated over the control period, its norm held to the limit.
-      integral_acc_W_ += k.ki_acc * (reference_.p_W - state_.p_WB) / sim_.control_rate_hz;
+      integral_acc_W_ += k.ki_acc * (reference_.p_W - estimate.p_WB) / sim_.control_rate_hz;
       const double n = integral_acc_W_.norm();
       if (n > k.integral_limit_mps2) integral_acc_W_ *= k.integral_limit_mps2 / n;
-      control_ = controller_.Compute(state_, reference_, &integral_acc_W_);
+      control_ = controller_.Compute(estimate, reference_, &integral_acc_W_);
     } else {
-      control_ = controller_.Compute(state_, reference_);
+      control_ = controller_.Compute(estimate, reference_);
     }
     saturated_ = saturated_ || control_.saturated;
     next_control_s_ += 1.0 / sim_.control_rate_hz;
@@ -110,14 +116,24 @@ QuadState EnergyEstimator::TrimmedStart(const Trajectory& trajectory) const {
   return s;
 }
 
+PlantParams FlightConditions::Plant(const QuadrotorParams& model) const {
+  PlantParams p;
+  constexpr double kMaxWind_mps = 30.0;  // the plant's range
+  p.wind_W_mps = wind_W_mps.cwiseMax(-kMaxWind_mps).cwiseMin(kMaxWind_mps);
+  if (mass_kg) p.payload_kg = std::clamp(*mass_kg - model.mass_kg, -0.9 * model.mass_kg, 10.0);
+  return p;
+}
+
 EnergyEstimate EnergyEstimator::Estimate(const QuadState& start, const Trajectory& trajectory,
-                                         double until_s) const {
+                                         double until_s, const FlightConditions& conditions) const {
   EnergyEstimate out;
   if (trajectory.empty()) {
     out.final_state = start;
     return out;
   }
-  QuadrotorSimulator sim(quad_, sim_);
+  QuadrotorSimulator sim = conditions.Model()
+                               ? QuadrotorSimulator(quad_, sim_)
+                               : QuadrotorSimulator(quad_, sim_, conditions.Plant(quad_));
   const double t0 = trajectory.StartTime();
   sim.Reset(start, t0);
   const double dt = sim_.physics_dt_s;

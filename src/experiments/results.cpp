@@ -274,7 +274,9 @@ RunSummary SummaryOf(const std::string& world_name, const MissionConfig& c,
                          r.goals_compared,
                          static_cast<std::int64_t>(r.goals.size()),
                          r.metered,
-                         r.pack.enabled};
+                         r.pack.enabled,
+                         r.calibration,
+                         r.estimation};
   s.has_tour = r.tour_surrogate_error >= 0.0;
   s.tour = {r.tour_surrogate_error, r.tour_surrogate_scored};
   s.pack = r.pack;
@@ -294,12 +296,16 @@ std::string TimelineCsv(const MissionResult& r) {
   // With the battery its charge follows; with several sorties, the sortie.
   // With the plant's cells, the pack's voltage, current and charge left.
   // With wind in the plant, the wind at the UAV and its airspeed; with payload events, the mass.
+  // With an inexact state estimate, the estimated position; with estimation, its estimates.
   const bool soc = r.battery.enabled, sortie = r.sorties.size() > 1, pack = r.pack.enabled;
   std::string s = "t,x,y,z,yaw,vx,vy,vz,power_w,energy_j,explored_fraction";
   s += std::string(soc ? ",soc" : "") + (sortie ? ",sortie" : "") +
        (pack ? ",voltage,current,soc_charge" : "") +
        (r.wind ? ",wind_x,wind_y,wind_z,airspeed" : "") + (r.payload_events ? ",mass_kg" : "") +
-       (r.model_power ? ",model_power_w" : "") + "\n";
+       (r.model_power ? ",model_power_w" : "") +
+       (r.estimate_error ? ",x_estimate,y_estimate,z_estimate" : "") +
+       (r.estimation ? ",mass_estimate_kg,wind_estimate_x,wind_estimate_y,wind_estimate_z" : "") +
+       "\n";
   for (const TimelineRow& row : r.timeline) {
     s += fmt::format("{:.3f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},{:.6f}",
                      row.t_s, row.p_W.x(), row.p_W.y(), row.p_W.z(), row.yaw_rad, row.v_W.x(),
@@ -314,6 +320,14 @@ std::string TimelineCsv(const MissionResult& r) {
     }
     if (r.payload_events) s += fmt::format(",{:.4f}", row.mass_kg);
     if (r.model_power) s += fmt::format(",{:.3f}", row.model_power_w);
+    if (r.estimate_error) {
+      s += fmt::format(",{:.4f},{:.4f},{:.4f}", row.p_estimate_W.x(), row.p_estimate_W.y(),
+                       row.p_estimate_W.z());
+    }
+    if (r.estimation) {
+      s += fmt::format(",{:.4f},{:.4f},{:.4f},{:.4f}", row.mass_estimate_kg,
+                       row.wind_estimate_W.x(), row.wind_estimate_W.y(), row.wind_estimate_W.z());
+    }
     s += "\n";
   }
   return s;

@@ -129,11 +129,12 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
   PlanCandidates(free_space, picks, reference, control, &d);
   d.timings.trajectory_generation_ms = sw.ElapsedMs();
   sw.Reset();
-  EstimateCandidates(uav, &d);
+  EstimateCandidates(uav, ctx.conditions, &d);
   if (budget != nullptr) {
-    CheckBudget(free_space, *budget, reference, control, &d);
+    CheckBudget(free_space, *budget, reference, control, ctx.conditions, &d);
     if (objective == TourObjective::kNone && OnlyBatteryDropped(d)) {
-      TryNearer(map, esdf, clusters, picks, free_space, *budget, uav, reference, rng, control, &d);
+      TryNearer(map, esdf, clusters, picks, free_space, *budget, uav, reference, rng, control,
+                ctx.conditions, &d);
     }
   }
   d.timings.energy_estimation_ms = sw.ElapsedMs();
@@ -387,23 +388,29 @@ void DecisionMaker::PlanCandidates(const CollisionChecker& free_space,
 }
 
 // The energy of each planned candidate, flown offline by the estimator, in parallel.
-void DecisionMaker::EstimateCandidates(const QuadState& uav, Decision* d) const {
+void DecisionMaker::EstimateCandidates(const QuadState& uav, const FlightConditions& conditions,
+                                       Decision* d) const {
   ParallelFor(static_cast<int>(d->candidates.size()), params_.threads, [&](int i) {
     Candidate& cand = d->candidates[static_cast<size_t>(i)];
-    if (cand.status == PlanStatus::kOk) cand.energy = estimator_.Estimate(uav, cand.trajectory);
+    if (cand.status == PlanStatus::kOk) {
+      cand.energy = estimator_.Estimate(uav, cand.trajectory,
+                                        std::numeric_limits<double>::infinity(), conditions);
+    }
   });
 }
 
 DecisionMaker::HomeLeg DecisionMaker::PlanHome(const CollisionChecker& free_space,
                                                const FlatState& from, const QuadState& uav,
                                                const Vec3& home_W, double home_yaw_rad,
-                                               const PlanControl& control) const {
+                                               const PlanControl& control,
+                                               const FlightConditions& conditions) const {
   HomeLeg leg;
   const PlanResult r =
       home_planner_->Plan(free_space, GlobalPlanRequest{from, home_W, home_yaw_rad, control});
   leg.status = r.status;
   if (r.status != PlanStatus::kOk) return leg;
-  const EnergyEstimate e = estimator_.Estimate(uav, r.trajectory);
+  const EnergyEstimate e =
+      estimator_.Estimate(uav, r.trajectory, std::numeric_limits<double>::infinity(), conditions);
   if (e.diverged) {
     leg.status = PlanStatus::kOptimizationFailed;
     return leg;
@@ -422,7 +429,7 @@ DecisionMaker::HomeLeg DecisionMaker::PlanHome(const CollisionChecker& free_spac
 // start, as the mission retraces its goals when the way home fails in flight.
 void DecisionMaker::CheckBudget(const CollisionChecker& free_space, const EnergyBudget& budget,
                                 const FlatState& reference, const PlanControl& control,
-                                Decision* d) const {
+                                const FlightConditions& conditions, Decision* d) const {
   std::vector<char> without_way(d->candidates.size(), 0);
   ParallelFor(static_cast<int>(d->candidates.size()), params_.threads, [&](int i) {
     Candidate& cand = d->candidates[static_cast<size_t>(i)];
@@ -432,8 +439,8 @@ void DecisionMaker::CheckBudget(const CollisionChecker& free_space, const Energy
     at_viewpoint.yaw_rad = cand.viewpoint.yaw_rad;
     at_viewpoint.t_s = cand.trajectory.EndTime();
     const QuadState hover = HoverState(quad_, cand.viewpoint.p_W, cand.viewpoint.yaw_rad);
-    const HomeLeg home =
-        PlanHome(free_space, at_viewpoint, hover, budget.home_W, budget.home_yaw_rad, control);
+    const HomeLeg home = PlanHome(free_space, at_viewpoint, hover, budget.home_W,
+                                  budget.home_yaw_rad, control, conditions);
     if (home.status != PlanStatus::kOk) {
       without_way[static_cast<size_t>(i)] = 1;
       return;
@@ -449,7 +456,7 @@ void DecisionMaker::CheckBudget(const CollisionChecker& free_space, const Energy
   start.yaw_rate_radps = 0.0;
   const HomeLeg from_start =
       PlanHome(free_space, start, HoverState(quad_, start.p_W, start.yaw_rad), budget.home_W,
-               budget.home_yaw_rad, control);
+               budget.home_yaw_rad, control, conditions);
   for (size_t i = 0; i < d->candidates.size(); ++i) {
     if (!without_way[i]) continue;
     Candidate& cand = d->candidates[i];
@@ -483,7 +490,8 @@ void DecisionMaker::TryNearer(const OccupancyMap& map, const Esdf& esdf,
                               const std::vector<Pick>& tried, const CollisionChecker& free_space,
                               const EnergyBudget& budget, const QuadState& uav,
                               const FlatState& reference, RandomStream& rng,
-                              const PlanControl& control, Decision* d) const {
+                              const PlanControl& control, const FlightConditions& conditions,
+                              Decision* d) const {
   std::vector<FrontierCluster> rest;
   for (const FrontierCluster& c : clusters) {
     if (static_cast<int>(c.size()) < params_.min_cluster_size) continue;
@@ -501,8 +509,8 @@ void DecisionMaker::TryNearer(const OccupancyMap& map, const Esdf& esdf,
   const std::vector<Pick> picks =
       PickClusters(map, esdf, rest, uav.p_WB, params_.top_k, rng, nullptr, &nearer);
   PlanCandidates(free_space, picks, reference, control, &nearer);
-  EstimateCandidates(uav, &nearer);
-  CheckBudget(free_space, budget, reference, control, &nearer);
+  EstimateCandidates(uav, conditions, &nearer);
+  CheckBudget(free_space, budget, reference, control, conditions, &nearer);
   d->feasible_clusters += nearer.feasible_clusters;
   for (Candidate& c : nearer.candidates) d->candidates.push_back(std::move(c));
 }

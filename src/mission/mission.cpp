@@ -103,7 +103,11 @@ Mission::Mission(const World& world, const MissionConfig& config) : world_(world
   policy_ = MakePolicy(C.policy);
   estimator_ = std::make_unique<EnergyEstimator>(C.quad, C.decision.estimator);
   if (C.plant.cells.enabled) pack_ = std::make_unique<EquivalentCircuit>(C.plant.cells);
-  if (C.battery.enabled && !pack_) plant_battery_ = std::make_unique<BatteryModel>(C.battery);
+  // The pack the power module reads when the plant has no cells: with the battery, or with
+  // estimation (whose calibration reads the meter); only the battery's ends a mission.
+  if ((C.battery.enabled || C.estimation.enabled) && !pack_) {
+    plant_battery_ = std::make_unique<BatteryModel>(C.battery);
+  }
   home_W_ = world_.start_p_W();
   battery_ = MakeBattery(*this, config_, world_);
 }
@@ -146,6 +150,10 @@ MissionState Mission::NewState() const {
     st.pack_min_voltage_v = st.pack.voltage_v;
   }
   if (!C.plant.IsModel()) st.model_sim.emplace(C.quad, C.sim);
+  if (C.estimation.enabled) {
+    st.wind_mass.emplace(C.quad, C.estimation);
+    st.calibration.emplace(C.estimation.calibration);
+  }
   Start(st);
   return st;
 }
@@ -210,7 +218,8 @@ void Mission::ComparePredictions(MissionResult& out) const {
   std::vector<double> rotor_errors, metered_errors;
   for (GoalRecord& r : out.goals) {
     if (!r.Compared()) continue;
-    r.predicted_flown_j = estimator_->Estimate(r.start_state, r.trajectory, r.t_end_s).energy_j;
+    r.predicted_flown_j =
+        estimator_->Estimate(r.start_state, r.trajectory, r.t_end_s, r.conditions).energy_j;
     out.predicted_j += r.predicted_flown_j;
     out.executed_j += r.executed_j;
     rotor_errors.push_back((r.predicted_flown_j - r.executed_j) / r.executed_j);
@@ -221,6 +230,15 @@ void Mission::ComparePredictions(MissionResult& out) const {
     }
     r.trajectory = Trajectory();
   }
+  std::vector<double> before, after;
+  for (const GoalRecord& r : out.goals) {
+    if (!(r.meter_rotor_j > 0.0) || !(r.estimated_flown_j > 0.0)) continue;
+    before.push_back((r.estimated_flown_j - r.meter_rotor_j) / r.meter_rotor_j);
+    after.push_back((r.calibrated_flown_j - r.meter_rotor_j) / r.meter_rotor_j);
+  }
+  const ErrorStats b = Stats(before), a = Stats(after);
+  out.calibration.before = {b.mean_abs, b.mean, b.p95_abs, b.n};
+  out.calibration.after = {a.mean_abs, a.mean, a.p95_abs, a.n};
   const ErrorStats rotors = Stats(rotor_errors), metered = Stats(metered_errors);
   out.mean_abs_rel_error = rotors.mean_abs;
   out.mean_rel_error = rotors.mean;
@@ -278,6 +296,13 @@ MissionResult Mission::Finish(MissionState& st, Termination end) const {
   out.wind = !st.sim.wind_still();
   out.payload_events = !config_.plant.payload_events.empty();
   out.model_power = st.model_sim.has_value();
+  out.estimation = st.wind_mass.has_value();
+  if (st.calibration) {
+    out.calibration.scale = st.calibration->scale();
+    out.calibration.scale_sigma = st.calibration->scale_sigma();
+    out.calibration.sigma = st.calibration->sigma();
+  }
+  out.estimate_error = !config_.plant.state_estimate.Exact();
   return out;
 }
 

@@ -94,6 +94,7 @@ void Mission::Start(MissionState& st) const {
   s0.q_WB = YawAttitude(world_.start_yaw_rad());
   s0.omega_radps.setConstant(config_.quad.HoverOmega());
   st.sim.Reset(s0, 0.0);
+  st.estimate = st.estimate_error.Estimate(0.0, s0);
   if (st.model_sim) st.model_sim->Reset(s0, 0.0);
   st.reference = Hold(s0.p_WB, world_.start_yaw_rad(), 0.0);
   st.p_prev_W = s0.p_WB;
@@ -113,7 +114,9 @@ std::optional<Termination> Mission::CheckLimits(MissionState& st,
                                                 const std::atomic<bool>* interrupt) const {
   const QuadState& s = st.sim.state();
   if (interrupt != nullptr && interrupt->load()) return Termination::kInterrupted;
-  if (st.plant_battery.collapsed || st.pack.cut_off) return Termination::kBatteryDepleted;
+  if ((st.plant_battery.collapsed && config_.battery.enabled) || st.pack.cut_off) {
+    return Termination::kBatteryDepleted;
+  }
   if (st.sim.time_s() >= config_.mission.max_time_s) {
     if (auto end = battery_->OnTimeLimit(st)) return end;
   }
@@ -126,9 +129,13 @@ std::optional<Termination> Mission::CheckLimits(MissionState& st,
 void Mission::SenseAndMap(MissionState& st) const {
   if (st.sim.time_s() + kTimeEpsilon_s < st.due.frame_s) return;
   st.due.frame_s += 1.0 / config_.sensor.rate_hz;
-  const QuadState& s = st.sim.state();
+  // The camera sees from where the vehicle truly is; the map places what it saw where the UAV
+  // believes it is.
+  const QuadState& truth = st.sim.state();
+  const QuadState& s = st.estimate;
   const Stopwatch sw;
-  const DepthFrame f = camera_->Capture(world_, s.p_WB, s.q_WB, st.sensor_rng);
+  DepthFrame f = camera_->Capture(world_, truth.p_WB, truth.q_WB, st.sensor_rng);
+  if (!config_.plant.state_estimate.Exact()) AtEstimatedPose(truth, s, &f);
   st.yaw_sectors_seen |= 1u << YawSector(s.q_WB);
   if (!f.dropped) {
     ScanUpdate u;
@@ -175,6 +182,7 @@ void Mission::SwitchToPendingPlan(MissionState& st) const {
   st.goal = std::move(p.goal);
   st.goal_start_energy_j = st.sim.energy_exact_j();
   st.goal_start_metered_j = st.pack_metered_j;
+  st.goal_start_meter_j = st.meter_energy_j;
   if (st.model_sim) st.model_sim->Reset(st.sim.state(), t);
   st.replans = 0;
 }
@@ -211,7 +219,7 @@ bool Mission::GoalEnded(MissionState& st) const {
   const double t = st.sim.time_s();
   const ActiveGoal& g = *st.goal;
   if (t >= st.reference.EndTime()) {
-    const QuadState& s = st.sim.state();
+    const QuadState& s = st.estimate;
     const bool near = (s.p_WB - g.record.viewpoint_W).norm() < M.goal_tolerance_m;
     const bool there = g.kind == GoalKind::kScan || g.kind == GoalKind::kTakeoff ||
                        (near && (g.kind != GoalKind::kLanding || s.v_WB_W.norm() < kRestSpeed_mps));
@@ -239,7 +247,7 @@ bool Mission::GoalEnded(MissionState& st) const {
 bool Mission::CheckTrajectoryAhead(MissionState& st) const {
   const MissionParams& M = config_.mission;
   const double t = st.sim.time_s();
-  if (FreeFrom(st, st.reference, t, st.sim.state().p_WB)) {
+  if (FreeFrom(st, st.reference, t, st.estimate.p_WB)) {
     if (M.use_local_planner && t >= st.due.local_replan_s) {
       FlushEsdf(st);
       const Stopwatch lw;
@@ -294,6 +302,7 @@ bool Mission::ReplanGlobally(MissionState& st, const FlatState& from, double sta
 // One decision cycle on the mission's map from `from`: the frontier not given up on, the
 // battery's budget, and the test of explorable space for retiring and for refused clusters.
 Decision Mission::MakeDecision(MissionState& st, const FlatState& from) const {
+  st.decisions.conditions = Conditions(st);
   st.candidate_voxels.clear();
   for (std::int64_t i : st.frontiers->voxels()) {
     if (st.visits[static_cast<size_t>(i)] < kIgnoreAfterVisits) st.candidate_voxels.push_back(i);
@@ -314,7 +323,7 @@ Decision Mission::MakeDecision(MissionState& st, const FlatState& from) const {
   };
   const ClusterFilter retire =
       config_.mission.RetiresClusters(battery_->limited()) ? borders_explorable : ClusterFilter{};
-  return maker_->Decide(*st.map, st.candidate_voxels, *st.esdf, st.sim.state(), from, *policy_,
+  return maker_->Decide(*st.map, st.candidate_voxels, *st.esdf, st.estimate, from, *policy_,
                         st.cluster_rng, budget ? &*budget : nullptr, &st.decisions, retire,
                         borders_explorable, Control(st));
 }
@@ -324,7 +333,7 @@ double Mission::RecordDecision(MissionState& st, const Decision& d, double t_s,
                                double compute_s) const {
   const MissionParams& M = config_.mission;
   if (d.tour) st.out.tours.push_back(TourRecord{t_s, d.tour->points_W});
-  st.out.decision_log.push_back(Record(d, t_s, st.sim.state().p_WB));
+  st.out.decision_log.push_back(Record(d, t_s, st.estimate.p_WB));
   st.last_decision = d;
   double latency = M.decision_latency_s >= 0.0 ? M.decision_latency_s : compute_s;
   if (M.latency_spike_probability > 0.0 && st.latency_rng.Bernoulli(M.latency_spike_probability)) {
@@ -402,9 +411,10 @@ std::optional<Termination> Mission::NextAfterGoal(MissionState& st) const {
 
 void Mission::Advance(MissionState& st, const Progress& progress) const {
   const double t_before = st.sim.time_s();
-  st.sim.Step(st.reference);
+  st.sim.Step(st.reference, st.estimate);
   if (st.model_sim) st.model_sim->Step(st.reference);
   const double dt_s = st.sim.time_s() - t_before;
+  Measure(st);
   DrawFromThePack(
       st, config_.plant.ElectricalW(st.sim.power_w()) + config_.battery.avionics_power_w, dt_s);
   battery_->OnFlown(st, dt_s);
@@ -417,13 +427,14 @@ void Mission::Advance(MissionState& st, const Progress& progress) const {
   if (t + kTimeEpsilon_s >= st.due.timeline_row_s) {
     st.due.timeline_row_s += config_.mission.timeline_dt_s;
     const Mat3 R = s.q_WB.toRotationMatrix();
-    st.out.timeline.push_back(
-        TimelineRow{t, s.p_WB, s.v_WB_W, std::atan2(R(1, 0), R(0, 0)), st.sim.power_w(),
-                    st.sim.energy_exact_j(), explored, st.battery.soc,
-                    std::max(1, static_cast<int>(st.out.sorties.size())), st.pack.voltage_v,
-                    st.pack.current_a, pack_ ? pack_->StateOfCharge(st.pack) : 1.0, st.sim.wind_W(),
-                    (s.v_WB_W - st.sim.wind_W()).norm(), st.sim.mass_kg(),
-                    st.model_sim ? st.model_sim->power_w() : 0.0});
+    st.out.timeline.push_back(TimelineRow{
+        t, s.p_WB, s.v_WB_W, std::atan2(R(1, 0), R(0, 0)), st.sim.power_w(),
+        st.sim.energy_exact_j(), explored, st.battery.soc,
+        std::max(1, static_cast<int>(st.out.sorties.size())), st.pack.voltage_v, st.pack.current_a,
+        pack_ ? pack_->StateOfCharge(st.pack) : 1.0, st.sim.wind_W(),
+        (s.v_WB_W - st.sim.wind_W()).norm(), st.sim.mass_kg(),
+        st.model_sim ? st.model_sim->power_w() : 0.0, st.wind_mass ? st.wind_mass->mass_kg() : 0.0,
+        st.wind_mass ? st.wind_mass->wind_W_mps() : Vec3::Zero(), st.estimate.p_WB});
   }
   if (progress && t >= st.due.progress_s) {
     st.due.progress_s += kProgressPeriod_s;
@@ -432,6 +443,33 @@ void Mission::Advance(MissionState& st, const Progress& progress) const {
 }
 
 // --- Parts shared by the steps ---
+
+void Mission::Measure(MissionState& st) const {
+  const double t = st.sim.time_s();
+  st.estimate = st.estimate_error.Estimate(t, st.sim.state());
+  if (st.wind_mass && st.imu.Sample(t, st.sim.state(), st.sim.acceleration_W(), &st.imu_sample)) {
+    st.wind_mass->Update(st.imu_sample, st.estimate);
+  }
+}
+
+double Mission::MeteredRotorJ(const MissionState& st, const ActiveGoal& g, double t_s) const {
+  return st.meter_energy_j - st.goal_start_meter_j -
+         config_.battery.avionics_power_w * (t_s - g.record.t_start_s);
+}
+
+FlightConditions Mission::Conditions(const MissionState& st) {
+  if (!st.wind_mass) return {};
+  return FlightConditions{st.wind_mass->mass_kg(), st.wind_mass->wind_W_mps()};
+}
+
+void Mission::AtEstimatedPose(const QuadState& truth, const QuadState& estimate, DepthFrame* f) {
+  // p' = p_est + q_est q_true^-1 (p - p_true): the frame moved rigidly onto the estimated pose.
+  const Quat q = estimate.q_WB * truth.q_WB.conjugate();
+  const auto move = [&](const Vec3& p_W) { return Vec3(estimate.p_WB + q * (p_W - truth.p_WB)); };
+  f->origin_W = move(f->origin_W);
+  for (Vec3& p : f->hits_W) p = move(p);
+  for (Vec3& p : f->free_ends_W) p = move(p);
+}
 
 void Mission::SwapPacks(MissionState& st) const {
   st.plant_battery = BatteryState{};
@@ -459,14 +497,17 @@ void Mission::DrawFromThePack(MissionState& st, double load_w, double dt_s) cons
                     : plant_battery_->OpenCircuitVoltage(soc);
     st.plant_battery = StepBattery(*plant_battery_, st.plant_battery, load_w, dt_s);
   }
-  if (battery_->limited()) st.meter.Read(st.sim.time_s(), voltage_v, current_a, load_w);
+  if (battery_->limited() || st.calibration) {
+    st.meter_energy_j +=
+        st.meter.Read(st.sim.time_s(), voltage_v, current_a, load_w).power_w * dt_s;
+  }
 }
 
 void Mission::FinishGoal(MissionState& st, bool reached, double t_s) const {
   if (!st.goal) return;
   ActiveGoal& g = *st.goal;
   if (g.kind == GoalKind::kViewpoint &&
-      (reached || (st.sim.state().p_WB - g.record.viewpoint_W).norm() < kNearViewpoint_m)) {
+      (reached || (st.estimate.p_WB - g.record.viewpoint_W).norm() < kNearViewpoint_m)) {
     CountVisit(st, g.voxels);
     // Flown to its end and hardly any of it seen: those voxels cannot be seen from where a
     // viewpoint can be; left out at once (a second visit would only spend time).
@@ -486,6 +527,18 @@ void Mission::FinishGoal(MissionState& st, bool reached, double t_s) const {
   g.record.executed_j = st.sim.energy_exact_j() - st.goal_start_energy_j;
   g.record.metered_j = st.pack_metered_j - st.goal_start_metered_j;
   g.record.reached = reached;
+  if (st.calibration && g.record.Compared() &&
+      g.record.t_start_s >= config_.estimation.calibration.settle_s &&
+      (g.kind == GoalKind::kViewpoint || g.kind == GoalKind::kHome)) {
+    // Out of sample: the calibration as it stood before this goal, then the goal into it.
+    const double predicted =
+        estimator_->Estimate(g.record.start_state, g.record.trajectory, t_s, g.record.conditions)
+            .energy_j;
+    g.record.estimated_flown_j = predicted;
+    g.record.calibrated_flown_j = st.calibration->Calibrated(predicted);
+    g.record.meter_rotor_j = MeteredRotorJ(st, g, t_s);
+    st.calibration->Add(predicted, g.record.meter_rotor_j);
+  }
   battery_->OnGoalFinished(st, g, t_s);
   if (g.kind == GoalKind::kViewpoint || g.kind == GoalKind::kHome) {
     st.out.goals.push_back(std::move(g.record));
@@ -557,7 +610,8 @@ void Mission::ScheduleCandidate(MissionState& st, const Candidate& c, const Flat
   g.record.viewpoint_W = c.viewpoint.p_W;
   g.record.predicted_j = c.energy.energy_j;
   g.record.battery_dropped = st.battery_dropped;
-  g.record.start_state = st.sim.state();
+  g.record.start_state = st.estimate;
+  g.record.conditions = st.decisions.conditions;
   g.record.trajectory = ArrivingLate(st, c.trajectory, from.t_s, switch_t_s);
   g.voxels = c.voxels;
   const Trajectory trajectory = g.record.trajectory;

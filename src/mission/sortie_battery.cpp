@@ -45,7 +45,14 @@ bool SortieBattery::Exploring(const MissionState& st) const {
 }
 
 std::optional<EnergyBudget> SortieBattery::BudgetBeforeDecision(const MissionState& st) const {
-  return budgeter_.Budget(st.battery.soc, st.prediction_error.Get());
+  if (!st.calibration) return budgeter_.Budget(st.battery.soc, st.prediction_error.Get());
+  // Calibrated: each prediction at its calibrated value plus budget_sigmas of its spread; the
+  // safety factor keeps its fixed margin only.
+  EnergyBudget b = budgeter_.Budget(st.battery.soc, 0.0);
+  b.cells_j = [this, &st](double rotor_j, double duration_s) {
+    return CellsEnergy(st, rotor_j, duration_s);
+  };
+  return b;
 }
 
 bool SortieBattery::CheckInFlight(MissionState& st) const {
@@ -61,10 +68,13 @@ void SortieBattery::OnGoalFinished(MissionState& st, const ActiveGoal& g, double
     return;
   }
   // The prediction error, for the battery's safety factor: against the rotors' energy over the
-  // goal, the plant's own count (not yet the power module's; docs/plant.md).
+  // goal as the power module read it (what it delivered, the avionics' share taken out).
   const double predicted =
-      mission_.estimator_->Estimate(g.record.start_state, g.record.trajectory, t_s).energy_j;
-  st.prediction_error.Add(std::abs(predicted - g.record.executed_j) / g.record.executed_j);
+      mission_.estimator_
+          ->Estimate(g.record.start_state, g.record.trajectory, t_s, g.record.conditions)
+          .energy_j;
+  const double metered = mission_.MeteredRotorJ(st, g, t_s);
+  if (metered > 0.0) st.prediction_error.Add(std::abs(predicted - metered) / metered);
 }
 
 std::optional<Termination> SortieBattery::OnTimeLimit(MissionState& st) const {
@@ -76,6 +86,10 @@ std::optional<Termination> SortieBattery::OnTimeLimit(MissionState& st) const {
 }
 
 double SortieBattery::CellsEnergy(const MissionState& st, double rotor_j, double duration_s) const {
+  if (st.calibration) {
+    rotor_j = st.calibration->Calibrated(rotor_j) +
+              config_.estimation.budget_sigmas * st.calibration->SigmaJ(rotor_j);
+  }
   return budgeter_.CellsEnergyAt(st.battery.soc, rotor_j, duration_s);
 }
 
@@ -84,7 +98,7 @@ double SortieBattery::AvailableJ(const MissionState& st) const {
 }
 
 double SortieBattery::SafetyFactor(const MissionState& st) const {
-  return budgeter_.SafetyFactor(st.prediction_error.Get());
+  return budgeter_.SafetyFactor(st.calibration ? 0.0 : st.prediction_error.Get());
 }
 
 // The way home after the present trajectory, from its end at rest (planned again each time:
@@ -96,8 +110,9 @@ SortieBattery::HomeOption SortieBattery::HomeAfterTrajectory(MissionState& st) c
   HomeOption o;
   o.coast = end_t > t;
   if (o.coast) {
-    const EnergyEstimate rest =
-        mission_.estimator_->Estimate(st.sim.state(), st.reference.Slice(t, end_t));
+    const EnergyEstimate rest = mission_.estimator_->Estimate(
+        st.estimate, st.reference.Slice(t, end_t), std::numeric_limits<double>::infinity(),
+        Mission::Conditions(st));
     o.need_j = CellsEnergy(st, rest.energy_j, rest.duration_s);
   }
   o.from = st.reference.Sample(end_t);
@@ -107,7 +122,7 @@ SortieBattery::HomeOption SortieBattery::HomeAfterTrajectory(MissionState& st) c
   o.from.t_s = end_t;
   const QuadState hover = HoverState(config_.quad, o.from.p_W, o.from.yaw_rad);
   o.leg = mission_.maker_->PlanHome(*st.checker, o.from, hover, home_W_, home_yaw_rad_,
-                                    mission_.Control(st));
+                                    mission_.Control(st), Mission::Conditions(st));
   o.need_j += o.leg.status == PlanStatus::kOk ? CellsEnergy(st, o.leg.energy_j, o.leg.duration_s) +
                                                     budgeter_.LandingJ(st.battery.soc)
                                               : std::numeric_limits<double>::infinity();
@@ -118,8 +133,8 @@ SortieBattery::HomeOption SortieBattery::HomeAfterTrajectory(MissionState& st) c
 SortieBattery::HomeOption SortieBattery::HomeNow(MissionState& st) const {
   HomeOption o;
   o.from = ReferenceAhead(st);
-  o.leg = mission_.maker_->PlanHome(*st.checker, o.from, st.sim.state(), home_W_, home_yaw_rad_,
-                                    mission_.Control(st));
+  o.leg = mission_.maker_->PlanHome(*st.checker, o.from, st.estimate, home_W_, home_yaw_rad_,
+                                    mission_.Control(st), Mission::Conditions(st));
   o.need_j = o.leg.status == PlanStatus::kOk ? CellsEnergy(st, o.leg.energy_j, o.leg.duration_s) +
                                                    budgeter_.LandingJ(st.battery.soc)
                                              : std::numeric_limits<double>::infinity();
@@ -212,8 +227,9 @@ bool SortieBattery::Retrace(MissionState& st) const {
   for (auto it = st.out.goals.rbegin(); it != st.out.goals.rend(); ++it) {
     const Vec3 target = it->start_state.p_WB;
     if ((target - home_W_).norm() > here_m - kRetraceStep_m) continue;
-    const DecisionMaker::HomeLeg leg = mission_.maker_->PlanHome(
-        *st.checker, from, st.sim.state(), target, home_yaw_rad_, mission_.Control(st));
+    const DecisionMaker::HomeLeg leg =
+        mission_.maker_->PlanHome(*st.checker, from, st.estimate, target, home_yaw_rad_,
+                                  mission_.Control(st), Mission::Conditions(st));
     if (leg.status != PlanStatus::kOk) continue;
     ScheduleHome(st, leg, from, target);
     return true;
@@ -239,7 +255,8 @@ void SortieBattery::ScheduleHome(MissionState& st, const DecisionMaker::HomeLeg&
   g.record.t_start_s = from.t_s;
   g.record.viewpoint_W = target_W;
   g.record.predicted_j = leg.energy_j;
-  g.record.start_state = st.sim.state();
+  g.record.start_state = st.estimate;
+  g.record.conditions = Mission::Conditions(st);
   g.record.trajectory = leg.trajectory;
   mission_.Schedule(st, leg.trajectory, from.t_s, g);
 }
@@ -275,7 +292,7 @@ AfterGoal SortieBattery::OnGoalEnded(MissionState& st) const {
       st.phase = Phase::kExploring;
       return {true, std::nullopt};
     case Phase::kReturning:
-      if ((st.sim.state().p_WB - home_W_).norm() < config_.mission.goal_tolerance_m) {
+      if ((st.estimate.p_WB - home_W_).norm() < config_.mission.goal_tolerance_m) {
         ScheduleLanding(st);
         return {};
       }

@@ -337,7 +337,17 @@ plant: {wind_W_mps: [0.5, -0.3, 0], payload_kg: 0.05, turbulence: light, thrust_
                 lift_slope_per_rad: 5.5, profile_drag_coefficient: 0.015,
                 induced_power_factor: 1.2, air_density_kgpm3: 1.2},
         cells: {enabled: true, series: 6, capacity_ah: 3.0, r0_ohm: 0.008, r1_ohm: 0.004,
-                c1_f: 2500, cutoff_v: 3.4, capacity_factor: 0.9, resistance_factor: 1.2}}
+                c1_f: 2500, cutoff_v: 3.4, capacity_factor: 0.9, resistance_factor: 1.2},
+        imu: {rate_hz: 250, accel_noise_density: 0.002, gyro_noise_density: 0.0002,
+              accel_bias_random_walk: 0.001, gyro_bias_random_walk: 0.0001},
+        state_estimate: {position_sigma_m: 0.01, position_tau_s: 20, velocity_sigma_mps: 0.01,
+                         velocity_tau_s: 4, yaw_sigma_rad: 0.005, yaw_tau_s: 50}}
+estimation: {enabled: true, mass_prior_sigma_kg: 0.2, wind_prior_sigma_mps: 2,
+             mass_walk_kg_per_sqrt_s: 0.03, wind_walk_mps_per_sqrt_s: 0.4,
+             vertical_wind_sigma_mps: 0.4, vertical_wind_tau_s: 3,
+             specific_force_sigma_mps2: 0.8, budget_sigmas: 1.5,
+             calibration: {forgetting: 0.95, scale_prior_sigma: 0.2, goal_noise: 0.08,
+                           min_goals: 4, settle_s: 5}}
 local_planner: {horizon_m: 6, knot_interval_s: 0.2, smoothness_weight: 2, collision_weight: 40,
                 feasibility_weight: 12, fidelity_weight: 3, safe_distance_m: 0.6,
                 max_iterations: 50, max_reallocations: 2, check_dt_s: 0.04}
@@ -532,6 +542,109 @@ TEST(CliRunPlant, PayloadEventsChangeTheTrueMassAtTheirTimeAndPlace) {
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("bad.yaml:3"), std::string::npos) << bad.err;
   EXPECT_FALSE(std::filesystem::exists(dir + "/bad/timeline.csv"));
+}
+
+// A quadrotor section (a whole quadrotor file): the default one with the integral term, which
+// holds station in a steady wind and the height of a lighter vehicle.
+std::string QuadrotorWithIntegralTerm() {
+  const CliResult defaults = RunCli("config");
+  EXPECT_EQ(defaults.status, 0) << defaults.err;
+  YAML::Node quad;
+  quad["quadrotor"] = YAML::Load(defaults.out)["quadrotor"];
+  quad["quadrotor"]["controller"]["ki_acc"] = 2.0;
+  YAML::Emitter out;
+  out << quad;
+  return out.c_str();
+}
+
+// What the UAV estimates in flight: a drop of 30 % of the mass in a steady 3 m/s wind (the
+// integral term holds the lighter vehicle's height): the timeline's mass estimate is within 5 %
+// of the new mass within 5 s of the drop and stays there, and the wind estimate is within
+// 0.2 m/s of the wind after the first 5 s (the 5 s after the drop aside). A position estimate with
+// an error of 5 cm sd (Gauss-Markov, 1 s) is written beside the truth, and its error has that sd.
+TEST(CliRunPlant, MassAndWindEstimatesFollowTheTruthAndTheStateEstimateHasItsError) {
+  const std::string dir = TempDir("run_estimation");
+  const double model_kg = 0.752, after_kg = 0.7 * model_kg;
+  WriteFile(dir + "/p.yaml",
+            fmt::format("mission: {{decision_latency_s: 0.03}}\nestimation: {{enabled: true}}\n"
+                        "{}\n"
+                        "plant:\n  wind_W_mps: [3, 1, 0]\n"
+                        "  payload_events: [{{t_s: 20, delta_kg: {}}}]\n"
+                        "  imu: {{accel_noise_density: 0.002, gyro_noise_density: 0.00017}}\n"
+                        "  state_estimate: {{position_sigma_m: 0.05, position_tau_s: 1}}\n",
+                        QuadrotorWithIntegralTerm(), after_kg - model_kg));
+  const CliResult r = RunCli("run --world pillars --seed 1 --no-picture --max-time 60 --config " +
+                             dir + "/p.yaml --out " + dir + "/out");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string timeline = ReadFile(dir + "/out/timeline.csv");
+  std::istringstream in(timeline);
+  std::string line;
+  std::getline(in, line);
+  ASSERT_EQ(line,
+            "t,x,y,z,yaw,vx,vy,vz,power_w,energy_j,explored_fraction,wind_x,wind_y,wind_z,"
+            "airspeed,mass_kg,model_power_w,x_estimate,y_estimate,z_estimate,mass_estimate_kg,"
+            "wind_estimate_x,wind_estimate_y,wind_estimate_z");
+  double first_within_s = -1.0, se = 0.0, see = 0.0;
+  int n = 0, left_after = 0;
+  while (std::getline(in, line)) {
+    const std::vector<double> f = Cells(line);
+    ASSERT_EQ(f.size(), 24u) << line;
+    const double t = f[0], mass = f[15], mass_estimate = f[20];
+    const double ex = f[17] - f[1];
+    se += ex, see += ex * ex, ++n;
+    // The wind after the first 5 s, but for the 5 s after the drop (a vertical gust explains
+    // part of the jump at first).
+    if (t > 5.0 && (t <= 20.0 || t > 25.0)) {
+      EXPECT_NEAR(f[21], 3.0, 0.2) << line;
+      EXPECT_NEAR(f[22], 1.0, 0.2) << line;
+    }
+    if (t <= 20.0) {
+      if (t > 5.0) {
+        EXPECT_NEAR(mass_estimate, model_kg, 0.05 * model_kg) << line;
+      }
+      continue;
+    }
+    EXPECT_NEAR(mass, after_kg, 1e-9) << line;
+    const bool within = std::abs(mass_estimate - after_kg) <= 0.05 * after_kg;
+    if (within && first_within_s < 0.0) first_within_s = t;
+    if (!within && first_within_s >= 0.0) ++left_after;
+  }
+  ASSERT_GT(first_within_s, 20.0);
+  EXPECT_LE(first_within_s - 20.0, 5.0);
+  EXPECT_EQ(left_after, 0);
+  // 60 s of a 1 s Gauss-Markov error at 10 Hz rows: the sample sd is within about 10 %.
+  EXPECT_NEAR(std::sqrt(see / n - (se / n) * (se / n)), 0.05, 0.015);
+  const auto s = Summary(dir + "/out");
+  EXPECT_EQ(s["collisions"], 0);
+}
+
+// Predictions flown in the estimated wind with the estimated mass: a payload of 0.15 kg (20 % of
+// the model's mass) and a steady 3 m/s wind on pillars. Trusting the model, every goal's
+// prediction falls short by about the payload's share of the hover power (plant study (a):
+// -21 %); estimating, within 2 % (mean absolute), and the calibration, left out for the filter's
+// first 10 s, stays within 5 % of 1.
+TEST(CliRunPlant, PredictionsFlyInTheEstimatedWindWithTheEstimatedMass) {
+  const std::string dir = TempDir("run_estimated_predictions");
+  const std::string plant = "plant: {payload_kg: 0.15, wind_W_mps: [3, 0, 0]}\n" +
+                            QuadrotorWithIntegralTerm() + "\nmission: {decision_latency_s: 0.03}\n";
+  WriteFile(dir + "/off.yaml", plant);
+  WriteFile(dir + "/on.yaml", plant + "estimation: {enabled: true}\n");
+  for (const std::string c : {"off", "on"}) {
+    const CliResult r = RunCli("run --world pillars --seed 1 --no-picture --max-time 60 --config " +
+                               dir + "/" + c + ".yaml --out " + dir + "/" + c);
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  const auto off = Summary(dir + "/off")["energy_prediction"];
+  const auto on = Summary(dir + "/on")["energy_prediction"];
+  ASSERT_GT(off["goals_compared"].get<int>(), 10);
+  ASSERT_GT(on["goals_compared"].get<int>(), 10);
+  EXPECT_LT(off["mean_rel_error"].get<double>(), -0.15) << off.dump();
+  EXPECT_FALSE(off.contains("calibration"));
+  EXPECT_LT(on["mean_abs_rel_error"].get<double>(), 0.02) << on.dump();
+  const auto& cal = on["calibration"];
+  EXPECT_GT(cal["after"]["goals_compared"].get<int>(), 10) << on.dump();
+  EXPECT_NEAR(cal["scale"].get<double>(), 1.0, 0.05) << on.dump();
+  EXPECT_LT(cal["after"]["mean_abs_rel_error"].get<double>(), 0.02) << on.dump();
 }
 
 // Beside the plant's power the timeline has the model's (the planner's prediction flown along

@@ -56,10 +56,16 @@ class QuadrotorSimulator {
                      std::span<const WindZone> zones = {});
   void Reset(const QuadState& state, double t_s);
   /// Advances one physics step tracking `ref`; the controller runs when its period is due.
-  void Step(const Trajectory& reference);
+  void Step(const Trajectory& reference) { Step(reference, state_); }
+  /// The same with the controller tracking from `estimate`, the UAV's own state estimate,
+  /// instead of the truth (the tracking error is the estimate's too).
+  void Step(const Trajectory& reference, const QuadState& estimate);
   /// Advances one physics step holding the given rotor command (no controller).
   void StepOpenLoop(const Vec4& omega_cmd_radps);
   const QuadState& state() const { return state_; }
+  /// The body's acceleration now, W, m/s^2: the plant's dynamics at the state with the rotor
+  /// command held (what an accelerometer senses, gravity aside).
+  Vec3 acceleration_W() const;
   double time_s() const { return t_s_; }
   double energy_exact_j() const { return energy_j_; }
   /// The rotors' power now, W: P(w), and with the plant's rotor model its airflow's share.
@@ -110,14 +116,28 @@ class QuadrotorSimulator {
   bool saturated_{false};
 };
 
+/// What an offline flight flies in beside the model: the UAV's estimates of its mass and of
+/// the wind (eaae/estimation). The default is the model in still air, the paper's prediction.
+struct FlightConditions {
+  std::optional<double> mass_kg;  ///< the vehicle's mass, kg (none: the model's)
+  Vec3 wind_W_mps{Vec3::Zero()};  ///< a steady wind, world frame, m/s
+  bool Model() const { return !mass_kg && wind_W_mps == Vec3::Zero(); }
+  /// The plant that flies them: the model's vehicle with the mass and wind, held to the plant's
+  /// ranges.
+  PlantParams Plant(const QuadrotorParams& model) const;
+};
+
 class EnergyEstimator {
  public:
   EnergyEstimator(const QuadrotorParams& quad, const SimulationParams& sim);
   /// Flies `trajectory` from `start` (at the trajectory's start time) to its end time. Thread-safe
   /// and allocation-free in its loop, so candidates can be estimated in parallel.
   /// `until_s` (absolute time) cuts the flight short: the energy of the part up to it.
+  /// `conditions`: the vehicle flies with their mass in their wind; the controller still knows
+  /// the model only, as on board.
   EnergyEstimate Estimate(const QuadState& start, const Trajectory& trajectory,
-                          double until_s = std::numeric_limits<double>::infinity()) const;
+                          double until_s = std::numeric_limits<double>::infinity(),
+                          const FlightConditions& conditions = {}) const;
   /// The state at the trajectory's first sample: its position, velocity and yaw, rotors trimmed
   /// for its acceleration.
   QuadState TrimmedStart(const Trajectory& trajectory) const;

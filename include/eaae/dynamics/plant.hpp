@@ -7,8 +7,10 @@
 #include "eaae/core/params.hpp"
 #include "eaae/core/types.hpp"
 #include "eaae/dynamics/cells.hpp"
+#include "eaae/dynamics/imu.hpp"
 #include "eaae/dynamics/quadrotor_params.hpp"
 #include "eaae/dynamics/rotor_aero.hpp"
+#include "eaae/dynamics/state_estimate.hpp"
 
 namespace eaae {
 
@@ -78,6 +80,8 @@ struct PlantParams {
   CellParams cells{};       ///< the pack the UAV flies on (off: the model's battery, energy basis)
   RotorAeroParams rotor{};  ///< the rotors' aerodynamics (paper: the model's)
   std::vector<PayloadEvent> payload_events{};  ///< mass dropped or picked up mid-mission
+  ImuParams imu{};                             ///< what the IMU measures (ideal: the truth)
+  StateEstimateParams state_estimate{};        ///< the navigation filter's error (none: the truth)
 
   /// The electrical power the plant draws for `rotor_power_w` of the model's P(w), W.
   double ElectricalW(double rotor_power_w) const { return rotor_power_w / motor_efficiency_factor; }
@@ -151,6 +155,9 @@ struct PlantParams {
     a->Visit(SectionList{"payload_events", &payload_events,
                          "mass dropped or picked up mid-mission: {t_s, delta_kg} or {at_W, "
                          "radius_m, delta_kg}"});
+    a->Visit(Section{"imu", &imu, "the IMU's rate, noise and bias walk (imu.hpp)"});
+    a->Visit(Section{"state_estimate", &state_estimate,
+                     "the UAV's state estimate's error, Gauss-Markov (state_estimate.hpp)"});
   }
   /// ParameterError naming the field; the vehicle's true mass must stay positive (checked
   /// against the model by Vehicle).

@@ -71,6 +71,8 @@ struct RunSummary {
     std::int64_t goals{0};
     MissionResult::Metered metered;  ///< with the plant's cells
     bool has_metered{false};
+    MissionResult::Calibration calibration;  ///< with estimation on
+    bool has_calibration{false};
     template <typename Archive>
     void Serialize(Archive* a) {
       a->Visit(Field{"predicted_j", &predicted_j});
@@ -81,6 +83,7 @@ struct RunSummary {
       a->Visit(Field{"goals_compared", &goals_compared});
       a->Visit(Field{"goals", &goals});
       a->Visit(Group{"metered", &metered, has_metered});
+      a->Visit(Group{"calibration", &calibration, has_calibration});
     }
   };
   /// A tour policy's leg model against the full estimator.

@@ -216,6 +216,8 @@ struct CachedViews {
 /// leg model and paths, and the incremental clusters (exploration.incremental_clusters) with
 /// their viewpoints.
 struct DecisionContext {
+  /// What the candidates' predictions fly in: the UAV's estimates (default: the model).
+  FlightConditions conditions;
   TourContext tour;
   std::optional<IncrementalClusters> clusters;
   /// Where the map changed. A kept cluster's viewpoints are reused while nothing changed
@@ -292,7 +294,8 @@ class DecisionMaker {
     double duration_s{0.0};
   };
   HomeLeg PlanHome(const CollisionChecker& free_space, const FlatState& from, const QuadState& uav,
-                   const Vec3& home_W, double home_yaw_rad, const PlanControl& control = {}) const;
+                   const Vec3& home_W, double home_yaw_rad, const PlanControl& control = {},
+                   const FlightConditions& conditions = {}) const;
   /// The free-space test of viewpoints: where the UAV will hover, in ray-confirmed free space
   /// grown against obstacles not yet seen (map and esdf must outlive it).
   MapCollisionChecker ViewpointSpace(const OccupancyMap& map, const Esdf& esdf) const;
@@ -344,15 +347,17 @@ class DecisionMaker {
                             const TourContext& ctx, const EnergyBudget* budget) const;
   void PlanCandidates(const CollisionChecker& free_space, const std::vector<Pick>& picks,
                       const FlatState& reference, const PlanControl& control, Decision* d) const;
-  void EstimateCandidates(const QuadState& uav, Decision* d) const;
+  void EstimateCandidates(const QuadState& uav, const FlightConditions& conditions,
+                          Decision* d) const;
   void CheckBudget(const CollisionChecker& free_space, const EnergyBudget& budget,
-                   const FlatState& reference, const PlanControl& control, Decision* d) const;
+                   const FlatState& reference, const PlanControl& control,
+                   const FlightConditions& conditions, Decision* d) const;
   static void Fit(const EnergyBudget& budget, Candidate* cand);
   void TryNearer(const OccupancyMap& map, const Esdf& esdf,
                  const std::vector<FrontierCluster>& clusters, const std::vector<Pick>& tried,
                  const CollisionChecker& free_space, const EnergyBudget& budget,
                  const QuadState& uav, const FlatState& reference, RandomStream& rng,
-                 const PlanControl& control, Decision* d) const;
+                 const PlanControl& control, const FlightConditions& conditions, Decision* d) const;
   DecisionParams params_;
   QuadrotorParams quad_;
   std::shared_ptr<const GlobalPlanner> planner_;

@@ -17,6 +17,7 @@
 
 #include "eaae/dynamics/battery.hpp"
 #include "eaae/dynamics/plant.hpp"
+#include "eaae/estimation/wind_mass_filter.hpp"
 #include "eaae/exploration/decision.hpp"
 #include "eaae/mapping/explorable.hpp"
 #include "eaae/mission/battery_budget.hpp"
@@ -152,7 +153,8 @@ struct MissionConfig {
   LocalPlannerParams local;  ///< speed and acceleration limits are the global planner's
   MissionParams mission;
   BatteryParams battery;
-  PlantParams plant;  ///< what the UAV flies in; the planner predicts with `quad` alone
+  PlantParams plant;            ///< what the UAV flies in; the planner predicts with `quad` alone
+  EstimationParams estimation;  ///< what the UAV learns in flight of its model's errors
   std::string policy{"eaae"};
   std::uint64_t seed{1};
   /// The config file's field list: the top-level keys, then a section per part, in the order
@@ -173,6 +175,8 @@ struct MissionConfig {
     a->Visit(Section{"battery", &battery, "the battery and its budget"});
     a->Visit(Section{"simulation", &sim, "the simulator and the energy estimator"});
     a->Visit(Section{"plant", &plant, "what the UAV flies in (the truth)"});
+    a->Visit(Section{"estimation", &estimation,
+                     "wind and mass estimated in flight from the IMU and the state estimate"});
   }
   /// Sets the parts that follow from others (the clustering cut-off and the viewpoint FoV from
   /// the camera), then validates everything.
@@ -198,6 +202,13 @@ struct TimelineRow {
   /// planner's model draws flying the same reference from the state the current goal began in
   /// (what its prediction of the goal says at this moment), W.
   double model_power_w{0.0};
+  /// With estimation on (MissionResult::estimation): the UAV's estimates of its mass, kg, and
+  /// of the wind, world frame, m/s.
+  double mass_estimate_kg{0.0};
+  Vec3 wind_estimate_W{Vec3::Zero()};
+  /// With an inexact state estimate (MissionResult::estimate_error): the position the UAV
+  /// believes it is at, m.
+  Vec3 p_estimate_W{Vec3::Zero()};
 };
 
 /// One flight from home and back (with the battery enabled).
@@ -268,6 +279,10 @@ struct GoalRecord {
   // What the decision predicted from, to re-run the prediction over the part flown.
   QuadState start_state;
   Trajectory trajectory;
+  FlightConditions conditions;  ///< what its prediction flew in (estimation on: the estimates)
+  /// With estimation on: the prediction over the part flown, as it was and as calibrated before
+  /// the goal, and the rotors' energy the power module read over it, J.
+  double estimated_flown_j{0.0}, calibrated_flown_j{0.0}, meter_rotor_j{0.0};
   /// Goals flown shorter than this are not compared with their prediction, s.
   static constexpr double kMinCompared_s = 1.0;
   /// Flown long enough, and spending energy, to be compared with its prediction.
@@ -383,6 +398,8 @@ struct MissionResult {
   bool wind{false};            ///< the plant has wind: the timeline's wind columns apply
   bool payload_events{false};  ///< the plant has payload events: the timeline's mass applies
   bool model_power{false};     ///< the plant is not the model: the timeline's model power applies
+  bool estimation{false};      ///< estimation on: the timeline's estimates apply
+  bool estimate_error{false};  ///< the state estimate is not the truth: its position applies
   /// With the plant's cells: each compared goal's prediction (the model's energy plus the
   /// avionics over its duration) against the energy the pack metered at its terminals (the
   /// integral of voltage times current), over the same goals as mean_abs_rel_error.
@@ -398,6 +415,22 @@ struct MissionResult {
     }
   };
   Metered metered;
+  /// With estimation on: each calibrated goal's prediction, in the estimated conditions, against
+  /// the rotors' energy the power module read, before the calibration and after it (as it
+  /// stood before the goal), and the calibration at the end.
+  struct Calibration {
+    Metered before, after;
+    double scale{1.0}, scale_sigma{0.0}, sigma{0.0};
+    template <typename Archive>
+    void Serialize(Archive* a) {
+      a->Visit(Group{"before", &before});
+      a->Visit(Group{"after", &after});
+      a->Visit(Field{"scale", &scale});
+      a->Visit(Field{"scale_sigma", &scale_sigma});
+      a->Visit(Field{"sigma", &sigma});
+    }
+  };
+  Calibration calibration;
   double wall_time_s{0.0};
   double real_time_factor{0.0};
   std::vector<TimelineRow> timeline;
@@ -479,6 +512,16 @@ class Mission {
   void Advance(MissionState& st, const Progress& progress) const;
   // Parts of the steps.
   void Start(MissionState& st) const;
+  /// What the UAV measures after a physics step: its state estimate, and with estimation on an
+  /// IMU sample into the wind and mass filter when one is due.
+  void Measure(MissionState& st) const;
+  /// What predictions fly in now: the UAV's estimates with estimation on, else the model.
+  static FlightConditions Conditions(const MissionState& st);
+  /// The rotors' energy over goal g up to t_s as the power module read it: what it metered,
+  /// less the avionics' share, J.
+  double MeteredRotorJ(const MissionState& st, const ActiveGoal& g, double t_s) const;
+  /// A frame captured at the true pose, moved rigidly onto the estimated one.
+  static void AtEstimatedPose(const QuadState& truth, const QuadState& estimate, DepthFrame* f);
   bool GoalEnded(MissionState& st) const;
   bool CheckTrajectoryAhead(MissionState& st) const;  ///< true: blocked beyond re-planning
   bool ReplanLocally(MissionState& st, double from_t_s, double started_wall_s) const;

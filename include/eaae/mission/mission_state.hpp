@@ -96,6 +96,8 @@ struct MissionState : MissionMap {
                const PowerMeterParams& meter_params = {})
       : MissionMap(std::move(map)),
         sim(quad, sim, plant, seed, wind_zones),
+        imu(plant.imu, seed),
+        estimate_error(plant.state_estimate, seed),
         sensor_rng(seed, "sensor"),
         cluster_rng(seed, "clustering"),
         latency_rng(seed, "latency"),
@@ -119,6 +121,14 @@ struct MissionState : MissionMap {
   int landings{0};  ///< with the battery: touchdowns at home
 
   QuadrotorSimulator sim;
+  /// What the UAV measures of `sim` (world-side models of its sensors), and its state estimate:
+  /// every decision, prediction and map insertion reads `estimate`, never `sim.state()`.
+  Imu imu;
+  StateEstimateError estimate_error;
+  QuadState estimate;
+  ImuSample imu_sample;
+  /// With estimation on: the wind and mass the UAV estimates (UAV-side).
+  std::optional<WindMassFilter> wind_mass;
   Trajectory reference;
   std::optional<ActiveGoal> goal;
   double goal_start_energy_j{0.0};
@@ -170,6 +180,11 @@ struct MissionState : MissionMap {
   Phase phase{Phase::kExploring};
   std::optional<Termination> end_after_landing;  ///< the termination the landing completes
   BatteryState battery;  ///< the budget's: counted from the meter's readings (UAV-side)
+  /// The energy the power module's readings add up to, J, and its value when the current goal
+  /// began (read with the battery or with estimation on).
+  double meter_energy_j{0.0}, goal_start_meter_j{0.0};
+  /// With estimation on: the predicted energy against the metered, goal by goal (UAV-side).
+  std::optional<EnergyCalibration> calibration;
   /// The battery's power module: what the budget reads of the pack (UAV-side measurement).
   PowerMeter meter;
   /// The plant's pack when it has no cells of its own (world-side truth): the budget's battery

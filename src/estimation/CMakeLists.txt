@@ -1,0 +1,1 @@
+eaae_module(estimation SOURCES wind_mass_filter.cpp energy_calibration.cpp DEPS eaae_dynamics)
