@@ -143,23 +143,25 @@ json EnergyJson(const EnergyEstimate& e) {
 
 json CandidateJson(const Candidate& c, bool with_budget, bool with_tour) {
   const bool ok = c.status == PlanStatus::kOk;
-  return {{"cluster_size", c.cluster_size},
-          {"centroid", {c.centroid_W.x(), c.centroid_W.y(), c.centroid_W.z()}},
-          {"radius_m", c.radius_m},
-          {"viewpoint", {c.viewpoint.p_W.x(), c.viewpoint.p_W.y(), c.viewpoint.p_W.z()}},
-          {"yaw", c.viewpoint.yaw_rad},
-          {"status", ToString(c.status)},
-          {"duration_s", Nullable(ok, c.trajectory.Duration())},
-          {"path_length_m", Nullable(ok, c.path_length_m)},
-          {"max_speed_mps", Nullable(ok, c.max_speed_mps)},
-          {"max_acc_mps2", Nullable(ok, c.max_acc_mps2)},
-          {"predicted_energy_j", Nullable(ok, c.energy.energy_j)},
-          {"fits_battery", c.fits_battery},
-          {"dropped_for", *c.dropped_for ? json(c.dropped_for) : nullptr},
-          {"home_energy_j", Nullable(with_budget && c.home_duration_s > 0.0, c.home_energy_j)},
-          {"battery_need_j", Nullable(with_budget && c.home_duration_s > 0.0, c.battery_need_j)},
-          {"home_retraced", with_budget ? json(c.home_retraced) : json(nullptr)},
-          {"tour_rest_cost", Nullable(with_tour, c.tour_rest_cost)}};
+  json j = {{"cluster_size", c.cluster_size},
+            {"centroid", {c.centroid_W.x(), c.centroid_W.y(), c.centroid_W.z()}},
+            {"radius_m", c.radius_m},
+            {"viewpoint", {c.viewpoint.p_W.x(), c.viewpoint.p_W.y(), c.viewpoint.p_W.z()}},
+            {"yaw", c.viewpoint.yaw_rad},
+            {"status", ToString(c.status)},
+            {"duration_s", Nullable(ok, c.trajectory.Duration())},
+            {"path_length_m", Nullable(ok, c.path_length_m)},
+            {"max_speed_mps", Nullable(ok, c.max_speed_mps)},
+            {"max_acc_mps2", Nullable(ok, c.max_acc_mps2)},
+            {"predicted_energy_j", Nullable(ok, c.energy.energy_j)},
+            {"fits_battery", c.fits_battery},
+            {"dropped_for", *c.dropped_for ? json(c.dropped_for) : nullptr},
+            {"home_energy_j", Nullable(with_budget && c.home_duration_s > 0.0, c.home_energy_j)},
+            {"battery_need_j", Nullable(with_budget && c.home_duration_s > 0.0, c.battery_need_j)},
+            {"home_retraced", with_budget ? json(c.home_retraced) : json(nullptr)},
+            {"tour_rest_cost", Nullable(with_tour, c.tour_rest_cost)}};
+  if (c.speed_limit_mps > 0.0) j["speed_limit_mps"] = c.speed_limit_mps;
+  return j;
 }
 
 json DecisionJson(const Decision& d, const std::string& policy, const Vec3& p, bool with_budget) {

@@ -17,6 +17,13 @@ void DecisionParams::Validate() const {
   planner.Validate();
   estimator.Validate();
   ValidateFields(*this, "exploration");
+  for (int k = 0; k < 3; ++k) {
+    if (speed_variants_mps[k] == 0.0) continue;
+    Require(speed_variants_mps[k] >= kMinVariantSpeed_mps &&
+                speed_variants_mps[k] < planner.max_speed_mps,
+            "exploration.speed_variants_mps", speed_variants_mps[k],
+            "0, or at least 0.5 and below planner.max_speed_mps");
+  }
 }
 
 PlannerParams DecisionMaker::HomeSearch(PlannerParams p) {
@@ -73,6 +80,12 @@ DecisionMaker::DecisionMaker(const DecisionParams& params, const QuadrotorParams
                         : std::make_shared<KinodynamicPlanner>(HomeSearch(params.planner))),
       estimator_(quad, params.estimator) {
   params_.Validate();
+  for (int k = 0; k < 3; ++k) {
+    if (params_.speed_variants_mps[k] == 0.0) continue;
+    PlannerParams p = params_.planner;
+    p.max_speed_mps = params_.speed_variants_mps[k];
+    variant_planners_.emplace_back(p.max_speed_mps, std::make_shared<KinodynamicPlanner>(p));
+  }
 }
 
 Decision DecisionMaker::Decide(const OccupancyMap& map,
@@ -127,6 +140,7 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
   }
   sw.Reset();
   PlanCandidates(free_space, picks, reference, control, &d);
+  if (objective == TourObjective::kNone) PlanSpeedVariants(free_space, reference, control, &d);
   d.timings.trajectory_generation_ms = sw.ElapsedMs();
   sw.Reset();
   EstimateCandidates(uav, ctx.conditions, &d);
@@ -387,6 +401,43 @@ void DecisionMaker::PlanCandidates(const CollisionChecker& free_space,
   });
 }
 
+void DecisionMaker::PlanSpeedVariants(const CollisionChecker& free_space,
+                                      const FlatState& reference, const PlanControl& control,
+                                      Decision* d) const {
+  std::vector<Candidate> variants;
+  for (const auto& [limit_mps, planner] : variant_planners_) {
+    for (const Candidate& c : d->candidates) {
+      // A trajectory that never flies faster than the limit is its own variant.
+      if (c.status != PlanStatus::kOk || c.speed_limit_mps > 0.0 || c.max_speed_mps <= limit_mps) {
+        continue;
+      }
+      Candidate v = c;
+      v.speed_limit_mps = limit_mps;
+      v.trajectory = Trajectory();
+      v.max_speed_mps = v.max_acc_mps2 = v.path_length_m = 0.0;
+      variants.push_back(std::move(v));
+    }
+  }
+  ParallelFor(static_cast<int>(variants.size()), params_.threads, [&](int i) {
+    Candidate& v = variants[static_cast<size_t>(i)];
+    const GlobalPlanner* planner = nullptr;
+    for (const auto& [limit_mps, p] : variant_planners_) {
+      if (limit_mps == v.speed_limit_mps) planner = p.get();
+    }
+    const PlanResult r = planner->Plan(
+        free_space, GlobalPlanRequest{reference, v.viewpoint.p_W, v.viewpoint.yaw_rad, control});
+    v.status = r.status;
+    if (r.status != PlanStatus::kOk) return;
+    v.trajectory = r.trajectory;
+    for (const FlatState& f : r.trajectory.SampleUniform(0.01)) {
+      v.max_speed_mps = std::max(v.max_speed_mps, f.v_W.norm());
+      v.max_acc_mps2 = std::max(v.max_acc_mps2, f.a_W.norm());
+    }
+    v.path_length_m = r.trajectory.PathLength();
+  });
+  for (Candidate& v : variants) d->candidates.push_back(std::move(v));
+}
+
 // The energy of each planned candidate, flown offline by the estimator, in parallel.
 void DecisionMaker::EstimateCandidates(const QuadState& uav, const FlightConditions& conditions,
                                        Decision* d) const {
@@ -509,6 +560,7 @@ void DecisionMaker::TryNearer(const OccupancyMap& map, const Esdf& esdf,
   const std::vector<Pick> picks =
       PickClusters(map, esdf, rest, uav.p_WB, params_.top_k, rng, nullptr, &nearer);
   PlanCandidates(free_space, picks, reference, control, &nearer);
+  PlanSpeedVariants(free_space, reference, control, &nearer);
   EstimateCandidates(uav, conditions, &nearer);
   CheckBudget(free_space, budget, reference, control, conditions, &nearer);
   d->feasible_clusters += nearer.feasible_clusters;

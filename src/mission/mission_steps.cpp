@@ -80,6 +80,7 @@ DecisionRecord Record(const Decision& d, double t_s, const Vec3& p_W) {
     cr.predicted_j = c.energy.energy_j;
     cr.duration_s = c.energy.duration_s;
     cr.dropped_for = c.dropped_for;
+    cr.speed_limit_mps = c.speed_limit_mps;
     r.candidates.push_back(std::move(cr));
   }
   return r;

@@ -276,6 +276,54 @@ TEST(DecisionMaker, PillarsStartGivesPlannedCandidatesAndEachPolicyItsOwnChoice)
   }
 }
 
+// Speed variants: each candidate whose trajectory flies faster than a variant's limit is planned
+// again under it, to the same viewpoint, and flies no faster; the base candidates are the same
+// as without variants. In still air on the model, hover power dominates, so a slower flight of
+// the same leg costs more energy, and the least-energy rule keeps the planner's own speed.
+TEST(DecisionMaker, SpeedVariantsArePlannedUnderTheirLimitsAndSlowerCostsMoreInStillAir) {
+  const SweptPillarsStart swept;
+  const auto& [world, map, frontiers, esdf, quad, uav, ref] = swept;
+  DecisionParams with;
+  with.speed_variants_mps = Vec3(2.0, 3.5, 0.0);
+  const DecisionMaker base_maker(DecisionParams{}, quad), variant_maker(with, quad);
+  RandomStream rng1(1, "clustering"), rng2(1, "clustering");
+  const auto policy = MakePolicy("eaae");
+  const Decision base = base_maker.Decide(*map, frontiers.voxels(), esdf, uav, ref, *policy, rng1);
+  const Decision d = variant_maker.Decide(*map, frontiers.voxels(), esdf, uav, ref, *policy, rng2);
+  ASSERT_EQ(d.status, DecisionStatus::kOk) << ToString(d.status);
+  ASSERT_GT(d.candidates.size(), base.candidates.size());
+  int variants = 0;
+  for (size_t i = 0; i < d.candidates.size(); ++i) {
+    const Candidate& c = d.candidates[i];
+    if (i < base.candidates.size()) {
+      EXPECT_EQ(c.speed_limit_mps, 0.0);
+      EXPECT_EQ(c.energy.energy_j, base.candidates[i].energy.energy_j);
+      continue;
+    }
+    ++variants;
+    ASSERT_GT(c.speed_limit_mps, 0.0);
+    if (c.status != PlanStatus::kOk) continue;
+    EXPECT_LE(c.max_speed_mps, c.speed_limit_mps * 1.001);
+    // Its base: the same viewpoint at the planner's own speed, faster than this limit.
+    bool found = false;
+    for (size_t j = 0; j < base.candidates.size(); ++j) {
+      const Candidate& b = d.candidates[j];
+      if (b.viewpoint.p_W != c.viewpoint.p_W) continue;
+      found = true;
+      EXPECT_GT(b.max_speed_mps, c.speed_limit_mps);
+      EXPECT_GT(c.energy.duration_s, b.energy.duration_s);
+      EXPECT_GT(c.energy.energy_j, b.energy.energy_j);
+    }
+    EXPECT_TRUE(found);
+  }
+  EXPECT_GT(variants, 0);
+  EXPECT_EQ(*d.chosen, *base.chosen);
+  // A variant at or above the planner's own limit is refused by name.
+  DecisionParams bad;
+  bad.speed_variants_mps = Vec3(bad.planner.max_speed_mps, 0.0, 0.0);
+  EXPECT_THROW(DecisionMaker(bad, quad), ParameterError);
+}
+
 // The battery's check of a decision, against its own parts: with the cells' energy equal to
 // the rotors' and no margin, a candidate needs exactly its predicted energy there plus the way
 // home planned and flown offline from its viewpoint; a budget of that need fits it, a joule

@@ -24,6 +24,7 @@
 namespace eaae {
 
 struct DecisionParams {
+  static constexpr double kMinVariantSpeed_mps = 0.5;
   ClusteringParams clustering;
   ViewpointParams viewpoints;
   PlannerParams planner;
@@ -55,6 +56,11 @@ struct DecisionParams {
   /// centroids lie on surfaces (the floor beside a desk, a face seen edge-on), yet a viewpoint
   /// can see them. Until then decisions are the paper's; off, such a mission ends `unreachable`.
   bool look_at_refused_clusters{true};
+  /// Up to three lower speed limits each candidate whose trajectory flies faster is planned at
+  /// too (0: none, the paper's): the least-energy rule then trades time for power, into a
+  /// headwind or with a payload. The trade is in the predictions, so it needs estimation on to
+  /// see a wind or payload the model does not know. Not for the tour policies.
+  Vec3 speed_variants_mps{Vec3::Zero()};
   /// The `exploration` section's fields (eaae/core/params.hpp), with the viewpoint and
   /// clustering fields it holds.
   template <typename Archive>
@@ -77,6 +83,8 @@ struct DecisionParams {
     a->Visit(Param{"look_at_refused_clusters", &look_at_refused_clusters, Finite(),
                    "when the centroid filter refuses every cluster, take those beside "
                    "explorable space"});
+    a->Visit(Param{"speed_variants_mps", &speed_variants_mps, Closed(0, 30),
+                   "lower speed limits each candidate is also planned at, m/s (0: none)"});
   }
   void Validate() const;
 };
@@ -110,6 +118,8 @@ struct Candidate {
   bool home_retraced{false};
   /// A tour policy's cost (s or J) of the rest of its tour after this viewpoint (0 otherwise).
   double tour_rest_cost{0.0};
+  /// A speed variant's limit, m/s (0: planned at the planner's own).
+  double speed_limit_mps{0.0};
 };
 
 /// A policy that chooses from the candidates in full (planner status, trajectory figures,
@@ -347,6 +357,9 @@ class DecisionMaker {
                             const TourContext& ctx, const EnergyBudget* budget) const;
   void PlanCandidates(const CollisionChecker& free_space, const std::vector<Pick>& picks,
                       const FlatState& reference, const PlanControl& control, Decision* d) const;
+  // Each planned candidate again at every speed variant below its own top speed, appended.
+  void PlanSpeedVariants(const CollisionChecker& free_space, const FlatState& reference,
+                         const PlanControl& control, Decision* d) const;
   void EstimateCandidates(const QuadState& uav, const FlightConditions& conditions,
                           Decision* d) const;
   void CheckBudget(const CollisionChecker& free_space, const EnergyBudget& budget,
@@ -362,6 +375,8 @@ class DecisionMaker {
   QuadrotorParams quad_;
   std::shared_ptr<const GlobalPlanner> planner_;
   std::shared_ptr<const GlobalPlanner> home_planner_;  // the same with kHomeSearchBudget
+  // The speed variants' planners: the kinodynamic planner at each lower limit.
+  std::vector<std::pair<double, std::shared_ptr<const GlobalPlanner>>> variant_planners_;
   EnergyEstimator estimator_;
 };
 

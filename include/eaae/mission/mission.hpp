@@ -331,11 +331,12 @@ struct CandidateRecord {
   Vec3 viewpoint_W{Vec3::Zero()};
   Vec3 centroid_W{Vec3::Zero()};
   std::size_t cluster_size{0};
-  std::string status;       ///< the planner's status ("ok", "no_path", ...)
-  bool usable{false};       ///< planned, estimated and within the battery
-  double predicted_j{0.0};  ///< valid when usable
-  double duration_s{0.0};   ///< valid when usable
-  std::string dropped_for;  ///< "battery" or "no_way_home" when the battery dropped it
+  std::string status;           ///< the planner's status ("ok", "no_path", ...)
+  bool usable{false};           ///< planned, estimated and within the battery
+  double predicted_j{0.0};      ///< valid when usable
+  double duration_s{0.0};       ///< valid when usable
+  std::string dropped_for;      ///< "battery" or "no_way_home" when the battery dropped it
+  double speed_limit_mps{0.0};  ///< a speed variant's limit (0: the planner's own)
 };
 
 /// Every decision cycle of a mission: where it was made, its outcome and its candidates.
