@@ -8,7 +8,7 @@ JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 PREFIX ?= /usr/local
 
-.PHONY: deps configure build install package test test-release test-sanitizers demo bench reproduce battery-study beyond-paper soak fuzz format check-format clean
+.PHONY: deps configure build install package test test-release test-sanitizers demo bench reproduce battery-study beyond-paper soak mismatch-soak fuzz format check-format clean
 
 deps:
 	@bash scripts/install-deps.sh
@@ -57,6 +57,11 @@ beyond-paper: build
 # The battery study: the hall with the battery on, four policies, RUNS seeds; docs/battery*.
 battery-study: build
 	@bash scripts/battery_study.sh $(BUILD_DIR)/bin/eaae
+
+# The mismatch soak (docs/mismatch_soak.md): RUNS (30) battery missions on the hall, each in a
+# random plant, with estimation on and off; the table goes to docs/mismatch_soak_tables.md.
+mismatch-soak: build
+	@bash scripts/mismatch_soak.sh $(BUILD_DIR)/bin/eaae
 
 # The full soak (90 missions, faults on); its figures go to out/soak/soak.md.
 soak: build

@@ -308,7 +308,7 @@ exploration: {top_k: 4, min_cluster_size: 12, viewpoints_per_candidate: 2, threa
               look_at_refused_clusters: false,
               tour_max_nodes: 20, tour_exact_up_to: 8, tour_restarts: 6, tour_grid_m: 0.25,
               tour_max_expansions: 2000, tour_search_weight: 1.2, tour_path_max_age: 4,
-              tour_join_paths: false, speed_variants_mps: [2, 3.5, 0]}
+              tour_join_paths: false, speed_variants_mps: [1.5, 2.5, 0]}
 planner: {max_speed_mps: 3.0, max_acc_mps2: 3.0, max_yaw_rate_radps: 1.2, primitive_duration_s: 0.5,
           time_weight: 8, risk_weight: 3, heuristic_weight: 4, safe_distance_m: 0.7,
           closed_set_resolution_m: 0.25, goal_tolerance_m: 0.35, max_expansions: 20000,
