@@ -13,7 +13,8 @@ namespace {
 // clusters that twice could not be planned to, are not observable or not reachable (occlusions,
 // blind spots, gaps too narrow): they are left out of later decisions.
 constexpr std::uint8_t kIgnoreAfterVisits = 2;
-constexpr double kNearViewpoint_m = 1.0;  // a goal ended this near its viewpoint was visited
+constexpr double kNearViewpoint_m = 1.0;    // a goal ended this near its viewpoint was visited
+constexpr double kTouchdownOffset_m = 0.5;  // a landing this near touchdown, sideways, is over it
 constexpr double kUnseenShare = 0.9;      // flown to its end with this share unseen: visited twice
 constexpr double kLocalLatency_s = 0.01;  // a periodic local re-plan is used this much later
 constexpr double kFirstLatencyEstimate_s = 0.02;  // before any decision was measured
@@ -121,7 +122,14 @@ std::optional<Termination> Mission::CheckLimits(MissionState& st,
   if (st.sim.time_s() >= config_.mission.max_time_s) {
     if (auto end = battery_->OnTimeLimit(st)) return end;
   }
-  if (!s.p_WB.allFinite() || world_.InCollision(s.p_WB, config_.quad.collision_radius_m)) {
+  // Landing or taking off over home, the body below touchdown meets the floor there: tested at
+  // the touchdown height, against everything else.
+  Vec3 p_W = s.p_WB;
+  if (const std::optional<Vec3> touchdown = battery_->TouchdownAt(st);
+      touchdown && (p_W - *touchdown).head<2>().norm() <= kTouchdownOffset_m) {
+    p_W.z() = std::max(p_W.z(), touchdown->z());
+  }
+  if (!p_W.allFinite() || world_.InCollision(p_W, config_.quad.collision_radius_m)) {
     return Termination::kCollision;
   }
   return std::nullopt;

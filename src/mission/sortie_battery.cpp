@@ -308,6 +308,11 @@ AfterGoal SortieBattery::OnGoalEnded(MissionState& st) const {
   return {};
 }
 
+std::optional<Vec3> SortieBattery::TouchdownAt(const MissionState& st) const {
+  if (st.phase != Phase::kLanding && st.phase != Phase::kTakingOff) return std::nullopt;
+  return budgeter_.touchdown_W();
+}
+
 bool SortieBattery::LandedHome(const MissionState& st) const {
   const QuadState& s = st.sim.state();
   return (s.p_WB - home_W_).head<2>().norm() <= kLandedOffset_m &&

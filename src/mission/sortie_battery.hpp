@@ -28,6 +28,7 @@ class NoBattery final : public BatteryHooks {
   std::optional<Termination> OnTimeLimit(MissionState&) const override {
     return Termination::kTimeLimit;
   }
+  std::optional<Vec3> TouchdownAt(const MissionState&) const override { return std::nullopt; }
   void OnFinish(MissionState&, BatteryOutcome*) const override {}
 };
 
@@ -52,6 +53,7 @@ class SortieBattery final : public BatteryHooks {
   AfterGoal OnGoalEnded(MissionState& st) const override;
   std::optional<Termination> OnEnding(MissionState& st, Termination end) const override;
   std::optional<Termination> OnTimeLimit(MissionState& st) const override;
+  std::optional<Vec3> TouchdownAt(const MissionState& st) const override;
   void OnFinish(MissionState& st, BatteryOutcome* out) const override;
 
  private:

@@ -57,6 +57,10 @@ class BatteryHooks {
   virtual std::optional<Termination> OnEnding(MissionState& st, Termination end) const = 0;
   /// mission.max_time_s has passed: the termination now, or nullopt while the UAV goes home.
   virtual std::optional<Termination> OnTimeLimit(MissionState& st) const = 0;
+  /// While the UAV lands or takes off: the touchdown point (the body's centre at touchdown,
+  /// above the floor at home); nullopt otherwise. Below it, over home, the body meets that
+  /// floor, which is no collision (gusts push the vehicle down as well as sideways).
+  virtual std::optional<Vec3> TouchdownAt(const MissionState& st) const = 0;
   /// The mission's end: the open sortie closed, the battery's outcome into `out`.
   virtual void OnFinish(MissionState& st, BatteryOutcome* out) const = 0;
 };
