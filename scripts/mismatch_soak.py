@@ -61,20 +61,34 @@ def write_configs(out, runs, sorties, quad_part):
                 f.write(text)
 
 
+LANDED_OFFSET_M, LANDED_HEIGHT_M = 0.5, 0.3  # the mission's own test (sortie_battery.cpp)
+ROW_SLACK_M = 0.05  # the last row is up to 0.1 s before the end: a landing's 0.5 m/s of descent
+
+
 def landings(run_dir):
-    """Each sortie's landing: the pack's true charge left (timeline soc_charge at its end) and
-    the budget's count, or None for a sortie that did not land."""
+    """Each sortie's landing, judged from the timeline's truth at the sortie's end (the last row
+    before it: at most 0.5 m from home sideways, the body centre at most 0.3 m above the floor):
+    the pack's true charge left then and the budget's count, or None for a sortie that did not
+    land; and each sortie's end as text (its charge, and its height when it ended in the air)."""
     s = json.load(open(f"{run_dir}/summary.json"))
     rows = list(csv.DictReader(open(f"{run_dir}/timeline.csv")))
     t = [float(r["t"]) for r in rows]
-    out = []
+    home = s["home"]
+    out, ends = [], []
     for sortie in s.get("sorties", []):
-        if not sortie["landed_home"]:
+        before = [j for j in range(len(t)) if t[j] <= sortie["end_s"] + 1e-9]
+        if not before:
             out.append(None)
+            ends.append("none")
             continue
-        i = min(range(len(t)), key=lambda j: abs(t[j] - sortie["end_s"]))
-        out.append((float(rows[i]["soc_charge"]), sortie["soc_at_landing"]))
-    return s, out
+        r = rows[before[-1]]
+        x, y, z = float(r["x"]), float(r["y"]), float(r["z"])
+        landed = (math.hypot(x - home[0], y - home[1]) <= LANDED_OFFSET_M
+                  and z <= LANDED_HEIGHT_M + ROW_SLACK_M)
+        q = float(r["soc_charge"])
+        out.append((q, float(r["soc"])) if landed else None)
+        ends.append(f"{q:.3f}" if landed else f"{q:.3f} in the air at {z:.2f} m")
+    return s, out, ends
 
 
 def summary(out, doc, commit):
@@ -88,23 +102,22 @@ def summary(out, doc, commit):
                       if os.path.exists(f"{out}/{arm}/{d}/summary.json"))
         ends, charges, depleted = {}, [], 0
         for d in runs:
-            s, land = landings(f"{out}/{arm}/{d}")
+            s, land, end_text = landings(f"{out}/{arm}/{d}")
             ends[s["termination"]] = ends.get(s["termination"], 0) + 1
             depleted += s["termination"] == "battery_depleted"
             charges += [c[0] for c in land if c is not None]
-            per_run.append((arm, d, s["termination"], s["explored_fraction"],
-                            [None if c is None else round(c[0], 3) for c in land]))
+            per_run.append((arm, d, s["termination"], s["explored_fraction"], end_text))
         below = sum(c < RESERVE - TOLERANCE for c in charges)
         med = statistics.median(charges) if charges else float("nan")
         lines.append(
             f"| {arm} | {len(runs)} | " + ", ".join(f"{k} {v}" for k, v in sorted(ends.items())) +
             f" | {depleted} | {len(charges)} | {below} | "
             f"{min(charges) if charges else float('nan'):.3f} | {med:.3f} | {med - RESERVE:+.3f} |")
-    lines += ["", "| arm | run | termination | explored | the pack's charge at each landing |",
+    lines += ["", "| arm | run | termination | explored | the pack's true charge at each sortie's end |",
               "|---|---|---|---|---|"]
-    for arm, d, term, explored, land in per_run:
-        lines.append(f"| {arm} | {d} | {term} | {100 * explored:.1f} % | "
-                     + ", ".join("no landing" if c is None else f"{c:.3f}" for c in land) + " |")
+    for arm, d, term, explored, end_text in sorted(per_run, key=lambda p: (p[0], int(p[1]))):
+        lines.append(f"| {arm} | {d} | {term} | {100 * explored:.1f} % | " + ", ".join(end_text)
+                     + " |")
     with open(doc, "w") as f:
         f.write("\n".join(lines) + "\n")
 

@@ -315,8 +315,10 @@ std::optional<Vec3> SortieBattery::TouchdownAt(const MissionState& st) const {
 
 bool SortieBattery::LandedHome(const MissionState& st) const {
   const QuadState& s = st.sim.state();
+  // At touchdown height over home: on the floor. No speed test: the simulated vehicle has no
+  // ground contact and, in gusts, keeps moving at touchdown as a landed one would not.
   return (s.p_WB - home_W_).head<2>().norm() <= kLandedOffset_m &&
-         s.p_WB.z() - budgeter_.floor_z_m() <= kLandedHeight_m && s.v_WB_W.norm() < kAtRest_mps;
+         s.p_WB.z() - budgeter_.floor_z_m() <= kLandedHeight_m;
 }
 
 void SortieBattery::CloseSortie(MissionState& st) const {
