@@ -405,6 +405,7 @@ void DecisionMaker::PlanSpeedVariants(const CollisionChecker& free_space,
                                       const FlatState& reference, const PlanControl& control,
                                       Decision* d) const {
   std::vector<Candidate> variants;
+  std::vector<const GlobalPlanner*> planners;  // each variant's
   for (const auto& [limit_mps, planner] : variant_planners_) {
     for (const Candidate& c : d->candidates) {
       // A trajectory that never flies faster than the limit is its own variant.
@@ -416,15 +417,12 @@ void DecisionMaker::PlanSpeedVariants(const CollisionChecker& free_space,
       v.trajectory = Trajectory();
       v.max_speed_mps = v.max_acc_mps2 = v.path_length_m = 0.0;
       variants.push_back(std::move(v));
+      planners.push_back(planner.get());
     }
   }
   ParallelFor(static_cast<int>(variants.size()), params_.threads, [&](int i) {
     Candidate& v = variants[static_cast<size_t>(i)];
-    const GlobalPlanner* planner = nullptr;
-    for (const auto& [limit_mps, p] : variant_planners_) {
-      if (limit_mps == v.speed_limit_mps) planner = p.get();
-    }
-    const PlanResult r = planner->Plan(
+    const PlanResult r = planners[static_cast<size_t>(i)]->Plan(
         free_space, GlobalPlanRequest{reference, v.viewpoint.p_W, v.viewpoint.yaw_rad, control});
     v.status = r.status;
     if (r.status != PlanStatus::kOk) return;

@@ -218,8 +218,10 @@ void Mission::ComparePredictions(MissionResult& out) const {
   std::vector<double> rotor_errors, metered_errors;
   for (GoalRecord& r : out.goals) {
     if (!r.Compared()) continue;
-    r.predicted_flown_j =
-        estimator_->Estimate(r.start_state, r.trajectory, r.t_end_s, r.conditions).energy_j;
+    if (r.predicted_flown_j <= 0.0) {  // not yet predicted by FinishGoal
+      r.predicted_flown_j =
+          estimator_->Estimate(r.start_state, r.trajectory, r.t_end_s, r.conditions).energy_j;
+    }
     out.predicted_j += r.predicted_flown_j;
     out.executed_j += r.executed_j;
     rotor_errors.push_back((r.predicted_flown_j - r.executed_j) / r.executed_j);
@@ -232,8 +234,8 @@ void Mission::ComparePredictions(MissionResult& out) const {
   }
   std::vector<double> before, after;
   for (const GoalRecord& r : out.goals) {
-    if (!(r.meter_rotor_j > 0.0) || !(r.estimated_flown_j > 0.0)) continue;
-    before.push_back((r.estimated_flown_j - r.meter_rotor_j) / r.meter_rotor_j);
+    if (!(r.meter_rotor_j > 0.0) || !(r.calibrated_flown_j > 0.0)) continue;
+    before.push_back((r.predicted_flown_j - r.meter_rotor_j) / r.meter_rotor_j);
     after.push_back((r.calibrated_flown_j - r.meter_rotor_j) / r.meter_rotor_j);
   }
   const ErrorStats b = Stats(before), a = Stats(after);

@@ -536,17 +536,20 @@ void Mission::FinishGoal(MissionState& st, bool reached, double t_s) const {
   g.record.executed_j = st.sim.energy_exact_j() - st.goal_start_energy_j;
   g.record.metered_j = st.pack_metered_j - st.goal_start_metered_j;
   g.record.reached = reached;
-  if (st.calibration && g.record.Compared() &&
-      g.record.t_start_s >= config_.estimation.calibration.settle_s &&
-      (g.kind == GoalKind::kViewpoint || g.kind == GoalKind::kHome)) {
-    // Out of sample: the calibration as it stood before this goal, then the goal into it.
-    const double predicted =
+  const bool compared =
+      g.record.Compared() && (g.kind == GoalKind::kViewpoint || g.kind == GoalKind::kHome);
+  // What the power module read against the prediction over the part flown: for the battery's
+  // safety factor and the calibration (the prediction is kept for the summary's comparison).
+  if (compared && (st.calibration || battery_->limited())) {
+    g.record.predicted_flown_j =
         estimator_->Estimate(g.record.start_state, g.record.trajectory, t_s, g.record.conditions)
             .energy_j;
-    g.record.estimated_flown_j = predicted;
-    g.record.calibrated_flown_j = st.calibration->Calibrated(predicted);
     g.record.meter_rotor_j = MeteredRotorJ(st, g, t_s);
-    st.calibration->Add(predicted, g.record.meter_rotor_j);
+  }
+  if (compared && st.calibration && g.record.t_start_s >= config_.estimation.calibration.settle_s) {
+    // Out of sample: the calibration as it stood before this goal, then the goal into it.
+    g.record.calibrated_flown_j = st.calibration->Calibrated(g.record.predicted_flown_j);
+    st.calibration->Add(g.record.predicted_flown_j, g.record.meter_rotor_j);
   }
   battery_->OnGoalFinished(st, g, t_s);
   if (g.kind == GoalKind::kViewpoint || g.kind == GoalKind::kHome) {

@@ -63,18 +63,16 @@ bool SortieBattery::CheckInFlight(MissionState& st) const {
 
 bool SortieBattery::FlyGoalOut(const MissionState& st) const { return st.return_after_goal; }
 
-void SortieBattery::OnGoalFinished(MissionState& st, const ActiveGoal& g, double t_s) const {
+void SortieBattery::OnGoalFinished(MissionState& st, const ActiveGoal& g, double) const {
   if ((g.kind != GoalKind::kViewpoint && g.kind != GoalKind::kHome) || !g.record.Compared()) {
     return;
   }
   // The prediction error, for the battery's safety factor: against the rotors' energy over the
-  // goal as the power module read it (what it delivered, the avionics' share taken out).
-  const double predicted =
-      mission_.estimator_
-          ->Estimate(g.record.start_state, g.record.trajectory, t_s, g.record.conditions)
-          .energy_j;
-  const double metered = mission_.MeteredRotorJ(st, g, t_s);
-  if (metered > 0.0) st.prediction_error.Add(std::abs(predicted - metered) / metered);
+  // goal as the power module read it (Mission::FinishGoal set both).
+  const double metered = g.record.meter_rotor_j;
+  if (metered > 0.0) {
+    st.prediction_error.Add(std::abs(g.record.predicted_flown_j - metered) / metered);
+  }
 }
 
 std::optional<Termination> SortieBattery::OnTimeLimit(MissionState& st) const {

@@ -280,9 +280,9 @@ struct GoalRecord {
   QuadState start_state;
   Trajectory trajectory;
   FlightConditions conditions;  ///< what its prediction flew in (estimation on: the estimates)
-  /// With estimation on: the prediction over the part flown, as it was and as calibrated before
-  /// the goal, and the rotors' energy the power module read over it, J.
-  double estimated_flown_j{0.0}, calibrated_flown_j{0.0}, meter_rotor_j{0.0};
+  /// With the battery or estimation on: the rotors' energy the power module read over it; with
+  /// estimation on, the prediction over the part flown as calibrated before the goal, J.
+  double meter_rotor_j{0.0}, calibrated_flown_j{0.0};
   /// Goals flown shorter than this are not compared with their prediction, s.
   static constexpr double kMinCompared_s = 1.0;
   /// Flown long enough, and spending energy, to be compared with its prediction.
