@@ -40,9 +40,13 @@ double BatteryBudgeter::SafetyFactor(double mean_prediction_error) const {
   return 1.0 + safety_margin_ + kErrorMargins * mean_prediction_error;
 }
 
-double BatteryBudgeter::LandingJ(double soc) const {
+double BatteryBudgeter::LandingDuration_s() const {
   const double dz = std::max(0.0, home_W_.z() - touchdown_W_.z());
-  const double duration_s = std::max(kMinLanding_s, dz / landing_speed_mps_);
+  return std::max(kMinLanding_s, dz / landing_speed_mps_);
+}
+
+double BatteryBudgeter::LandingJ(double soc) const {
+  const double duration_s = LandingDuration_s();
   return CellsEnergyAt(soc, hover_w_ * duration_s, duration_s);
 }
 

@@ -24,6 +24,10 @@ constexpr double kLatencyPad_s = 0.005;
 constexpr double kProgressPeriod_s = 1.0;
 constexpr double kTimeEpsilon_s = 1e-9;  // "due now" despite rounding of summed periods
 constexpr double kRestSpeed_mps = 0.1;   // a landing has ended below this speed
+// A landing not at rest when its overrun runs out (gusts keep the vehicle moving) goes on down,
+// for up to this many overruns more, until it is within this of touchdown height.
+constexpr double kLandingOverruns = 3.0;
+constexpr double kTouchdownSlack_m = 0.02;
 constexpr std::uint32_t kAllYawSectors = (1u << kYawSectors) - 1u;
 
 // The camera's heading sector (of kYawSectors round the vertical) for a body attitude.
@@ -230,9 +234,17 @@ bool Mission::GoalEnded(MissionState& st) const {
   if (t >= st.reference.EndTime()) {
     const QuadState& s = st.estimate;
     const bool near = (s.p_WB - g.record.viewpoint_W).norm() < M.goal_tolerance_m;
-    const bool there = g.kind == GoalKind::kScan || g.kind == GoalKind::kTakeoff ||
-                       (near && (g.kind != GoalKind::kLanding || s.v_WB_W.norm() < kRestSpeed_mps));
+    // A landing is there at rest over touchdown, or, in gusts that keep it moving, once down
+    // at touchdown height.
+    const bool down = s.p_WB.z() <= g.record.viewpoint_W.z() + kTouchdownSlack_m;
+    const bool there =
+        g.kind == GoalKind::kScan || g.kind == GoalKind::kTakeoff ||
+        (near && (g.kind != GoalKind::kLanding || s.v_WB_W.norm() < kRestSpeed_mps || down));
     if (!there && t <= st.reference.EndTime() + M.goal_overrun_s) return false;
+    if (!there && g.kind == GoalKind::kLanding &&
+        t <= st.reference.EndTime() + (1.0 + kLandingOverruns) * M.goal_overrun_s) {
+      return false;
+    }
     FinishGoal(st, there, t);
     return true;
   }
@@ -438,7 +450,8 @@ void Mission::Advance(MissionState& st, const Progress& progress) const {
     const Mat3 R = s.q_WB.toRotationMatrix();
     st.out.timeline.push_back(TimelineRow{
         t, s.p_WB, s.v_WB_W, std::atan2(R(1, 0), R(0, 0)), st.sim.power_w(),
-        st.sim.energy_exact_j(), explored, st.battery.soc,
+        st.sim.energy_exact_j(), explored,
+        st.pack_estimate ? st.pack_estimate->soc() : st.battery.soc,
         std::max(1, static_cast<int>(st.out.sorties.size())), st.pack.voltage_v, st.pack.current_a,
         pack_ ? pack_->StateOfCharge(st.pack) : 1.0, st.sim.wind_W(),
         (s.v_WB_W - st.sim.wind_W()).norm(), st.sim.mass_kg(),

@@ -31,13 +31,58 @@ SortieBattery::SortieBattery(const Mission& mission, const MissionConfig& config
       config_(config),
       budgeter_(config.battery, config.mission, config.quad, world),
       home_W_(world.start_p_W()),
-      home_yaw_rad_(world.start_yaw_rad()) {}
+      home_yaw_rad_(world.start_yaw_rad()) {
+  if (config.estimation.enabled && config.estimation.pack.enabled) {
+    const BatteryParams& b = config.battery;
+    const PackRating rating{b.cell_count,
+                            b.capacity_j / (3600.0 * b.cell_count * kLipoNominalCell_V),
+                            b.cell_resistance_ohm};
+    pack_estimator_.emplace(config.estimation.pack, rating);
+  }
+}
 
-void SortieBattery::OnStart(MissionState& st) const { st.out.sorties.push_back(SortieRecord{}); }
+void SortieBattery::OnStart(MissionState& st) const {
+  st.out.sorties.push_back(SortieRecord{});
+  if (pack_estimator_) {
+    st.pack_estimate =
+        pack_estimator_->Fresh(budgeter_.hover_w() + config_.battery.avionics_power_w);
+  }
+}
 
 void SortieBattery::OnFlown(MissionState& st, double dt_s) const {
   // The energy drawn as the power module reads it.
   st.battery = eaae::StepBattery(budgeter_.model(), st.battery, st.meter.last().power_w, dt_s);
+  if (!st.pack_estimate || st.meter.samples() == st.pack_samples_seen) return;
+  // Each new sample once, timed from the one before.
+  const PowerReading& r = st.meter.last();
+  pack_estimator_->Update(r.voltage_v, r.current_a,
+                          st.pack_samples_seen == 0 ? 0.0 : r.t_s - st.pack_sample_s,
+                          &*st.pack_estimate);
+  st.pack_samples_seen = st.meter.samples();
+  st.pack_sample_s = r.t_s;
+}
+
+double SortieBattery::Soc(const MissionState& st) const {
+  return st.pack_estimate ? st.pack_estimate->soc() : st.battery.soc;
+}
+
+double SortieBattery::PackAvailableJ(const PackEstimate& e) const {
+  const double k = config_.estimation.budget_sigmas;
+  const double s = e.soc() - k * e.soc_sigma();
+  const double c = std::max(0.0, e.capacity_share() - k * e.capacity_sigma());
+  const double r = e.resistance_factor() + k * std::sqrt(e.P(3, 3));
+  const double load_w = e.load_w;
+  const double cut = pack_estimator_->CutoffSoc(load_w, r);
+  // The reserve: a share of the charge the pack holds above cut-off when full.
+  const double reserve = cut + config_.battery.reserve_fraction * (1.0 - cut);
+  return s >= reserve ? pack_estimator_->TerminalEnergyJ(s, reserve, c, load_w, r)
+                      : -pack_estimator_->TerminalEnergyJ(reserve, s, c, load_w, r);
+}
+
+double SortieBattery::LandingJ(const MissionState& st) const {
+  if (!st.pack_estimate) return budgeter_.LandingJ(st.battery.soc);
+  const double duration_s = budgeter_.LandingDuration_s();
+  return (budgeter_.hover_w() + config_.battery.avionics_power_w) * duration_s;
 }
 
 bool SortieBattery::Exploring(const MissionState& st) const {
@@ -52,6 +97,8 @@ std::optional<EnergyBudget> SortieBattery::BudgetBeforeDecision(const MissionSta
   b.cells_j = [this, &st](double rotor_j, double duration_s) {
     return CellsEnergy(st, rotor_j, duration_s);
   };
+  b.available_j = AvailableJ(st);
+  b.landing_j = LandingJ(st);
   return b;
 }
 
@@ -88,10 +135,15 @@ double SortieBattery::CellsEnergy(const MissionState& st, double rotor_j, double
     rotor_j = st.calibration->Calibrated(rotor_j) +
               config_.estimation.budget_sigmas * st.calibration->SigmaJ(rotor_j);
   }
+  // Read from the pack, the energy is the terminals': what the flight's load takes.
+  if (st.pack_estimate) {
+    return duration_s > 0.0 ? rotor_j + config_.battery.avionics_power_w * duration_s : 0.0;
+  }
   return budgeter_.CellsEnergyAt(st.battery.soc, rotor_j, duration_s);
 }
 
 double SortieBattery::AvailableJ(const MissionState& st) const {
+  if (st.pack_estimate) return PackAvailableJ(*st.pack_estimate);
   return budgeter_.AvailableJ(st.battery.soc);
 }
 
@@ -121,9 +173,9 @@ SortieBattery::HomeOption SortieBattery::HomeAfterTrajectory(MissionState& st) c
   const QuadState hover = HoverState(config_.quad, o.from.p_W, o.from.yaw_rad);
   o.leg = mission_.maker_->PlanHome(*st.checker, o.from, hover, home_W_, home_yaw_rad_,
                                     mission_.Control(st), Mission::Conditions(st));
-  o.need_j += o.leg.status == PlanStatus::kOk ? CellsEnergy(st, o.leg.energy_j, o.leg.duration_s) +
-                                                    budgeter_.LandingJ(st.battery.soc)
-                                              : std::numeric_limits<double>::infinity();
+  o.need_j += o.leg.status == PlanStatus::kOk
+                  ? CellsEnergy(st, o.leg.energy_j, o.leg.duration_s) + LandingJ(st)
+                  : std::numeric_limits<double>::infinity();
   return o;
 }
 
@@ -133,9 +185,9 @@ SortieBattery::HomeOption SortieBattery::HomeNow(MissionState& st) const {
   o.from = ReferenceAhead(st);
   o.leg = mission_.maker_->PlanHome(*st.checker, o.from, st.estimate, home_W_, home_yaw_rad_,
                                     mission_.Control(st), Mission::Conditions(st));
-  o.need_j = o.leg.status == PlanStatus::kOk ? CellsEnergy(st, o.leg.energy_j, o.leg.duration_s) +
-                                                   budgeter_.LandingJ(st.battery.soc)
-                                             : std::numeric_limits<double>::infinity();
+  o.need_j = o.leg.status == PlanStatus::kOk
+                 ? CellsEnergy(st, o.leg.energy_j, o.leg.duration_s) + LandingJ(st)
+                 : std::numeric_limits<double>::infinity();
   return o;
 }
 
@@ -179,7 +231,7 @@ void SortieBattery::CheckForHome(MissionState& st) const {
     // No way home from there now (blocked by something newly seen): retried at the next check,
     // and home at once when the charge is nearly down to the reserve.
     ++st.out.battery.home_plan_failures;
-    need_j = budgeter_.LandingJ(st.battery.soc) + until_next_j;
+    need_j = LandingJ(st) + until_next_j;
   }
   if (AvailableJ(st) - until_next_j > SafetyFactor(st) * need_j) return;
   st.end_after_landing = Termination::kReturnedHome;
@@ -243,9 +295,16 @@ void SortieBattery::ScheduleHome(MissionState& st, const DecisionMaker::HomeLeg&
   if (!sortie.return_triggered) {
     sortie.return_triggered = true;
     sortie.return_p_W = st.sim.state().p_WB;
-    const double need_j =
-        CellsEnergy(st, leg.energy_j, leg.duration_s) + budgeter_.LandingJ(st.battery.soc);
-    sortie.predicted_soc_at_landing = st.battery.soc - need_j / config_.battery.capacity_j;
+    const double need_j = CellsEnergy(st, leg.energy_j, leg.duration_s) + LandingJ(st);
+    if (st.pack_estimate) {
+      const PackEstimate& e = *st.pack_estimate;
+      const double v = pack_estimator_->TerminalVoltage(e.soc(), e.load_w, e.resistance_factor());
+      sortie.predicted_soc_at_landing =
+          v > 0.0 ? e.soc() - need_j / (v * e.capacity_share() * pack_estimator_->RatedCharge_C())
+                  : 0.0;
+    } else {
+      sortie.predicted_soc_at_landing = st.battery.soc - need_j / config_.battery.capacity_j;
+    }
   }
   ActiveGoal g;
   g.kind = GoalKind::kHome;
@@ -329,7 +388,7 @@ void SortieBattery::CloseSortie(MissionState& st) const {
   s.drawn_j = st.battery.drawn_j;
   s.explored_gain = explored - st.sortie_start_explored;
   s.landed_home = st.phase == Phase::kLanding && LandedHome(st);
-  if (s.landed_home) s.soc_at_landing = st.battery.soc;
+  if (s.landed_home) s.soc_at_landing = Soc(st);
 }
 
 // Touchdown: the sortie ends; a fresh battery and another take-off while the exploration goes
@@ -350,6 +409,11 @@ void SortieBattery::StartSortie(MissionState& st) const {
   const double t = st.sim.time_s();
   st.drawn_before_j += st.battery.drawn_j;
   st.battery = BatteryState{};  // a fresh pack, and the budget knows it
+  if (st.pack_estimate) {
+    // The same pack charged again: what was learnt of its capacity and resistance stays.
+    const PackEstimate before = *st.pack_estimate;
+    st.pack_estimate = pack_estimator_->Fresh(before.load_w, &before);
+  }
   mission_.SwapPacks(st);
   st.out.battery.ground_time_s += config_.mission.battery_swap_s;
   st.end_after_landing.reset();
@@ -383,7 +447,12 @@ void SortieBattery::OnFinish(MissionState& st, BatteryOutcome* out) const {
   b.enabled = true;
   b.capacity_j = config_.battery.capacity_j;
   b.drawn_j = st.drawn_before_j + st.battery.drawn_j;
-  b.soc_end = st.battery.soc;
+  b.soc_end = Soc(st);
+  if (st.pack_estimate) {
+    b.capacity_estimate_ah =
+        st.pack_estimate->capacity_share() * pack_estimator_->RatedCharge_C() / 3600.0;
+    b.resistance_estimate_factor = st.pack_estimate->resistance_factor();
+  }
   b.reserve_fraction = config_.battery.reserve_fraction;
   b.landed_home = !st.out.sorties.empty() && st.out.sorties.back().landed_home;
   b.home_distance_m = (st.sim.state().p_WB - home_W_).head<2>().norm();

@@ -68,6 +68,13 @@ class SortieBattery final : public BatteryHooks {
   double CellsEnergy(const MissionState& st, double rotor_j, double duration_s) const;
   double AvailableJ(const MissionState& st) const;
   double SafetyFactor(const MissionState& st) const;
+  /// The landing from home's height, its cells' (or, read from the pack, terminals') energy, J.
+  double LandingJ(const MissionState& st) const;
+  /// The charge left as the budget knows it: the pack filter's, or the model's count.
+  double Soc(const MissionState& st) const;
+  /// The pack filter's energy above the reserve at the expected load, each estimate taken
+  /// budget_sigmas of its spread to the cautious side, J (negative below the reserve).
+  double PackAvailableJ(const PackEstimate& e) const;
   void CheckForHome(MissionState& st) const;
   HomeOption HomeAfterTrajectory(MissionState& st) const;
   HomeOption HomeNow(MissionState& st) const;
@@ -86,6 +93,8 @@ class SortieBattery final : public BatteryHooks {
   const Mission& mission_;
   const MissionConfig& config_;
   BatteryBudgeter budgeter_;
+  /// With estimation and estimation.pack on: the budget reads the pack's state from it.
+  std::optional<PackEstimator> pack_estimator_;
   Vec3 home_W_;
   double home_yaw_rad_;
 };

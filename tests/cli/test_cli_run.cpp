@@ -347,7 +347,12 @@ estimation: {enabled: true, mass_prior_sigma_kg: 0.2, wind_prior_sigma_mps: 2,
              vertical_wind_sigma_mps: 0.4, vertical_wind_tau_s: 3,
              specific_force_sigma_mps2: 0.8, budget_sigmas: 1.5,
              calibration: {forgetting: 0.95, scale_prior_sigma: 0.2, goal_noise: 0.08,
-                           min_goals: 4, settle_s: 5}}
+                           min_goals: 4, settle_s: 5},
+             pack: {enabled: false, cutoff_v: 3.4, r1_ohm: 0.006, c1_f: 2500,
+                    soc_prior_sigma: 0.04, capacity_prior_sigma: 0.2,
+                    resistance_prior_sigma: 0.4, voltage_sigma_v: 0.04, current_sigma_a: 0.3,
+                    capacity_walk_per_sqrt_s: 0.0002, resistance_walk_per_sqrt_s: 0.002,
+                    load_tau_s: 20}}
 local_planner: {horizon_m: 6, knot_interval_s: 0.2, smoothness_weight: 2, collision_weight: 40,
                 feasibility_weight: 12, fidelity_weight: 3, safe_distance_m: 0.6,
                 max_iterations: 50, max_reallocations: 2, check_dt_s: 0.04}
@@ -770,6 +775,60 @@ TEST(CliRunBattery, ABudgetReadingANoisyFiftyHertzMeterStillLandsWithTheReserve)
             0);
   const auto ideal = Summary(dir + "/ideal")["battery"];
   EXPECT_EQ(ideal["soc_end"].get<double>(), ideal["plant_soc_end"].get<double>()) << ideal.dump();
+}
+
+// The last value of a named timeline column.
+double LastOf(const std::string& timeline_csv, const std::string& column) {
+  std::istringstream in(timeline_csv);
+  std::string header, line, last;
+  std::getline(in, header);
+  while (std::getline(in, line)) last = line;
+  std::vector<std::string> names;
+  std::istringstream h(header);
+  for (std::string n; std::getline(h, n, ',');) names.push_back(n);
+  const auto at = std::find(names.begin(), names.end(), column);
+  EXPECT_NE(at, names.end()) << column << " not in " << header;
+  if (at == names.end()) return NAN;
+  return Cells(last).at(static_cast<size_t>(at - names.begin()));
+}
+
+// Cells aged to 72 % of their rated charge: the budget that counts metered energy against its
+// rated 20 kJ runs them flat; read from the pack's voltage and current (estimation on), it
+// learns the capacity in flight and lands with the reserve, which is charge above cut-off.
+TEST(CliRunBattery, AgedCellsAreReadFromThePackAndTheUavLandsWithTheReserve) {
+  const std::string dir = TempDir("run_battery_aged");
+  const double rated_ah = 20000.0 / (3600.0 * 4 * 3.7);
+  const std::string base = fmt::format(
+      "mission: {{decision_latency_s: 0.05}}\n"
+      "battery: {{enabled: true, capacity_j: 20000, meter: {{rate_hz: 50, voltage_noise_v: 0.02, "
+      "current_noise_a: 0.1}}}}\n"
+      "plant: {{cells: {{enabled: true, capacity_ah: {:.6f}, capacity_factor: 0.72}}}}\n",
+      rated_ah);
+  WriteFile(dir + "/on.yaml", base + "estimation: {enabled: true}\n");
+  WriteFile(dir + "/off.yaml", base);
+  ASSERT_EQ(RunCli("run --world pillars --seed 1 --no-picture --config " + dir + "/on.yaml --out " +
+                   dir + "/on")
+                .status,
+            0);
+  const auto s = Summary(dir + "/on");
+  EXPECT_EQ(s["termination"], "returned_home") << s.dump();
+  const auto& b = s["battery"];
+  EXPECT_TRUE(b["landed_home"].get<bool>()) << b.dump();
+  EXPECT_NEAR(b["capacity_estimate_ah"].get<double>(), 0.72 * rated_ah, 0.03 * rated_ah)
+      << b.dump();
+  // The truth at the landing: the aged pack's own charge, against the reserve of 20 % of what
+  // it holds above cut-off (a few per cent of charge at this load).
+  const double truth = LastOf(ReadFile(dir + "/on/timeline.csv"), "soc_charge");
+  EXPECT_GE(truth, 0.2 - 0.02);
+  EXPECT_LE(truth, 0.2 + 0.10);
+  EXPECT_NEAR(b["soc_end"].get<double>(), truth, 0.02) << b.dump();
+  ASSERT_EQ(RunCli("run --world pillars --seed 1 --no-picture --config " + dir +
+                   "/off.yaml --out " + dir + "/off")
+                .status,
+            0);
+  const auto off = Summary(dir + "/off");
+  EXPECT_EQ(off["termination"], "battery_depleted") << off.dump();
+  EXPECT_TRUE(off["battery"]["capacity_estimate_ah"].is_null()) << off.dump();
 }
 
 TEST(CliRunBattery, PillarsOnASmallBatteryReturnsHomeAndLandsWithTheReserve) {

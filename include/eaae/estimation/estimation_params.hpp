@@ -2,6 +2,7 @@
 // The estimation section: what the UAV learns in flight of its model's errors (docs/estimation.md).
 #include "eaae/core/params.hpp"
 #include "eaae/estimation/energy_calibration.hpp"
+#include "eaae/estimation/pack_estimator.hpp"
 
 namespace eaae {
 
@@ -24,6 +25,8 @@ struct EstimationParams {
   /// The battery's budget takes each prediction at its calibrated value plus this many of its
   /// standard deviations, instead of the safety factor's multiple of the mean error.
   double budget_sigmas{2.0};
+  /// The pack's charge and capacity from its voltage and current (pack_estimator.hpp).
+  PackEstimatorParams pack{};
   template <typename Archive>
   void Serialize(Archive* a) {
     a->Visit(Param{"enabled", &enabled, Finite(),
@@ -46,6 +49,8 @@ struct EstimationParams {
                      "the predicted energy against the metered, goal by goal"});
     a->Visit(Param{"budget_sigmas", &budget_sigmas, Closed(0, 10),
                    "the battery budget takes a prediction plus this many standard deviations"});
+    a->Visit(Section{"pack", &pack,
+                     "the pack's charge above cut-off, read from the power module's samples"});
   }
   void Validate() const { ValidateFields(*this, "estimation"); }
 };

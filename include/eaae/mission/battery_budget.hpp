@@ -32,6 +32,9 @@ class BatteryBudgeter {
   double SafetyFactor(double mean_prediction_error) const;
   /// The cells' energy of the landing from home (hover power over the descent), J.
   double LandingJ(double soc) const;
+  /// The landing's duration, s, and its rotors' power, W (the model's hover).
+  double LandingDuration_s() const;
+  double hover_w() const { return hover_w_; }
   /// The budget of a decision made at `soc`. Valid while this budgeter lives.
   EnergyBudget Budget(double soc, double mean_prediction_error) const;
 

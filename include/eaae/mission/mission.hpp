@@ -187,7 +187,9 @@ struct TimelineRow {
   double t_s;
   Vec3 p_W, v_W;
   double yaw_rad, power_w, energy_j, explored_fraction;
-  double soc{1.0};  ///< with the battery: the charge left, fraction of capacity_j
+  /// With the battery: the charge left as the budget knows it, fraction of capacity_j (with the
+  /// pack filter: its estimate, a share of the estimated capacity).
+  double soc{1.0};
   int sortie{1};
   /// With the plant's cells (plant.cells): the pack's terminal voltage, V, current, A, and
   /// charge left, share of its capacity.
@@ -250,6 +252,9 @@ struct BatteryOutcome {
   /// plant's pack at the end when it has no cells of its own (the truth), null with cells
   /// (their charge is `pack`).
   std::optional<double> plant_soc_end;
+  /// With estimation's pack filter (estimation.pack): its capacity at the end, Ah, and its
+  /// series resistance as a multiple of the rated; null otherwise. soc_end is then its charge.
+  std::optional<double> capacity_estimate_ah, resistance_estimate_factor;
   /// summary.json's `battery`.
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -262,6 +267,8 @@ struct BatteryOutcome {
     a->Visit(Field{"home_plan_failures", &home_plan_failures});
     a->Visit(Field{"ground_time_s", &ground_time_s});
     a->Visit(Field{"plant_soc_end", &plant_soc_end});
+    a->Visit(Field{"capacity_estimate_ah", &capacity_estimate_ah});
+    a->Visit(Field{"resistance_estimate_factor", &resistance_estimate_factor});
   }
 };
 

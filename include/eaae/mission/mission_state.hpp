@@ -187,6 +187,11 @@ struct MissionState : MissionMap {
   std::optional<EnergyCalibration> calibration;
   /// The battery's power module: what the budget reads of the pack (UAV-side measurement).
   PowerMeter meter;
+  /// With estimation and its pack filter on: the pack's charge, capacity and resistance as the
+  /// power module's samples tell them (UAV-side); the budget reads this instead of `battery`.
+  std::optional<PackEstimate> pack_estimate;
+  int pack_samples_seen{0};
+  double pack_sample_s{0.0};  ///< the time of the last sample the filter took
   /// The plant's pack when it has no cells of its own (world-side truth): the budget's battery
   /// model drained by the true load. Its collapse ends the mission battery_depleted.
   BatteryState plant_battery;
