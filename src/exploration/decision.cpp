@@ -134,8 +134,8 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
   TourPlan plan;
   if (objective != TourObjective::kNone) {
     sw.Reset();
-    picks =
-        PlanTour(free_space, std::move(picks), reference, budget, objective, ctx.tour, rng, &plan);
+    picks = PlanTour(free_space, std::move(picks), reference, budget, objective, ctx.conditions,
+                     ctx.tour, rng, &plan);
     d.timings.tour_ms = sw.ElapsedMs();
   }
   sw.Reset();

@@ -41,33 +41,67 @@ class OpenSpace final : public CollisionChecker {
 constexpr double kCalibrationLengths_m[] = {0.5, 1.0, 2.0, 3.0, 4.5, 6.0, 8.0, 11.0, 15.0};
 constexpr double kCalibrationTurns_rad[] = {0.0, 0.5 * M_PI, M_PI};
 
+// The model refits in new conditions once the wind has moved this far, m/s, or the mass by
+// this share: about a tenth of a leg's energy in the reference quad's drag and hover power.
+constexpr double kRecalibrateWind_mps = 1.0;
+constexpr double kRecalibrateMass = 0.05;
+
 double YawChange(double from_rad, double to_rad) { return std::abs(WrapAngle(to_rad - from_rad)); }
+
+// The wind along the straight line from a to b (0 for a vertical or null leg).
+double Tailwind(const FlightConditions& c, const Vec3& a_W, const Vec3& b_W) {
+  const Vec3 d = b_W - a_W;
+  const double n = d.norm();
+  return n > 0.0 ? c.wind_W_mps.dot(d) / n : 0.0;
+}
+
+bool Moved(const FlightConditions& from, const FlightConditions& to, double model_mass_kg) {
+  const double m0 = from.mass_kg.value_or(model_mass_kg), m1 = to.mass_kg.value_or(model_mass_kg);
+  return (to.wind_W_mps - from.wind_W_mps).norm() > kRecalibrateWind_mps ||
+         std::abs(m1 - m0) > kRecalibrateMass * m0;
+}
 
 }  // namespace
 
-void DecisionMaker::Calibrate(TourContext* ctx) const {
+// Legs from rest in the open, flown by the full estimator in `conditions`: along +x in still
+// air; in a wind, downwind, upwind and across it both ways, so that the fit sees the wind along
+// a leg.
+void DecisionMaker::Calibrate(const FlightConditions& conditions, TourContext* ctx) const {
   const OpenSpace open(quad_.collision_radius_m);
   const Vec3 from(0.0, 0.0, 1.0);
-  for (double length : kCalibrationLengths_m) {
-    for (double turn : kCalibrationTurns_rad) {
-      FlatState start;
-      start.p_W = from;
-      const PlanResult r =
-          planner_->Plan(open, GlobalPlanRequest{start, from + Vec3(length, 0.0, 0.0), turn});
-      if (r.status != PlanStatus::kOk) continue;
-      const EnergyEstimate e = estimator_.Estimate(HoverState(quad_, from, 0.0), r.trajectory);
-      if (e.diverged) continue;
-      ctx->model.Add({{length, turn}, e.duration_s, e.energy_j}, /*score=*/false);
+  std::vector<Vec3> directions = {Vec3::UnitX()};
+  const Vec3 w(conditions.wind_W_mps.x(), conditions.wind_W_mps.y(), 0.0);
+  if (w.norm() > 0.0) {
+    const Vec3 along = w.normalized(), across(-along.y(), along.x(), 0.0);
+    directions = {along, -along, across, -across};
+  }
+  for (const Vec3& dir : directions) {
+    for (double length : kCalibrationLengths_m) {
+      for (double turn : kCalibrationTurns_rad) {
+        FlatState start;
+        start.p_W = from;
+        const Vec3 to = from + length * dir;
+        const PlanResult r = planner_->Plan(open, GlobalPlanRequest{start, to, turn});
+        if (r.status != PlanStatus::kOk) continue;
+        const EnergyEstimate e =
+            estimator_.Estimate(HoverState(quad_, from, 0.0), r.trajectory,
+                                std::numeric_limits<double>::infinity(), conditions);
+        if (e.diverged) continue;
+        ctx->model.Add({{length, turn, Tailwind(conditions, from, to)}, e.duration_s, e.energy_j},
+                       /*score=*/false);
+      }
     }
   }
   ctx->model.Fit();
   ctx->calibrated = true;
+  ctx->calibrated_in = conditions;
 }
 
 // Every leg's features (free path length, yaw change) between the plan's points and its cost
 // by the leg model; never back to the UAV, nothing on from home.
 void DecisionMaker::PriceLegs(const CollisionChecker& free_space, const std::vector<double>& yaws,
-                              TourObjective objective, TourContext& ctx, TourPlan* plan) const {
+                              TourObjective objective, const FlightConditions& conditions,
+                              TourContext& ctx, TourPlan* plan) const {
   const TourParams& T = params_.tour;
   const size_t n = plan->points_W.size();
   // Free path lengths are symmetric: between each pair once, over one lattice of cells tested
@@ -81,7 +115,8 @@ void DecisionMaker::PriceLegs(const CollisionChecker& free_space, const std::vec
   plan->cost.assign(n, std::vector<double>(n, kNever));
   for (size_t i = 0; i < n; ++i) {
     for (size_t j = 0; j < n; ++j)
-      plan->features[i][j] = {length[i][j], YawChange(yaws[i], yaws[j])};
+      plan->features[i][j] = {length[i][j], YawChange(yaws[i], yaws[j]),
+                              Tailwind(conditions, plan->points_W[i], plan->points_W[j])};
   }
   ctx.paths.Retain(plan->points_W);
   plan->paths_reused = ctx.paths.reused();
@@ -96,16 +131,18 @@ void DecisionMaker::PriceLegs(const CollisionChecker& free_space, const std::vec
   }
 }
 
-std::vector<DecisionMaker::Pick> DecisionMaker::PlanTour(const CollisionChecker& free_space,
-                                                         std::vector<Pick> picks,
-                                                         const FlatState& reference,
-                                                         const EnergyBudget* budget,
-                                                         TourObjective objective, TourContext& ctx,
-                                                         RandomStream& rng, TourPlan* plan) const {
+std::vector<DecisionMaker::Pick> DecisionMaker::PlanTour(
+    const CollisionChecker& free_space, std::vector<Pick> picks, const FlatState& reference,
+    const EnergyBudget* budget, TourObjective objective, const FlightConditions& conditions,
+    TourContext& ctx, RandomStream& rng, TourPlan* plan) const {
   const TourParams& T = params_.tour;
   if (!ctx.calibrated) {
-    Calibrate(&ctx);
+    Calibrate(conditions, &ctx);
     ctx.paths = PathLengthCache(T.path_max_age);
+  } else if (Moved(ctx.calibrated_in, conditions, quad_.mass_kg)) {
+    // The estimates have moved: the legs flown so far were priced in other conditions.
+    ctx.model.Clear();
+    Calibrate(conditions, &ctx);
   }
   const Stopwatch sw;
   plan->objective = objective;
@@ -120,7 +157,7 @@ std::vector<DecisionMaker::Pick> DecisionMaker::PlanTour(const CollisionChecker&
     plan->points_W.push_back(budget->home_W);
     yaws.push_back(budget->home_yaw_rad);
   }
-  PriceLegs(free_space, yaws, objective, ctx, plan);
+  PriceLegs(free_space, yaws, objective, conditions, ctx, plan);
   const size_t n = plan->points_W.size();
   // The whole tour, then the first legs worth planning: its own first, then the cheapest to
   // reach, top_k in all.

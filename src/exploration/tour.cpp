@@ -223,33 +223,64 @@ void LegCostModel::Add(const Sample& s, bool score) {
   samples_.push_back(s);
 }
 
-void LegCostModel::Fit() {
-  // Normal equations of y = w . [1, length, yaw change], with a small ridge on the slopes.
+namespace {
+
+Eigen::Matrix<double, 5, 1> LegTerms(const LegFeatures& f) {
+  Eigen::Matrix<double, 5, 1> x;
+  x << 1.0, f.length_m, f.yaw_change_rad, f.length_m * f.tailwind_mps,
+      f.length_m * f.tailwind_mps * f.tailwind_mps;
+  return x;
+}
+
+// Normal equations of y = w . x over the first n terms, with a small ridge on the slopes.
+template <int n>
+void FitTerms(const std::vector<LegCostModel::Sample>& samples, double* duration_coef,
+              double* energy_coef) {
   constexpr double kRidge = 1e-6;
-  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d bt = Eigen::Vector3d::Zero(), be = Eigen::Vector3d::Zero();
-  for (const Sample& s : samples_) {
-    const Eigen::Vector3d x(1.0, s.features.length_m, s.features.yaw_change_rad);
+  using Vec = Eigen::Matrix<double, n, 1>;
+  Eigen::Matrix<double, n, n> A = Eigen::Matrix<double, n, n>::Zero();
+  Vec bt = Vec::Zero(), be = Vec::Zero();
+  for (const LegCostModel::Sample& s : samples) {
+    const Vec x = LegTerms(s.features).template head<n>();
     A += x * x.transpose();
     bt += x * s.duration_s;
     be += x * s.energy_j;
   }
-  A += kRidge * Eigen::Matrix3d::Identity();
-  const Eigen::Vector3d wt = A.ldlt().solve(bt), we = A.ldlt().solve(be);
-  for (int i = 0; i < 3; ++i) {
-    duration_coef_[i] = wt[i];
-    energy_coef_[i] = we[i];
+  A += kRidge * Eigen::Matrix<double, n, n>::Identity();
+  const Vec wt = A.ldlt().solve(bt), we = A.ldlt().solve(be);
+  for (int i = 0; i < n; ++i) {
+    duration_coef[i] = wt[i];
+    energy_coef[i] = we[i];
+  }
+}
+
+}  // namespace
+
+void LegCostModel::Fit() {
+  const bool wind = std::any_of(samples_.begin(), samples_.end(),
+                                [](const Sample& s) { return s.features.tailwind_mps != 0.0; });
+  std::fill(std::begin(duration_coef_), std::end(duration_coef_), 0.0);
+  std::fill(std::begin(energy_coef_), std::end(energy_coef_), 0.0);
+  // Without wind along any leg the wind terms are zero columns: the three-term fit alone.
+  if (wind) {
+    FitTerms<kTerms>(samples_, duration_coef_, energy_coef_);
+  } else {
+    FitTerms<3>(samples_, duration_coef_, energy_coef_);
   }
 }
 
 double LegCostModel::Duration_s(const LegFeatures& f) const {
-  return std::max(0.0, duration_coef_[0] + duration_coef_[1] * f.length_m +
-                           duration_coef_[2] * f.yaw_change_rad);
+  const Eigen::Matrix<double, 5, 1> x = LegTerms(f);
+  double y = 0.0;
+  for (int i = 0; i < kTerms; ++i) y += duration_coef_[i] * x[i];
+  return std::max(0.0, y);
 }
 
 double LegCostModel::Energy_j(const LegFeatures& f) const {
-  return std::max(
-      0.0, energy_coef_[0] + energy_coef_[1] * f.length_m + energy_coef_[2] * f.yaw_change_rad);
+  const Eigen::Matrix<double, 5, 1> x = LegTerms(f);
+  double y = 0.0;
+  for (int i = 0; i < kTerms; ++i) y += energy_coef_[i] * x[i];
+  return std::max(0.0, y);
 }
 
 namespace {

@@ -166,6 +166,39 @@ TEST(LegCostModel, RecoversALinearLaw) {
   EXPECT_NEAR(m.mean_relative_error(), 0.5 * (0.1 / 1.1), 1e-5);
 }
 
+// In a wind the law has terms in the wind along the leg: upwind dearer than downwind, both
+// recovered; without wind along any leg the fit is the three-term one, bit for bit.
+TEST(LegCostModel, RecoversTheWindAlongALegAndIgnoresItInStillAir) {
+  auto energy = [](double l, double y, double a) {
+    return 95.0 + 44.0 * l + 70.0 * y - 6.0 * l * a + 1.5 * l * a * a;
+  };
+  auto duration = [](double l, double y, double a) {
+    return 0.8 + 0.35 * l + 0.6 * y - 0.01 * l * a;
+  };
+  LegCostModel windy, still, plain;
+  for (double l : {0.5, 1.0, 2.0, 4.0, 8.0}) {
+    for (double y : {0.0, 1.0, 3.0}) {
+      for (double a : {-5.0, 0.0, 5.0}) {
+        windy.Add({{l, y, a}, duration(l, y, a), energy(l, y, a)}, false);
+      }
+      still.Add({{l, y, 0.0}, duration(l, y, 0.0), energy(l, y, 0.0)}, false);
+      plain.Add({{l, y}, duration(l, y, 0.0), energy(l, y, 0.0)}, false);
+    }
+  }
+  windy.Fit();
+  still.Fit();
+  plain.Fit();
+  EXPECT_NEAR(windy.Energy_j({6.0, 2.0, -4.0}), energy(6.0, 2.0, -4.0), 1e-3);
+  EXPECT_NEAR(windy.Energy_j({6.0, 2.0, 4.0}), energy(6.0, 2.0, 4.0), 1e-3);
+  EXPECT_GT(windy.Energy_j({6.0, 0.0, -4.0}), windy.Energy_j({6.0, 0.0, 4.0}));
+  EXPECT_NEAR(windy.Duration_s({6.0, 2.0, -4.0}), duration(6.0, 2.0, -4.0), 1e-4);
+  EXPECT_EQ(still.Energy_j({6.0, 2.0, 0.0}), plain.Energy_j({6.0, 2.0}));
+  EXPECT_EQ(still.Duration_s({3.0, 1.0, 0.0}), plain.Duration_s({3.0, 1.0}));
+  windy.Clear();
+  EXPECT_EQ(windy.samples(), 0u);
+  EXPECT_EQ(windy.Energy_j({6.0, 2.0, 4.0}), 0.0);
+}
+
 // A wall from y = -4 to y = 2 between a and b: the way round its end, at the body's clearance,
 // against the straight line when the wall is not there.
 TEST(FreePathLengths, GoesRoundAWall) {

@@ -210,6 +210,9 @@ struct TourSummary {
 struct TourContext {
   LegCostModel model;
   bool calibrated{false};
+  /// What the calibration legs flew in: the model refits from scratch once the predictions'
+  /// conditions have moved from these by kRecalibrateWind_mps or kRecalibrateMass.
+  FlightConditions calibrated_in;
   PathLengthCache paths;  ///< the free paths between tour points (tour_path_max_age)
   FreePathScratch lattice;
 };
@@ -347,12 +350,13 @@ class DecisionMaker {
   };
   std::vector<Pick> PlanTour(const CollisionChecker& free_space, std::vector<Pick> picks,
                              const FlatState& reference, const EnergyBudget* budget,
-                             TourObjective objective, TourContext& ctx, RandomStream& rng,
-                             TourPlan* plan) const;
+                             TourObjective objective, const FlightConditions& conditions,
+                             TourContext& ctx, RandomStream& rng, TourPlan* plan) const;
   void PriceLegs(const CollisionChecker& free_space, const std::vector<double>& yaws,
-                 TourObjective objective, TourContext& ctx, TourPlan* plan) const;
+                 TourObjective objective, const FlightConditions& conditions, TourContext& ctx,
+                 TourPlan* plan) const;
   void CostTours(const TourPlan& plan, TourContext& ctx, Decision* d) const;
-  void Calibrate(TourContext* ctx) const;
+  void Calibrate(const FlightConditions& conditions, TourContext* ctx) const;
   TourSummary SummarizeTour(const TourPlan& plan, size_t chosen, const Decision& d,
                             const TourContext& ctx, const EnergyBudget* budget) const;
   void PlanCandidates(const CollisionChecker& free_space, const std::vector<Pick>& picks,

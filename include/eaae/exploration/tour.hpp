@@ -68,15 +68,19 @@ OpenTour SolveOpenTour(const std::vector<std::vector<double>>& cost, int start,
 /// The cost of visiting `order` in turn.
 double TourCost(const std::vector<std::vector<double>>& cost, const std::vector<int>& order);
 
-/// A leg's geometry: the length of the free path between its ends and its turn in yaw.
+/// A leg's geometry: the length of the free path between its ends and its turn in yaw, and the
+/// wind along its straight line (the predictions' wind, the estimate with estimation on).
 struct LegFeatures {
   double length_m{0.0};
   double yaw_change_rad{0.0};  ///< absolute, wrapped to [0, pi]
+  double tailwind_mps{0.0};    ///< the wind's component along the leg (negative: a headwind)
 };
 
 /// The cheap leg cost: duration and rotor energy linear in [1, length, yaw change], fitted by
 /// least squares to legs flown by the full estimator (calibration legs, then the mission's own
-/// candidates). Before any fit it predicts nothing useful (zeros).
+/// candidates). When some leg has wind along it, in [1, length, yaw change, length tailwind,
+/// length tailwind^2] (upwind and downwind legs differ; crosswind ones lie between). Before any
+/// fit it predicts nothing useful (zeros).
 class LegCostModel {
  public:
   struct Sample {
@@ -97,11 +101,14 @@ class LegCostModel {
   /// Mean |predicted - estimated| / estimated energy over the scored samples; 0 when none.
   double mean_relative_error() const { return scored_ ? error_sum_ / scored_ : 0.0; }
   int scored() const { return scored_; }
+  /// Drops every sample and the fit (a refit in new conditions starts again).
+  void Clear() { *this = LegCostModel{}; }
 
  private:
+  static constexpr int kTerms = 5;
   std::vector<Sample> samples_;
-  double duration_coef_[3]{0.0, 0.0, 0.0};
-  double energy_coef_[3]{0.0, 0.0, 0.0};
+  double duration_coef_[kTerms]{};
+  double energy_coef_[kTerms]{};
   double error_sum_{0.0};
   int scored_{0};
 };
