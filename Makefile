@@ -8,7 +8,7 @@ JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 PREFIX ?= /usr/local
 
-.PHONY: deps configure build install package test test-release test-sanitizers demo bench reproduce battery-study beyond-paper soak mismatch-soak fuzz format check-format clean
+.PHONY: deps configure build install package test test-release test-sanitizers demo bench reproduce battery-study beyond-paper soak mismatch-soak wind-study fuzz format check-format clean
 
 deps:
 	@bash scripts/install-deps.sh
@@ -62,6 +62,11 @@ battery-study: build
 # random plant, with estimation on and off; the table goes to docs/mismatch_soak_tables.md.
 mismatch-soak: build
 	@bash scripts/mismatch_soak.sh $(BUILD_DIR)/bin/eaae
+
+# The wind study (docs/wind.md): forest, a warehouse with a windy doorway and the hall with
+# sorties, wind 0-6 m/s, payload 0 and +25 %, four policy arms, 3 seeds (WORLDS, WINDS, ...).
+wind-study: build
+	@bash scripts/wind_study.sh $(BUILD_DIR)/bin/eaae
 
 # The full soak (90 missions, faults on); its figures go to out/soak/soak.md.
 soak: build

@@ -133,7 +133,8 @@ EnergyEstimate EnergyEstimator::Estimate(const QuadState& start, const Trajector
   }
   QuadrotorSimulator sim = conditions.Model()
                                ? QuadrotorSimulator(quad_, sim_)
-                               : QuadrotorSimulator(quad_, sim_, conditions.Plant(quad_));
+                               : QuadrotorSimulator(quad_, sim_, conditions.Plant(quad_),
+                                                    /*seed=*/1, conditions.zones);
   const double t0 = trajectory.StartTime();
   sim.Reset(start, t0);
   const double dt = sim_.physics_dt_s;

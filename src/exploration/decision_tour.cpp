@@ -48,11 +48,11 @@ constexpr double kRecalibrateMass = 0.05;
 
 double YawChange(double from_rad, double to_rad) { return std::abs(WrapAngle(to_rad - from_rad)); }
 
-// The wind along the straight line from a to b (0 for a vertical or null leg).
+// The wind along the straight line from a to b, at its middle (0 for a null leg).
 double Tailwind(const FlightConditions& c, const Vec3& a_W, const Vec3& b_W) {
   const Vec3 d = b_W - a_W;
   const double n = d.norm();
-  return n > 0.0 ? c.wind_W_mps.dot(d) / n : 0.0;
+  return n > 0.0 ? c.WindAt(0.5 * (a_W + b_W)).dot(d) / n : 0.0;
 }
 
 bool Moved(const FlightConditions& from, const FlightConditions& to, double model_mass_kg) {

@@ -153,6 +153,8 @@ MissionState Mission::NewState() const {
   if (C.estimation.enabled) {
     st.wind_mass.emplace(C.quad, C.estimation);
     st.calibration.emplace(C.estimation.calibration);
+    if (C.estimation.wind_map.cell_m > 0.0)
+      st.wind_map.emplace(world_.bounds(), C.estimation.wind_map);
   }
   Start(st);
   return st;

@@ -471,6 +471,10 @@ void Mission::Measure(MissionState& st) const {
   st.estimate = st.estimate_error.Estimate(t, st.sim.state());
   if (st.wind_mass && st.imu.Sample(t, st.sim.state(), st.sim.acceleration_W(), &st.imu_sample)) {
     st.wind_mass->Update(st.imu_sample, st.estimate);
+    if (st.wind_map) {
+      st.wind_map->Update(st.estimate.p_WB, st.wind_mass->wind_W_mps(), t, t - st.wind_map_s);
+      st.wind_map_s = t;
+    }
   }
 }
 
@@ -481,7 +485,9 @@ double Mission::MeteredRotorJ(const MissionState& st, const ActiveGoal& g, doubl
 
 FlightConditions Mission::Conditions(const MissionState& st) {
   if (!st.wind_mass) return {};
-  return FlightConditions{st.wind_mass->mass_kg(), st.wind_mass->wind_W_mps()};
+  FlightConditions c{st.wind_mass->mass_kg(), st.wind_mass->wind_W_mps(), {}};
+  if (st.wind_map) c.zones = st.wind_map->Zones(c.wind_W_mps, st.sim.time_s());
+  return c;
 }
 
 void Mission::AtEstimatedPose(const QuadState& truth, const QuadState& estimate, DepthFrame* f) {

@@ -352,7 +352,8 @@ estimation: {enabled: true, mass_prior_sigma_kg: 0.2, wind_prior_sigma_mps: 2,
                     soc_prior_sigma: 0.04, capacity_prior_sigma: 0.2,
                     resistance_prior_sigma: 0.4, voltage_sigma_v: 0.04, current_sigma_a: 0.3,
                     capacity_walk_per_sqrt_s: 0.0002, resistance_walk_per_sqrt_s: 0.002,
-                    load_tau_s: 20}}
+                    load_tau_s: 20},
+             wind_map: {cell_m: 5, age_tau_s: 100, fill_tau_s: 2}}
 local_planner: {horizon_m: 6, knot_interval_s: 0.2, smoothness_weight: 2, collision_weight: 40,
                 feasibility_weight: 12, fidelity_weight: 3, safe_distance_m: 0.6,
                 max_iterations: 50, max_reallocations: 2, check_dt_s: 0.04}

@@ -4,6 +4,7 @@
 #include <limits>
 #include <optional>
 #include <span>
+#include <vector>
 
 #include "eaae/core/params.hpp"
 #include "eaae/core/trajectory.hpp"
@@ -121,7 +122,16 @@ class QuadrotorSimulator {
 struct FlightConditions {
   std::optional<double> mass_kg;  ///< the vehicle's mass, kg (none: the model's)
   Vec3 wind_W_mps{Vec3::Zero()};  ///< a steady wind, world frame, m/s
-  bool Model() const { return !mass_kg && wind_W_mps == Vec3::Zero(); }
+  /// Places with a wind of their own (first containing wins), wind_W_mps elsewhere.
+  std::vector<WindZone> zones;
+  bool Model() const { return !mass_kg && wind_W_mps == Vec3::Zero() && zones.empty(); }
+  /// The steady wind at p_W: the first zone containing it, wind_W_mps elsewhere, m/s.
+  Vec3 WindAt(const Vec3& p_W) const {
+    for (const WindZone& z : zones) {
+      if (z.box.Contains(p_W)) return z.wind_W_mps;
+    }
+    return wind_W_mps;
+  }
   /// The plant that flies them: the model's vehicle with the mass and wind, held to the plant's
   /// ranges.
   PlantParams Plant(const QuadrotorParams& model) const;

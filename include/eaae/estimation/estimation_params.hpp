@@ -3,6 +3,7 @@
 #include "eaae/core/params.hpp"
 #include "eaae/estimation/energy_calibration.hpp"
 #include "eaae/estimation/pack_estimator.hpp"
+#include "eaae/estimation/wind_map.hpp"
 
 namespace eaae {
 
@@ -27,6 +28,8 @@ struct EstimationParams {
   double budget_sigmas{2.0};
   /// The pack's charge and capacity from its voltage and current (pack_estimator.hpp).
   PackEstimatorParams pack{};
+  /// Local wind estimates by place (wind_map.hpp); off by default.
+  WindMapParams wind_map{};
   template <typename Archive>
   void Serialize(Archive* a) {
     a->Visit(Param{"enabled", &enabled, Finite(),
@@ -51,6 +54,8 @@ struct EstimationParams {
                    "the battery budget takes a prediction plus this many standard deviations"});
     a->Visit(Section{"pack", &pack,
                      "the pack's charge above cut-off, read from the power module's samples"});
+    a->Visit(Section{"wind_map", &wind_map,
+                     "local wind estimates by place, which the predictions fly in"});
   }
   void Validate() const { ValidateFields(*this, "estimation"); }
 };

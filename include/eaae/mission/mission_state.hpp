@@ -129,6 +129,9 @@ struct MissionState : MissionMap {
   ImuSample imu_sample;
   /// With estimation on: the wind and mass the UAV estimates (UAV-side).
   std::optional<WindMassFilter> wind_mass;
+  /// With estimation.wind_map: the filter's estimates kept by place (UAV-side).
+  std::optional<WindMap> wind_map;
+  double wind_map_s{0.0};  ///< its last update
   Trajectory reference;
   std::optional<ActiveGoal> goal;
   double goal_start_energy_j{0.0};
