@@ -23,9 +23,8 @@ constexpr double kLatencyMargin = 1.25;
 constexpr double kLatencyPad_s = 0.005;
 constexpr double kProgressPeriod_s = 1.0;
 constexpr double kTimeEpsilon_s = 1e-9;  // "due now" despite rounding of summed periods
-constexpr double kRestSpeed_mps = 0.1;   // a landing has ended below this speed
-// A landing not at rest when its overrun runs out (gusts keep the vehicle moving) goes on down,
-// for up to this many overruns more, until it is within this of touchdown height.
+// A landing is down within this of touchdown height; one not yet down when its overrun runs
+// out (gusts push the vehicle about) goes on for up to this many overruns more.
 constexpr double kLandingOverruns = 3.0;
 constexpr double kTouchdownSlack_m = 0.02;
 constexpr std::uint32_t kAllYawSectors = (1u << kYawSectors) - 1u;
@@ -234,12 +233,11 @@ bool Mission::GoalEnded(MissionState& st) const {
   if (t >= st.reference.EndTime()) {
     const QuadState& s = st.estimate;
     const bool near = (s.p_WB - g.record.viewpoint_W).norm() < M.goal_tolerance_m;
-    // A landing is there at rest over touchdown, or, in gusts that keep it moving, once down
-    // at touchdown height.
+    // A landing is there once down at touchdown height over it, at rest or, in gusts that keep
+    // it moving, not.
     const bool down = s.p_WB.z() <= g.record.viewpoint_W.z() + kTouchdownSlack_m;
-    const bool there =
-        g.kind == GoalKind::kScan || g.kind == GoalKind::kTakeoff ||
-        (near && (g.kind != GoalKind::kLanding || s.v_WB_W.norm() < kRestSpeed_mps || down));
+    const bool there = g.kind == GoalKind::kScan || g.kind == GoalKind::kTakeoff ||
+                       (near && (g.kind != GoalKind::kLanding || down));
     if (!there && t <= st.reference.EndTime() + M.goal_overrun_s) return false;
     if (!there && g.kind == GoalKind::kLanding &&
         t <= st.reference.EndTime() + (1.0 + kLandingOverruns) * M.goal_overrun_s) {
