@@ -155,13 +155,20 @@ def figure(groups, path):
     for ax, world in zip(axes[0], worlds):
         for arm in ARMS:
             for payload, style in ((0.0, "-"), (0.25, "--")):
-                pts = sorted((k[1], statistics.median([r["energy_kj"] for r in g]))
+                # A cell where some run did not finish (a collision, a depletion) is marked x:
+                # its energy is of a shorter flight.
+                pts = sorted((k[1], statistics.median([r["energy_kj"] for r in g]),
+                              any(r["termination"] in ("collision", "battery_depleted")
+                                  for r in g))
                              for k, g in groups.items()
                              if k[0] == world and k[3] == arm and k[2] == payload)
                 if pts:
-                    ax.plot([p[0] for p in pts], [p[1] for p in pts], style, marker="o",
-                            label=f"{arm} +{100 * payload:.0f} %")
-        ax.set_title(world)
+                    line, = ax.plot([p[0] for p in pts], [p[1] for p in pts], style,
+                                    label=f"{arm} +{100 * payload:.0f} %")
+                    for x, y, failed in pts:
+                        ax.plot([x], [y], "x" if failed else "o", color=line.get_color(),
+                                markersize=9 if failed else 6)
+        ax.set_title(f"{world} (x: a run collided or ran flat)")
         ax.set_xlabel("steady wind, m/s (moderate turbulence)")
         ax.set_ylabel("energy, kJ (median over seeds)")
         ax.grid(alpha=0.3)
