@@ -11,13 +11,7 @@ jobs="${JOBS:-$(nproc)}"
 out="${OUT:-out/mismatch_soak}"
 cd "$(dirname "$0")/.."
 mkdir -p "$out/on" "$out/off"
-# The whole default quadrotor with the integral term on (a quadrotor section is a whole file).
-"$eaae" config | /usr/bin/python3 -c '
-import sys
-t = sys.stdin.read()
-q = t[t.index("quadrotor:"):t.index("\nsensor:") + 1]
-assert "    ki_acc: 0\n" in q
-sys.stdout.write(q.replace("    ki_acc: 0\n", "    ki_acc: 2\n"))' > "$out/ki.yaml.part"
+bash scripts/quadrotor_with_ki.sh "$eaae" > "$out/ki.yaml.part"
 /usr/bin/python3 scripts/mismatch_soak.py configs "$out" "$runs" "$sorties" "$out/ki.yaml.part"
 for k in $(seq 1 "$runs"); do
   for arm in on off; do

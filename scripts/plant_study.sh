@@ -12,13 +12,7 @@ out="${OUT:-out/plant_study}"
 cd "$(dirname "$0")/.."
 configs="$out/configs"
 mkdir -p "$configs"
-# The whole default quadrotor with the integral term on (a quadrotor section is a whole file).
-"$eaae" config | /usr/bin/python3 -c '
-import sys
-t = sys.stdin.read()
-q = t[t.index("quadrotor:"):t.index("\nsensor:") + 1]
-assert "    ki_acc: 0\n" in q
-sys.stdout.write(q.replace("    ki_acc: 0\n", "    ki_acc: 2\n"))' > "$configs/ki.yaml.part"
+bash scripts/quadrotor_with_ki.sh "$eaae" > "$configs/ki.yaml.part"
 for c in config/plant_study/*.yaml; do
   name="$(basename "$c" .yaml)"
   cp "$c" "$configs/${name}.yaml"

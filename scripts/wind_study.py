@@ -12,16 +12,14 @@ sorties); steady winds of 0, 3 and 6 m/s along +x with moderate Dryden turbulenc
 payloads 0 and +25 % of the model's mass; arms eaae (estimating), eaae_off (estimation off: the
 model trusted), eaae-tour and tour (both estimating); seeds 1-3.
 """
-import csv
 import json
 import os
 import statistics
 import sys
 
-MODEL_KG = 0.752
-CAPACITY_J = 50000.0
-PACK_AH = CAPACITY_J / (4 * 3.7 * 3600.0)
-RESERVE = 0.2
+# The soak's vehicle and battery, and its landing judge.
+from mismatch_soak import CAPACITY_J, MODEL_KG, PACK_AH, RESERVE, landings
+
 ARMS = {"eaae": ("eaae", True), "eaae_off": ("eaae", False), "eaae-tour": ("eaae-tour", True),
         "tour": ("tour", True)}
 WAREHOUSE = "worlds/warehouse.yaml"
@@ -92,18 +90,6 @@ def write_configs(out, quad_part):
         f.write("\n".join(runs) + "\n")
 
 
-def sortie_charges(run_dir, s):
-    """The pack's true charge at each sortie's end (the timeline's soc_charge there)."""
-    rows = list(csv.DictReader(open(f"{run_dir}/timeline.csv")))
-    t = [float(r["t"]) for r in rows]
-    out = []
-    for sortie in s.get("sorties", []):
-        before = [j for j in range(len(t)) if t[j] <= sortie["end_s"] + 1e-9]
-        if before and "soc_charge" in rows[before[-1]]:
-            out.append(float(rows[before[-1]]["soc_charge"]))
-    return out
-
-
 def summary(out, doc, commit):
     groups = {}
     for world, wind, payload, arm, seed in matrix():
@@ -118,12 +104,14 @@ def summary(out, doc, commit):
             "explored": s["explored_fraction"], "termination": s["termination"],
             "err_before": (cal.get("before") or {}).get("mean_abs_rel_error"),
             "err_after": (cal.get("after") or {}).get("mean_abs_rel_error"),
-            "charges": sortie_charges(d, s) if world == "hall" else [],
+            "charges": ([c[0] for c in landings(d)[1] if c is not None]
+                        if world == "hall" else []),
         })
     med = lambda xs: statistics.median(xs) if xs else float("nan")
     lines = [f"<!-- made by scripts/wind_study.py at {commit}; raw runs in {out}/runs/ -->", "",
              "| world | wind m/s | payload | arm | runs | energy kJ (median) | time s | explored | "
-             "endings | landing charges (hall) | prediction error before / after calibration |",
+             "endings | landing charges (hall: the pack's true charge, landed sorties) | "
+             "prediction error before / after calibration |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     for (world, wind, payload, arm), g in sorted(groups.items()):
         ends = {}

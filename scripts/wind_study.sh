@@ -9,14 +9,7 @@ out="${OUT:-out/wind_study}"
 doc="${DOC:-docs/wind_tables.md}"
 cd "$(dirname "$0")/.."
 mkdir -p "$out/runs"
-# The whole default quadrotor with the integral term on (a quadrotor section is a whole file):
-# without it a steady wind pushes the vehicle off its reference.
-"$eaae" config | /usr/bin/python3 -c '
-import sys
-t = sys.stdin.read()
-q = t[t.index("quadrotor:"):t.index("\nsensor:") + 1]
-assert "    ki_acc: 0\n" in q
-sys.stdout.write(q.replace("    ki_acc: 0\n", "    ki_acc: 2\n"))' > "$out/ki.yaml.part"
+bash scripts/quadrotor_with_ki.sh "$eaae" > "$out/ki.yaml.part"
 /usr/bin/python3 scripts/wind_study.py configs "$out" "$out/ki.yaml.part"
 while read -r n world policy seed; do
   [ -f "$out/runs/$n/summary.json" ] || echo "$n $world $policy $seed"

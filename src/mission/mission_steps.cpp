@@ -448,8 +448,7 @@ void Mission::Advance(MissionState& st, const Progress& progress) const {
     const Mat3 R = s.q_WB.toRotationMatrix();
     st.out.timeline.push_back(TimelineRow{
         t, s.p_WB, s.v_WB_W, std::atan2(R(1, 0), R(0, 0)), st.sim.power_w(),
-        st.sim.energy_exact_j(), explored,
-        st.pack_estimate ? st.pack_estimate->soc() : st.battery.soc,
+        st.sim.energy_exact_j(), explored, BudgetSoc(st),
         std::max(1, static_cast<int>(st.out.sorties.size())), st.pack.voltage_v, st.pack.current_a,
         pack_ ? pack_->StateOfCharge(st.pack) : 1.0, st.sim.wind_W(),
         (s.v_WB_W - st.sim.wind_W()).norm(), st.sim.mass_kg(),

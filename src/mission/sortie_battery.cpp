@@ -62,10 +62,6 @@ void SortieBattery::OnFlown(MissionState& st, double dt_s) const {
   st.pack_sample_s = r.t_s;
 }
 
-double SortieBattery::Soc(const MissionState& st) const {
-  return st.pack_estimate ? st.pack_estimate->soc() : st.battery.soc;
-}
-
 double SortieBattery::PackAvailableJ(const PackEstimate& e) const {
   const double k = config_.estimation.budget_sigmas;
   const double s = e.soc() - k * e.soc_sigma();
@@ -388,7 +384,7 @@ void SortieBattery::CloseSortie(MissionState& st) const {
   s.drawn_j = st.battery.drawn_j;
   s.explored_gain = explored - st.sortie_start_explored;
   s.landed_home = st.phase == Phase::kLanding && LandedHome(st);
-  if (s.landed_home) s.soc_at_landing = Soc(st);
+  if (s.landed_home) s.soc_at_landing = BudgetSoc(st);
 }
 
 // Touchdown: the sortie ends; a fresh battery and another take-off while the exploration goes
@@ -447,7 +443,7 @@ void SortieBattery::OnFinish(MissionState& st, BatteryOutcome* out) const {
   b.enabled = true;
   b.capacity_j = config_.battery.capacity_j;
   b.drawn_j = st.drawn_before_j + st.battery.drawn_j;
-  b.soc_end = Soc(st);
+  b.soc_end = BudgetSoc(st);
   if (st.pack_estimate) {
     b.capacity_estimate_ah =
         st.pack_estimate->capacity_share() * pack_estimator_->RatedCharge_C() / 3600.0;

@@ -70,8 +70,6 @@ class SortieBattery final : public BatteryHooks {
   double SafetyFactor(const MissionState& st) const;
   /// The landing from home's height, its cells' (or, read from the pack, terminals') energy, J.
   double LandingJ(const MissionState& st) const;
-  /// The charge left as the budget knows it: the pack filter's, or the model's count.
-  double Soc(const MissionState& st) const;
   /// The pack filter's energy above the reserve at the expected load, each estimate taken
   /// budget_sigmas of its spread to the cautious side, J (negative below the reserve).
   double PackAvailableJ(const PackEstimate& e) const;

@@ -210,6 +210,12 @@ struct MissionState : MissionMap {
   double drawn_before_j{0.0};  ///< by the batteries of the sorties before
 };
 
+/// The charge left as the battery's budget knows it: the pack filter's estimate, or the
+/// model battery's count of the metered energy.
+inline double BudgetSoc(const MissionState& st) {
+  return st.pack_estimate ? st.pack_estimate->soc() : st.battery.soc;
+}
+
 /// The reference state one decision latency (as estimated) from now, timed then: where a plan
 /// made now starts.
 inline FlatState ReferenceAhead(const MissionState& st) {
