@@ -66,7 +66,8 @@ if(NOT EAAE_SANITIZE)
   add_dependencies(test_soak eaae)
 endif()
 if(NOT EAAE_SANITIZE)
-  eaae_test(test_mission SOURCES mission/test_mission.cpp mission/test_mission_state.cpp DEPS eaae_mission LABELS integration)
+  eaae_test(test_mission SOURCES mission/test_mission.cpp mission/test_mission_state.cpp
+          mission/test_mission_estimation.cpp DEPS eaae_mission LABELS integration)
 endif()
 # The optional scenes outside the repository (EAAE_SCENES_DIR): skipped, with the reason, when
 # it is unset. `.ci/run` runs them apart from the clone-alone `make test`.

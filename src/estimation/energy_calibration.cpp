@@ -1,12 +1,32 @@
 #include "eaae/estimation/energy_calibration.hpp"
 
+#include <Eigen/LU>
+#include <algorithm>
+
 namespace eaae {
+namespace {
+
+Eigen::Matrix2d PriorInfo(const EnergyCalibrationParams& p) {
+  return Eigen::Matrix2d::Identity() / (p.scale_prior_sigma * p.scale_prior_sigma);
+}
+
+}  // namespace
 
 EnergyCalibration::EnergyCalibration(const EnergyCalibrationParams& params) : params_(params) {
   params_.Validate();
-  info_ = 1.0 / (params.scale_prior_sigma * params.scale_prior_sigma);
-  weighted_ = info_;  // a0 = 1
-  scale_var_ = 1.0 / info_;
+  info_ = PriorInfo(params_);
+  eta_ = info_ * theta_;
+  cov_ = info_.inverse();
+}
+
+Eigen::Vector2d EnergyCalibration::Regressor(double predicted_j, double hover_j) const {
+  if (params_.model == EnergyCalibrationParams::Model::kScale || !(predicted_j > 0.0)) {
+    return {1.0, 0.0};
+  }
+  // Descents and short hops can predict less than hovering; the share is held to [0, 1.5] so
+  // one odd goal cannot throw the motion term far.
+  const double h = std::clamp(hover_j / predicted_j, 0.0, 1.5);
+  return {h, 1.0 - h};
 }
 
 double EnergyCalibration::sigma() const {
@@ -14,20 +34,33 @@ double EnergyCalibration::sigma() const {
   return std::sqrt(residual_sq_ / residual_w_);
 }
 
-void EnergyCalibration::Add(double predicted_j, double metered_j) {
-  if (!(predicted_j > 0.0) || !(metered_j > 0.0)) return;
+double EnergyCalibration::Calibrated(double predicted_j, double hover_j) const {
+  return predicted_j * Regressor(predicted_j, hover_j).dot(theta_);
+}
+
+double EnergyCalibration::SigmaJ(double predicted_j, double hover_j) const {
+  const Eigen::Vector2d x = Regressor(predicted_j, hover_j);
+  const double s = sigma();
+  return std::abs(predicted_j) * std::sqrt(s * s + x.dot(cov_ * x));
+}
+
+void EnergyCalibration::Add(double predicted_j, double hover_j, double metered_j) {
+  if (!(predicted_j > 0.0) || !(metered_j > 0.0) || !std::isfinite(hover_j) || hover_j < 0.0) {
+    return;
+  }
   const double r = metered_j / predicted_j;
+  const Eigen::Vector2d x = Regressor(predicted_j, hover_j);
   const double l = params_.forgetting;
-  const double residual = r / scale_ - 1.0;  // out of sample: the scale before this goal
+  const double residual = r / x.dot(theta_) - 1.0;  // out of sample: before this goal
   residual_sq_ = l * residual_sq_ + residual * residual;
   residual_w_ = l * residual_w_ + 1.0;
-  const double prior = 1.0 / (params_.scale_prior_sigma * params_.scale_prior_sigma);
+  const Eigen::Matrix2d prior = PriorInfo(params_);
+  const Eigen::Vector2d prior_eta = prior * Eigen::Vector2d(1.0, 1.0);
   const double s2 = params_.goal_noise * params_.goal_noise;
-  // The data's share forgets; the prior's stays.
-  info_ = prior + l * (info_ - prior) + 1.0 / s2;
-  weighted_ = prior + l * (weighted_ - prior) + r / s2;
-  scale_ = weighted_ / info_;
-  scale_var_ = 1.0 / info_;
+  info_ = prior + l * (info_ - prior) + x * x.transpose() / s2;
+  eta_ = prior_eta + l * (eta_ - prior_eta) + x * r / s2;
+  cov_ = info_.inverse();
+  theta_ = cov_ * eta_;
   ++goals_;
 }
 

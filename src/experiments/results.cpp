@@ -445,11 +445,14 @@ std::string DecisionsJson(const MissionResult& r) {
 std::string GoalsCsv(const MissionResult& r) {
   // With the battery: whether a goal is the flight home, and how many candidates of its
   // decision were dropped because the trip and the way home would not fit the battery.
+  // With estimation: the power module's rotor energy over it and the calibrated prediction.
   const bool battery = r.battery.enabled;
   std::string s =
       "t_start,t_end,x,y,z,viewpoint_x,viewpoint_y,viewpoint_z,predicted_j,executed_j,"
       "predicted_flown_j,reached";
-  s += battery ? ",home,dropped_for_battery\n" : "\n";
+  if (battery) s += ",home,dropped_for_battery";
+  if (r.estimation) s += ",meter_rotor_j,calibrated_flown_j";
+  s += "\n";
   for (const GoalRecord& g : r.goals) {
     const Vec3& p = g.start_state.p_WB;
     s += fmt::format(
@@ -457,6 +460,7 @@ std::string GoalsCsv(const MissionResult& r) {
         g.t_start_s, g.t_end_s, p.x(), p.y(), p.z(), g.viewpoint_W.x(), g.viewpoint_W.y(),
         g.viewpoint_W.z(), g.predicted_j, g.executed_j, g.predicted_flown_j, g.reached ? 1 : 0);
     if (battery) s += fmt::format(",{},{}", g.home ? 1 : 0, g.battery_dropped);
+    if (r.estimation) s += fmt::format(",{:.3f},{:.3f}", g.meter_rotor_j, g.calibrated_flown_j);
     s += "\n";
   }
   return s;

@@ -304,6 +304,8 @@ MissionResult Mission::Finish(MissionState& st, Termination end) const {
   if (st.calibration) {
     out.calibration.scale = st.calibration->scale();
     out.calibration.scale_sigma = st.calibration->scale_sigma();
+    out.calibration.motion_scale = st.calibration->motion_scale();
+    out.calibration.motion_scale_sigma = st.calibration->motion_scale_sigma();
     out.calibration.sigma = st.calibration->sigma();
   }
   out.estimate_error = !config_.plant.state_estimate.Exact();

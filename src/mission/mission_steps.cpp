@@ -480,6 +480,11 @@ double Mission::MeteredRotorJ(const MissionState& st, const ActiveGoal& g, doubl
          config_.battery.avionics_power_w * (t_s - g.record.t_start_s);
 }
 
+double Mission::HoverJ(const FlightConditions& conditions, double duration_s) const {
+  const QuadrotorParams& quad = estimator_->quad();
+  return quad.HoverPower_W(conditions.mass_kg.value_or(quad.mass_kg)) * duration_s;
+}
+
 FlightConditions Mission::Conditions(const MissionState& st) {
   if (!st.wind_mass) return {};
   FlightConditions c{st.wind_mass->mass_kg(), st.wind_mass->wind_W_mps(), {}};
@@ -564,8 +569,9 @@ void Mission::FinishGoal(MissionState& st, bool reached, double t_s) const {
   }
   if (compared && st.calibration && g.record.t_start_s >= config_.estimation.calibration.settle_s) {
     // Out of sample: the calibration as it stood before this goal, then the goal into it.
-    g.record.calibrated_flown_j = st.calibration->Calibrated(g.record.predicted_flown_j);
-    st.calibration->Add(g.record.predicted_flown_j, g.record.meter_rotor_j);
+    const double hover_j = HoverJ(g.record.conditions, t_s - g.record.t_start_s);
+    g.record.calibrated_flown_j = st.calibration->Calibrated(g.record.predicted_flown_j, hover_j);
+    st.calibration->Add(g.record.predicted_flown_j, hover_j, g.record.meter_rotor_j);
   }
   battery_->OnGoalFinished(st, g, t_s);
   if (g.kind == GoalKind::kViewpoint || g.kind == GoalKind::kHome) {

@@ -128,8 +128,9 @@ std::optional<Termination> SortieBattery::OnTimeLimit(MissionState& st) const {
 
 double SortieBattery::CellsEnergy(const MissionState& st, double rotor_j, double duration_s) const {
   if (st.calibration) {
-    rotor_j = st.calibration->Calibrated(rotor_j) +
-              config_.estimation.budget_sigmas * st.calibration->SigmaJ(rotor_j);
+    const double hover_j = mission_.HoverJ(Mission::Conditions(st), duration_s);
+    rotor_j = st.calibration->Calibrated(rotor_j, hover_j) +
+              config_.estimation.budget_sigmas * st.calibration->SigmaJ(rotor_j, hover_j);
   }
   // Read from the pack, the energy is the terminals': what the flight's load takes.
   if (st.pack_estimate) {

@@ -276,6 +276,44 @@ TEST(DecisionMaker, PillarsStartGivesPlannedCandidatesAndEachPolicyItsOwnChoice)
   }
 }
 
+// A tour policy's leg model: calibrated in the first decision's conditions, kept while the
+// estimates move less than 1 m/s of wind and 5 % of mass, refitted once they move more; in
+// the wind its legs upwind cost more than downwind.
+TEST(DecisionMaker, TheTourRefitsItsLegModelOnceTheEstimatesMove) {
+  const SweptPillarsStart swept;
+  const auto& [world, map, frontiers, esdf, quad, uav, ref] = swept;
+  const DecisionMaker maker(DecisionParams{}, quad);
+  const auto policy = MakePolicy("eaae-tour");
+  DecisionContext ctx;
+  const auto decide = [&](const FlightConditions& c) {
+    ctx.conditions = c;
+    RandomStream rng(1, "clustering");
+    const Decision d =
+        maker.Decide(*map, frontiers.voxels(), esdf, uav, ref, *policy, rng, nullptr, &ctx);
+    ASSERT_EQ(d.status, DecisionStatus::kOk) << ToString(d.status);
+  };
+  const LegFeatures upwind{6.0, 0.0, -3.0}, downwind{6.0, 0.0, 3.0};
+  decide(FlightConditions{});
+  ASSERT_TRUE(ctx.tour.calibrated);
+  EXPECT_EQ(ctx.tour.calibrated_in.wind_W_mps, Vec3::Zero());
+  const double still_j = ctx.tour.model.Energy_j({6.0, 0.0, 0.0});
+  // Still air: the fit has no wind term, so the wind along a leg changes nothing.
+  EXPECT_EQ(ctx.tour.model.Energy_j(upwind), ctx.tour.model.Energy_j(downwind));
+  // Moved less than the thresholds: the same calibration.
+  decide(FlightConditions{quad.mass_kg * 1.03, Vec3(0.8, 0.0, 0.0), {}});
+  EXPECT_EQ(ctx.tour.calibrated_in.wind_W_mps, Vec3::Zero());
+  EXPECT_FALSE(ctx.tour.calibrated_in.mass_kg.has_value());
+  // 3 m/s of wind: refitted in it, upwind legs dearer than downwind ones.
+  decide(FlightConditions{std::nullopt, Vec3(3.0, 0.0, 0.0), {}});
+  EXPECT_EQ(ctx.tour.calibrated_in.wind_W_mps, Vec3(3.0, 0.0, 0.0));
+  EXPECT_GT(ctx.tour.model.Energy_j(upwind), 1.02 * ctx.tour.model.Energy_j(downwind));
+  // 20 % heavier, the same wind: refitted again, every leg dearer (hover power ~ m^1.5).
+  decide(FlightConditions{quad.mass_kg * 1.2, Vec3(3.0, 0.0, 0.0), {}});
+  ASSERT_TRUE(ctx.tour.calibrated_in.mass_kg.has_value());
+  EXPECT_NEAR(*ctx.tour.calibrated_in.mass_kg, quad.mass_kg * 1.2, 1e-12);
+  EXPECT_GT(ctx.tour.model.Energy_j({6.0, 0.0, 0.0}), 1.15 * still_j);
+}
+
 // Speed variants: each candidate whose trajectory flies faster than a variant's limit is planned
 // again under it, to the same viewpoint, and flies no faster; the base candidates are the same
 // as without variants. In still air on the model, hover power dominates, so a slower flight of

@@ -120,6 +120,10 @@ struct QuadrotorParams {
   }
   /// Rotor speed at hover (all rotors equal, g = 9.81).
   double HoverOmega() const { return OmegaForThrust(mass_kg * kGravity_mps2 / 4.0); }
+  /// The rotors' power hovering at `at_mass_kg` (the model's P(w), all rotors equal), W.
+  double HoverPower_W(double at_mass_kg) const {
+    return power.TotalPower_W(Vec4::Constant(OmegaForThrust(at_mass_kg * kGravity_mps2 / 4.0)));
+  }
 };
 
 }  // namespace eaae

@@ -428,13 +428,17 @@ struct MissionResult {
   /// stood before the goal), and the calibration at the end.
   struct Calibration {
     Metered before, after;
-    double scale{1.0}, scale_sigma{0.0}, sigma{0.0};
+    /// The scale (with the terms model: the hover term's), the motion term's (1 with the scale
+    /// model), their sds, and a goal's relative residual sd.
+    double scale{1.0}, scale_sigma{0.0}, motion_scale{1.0}, motion_scale_sigma{0.0}, sigma{0.0};
     template <typename Archive>
     void Serialize(Archive* a) {
       a->Visit(Group{"before", &before});
       a->Visit(Group{"after", &after});
       a->Visit(Field{"scale", &scale});
       a->Visit(Field{"scale_sigma", &scale_sigma});
+      a->Visit(Field{"motion_scale", &motion_scale});
+      a->Visit(Field{"motion_scale_sigma", &motion_scale_sigma});
       a->Visit(Field{"sigma", &sigma});
     }
   };
@@ -499,6 +503,8 @@ class Mission {
                  const std::atomic<bool>* interrupt = nullptr, const Progress& progress = {}) const;
   /// The mission has ended (a termination is set).
   static bool Done(const MissionState& st);
+  /// What predictions fly in now: the UAV's estimates with estimation on, else the model.
+  static FlightConditions Conditions(const MissionState& st);
   /// The result of a done mission: the open goal and sortie closed, the summaries made. Once
   /// per state (std::logic_error otherwise); its records move into the result.
   MissionResult Finish(MissionState& st) const;
@@ -523,8 +529,9 @@ class Mission {
   /// What the UAV measures after a physics step: its state estimate, and with estimation on an
   /// IMU sample into the wind and mass filter when one is due.
   void Measure(MissionState& st) const;
-  /// What predictions fly in now: the UAV's estimates with estimation on, else the model.
-  static FlightConditions Conditions(const MissionState& st);
+  /// The model's hover energy over `duration_s` at the conditions' mass, J: the calibration's
+  /// hover term.
+  double HoverJ(const FlightConditions& conditions, double duration_s) const;
   /// The rotors' energy over goal g up to t_s as the power module read it: what it metered,
   /// less the avionics' share, J.
   double MeteredRotorJ(const MissionState& st, const ActiveGoal& g, double t_s) const;
