@@ -159,7 +159,12 @@ json CandidateJson(const Candidate& c, bool with_budget, bool with_tour) {
             {"home_energy_j", Nullable(with_budget && c.home_duration_s > 0.0, c.home_energy_j)},
             {"battery_need_j", Nullable(with_budget && c.home_duration_s > 0.0, c.battery_need_j)},
             {"home_retraced", with_budget ? json(c.home_retraced) : json(nullptr)},
-            {"tour_rest_cost", Nullable(with_tour, c.tour_rest_cost)}};
+            {"tour_rest_cost", Nullable(with_tour, c.tour_rest_cost)},
+            {"planner",
+             {{"tries", c.plan_tries},
+              {"expansions", c.expansions},
+              {"search_ms", c.search_ms},
+              {"optimisation_ms", c.optimisation_ms}}}};
   if (c.speed_limit_mps > 0.0) j["speed_limit_mps"] = c.speed_limit_mps;
   return j;
 }

@@ -210,6 +210,11 @@ class Attempt {
   /// A trajectory within the limits and free, through the line-of-sight-pruned path; empty
   /// when the refinements run out.
   Trajectory Smooth(const std::vector<Vec3>& path, const KinodynamicPlanner& planner) const;
+  /// When the smoothing cannot fly the pruned path: minimum snap through every node of the
+  /// search's path at the search's own timing (tau a primitive), which starts from the start's
+  /// motion as the primitives did and so keeps close to their free, feasible arcs; stretched
+  /// until within the limits. Empty when it is not free.
+  Trajectory FollowSearch(int reached, double tau) const;
   /// The fallback for a path the smoothing cannot fly: straight legs between the points of the
   /// path a straight free line joins, each flown from rest to rest in the least time the limits
   /// allow (the first leaves the start's motion by minimum snap). Slower than a smooth
@@ -292,6 +297,11 @@ void Attempt::Expand(int idx, double tau, double cell_m, Open* open,
     const Vec3 p1 = cur.p + cur.v * tau + 0.5 * u * tau * tau;
     const std::uint64_t k1 = CellKey(p1, cell_m);
     if (closed.count(k1) != 0) continue;
+    // The cost without its risk share is a lower bound: a cell already reached for less is not
+    // bettered, and its samples need no look.
+    const double g_floor = cur.g + (u.squaredNorm() + P_.time_weight) * tau;
+    auto it = best->find(k1);
+    if (it != best->end() && nodes_[static_cast<size_t>(it->second)].g <= g_floor) continue;
     bool free = true;
     double risk = 0.0;
     for (int s = 1; s <= samples && free; ++s) {
@@ -306,9 +316,7 @@ void Attempt::Expand(int idx, double tau, double cell_m, Open* open,
       risk += (near * near + map_.UnknownShare(q)) * (tau / samples);
     }
     if (!free) continue;
-    const double g =
-        cur.g + (u.squaredNorm() + P_.time_weight) * tau + P_.risk_weight * P_.time_weight * risk;
-    auto it = best->find(k1);
+    const double g = g_floor + P_.risk_weight * P_.time_weight * risk;
     if (it != best->end() && nodes_[static_cast<size_t>(it->second)].g <= g) continue;
     nodes_.push_back(Node{p1, v1, g, idx});
     const int ni = static_cast<int>(nodes_.size()) - 1;
@@ -448,6 +456,34 @@ Trajectory Attempt::Smooth(const std::vector<Vec3>& path, const KinodynamicPlann
     T[seg] = half;
     T.insert(T.begin() + static_cast<long>(seg) + 1, half);
     for (double& t : T) t = std::max(t, kMinRefinedSegment_s);
+  }
+  return Trajectory();
+}
+
+// Stretches of the search's timing until its trajectory keeps the limits.
+constexpr int kFollowRetimes = 6;
+
+Trajectory Attempt::FollowSearch(int reached, double tau) const {
+  std::vector<Vec3> points = PathTo(reached);
+  std::vector<double> T(points.size() - 1, tau);
+  if ((points.back() - goal_).norm() > 1e-6 || points.size() < 2) {
+    // The straight final approach, to rest at the goal, timed as Allocate times an end.
+    const double cruise = kCruiseShare * P_.max_speed_mps;
+    T.push_back(std::max(kMinSegment_s,
+                         (goal_ - points.back()).norm() / cruise + 0.5 * cruise / P_.max_acc_mps2));
+    points.push_back(goal_);
+  }
+  for (int it = 0; it < kFollowRetimes && !control_.Stopped(); ++it) {
+    const Trajectory traj = Build(points, T);
+    if (!traj.IsFinite()) return Trajectory();
+    const Peaks pk = PeaksOf(traj);
+    const double ratio = std::max({pk.speed / P_.max_speed_mps, std::sqrt(pk.acc / P_.max_acc_mps2),
+                                   pk.yaw_rate / P_.max_yaw_rate_radps});
+    if (ratio > 1.0) {
+      for (double& t : T) t *= std::max(kRetimeStep, ratio * kRetimeMargin);
+      continue;
+    }
+    return FirstCollision_s(traj) < 0.0 ? traj : Trajectory();
   }
   return Trajectory();
 }
@@ -683,6 +719,10 @@ PlanResult KinodynamicPlanner::Plan(const CollisionChecker& checker, const FlatS
   if ((path.back() - goal).norm() > 1e-6 || path.size() < 2) path.push_back(goal);
   const Stopwatch opt_clock;
   result.trajectory = attempt.Smooth(path, *this);
+  if (result.trajectory.empty() && reached >= 0) {
+    result.trajectory = attempt.FollowSearch(reached, P.primitive_duration_s);
+    result.followed_search = !result.trajectory.empty();
+  }
   if (result.trajectory.empty() && P.stop_and_go_fallback) {
     // Straight legs follow the primitives' arcs, not the chords between their ends.
     std::vector<Vec3> dense = reached >= 0 ? attempt.ArcsTo(reached, P.primitive_duration_s) : path;

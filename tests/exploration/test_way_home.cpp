@@ -136,8 +136,9 @@ TEST(WayHome, FromAnywhereFreeInTheHallInMotion) {
   }
 }
 
-// With a single refinement the smoothing fails on most long paths: the stop-and-go fallback
-// then flies them, from rest and from motion, stopping at rest between its straight legs.
+// With a single refinement the smoothing fails on most long paths: the search's own nodes at
+// its timing, or else the stop-and-go fallback, then fly them, from rest and from motion; the
+// stop-and-go legs stop at rest between them.
 TEST(WayHome, StopAndGoFliesWhatTheSmoothingCannot) {
   const KnownHall& hall = Hall();
   PlannerParams p;
@@ -147,14 +148,16 @@ TEST(WayHome, StopAndGoFliesWhatTheSmoothingCannot) {
   p.stop_and_go_fallback = true;
   const KinodynamicPlanner planner(p);
   RandomStream rng(3, "way-home");
-  int fallbacks = 0, with_stops = 0;  // a way home in one straight leg has no stop inside
+  int fallbacks = 0, followed = 0, with_stops = 0;  // one straight leg has no stop inside
   for (int i = 0; i < 12; ++i) {
     const FlatState from = FreeStart(hall, i % 2 == 0 ? 0.0 : 2.0, rng);
     const PlanResult r = planner.Plan(*hall.checker, from, hall.world.start_p_W(), 0.0);
     ASSERT_EQ(r.status, PlanStatus::kOk) << ToString(r.status) << " from " << from.p_W.transpose();
     ExpectFlyable(r.trajectory, from, hall.world.start_p_W(), hall, p);
+    EXPECT_FALSE(r.stop_and_go && r.followed_search);
+    followed += r.followed_search ? 1 : 0;
+    fallbacks += r.followed_search || r.stop_and_go ? 1 : 0;
     if (!r.stop_and_go) continue;
-    ++fallbacks;
     // Between the legs the UAV stops: somewhere inside, speed and acceleration are zero.
     int stops = 0;
     const Trajectory& t = r.trajectory;
@@ -167,6 +170,7 @@ TEST(WayHome, StopAndGoFliesWhatTheSmoothingCannot) {
     with_stops += stops > 0 ? 1 : 0;
   }
   EXPECT_GE(fallbacks, 6);
+  EXPECT_GE(followed, 1);
   EXPECT_GE(with_stops, 3);
 }
 

@@ -36,6 +36,9 @@ struct PlanResult {
   int expansions{0};
   bool lattice_search{false};  ///< the path came from the geometric search (a tight start)
   bool stop_and_go{false};     ///< flown as straight legs from rest to rest (the fallback)
+  /// The smoothing of the pruned path failed; the trajectory follows the search's own nodes at
+  /// their timing.
+  bool followed_search{false};
   double search_ms{0.0};
   double optimisation_ms{0.0};
 };
