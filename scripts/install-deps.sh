@@ -10,6 +10,7 @@ packages=(
   clang libclang-rt-14-dev clang-format
   libassimp-dev libsdformat-dev libembree-dev
   chromium libjs-three
+  linux-perf
   pybind11-dev python3-dev python3-numpy python3-pytest python3-setuptools
 )
 
