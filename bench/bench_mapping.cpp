@@ -41,14 +41,11 @@ const Flight& PillarsFlight() {
   return flight;
 }
 
-void IntegrateFrames(benchmark::State& state, MapBackend backend, int threads = 1,
-                     int seed_stride = 0, int stop_after = 3) {
+void IntegrateFrames(benchmark::State& state, MapBackend backend, int threads = 1) {
   const Flight& f = PillarsFlight();
   MapParams params;
   params.backend = backend;
   params.threads = threads;
-  params.ray_seed_stride = seed_stride;
-  params.ray_stop_after = stop_after;
   auto map = MakeOccupancyMap(params, f.world->bounds());
   size_t k = 0;
   ScanUpdate update;
@@ -66,24 +63,10 @@ void IntegrateFrames(benchmark::State& state, MapBackend backend, int threads = 
 void BM_IntegrateFrame_Native(benchmark::State& state) {
   IntegrateFrames(state, MapBackend::kNative, static_cast<int>(state.range(0)));
 }
-// Arguments: threads, every n-th ray walked whole and the rest shared (map.ray_seed_stride),
-// the whole rays' voxels in a row that stop a shared one (map.ray_stop_after).
-void BM_IntegrateFrame_NativeSharedRays(benchmark::State& state) {
-  IntegrateFrames(state, MapBackend::kNative, static_cast<int>(state.range(0)),
-                  static_cast<int>(state.range(1)), static_cast<int>(state.range(2)));
-}
 void BM_IntegrateFrame_Octomap(benchmark::State& state) {
   IntegrateFrames(state, MapBackend::kOctomap);
 }
 BENCHMARK(BM_IntegrateFrame_Native)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_IntegrateFrame_NativeSharedRays)
-    ->Args({1, 4, 3})
-    ->Args({1, 4, 1})
-    ->Args({2, 4, 3})
-    ->Args({2, 4, 1})
-    ->Args({2, 8, 1})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
 BENCHMARK(BM_IntegrateFrame_Octomap)->Unit(benchmark::kMillisecond);
 
 // Frontier and ESDF updates after each frame, on the native map.

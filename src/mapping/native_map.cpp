@@ -8,12 +8,11 @@
 namespace eaae {
 
 NativeMap::NativeMap(const GridGeometry& geometry, const SensorModel& model, int threads,
-                     std::shared_ptr<ThreadPool> pool, RaySharing sharing)
+                     std::shared_ptr<ThreadPool> pool)
     : OccupancyMap(geometry, model),
       log_odds_(static_cast<size_t>(geometry.size()), std::numeric_limits<float>::quiet_NaN()),
       state_(static_cast<size_t>(geometry.size()), static_cast<std::uint8_t>(VoxelState::kUnknown)),
       stamp_(static_cast<size_t>(geometry.size()), 0),
-      sharing_(sharing),
       pool_(pool ? std::move(pool) : std::make_shared<ThreadPool>(threads)) {
   walkers_.resize(static_cast<size_t>(pool_->threads() > 1 ? pool_->threads() : 0));
   dense_state_ = state_.data();
@@ -151,145 +150,28 @@ void NativeMap::TraverseAll(const Vec3& origin_W, std::span<const Vec3> ends_W, 
   }
 }
 
-void NativeMap::WalkInBlocks(const Vec3& origin_W, std::span<const Vec3> ends_W,
-                             std::uint8_t free_mark, size_t blocks) {
-  const auto shares = static_cast<int>(walkers_.size());
-  const size_t per = (ends_W.size() + blocks - 1) / blocks;
-  pool_->ParallelFor(shares, [&](int k) {
-    Walker& w = walkers_[static_cast<size_t>(k)];
-    w.visited.clear();
-    w.block_end.clear();
-    for (size_t b = static_cast<size_t>(k); b < blocks; b += walkers_.size()) {
-      const size_t begin = std::min(ends_W.size(), b * per);
-      const size_t end = std::min(ends_W.size(), begin + per);
-      TraverseAll(origin_W, ends_W.subspan(begin, end - begin), [&](std::int64_t i) {
-        auto& st = w.stamp[static_cast<size_t>(i)];
-        if (st == free_mark) return;
-        st = free_mark;
-        w.visited.push_back(i);
-      });
-      w.block_end.push_back(w.visited.size());
-    }
-  });
-}
-
-template <typename F>
-void NativeMap::WalkBack(const Vec3& origin_W, std::span<const Vec3> ends_W, std::uint8_t seed_mark,
-                         F&& visit) const {
-  const GridGeometry& g = geometry_;
-  const int dims[3] = {g.dims().x(), g.dims().y(), g.dims().z()};
-  RayWalker w;
-  for (const Vec3& end : ends_W) {
-    // From the end's voxel (not itself free: the hit, or the free end's own) to the origin's.
-    std::int64_t i = w.Start(g, end, origin_W);
-    if (i >= 0) i = w.Step(dims);
-    int run = 0;
-    while (i >= 0) {
-      run = stamp_[static_cast<size_t>(i)] == seed_mark ? run + 1 : 0;
-      if (run >= sharing_.stop_after) break;
-      visit(i);
-      i = w.Step(dims);
-    }
-  }
-}
-
-void NativeMap::WalkSharedInBlocks(const Vec3& origin_W, std::span<const Vec3> ends_W,
-                                   std::uint8_t free_mark, std::uint8_t seed_mark, size_t blocks) {
-  const auto shares = static_cast<int>(walkers_.size());
-  const size_t per = (ends_W.size() + blocks - 1) / blocks;
-  pool_->ParallelFor(shares, [&](int k) {
-    Walker& w = walkers_[static_cast<size_t>(k)];
-    w.visited.clear();
-    w.block_end.clear();
-    for (size_t b = static_cast<size_t>(k); b < blocks; b += walkers_.size()) {
-      const size_t begin = std::min(ends_W.size(), b * per);
-      const size_t end = std::min(ends_W.size(), begin + per);
-      WalkBack(origin_W, ends_W.subspan(begin, end - begin), seed_mark, [&](std::int64_t i) {
-        auto& st = w.stamp[static_cast<size_t>(i)];
-        if (st == free_mark) return;
-        st = free_mark;
-        w.visited.push_back(i);
-      });
-      w.block_end.push_back(w.visited.size());
-    }
-  });
-}
-
-template <typename F>
-void NativeMap::MergeBlocks(size_t blocks, F&& visit) const {
-  // A voxel's first visit overall lies in the earliest block that has it, and that block's
-  // walker had not seen it in an earlier block of its own.
-  for (size_t b = 0; b < blocks; ++b) {
-    const Walker& w = walkers_[b % walkers_.size()];
-    const size_t j = b / walkers_.size();
-    const size_t begin = j == 0 ? 0 : w.block_end[j - 1];
-    for (size_t x = begin; x < w.block_end[j]; ++x) visit(w.visited[x]);
-  }
-}
-
-// The rays in blocks dealt round the walkers (hits are short, free rays long: contiguous halves
-// would leave one walker idle), each walker with its own stamps. Merging the blocks' first-visit
-// lists in block order gives the voxels in the order one walk of every ray would.
-constexpr size_t kBlocksPerWalker = 8;
-
-void NativeMap::WalkAll(const Vec3& origin_W, std::uint8_t occ_mark, std::uint8_t free_mark) {
-  auto visit = [&](std::int64_t i) {
-    auto& s = stamp_[static_cast<size_t>(i)];
-    if (s == occ_mark || s == free_mark) return;
-    s = free_mark;
-    free_.push_back(i);
-  };
-  if (walkers_.size() <= 1) {
-    TraverseAll(origin_W, hit_centers_, visit);
-    TraverseAll(origin_W, free_centers_, visit);
-    return;
-  }
+void NativeMap::WalkInBlocks(const Vec3& origin_W, std::uint8_t free_mark, size_t blocks) {
   ends_.assign(hit_centers_.begin(), hit_centers_.end());
   ends_.insert(ends_.end(), free_centers_.begin(), free_centers_.end());
-  const size_t blocks = kBlocksPerWalker * walkers_.size();
-  WalkInBlocks(origin_W, ends_, free_mark, blocks);
-  MergeBlocks(blocks, visit);
-}
-
-void NativeMap::WalkShared(const Vec3& origin_W, std::uint8_t occ_mark, std::uint8_t free_mark,
-                           std::uint8_t seed_mark) {
-  // The whole rays: every seed_stride-th end, and every end outside the grid (a walk back
-  // starts inside it).
-  seeds_.clear();
-  shared_.clear();
-  size_t k = 0;
-  for (const auto* list : {&hit_centers_, &free_centers_}) {
-    for (const Vec3& p : *list) {
-      const bool whole = k++ % static_cast<size_t>(sharing_.seed_stride) == 0 ||
-                         !geometry_.InGrid(geometry_.CoordOf(p));
-      (whole ? seeds_ : shared_).push_back(p);
+  const auto shares = static_cast<int>(walkers_.size());
+  const size_t per = (ends_.size() + blocks - 1) / blocks;
+  pool_->ParallelFor(shares, [&](int k) {
+    Walker& w = walkers_[static_cast<size_t>(k)];
+    w.visited.clear();
+    w.block_end.clear();
+    for (size_t b = static_cast<size_t>(k); b < blocks; b += walkers_.size()) {
+      const size_t begin = std::min(ends_.size(), b * per);
+      const size_t end = std::min(ends_.size(), begin + per);
+      TraverseAll(origin_W, std::span<const Vec3>(ends_.data() + begin, end - begin),
+                  [&](std::int64_t i) {
+                    auto& st = w.stamp[static_cast<size_t>(i)];
+                    if (st == free_mark) return;
+                    st = free_mark;
+                    w.visited.push_back(i);
+                  });
+      w.block_end.push_back(w.visited.size());
     }
-  }
-  auto visit_with = [&](std::uint8_t mark) {
-    return [&, mark](std::int64_t i) {
-      auto& s = stamp_[static_cast<size_t>(i)];
-      if (s == occ_mark || s == free_mark || s == seed_mark) return;
-      s = mark;
-      free_.push_back(i);
-    };
-  };
-  // A shared ray stops short of the origin's voxel, which every whole walk starts at.
-  if (const auto o = geometry_.IndexOf(origin_W); o && !shared_.empty()) {
-    const Index3 key0 = geometry_.KeyOf(origin_W);
-    bool reaches = false;
-    for (const Vec3& p : shared_) reaches = reaches || geometry_.KeyOf(p) != key0;
-    if (reaches) visit_with(seed_mark)(*o);
-  }
-  if (walkers_.size() <= 1) {
-    TraverseAll(origin_W, seeds_, visit_with(seed_mark));
-    WalkBack(origin_W, shared_, seed_mark, visit_with(free_mark));
-    return;
-  }
-  const size_t blocks = kBlocksPerWalker * walkers_.size();
-  WalkInBlocks(origin_W, seeds_, seed_mark, blocks);
-  MergeBlocks(blocks, visit_with(seed_mark));
-  WalkSharedInBlocks(origin_W, shared_, free_mark, seed_mark, blocks);
-  MergeBlocks(blocks, visit_with(free_mark));
+  });
 }
 
 void NativeMap::SetTouchedBox(const Vec3& origin_W, ScanUpdate* update) const {
@@ -312,15 +194,14 @@ void NativeMap::SetTouchedBox(const Vec3& origin_W, ScanUpdate* update) const {
 
 void NativeMap::Integrate(const Vec3& origin_W, std::span<const Vec3> hits_W,
                           std::span<const Vec3> free_ends_W, ScanUpdate* update) {
-  if (frame_ >= 84) {
+  if (frame_ >= 127) {
     std::fill(stamp_.begin(), stamp_.end(), std::uint8_t{0});
     for (Walker& w : walkers_) std::fill(w.stamp.begin(), w.stamp.end(), std::uint8_t{0});
     frame_ = 0;
   }
   ++frame_;
-  const auto occ_mark = static_cast<std::uint8_t>(3 * frame_);
-  const auto free_mark = static_cast<std::uint8_t>(3 * frame_ + 1);
-  const auto seed_mark = static_cast<std::uint8_t>(3 * frame_ + 2);
+  const auto occ_mark = static_cast<std::uint8_t>(2 * frame_);
+  const auto free_mark = static_cast<std::uint8_t>(2 * frame_ + 1);
   Discretize(hits_W, free_ends_W, pool_.get());
   occupied_.clear();
   free_.clear();
@@ -334,10 +215,30 @@ void NativeMap::Integrate(const Vec3& origin_W, std::span<const Vec3> hits_W,
       occupied_.push_back(*i);
     }
   }
-  if (sharing_.seed_stride > 0 && geometry_.InGrid(geometry_.CoordOf(origin_W))) {
-    WalkShared(origin_W, occ_mark, free_mark, seed_mark);
+  auto visit = [&](std::int64_t i) {
+    auto& s = stamp_[static_cast<size_t>(i)];
+    if (s == occ_mark || s == free_mark) return;
+    s = free_mark;
+    free_.push_back(i);
+  };
+  if (walkers_.size() <= 1) {
+    TraverseAll(origin_W, hit_centers_, visit);
+    TraverseAll(origin_W, free_centers_, visit);
   } else {
-    WalkAll(origin_W, occ_mark, free_mark);
+    // The rays in blocks dealt round the walkers (hits are short, free rays long: contiguous
+    // halves would leave one walker idle), each walker with its own stamps. Merging the blocks'
+    // first-visit lists in block order gives the voxels in the order one walk of every ray
+    // would: a voxel's first visit overall lies in the earliest block that has it, and that
+    // block's walker had not seen it in an earlier block of its own.
+    constexpr size_t kBlocksPerWalker = 8;
+    const size_t blocks = kBlocksPerWalker * walkers_.size();
+    WalkInBlocks(origin_W, free_mark, blocks);
+    for (size_t b = 0; b < blocks; ++b) {
+      const Walker& w = walkers_[b % walkers_.size()];
+      const size_t j = b / walkers_.size();
+      const size_t begin = j == 0 ? 0 : w.block_end[j - 1];
+      for (size_t x = begin; x < w.block_end[j]; ++x) visit(w.visited[x]);
+    }
   }
   ApplyAll(free_, miss_log_, update);
   ApplyAll(occupied_, hit_log_, update);

@@ -10,17 +10,11 @@
 
 namespace eaae {
 
-/// MapParams::ray_seed_stride and ray_stop_after (seed_stride 0: every ray walked whole).
-struct RaySharing {
-  int seed_stride{0};
-  int stop_after{3};
-};
-
 class NativeMap final : public OccupancyMap {
  public:
   /// `pool`: the threads that walk the rays (one of its own of `threads` when null).
   NativeMap(const GridGeometry& geometry, const SensorModel& model, int threads = 1,
-            std::shared_ptr<ThreadPool> pool = nullptr, RaySharing sharing = {});
+            std::shared_ptr<ThreadPool> pool = nullptr);
   std::string backend_name() const override { return "native"; }
   std::unique_ptr<OccupancyMap> Clone() const override {
     std::unique_ptr<NativeMap> copy(new NativeMap(*this));
@@ -45,32 +39,13 @@ class NativeMap final : public OccupancyMap {
   void TraverseAll(const Vec3& origin_W, std::span<const Vec3> ends_W, F&& visit) const;
   /// Walks every ray in blocks dealt round the walkers; each walker's first visits (by its own
   /// stamps, `free_mark` this frame) per block in its visited and block_end lists.
-  void WalkInBlocks(const Vec3& origin_W, std::span<const Vec3> ends_W, std::uint8_t free_mark,
-                    size_t blocks);
-  /// The same for shared rays: each walked from its end back towards origin_W, until
-  /// stop_after voxels in a row hold `seed_mark` in stamp_ (read only).
-  void WalkSharedInBlocks(const Vec3& origin_W, std::span<const Vec3> ends_W,
-                          std::uint8_t free_mark, std::uint8_t seed_mark, size_t blocks);
-  /// Every ray's free voxels (those not `occ_mark`) into free_, in one walk's order.
-  void WalkAll(const Vec3& origin_W, std::uint8_t occ_mark, std::uint8_t free_mark);
-  /// Whole rays (every seed_stride-th end, and every end outside the grid) first, then the
-  /// rest from their ends until they meet the whole rays' voxels.
-  void WalkShared(const Vec3& origin_W, std::uint8_t occ_mark, std::uint8_t free_mark,
-                  std::uint8_t seed_mark);
-  /// Walks each ray from its end's voxel (excluded) towards origin_W's (excluded), visiting
-  /// voxels until stop_after in a row hold `seed_mark` in stamp_.
-  template <typename F>
-  void WalkBack(const Vec3& origin_W, std::span<const Vec3> ends_W, std::uint8_t seed_mark,
-                F&& visit) const;
-  /// The walkers' first visits, block by block, through `visit`.
-  template <typename F>
-  void MergeBlocks(size_t blocks, F&& visit) const;
+  void WalkInBlocks(const Vec3& origin_W, std::uint8_t free_mark, size_t blocks);
   /// The box of the voxels a frame from origin_W to the ray ends can have updated.
   void SetTouchedBox(const Vec3& origin_W, ScanUpdate* update) const;
   std::vector<float> log_odds_;
   std::vector<std::uint8_t> state_;  // StateOf(log_odds_), kept with it
-  // One byte per voxel keeps the stamps cache-resident during ray traversal; three marks a
-  // frame (hit, free, crossed by a whole ray) cycle and are cleared once every 84 frames.
+  // One byte per voxel keeps the stamps cache-resident during ray traversal; they cycle and are
+  // cleared once every 127 frames.
   std::vector<std::uint8_t> stamp_;
   std::uint8_t frame_{0};
   std::vector<std::int64_t> occupied_, free_;  // scratch, reused
@@ -82,9 +57,7 @@ class NativeMap final : public OccupancyMap {
     ScanUpdate update;              // its share's changes in ApplyAll
   };
   std::vector<Walker> walkers_;
-  std::vector<Vec3> ends_;            // scratch: hit centres then free ends
-  std::vector<Vec3> seeds_, shared_;  // scratch: the whole rays' ends and the shared rays'
-  RaySharing sharing_;
+  std::vector<Vec3> ends_;  // scratch: hit centres then free ends
   std::shared_ptr<ThreadPool> pool_;
 };
 

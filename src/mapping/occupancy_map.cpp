@@ -172,8 +172,7 @@ std::unique_ptr<OccupancyMap> MakeOccupancyMap(const MapParams& params, const Aa
   const GridGeometry g(bounds, params.resolution_m, params.max_voxels);
   if (params.backend == MapBackend::kOctomap)
     return std::make_unique<OctomapMap>(g, params.sensor_model);
-  return std::make_unique<NativeMap>(g, params.sensor_model, params.threads, std::move(pool),
-                                     RaySharing{params.ray_seed_stride, params.ray_stop_after});
+  return std::make_unique<NativeMap>(g, params.sensor_model, params.threads, std::move(pool));
 }
 
 }  // namespace eaae

@@ -37,13 +37,6 @@ struct MapParams {
   /// Threads that walk a frame's rays (native backend). The update is the same for any count:
   /// each thread keeps the voxels its rays cross in first-visit order, merged in ray order.
   int threads{2};
-  /// Rays that share their near part (native backend; 0: every ray walked whole, as OctoMap
-  /// does). Every ray_seed_stride-th ray end is walked whole; the others are walked from their
-  /// end back towards the camera, and stop once ray_stop_after voxels in a row are ones the
-  /// whole rays crossed. A stopped ray carves nothing a whole walk would not (its free voxels
-  /// are a subset of the exact walk's), and the update is the same for any thread count.
-  int ray_seed_stride{0};
-  int ray_stop_after{3};
   static constexpr Choice<MapBackend> kBackends[] = {{MapBackend::kNative, "native"},
                                                      {MapBackend::kOctomap, "octomap"}};
   /// The `map` section's fields (eaae/core/params.hpp).
@@ -54,11 +47,6 @@ struct MapParams {
                                      "native (dense arrays) or octomap (liboctomap's OcTree)"});
     a->Visit(Param{"max_voxels", &max_voxels, Ge(1), "largest grid accepted inside the bounds"});
     a->Visit(Param{"threads", &threads, Closed(1, 64), "threads that walk a frame's rays"});
-    a->Visit(Param{"ray_seed_stride", &ray_seed_stride, Closed(0, 1024),
-                   "every n-th ray walked whole, the rest stop where they meet those (0: all "
-                   "whole)"});
-    a->Visit(Param{"ray_stop_after", &ray_stop_after, Closed(1, 1000),
-                   "voxels in a row of a whole ray's that stop a shared ray's walk"});
   }
   void Validate() const;
 };
