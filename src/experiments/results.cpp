@@ -304,7 +304,9 @@ std::string TimelineCsv(const MissionResult& r) {
        (r.wind ? ",wind_x,wind_y,wind_z,airspeed" : "") + (r.payload_events ? ",mass_kg" : "") +
        (r.model_power ? ",model_power_w" : "") +
        (r.estimate_error ? ",x_estimate,y_estimate,z_estimate" : "") +
-       (r.estimation ? ",mass_estimate_kg,wind_estimate_x,wind_estimate_y,wind_estimate_z" : "") +
+       (r.estimation ? ",mass_estimate_kg,wind_estimate_x,wind_estimate_y,wind_estimate_z,"
+                       "clearance_margin_m"
+                     : "") +
        "\n";
   for (const TimelineRow& row : r.timeline) {
     s += fmt::format("{:.3f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},{:.6f}",
@@ -325,8 +327,9 @@ std::string TimelineCsv(const MissionResult& r) {
                        row.p_estimate_W.z());
     }
     if (r.estimation) {
-      s += fmt::format(",{:.4f},{:.4f},{:.4f},{:.4f}", row.mass_estimate_kg,
-                       row.wind_estimate_W.x(), row.wind_estimate_W.y(), row.wind_estimate_W.z());
+      s += fmt::format(",{:.4f},{:.4f},{:.4f},{:.4f},{:.3f}", row.mass_estimate_kg,
+                       row.wind_estimate_W.x(), row.wind_estimate_W.y(), row.wind_estimate_W.z(),
+                       row.clearance_margin_m);
     }
     s += "\n";
   }

@@ -122,7 +122,7 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
   const int wanted = objective == TourObjective::kNone ? params_.top_k : params_.tour.max_nodes;
   std::vector<Pick> picks =
       PickClusters(map, esdf, clusters, uav.p_WB, wanted, rng, keep && ctx.changes ? &ctx : nullptr,
-                   &d, worth_a_look ? &worth_a_look : nullptr);
+                   &d, worth_a_look ? &worth_a_look : nullptr, ctx.clearance_margin_m);
   d.timings.viewpoints_ms = sw.ElapsedMs();
   if (picks.empty()) {
     d.status = DecisionStatus::kNoFeasibleCluster;
@@ -130,7 +130,7 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
     return d;
   }
   const MapCollisionChecker free_space(map, esdf, quad_.collision_radius_m,
-                                       params_.clearance_margin_m);
+                                       ctx.clearance_margin_m.value_or(params_.clearance_margin_m));
   TourPlan plan;
   if (objective != TourObjective::kNone) {
     sw.Reset();
@@ -209,11 +209,12 @@ std::optional<size_t> DecisionMaker::Choose(const SelectionPolicy& policy,
   return k && *k < index.size() ? std::optional<size_t>(index[*k]) : std::nullopt;
 }
 
-MapCollisionChecker DecisionMaker::ViewpointSpace(const OccupancyMap& map, const Esdf& esdf) const {
-  return MapCollisionChecker(
-      map, esdf, quad_.collision_radius_m, params_.clearance_margin_m, ClearanceSource::kEsdf,
-      MapCollisionChecker::UnseenObstacleGrowth(map.geometry(), params_.clearance_margin_m),
-      /*ray_confirmed_only=*/true);
+MapCollisionChecker DecisionMaker::ViewpointSpace(const OccupancyMap& map, const Esdf& esdf,
+                                                  std::optional<double> margin_m) const {
+  const double margin = margin_m.value_or(params_.clearance_margin_m);
+  return MapCollisionChecker(map, esdf, quad_.collision_radius_m, margin, ClearanceSource::kEsdf,
+                             MapCollisionChecker::UnseenObstacleGrowth(map.geometry(), margin),
+                             /*ray_confirmed_only=*/true);
 }
 
 // What the picking of one decision works on: the clusters (growing by the parts of those split
@@ -237,12 +238,12 @@ struct DecisionMaker::Picking {
 std::vector<DecisionMaker::Pick> DecisionMaker::PickClusters(
     const OccupancyMap& map, const Esdf& esdf, std::vector<FrontierCluster>& clusters,
     const Vec3& uav_p_W, int wanted, RandomStream& rng, DecisionContext* views, Decision* d,
-    const ClusterFilter* worth_a_look) const {
+    const ClusterFilter* worth_a_look, std::optional<double> margin_m) const {
   // A viewpoint is where the UAV hovers, often beside space not yet seen and with its camera
   // turned elsewhere on the way: its known-free sphere reaches past any unseen obstacle's
   // carved surface (a pillars run touched a pillar whose near side it had never looked at), and
   // only rays confirm it (the free ball assumed around the start may hold an obstacle).
-  const MapCollisionChecker viewpoint_space = ViewpointSpace(map, esdf);
+  const MapCollisionChecker viewpoint_space = ViewpointSpace(map, esdf, margin_m);
   Picking k{map, viewpoint_space, clusters, uav_p_W, wanted, rng, views, d, {}, {}};
   k.split.assign(clusters.size(), 0);
   PickFeasible(k);

@@ -133,6 +133,12 @@ MissionMap::MissionMap(const MissionMap& other)
   BindCheckers();
 }
 
+void MissionMap::SetMargin(double margin_m) {
+  if (margin_m == margin_m_) return;
+  margin_m_ = margin_m;
+  BindCheckers();
+}
+
 void MissionMap::BindCheckers() {
   checker = std::make_unique<MapCollisionChecker>(*map, *esdf, radius_m_, margin_m_);
   map_checker = std::make_unique<MapCollisionChecker>(*map, *esdf, radius_m_, margin_m_,
@@ -155,6 +161,7 @@ MissionState Mission::NewState() const {
     st.calibration.emplace(C.estimation.calibration);
     if (C.estimation.wind_map.cell_m > 0.0)
       st.wind_map.emplace(world_.bounds(), C.estimation.wind_map);
+    if (C.estimation.clearance.enabled) st.tracking_margin.emplace(C.estimation.clearance);
   }
   Start(st);
   return st;

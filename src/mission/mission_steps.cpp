@@ -27,6 +27,9 @@ constexpr double kTimeEpsilon_s = 1e-9;  // "due now" despite rounding of summed
 // out (gusts push the vehicle about) goes on for up to this many overruns more.
 constexpr double kLandingOverruns = 3.0;
 constexpr double kTouchdownSlack_m = 0.02;
+// The learnt clearance margin is kept in steps of this, rounded up (less a rounding slack, so
+// that a configured margin of whole steps is itself).
+constexpr double kMarginStep_m = 0.01, kMarginRound = 1e-9;
 constexpr std::uint32_t kAllYawSectors = (1u << kYawSectors) - 1u;
 
 // The camera's heading sector (of kYawSectors round the vertical) for a body attitude.
@@ -322,6 +325,7 @@ bool Mission::ReplanGlobally(MissionState& st, const FlatState& from, double sta
 // battery's budget, and the test of explorable space for retiring and for refused clusters.
 Decision Mission::MakeDecision(MissionState& st, const FlatState& from) const {
   st.decisions.conditions = Conditions(st);
+  if (st.tracking_margin) st.decisions.clearance_margin_m = st.margin_m();
   st.candidate_voxels.clear();
   for (std::int64_t i : st.frontiers->voxels()) {
     if (st.visits[static_cast<size_t>(i)] < kIgnoreAfterVisits) st.candidate_voxels.push_back(i);
@@ -446,14 +450,26 @@ void Mission::Advance(MissionState& st, const Progress& progress) const {
   if (t + kTimeEpsilon_s >= st.due.timeline_row_s) {
     st.due.timeline_row_s += config_.mission.timeline_dt_s;
     const Mat3 R = s.q_WB.toRotationMatrix();
-    st.out.timeline.push_back(TimelineRow{
-        t, s.p_WB, s.v_WB_W, std::atan2(R(1, 0), R(0, 0)), st.sim.power_w(),
-        st.sim.energy_exact_j(), explored, BudgetSoc(st),
-        std::max(1, static_cast<int>(st.out.sorties.size())), st.pack.voltage_v, st.pack.current_a,
-        pack_ ? pack_->StateOfCharge(st.pack) : 1.0, st.sim.wind_W(),
-        (s.v_WB_W - st.sim.wind_W()).norm(), st.sim.mass_kg(),
-        st.model_sim ? st.model_sim->power_w() : 0.0, st.wind_mass ? st.wind_mass->mass_kg() : 0.0,
-        st.wind_mass ? st.wind_mass->wind_W_mps() : Vec3::Zero(), st.estimate.p_WB});
+    st.out.timeline.push_back(TimelineRow{t,
+                                          s.p_WB,
+                                          s.v_WB_W,
+                                          std::atan2(R(1, 0), R(0, 0)),
+                                          st.sim.power_w(),
+                                          st.sim.energy_exact_j(),
+                                          explored,
+                                          BudgetSoc(st),
+                                          std::max(1, static_cast<int>(st.out.sorties.size())),
+                                          st.pack.voltage_v,
+                                          st.pack.current_a,
+                                          pack_ ? pack_->StateOfCharge(st.pack) : 1.0,
+                                          st.sim.wind_W(),
+                                          (s.v_WB_W - st.sim.wind_W()).norm(),
+                                          st.sim.mass_kg(),
+                                          st.model_sim ? st.model_sim->power_w() : 0.0,
+                                          st.wind_mass ? st.wind_mass->mass_kg() : 0.0,
+                                          st.wind_mass ? st.wind_mass->wind_W_mps() : Vec3::Zero(),
+                                          st.estimate.p_WB,
+                                          st.margin_m()});
   }
   if (progress && t >= st.due.progress_s) {
     st.due.progress_s += kProgressPeriod_s;
@@ -466,6 +482,15 @@ void Mission::Advance(MissionState& st, const Progress& progress) const {
 void Mission::Measure(MissionState& st) const {
   const double t = st.sim.time_s();
   st.estimate = st.estimate_error.Estimate(t, st.sim.state());
+  if (st.tracking_margin) {
+    st.tracking_margin->Update(st.sim.last_tracking_error_m(), config_.sim.physics_dt_s);
+    // In whole centimetres up, so that the checkers are bound again only when it moves by one;
+    // the configured margin itself while the error keeps within it.
+    const double base = config_.decision.clearance_margin_m;
+    const double m =
+        std::ceil(st.tracking_margin->Margin(base) / kMarginStep_m - kMarginRound) * kMarginStep_m;
+    st.SetMargin(m > base + kMarginRound ? m : base);
+  }
   if (st.wind_mass && st.imu.Sample(t, st.sim.state(), st.sim.acceleration_W(), &st.imu_sample)) {
     st.wind_mass->Update(st.imu_sample, st.estimate);
     if (st.wind_map) {

@@ -353,7 +353,8 @@ estimation: {enabled: true, mass_prior_sigma_kg: 0.2, wind_prior_sigma_mps: 2,
                     resistance_prior_sigma: 0.4, voltage_sigma_v: 0.04, current_sigma_a: 0.3,
                     capacity_walk_per_sqrt_s: 0.0002, resistance_walk_per_sqrt_s: 0.002,
                     load_tau_s: 20},
-             wind_map: {cell_m: 5, age_tau_s: 100, fill_tau_s: 2}}
+             wind_map: {cell_m: 5, age_tau_s: 100, fill_tau_s: 2},
+             clearance: {enabled: false, window_s: 5, sigmas: 2, max_m: 0.4}}
 local_planner: {horizon_m: 6, knot_interval_s: 0.2, smoothness_weight: 2, collision_weight: 40,
                 feasibility_weight: 12, fidelity_weight: 3, safe_distance_m: 0.6,
                 max_iterations: 50, max_reallocations: 2, check_dt_s: 0.04}
@@ -589,12 +590,12 @@ TEST(CliRunPlant, MassAndWindEstimatesFollowTheTruthAndTheStateEstimateHasItsErr
   ASSERT_EQ(line,
             "t,x,y,z,yaw,vx,vy,vz,power_w,energy_j,explored_fraction,wind_x,wind_y,wind_z,"
             "airspeed,mass_kg,model_power_w,x_estimate,y_estimate,z_estimate,mass_estimate_kg,"
-            "wind_estimate_x,wind_estimate_y,wind_estimate_z");
+            "wind_estimate_x,wind_estimate_y,wind_estimate_z,clearance_margin_m");
   double first_within_s = -1.0, se = 0.0, see = 0.0;
   int n = 0, left_after = 0;
   while (std::getline(in, line)) {
     const std::vector<double> f = Cells(line);
-    ASSERT_EQ(f.size(), 24u) << line;
+    ASSERT_EQ(f.size(), 25u) << line;
     const double t = f[0], mass = f[15], mass_estimate = f[20];
     const double ex = f[17] - f[1];
     se += ex, see += ex * ex, ++n;

@@ -3,6 +3,7 @@
 #include "eaae/core/params.hpp"
 #include "eaae/estimation/energy_calibration.hpp"
 #include "eaae/estimation/pack_estimator.hpp"
+#include "eaae/estimation/tracking_margin.hpp"
 #include "eaae/estimation/wind_map.hpp"
 
 namespace eaae {
@@ -30,6 +31,8 @@ struct EstimationParams {
   PackEstimatorParams pack{};
   /// Local wind estimates by place (wind_map.hpp); off by default.
   WindMapParams wind_map{};
+  /// The planners' clearance margin from the measured tracking error (tracking_margin.hpp).
+  TrackingMarginParams clearance{};
   template <typename Archive>
   void Serialize(Archive* a) {
     a->Visit(Param{"enabled", &enabled, Finite(),
@@ -56,6 +59,8 @@ struct EstimationParams {
                      "the pack's charge above cut-off, read from the power module's samples"});
     a->Visit(Section{"wind_map", &wind_map,
                      "local wind estimates by place, which the predictions fly in"});
+    a->Visit(Section{"clearance", &clearance,
+                     "the clearance margin grown to the tracking error measured in flight"});
   }
   void Validate() const { ValidateFields(*this, "estimation"); }
 };

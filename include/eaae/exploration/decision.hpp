@@ -236,6 +236,9 @@ struct CachedViews {
 struct DecisionContext {
   /// What the candidates' predictions fly in: the UAV's estimates (default: the model).
   FlightConditions conditions;
+  /// The clearance margin the candidates keep, m, instead of DecisionParams::clearance_margin_m
+  /// (estimation.clearance: grown to the tracking error the UAV measures).
+  std::optional<double> clearance_margin_m;
   TourContext tour;
   std::optional<IncrementalClusters> clusters;
   /// Where the map changed. A kept cluster's viewpoints are reused while nothing changed
@@ -316,7 +319,8 @@ class DecisionMaker {
                    const FlightConditions& conditions = {}) const;
   /// The free-space test of viewpoints: where the UAV will hover, in ray-confirmed free space
   /// grown against obstacles not yet seen (map and esdf must outlive it).
-  MapCollisionChecker ViewpointSpace(const OccupancyMap& map, const Esdf& esdf) const;
+  MapCollisionChecker ViewpointSpace(const OccupancyMap& map, const Esdf& esdf,
+                                     std::optional<double> margin_m = std::nullopt) const;
 
  private:
   // A cluster worth a goal, with its viewpoints (best first).
@@ -327,7 +331,8 @@ class DecisionMaker {
   std::vector<Pick> PickClusters(const OccupancyMap& map, const Esdf& esdf,
                                  std::vector<FrontierCluster>& clusters, const Vec3& uav_p_W,
                                  int wanted, RandomStream& rng, DecisionContext* views, Decision* d,
-                                 const ClusterFilter* worth_a_look = nullptr) const;
+                                 const ClusterFilter* worth_a_look = nullptr,
+                                 std::optional<double> margin_m = std::nullopt) const;
   std::vector<FrontierCluster> Cluster(const OccupancyMap& map,
                                        const std::vector<std::int64_t>& voxels, bool keep,
                                        RandomStream& rng, DecisionContext& ctx) const;

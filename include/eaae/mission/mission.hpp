@@ -211,6 +211,8 @@ struct TimelineRow {
   /// With an inexact state estimate (MissionResult::estimate_error): the position the UAV
   /// believes it is at, m.
   Vec3 p_estimate_W{Vec3::Zero()};
+  /// With estimation's clearance (MissionResult::estimation): the margin the planners keep, m.
+  double clearance_margin_m{0.0};
 };
 
 /// One flight from home and back (with the battery enabled).

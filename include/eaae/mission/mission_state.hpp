@@ -12,6 +12,7 @@
 
 #include "eaae/core/random.hpp"
 #include "eaae/dynamics/energy_estimator.hpp"
+#include "eaae/estimation/tracking_margin.hpp"
 #include "eaae/mission/mission.hpp"
 
 namespace eaae {
@@ -83,6 +84,10 @@ struct MissionMap {
   std::unique_ptr<FrontierSet> frontiers;
   std::unique_ptr<Esdf> esdf;
   std::unique_ptr<MapCollisionChecker> checker, map_checker;
+  /// The margin both checkers keep beyond the radius, m; SetMargin binds them again when it
+  /// changes.
+  double margin_m() const { return margin_m_; }
+  void SetMargin(double margin_m);
 
  private:
   void BindCheckers();
@@ -132,6 +137,9 @@ struct MissionState : MissionMap {
   /// With estimation.wind_map: the filter's estimates kept by place (UAV-side).
   std::optional<WindMap> wind_map;
   double wind_map_s{0.0};  ///< its last update
+  /// With estimation.clearance: the tracking error's statistics, and the margin the checkers
+  /// and the decisions keep now (UAV-side).
+  std::optional<TrackingMargin> tracking_margin;
   Trajectory reference;
   std::optional<ActiveGoal> goal;
   double goal_start_energy_j{0.0};
