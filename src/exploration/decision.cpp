@@ -375,6 +375,15 @@ void DecisionMaker::PlanCandidates(const CollisionChecker& free_space,
                                    const std::vector<Pick>& picks, const FlatState& reference,
                                    const PlanControl& control, Decision* d) const {
   d->candidates.resize(picks.size());
+  // The decision's anytime budget ends the searches once one candidate is planned.
+  std::atomic<bool> any_ok{false};
+  PlanControl searches = control;
+  if (control.budget_spent) {
+    searches.stop = [&control, &any_ok] {
+      return control.Stopped() ||
+             (any_ok.load(std::memory_order_relaxed) && control.budget_spent());
+    };
+  }
   ParallelFor(static_cast<int>(picks.size()), params_.threads, [&](int i) {
     Candidate& cand = d->candidates[static_cast<size_t>(i)];
     const FrontierCluster& c = *picks[static_cast<size_t>(i)].first;
@@ -388,7 +397,7 @@ void DecisionMaker::PlanCandidates(const CollisionChecker& free_space,
       cand.viewpoint = vps[static_cast<size_t>(k)];
       const PlanResult r = planner_->Plan(
           free_space,
-          GlobalPlanRequest{reference, cand.viewpoint.p_W, cand.viewpoint.yaw_rad, control});
+          GlobalPlanRequest{reference, cand.viewpoint.p_W, cand.viewpoint.yaw_rad, searches});
       cand.status = r.status;
       ++cand.plan_tries;
       cand.expansions += r.expansions;
@@ -401,6 +410,7 @@ void DecisionMaker::PlanCandidates(const CollisionChecker& free_space,
         cand.max_acc_mps2 = std::max(cand.max_acc_mps2, f.a_W.norm());
       }
       cand.path_length_m = r.trajectory.PathLength();
+      any_ok.store(true, std::memory_order_relaxed);
       break;
     }
   });

@@ -1,5 +1,6 @@
 // The steps of Mission::Run, in loop order, then the parts they share.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "eaae/core/timing.hpp"
@@ -348,7 +349,7 @@ Decision Mission::MakeDecision(MissionState& st, const FlatState& from) const {
       config_.mission.RetiresClusters(battery_->limited()) ? borders_explorable : ClusterFilter{};
   return maker_->Decide(*st.map, st.candidate_voxels, *st.esdf, st.estimate, from, *policy_,
                         st.cluster_rng, budget ? &*budget : nullptr, &st.decisions, retire,
-                        borders_explorable, Control(st));
+                        borders_explorable, DecisionControl(st));
 }
 
 // The decision into the records and timings; the latency charged to the UAV, s.
@@ -687,6 +688,19 @@ bool Mission::ExplorableLeft(MissionState& st) const {
       space.ExplorableVolumeM3(AwakeFrontier(st), std::max(tolerance_m3, kCountedExplorable_m3));
   st.explorable_left_m3 = left_m3;
   return left_m3 > 0.0 && left_m3 >= tolerance_m3;
+}
+
+PlanControl Mission::DecisionControl(const MissionState& st) const {
+  PlanControl c = Control(st);
+  const double budget_ms = config_.mission.decision_budget_ms;
+  if (!c.wall_clock_guard || !(budget_ms > 0.0)) return c;
+  // Anytime: once the budget is spent and a candidate is planned, the searches still running
+  // end timed out and the decision chooses from what it has.
+  const auto until = std::chrono::steady_clock::now() +
+                     std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                         std::chrono::duration<double, std::milli>(budget_ms));
+  c.budget_spent = [until] { return std::chrono::steady_clock::now() > until; };
+  return c;
 }
 
 PlanControl Mission::Control(const MissionState& st) const {

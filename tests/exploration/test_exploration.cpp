@@ -276,6 +276,45 @@ TEST(DecisionMaker, PillarsStartGivesPlannedCandidatesAndEachPolicyItsOwnChoice)
   }
 }
 
+// The decision's anytime budget: once it is spent, the first candidate planned is kept and the
+// searches after it end timed out; the decision chooses from what it has. Without one planned,
+// a spent budget stops nothing.
+TEST(DecisionMaker, ASpentBudgetKeepsTheFirstPlannedCandidateAndTimesOutTheRest) {
+  const SweptPillarsStart swept;
+  const auto& [world, map, frontiers, esdf, quad, uav, ref] = swept;
+  DecisionParams params;
+  params.threads = 1;  // the candidates in order
+  const DecisionMaker maker(params, quad);
+  const auto policy = MakePolicy("eaae");
+  RandomStream rng1(1, "clustering"), rng2(1, "clustering");
+  const Decision all = maker.Decide(*map, frontiers.voxels(), esdf, uav, ref, *policy, rng1);
+  PlanControl spent;
+  spent.budget_spent = [] { return true; };
+  const Decision d = maker.Decide(*map, frontiers.voxels(), esdf, uav, ref, *policy, rng2, nullptr,
+                                  nullptr, {}, {}, spent);
+  ASSERT_EQ(d.candidates.size(), all.candidates.size());
+  size_t first_ok = all.candidates.size();
+  for (size_t i = 0; i < all.candidates.size(); ++i) {
+    if (all.candidates[i].status == PlanStatus::kOk) {
+      first_ok = i;
+      break;
+    }
+  }
+  ASSERT_LT(first_ok, all.candidates.size());
+  ASSERT_GE(all.candidates.size(), first_ok + 2);
+  for (size_t i = 0; i < d.candidates.size(); ++i) {
+    if (i <= first_ok) {
+      // Before and at the first planned one: as without a budget.
+      EXPECT_EQ(d.candidates[i].status, all.candidates[i].status) << i;
+    } else {
+      EXPECT_EQ(d.candidates[i].status, PlanStatus::kTimedOut) << i;
+    }
+  }
+  ASSERT_TRUE(d.chosen.has_value());
+  EXPECT_EQ(*d.chosen, first_ok);
+  EXPECT_EQ(d.candidates[first_ok].energy.energy_j, all.candidates[first_ok].energy.energy_j);
+}
+
 // A tour policy's leg model: calibrated in the first decision's conditions, kept while the
 // estimates move less than 1 m/s of wind and 5 % of mass, refitted once they move more; in
 // the wind its legs upwind cost more than downwind.

@@ -44,6 +44,10 @@ struct MissionParams {
   double safety_check_period_s{0.1};  ///< the remaining trajectory is re-checked at this period
   double path_check_dt_s{0.05};       ///< sampling step of that check
   double decision_latency_s{-1.0};    ///< < 0: the measured compute time; >= 0: fixed (repeatable)
+  /// With measured latency: a decision's planner searches stop once the decision has run this
+  /// long (those candidates end timed out; the rest are chosen from), ms; 0: no budget. Fixed
+  /// latency ignores it, so that runs repeat whatever the machine's speed.
+  double decision_budget_ms{80.0};
   /// Fault injection, a slow decision: with this probability per decision (seeded stream
   /// "latency") the decision takes latency_spike_s longer, while the UAV flies on its old plan.
   double latency_spike_probability{0.0};
@@ -105,6 +109,9 @@ struct MissionParams {
                    "sampling step of that check, s"});
     a->Visit(Param{"decision_latency_s", &decision_latency_s, Noted(Le(10), "(negative: measured)"),
                    "charged compute time of a decision, s; negative: the measured time"});
+    a->Visit(Param{"decision_budget_ms", &decision_budget_ms, Closed(0, 1e5),
+                   "with measured latency, a decision's planner searches stop after this, ms "
+                   "(0: none)"});
     a->Visit(Param{"latency_spike_probability", &latency_spike_probability, Closed(0, 1),
                    "fault injection: probability that a decision is slow"});
     a->Visit(Param{"latency_spike_s", &latency_spike_s, Closed(0, 10),
@@ -562,6 +569,8 @@ class Mission {
   // What ends the planners' searches early: the step's interrupt flag; the wall-clock guard
   // only where the decision latency is measured (fixed-latency runs repeat under any load).
   PlanControl Control(const MissionState& st) const;
+  /// Control with the decision's budget (mission.decision_budget_ms) when latency is measured.
+  PlanControl DecisionControl(const MissionState& st) const;
   // The unknown space the UAV could fly into: its body, with the clearance its planners keep.
   ExplorableSpace Explorable(const MissionState& st) const;
   const std::vector<std::int64_t>& AwakeFrontier(MissionState& st) const;

@@ -52,6 +52,10 @@ struct PlanControl {
   /// turn it off: their searches then end by expansions (max_expansions) or `stop` alone, the
   /// same however loaded the machine is.
   bool wall_clock_guard{true};
+  /// A decision's anytime budget (empty: none): once it returns true and some candidate is
+  /// planned, the decision's remaining candidate searches end (kTimedOut). The decision maker
+  /// reads it; planners see only `stop`.
+  std::function<bool()> budget_spent;
   bool Stopped() const { return stop && stop(); }
 };
 
