@@ -506,9 +506,9 @@ double Mission::MeteredRotorJ(const MissionState& st, const ActiveGoal& g, doubl
          config_.battery.avionics_power_w * (t_s - g.record.t_start_s);
 }
 
-double Mission::HoverJ(const FlightConditions& conditions, double duration_s) const {
+double Mission::HoverJ(std::optional<double> mass_kg, double duration_s) const {
   const QuadrotorParams& quad = estimator_->quad();
-  return quad.HoverPower_W(conditions.mass_kg.value_or(quad.mass_kg)) * duration_s;
+  return quad.HoverPower_W(mass_kg.value_or(quad.mass_kg)) * duration_s;
 }
 
 FlightConditions Mission::Conditions(const MissionState& st) {
@@ -595,7 +595,7 @@ void Mission::FinishGoal(MissionState& st, bool reached, double t_s) const {
   }
   if (compared && st.calibration && g.record.t_start_s >= config_.estimation.calibration.settle_s) {
     // Out of sample: the calibration as it stood before this goal, then the goal into it.
-    const double hover_j = HoverJ(g.record.conditions, t_s - g.record.t_start_s);
+    const double hover_j = HoverJ(g.record.conditions.mass_kg, t_s - g.record.t_start_s);
     g.record.calibrated_flown_j = st.calibration->Calibrated(g.record.predicted_flown_j, hover_j);
     st.calibration->Add(g.record.predicted_flown_j, hover_j, g.record.meter_rotor_j);
   }

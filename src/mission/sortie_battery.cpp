@@ -128,7 +128,10 @@ std::optional<Termination> SortieBattery::OnTimeLimit(MissionState& st) const {
 
 double SortieBattery::CellsEnergy(const MissionState& st, double rotor_j, double duration_s) const {
   if (st.calibration) {
-    const double hover_j = mission_.HoverJ(Mission::Conditions(st), duration_s);
+    // The estimated mass alone: Conditions would build the wind map's zones too.
+    const std::optional<double> mass_kg =
+        st.wind_mass ? std::optional<double>(st.wind_mass->mass_kg()) : std::nullopt;
+    const double hover_j = mission_.HoverJ(mass_kg, duration_s);
     rotor_j = st.calibration->Calibrated(rotor_j, hover_j) +
               config_.estimation.budget_sigmas * st.calibration->SigmaJ(rotor_j, hover_j);
   }

@@ -232,6 +232,12 @@ class Attempt {
               const std::unordered_set<std::uint64_t>& closed);
   Trajectory Build(const std::vector<Vec3>& points, const std::vector<double>& durations) const;
   std::vector<double> Allocate(const std::vector<Vec3>& points) const;
+  /// A segment's time at the cruise speed, with time to accelerate when it is at an end, s.
+  double CruiseTime_s(double length_m, bool at_an_end) const;
+  /// How far the trajectory exceeds its limits: the largest of its peak speed, sqrt of its peak
+  /// acceleration and its peak yaw rate over their limits (a re-timing by this factor keeps
+  /// them; <= 1: within them).
+  double LimitRatio(const Trajectory& traj) const;
   double FirstCollision_s(const Trajectory& traj) const;
   bool StraightFree(const Vec3& a, const Vec3& b) const;
   std::optional<Vec3> PushedFree(const Vec3& p) const;
@@ -374,13 +380,22 @@ Trajectory Attempt::Build(const std::vector<Vec3>& points,
 
 // Segment durations at a cruise speed (with time to accelerate at the ends), stretched to give
 // the heading change time at the yaw-rate limit.
+double Attempt::CruiseTime_s(double length_m, bool at_an_end) const {
+  const double cruise = kCruiseShare * P_.max_speed_mps;
+  const double t = length_m / cruise + (at_an_end ? 0.5 * cruise / P_.max_acc_mps2 : 0.0);
+  return std::max(kMinSegment_s, t);
+}
+
+double Attempt::LimitRatio(const Trajectory& traj) const {
+  const Peaks pk = PeaksOf(traj);
+  return std::max({pk.speed / P_.max_speed_mps, std::sqrt(pk.acc / P_.max_acc_mps2),
+                   pk.yaw_rate / P_.max_yaw_rate_radps});
+}
+
 std::vector<double> Attempt::Allocate(const std::vector<Vec3>& points) const {
   std::vector<double> T;
-  const double cruise = kCruiseShare * P_.max_speed_mps;
   for (size_t i = 1; i < points.size(); ++i) {
-    double d = (points[i] - points[i - 1]).norm() / cruise;
-    if (i == 1 || i + 1 == points.size()) d += 0.5 * cruise / P_.max_acc_mps2;
-    T.push_back(std::max(kMinSegment_s, d));
+    T.push_back(CruiseTime_s((points[i] - points[i - 1]).norm(), i == 1 || i + 1 == points.size()));
   }
   const double yaw_time =
       std::abs(WrapAngle(goal_yaw_ - start_.yaw_rad)) / (kCruiseShare * P_.max_yaw_rate_radps);
@@ -418,9 +433,7 @@ Trajectory Attempt::Smooth(const std::vector<Vec3>& path, const KinodynamicPlann
     if (!(total <= kMaxDuration_s)) break;
     const Trajectory traj = Build(wp, T);
     if (!traj.IsFinite()) break;
-    const Peaks pk = PeaksOf(traj);
-    const double ratio = std::max({pk.speed / P_.max_speed_mps, std::sqrt(pk.acc / P_.max_acc_mps2),
-                                   pk.yaw_rate / P_.max_yaw_rate_radps});
+    const double ratio = LimitRatio(traj);
     if (ratio > 1.0) {
       for (double& t : T) t *= std::max(kRetimeStep, ratio * kRetimeMargin);
       continue;
@@ -468,17 +481,13 @@ Trajectory Attempt::FollowSearch(int reached, double tau) const {
   std::vector<double> T(points.size() - 1, tau);
   if ((points.back() - goal_).norm() > 1e-6 || points.size() < 2) {
     // The straight final approach, to rest at the goal, timed as Allocate times an end.
-    const double cruise = kCruiseShare * P_.max_speed_mps;
-    T.push_back(std::max(kMinSegment_s,
-                         (goal_ - points.back()).norm() / cruise + 0.5 * cruise / P_.max_acc_mps2));
+    T.push_back(CruiseTime_s((goal_ - points.back()).norm(), true));
     points.push_back(goal_);
   }
   for (int it = 0; it < kFollowRetimes && !control_.Stopped(); ++it) {
     const Trajectory traj = Build(points, T);
     if (!traj.IsFinite()) return Trajectory();
-    const Peaks pk = PeaksOf(traj);
-    const double ratio = std::max({pk.speed / P_.max_speed_mps, std::sqrt(pk.acc / P_.max_acc_mps2),
-                                   pk.yaw_rate / P_.max_yaw_rate_radps});
+    const double ratio = LimitRatio(traj);
     if (ratio > 1.0) {
       for (double& t : T) t *= std::max(kRetimeStep, ratio * kRetimeMargin);
       continue;

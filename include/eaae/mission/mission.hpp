@@ -538,9 +538,9 @@ class Mission {
   /// What the UAV measures after a physics step: its state estimate, and with estimation on an
   /// IMU sample into the wind and mass filter when one is due.
   void Measure(MissionState& st) const;
-  /// The model's hover energy over `duration_s` at the conditions' mass, J: the calibration's
-  /// hover term.
-  double HoverJ(const FlightConditions& conditions, double duration_s) const;
+  /// The model's hover energy over `duration_s` at `mass_kg` (none: the model's), J: the
+  /// calibration's hover term.
+  double HoverJ(std::optional<double> mass_kg, double duration_s) const;
   /// The rotors' energy over goal g up to t_s as the power module read it: what it metered,
   /// less the avionics' share, J.
   double MeteredRotorJ(const MissionState& st, const ActiveGoal& g, double t_s) const;
