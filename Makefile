@@ -8,7 +8,7 @@ JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 PREFIX ?= /usr/local
 
-.PHONY: deps configure build install package test test-release test-sanitizers demo bench reproduce battery-study beyond-paper soak mismatch-soak wind-study fuzz format check-format clean
+.PHONY: deps configure build install package test test-release test-sanitizers demo bench perf-report reproduce battery-study beyond-paper soak mismatch-soak wind-study fuzz format check-format clean
 
 deps:
 	@bash scripts/install-deps.sh
@@ -83,6 +83,10 @@ fuzz: deps
 
 bench: build
 	@$(BUILD_DIR)/bin/eaae_bench --benchmark_min_time=0.2
+
+# docs/performance.md's tables from fresh runs (RUNS: "world:max_time_s ..."), one at a time.
+perf-report: build
+	@bash scripts/perf_report.sh $(BUILD_DIR)/bin/eaae $(BUILD_DIR)/bin/eaae_bench
 
 format: deps
 	@clang-format -i $$(git ls-files --cached --others --exclude-standard '*.cpp' '*.hpp')

@@ -98,6 +98,23 @@ void BM_FrontierAndEsdfUpdate(benchmark::State& state) {
 }
 BENCHMARK(BM_FrontierAndEsdfUpdate)->Unit(benchmark::kMillisecond);
 
+// The whole field over the pillars map after the flight's frames: the transforms' cost per voxel,
+// apart from which voxels a frame dirties.
+void BM_EsdfRecompute(benchmark::State& state) {
+  const Flight& f = PillarsFlight();
+  auto map = MakeOccupancyMap(MapParams{}, f.world->bounds());
+  for (const DepthFrame& frame : f.frames) {
+    map->Integrate(frame.origin_W, frame.hits_W, frame.free_ends_W, nullptr);
+  }
+  Esdf esdf(map->geometry(), EsdfParams{});
+  for (auto _ : state) {
+    esdf.Recompute(*map);
+    benchmark::ClobberMemory();
+  }
+  state.counters["voxels"] = benchmark::Counter(static_cast<double>(map->geometry().size()));
+}
+BENCHMARK(BM_EsdfRecompute)->Unit(benchmark::kMillisecond);
+
 // One frame at each pose of the flight in turn (a fixed pose would time one view only).
 void BM_DepthFrameCapture(benchmark::State& state) {
   const Flight& f = PillarsFlight();

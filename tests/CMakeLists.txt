@@ -44,7 +44,7 @@ endif()
 eaae_test(test_estimation SOURCES estimation/test_wind_mass_filter.cpp estimation/test_energy_calibration.cpp estimation/test_pack_estimator.cpp estimation/test_wind_map.cpp
           estimation/test_tracking_margin.cpp DEPS eaae_estimation)
 eaae_test(test_world SOURCES world/test_world.cpp DEPS eaae_world eaae_sensing)
-eaae_test(test_mapping SOURCES mapping/test_mapping.cpp DEPS eaae_mapping eaae_io eaae_sensing)
+eaae_test(test_mapping SOURCES mapping/test_mapping.cpp mapping/test_voxel_pages.cpp DEPS eaae_mapping eaae_io eaae_sensing)
 add_library(eaae_test_rooms STATIC support/room_scenes.cpp)
 target_link_libraries(eaae_test_rooms PUBLIC eaae_world eaae_mapping PRIVATE eaae_io eaae_sensing fmt::fmt)
 target_include_directories(eaae_test_rooms PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -23,8 +23,8 @@ Esdf::Esdf(const GridGeometry& geometry, const EsdfParams& params, std::shared_p
   scratch_.resize(static_cast<size_t>(pool_->threads()));
   const float init =
       params_.unknown_is_occupied ? 0.0f : static_cast<float>(params_.max_distance_m);
-  dist_.assign(static_cast<size_t>(geometry.size()), init);
-  obstacle_.assign(static_cast<size_t>(geometry.size()), params_.unknown_is_occupied ? 1 : 0);
+  dist_ = VoxelPages<float>(geometry.size(), init);
+  obstacle_ = VoxelPages<std::uint8_t>(geometry.size(), params_.unknown_is_occupied ? 1 : 0);
 }
 
 std::int64_t Esdf::Update(const OccupancyMap& map, const ScanUpdate& update) {
@@ -35,7 +35,7 @@ std::int64_t Esdf::Update(const OccupancyMap& map, const ScanUpdate& update) {
 void Esdf::MarkDirty(const OccupancyMap& map, const ScanUpdate& update) {
   for (std::int64_t i : update.changed) {
     const std::uint8_t now = IsObstacle(map.State(i)) ? 1 : 0;
-    if (now == obstacle_[static_cast<size_t>(i)]) continue;
+    if (now == obstacle_.Get(i)) continue;
     const Index3 c = geometry_.Coord(i);
     dirty_lo_ = dirty_lo_.cwiseMin(c);
     dirty_hi_ = dirty_hi_.cwiseMax(c);
@@ -124,15 +124,19 @@ void Esdf::Split(int len, F&& body) {
 // nearest obstacle on the row: two sweeps, read straight from the map, the values the envelope
 // would give.
 void Esdf::RowSquaredDistances(const OccupancyMap& map, std::int64_t row, int len, float drop,
-                               int* left, float* out) {
+                               EsdfScratch& sc, float* out) {
   constexpr int kNone = 1 << 28;
+  int* left = sc.v.data();
+  std::uint8_t* flags = sc.row.data();
+  map.ReadStates(row, len, flags);
   int last = -kNone;
   for (int x = 0; x < len; ++x) {
-    const bool obstacle = IsObstacle(map.State(row + x));
-    obstacle_[static_cast<size_t>(row + x)] = obstacle ? 1 : 0;
+    const bool obstacle = IsObstacle(static_cast<VoxelState>(flags[x]));
+    flags[x] = obstacle ? 1 : 0;
     last = obstacle ? x : last;
     left[x] = x - last;  // distance to the nearest obstacle at or before x
   }
+  obstacle_.Write(row, len, flags);
   if (last < 0) {  // no obstacle on the row: it stays far
     std::fill(out, out + len, kFar);
     return;
@@ -151,15 +155,17 @@ void Esdf::WriteDistances(const Index3& lo, const Index3& hi, const Index3& glo,
   const float res = static_cast<float>(geometry_.resolution_m());
   const float cap = static_cast<float>(params_.max_distance_m);
   const float* work = work_.data();
-  Split(hi.z() - lo.z() + 1, [&](EsdfScratch&, int k0, int k1) {
+  Split(hi.z() - lo.z() + 1, [&](EsdfScratch& sc, int k0, int k1) {
+    const int len = hi.x() - lo.x() + 1;
+    float* out = sc.out.data();
     for (int z = lo.z() + k0; z < lo.z() + k1; ++z) {
       for (int y = lo.y(); y <= hi.y(); ++y) {
-        const float* in = work + (z - glo.z()) * sz + (y - glo.y()) * sy - glo.x();
-        float* out = dist_.data() + geometry_.Linear(Index3(0, y, z));
-        for (int x = lo.x(); x <= hi.x(); ++x) {
+        const float* in = work + (z - glo.z()) * sz + (y - glo.y()) * sy + (lo.x() - glo.x());
+        for (int x = 0; x < len; ++x) {
           const float sq = in[x];
           out[x] = sq >= kFar ? cap : std::min(cap, std::sqrt(sq) * res);
         }
+        dist_.Write(geometry_.Linear(Index3(lo.x(), y, z)), len, out);
       }
     }
   });
@@ -182,6 +188,8 @@ std::int64_t Esdf::ComputeBox(const OccupancyMap& map, const Index3& lo, const I
     sc.d.resize(static_cast<size_t>(longest));
     sc.z.resize(static_cast<size_t>(longest) + 1);
     sc.v.resize(static_cast<size_t>(longest));
+    sc.row.resize(static_cast<size_t>(longest));
+    sc.out.resize(static_cast<size_t>(longest));
   }
   const float res = static_cast<float>(geometry_.resolution_m());
   const float cap = static_cast<float>(params_.max_distance_m);
@@ -193,7 +201,7 @@ std::int64_t Esdf::ComputeBox(const OccupancyMap& map, const Index3& lo, const I
   Split(n.z(), [&](EsdfScratch& sc, int z0, int z1) {
     for (int z = z0; z < z1; ++z) {
       for (int y = 0; y < n.y(); ++y) {
-        RowSquaredDistances(map, geometry_.Linear(glo + Index3(0, y, z)), n.x(), drop, sc.v.data(),
+        RowSquaredDistances(map, geometry_.Linear(glo + Index3(0, y, z)), n.x(), drop, sc,
                             work + z * sz + y * sy);
       }
       for (int x = 0; x < n.x(); ++x) Transform1D(n.y(), work + z * sz + x, sy, drop, sc);
@@ -222,7 +230,7 @@ double Esdf::Interpolate(const Vec3& p_W, Vec3* gradient_W) const {
         const Index3 c = (c0 + Index3(dx, dy, dz))
                              .cwiseMax(Index3::Zero())
                              .cwiseMin(geometry_.dims() - Index3::Ones());
-        v[dz][dy][dx] = dist_[static_cast<size_t>(geometry_.Linear(c))];
+        v[dz][dy][dx] = dist_.Get(geometry_.Linear(c));
       }
     }
   }

@@ -66,10 +66,11 @@ ExplorableSpace::ExplorableSpace(const OccupancyMap& map, const Esdf& esdf,
 
 ExplorableSpace::ExplorableSpace(const OccupancyMap& map, const Esdf& esdf,
                                  const ExplorableParams& params,
-                                 std::span<const float> occupied_since_s)
+                                 const VoxelPages<float>* occupied_since_s)
     : ExplorableSpace(map, esdf, params) {
-  Require(static_cast<std::int64_t>(occupied_since_s.size()) == map.geometry().size(),
-          "occupied_since_s.size()", static_cast<double>(occupied_since_s.size()),
+  Require(occupied_since_s != nullptr && occupied_since_s->size() == map.geometry().size(),
+          "occupied_since_s.size()",
+          occupied_since_s != nullptr ? static_cast<double>(occupied_since_s->size()) : 0.0,
           "one value per voxel of the map");
   occupied_since_s_ = occupied_since_s;
 }
@@ -81,10 +82,10 @@ bool ExplorableSpace::BodyFits(std::int64_t index) const {
   if (!(c.array() >= margin_lo_.array()).all() || !(c.array() <= margin_hi_.array()).all()) {
     return false;
   }
-  if (occupied_since_s_.empty()) return true;
+  if (occupied_since_s_ == nullptr) return true;
   for (const Index3& b : ball_) {
     const Index3 v = c + b;
-    if (g.InGrid(v) && occupied_since_s_[static_cast<size_t>(g.Linear(v))] >= 0.0f) return false;
+    if (g.InGrid(v) && occupied_since_s_->Get(g.Linear(v)) >= 0.0f) return false;
   }
   return true;
 }
@@ -112,12 +113,23 @@ std::vector<UnknownRegion> ExplorableSpace::Search(std::span<const std::int64_t>
   const double voxel_m3 = std::pow(g.resolution_m(), 3);
   // A region small enough to be a pocket is flooded whole before it is judged.
   const double flood_cap_m3 = pockets ? std::max(volume_cap_m3, kMaxPocket_m3) : volume_cap_m3;
-  if (mark_.empty()) mark_.assign(static_cast<size_t>(g.size()), 0);
-  std::vector<std::uint8_t>& mark = mark_;
+  if (mark_.size() != g.size()) mark_ = VoxelPages<std::uint8_t>(g.size(), 0);
+  VoxelPages<std::uint8_t>& mark = mark_;
   std::vector<std::int64_t> open;
   std::vector<std::int64_t>& covered = covered_;
   std::vector<UnknownRegion> out;
   reached_.clear();
+  reached_listed_ = true;
+  auto reach = [&](std::int64_t j) {
+    mark.Ref(j) |= kReached;
+    if (!reached_listed_) return;
+    if (reached_.size() < kMaxListed) {
+      reached_.push_back(j);
+    } else {
+      reached_listed_ = false;
+      reached_.clear();
+    }
+  };
   bool done = false;
   for (std::int64_t f : frontier) {
     if (done) break;
@@ -127,16 +139,16 @@ std::vector<UnknownRegion> ExplorableSpace::Search(std::span<const std::int64_t>
       const Index3 q = cf + o;
       if (!g.InGrid(q)) continue;
       const std::int64_t seed = g.Linear(q);
-      if ((mark[static_cast<size_t>(seed)] & kReached) != 0 || !IsPlace(seed)) continue;
+      if ((mark.Get(seed) & kReached) != 0 || !IsPlace(seed)) continue;
       // A new region: flood its places, counting the unknown voxels the body overlaps.
       UnknownRegion r;
       r.min_W = Vec3::Constant(std::numeric_limits<double>::infinity());
       r.max_W = -r.min_W;
       Index3 lo = g.Coord(seed), hi = lo;
-      mark[static_cast<size_t>(seed)] |= kReached;
-      reached_.push_back(seed);
+      reach(seed);
       open.assign(1, seed);
       covered.clear();
+      covered_listed_ = true;
       while (!open.empty() && r.volume_m3 < flood_cap_m3) {
         const std::int64_t i = open.back();
         open.pop_back();
@@ -148,19 +160,24 @@ std::vector<UnknownRegion> ExplorableSpace::Search(std::span<const std::int64_t>
           const Index3 v = c + b;
           if (!g.InGrid(v)) continue;
           const std::int64_t j = g.Linear(v);
-          std::uint8_t& m = mark[static_cast<size_t>(j)];
-          if ((m & kCovered) != 0 || map_.State(j) != VoxelState::kUnknown) continue;
-          m |= kCovered;
-          covered.push_back(j);
+          if ((mark.Get(j) & kCovered) != 0 || map_.State(j) != VoxelState::kUnknown) continue;
+          mark.Ref(j) |= kCovered;
+          if (covered_listed_) {
+            if (covered.size() < kMaxListed) {
+              covered.push_back(j);
+            } else {
+              covered_listed_ = false;
+              covered.clear();
+            }
+          }
           r.volume_m3 += voxel_m3;
         }
         for (const Index3& o2 : Neighbours26()) {
           const Index3 v = c + o2;
           if (!g.InGrid(v)) continue;
           const std::int64_t j = g.Linear(v);
-          if ((mark[static_cast<size_t>(j)] & kReached) != 0 || !IsPlace(j)) continue;
-          mark[static_cast<size_t>(j)] |= kReached;
-          reached_.push_back(j);
+          if ((mark.Get(j) & kReached) != 0 || !IsPlace(j)) continue;
+          reach(j);
           open.push_back(j);
         }
       }
@@ -168,7 +185,13 @@ std::vector<UnknownRegion> ExplorableSpace::Search(std::span<const std::int64_t>
       r.max_W = g.Center(hi);
       const bool whole = open.empty();
       const bool pocket = pockets && whole && r.volume_m3 >= min_volume_m3_ && IsPocket(lo, hi);
-      for (std::int64_t j : covered) mark[static_cast<size_t>(j)] &= ~kCovered;
+      if (covered_listed_) {
+        for (std::int64_t j : covered) mark.Ref(j) &= ~kCovered;
+      } else {
+        mark.ForEachPageMutable([](std::int64_t, std::uint8_t* m, int count) {
+          for (int k = 0; k < count; ++k) m[k] &= ~kCovered;
+        });
+      }
       if (pocket) continue;  // its places stay reached: not seeded again
       out.push_back(r);
       if (r.volume_m3 >= min_volume_m3_) total_m3 += r.volume_m3;
@@ -179,8 +202,25 @@ std::vector<UnknownRegion> ExplorableSpace::Search(std::span<const std::int64_t>
       }
     }
   }
-  for (std::int64_t j : reached_) mark[static_cast<size_t>(j)] = 0;
+  if (reached_listed_) {
+    for (std::int64_t j : reached_) mark.Ref(j) = 0;
+  } else {
+    mark.Clear();
+  }
   return out;
+}
+
+template <typename F>
+void ExplorableSpace::ForEachCovered(F&& f) const {
+  if (covered_listed_) {
+    for (std::int64_t i : covered_) f(i);
+    return;
+  }
+  mark_.ForEachPage([&](std::int64_t first, const std::uint8_t* m, int count) {
+    for (int k = 0; k < count; ++k) {
+      if ((m[k] & kCovered) != 0) f(first + k);
+    }
+  });
 }
 
 // The region just flooded (its unknown voxels in covered_, marked kCovered; its places' grid
@@ -191,10 +231,10 @@ std::vector<UnknownRegion> ExplorableSpace::Search(std::span<const std::int64_t>
 // body is clear of the region).
 bool ExplorableSpace::IsPocket(const Index3& lo, const Index3& hi) const {
   const GridGeometry& g = map_.geometry();
-  std::vector<std::uint8_t>& mark = mark_;
+  VoxelPages<std::uint8_t>& mark = mark_;
   double known = 0.0, faces = 0.0;
   std::vector<std::int64_t> way, open;
-  for (std::int64_t i : covered_) {
+  ForEachCovered([&](std::int64_t i) {
     const Index3 c = g.Coord(i);
     for (const Index3& o : kFaces) {
       const Index3 v = c + o;
@@ -203,17 +243,17 @@ bool ExplorableSpace::IsPocket(const Index3& lo, const Index3& hi) const {
         continue;
       }
       const std::int64_t j = g.Linear(v);
-      std::uint8_t& m = mark[static_cast<size_t>(j)];
+      const std::uint8_t m = mark.Get(j);
       if ((m & kCovered) != 0) continue;
       faces += 1.0;
       if (map_.State(j) == VoxelState::kUnknown) continue;
       known += 1.0;
       if ((m & kOnWay) == 0 && map_.State(j) == VoxelState::kFree && BodyFits(j)) {
-        m |= kOnWay;
+        mark.Ref(j) |= kOnWay;
         way.push_back(j);
       }
     }
-  }
+  });
   bool sealed = known >= kMinKnownShare * faces;
   const int grow = static_cast<int>(std::ceil(radius_m_ / g.resolution_m())) + 1;
   const Index3 way_lo = lo - Index3::Constant(grow), way_hi = hi + Index3::Constant(grow);
@@ -225,18 +265,19 @@ bool ExplorableSpace::IsPocket(const Index3& lo, const Index3& hi) const {
       const Index3 v = c + o;
       if (!g.InGrid(v)) continue;
       const std::int64_t j = g.Linear(v);
-      std::uint8_t& m = mark[static_cast<size_t>(j)];
-      if ((m & kOnWay) != 0 || map_.State(j) != VoxelState::kFree || !BodyFits(j)) continue;
+      if ((mark.Get(j) & kOnWay) != 0 || map_.State(j) != VoxelState::kFree || !BodyFits(j)) {
+        continue;
+      }
       if ((v.array() <= way_lo.array()).any() || (v.array() >= way_hi.array()).any()) {
         sealed = false;
         break;
       }
-      m |= kOnWay;
+      mark.Ref(j) |= kOnWay;
       way.push_back(j);
       open.push_back(j);
     }
   }
-  for (std::int64_t j : way) mark[static_cast<size_t>(j)] &= ~kOnWay;
+  for (std::int64_t j : way) mark.Ref(j) &= ~kOnWay;
   return sealed;
 }
 

@@ -10,34 +10,40 @@ namespace eaae {
 NativeMap::NativeMap(const GridGeometry& geometry, const SensorModel& model, int threads,
                      std::shared_ptr<ThreadPool> pool)
     : OccupancyMap(geometry, model),
-      log_odds_(static_cast<size_t>(geometry.size()), std::numeric_limits<float>::quiet_NaN()),
-      state_(static_cast<size_t>(geometry.size()), static_cast<std::uint8_t>(VoxelState::kUnknown)),
-      stamp_(static_cast<size_t>(geometry.size()), 0),
+      log_odds_(geometry.size(), std::numeric_limits<float>::quiet_NaN()),
       pool_(pool ? std::move(pool) : std::make_shared<ThreadPool>(threads)) {
   walkers_.resize(static_cast<size_t>(pool_->threads() > 1 ? pool_->threads() : 0));
-  dense_state_ = state_.data();
-  for (Walker& w : walkers_) w.stamp.assign(stamp_.size(), 0);
+  log_odds_pages_ = &log_odds_;
 }
 
-void NativeMap::Apply(std::int64_t index, float delta, ScanUpdate* update) {
-  float& l = log_odds_[static_cast<size_t>(index)];
-  std::uint8_t& state = state_[static_cast<size_t>(index)];
-  const auto before = static_cast<VoxelState>(state);
-  const float base = l != l ? 0.0f : l;
-  l = std::clamp(base + delta, clamp_min_log_, clamp_max_log_);
-  const VoxelState after = StateOf(l);
-  state = static_cast<std::uint8_t>(after);
-  if (update != nullptr) {
-    ++update->updated_voxels;
-    if (after != before) update->changed.push_back(index);
-    if (before == VoxelState::kUnknown) ++update->newly_known;
+void NativeMap::ApplyRun(std::span<const std::int64_t> voxels, float delta, ScanUpdate* update) {
+  // Consecutive voxels of a ray mostly share a page: one lookup per page change.
+  constexpr int kBits = VoxelPages<float>::kPageBits;
+  constexpr std::int64_t kMask = VoxelPages<float>::kPageSize - 1;
+  std::int64_t page = -1;
+  float* l = nullptr;
+  for (std::int64_t i : voxels) {
+    if ((i >> kBits) != page) {
+      page = i >> kBits;
+      l = log_odds_.Page(i);
+    }
+    float& log_odds = l[i & kMask];
+    const VoxelState before = StateOf(log_odds);
+    const float base = log_odds != log_odds ? 0.0f : log_odds;
+    log_odds = std::clamp(base + delta, clamp_min_log_, clamp_max_log_);
+    const VoxelState after = StateOf(log_odds);
+    if (update != nullptr) {
+      ++update->updated_voxels;
+      if (after != before) update->changed.push_back(i);
+      if (before == VoxelState::kUnknown) ++update->newly_known;
+    }
   }
 }
 
 void NativeMap::ApplyAll(std::span<const std::int64_t> voxels, float delta, ScanUpdate* update) {
   constexpr size_t kMinPerShare = 4096;  // below this the hand-off costs more than it saves
   if (walkers_.empty() || update == nullptr || voxels.size() < 2 * kMinPerShare) {
-    for (std::int64_t i : voxels) Apply(i, delta, update);
+    ApplyRun(voxels, delta, update);
     return;
   }
   // The voxels are distinct: contiguous shares update in parallel, and their changes appended in
@@ -50,7 +56,7 @@ void NativeMap::ApplyAll(std::span<const std::int64_t> voxels, float delta, Scan
     w.update.newly_known = 0;
     const size_t begin = std::min(voxels.size(), static_cast<size_t>(k) * per);
     const size_t end = std::min(voxels.size(), begin + per);
-    for (size_t x = begin; x < end; ++x) Apply(voxels[x], delta, &w.update);
+    ApplyRun(voxels.subspan(begin, end - begin), delta, &w.update);
   });
   for (const Walker& w : walkers_) {
     update->changed.insert(update->changed.end(), w.update.changed.begin(), w.update.changed.end());
@@ -61,28 +67,27 @@ void NativeMap::ApplyAll(std::span<const std::int64_t> voxels, float delta, Scan
 
 namespace {
 
-// OctoMap's computeRayKeys over the grid's linear indices: the origin's voxel included, the
-// end's excluded, stopping where the ray leaves the grid (the grid is convex, so it never
-// re-enters). Written for the optimiser: register state, selects, values rather than
-// std::min references (measured 2.1 ms -> 1.25 ms per frame; integer masks were slower).
+// OctoMap's computeRayKeys over the indices of the frame's box: the origin's voxel included,
+// the end's excluded, stopping where the ray leaves the box (which holds the origin's and the
+// end's voxels, so within the grid the ray never leaves it before its end). Written for the
+// optimiser: register state, selects, values rather than std::min references (measured 2.1 ms
+// -> 1.25 ms per frame; integer masks were slower).
 struct RayWalker {
   double tx, ty, tz, dx, dy, dz, length;
-  std::int64_t index, sx, sy, sz;
-  int cx, cy, cz, ex, ey, ez, stx, sty, stz;
-  bool alive{false};
+  std::int64_t index, sx, sy, sz;             // box index and its steps
+  int cx, cy, cz, ex, ey, ez, stx, sty, stz;  // box coordinates
 
-  // Returns the origin voxel's index, or -1 when the ray has no voxel to visit.
-  std::int64_t Start(const GridGeometry& g, const Vec3& origin_W, const Vec3& end_W) {
-    alive = false;
+  // False when the ray has no voxel to visit; else the origin's voxel is the first.
+  [[gnu::always_inline]] bool Start(const GridGeometry& g, const BoxStamps& box,
+                                    const Vec3& origin_W, const Vec3& end_W) {
     const Index3 key0 = g.KeyOf(origin_W), key_end = g.KeyOf(end_W);
-    if (key0 == key_end) return -1;
+    if (key0 == key_end) return false;
     const Index3 c = key0 - g.key_lo(), ce = key_end - g.key_lo();
     const double res = g.resolution_m();
     Vec3 dir = end_W - origin_W;
     length = dir.norm();
     dir /= length;
-    const std::int64_t stride[3] = {1, g.dims().x(),
-                                    static_cast<std::int64_t>(g.dims().x()) * g.dims().y()};
+    const std::int64_t stride[3] = {1, box.stride_y(), box.stride_z()};
     int step[3];
     double t_max[3], t_delta[3];
     InitDda(origin_W, dir, key0, res, step, t_max, t_delta);
@@ -90,15 +95,15 @@ struct RayWalker {
     dx = t_delta[0], dy = t_delta[1], dz = t_delta[2];
     stx = step[0], sty = step[1], stz = step[2];
     sx = step[0] * stride[0], sy = step[1] * stride[1], sz = step[2] * stride[2];
-    cx = c.x(), cy = c.y(), cz = c.z();
-    ex = ce.x(), ey = ce.y(), ez = ce.z();
-    index = g.Linear(c);
-    alive = true;
-    return index;
+    const Index3 b = c - box.lo(), be = ce - box.lo();
+    cx = b.x(), cy = b.y(), cz = b.z();
+    ex = be.x(), ey = be.y(), ez = be.z();
+    index = box.Index(c);
+    return true;
   }
 
-  // Advances one voxel; returns its index, or -1 (and stops) at the end.
-  std::int64_t Step(const int* dims) {
+  // Advances one voxel; false (and stops) at the end.
+  bool Step(const int* dims) {
     const bool bx = tx < ty && tx < tz;
     const bool by = !bx && ty < tz;
     const bool bz = !bx && !by;
@@ -116,11 +121,7 @@ struct RayWalker {
     // By value: std::min returns a reference, which made the compiler spill t to the stack.
     const double txy = tx < ty ? tx : ty;
     const double t_next = txy < tz ? txy : tz;
-    if (outside || at_end || t_next > length) {
-      alive = false;
-      return -1;
-    }
-    return index;
+    return !(outside || at_end || t_next > length);
   }
 };
 
@@ -129,24 +130,27 @@ struct RayWalker {
 template <typename F>
 void NativeMap::TraverseAll(const Vec3& origin_W, std::span<const Vec3> ends_W, F&& visit) const {
   const GridGeometry& g = geometry_;
+  const BoxStamps& box = stamp_;  // every walker's stamps cover the same box
   if (!g.InGrid(g.CoordOf(origin_W))) {
     // Origin outside the grid (not the case for a UAV inside its bounds): the generic walk.
     for (const Vec3& end : ends_W) {
       TraverseRay(origin_W, end, g.resolution_m(), [&](const Index3& key) {
         const Index3 c = key - g.key_lo();
-        if (g.InGrid(c)) visit(g.Linear(c));
+        if (g.InGrid(c) && box.Contains(c)) visit(box.Index(c));
       });
     }
     return;
   }
-  const int dims[3] = {g.dims().x(), g.dims().y(), g.dims().z()};
-  RayWalker w;
+  const int dims[3] = {box.dims().x(), box.dims().y(), box.dims().z()};
+  RayWalker start;
   for (const Vec3& end : ends_W) {
-    std::int64_t i = w.Start(g, origin_W, end);
-    while (i >= 0) {
-      visit(i);
-      i = w.Step(dims);
-    }
+    if (!start.Start(g, box, origin_W, end)) continue;
+    // A copy whose address never escapes (Start may not be inlined) stays in registers: the
+    // visit's byte stores could alias a walker in memory, forcing its reload at every step.
+    RayWalker w = start;
+    do {
+      visit(w.index);
+    } while (w.Step(dims));
   }
 }
 
@@ -163,63 +167,71 @@ void NativeMap::WalkInBlocks(const Vec3& origin_W, std::uint8_t free_mark, size_
       const size_t begin = std::min(ends_.size(), b * per);
       const size_t end = std::min(ends_.size(), begin + per);
       TraverseAll(origin_W, std::span<const Vec3>(ends_.data() + begin, end - begin),
-                  [&](std::int64_t i) {
-                    auto& st = w.stamp[static_cast<size_t>(i)];
+                  [&, stamps = w.stamp.view()](std::int64_t v) {
+                    auto& st = stamps.stamps[v];
                     if (st == free_mark) return;
                     st = free_mark;
-                    w.visited.push_back(i);
+                    w.visited.push_back(static_cast<std::uint32_t>(v));
                   });
       w.block_end.push_back(w.visited.size());
     }
   });
 }
 
-void NativeMap::SetTouchedBox(const Vec3& origin_W, ScanUpdate* update) const {
-  // Every updated voxel lies in the box of the origin and the ray ends.
-  Vec3 lo = origin_W, hi = origin_W;
+void NativeMap::FrameBox(const Vec3& origin_W, Index3* lo, Index3* hi) const {
+  Vec3 p_lo = origin_W, p_hi = origin_W;
   for (const auto* list : {&hit_centers_, &free_centers_}) {
     for (const Vec3& p : *list) {
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
+      p_lo = p_lo.cwiseMin(p);
+      p_hi = p_hi.cwiseMax(p);
     }
   }
   const Index3 last = geometry_.dims() - Index3::Ones();
-  update->touched_min = geometry_.CoordOf(lo).cwiseMax(Index3::Zero()).cwiseMin(last);
-  update->touched_max = geometry_.CoordOf(hi).cwiseMax(Index3::Zero()).cwiseMin(last);
-  if (free_.empty() && occupied_.empty()) {
-    update->touched_min = geometry_.dims();
-    update->touched_max = Index3::Constant(-1);
-  }
+  *lo = geometry_.CoordOf(p_lo).cwiseMax(Index3::Zero()).cwiseMin(last);
+  *hi = geometry_.CoordOf(p_hi).cwiseMax(Index3::Zero()).cwiseMin(last);
 }
 
 void NativeMap::Integrate(const Vec3& origin_W, std::span<const Vec3> hits_W,
                           std::span<const Vec3> free_ends_W, ScanUpdate* update) {
   if (frame_ >= 127) {
-    std::fill(stamp_.begin(), stamp_.end(), std::uint8_t{0});
-    for (Walker& w : walkers_) std::fill(w.stamp.begin(), w.stamp.end(), std::uint8_t{0});
+    stamp_.Clear();
+    for (Walker& w : walkers_) w.stamp.Clear();
     frame_ = 0;
   }
   ++frame_;
   const auto occ_mark = static_cast<std::uint8_t>(2 * frame_);
   const auto free_mark = static_cast<std::uint8_t>(2 * frame_ + 1);
   Discretize(hits_W, free_ends_W, pool_.get());
+  // Every voxel a ray crosses lies in the box of its ends' voxels; a voxel's margin round the
+  // frame's box leaves room for rounding in the walk.
+  Index3 lo, hi;
+  FrameBox(origin_W, &lo, &hi);
+  const Index3 last = geometry_.dims() - Index3::Ones();
+  const Index3 stamp_lo = (lo - Index3::Ones()).cwiseMax(Index3::Zero());
+  const Index3 stamp_hi = (hi + Index3::Ones()).cwiseMin(last);
+  stamp_.Cover(stamp_lo, stamp_hi);
+  for (Walker& w : walkers_) w.stamp.Cover(stamp_lo, stamp_hi);
   occupied_.clear();
   free_.clear();
   // Occupied first, so that a voxel both hit and passed through in this frame counts as hit.
+  const BoxStamps::View stamps = stamp_.view();
   for (const Vec3& p : hit_centers_) {
-    const auto i = geometry_.IndexOf(p);
-    if (!i) continue;
-    auto& s = stamp_[static_cast<size_t>(*i)];
+    const Index3 c = geometry_.CoordOf(p);
+    if (!geometry_.InGrid(c)) continue;
+    auto& s = stamps.stamps[stamps.Index(c)];
     if (s != occ_mark) {
       s = occ_mark;
-      occupied_.push_back(*i);
+      occupied_.push_back(geometry_.Linear(c));
     }
   }
-  auto visit = [&](std::int64_t i) {
-    auto& s = stamp_[static_cast<size_t>(i)];
+  // First visits as box indices, turned into grid indices in a loop of their own: in the walk's
+  // loop the conversion's registers made the walker's state spill.
+  free_box_.clear();
+  auto visit = [&](std::int64_t v) {
+    auto& s = stamps.stamps[v];
     if (s == occ_mark || s == free_mark) return;
     s = free_mark;
-    free_.push_back(i);
+    free_box_.push_back(static_cast<std::uint32_t>(v));
   };
   if (walkers_.size() <= 1) {
     TraverseAll(origin_W, hit_centers_, visit);
@@ -240,17 +252,31 @@ void NativeMap::Integrate(const Vec3& origin_W, std::span<const Vec3> hits_W,
       for (size_t x = begin; x < w.block_end[j]; ++x) visit(w.visited[x]);
     }
   }
+  free_.resize(free_box_.size());
+  for (size_t k = 0; k < free_box_.size(); ++k)
+    free_[k] = geometry_.Linear(stamp_.Coord(free_box_[k]));
   ApplyAll(free_, miss_log_, update);
   ApplyAll(occupied_, hit_log_, update);
-  if (update != nullptr) SetTouchedBox(origin_W, update);
+  if (update != nullptr) {
+    // Every updated voxel lies in the frame's box.
+    const bool any = !free_.empty() || !occupied_.empty();
+    update->touched_min = any ? lo : geometry_.dims();
+    update->touched_max = any ? hi : Index3::Constant(-1);
+  }
 }
 
 void NativeMap::ForEachKnown(const std::function<void(std::int64_t, float)>& f) const {
-  const auto n = static_cast<std::int64_t>(log_odds_.size());
-  for (std::int64_t i = 0; i < n; ++i) {
-    const float l = log_odds_[static_cast<size_t>(i)];
-    if (l == l) f(i, l);
-  }
+  log_odds_.ForEachPage([&](std::int64_t first, const float* values, int count) {
+    for (int k = 0; k < count; ++k) {
+      if (values[k] == values[k]) f(first + k, values[k]);
+    }
+  });
+}
+
+std::int64_t NativeMap::MemoryBytes() const {
+  std::int64_t bytes = log_odds_.bytes() + static_cast<std::int64_t>(stamp_.bytes());
+  for (const Walker& w : walkers_) bytes += static_cast<std::int64_t>(w.stamp.bytes());
+  return bytes;
 }
 
 }  // namespace eaae

@@ -1,11 +1,13 @@
 #pragma once
-// Dense native backend: one float of log-odds per voxel inside the bounds (NaN unknown) and a
-// per-voxel frame stamp so that each voxel is updated once per frame.
+// Native backend: a float of log-odds per voxel (NaN unknown; the state follows from it) in
+// pages allocated as space becomes known (VoxelPages), and, per frame, a stamp byte for each
+// voxel of the frame's box so that each voxel is updated once per frame.
 #include <memory>
 #include <vector>
 
 #include "eaae/core/parallel.hpp"
 
+#include "box_stamps.hpp"
 #include "eaae/mapping/occupancy_map.hpp"
 
 namespace eaae {
@@ -18,21 +20,20 @@ class NativeMap final : public OccupancyMap {
   std::string backend_name() const override { return "native"; }
   std::unique_ptr<OccupancyMap> Clone() const override {
     std::unique_ptr<NativeMap> copy(new NativeMap(*this));
-    copy->dense_state_ = copy->state_.data();
+    copy->log_odds_pages_ = &copy->log_odds_;
     return copy;
   }
-  float LogOdds(std::int64_t index) const override { return log_odds_[static_cast<size_t>(index)]; }
+  float LogOdds(std::int64_t index) const override { return log_odds_.Get(index); }
   void Integrate(const Vec3& origin_W, std::span<const Vec3> hits_W,
                  std::span<const Vec3> free_ends_W, ScanUpdate* update) override;
   void ForEachKnown(const std::function<void(std::int64_t, float)>& f) const override;
-  void SetLogOdds(std::int64_t index, float log_odds) override {
-    log_odds_[static_cast<size_t>(index)] = log_odds;
-    state_[static_cast<size_t>(index)] = static_cast<std::uint8_t>(StateOf(log_odds));
-  }
+  void SetLogOdds(std::int64_t index, float log_odds) override { log_odds_.Set(index, log_odds); }
+  std::int64_t MemoryBytes() const override;
 
  private:
-  NativeMap(const NativeMap&) = default;  // Clone's, which points dense_state_ at the copy
-  void Apply(std::int64_t index, float delta, ScanUpdate* update);
+  NativeMap(const NativeMap&) = default;  // Clone's, which points log_odds_pages_ at the copy
+  /// Updates each of the voxels in turn by delta (log-odds, clamped).
+  void ApplyRun(std::span<const std::int64_t> voxels, float delta, ScanUpdate* update);
   /// Apply to each of distinct voxels, in parallel shares when there are many.
   void ApplyAll(std::span<const std::int64_t> voxels, float delta, ScanUpdate* update);
   template <typename F>
@@ -40,21 +41,21 @@ class NativeMap final : public OccupancyMap {
   /// Walks every ray in blocks dealt round the walkers; each walker's first visits (by its own
   /// stamps, `free_mark` this frame) per block in its visited and block_end lists.
   void WalkInBlocks(const Vec3& origin_W, std::uint8_t free_mark, size_t blocks);
-  /// The box of the voxels a frame from origin_W to the ray ends can have updated.
-  void SetTouchedBox(const Vec3& origin_W, ScanUpdate* update) const;
-  std::vector<float> log_odds_;
-  std::vector<std::uint8_t> state_;  // StateOf(log_odds_), kept with it
-  // One byte per voxel keeps the stamps cache-resident during ray traversal; they cycle and are
-  // cleared once every 127 frames.
-  std::vector<std::uint8_t> stamp_;
+  /// The grid-coordinate box of the origin and the ray ends (every voxel the frame can update),
+  /// clipped to the grid; empty (max below min) without ray ends.
+  void FrameBox(const Vec3& origin_W, Index3* lo, Index3* hi) const;
+  VoxelPages<float> log_odds_;
+  // The frame's stamps, over its box: they cycle and are cleared once every 127 frames.
+  BoxStamps stamp_;
   std::uint8_t frame_{0};
   std::vector<std::int64_t> occupied_, free_;  // scratch, reused
+  std::vector<std::uint32_t> free_box_;        // free_ as box indices
   // Per pool thread: its own stamps (same cycle as stamp_) and first-visit list.
   struct Walker {
-    std::vector<std::uint8_t> stamp;
-    std::vector<std::int64_t> visited;
-    std::vector<size_t> block_end;  // where each of its blocks' visits end in `visited`
-    ScanUpdate update;              // its share's changes in ApplyAll
+    BoxStamps stamp;
+    std::vector<std::uint32_t> visited;  // box indices
+    std::vector<size_t> block_end;       // where each of its blocks' visits end in `visited`
+    ScanUpdate update;                   // its share's changes in ApplyAll
   };
   std::vector<Walker> walkers_;
   std::vector<Vec3> ends_;  // scratch: hit centres then free ends

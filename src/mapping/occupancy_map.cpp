@@ -3,7 +3,9 @@
 #include "eaae/core/parallel.hpp"
 
 #include <cmath>
+#include <limits>
 
+#include "box_stamps.hpp"
 #include "eaae/core/error.hpp"
 #include "key_set.hpp"
 #include "native_map.hpp"
@@ -35,7 +37,10 @@ double EntropyBits(float log_odds) {
 }
 
 OccupancyMap::OccupancyMap(const GridGeometry& geometry, const SensorModel& model)
-    : geometry_(geometry), model_(model), end_keys_(std::make_unique<KeySet64>()) {
+    : geometry_(geometry),
+      model_(model),
+      end_keys_(std::make_unique<KeySet64>()),
+      end_stamp_(std::make_unique<BoxStamps>()) {
   model_.Validate();
   hit_log_ = static_cast<float>(ProbabilityToLogOdds(model_.prob_hit));
   miss_log_ = static_cast<float>(ProbabilityToLogOdds(model_.prob_miss));
@@ -52,17 +57,17 @@ OccupancyMap::OccupancyMap(const OccupancyMap& other)
       clamp_min_log_(other.clamp_min_log_),
       clamp_max_log_(other.clamp_max_log_),
       occupied_log_(other.occupied_log_),
-      end_keys_(std::make_unique<KeySet64>()) {}
+      end_keys_(std::make_unique<KeySet64>()),
+      end_stamp_(std::make_unique<BoxStamps>()) {}
 
 OccupancyMap::~OccupancyMap() = default;
 
 void OccupancyMap::Discretize(std::span<const Vec3> hits_W, std::span<const Vec3> free_ends_W,
                               ThreadPool* pool) {
-  // End voxels inside the grid are merged with a byte stamp per voxel; the few outside it (an
-  // enclosure's walls lie just past the bounds) with a hash set.
-  if (end_stamp_.empty()) end_stamp_.assign(static_cast<size_t>(geometry_.size()), 0);
+  // End voxels inside the grid are merged with a byte stamp per voxel of their box; the few
+  // outside it (an enclosure's walls lie just past the bounds) with a hash set.
   if (++end_frame_ == 0) {
-    std::fill(end_stamp_.begin(), end_stamp_.end(), std::uint8_t{0});
+    end_stamp_->Clear();
     end_frame_ = 1;
   }
   end_keys_->Reset(256);
@@ -73,35 +78,56 @@ void OccupancyMap::Discretize(std::span<const Vec3> hits_W, std::span<const Vec3
   const Index3& lo = geometry_.key_lo();
   const size_t n_hits = hits_W.size(), n = n_hits + free_ends_W.size();
   end_codes_.resize(n);
-  auto code = [&](size_t begin, size_t end) {
+  // Each share's box of the end voxels (all of them, branch-free; clipped to the grid after).
+  const size_t shares =
+      pool != nullptr && pool->threads() > 1 && n > 0 ? static_cast<size_t>(pool->threads()) : 1;
+  share_box_.assign(2 * shares, Index3::Zero());
+  auto code = [&](size_t share, size_t begin, size_t end) {
+    int x0 = std::numeric_limits<int>::max(), y0 = x0, z0 = x0;
+    int x1 = std::numeric_limits<int>::min(), y1 = x1, z1 = x1;
     for (size_t i = begin; i < end; ++i) {
       const Vec3& p = i < n_hits ? hits_W[i] : free_ends_W[i - n_hits];
       // floor(x / res) as OctoMap computes it: a multiply by the inverse resolution.
       const Index3 k(static_cast<int>(std::floor(p.x() * inv)),
                      static_cast<int>(std::floor(p.y() * inv)),
                      static_cast<int>(std::floor(p.z() * inv)));
-      const Index3 c = k - lo;
-      end_codes_[i] = EndKey{k, geometry_.InGrid(c) ? geometry_.Linear(c) : -1};
+      end_codes_[i] = EndKey{k, geometry_.InGrid(k - lo)};
+      x0 = std::min(x0, k.x()), y0 = std::min(y0, k.y()), z0 = std::min(z0, k.z());
+      x1 = std::max(x1, k.x()), y1 = std::max(y1, k.y()), z1 = std::max(z1, k.z());
     }
+    share_box_[2 * share] = Index3(x0, y0, z0);
+    share_box_[2 * share + 1] = Index3(x1, y1, z1);
   };
-  if (pool != nullptr && pool->threads() > 1 && n > 0) {
-    const auto shares = static_cast<size_t>(pool->threads());
+  if (shares > 1) {
     const size_t per = (n + shares - 1) / shares;
     pool->ParallelFor(static_cast<int>(shares), [&](int k) {
       const size_t begin = std::min(n, static_cast<size_t>(k) * per);
-      code(begin, std::min(n, begin + per));
+      code(static_cast<size_t>(k), begin, std::min(n, begin + per));
     });
   } else {
-    code(0, n);
+    code(0, 0, n);
+  }
+  Index3 box_lo = Index3::Constant(std::numeric_limits<int>::max());
+  Index3 box_hi = Index3::Constant(std::numeric_limits<int>::min());
+  for (size_t k = 0; k < shares; ++k) {
+    box_lo = box_lo.cwiseMin(share_box_[2 * k]);
+    box_hi = box_hi.cwiseMax(share_box_[2 * k + 1]);
+  }
+  if ((box_hi.array() >= box_lo.array()).all()) {  // keys, not the extremes of no keys at all
+    box_lo = (box_lo - lo).cwiseMax(Index3::Zero());
+    box_hi = (box_hi - lo).cwiseMin(geometry_.dims() - Index3::Ones());
+    if ((box_hi.array() >= box_lo.array()).all()) end_stamp_->Cover(box_lo, box_hi);
   }
   size_t outside = 0;
+  const BoxStamps::View stamps = end_stamp_->view();
+  const std::uint8_t mark = end_frame_;
   for (size_t i = 0; i < n; ++i) {
     const EndKey& e = end_codes_[i];
     bool fresh;
-    if (e.index >= 0) {
-      std::uint8_t& s = end_stamp_[static_cast<size_t>(e.index)];
-      fresh = s != end_frame_;
-      s = end_frame_;
+    if (e.in_grid) {
+      std::uint8_t& s = stamps.stamps[stamps.Index(e.key - lo)];
+      fresh = s != mark;
+      s = mark;
     } else {
       if (++outside > 128) end_keys_->Reserve(2 * outside);
       fresh = end_keys_->Insert(PackKey(e.key.x(), e.key.y(), e.key.z()));

@@ -19,6 +19,9 @@ class OctomapMap final : public OccupancyMap {
                  std::span<const Vec3> free_ends_W, ScanUpdate* update) override;
   void ForEachKnown(const std::function<void(std::int64_t, float)>& f) const override;
   void SetLogOdds(std::int64_t index, float log_odds) override;
+  std::int64_t MemoryBytes() const override {
+    return static_cast<std::int64_t>(tree_.memoryUsage());
+  }
   const octomap::OcTree& tree() const { return tree_; }
 
  private:

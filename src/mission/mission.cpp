@@ -284,9 +284,13 @@ MissionResult Mission::Finish(MissionState& st, Termination end) const {
   out.energy_j = st.sim.energy_exact_j();
   out.mean_power_w = out.explore_time_s > 0.0 ? out.energy_j / out.explore_time_s : 0.0;
   out.explored_fraction = ExploredFraction(*st.map);
-  for (std::int64_t i = 0; i < st.map->geometry().size(); ++i) {
-    if (st.map->State(i) != VoxelState::kOccupied) continue;
-    const float first = st.first_occupied_s[static_cast<size_t>(i)];
+  std::vector<std::int64_t> occupied;  // in grid order, whatever order the backend gives
+  st.map->ForEachKnown([&](std::int64_t i, float) {
+    if (st.map->State(i) == VoxelState::kOccupied) occupied.push_back(i);
+  });
+  std::sort(occupied.begin(), occupied.end());
+  for (std::int64_t i : occupied) {
+    const float first = st.first_occupied_s.Get(i);
     out.occupied.push_back(OccupiedVoxel{st.map->geometry().Center(i),
                                          first == MissionState::kNeverOccupied ? 0.0f : first});
   }

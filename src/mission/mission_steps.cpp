@@ -66,8 +66,8 @@ Trajectory YawScan(const FlatState& from, double max_yaw_rate) {
 // What a replay shows of a decision.
 // Left out of the ending's test of explorable space (MissionState::dormant, looked_at).
 bool Asleep(const MissionState& st, std::int64_t i) {
-  const auto k = static_cast<size_t>(i);
-  return st.dormant[k] != 0 || (st.looked_at[k] != 0 && st.visits[k] >= kIgnoreAfterVisits);
+  return st.dormant.Get(i) != 0 ||
+         (st.looked_at.Get(i) != 0 && st.visits.Get(i) >= kIgnoreAfterVisits);
 }
 
 DecisionRecord Record(const Decision& d, double t_s, const Vec3& p_W) {
@@ -159,9 +159,9 @@ void Mission::SenseAndMap(MissionState& st) const {
     st.decisions.NoteMapUpdate(st.map->geometry(), u);
     const auto t_s = static_cast<float>(st.sim.time_s());
     for (std::int64_t i : u.changed) {
-      float& first = st.first_occupied_s[static_cast<size_t>(i)];
-      if (first == MissionState::kNeverOccupied && st.map->State(i) == VoxelState::kOccupied) {
-        first = t_s;
+      if (st.map->State(i) == VoxelState::kOccupied &&
+          st.first_occupied_s.Get(i) == MissionState::kNeverOccupied) {
+        st.first_occupied_s.Ref(i) = t_s;
       }
     }
     WakeAround(st, u.changed);
@@ -329,7 +329,7 @@ Decision Mission::MakeDecision(MissionState& st, const FlatState& from) const {
   if (st.tracking_margin) st.decisions.clearance_margin_m = st.margin_m();
   st.candidate_voxels.clear();
   for (std::int64_t i : st.frontiers->voxels()) {
-    if (st.visits[static_cast<size_t>(i)] < kIgnoreAfterVisits) st.candidate_voxels.push_back(i);
+    if (st.visits.Get(i) < kIgnoreAfterVisits) st.candidate_voxels.push_back(i);
   }
   const std::optional<EnergyBudget> budget = battery_->BudgetBeforeDecision(st);
   // Whether a cluster borders explorable space (dormant voxels left out). Those that do not are
@@ -575,8 +575,8 @@ void Mission::FinishGoal(MissionState& st, bool reached, double t_s) const {
     }
     // What is left of the cluster was in view from its viewpoint and stayed a frontier.
     for (std::int64_t i : g.voxels) {
-      st.dormant[static_cast<size_t>(i)] = 1;
-      st.looked_at[static_cast<size_t>(i)] = 1;
+      st.dormant.Ref(i) = 1;
+      st.looked_at.Ref(i) = 1;
     }
   }
   g.record.t_end_s = t_s;
@@ -608,8 +608,7 @@ void Mission::FinishGoal(MissionState& st, bool reached, double t_s) const {
 
 void Mission::CountVisit(MissionState& st, const std::vector<std::int64_t>& voxels) const {
   for (std::int64_t i : voxels) {
-    std::uint8_t& v = st.visits[static_cast<size_t>(i)];
-    if (st.frontiers->Contains(i) && v < kIgnoreAfterVisits) ++v;
+    if (st.frontiers->Contains(i) && st.visits.Get(i) < kIgnoreAfterVisits) ++st.visits.Ref(i);
   }
 }
 
@@ -715,7 +714,7 @@ PlanControl Mission::Control(const MissionState& st) const {
 ExplorableSpace Mission::Explorable(const MissionState& st) const {
   const double r = config_.quad.collision_radius_m;
   const ExplorableParams p{r, r + config_.decision.clearance_margin_m};
-  return ExplorableSpace(*st.map, *st.esdf, p, st.first_occupied_s);
+  return ExplorableSpace(*st.map, *st.esdf, p, &st.first_occupied_s);
 }
 
 const std::vector<std::int64_t>& Mission::AwakeFrontier(MissionState& st) const {
@@ -732,7 +731,7 @@ void Mission::WakeAround(MissionState& st, std::span<const std::int64_t> changed
   for (std::int64_t i : changed) {
     for (std::int64_t step : {std::int64_t{0}, sx, -sx, sy, -sy, sz, -sz}) {
       const std::int64_t j = i + step;  // a step off the grid's edge wraps: waking more is safe
-      if (j >= 0 && j < g.size()) st.dormant[static_cast<size_t>(j)] = 0;
+      if (j >= 0 && j < g.size()) st.dormant.Set(j, 0);
     }
   }
 }

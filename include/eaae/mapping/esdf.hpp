@@ -32,6 +32,8 @@ struct EsdfParams {
 struct EsdfScratch {
   std::vector<float> f, d, z;
   std::vector<int> v;
+  std::vector<std::uint8_t> row;  // a row's states, then its obstacle flags
+  std::vector<float> out;         // a row's distances
 };
 
 class Esdf {
@@ -52,7 +54,7 @@ class Esdf {
   /// Recomputes every voxel.
   void Recompute(const OccupancyMap& map);
   /// Distance at a voxel, m.
-  float Distance(std::int64_t index) const { return dist_[static_cast<size_t>(index)]; }
+  float Distance(std::int64_t index) const { return dist_.Get(index); }
   /// Distance at the voxel holding p; 0 outside the grid (the outside is not free space).
   /// What the field measures distance to: occupied voxels, and unknown ones when they count.
   bool IsObstacle(VoxelState s) const {
@@ -60,17 +62,19 @@ class Esdf {
   }
   double DistanceAt(const Vec3& p_W) const {
     const auto i = geometry_.IndexOf(p_W);
-    return i ? static_cast<double>(dist_[static_cast<size_t>(*i)]) : 0.0;
+    return i ? static_cast<double>(dist_.Get(*i)) : 0.0;
   }
   /// Trilinear interpolation of the distance and its gradient (for optimisers).
   double Interpolate(const Vec3& p_W, Vec3* gradient_W) const;
+  /// Bytes the field takes: pages only where a distance is below the cap, or an obstacle.
+  std::int64_t MemoryBytes() const { return dist_.bytes() + obstacle_.bytes(); }
 
  private:
   std::int64_t ComputeBox(const OccupancyMap& map, const Index3& lo, const Index3& hi);
   // The x pass over one row of `len` voxels from grid index `row`: squared voxel distances to
   // the nearest obstacle on the row into `out` (those above `drop` as far); `left` is scratch.
   void RowSquaredDistances(const OccupancyMap& map, std::int64_t row, int len, float drop,
-                           int* left, float* out);
+                           EsdfScratch& scratch, float* out);
   // Distances in m from the squared voxel distances of the grown box [glo, ...] (strides sy,
   // sz) into the field over [lo, hi].
   void WriteDistances(const Index3& lo, const Index3& hi, const Index3& glo, std::ptrdiff_t sy,
@@ -80,8 +84,10 @@ class Esdf {
   void Split(int len, F&& body);
   GridGeometry geometry_;
   EsdfParams params_;
-  std::vector<float> dist_;
-  std::vector<std::uint8_t> obstacle_;  // obstacle status the field was last computed for
+  // Voxels far from every obstacle hold the fill (the cap, or 0 with unknown as obstacle) and
+  // take no memory.
+  VoxelPages<float> dist_;
+  VoxelPages<std::uint8_t> obstacle_;  // obstacle status the field was last computed for
   Index3 dirty_lo_{Index3::Constant(1 << 30)}, dirty_hi_{Index3::Constant(-1)};
   // Scratch buffers reused between updates.
   std::vector<float> work_;

@@ -47,9 +47,9 @@ class ExplorableSpace {
   /// Also keeps the body clear of every voxel the map once held occupied: `occupied_since_s`
   /// gives, by grid index, the time each voxel first became occupied (negative: never). Rays
   /// that graze a surface can clear its voxels again, which would open a way into the obstacle
-  /// behind it. It must outlive this and hold a value per voxel.
+  /// behind it. It must outlive this and hold a value per voxel of the map.
   ExplorableSpace(const OccupancyMap& map, const Esdf& esdf, const ExplorableParams& params,
-                  std::span<const float> occupied_since_s);
+                  const VoxelPages<float>* occupied_since_s);
 
   /// The body fits round the voxel's centre: inside the bounds by its radius, no occupied voxel
   /// centre within the clearance, and none once occupied within its radius.
@@ -97,17 +97,24 @@ class ExplorableSpace {
   // The grid coordinates a place's centre may take: radius_m from the bounds (they are walls).
   Index3 margin_lo_{Index3::Zero()}, margin_hi_{Index3::Zero()};
   std::vector<Index3> ball_;  ///< offsets of the voxels the body overlaps round a place
-  std::span<const float> occupied_since_s_;
-  // Scratch of Regions, a byte a voxel, cleared after each call (so one caller at a time).
-  mutable std::vector<std::uint8_t> mark_;
+  const VoxelPages<float>* occupied_since_s_{nullptr};
+  // Scratch of Regions, a byte a voxel in pages, cleared after each call (so one caller at a
+  // time): through the lists of the voxels marked while they are short, else page by page.
+  mutable VoxelPages<std::uint8_t> mark_;
   mutable std::vector<std::int64_t> reached_;
   mutable std::vector<std::int64_t> covered_;  ///< the unknown voxels of the region flooded
+  mutable bool reached_listed_{true}, covered_listed_{true};  ///< the lists hold every voxel
+  /// Longest a list of marked voxels grows: past it marks are cleared by a pass over the pages.
+  static constexpr size_t kMaxListed = size_t{1} << 18;
   // Regions, with pockets left out when `pockets` (each region of at most kMaxPocket_m3 is
   // then flooded whole).
   std::vector<UnknownRegion> Search(std::span<const std::int64_t> frontier, double volume_cap_m3,
                                     double total_cap_m3, bool pockets) const;
   // The region just flooded is the inside of an obstacle: known voxels round it, no way in.
   bool IsPocket(const Index3& lo, const Index3& hi) const;
+  // Calls f(index) for each voxel of the region just flooded (marked kCovered).
+  template <typename F>
+  void ForEachCovered(F&& f) const;
 };
 
 }  // namespace eaae

@@ -15,8 +15,11 @@ class FrontierSet {
   void Update(const OccupancyMap& map, std::span<const std::int64_t> changed);
   /// Full recomputation over the grid.
   void Recompute(const OccupancyMap& map);
-  bool Contains(std::int64_t index) const { return slot_[static_cast<size_t>(index)] >= 0; }
+  bool Contains(std::int64_t index) const { return slot_.Get(index) >= 0; }
   size_t size() const { return voxels_.size(); }
+  std::int64_t MemoryBytes() const {
+    return slot_.bytes() + static_cast<std::int64_t>(voxels_.capacity() * sizeof(std::int64_t));
+  }
   /// Frontier voxel indices, in no particular order.
   const std::vector<std::int64_t>& voxels() const { return voxels_; }
   /// True when the voxel is a frontier voxel of `map` (the definition, evaluated afresh).
@@ -25,7 +28,7 @@ class FrontierSet {
  private:
   void Set(std::int64_t index, bool frontier);
   GridGeometry geometry_;
-  std::vector<std::int32_t> slot_;  // position in voxels_, or -1
+  VoxelPages<std::int32_t> slot_;  // position in voxels_, or -1
   std::vector<std::int64_t> voxels_;
 };
 

@@ -2,6 +2,7 @@
 // Probabilistic occupancy map with OctoMap semantics (Hornung et al. 2013): log-odds per voxel,
 // max-range insertion, each voxel updated once per frame with occupied taking precedence,
 // clamping. Two backends answer alike: a dense native grid built for speed and liboctomap's OcTree.
+#include <algorithm>
 #include <functional>
 #include <memory>
 #include <span>
@@ -10,6 +11,7 @@
 
 #include "eaae/core/params.hpp"
 #include "eaae/mapping/grid.hpp"
+#include "eaae/mapping/voxel_pages.hpp"
 
 namespace eaae {
 
@@ -85,8 +87,30 @@ class OccupancyMap {
   /// Log-odds of a voxel, NaN when unknown.
   virtual float LogOdds(std::int64_t index) const = 0;
   VoxelState State(std::int64_t index) const {
-    if (dense_state_ != nullptr) return static_cast<VoxelState>(dense_state_[index]);
+    if (log_odds_pages_ != nullptr) return StateOf(log_odds_pages_->Get(index));
     return StateOf(LogOdds(index));
+  }
+  /// States of voxels first..first + count - 1 (VoxelState values) into out.
+  void ReadStates(std::int64_t first, std::int64_t count, std::uint8_t* out) const {
+    if (log_odds_pages_ == nullptr) {
+      for (std::int64_t k = 0; k < count; ++k) out[k] = static_cast<std::uint8_t>(State(first + k));
+      return;
+    }
+    constexpr std::int64_t kPage = VoxelPages<float>::kPageSize;
+    while (count > 0) {
+      const std::int64_t offset = first & (kPage - 1), run = std::min(count, kPage - offset);
+      const float* p = log_odds_pages_->FindPage(first);
+      if (p == nullptr) {
+        std::fill(out, out + run, static_cast<std::uint8_t>(VoxelState::kUnknown));
+      } else {
+        // Branch-free, so that the loop vectorises: unknown 0, free 1, occupied 2.
+        for (std::int64_t k = 0; k < run; ++k) {
+          const float l = p[offset + k];
+          out[k] = static_cast<std::uint8_t>((l == l ? 1 : 0) + (l >= occupied_log_ ? 1 : 0));
+        }
+      }
+      first += run, count -= run, out += run;
+    }
   }
   /// The state a log-odds value stands for.
   VoxelState StateOf(float log_odds) const {
@@ -108,6 +132,8 @@ class OccupancyMap {
   virtual void ForEachKnown(const std::function<void(std::int64_t, float)>& f) const = 0;
   /// Sets a voxel's log-odds directly (NaN makes it unknown): for tests and map loading.
   virtual void SetLogOdds(std::int64_t index, float log_odds) = 0;
+  /// Bytes the map's voxels take (and a native map's per-frame stamps), for memory budgets.
+  virtual std::int64_t MemoryBytes() const = 0;
 
   /// Marks the unknown voxels within radius of a point free (one miss update): the space the
   /// vehicle itself occupies at start-up, which its camera cannot see (blind below 0.5 m).
@@ -131,7 +157,8 @@ class OccupancyMap {
   float clamp_max_log() const { return clamp_max_log_; }
 
  protected:
-  /// For Clone: the scratch is fresh, and a dense backend points dense_state_ at its copy.
+  /// For Clone: the scratch is fresh, and a backend with log-odds pages points
+  /// log_odds_pages_ at its copy.
   OccupancyMap(const OccupancyMap& other);
   OccupancyMap& operator=(const OccupancyMap&) = delete;
   GridGeometry geometry_;
@@ -147,21 +174,22 @@ class OccupancyMap {
 
   float hit_log_, miss_log_, clamp_min_log_, clamp_max_log_, occupied_log_;
   std::vector<Vec3> hit_centers_, free_centers_;
-  /// A backend that keeps every voxel's state in a dense byte array (a VoxelState each) points
-  /// here to it, so that State, the hottest query of frontiers, the ESDF and collision checks,
-  /// skips the virtual call and reads a quarter of the memory log-odds would take.
-  const std::uint8_t* dense_state_{nullptr};
+  /// A backend that keeps every voxel's log-odds in pages (NaN unknown) points here to them, so
+  /// that State, the hottest query of frontiers, the ESDF and collision checks, skips the
+  /// virtual call.
+  const VoxelPages<float>* log_odds_pages_{nullptr};
 
  private:
   std::unique_ptr<class KeySet64> end_keys_;
-  std::vector<std::uint8_t> end_stamp_;
+  std::unique_ptr<class BoxStamps> end_stamp_;  // over the box of a frame's end voxels
   std::uint8_t end_frame_{0};
-  // Per end point: its voxel key and its linear index in the grid (-1 outside it).
+  // Per end point: its voxel key, and whether the voxel is in the grid.
   struct EndKey {
     Index3 key;
-    std::int64_t index;
+    bool in_grid;
   };
   std::vector<EndKey> end_codes_;
+  std::vector<Index3> share_box_;  // per share of Discretize's pass: its box's min and max
 };
 
 /// `pool`: threads for the native backend's ray walks, shared with other parts of a pipeline

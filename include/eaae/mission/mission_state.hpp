@@ -107,11 +107,11 @@ struct MissionState : MissionMap {
         cluster_rng(seed, "clustering"),
         latency_rng(seed, "latency"),
         meter(meter_params, seed) {
-    const auto n = static_cast<size_t>(this->map->geometry().size());
-    visits.assign(n, 0);
-    dormant.assign(n, 0);
-    looked_at.assign(n, 0);
-    first_occupied_s.assign(n, kNeverOccupied);
+    const std::int64_t n = this->map->geometry().size();
+    visits = VoxelPages<std::uint8_t>(n, 0);
+    dormant = VoxelPages<std::uint8_t>(n, 0);
+    looked_at = VoxelPages<std::uint8_t>(n, 0);
+    first_occupied_s = VoxelPages<float>(n, kNeverOccupied);
   }
   /// first_occupied_s of a voxel never seen occupied.
   static constexpr float kNeverOccupied = -1.0f;
@@ -171,20 +171,20 @@ struct MissionState : MissionMap {
   RandomStream sensor_rng, cluster_rng, latency_rng;
   /// Per voxel: how often a goal aimed at it ended near its viewpoint with it unseen, or its
   /// cluster could not be planned to; at kIgnoreAfterVisits it is left out of decisions.
-  std::vector<std::uint8_t> visits;
+  VoxelPages<std::uint8_t> visits;
   /// Per voxel, 1: a goal ended at its cluster's viewpoint and left it a frontier voxel (what
   /// FUEL calls a dormant frontier); cleared when the voxel or a 6-neighbour changes state. The
   /// ending's test of explorable space leaves dormant voxels out (decisions do not read it).
-  std::vector<std::uint8_t> dormant;
+  VoxelPages<std::uint8_t> dormant;
   /// Per voxel, 1: a goal once ended at its cluster's viewpoint and left it a frontier voxel
   /// (never cleared). Once decisions leave it out too (visits), the ending's test does as well:
   /// looked at and given up, it is dormant for good; given up unplanned only, it is unreachable.
-  std::vector<std::uint8_t> looked_at;
+  VoxelPages<std::uint8_t> looked_at;
   std::vector<std::int64_t> awake_frontier;    // scratch of ExplorableLeft
   std::vector<std::int64_t> candidate_voxels;  // scratch of Decide
   /// Per voxel: the mission time it first became occupied, for the replay's growing map (and
   /// the ending's test, which keeps the body clear of every voxel once occupied).
-  std::vector<float> first_occupied_s;
+  VoxelPages<float> first_occupied_s;
   TimingMeans timing;
   MissionResult out;
   // The battery (enabled only).

@@ -1,0 +1,174 @@
+#include <gtest/gtest.h>
+
+#include <octomap/OcTree.h>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "eaae/core/random.hpp"
+#include "eaae/io/map_io.hpp"
+#include "eaae/io/world_io.hpp"
+#include "eaae/mapping/esdf.hpp"
+#include "eaae/mapping/explorable.hpp"
+#include "eaae/mapping/frontiers.hpp"
+#include "eaae/mapping/voxel_pages.hpp"
+#include "eaae/sensing/depth_camera.hpp"
+
+namespace eaae {
+namespace {
+
+using Pages = VoxelPages<std::int32_t>;
+
+TEST(VoxelPages, UnwrittenVoxelsReadTheFillAndTakeNoPage) {
+  Pages p(1'000'000'000, -1);
+  EXPECT_EQ(p.Get(0), -1);
+  EXPECT_EQ(p.Get(999'999'999), -1);
+  p.Set(12345, -1);  // the fill: nothing to keep
+  EXPECT_EQ(p.pages(), 0);
+  p.Set(12345, 7);
+  EXPECT_EQ(p.pages(), 1);
+  EXPECT_EQ(p.Get(12345), 7);
+  EXPECT_EQ(p.Get(12344), -1);  // same page, not written
+  EXPECT_EQ(p.Get(12345 + Pages::kPageSize), -1);
+  p.Ref(999'999'999) = 3;
+  EXPECT_EQ(p.pages(), 2);
+  // The directory for a billion voxels is a few kB; two pages of 64 and two chunks.
+  EXPECT_LT(p.bytes(), 100'000);
+  VoxelPages<float> f(100, std::numeric_limits<float>::quiet_NaN());
+  f.Set(5, std::numeric_limits<float>::quiet_NaN());  // a NaN fill is the fill too
+  EXPECT_EQ(f.pages(), 0);
+}
+
+TEST(VoxelPages, PagesComeInIndexOrderAndCopiesAreIndependent) {
+  Pages p(10'000'000, 0);
+  const std::vector<std::int64_t> written = {9'999'999, 5, 4'000'000, 70, 262'144 * 3 + 1};
+  for (std::int64_t i : written) p.Ref(i) = static_cast<std::int32_t>(i % 1000 + 1);
+  std::vector<std::int64_t> seen;
+  p.ForEachPage([&](std::int64_t first, const std::int32_t* v, int count) {
+    for (int k = 0; k < count; ++k) {
+      if (v[k] != 0) seen.push_back(first + k);
+    }
+  });
+  std::vector<std::int64_t> sorted = written;
+  std::sort(sorted.begin(), sorted.end());
+  EXPECT_EQ(seen, sorted);
+  Pages copy = p;
+  copy.Ref(5) = 99;
+  EXPECT_EQ(p.Get(5), 6);
+  EXPECT_EQ(copy.Get(5), 99);
+  EXPECT_EQ(copy.Get(9'999'999), 1000);
+  p.Clear();
+  EXPECT_EQ(p.pages(), 0);
+  EXPECT_EQ(p.Get(9'999'999), 0);
+  EXPECT_EQ(copy.Get(70), 71);
+}
+
+TEST(VoxelPages, ThreadsWritingDistinctVoxelsOfTheSamePagesLoseNothing) {
+  Pages p(1 << 22, 0);
+  constexpr int kThreads = 4;
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t) {
+    threads.emplace_back([&p, t] {
+      // Interleaved: every page is wanted by every thread at once.
+      for (std::int64_t i = t; i < (1 << 22); i += kThreads)
+        p.Ref(i) = static_cast<int>(i & 1023) + 1;
+    });
+  }
+  for (auto& th : threads) th.join();
+  std::int64_t wrong = 0;
+  for (std::int64_t i = 0; i < (1 << 22); ++i) wrong += p.Get(i) != static_cast<int>(i & 1023) + 1;
+  EXPECT_EQ(wrong, 0);
+  EXPECT_EQ(p.pages(), (1 << 22) / Pages::kPageSize);
+}
+
+// 60 frames of a loop through pillars.
+std::vector<DepthFrame> Flight(const World& w) {
+  const DepthCamera cam{CameraParams{}};
+  RandomStream rng(5, "sensor");
+  std::vector<DepthFrame> frames;
+  for (int k = 0; k < 60; ++k) {
+    const double a = 2.0 * M_PI * k / 60.0;
+    const Vec3 p(3.0 * std::cos(a) - 3.0, 2.0 * std::sin(a), 1.2);
+    frames.push_back(cam.Capture(w, p, YawAttitude(a + M_PI / 2), rng));
+  }
+  return frames;
+}
+
+TEST(SparseMap, ASiteSizedMapHoldsWhatItSawInLittleMemoryAndAgreesWithASmallOne) {
+  const World w(io::LoadWorldSpec("pillars"));
+  MapParams params;
+  // 200 x 200 x 20 m: 8e8 voxels, 4 GB as dense log-odds and states.
+  const Aabb site{Vec3(-100, -100, 0), Vec3(100, 100, 20)};
+  auto big = MakeOccupancyMap(params, site);
+  auto small = MakeOccupancyMap(params, w.bounds());
+  ASSERT_EQ(big->geometry().size(), 800'000'000);
+  for (const DepthFrame& f : Flight(w)) {
+    big->Integrate(f.origin_W, f.hits_W, f.free_ends_W, nullptr);
+    small->Integrate(f.origin_W, f.hits_W, f.free_ends_W, nullptr);
+  }
+  std::int64_t known = 0, differ = 0;
+  small->ForEachKnown([&](std::int64_t i, float l) {
+    ++known;
+    const auto j = big->geometry().IndexOf(small->geometry().Center(i));
+    ASSERT_TRUE(j.has_value());
+    differ += big->LogOdds(*j) != l ? 1 : 0;
+  });
+  EXPECT_GT(known, 100'000);
+  EXPECT_EQ(differ, 0);
+  // The walls past the pillars' bounds are in the site's.
+  const MapCounts c = big->Counts();
+  EXPECT_GE(c.free + c.occupied, known);
+  // A float a voxel in pages of 64 along x (rows partly seen cost whole pages) and the frame's
+  // stamps, about 3 MB: 17.2 bytes per known voxel here. Dense, the log-odds alone would be
+  // 3.2e9 bytes, 14 000 per known voxel.
+  const double per_known =
+      static_cast<double>(big->MemoryBytes()) / static_cast<double>(c.free + c.occupied);
+  EXPECT_LT(per_known, 24.0) << big->MemoryBytes() << " bytes for " << known << " known voxels";
+}
+
+TEST(SparseMap, TheBtFileIsTheOneLiboctomapWritesFromTheWholeTree) {
+  const World w(io::LoadWorldSpec("pillars"));
+  auto map = MakeOccupancyMap(MapParams{}, w.bounds());
+  for (const DepthFrame& f : Flight(w))
+    map->Integrate(f.origin_W, f.hits_W, f.free_ends_W, nullptr);
+  const std::string path = ::testing::TempDir() + "/pruned.bt";
+  io::WriteBt(*map, path);
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ours;
+  ours << in.rdbuf();
+  auto tree = io::ToOcTree(*map);
+  std::stringstream theirs;
+  ASSERT_TRUE(tree->writeBinary(theirs));
+  EXPECT_GT(ours.str().size(), 10'000u);
+  EXPECT_TRUE(ours.str() == theirs.str());
+}
+
+TEST(SparseMap, AnUnknownRegionLargerThanTheMarkListsIsCountedWhole) {
+  // 10 x 10 x 5 m, free but for an unknown box of 8 x 8 x 4.5 m: 288 000 voxels, past the
+  // lists of marked voxels (2^18), so the search clears its marks page by page.
+  MapParams params;
+  auto map = MakeOccupancyMap(params, Aabb{Vec3(0, 0, 0), Vec3(10, 10, 5)});
+  const GridGeometry& g = map->geometry();
+  std::int64_t unknown = 0;
+  for (std::int64_t i = 0; i < g.size(); ++i) {
+    const Index3 c = g.Coord(i);
+    const bool inside =
+        c.x() >= 10 && c.x() < 90 && c.y() >= 10 && c.y() < 90 && c.z() >= 3 && c.z() < 48;
+    unknown += inside ? 1 : 0;
+    map->SetLogOdds(i, inside ? std::numeric_limits<float>::quiet_NaN() : -1.0f);
+  }
+  ASSERT_EQ(unknown, 288'000);
+  FrontierSet f(g);
+  f.Recompute(*map);
+  Esdf esdf(g, EsdfParams{});
+  esdf.Recompute(*map);
+  const ExplorableSpace space(*map, esdf, ExplorableParams{0.25, 0.25});
+  // Every unknown voxel is a place (nothing occupied, 1 m from the bounds), so all are covered.
+  EXPECT_NEAR(space.UnexploredVolumeM3(f.voxels()), 288.0, 1e-6);
+  EXPECT_NEAR(space.UnexploredVolumeM3(f.voxels()), 288.0, 1e-6);  // the marks were cleared
+  EXPECT_TRUE(space.AnyExplorable(f.voxels()));
+}
+
+}  // namespace
+}  // namespace eaae

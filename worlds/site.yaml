@@ -1,0 +1,256 @@
+# A 200 m x 200 m x 20 m industrial site: a warehouse and an office building with
+# doorways, an outdoor rack yard, a container yard, trees and light poles, open to the
+# sky on a ground slab. Written by scripts/make_site_world.py (do not edit by hand).
+name: site
+bounds: {min: [-100, -100, 0], max: [100, 100, 20]}
+start: {position: [0, -2, 1.5], yaw: 0}
+obstacles:
+  - {type: box, center: [0.00, 0.00, -0.25], size: [240.00, 240.00, 0.50]}
+  - {type: box, center: [-65.60, 20.00, 4.00], size: [8.80, 0.30, 8.00]}
+  - {type: box, center: [-60.00, 20.00, 5.50], size: [2.40, 0.30, 5.00]}
+  - {type: box, center: [-50.00, 20.00, 4.00], size: [17.60, 0.30, 8.00]}
+  - {type: box, center: [-40.00, 20.00, 5.50], size: [2.40, 0.30, 5.00]}
+  - {type: box, center: [-34.40, 20.00, 4.00], size: [8.80, 0.30, 8.00]}
+  - {type: box, center: [-60.60, 50.00, 4.00], size: [18.80, 0.30, 8.00]}
+  - {type: box, center: [-50.00, 50.00, 5.50], size: [2.40, 0.30, 5.00]}
+  - {type: box, center: [-39.40, 50.00, 4.00], size: [18.80, 0.30, 8.00]}
+  - {type: box, center: [-70.00, 26.90, 4.00], size: [0.30, 13.80, 8.00]}
+  - {type: box, center: [-70.00, 35.00, 5.50], size: [0.30, 2.40, 5.00]}
+  - {type: box, center: [-70.00, 43.10, 4.00], size: [0.30, 13.80, 8.00]}
+  - {type: box, center: [-30.00, 23.40, 4.00], size: [0.30, 6.80, 8.00]}
+  - {type: box, center: [-30.00, 28.00, 5.50], size: [0.30, 2.40, 5.00]}
+  - {type: box, center: [-30.00, 35.00, 4.00], size: [0.30, 11.60, 8.00]}
+  - {type: box, center: [-30.00, 42.00, 5.50], size: [0.30, 2.40, 5.00]}
+  - {type: box, center: [-30.00, 46.60, 4.00], size: [0.30, 6.80, 8.00]}
+  - {type: box, center: [-50.00, 35.00, 8.15], size: [40.30, 30.30, 0.30]}
+  - {type: box, center: [-58.00, 25.00, 2.00], size: [14.00, 1.00, 4.00]}
+  - {type: box, center: [-40.00, 25.00, 2.00], size: [10.00, 1.00, 4.00]}
+  - {type: box, center: [-57.00, 30.00, 2.00], size: [14.00, 1.00, 4.00]}
+  - {type: box, center: [-41.00, 30.00, 2.00], size: [10.00, 1.00, 4.00]}
+  - {type: box, center: [-58.00, 35.00, 2.00], size: [14.00, 1.00, 4.00]}
+  - {type: box, center: [-40.00, 35.00, 2.00], size: [10.00, 1.00, 4.00]}
+  - {type: box, center: [-57.00, 40.00, 2.00], size: [14.00, 1.00, 4.00]}
+  - {type: box, center: [-41.00, 40.00, 2.00], size: [10.00, 1.00, 4.00]}
+  - {type: box, center: [-58.00, 45.00, 2.00], size: [14.00, 1.00, 4.00]}
+  - {type: box, center: [-40.00, 45.00, 2.00], size: [10.00, 1.00, 4.00]}
+  - {type: box, center: [36.90, -60.00, 3.00], size: [13.80, 0.30, 6.00]}
+  - {type: box, center: [45.00, -60.00, 4.50], size: [2.40, 0.30, 3.00]}
+  - {type: box, center: [53.10, -60.00, 3.00], size: [13.80, 0.30, 6.00]}
+  - {type: box, center: [33.40, -30.00, 3.00], size: [6.80, 0.30, 6.00]}
+  - {type: box, center: [38.00, -30.00, 4.50], size: [2.40, 0.30, 3.00]}
+  - {type: box, center: [45.00, -30.00, 3.00], size: [11.60, 0.30, 6.00]}
+  - {type: box, center: [52.00, -30.00, 4.50], size: [2.40, 0.30, 3.00]}
+  - {type: box, center: [56.60, -30.00, 3.00], size: [6.80, 0.30, 6.00]}
+  - {type: box, center: [30.00, -53.10, 3.00], size: [0.30, 13.80, 6.00]}
+  - {type: box, center: [30.00, -45.00, 4.50], size: [0.30, 2.40, 3.00]}
+  - {type: box, center: [30.00, -36.90, 3.00], size: [0.30, 13.80, 6.00]}
+  - {type: box, center: [60.00, -55.60, 3.00], size: [0.30, 8.80, 6.00]}
+  - {type: box, center: [60.00, -50.00, 4.50], size: [0.30, 2.40, 3.00]}
+  - {type: box, center: [60.00, -39.40, 3.00], size: [0.30, 18.80, 6.00]}
+  - {type: box, center: [45.00, -45.00, 6.15], size: [30.30, 30.30, 0.30]}
+  - {type: box, center: [32.90, -45.00, 3.00], size: [5.80, 0.30, 6.00]}
+  - {type: box, center: [37.00, -45.00, 4.50], size: [2.40, 0.30, 3.00]}
+  - {type: box, center: [45.00, -45.00, 3.00], size: [13.60, 0.30, 6.00]}
+  - {type: box, center: [53.00, -45.00, 4.50], size: [2.40, 0.30, 3.00]}
+  - {type: box, center: [57.10, -45.00, 3.00], size: [5.80, 0.30, 6.00]}
+  - {type: box, center: [45.00, -56.60, 3.00], size: [0.30, 6.80, 6.00]}
+  - {type: box, center: [45.00, -52.00, 4.50], size: [0.30, 2.40, 3.00]}
+  - {type: box, center: [45.00, -45.00, 3.00], size: [0.30, 11.60, 6.00]}
+  - {type: box, center: [45.00, -38.00, 4.50], size: [0.30, 2.40, 3.00]}
+  - {type: box, center: [45.00, -33.40, 3.00], size: [0.30, 6.80, 6.00]}
+  - {type: box, center: [25.00, 25.00, 2.25], size: [16.00, 1.20, 4.50]}
+  - {type: box, center: [47.00, 25.00, 2.25], size: [16.00, 1.20, 4.50]}
+  - {type: box, center: [69.00, 25.00, 2.25], size: [16.00, 1.20, 4.50]}
+  - {type: box, center: [25.00, 34.00, 2.25], size: [16.00, 1.20, 4.50]}
+  - {type: box, center: [47.00, 34.00, 2.25], size: [16.00, 1.20, 4.50]}
+  - {type: box, center: [69.00, 34.00, 2.25], size: [16.00, 1.20, 4.50]}
+  - {type: box, center: [25.00, 43.00, 2.25], size: [16.00, 1.20, 4.50]}
+  - {type: box, center: [47.00, 43.00, 2.25], size: [16.00, 1.20, 4.50]}
+  - {type: box, center: [69.00, 43.00, 2.25], size: [16.00, 1.20, 4.50]}
+  - {type: box, center: [25.00, 52.00, 2.25], size: [16.00, 1.20, 4.50]}
+  - {type: box, center: [47.00, 52.00, 2.25], size: [16.00, 1.20, 4.50]}
+  - {type: box, center: [69.00, 52.00, 2.25], size: [16.00, 1.20, 4.50]}
+  - {type: box, center: [25.00, 61.00, 2.25], size: [16.00, 1.20, 4.50]}
+  - {type: box, center: [47.00, 61.00, 2.25], size: [16.00, 1.20, 4.50]}
+  - {type: box, center: [69.00, 61.00, 2.25], size: [16.00, 1.20, 4.50]}
+  - {type: box, center: [25.00, 70.00, 2.25], size: [16.00, 1.20, 4.50]}
+  - {type: box, center: [47.00, 70.00, 2.25], size: [16.00, 1.20, 4.50]}
+  - {type: box, center: [69.00, 70.00, 2.25], size: [16.00, 1.20, 4.50]}
+  - {type: box, center: [-71.98, -57.51, 1.30], size: [6.10, 2.45, 2.60], yaw: 1.591}
+  - {type: box, center: [-77.85, -24.93, 1.30], size: [6.10, 2.45, 2.60], yaw: -0.099}
+  - {type: box, center: [-65.64, -24.12, 2.60], size: [6.10, 2.45, 5.20], yaw: 0.044}
+  - {type: box, center: [-58.59, -63.74, 2.60], size: [6.10, 2.45, 5.20], yaw: 0.094}
+  - {type: box, center: [-38.01, -46.55, 1.30], size: [6.10, 2.45, 2.60], yaw: -0.013}
+  - {type: box, center: [-43.54, -82.44, 1.30], size: [6.10, 2.45, 2.60], yaw: 1.644}
+  - {type: box, center: [-10.35, -73.63, 1.30], size: [6.10, 2.45, 2.60], yaw: 1.547}
+  - {type: box, center: [-71.89, -71.15, 1.30], size: [6.10, 2.45, 2.60], yaw: 1.478}
+  - {type: box, center: [-12.34, -40.25, 1.30], size: [6.10, 2.45, 2.60], yaw: 1.567}
+  - {type: box, center: [-35.79, -72.08, 2.60], size: [6.10, 2.45, 5.20], yaw: 1.516}
+  - {type: box, center: [-15.29, -55.59, 1.30], size: [6.10, 2.45, 2.60], yaw: -0.100}
+  - {type: box, center: [-57.15, -27.10, 1.30], size: [6.10, 2.45, 2.60], yaw: 1.652}
+  - {type: box, center: [-18.46, -75.18, 1.30], size: [6.10, 2.45, 2.60], yaw: 1.575}
+  - {type: box, center: [-28.98, -38.11, 1.30], size: [6.10, 2.45, 2.60], yaw: 1.511}
+  - {type: box, center: [-57.96, -80.06, 1.30], size: [6.10, 2.45, 2.60], yaw: 1.668}
+  - {type: box, center: [-20.19, -27.78, 2.60], size: [6.10, 2.45, 5.20], yaw: 0.024}
+  - {type: box, center: [-38.27, -33.05, 1.30], size: [6.10, 2.45, 2.60], yaw: 1.485}
+  - {type: box, center: [-29.29, -60.67, 2.60], size: [6.10, 2.45, 5.20], yaw: 1.567}
+  - {type: box, center: [-26.69, -48.68, 1.30], size: [6.10, 2.45, 2.60], yaw: 1.609}
+  - {type: box, center: [-18.22, -16.94, 2.60], size: [6.10, 2.45, 5.20], yaw: 1.514}
+  - {type: box, center: [-47.45, -51.58, 2.60], size: [6.10, 2.45, 5.20], yaw: 1.563}
+  - {type: box, center: [-57.14, -36.43, 1.30], size: [6.10, 2.45, 2.60], yaw: -0.069}
+  - {type: box, center: [-65.52, -38.03, 1.30], size: [6.10, 2.45, 2.60], yaw: -0.078}
+  - {type: box, center: [-57.04, -45.15, 2.60], size: [6.10, 2.45, 5.20], yaw: 1.507}
+  - {type: box, center: [-29.00, -17.26, 1.30], size: [6.10, 2.45, 2.60], yaw: 1.598}
+  - {type: box, center: [-57.82, -16.22, 1.30], size: [6.10, 2.45, 2.60], yaw: -0.026}
+  - {type: box, center: [-20.95, -38.59, 1.30], size: [6.10, 2.45, 2.60], yaw: 1.475}
+  - {type: box, center: [-44.76, -25.96, 2.60], size: [6.10, 2.45, 5.20], yaw: 0.079}
+  - {type: box, center: [-48.40, -70.62, 1.30], size: [6.10, 2.45, 2.60], yaw: -0.043}
+  - {type: box, center: [-45.21, -62.71, 1.30], size: [6.10, 2.45, 2.60], yaw: -0.093}
+  - {type: box, center: [-27.11, -76.77, 2.60], size: [6.10, 2.45, 5.20], yaw: 1.602}
+  - {type: box, center: [-71.81, -49.35, 2.60], size: [6.10, 2.45, 5.20], yaw: -0.021}
+  - {type: box, center: [-12.06, -24.87, 1.30], size: [6.10, 2.45, 2.60], yaw: 1.515}
+  - {type: box, center: [-10.29, -84.58, 1.30], size: [6.10, 2.45, 2.60], yaw: 0.054}
+  - {type: box, center: [-41.86, -15.96, 1.30], size: [6.10, 2.45, 2.60], yaw: 0.028}
+  - {type: box, center: [-36.31, -23.97, 2.60], size: [6.10, 2.45, 5.20], yaw: -0.098}
+  - {type: box, center: [-78.34, -84.13, 2.60], size: [6.10, 2.45, 5.20], yaw: 0.012}
+  - {type: box, center: [-22.26, -83.79, 2.60], size: [6.10, 2.45, 5.20], yaw: 1.531}
+  - {type: box, center: [-46.79, -37.93, 1.30], size: [6.10, 2.45, 2.60], yaw: 1.531}
+  - {type: box, center: [-60.86, -52.78, 2.60], size: [6.10, 2.45, 5.20], yaw: 1.541}
+  - {type: cylinder, center: [89.33, 32.60, 6.35], radius: 0.26, height: 12.71}
+  - {type: cylinder, center: [-46.78, 74.72, 5.66], radius: 0.41, height: 11.32}
+  - {type: cylinder, center: [92.68, -27.26, 4.38], radius: 0.32, height: 8.76}
+  - {type: cylinder, center: [-21.06, 70.55, 6.43], radius: 0.42, height: 12.86}
+  - {type: cylinder, center: [-21.79, 90.52, 5.57], radius: 0.30, height: 11.14}
+  - {type: cylinder, center: [-6.09, 80.00, 7.53], radius: 0.21, height: 15.06}
+  - {type: cylinder, center: [-0.83, 85.44, 7.44], radius: 0.39, height: 14.88}
+  - {type: cylinder, center: [36.45, 74.68, 4.45], radius: 0.20, height: 8.89}
+  - {type: cylinder, center: [38.21, 91.86, 6.72], radius: 0.40, height: 13.44}
+  - {type: cylinder, center: [-36.68, 75.11, 5.97], radius: 0.35, height: 11.95}
+  - {type: cylinder, center: [87.40, 67.46, 5.01], radius: 0.29, height: 10.01}
+  - {type: cylinder, center: [-12.98, 77.05, 4.11], radius: 0.43, height: 8.22}
+  - {type: cylinder, center: [87.70, -33.24, 6.81], radius: 0.23, height: 13.61}
+  - {type: cylinder, center: [76.81, 47.51, 4.00], radius: 0.28, height: 8.01}
+  - {type: cylinder, center: [76.06, 3.35, 4.96], radius: 0.24, height: 9.91}
+  - {type: cylinder, center: [75.83, -42.90, 6.21], radius: 0.41, height: 12.42}
+  - {type: cylinder, center: [77.09, 54.95, 5.28], radius: 0.32, height: 10.56}
+  - {type: cylinder, center: [83.81, 70.43, 4.54], radius: 0.20, height: 9.08}
+  - {type: cylinder, center: [-51.17, 70.36, 7.47], radius: 0.35, height: 14.93}
+  - {type: cylinder, center: [88.71, -89.89, 4.67], radius: 0.33, height: 9.34}
+  - {type: cylinder, center: [72.32, 57.54, 5.26], radius: 0.33, height: 10.51}
+  - {type: cylinder, center: [81.66, -44.60, 5.86], radius: 0.41, height: 11.71}
+  - {type: cylinder, center: [-76.81, 73.26, 7.28], radius: 0.28, height: 14.57}
+  - {type: cylinder, center: [47.13, 82.94, 4.08], radius: 0.35, height: 8.16}
+  - {type: cylinder, center: [-57.82, 77.33, 5.05], radius: 0.37, height: 10.09}
+  - {type: cylinder, center: [90.89, -9.09, 4.88], radius: 0.31, height: 9.75}
+  - {type: cylinder, center: [94.43, 8.67, 6.54], radius: 0.39, height: 13.09}
+  - {type: cylinder, center: [-69.74, 74.18, 4.33], radius: 0.23, height: 8.66}
+  - {type: cylinder, center: [-67.23, 79.17, 5.60], radius: 0.38, height: 11.20}
+  - {type: cylinder, center: [71.37, 26.33, 4.91], radius: 0.21, height: 9.82}
+  - {type: cylinder, center: [41.19, 73.59, 7.17], radius: 0.33, height: 14.34}
+  - {type: cylinder, center: [87.50, 10.61, 7.73], radius: 0.26, height: 15.46}
+  - {type: cylinder, center: [70.85, 68.25, 4.74], radius: 0.35, height: 9.48}
+  - {type: cylinder, center: [80.16, 38.72, 4.77], radius: 0.30, height: 9.53}
+  - {type: cylinder, center: [84.35, -61.12, 6.96], radius: 0.31, height: 13.92}
+  - {type: cylinder, center: [4.46, 89.01, 6.08], radius: 0.26, height: 12.15}
+  - {type: cylinder, center: [93.08, -54.75, 6.68], radius: 0.25, height: 13.35}
+  - {type: cylinder, center: [76.04, 39.41, 4.23], radius: 0.32, height: 8.47}
+  - {type: cylinder, center: [82.60, -11.80, 5.76], radius: 0.21, height: 11.51}
+  - {type: cylinder, center: [-83.37, 76.73, 4.56], radius: 0.35, height: 9.12}
+  - {type: cylinder, center: [30.98, 95.64, 5.81], radius: 0.30, height: 11.62}
+  - {type: cylinder, center: [83.53, -56.99, 6.08], radius: 0.31, height: 12.15}
+  - {type: cylinder, center: [-74.55, 88.63, 7.12], radius: 0.42, height: 14.24}
+  - {type: cylinder, center: [86.83, 47.00, 4.71], radius: 0.36, height: 9.41}
+  - {type: cylinder, center: [78.65, 14.24, 5.87], radius: 0.37, height: 11.74}
+  - {type: cylinder, center: [85.35, 33.81, 4.14], radius: 0.31, height: 8.28}
+  - {type: cylinder, center: [75.43, -0.75, 6.87], radius: 0.43, height: 13.74}
+  - {type: cylinder, center: [72.80, -79.21, 4.32], radius: 0.29, height: 8.63}
+  - {type: cylinder, center: [-34.61, 89.72, 6.08], radius: 0.25, height: 12.17}
+  - {type: cylinder, center: [-48.57, 84.96, 6.62], radius: 0.45, height: 13.24}
+  - {type: cylinder, center: [71.71, -37.38, 6.34], radius: 0.41, height: 12.68}
+  - {type: cylinder, center: [72.80, 93.78, 4.53], radius: 0.29, height: 9.07}
+  - {type: cylinder, center: [94.54, -91.82, 5.23], radius: 0.21, height: 10.46}
+  - {type: cylinder, center: [73.20, -21.66, 5.42], radius: 0.26, height: 10.84}
+  - {type: cylinder, center: [-33.31, 84.94, 6.79], radius: 0.43, height: 13.59}
+  - {type: cylinder, center: [51.22, 84.43, 5.71], radius: 0.40, height: 11.43}
+  - {type: cylinder, center: [-4.80, 70.66, 7.96], radius: 0.36, height: 15.92}
+  - {type: cylinder, center: [34.52, 82.54, 6.92], radius: 0.21, height: 13.83}
+  - {type: cylinder, center: [79.89, 69.27, 6.92], radius: 0.42, height: 13.85}
+  - {type: cylinder, center: [-48.80, 79.49, 7.33], radius: 0.30, height: 14.66}
+  - {type: cylinder, center: [72.42, 75.18, 6.90], radius: 0.37, height: 13.80}
+  - {type: cylinder, center: [-15.83, 82.51, 6.58], radius: 0.38, height: 13.15}
+  - {type: cylinder, center: [92.06, 79.64, 6.22], radius: 0.27, height: 12.43}
+  - {type: cylinder, center: [-10.29, 90.71, 4.68], radius: 0.33, height: 9.36}
+  - {type: cylinder, center: [-66.86, 93.25, 7.00], radius: 0.40, height: 14.00}
+  - {type: cylinder, center: [89.35, -56.69, 5.19], radius: 0.39, height: 10.38}
+  - {type: cylinder, center: [0.05, 92.25, 4.38], radius: 0.29, height: 8.76}
+  - {type: cylinder, center: [86.70, -23.94, 7.24], radius: 0.42, height: 14.47}
+  - {type: cylinder, center: [94.06, -39.44, 5.92], radius: 0.41, height: 11.84}
+  - {type: cylinder, center: [76.85, 88.33, 4.29], radius: 0.33, height: 8.59}
+  - {type: cylinder, center: [-14.34, 89.93, 4.32], radius: 0.39, height: 8.64}
+  - {type: cylinder, center: [15.24, 93.16, 6.88], radius: 0.42, height: 13.77}
+  - {type: cylinder, center: [96.73, 75.40, 7.79], radius: 0.38, height: 15.58}
+  - {type: cylinder, center: [48.19, 73.92, 5.03], radius: 0.23, height: 10.06}
+  - {type: cylinder, center: [18.05, 88.06, 4.07], radius: 0.22, height: 8.14}
+  - {type: cylinder, center: [15.86, 77.84, 6.84], radius: 0.30, height: 13.68}
+  - {type: cylinder, center: [96.70, 5.26, 6.36], radius: 0.35, height: 12.71}
+  - {type: cylinder, center: [73.36, 33.27, 5.44], radius: 0.29, height: 10.88}
+  - {type: cylinder, center: [82.71, 12.22, 4.45], radius: 0.38, height: 8.91}
+  - {type: cylinder, center: [60.25, 87.21, 5.39], radius: 0.30, height: 10.78}
+  - {type: cylinder, center: [-5.61, 90.67, 4.25], radius: 0.28, height: 8.49}
+  - {type: cylinder, center: [14.52, 84.61, 7.82], radius: 0.43, height: 15.64}
+  - {type: cylinder, center: [-88.88, 86.40, 4.55], radius: 0.26, height: 9.09}
+  - {type: cylinder, center: [95.95, -49.09, 6.47], radius: 0.45, height: 12.94}
+  - {type: cylinder, center: [-20.51, 85.27, 4.80], radius: 0.37, height: 9.59}
+  - {type: cylinder, center: [77.15, -53.18, 5.01], radius: 0.22, height: 10.02}
+  - {type: cylinder, center: [-57.11, 70.59, 6.02], radius: 0.40, height: 12.04}
+  - {type: cylinder, center: [-56.62, 95.33, 4.30], radius: 0.43, height: 8.61}
+  - {type: cylinder, center: [-75.73, 81.40, 7.80], radius: 0.44, height: 15.59}
+  - {type: cylinder, center: [3.11, 74.09, 7.10], radius: 0.28, height: 14.19}
+  - {type: cylinder, center: [96.84, 91.01, 5.78], radius: 0.37, height: 11.56}
+  - {type: cylinder, center: [-91.58, 91.71, 6.83], radius: 0.38, height: 13.66}
+  - {type: cylinder, center: [76.37, -82.42, 6.61], radius: 0.22, height: 13.22}
+  - {type: cylinder, center: [63.21, 95.32, 5.68], radius: 0.35, height: 11.36}
+  - {type: cylinder, center: [79.37, -38.80, 5.26], radius: 0.38, height: 10.51}
+  - {type: cylinder, center: [93.47, -17.22, 5.13], radius: 0.42, height: 10.26}
+  - {type: cylinder, center: [5.51, 70.64, 4.69], radius: 0.29, height: 9.39}
+  - {type: cylinder, center: [89.18, 76.10, 5.95], radius: 0.34, height: 11.90}
+  - {type: cylinder, center: [-49.09, 92.79, 5.46], radius: 0.39, height: 10.91}
+  - {type: cylinder, center: [93.18, -74.78, 7.49], radius: 0.37, height: 14.98}
+  - {type: cylinder, center: [6.16, 84.13, 5.51], radius: 0.43, height: 11.02}
+  - {type: cylinder, center: [91.52, 21.04, 7.39], radius: 0.37, height: 14.79}
+  - {type: cylinder, center: [83.32, -65.52, 7.55], radius: 0.26, height: 15.10}
+  - {type: cylinder, center: [73.30, 44.70, 6.77], radius: 0.22, height: 13.54}
+  - {type: cylinder, center: [73.30, -47.19, 7.71], radius: 0.32, height: 15.41}
+  - {type: cylinder, center: [87.24, -80.66, 6.71], radius: 0.21, height: 13.42}
+  - {type: cylinder, center: [-42.20, 76.86, 5.26], radius: 0.41, height: 10.52}
+  - {type: cylinder, center: [87.63, 57.09, 6.11], radius: 0.21, height: 12.21}
+  - {type: cylinder, center: [22.32, 93.68, 6.77], radius: 0.30, height: 13.53}
+  - {type: cylinder, center: [20.67, 74.37, 6.36], radius: 0.28, height: 12.73}
+  - {type: cylinder, center: [59.62, 72.13, 6.16], radius: 0.24, height: 12.32}
+  - {type: cylinder, center: [72.30, 18.75, 5.05], radius: 0.42, height: 10.10}
+  - {type: cylinder, center: [94.66, 16.34, 4.11], radius: 0.42, height: 8.23}
+  - {type: cylinder, center: [26.26, 72.19, 7.13], radius: 0.24, height: 14.25}
+  - {type: cylinder, center: [-22.68, 94.74, 7.32], radius: 0.32, height: 14.63}
+  - {type: cylinder, center: [-7.82, 75.12, 6.93], radius: 0.38, height: 13.87}
+  - {type: cylinder, center: [86.80, -37.99, 5.33], radius: 0.38, height: 10.65}
+  - {type: cylinder, center: [96.92, 31.07, 7.00], radius: 0.38, height: 14.01}
+  - {type: cylinder, center: [81.14, -19.31, 6.97], radius: 0.42, height: 13.94}
+  - {type: cylinder, center: [-10.37, 71.80, 7.14], radius: 0.32, height: 14.28}
+  - {type: cylinder, center: [-75.00, 5.00, 5.00], radius: 0.15, height: 10.00}
+  - {type: cylinder, center: [5.00, -75.00, 5.00], radius: 0.15, height: 10.00}
+  - {type: cylinder, center: [-55.00, 5.00, 5.00], radius: 0.15, height: 10.00}
+  - {type: cylinder, center: [5.00, -55.00, 5.00], radius: 0.15, height: 10.00}
+  - {type: cylinder, center: [-35.00, 5.00, 5.00], radius: 0.15, height: 10.00}
+  - {type: cylinder, center: [5.00, -35.00, 5.00], radius: 0.15, height: 10.00}
+  - {type: cylinder, center: [-15.00, 5.00, 5.00], radius: 0.15, height: 10.00}
+  - {type: cylinder, center: [5.00, -15.00, 5.00], radius: 0.15, height: 10.00}
+  - {type: cylinder, center: [5.00, 5.00, 5.00], radius: 0.15, height: 10.00}
+  - {type: cylinder, center: [5.00, 5.00, 5.00], radius: 0.15, height: 10.00}
+  - {type: cylinder, center: [25.00, 5.00, 5.00], radius: 0.15, height: 10.00}
+  - {type: cylinder, center: [5.00, 25.00, 5.00], radius: 0.15, height: 10.00}
+  - {type: cylinder, center: [45.00, 5.00, 5.00], radius: 0.15, height: 10.00}
+  - {type: cylinder, center: [5.00, 45.00, 5.00], radius: 0.15, height: 10.00}
+  - {type: cylinder, center: [65.00, 5.00, 5.00], radius: 0.15, height: 10.00}
+  - {type: cylinder, center: [5.00, 65.00, 5.00], radius: 0.15, height: 10.00}
+  - {type: cylinder, center: [85.00, 5.00, 5.00], radius: 0.15, height: 10.00}
+  - {type: cylinder, center: [5.00, 85.00, 5.00], radius: 0.15, height: 10.00}
