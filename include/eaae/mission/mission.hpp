@@ -388,7 +388,8 @@ struct MissionResult {
   /// Frontier voxels inside the bounds at the end (every one, those given up on included).
   std::int64_t frontier_voxels_left{0};
   /// Unknown space the body could still enter beside the frontier (ExplorableSpace), m^3: 0
-  /// when complete; what was left when unreachable.
+  /// when complete; what was left when unreachable. Counted up to
+  /// Mission::kCountedUnexplored_m3 (then at least that).
   double unexplored_volume_m3{0.0};
   /// A tour policy's leg model: mean relative energy error against the full estimator over
   /// the candidates it priced before they were planned (-1 without a tour policy).
@@ -502,6 +503,10 @@ class Mission {
   /// test's answer is the same for any count past the tolerance, and counting a whole unexplored
   /// world at every decision would cost its whole unknown space.
   static constexpr double kCountedExplorable_m3 = 20.0;
+  /// The result's unexplored volume is counted up to this, m^3: more than every built-in world
+  /// but the site holds, while counting the site's (800 000 m^3) would flood all its unknown
+  /// space, a byte of marks and more a voxel.
+  static constexpr double kCountedUnexplored_m3 = 10000.0;
   /// A mission at its start: the UAV hovering at the world's start, the map empty but for the
   /// free sphere round it.
   MissionState NewState() const;
