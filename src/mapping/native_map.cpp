@@ -224,8 +224,7 @@ void NativeMap::Integrate(const Vec3& origin_W, std::span<const Vec3> hits_W,
       occupied_.push_back(geometry_.Linear(c));
     }
   }
-  // First visits as box indices, turned into grid indices in a loop of their own: in the walk's
-  // loop the conversion's registers made the walker's state spill.
+  // First visits as box indices (4 bytes each), turned into grid indices after the walk.
   free_box_.clear();
   auto visit = [&](std::int64_t v) {
     auto& s = stamps.stamps[v];
