@@ -438,6 +438,8 @@ std::string DecisionsJson(const MissionResult& r) {
                         {"status", d.status},
                         {"chosen", d.chosen >= 0 ? nlohmann::json(d.chosen) : nlohmann::json()},
                         {"timing_ms", DecisionTimingJson(d.timings)},
+                        {"known_voxels", d.known_voxels},
+                        {"voxel_bytes", d.voxel_bytes},
                         {"candidates", std::move(cands)}};
     if (d.past_filter) j["past_filter"] = true;
     all.push_back(std::move(j));

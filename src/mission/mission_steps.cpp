@@ -358,6 +358,8 @@ double Mission::RecordDecision(MissionState& st, const Decision& d, double t_s,
   const MissionParams& M = config_.mission;
   if (d.tour) st.out.tours.push_back(TourRecord{t_s, d.tour->points_W});
   st.out.decision_log.push_back(Record(d, t_s, st.estimate.p_WB));
+  st.out.decision_log.back().known_voxels = st.known_voxels;
+  st.out.decision_log.back().voxel_bytes = st.VoxelBytes();
   st.last_decision = d;
   double latency = M.decision_latency_s >= 0.0 ? M.decision_latency_s : compute_s;
   if (M.latency_spike_probability > 0.0 && st.latency_rng.Bernoulli(M.latency_spike_probability)) {

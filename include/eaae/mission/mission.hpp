@@ -364,6 +364,9 @@ struct DecisionRecord {
   std::vector<CandidateRecord> candidates;
   bool past_filter{false};  ///< candidates the centroid filter refused (Decision::past_filter)
   DecisionTimings timings;  ///< the decision cycle's wall times by step
+  std::int64_t known_voxels{0};  ///< the map's known voxels at the decision
+  /// Bytes the UAV's per-voxel structures held (MissionState::VoxelBytes) at the decision.
+  std::int64_t voxel_bytes{0};
 };
 
 /// With the plant's cells: the pack over the mission.

@@ -113,6 +113,11 @@ struct MissionState : MissionMap {
     looked_at = VoxelPages<std::uint8_t>(n, 0);
     first_occupied_s = VoxelPages<float>(n, kNeverOccupied);
   }
+  /// Bytes the per-voxel structures hold: map, distance field, frontier, and the records here.
+  std::int64_t VoxelBytes() const {
+    return map->MemoryBytes() + esdf->MemoryBytes() + frontiers->MemoryBytes() + visits.bytes() +
+           dormant.bytes() + looked_at.bytes() + first_occupied_s.bytes();
+  }
   /// first_occupied_s of a voxel never seen occupied.
   static constexpr float kNeverOccupied = -1.0f;
 
