@@ -362,8 +362,8 @@ struct DecisionRecord {
   std::string status;  ///< DecisionStatus as text
   int chosen{-1};      ///< index into candidates, -1 for none
   std::vector<CandidateRecord> candidates;
-  bool past_filter{false};  ///< candidates the centroid filter refused (Decision::past_filter)
-  DecisionTimings timings;  ///< the decision cycle's wall times by step
+  bool past_filter{false};       ///< candidates the centroid filter refused (Decision::past_filter)
+  DecisionTimings timings;       ///< the decision cycle's wall times by step
   std::int64_t known_voxels{0};  ///< the map's known voxels at the decision
   /// Bytes the UAV's per-voxel structures held (MissionState::VoxelBytes) at the decision.
   std::int64_t voxel_bytes{0};
