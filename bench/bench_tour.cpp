@@ -133,4 +133,29 @@ BENCHMARK(BM_FlightClustering)
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace
+// The paper's clustering afresh over a big frontier: 170 000 voxels in 400 patches over
+// 200 x 200 m (the site's decisions cluster 100 000-170 000).
+void BM_DivisiveKMeans_BigFrontier(benchmark::State& state) {
+  RandomStream rng(7, "points");
+  std::vector<Vec3> points;
+  std::vector<std::int64_t> voxels;
+  for (int b = 0; b < 400; ++b) {
+    const Vec3 c(rng.Uniform(-100, 100), rng.Uniform(-100, 100), rng.Uniform(0, 15));
+    for (int k = 0; k < 425; ++k) {
+      points.push_back(c + Vec3(rng.Uniform(-4, 4), rng.Uniform(-4, 4), rng.Uniform(-1, 1)));
+      voxels.push_back(static_cast<std::int64_t>(voxels.size()));
+    }
+  }
+  const ClusteringParams params;
+  size_t clusters = 0;
+  for (auto _ : state) {
+    RandomStream crng(1, "clustering");
+    clusters = DivisiveKMeans(points, voxels, params, crng).size();
+    benchmark::DoNotOptimize(clusters);
+  }
+  state.counters["points"] = benchmark::Counter(static_cast<double>(points.size()));
+  state.counters["clusters"] = benchmark::Counter(static_cast<double>(clusters));
+}
+BENCHMARK(BM_DivisiveKMeans_BigFrontier)->Unit(benchmark::kMillisecond);
+
 }  // namespace eaae
