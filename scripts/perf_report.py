@@ -8,16 +8,8 @@ import os
 import re
 import sys
 
-
-def percentile(values, q):
-    """The q-th percentile by linear interpolation between order statistics (numpy's default)."""
-    if not values:
-        return float("nan")
-    v = sorted(values)
-    pos = (len(v) - 1) * q / 100.0
-    lo = int(pos)
-    hi = min(lo + 1, len(v) - 1)
-    return v[lo] + (v[hi] - v[lo]) * (pos - lo)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from beyond_paper import percentile  # noqa: E402
 
 
 def peak_rss_mb(path):

@@ -10,15 +10,25 @@
 
 namespace eaae::io {
 
-std::unique_ptr<octomap::OcTree> ToOcTree(const OccupancyMap& map) {
-  const GridGeometry& g = map.geometry();
-  auto tree = std::make_unique<octomap::OcTree>(g.resolution_m());
+namespace {
+
+// An empty tree of the map's resolution and sensor model.
+std::unique_ptr<octomap::OcTree> EmptyTree(const OccupancyMap& map) {
+  auto tree = std::make_unique<octomap::OcTree>(map.geometry().resolution_m());
   const SensorModel& m = map.model();
   tree->setProbHit(m.prob_hit);
   tree->setProbMiss(m.prob_miss);
   tree->setClampingThresMin(m.clamp_min);
   tree->setClampingThresMax(m.clamp_max);
   tree->setOccupancyThres(m.occupancy_threshold);
+  return tree;
+}
+
+}  // namespace
+
+std::unique_ptr<octomap::OcTree> ToOcTree(const OccupancyMap& map) {
+  const GridGeometry& g = map.geometry();
+  auto tree = EmptyTree(map);
   map.ForEachKnown([&](std::int64_t i, float l) {
     const Vec3 c = g.Center(i);
     tree->setNodeValue(octomap::point3d(static_cast<float>(c.x()), static_cast<float>(c.y()),
@@ -37,13 +47,7 @@ namespace {
 // come (voxels arrive once each, in grid order) instead of the whole map's leaves living at once.
 std::unique_ptr<octomap::OcTree> MaxLikelihoodTree(const OccupancyMap& map) {
   const GridGeometry& g = map.geometry();
-  auto tree = std::make_unique<octomap::OcTree>(g.resolution_m());
-  const SensorModel& m = map.model();
-  tree->setProbHit(m.prob_hit);
-  tree->setProbMiss(m.prob_miss);
-  tree->setClampingThresMin(m.clamp_min);
-  tree->setClampingThresMax(m.clamp_max);
-  tree->setOccupancyThres(m.occupancy_threshold);
+  auto tree = EmptyTree(map);
   const float occupied = tree->getClampingThresMaxLog(), free = tree->getClampingThresMinLog();
   constexpr std::int64_t kPruneEvery = std::int64_t{1} << 20;
   std::int64_t since_prune = 0;

@@ -145,6 +145,18 @@ TEST_P(MissionEnds, AsExpectedWithoutCollisionAndMostOfTheVolumeExplored) {
                             ? total[total.size() / 2]
                             : 0.5 * (total[total.size() / 2 - 1] + total[total.size() / 2]);
   EXPECT_NEAR(timing["decision_median"].get<double>(), median, 1e-9 * median);
+  // Each decision's known voxels only grow, each holding at least its float of log-odds, and
+  // the last decision's are at most the end's (explored_fraction of the grid's voxels).
+  const double grid = world == "simple" ? 200.0 * 200 * 25 : 220.0 * 220 * 25;
+  std::int64_t known = 0;
+  for (const auto& d : decisions) {
+    const auto k = d["known_voxels"].get<std::int64_t>();
+    EXPECT_GE(k, known);
+    known = k;
+    EXPECT_GE(d["voxel_bytes"].get<std::int64_t>(), 4 * k);
+  }
+  EXPECT_GT(static_cast<double>(known), 0.5 * grid);
+  EXPECT_LE(static_cast<double>(known), s["explored_fraction"].get<double>() * grid + 0.5);
   // Never out of the volume to explore (both paper worlds: |x|, |y| <= 10 or 11, z in [0, 2.5]),
   // keeping the collision radius from its faces.
   const double half = world == "simple" ? 10.0 : 11.0;
