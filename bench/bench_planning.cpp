@@ -1,8 +1,11 @@
 // The planners on a known 12 x 8 x 3 m box with a row of pillars: the global kinodynamic planner
-// across it, and one re-plan of the local B-spline planner's 7 m horizon along the result.
+// across it, and one re-plan of the local B-spline planner's 7 m horizon along the result; and
+// the global planner along a zigzag of known free space in the unknown.
 #include <benchmark/benchmark.h>
 
+#include <limits>
 #include <memory>
+#include <utility>
 
 #include "eaae/planning/kinodynamic_planner.hpp"
 #include "eaae/planning/local_planner.hpp"
@@ -72,6 +75,44 @@ void BM_LocalPlan7m(benchmark::State& state) {
   state.counters["ok"] = benchmark::Counter(ok, benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_LocalPlan7m)->Unit(benchmark::kMillisecond);
+
+// Known free space only along a zigzag 1.1 m across, unknown around it: the minimum-snap
+// curves leave it at the turns, and the plan is the B-spline optimised along the search
+// (PlannerParams::optimise_search, the argument: 0 off, 1 on).
+void BM_GlobalPlan_ZigzagTube(benchmark::State& state) {
+  static const auto scene = [] {
+    auto m = MakeOccupancyMap(MapParams{}, Aabb{Vec3(-2, -4, 0), Vec3(10, 4, 3)});
+    const Aabb legs[] = {{Vec3(-0.55, -0.55, 0.95), Vec3(3.55, 0.55, 2.05)},
+                         {Vec3(2.45, -0.55, 0.95), Vec3(3.55, 3.05, 2.05)},
+                         {Vec3(2.45, 1.95, 0.95), Vec3(6.55, 3.05, 2.05)},
+                         {Vec3(5.45, -2.05, 0.95), Vec3(6.55, 3.05, 2.05)},
+                         {Vec3(5.45, -2.05, 0.95), Vec3(9.05, -0.95, 2.05)}};
+    const GridGeometry& g = m->geometry();
+    for (std::int64_t i = 0; i < g.size(); ++i) {
+      bool inside = false;
+      for (const Aabb& b : legs) inside = inside || b.Contains(g.Center(i));
+      m->SetLogOdds(i, inside ? -2.0f : std::numeric_limits<float>::quiet_NaN());
+    }
+    auto esdf = std::make_shared<Esdf>(g, EsdfParams{});
+    esdf->Recompute(*m);
+    std::shared_ptr<const OccupancyMap> map = std::move(m);
+    return std::make_pair(map, esdf);
+  }();
+  const MapCollisionChecker checker(*scene.first, *scene.second, 0.25);
+  PlannerParams p;
+  p.optimise_search = state.range(0) != 0;
+  const KinodynamicPlanner planner{p};
+  FlatState start;
+  start.p_W = Vec3(0, 0, 1.5);
+  int ok = 0;
+  for (auto _ : state) {
+    const PlanResult r = planner.Plan(checker, start, Vec3(8.5, -1.5, 1.5), 0.0);
+    ok += r.status == PlanStatus::kOk ? 1 : 0;
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["ok"] = benchmark::Counter(ok, benchmark::Counter::kAvgIterations);
+}
+BENCHMARK(BM_GlobalPlan_ZigzagTube)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace eaae

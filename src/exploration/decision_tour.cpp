@@ -30,6 +30,10 @@ class OpenSpace final : public CollisionChecker {
   double UnknownShare(const Vec3&) const override { return 0.0; }
   const Aabb& bounds() const override { return bounds_; }
   double radius_m() const override { return radius_m_; }
+  double required_clearance_m() const override { return radius_m_; }
+  double required_known_depth_m() const override { return 0.0; }
+  void NotKnownFreeNear(const Vec3&, double, std::vector<Vec3>*) const override {}
+  double voxel_m() const override { return 1.0; }
 
  private:
   static constexpr double kFar_m = 1e3;

@@ -125,14 +125,29 @@ bool MapCollisionChecker::IsFree(const Vec3& p) const {
         if ((gx * gx + gy * gy) + gz * gz > r2) continue;
         const Index3 c(x, y, z);
         if (!g.InGrid(c)) return false;
-        const std::int64_t i = g.Linear(c);
-        if (ray_confirmed_only_ ? !map_.RayConfirmedFree(i) : map_.State(i) != VoxelState::kFree) {
-          return false;
-        }
+        if (!KnownFree(g.Linear(c))) return false;
       }
     }
   }
   return true;
+}
+
+void MapCollisionChecker::NotKnownFreeNear(const Vec3& p, double radius_m,
+                                           std::vector<Vec3>* centres) const {
+  const GridGeometry& g = map_.geometry();
+  const Index3 lo = g.CoordOf(p - Vec3::Constant(radius_m));
+  const Index3 hi = g.CoordOf(p + Vec3::Constant(radius_m));
+  const double r2 = radius_m * radius_m;
+  for (int z = lo.z(); z <= hi.z(); ++z) {
+    for (int y = lo.y(); y <= hi.y(); ++y) {
+      for (int x = lo.x(); x <= hi.x(); ++x) {
+        const Index3 c(x, y, z);
+        const Vec3 centre = g.Center(c);
+        if ((centre - p).squaredNorm() > r2) continue;
+        if (!g.InGrid(c) || !KnownFree(g.Linear(c))) centres->push_back(centre);
+      }
+    }
+  }
 }
 
 double MapCollisionChecker::UnknownShare(const Vec3& p) const {

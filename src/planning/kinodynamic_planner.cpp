@@ -8,6 +8,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "bspline_problem.hpp"
 #include "eaae/core/error.hpp"
 #include "eaae/core/timing.hpp"
 
@@ -35,6 +36,13 @@ class EscapeChecker final : public CollisionChecker {
   double UnknownShare(const Vec3& p_W) const override { return base_.UnknownShare(p_W); }
   const Aabb& bounds() const override { return base_.bounds(); }
   double radius_m() const override { return base_.radius_m(); }
+  double required_clearance_m() const override { return base_.required_clearance_m(); }
+  double required_known_depth_m() const override { return base_.required_known_depth_m(); }
+  void NotKnownFreeNear(const Vec3& p_W, double radius_m,
+                        std::vector<Vec3>* centres_W) const override {
+    base_.NotKnownFreeNear(p_W, radius_m, centres_W);
+  }
+  double voxel_m() const override { return base_.voxel_m(); }
 
  private:
   bool Escapes(const Vec3& p_W) const {
@@ -215,6 +223,12 @@ class Attempt {
   /// motion as the primitives did and so keeps close to their free, feasible arcs; stretched
   /// until within the limits. Empty when it is not free.
   Trajectory FollowSearch(int reached, double tau) const;
+  /// When FollowSearch fails too: a uniform cubic B-spline from the start's motion to rest at
+  /// the goal, started on the search's arcs and its straight approach
+  /// and optimised for clearance and depth in known free space, smoothness, feasibility and
+  /// fidelity to the arcs; its knot interval stretched while a limit is broken. Empty when the
+  /// result is not free.
+  Trajectory OptimiseSearch(int reached, double tau) const;
   /// The fallback for a path the smoothing cannot fly: straight legs between the points of the
   /// path a straight free line joins, each flown from rest to rest in the least time the limits
   /// allow (the first leaves the start's motion by minimum snap). Slower than a smooth
@@ -248,6 +262,10 @@ class Attempt {
   Trajectory RestToRest(const Vec3& a, double yaw_a, const Vec3& b, double yaw_b,
                         double t0_s) const;
   Trajectory LeaveStart(const Vec3& b, double yaw_b, double min_duration_s) const;
+  /// The search's arcs to `reached` at their own timing from the start, then the straight
+  /// approach to the goal (the path the optimiser starts from; not continuous in velocity where
+  /// they join).
+  Trajectory SearchReference(int reached, double tau) const;
 
   const PlannerParams& P_;
   const CollisionChecker& map_;
@@ -497,6 +515,126 @@ Trajectory Attempt::FollowSearch(int reached, double tau) const {
   return Trajectory();
 }
 
+// The B-spline along the search's arcs: knots per primitive, the margins its clearance and
+// known-depth terms add to what IsFree asks, its L-BFGS
+// iterations per round, its rounds (each stretches the knot interval while a limit is broken,
+// or weighs the clearance and depth terms more while the curve is not free) and that weight.
+constexpr int kKnotsPerPrimitive = 2;
+constexpr double kOptClearanceMargin_m = 0.1, kOptDepthMargin_m = 0.05;
+constexpr int kOptIterations = 100, kOptRounds = 4;
+constexpr double kOptReweight = 10.0;
+
+Trajectory Attempt::SearchReference(int reached, double tau) const {
+  std::vector<PolynomialSegment> arcs;
+  std::vector<int> chain;
+  for (int i = reached; i >= 0; i = nodes_[static_cast<size_t>(i)].parent) chain.push_back(i);
+  std::reverse(chain.begin(), chain.end());
+  for (size_t k = 1; k < chain.size(); ++k) {
+    const Node& from = nodes_[static_cast<size_t>(chain[k - 1])];
+    const Node& to = nodes_[static_cast<size_t>(chain[k])];
+    // The primitive's constant input, from its ends: p = p0 + v0 t + u t^2 / 2 at t = tau.
+    const Vec3 u = 2.0 * (to.p - from.p - from.v * tau) / (tau * tau);
+    PolynomialSegment s;
+    s.duration_s = tau;
+    s.coeffs.block<3, 1>(0, 0) = from.p;
+    s.coeffs.block<3, 1>(0, 1) = from.v;
+    s.coeffs.block<3, 1>(0, 2) = 0.5 * u;
+    arcs.push_back(s);
+  }
+  const Node& last = nodes_[static_cast<size_t>(reached)];
+  const double gap_m = (goal_ - last.p).norm();
+  if (gap_m > 1e-6 || arcs.empty()) {
+    // The search's straight final approach, from rest to rest (minimum jerk) in the time that
+    // brakes from the last node's speed and flies the rest at the cruise speed: a path for the
+    // spline to follow; its timing is the optimiser's to smooth.
+    const double T =
+        CruiseTime_s(gap_m, true) + last.v.norm() / (kPrimitiveAccXy * P_.max_acc_mps2);
+    const Vec3 d = goal_ - last.p;
+    PolynomialSegment s;
+    s.duration_s = T;
+    s.coeffs.block<3, 1>(0, 0) = last.p;
+    s.coeffs.block<3, 1>(0, 3) = 10.0 * d / std::pow(T, 3);
+    s.coeffs.block<3, 1>(0, 4) = -15.0 * d / std::pow(T, 4);
+    s.coeffs.block<3, 1>(0, 5) = 6.0 * d / std::pow(T, 5);
+    arcs.push_back(s);
+  }
+  return Trajectory(std::move(arcs), start_.t_s);
+}
+
+Trajectory Attempt::OptimiseSearch(int reached, double tau) const {
+  using bspline::ControlPoints;
+  const Trajectory reference = SearchReference(reached, tau);
+  if (reference.empty() || !reference.IsFinite()) return Trajectory();
+  const double duration = reference.Duration();
+  const auto m = std::max<Eigen::Index>(
+      4, static_cast<Eigen::Index>(std::round(duration * kKnotsPerPrimitive / tau)));
+  double dt = duration / static_cast<double>(m);
+  // Control points reproducing the reference at the knots to second order; the yaw turns from
+  // the start's to the goal's in proportion to distance, as in Build.
+  ControlPoints Q(4, m + 3);
+  bspline::Problem problem;
+  problem.map = &map_;
+  problem.Q = &Q;
+  problem.first = 3;
+  problem.count = m - 3;
+  problem.control = &control_;
+  std::vector<double> along(static_cast<size_t>(m) + 1, 0.0);
+  for (Eigen::Index k = 0; k <= m; ++k) {
+    const FlatState f = reference.Sample(start_.t_s + static_cast<double>(k) * dt);
+    if (k > 0) {
+      along[static_cast<size_t>(k)] =
+          along[static_cast<size_t>(k) - 1] + (f.p_W - problem.reference.back()).norm();
+    }
+    problem.reference.push_back(f.p_W);
+    Q.block<3, 1>(0, k + 1) = f.p_W - f.a_W * dt * dt / 6.0;
+  }
+  const double dyaw = WrapAngle(goal_yaw_ - start_.yaw_rad);
+  for (Eigen::Index k = 0; k <= m; ++k) {
+    const double share = along.back() > 1e-9 ? along[static_cast<size_t>(k)] / along.back() : 1.0;
+    Q(3, k + 1) = start_.yaw_rad + dyaw * share;
+  }
+  FlatState from = start_;
+  from.yaw_rate_radps =
+      std::clamp(start_.yaw_rate_radps, -P_.max_yaw_rate_radps, P_.max_yaw_rate_radps);
+  FlatState to;
+  to.p_W = goal_;
+  to.yaw_rad = start_.yaw_rad + dyaw;
+  auto fix_ends = [&](double knot_s) {
+    bspline::EndControlPoints(bspline::Pose(from), bspline::Rate(from), bspline::Acc(from), knot_s,
+                              &Q, 0);
+    bspline::EndControlPoints(bspline::Pose(to), bspline::Rate(to), bspline::Acc(to), knot_s, &Q,
+                              m);
+  };
+  fix_ends(dt);
+  bspline::Costs& c = problem.costs;
+  c.safe_distance_m = map_.required_clearance_m() + kOptClearanceMargin_m;
+  c.max_speed_mps = P_.max_speed_mps;
+  c.max_acc_mps2 = P_.max_acc_mps2;
+  c.known_weight = c.collision_weight;
+  c.known_depth_m = map_.required_known_depth_m() + kOptDepthMargin_m;
+  bspline::KnownFreeDepth depth(map_, c.known_depth_m);  // the term is zero beyond
+  problem.known = &depth;
+  std::vector<lbfgsfloatval_t> x(static_cast<size_t>(3 * problem.count));
+  const lbfgs_parameter_t lp = bspline::SolverParameters(kOptIterations);
+  for (int attempt = 0; attempt < kOptRounds && !control_.Stopped(); ++attempt) {
+    problem.dt = dt;
+    bspline::Minimize(&problem, Q, lp, &x);
+    const Trajectory traj = bspline::ToTrajectory(Q, dt, start_.t_s);
+    if (!traj.IsFinite()) break;
+    const double ratio = LimitRatio(traj);
+    if (ratio > 1.0) {
+      dt *= std::max(kRetimeStep, ratio * kRetimeMargin);
+      fix_ends(dt);
+      continue;
+    }
+    if (FirstCollision_s(traj) < 0.0) return traj;
+    // A penalty's optimum keeps a little of the shortfall: weigh it more, from where it is.
+    c.known_weight *= kOptReweight;
+    c.collision_weight *= kOptReweight;
+  }
+  return Trajectory();
+}
+
 // Stop-and-go legs are checked at this spacing: finer than the trajectory check's step at speed.
 constexpr double kLegCheck_m = 0.05;
 constexpr double kLeaveStretch = 1.2;  // growth of the first leg's duration until it is valid
@@ -731,6 +869,10 @@ PlanResult KinodynamicPlanner::Plan(const CollisionChecker& checker, const FlatS
   if (result.trajectory.empty() && reached >= 0) {
     result.trajectory = attempt.FollowSearch(reached, P.primitive_duration_s);
     result.followed_search = !result.trajectory.empty();
+  }
+  if (result.trajectory.empty() && reached >= 0 && P.optimise_search) {
+    result.trajectory = attempt.OptimiseSearch(reached, P.primitive_duration_s);
+    result.optimised_search = !result.trajectory.empty();
   }
   if (result.trajectory.empty() && P.stop_and_go_fallback) {
     // Straight legs follow the primitives' arcs, not the chords between their ends.

@@ -325,7 +325,7 @@ planner: {max_speed_mps: 3.0, max_acc_mps2: 3.0, max_yaw_rate_radps: 1.2, primit
           time_weight: 8, risk_weight: 3, heuristic_weight: 4, safe_distance_m: 0.7,
           closed_set_resolution_m: 0.25, goal_tolerance_m: 0.35, max_expansions: 20000,
           timeout_ms: 900, check_dt_s: 0.04, max_refinements: 12, lattice_step_m: 0.15,
-          stop_and_go_fallback: true}
+          stop_and_go_fallback: true, optimise_search: false}
 mission: {max_time_s: 8, stuck_time_s: 50, stuck_min_gain: 2e-4, goal_tolerance_m: 0.35,
           goal_overrun_s: 1.5, cluster_seen_fraction: 0.75, seen_check_period_s: 0.4,
           safety_check_period_s: 0.12, path_check_dt_s: 0.04, decision_latency_s: 0.04, decision_budget_ms: 120,

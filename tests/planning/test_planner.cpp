@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <memory>
 
 #include "eaae/core/random.hpp"
 #include "eaae/planning/kinodynamic_planner.hpp"
@@ -58,6 +59,53 @@ TEST(MapCollisionChecker, RejectsAnUnknownVoxelTheProbesMiss) {
       EXPECT_TRUE(clutter.checker->IsLikelyFree(q)) << x;
     }
   }
+}
+
+TEST(MapCollisionChecker, ListsTheVoxelsNotKnownFreeNearAPoint) {
+  // An occupied and an unknown box, and the map's edge (x = -2) within reach: the list equals
+  // every voxel centre within the radius that is occupied, unknown or outside the grid.
+  const KnownMap m({Aabb{Vec3(-1.4, -0.2, 0.8), Vec3(-1.0, 0.2, 1.2)}},
+                   {Aabb{Vec3(-1.8, 0.3, 1.0), Vec3(-1.5, 0.6, 1.4)}});
+  const GridGeometry& g = m.map->geometry();
+  const double radius = 0.65;
+  for (const Vec3& p : {Vec3(-1.62, 0.03, 1.07), Vec3(-1.2, 0.0, 1.0), Vec3(4.0, 0.0, 1.5)}) {
+    std::vector<Vec3> listed;
+    m.checker->NotKnownFreeNear(p, radius, &listed);
+    std::vector<Vec3> expected;
+    const Index3 c = g.CoordOf(p);
+    for (int z = c.z() - 8; z <= c.z() + 8; ++z) {
+      for (int y = c.y() - 8; y <= c.y() + 8; ++y) {
+        for (int x = c.x() - 8; x <= c.x() + 8; ++x) {
+          const Index3 k(x, y, z);
+          if ((g.Center(k) - p).norm() > radius) continue;
+          if (!g.InGrid(k) || m.map->State(g.Linear(k)) != VoxelState::kFree) {
+            expected.push_back(g.Center(k));
+          }
+        }
+      }
+    }
+    ASSERT_EQ(listed.size(), expected.size()) << p.transpose();
+    for (size_t i = 0; i < listed.size(); ++i) {
+      EXPECT_NEAR((listed[i] - expected[i]).norm(), 0.0, 1e-12) << i;
+    }
+  }
+  // The first point has all three within reach; the last, in the open, none.
+  std::vector<Vec3> first, open;
+  m.checker->NotKnownFreeNear(Vec3(-1.62, 0.03, 1.07), radius, &first);
+  int occupied = 0, unknown = 0, outside = 0;
+  for (const Vec3& v : first) {
+    const auto i = g.IndexOf(v);
+    outside += i ? 0 : 1;
+    occupied += i && m.map->State(*i) == VoxelState::kOccupied ? 1 : 0;
+    unknown += i && m.map->State(*i) == VoxelState::kUnknown ? 1 : 0;
+  }
+  EXPECT_GT(occupied, 0);
+  EXPECT_GT(unknown, 0);
+  EXPECT_GT(outside, 0);
+  m.checker->NotKnownFreeNear(Vec3(4.0, 0.0, 1.5), radius, &open);
+  EXPECT_TRUE(open.empty());
+  EXPECT_DOUBLE_EQ(m.checker->voxel_m(), 0.1);
+  EXPECT_DOUBLE_EQ(m.checker->required_clearance_m(), 0.25);
 }
 
 TEST(MapCollisionChecker, MapClearanceAnswersAsACurrentEsdf) {
@@ -209,6 +257,56 @@ TEST(KinodynamicPlanner, StaysInKnownSpace) {
   const PlanResult r = planner.Plan(*m.checker, start, Vec3(6, 0, 1), 0.0);
   ASSERT_EQ(r.status, PlanStatus::kOk) << ToString(r.status);
   ExpectGoodTrajectory(planner, *m.checker, r.trajectory, start, Vec3(6, 0, 1), 0.0);
+}
+
+// Known free space only in a tube of square section `width_m` along the polyline `corners`
+// (at height 1.5 m), unknown everywhere else: the curve must keep its body's known-free sphere
+// inside the tube.
+struct KnownTube {
+  std::unique_ptr<OccupancyMap> map;
+  std::unique_ptr<Esdf> esdf;
+  std::unique_ptr<MapCollisionChecker> checker;
+  KnownTube(const std::vector<Vec3>& corners, double width_m) {
+    map = MakeOccupancyMap(MapParams{}, Aabb{Vec3(-2, -4, 0), Vec3(10, 4, 3)});
+    const GridGeometry& g = map->geometry();
+    for (std::int64_t i = 0; i < g.size(); ++i) {
+      const Vec3 c = g.Center(i);
+      bool inside = false;
+      for (size_t k = 1; k < corners.size(); ++k) {
+        const Vec3 lo = corners[k - 1].cwiseMin(corners[k]) - Vec3::Constant(0.5 * width_m);
+        const Vec3 hi = corners[k - 1].cwiseMax(corners[k]) + Vec3::Constant(0.5 * width_m);
+        inside = inside || Aabb{lo, hi}.Contains(c);
+      }
+      map->SetLogOdds(i, inside ? -2.0f : std::numeric_limits<float>::quiet_NaN());
+    }
+    esdf = std::make_unique<Esdf>(g, EsdfParams{});
+    esdf->Recompute(*map);
+    checker = std::make_unique<MapCollisionChecker>(*map, *esdf, 0.25);
+  }
+};
+
+TEST(KinodynamicPlanner, OptimisesAlongTheSearchWhereTheMinimumSnapLeavesKnownSpace) {
+  // A zigzag tube 1.1 m across: the body's known-free sphere (0.42 m) has 0.13 m to spare each
+  // side. The minimum-snap curves through the pruned path and through the search's nodes
+  // swing out of the tube at the turns; the B-spline along the search's arcs, pushed by its
+  // depth in known free space, keeps inside.
+  const KnownTube m({Vec3(0, 0, 1.5), Vec3(3, 0, 1.5), Vec3(3, 2.5, 1.5), Vec3(6, 2.5, 1.5),
+                     Vec3(6, -1.5, 1.5), Vec3(8.5, -1.5, 1.5)},
+                    1.1);
+  FlatState start;
+  start.p_W = Vec3(0, 0, 1.5);
+  const Vec3 goal(8.5, -1.5, 1.5);
+  PlannerParams params = TestParams();
+  params.optimise_search = false;
+  const PlanResult without = KinodynamicPlanner{params}.Plan(*m.checker, start, goal, 0.0);
+  EXPECT_EQ(without.status, PlanStatus::kOptimizationFailed) << ToString(without.status);
+  params.optimise_search = true;
+  const KinodynamicPlanner planner{params};
+  const PlanResult r = planner.Plan(*m.checker, start, goal, 0.0);
+  ASSERT_EQ(r.status, PlanStatus::kOk) << ToString(r.status) << " after " << r.expansions;
+  EXPECT_TRUE(r.optimised_search);
+  ExpectGoodTrajectory(planner, *m.checker, r.trajectory, start, goal, 0.0);
+  EXPECT_TRUE(planner.IsValid(*m.checker, r.trajectory));
 }
 
 }  // namespace

@@ -28,6 +28,18 @@ class CollisionChecker {
   virtual double UnknownShare(const Vec3& p_W) const = 0;
   virtual const Aabb& bounds() const = 0;
   virtual double radius_m() const = 0;
+  /// The least Clearance IsFree accepts, m.
+  virtual double required_clearance_m() const = 0;
+  /// How deep in known free space IsFree asks a point to lie: every voxel nearer than this is
+  /// known free, m.
+  virtual double required_known_depth_m() const = 0;
+  /// Appends to *centres_W the centres of the voxels within radius_m of p (centre to centre)
+  /// that are not known free: unknown, occupied, or outside the map. For optimisers that keep
+  /// a curve in known free space.
+  virtual void NotKnownFreeNear(const Vec3& p_W, double radius_m,
+                                std::vector<Vec3>* centres_W) const = 0;
+  /// The edge of the voxels NotKnownFreeNear reports, m.
+  virtual double voxel_m() const = 0;
 };
 
 /// IsFree away from where the body is now (body_W); within 0.5 m of it IsLikelyFree: the
@@ -73,6 +85,11 @@ class MapCollisionChecker final : public CollisionChecker {
   double UnknownShare(const Vec3& p_W) const override;
   const Aabb& bounds() const override { return map_.geometry().bounds(); }
   double radius_m() const override { return radius_; }
+  double required_clearance_m() const override { return clearance_; }
+  double required_known_depth_m() const override { return known_radius_; }
+  void NotKnownFreeNear(const Vec3& p_W, double radius_m,
+                        std::vector<Vec3>* centres_W) const override;
+  double voxel_m() const override { return map_.geometry().resolution_m(); }
   /// How far from a point the tests of it read the map: the clearance or the known-free
   /// sphere, whichever is larger (the ESDF's value there depends on obstacles that near only).
   double reach_m() const { return std::max(clearance_, known_radius_); }
@@ -80,6 +97,10 @@ class MapCollisionChecker final : public CollisionChecker {
  private:
   // True when the ESDF, were it current, would read at least the clearance at p.
   bool ClearOfObstacles(const Vec3& p_W) const;
+  bool KnownFree(std::int64_t index) const {
+    return ray_confirmed_only_ ? map_.RayConfirmedFree(index)
+                               : map_.State(index) == VoxelState::kFree;
+  }
   const OccupancyMap& map_;
   const Esdf& esdf_;
   double radius_;

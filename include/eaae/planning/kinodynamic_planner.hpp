@@ -2,7 +2,9 @@
 // Global kinodynamic planner (in the manner of Fast-Planner's kinodynamic A*, with the
 // risk-aware cost of the paper's planner): a search over constant-acceleration primitives in
 // known free space, then a minimum-snap trajectory through the pruned path, re-timed until it
-// respects the speed, acceleration and yaw-rate limits and re-routed until it is free.
+// respects the speed, acceleration and yaw-rate limits and re-routed until it is free; where
+// that fails, optionally a B-spline optimised along the search's arcs (Fast-Planner's back end)
+// that keeps depth in known free space as well as clearance.
 #include <string>
 
 #include "eaae/core/trajectory.hpp"
@@ -33,6 +35,10 @@ struct PlannerParams {
   /// When the smoothing fails, fly the path as straight legs from rest to rest instead of
   /// failing (slower, always within the limits). Ways home always use it.
   bool stop_and_go_fallback{false};
+  /// When the smoothing fails and the minimum snap through the search's nodes too, optimise a
+  /// B-spline along the search's arcs for clearance and depth in known free space (both
+  /// curves leave it between their waypoints) before giving up.
+  bool optimise_search{true};
   /// The `planner` section's fields (eaae/core/params.hpp).
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -65,6 +71,8 @@ struct PlannerParams {
                    "step of the lattice search for tight starts, m"});
     a->Visit(Param{"stop_and_go_fallback", &stop_and_go_fallback, Finite(),
                    "when the smoothing fails, fly straight legs from rest to rest"});
+    a->Visit(Param{"optimise_search", &optimise_search, Finite(),
+                   "when the smoothing fails, optimise a B-spline along the search's arcs"});
   }
   void Validate() const;
 };

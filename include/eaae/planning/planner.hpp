@@ -39,6 +39,9 @@ struct PlanResult {
   /// The smoothing of the pruned path failed; the trajectory follows the search's own nodes at
   /// their timing.
   bool followed_search{false};
+  /// Both failed; the trajectory is the B-spline optimised along the search's arcs
+  /// (PlannerParams::optimise_search).
+  bool optimised_search{false};
   double search_ms{0.0};
   double optimisation_ms{0.0};
 };
