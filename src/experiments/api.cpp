@@ -29,6 +29,11 @@ json DecisionTimingJson(const DecisionTimings& t) {
   return json_fields::JsonWriter::Of(copy);
 }
 
+json PlanWorkJson(const PlanWork& w) {
+  PlanWork copy = w;
+  return json_fields::JsonWriter::Of(copy);
+}
+
 namespace {
 
 json TourJson(const TourSummary& t) {
@@ -160,11 +165,7 @@ json CandidateJson(const Candidate& c, bool with_budget, bool with_tour) {
             {"battery_need_j", Nullable(with_budget && c.home_duration_s > 0.0, c.battery_need_j)},
             {"home_retraced", with_budget ? json(c.home_retraced) : json(nullptr)},
             {"tour_rest_cost", Nullable(with_tour, c.tour_rest_cost)},
-            {"planner",
-             {{"tries", c.plan_tries},
-              {"expansions", c.expansions},
-              {"search_ms", c.search_ms},
-              {"optimisation_ms", c.optimisation_ms}}}};
+            {"planner", PlanWorkJson(c.plan_work)}};
   if (c.speed_limit_mps > 0.0) j["speed_limit_mps"] = c.speed_limit_mps;
   return j;
 }

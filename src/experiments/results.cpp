@@ -431,6 +431,7 @@ std::string DecisionsJson(const MissionResult& r) {
       j["duration_s"] = c.usable ? nlohmann::json(c.duration_s) : nlohmann::json();
       if (!c.dropped_for.empty()) j["dropped_for"] = c.dropped_for;
       if (c.speed_limit_mps > 0.0) j["speed_limit_mps"] = c.speed_limit_mps;
+      j["planner"] = PlanWorkJson(c.plan_work);
       cands.push_back(std::move(j));
     }
     nlohmann::json j = {{"t", d.t_s},

@@ -399,10 +399,7 @@ void DecisionMaker::PlanCandidates(const CollisionChecker& free_space,
           free_space,
           GlobalPlanRequest{reference, cand.viewpoint.p_W, cand.viewpoint.yaw_rad, searches});
       cand.status = r.status;
-      ++cand.plan_tries;
-      cand.expansions += r.expansions;
-      cand.search_ms += r.search_ms;
-      cand.optimisation_ms += r.optimisation_ms;
+      cand.plan_work.Add(r);
       if (r.status != PlanStatus::kOk) continue;
       cand.trajectory = r.trajectory;
       for (const FlatState& f : r.trajectory.SampleUniform(0.01)) {
@@ -440,10 +437,8 @@ void DecisionMaker::PlanSpeedVariants(const CollisionChecker& free_space,
     const PlanResult r = planners[static_cast<size_t>(i)]->Plan(
         free_space, GlobalPlanRequest{reference, v.viewpoint.p_W, v.viewpoint.yaw_rad, control});
     v.status = r.status;
-    v.plan_tries = 1;
-    v.expansions = r.expansions;
-    v.search_ms = r.search_ms;
-    v.optimisation_ms = r.optimisation_ms;
+    v.plan_work = PlanWork{};
+    v.plan_work.Add(r);
     if (r.status != PlanStatus::kOk) return;
     v.trajectory = r.trajectory;
     for (const FlatState& f : r.trajectory.SampleUniform(0.01)) {

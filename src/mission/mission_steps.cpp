@@ -89,6 +89,7 @@ DecisionRecord Record(const Decision& d, double t_s, const Vec3& p_W) {
     cr.duration_s = c.energy.duration_s;
     cr.dropped_for = c.dropped_for;
     cr.speed_limit_mps = c.speed_limit_mps;
+    cr.plan_work = c.plan_work;
     r.candidates.push_back(std::move(cr));
   }
   return r;

@@ -57,6 +57,8 @@ struct PlantHover {
 PlantHover HoverInPlant(const MissionConfig& config, double hover_s);
 /// A decision's wall times by step, ms (decide --json and decisions.json `timing_ms`).
 nlohmann::json DecisionTimingJson(const DecisionTimings& t);
+/// A candidate's planner work (decide --json and decisions.json `planner`).
+nlohmann::json PlanWorkJson(const PlanWork& w);
 
 /// `eaae decide`: a full yaw sweep mapped at a pose, then one decision cycle there.
 struct DecideRequest {

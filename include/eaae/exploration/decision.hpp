@@ -120,11 +120,8 @@ struct Candidate {
   double tour_rest_cost{0.0};
   /// A speed variant's limit, m/s (0: planned at the planner's own).
   double speed_limit_mps{0.0};
-  /// The planner's work for it, over every viewpoint tried: plans asked, search expansions, and
-  /// wall time in the search and in the smoothing, ms.
-  int plan_tries{0};
-  int expansions{0};
-  double search_ms{0.0}, optimisation_ms{0.0};
+  /// The planner's work for it, over every viewpoint tried.
+  PlanWork plan_work;
 };
 
 /// A policy that chooses from the candidates in full (planner status, trajectory figures,

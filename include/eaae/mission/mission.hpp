@@ -353,6 +353,7 @@ struct CandidateRecord {
   double duration_s{0.0};       ///< valid when usable
   std::string dropped_for;      ///< "battery" or "no_way_home" when the battery dropped it
   double speed_limit_mps{0.0};  ///< a speed variant's limit (0: the planner's own)
+  PlanWork plan_work;           ///< the planner's work for it
 };
 
 /// Every decision cycle of a mission: where it was made, its outcome and its candidates.

@@ -46,6 +46,33 @@ struct PlanResult {
   double optimisation_ms{0.0};
 };
 
+/// A candidate's planner work over the plans asked for it (decisions.json and `eaae decide`
+/// `planner`): plans, search expansions, wall time in the searches and in the smoothing (and
+/// its fallbacks), ms, and the plans the B-spline along the search flew.
+struct PlanWork {
+  int tries{0};
+  int expansions{0};
+  double search_ms{0.0};
+  double optimisation_ms{0.0};
+  int optimised_search{0};
+  void Add(const PlanResult& r) {
+    ++tries;
+    expansions += r.expansions;
+    search_ms += r.search_ms;
+    optimisation_ms += r.optimisation_ms;
+    optimised_search += r.optimised_search ? 1 : 0;
+  }
+  /// The names they are written with, in order.
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Field{"tries", &tries});
+    a->Visit(Field{"expansions", &expansions});
+    a->Visit(Field{"search_ms", &search_ms});
+    a->Visit(Field{"optimisation_ms", &optimisation_ms});
+    a->Visit(Field{"optimised_search", &optimised_search});
+  }
+};
+
 /// When a search gives up early (after OMPL's PlannerTerminationCondition): the caller's flag
 /// (SIGINT, Ctrl-C in Python) or budget. Planners ask it every few hundred expansions and
 /// between refinements, from their own thread: it must be cheap and thread-safe.
