@@ -124,10 +124,14 @@ Runner AddRunCommand(CLI::App& app) {
       WriteReplayPage(dir);
       files += " replay.html";
     }
-    // The unexplored volume is named only when some is left (an unreachable room).
-    const std::string left = r.unexplored_volume_m3 > 0.0
-                                 ? fmt::format(", {:.2f} m^3 unexplored", r.unexplored_volume_m3)
-                                 : std::string();
+    // The unexplored volume is named only when some is left (an unreachable room), and so is
+    // the volume beside the frontier given up on.
+    std::string left = r.unexplored_volume_m3 > 0.0
+                           ? fmt::format(", {:.2f} m^3 unexplored", r.unexplored_volume_m3)
+                           : std::string();
+    if (r.given_up_volume_m3 > 0.0) {
+      left += fmt::format(", {:.2f} m^3 given up", r.given_up_volume_m3);
+    }
     fmt::print(
         "{} / {}: {} after {:.1f} s, explored {:.1f} %{}, energy {:.1f} J ({:.1f} W mean), {} "
         "decisions, {:.1f}x real time\n",

@@ -263,6 +263,7 @@ RunSummary SummaryOf(const std::string& world_name, const MissionConfig& c,
   row.wall_time_s = r.wall_time_s;
   row.unexplored_volume_m3 = r.unexplored_volume_m3;
   s.frontier_voxels_left = r.frontier_voxels_left;
+  s.given_up_volume_m3 = r.given_up_volume_m3;
   s.real_time_factor = r.real_time_factor;
   s.local_plans = {r.local_plans, r.local_plans_used};
   s.timing_ms = r.timing_ms;

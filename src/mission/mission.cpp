@@ -275,8 +275,9 @@ MissionResult Mission::Finish(MissionState& st, Termination end) const {
   out.collisions = end == Termination::kCollision ? 1 : 0;
   out.frontier_voxels_left = static_cast<std::int64_t>(st.frontiers->voxels().size());
   if (st.esdf->dirty()) st.esdf->Flush(*st.map);
-  out.unexplored_volume_m3 =
-      Explorable(st).ExplorableVolumeM3(AwakeFrontier(st), kCountedUnexplored_m3);
+  const ExplorableSpace space = Explorable(st);
+  out.unexplored_volume_m3 = space.ExplorableVolumeM3(AwakeFrontier(st), kCountedUnexplored_m3);
+  out.given_up_volume_m3 = space.ExplorableVolumeM3(GivenUpFrontier(st), kCountedUnexplored_m3);
   if (policy_->tour_objective() != TourObjective::kNone) {
     out.tour_surrogate_error = st.decisions.tour.model.mean_relative_error();
     out.tour_surrogate_scored = st.decisions.tour.model.scored();

@@ -728,6 +728,14 @@ const std::vector<std::int64_t>& Mission::AwakeFrontier(MissionState& st) const 
   return st.awake_frontier;
 }
 
+std::vector<std::int64_t> Mission::GivenUpFrontier(const MissionState& st) const {
+  std::vector<std::int64_t> given_up;
+  for (std::int64_t i : st.frontiers->voxels()) {
+    if (Asleep(st, i)) given_up.push_back(i);
+  }
+  return given_up;
+}
+
 void Mission::WakeAround(MissionState& st, std::span<const std::int64_t> changed) const {
   const GridGeometry& g = st.map->geometry();
   const std::int64_t sx = 1, sy = g.dims().x(), sz = sy * g.dims().y();

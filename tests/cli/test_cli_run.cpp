@@ -233,6 +233,12 @@ TEST(CliRun, PcdSceneCompletesWithItsHollowPillarsGivenUp) {
   const auto s = Summary(dir + "/out");
   ExpectEnding(s, dir + "/out", Ending{});
   EXPECT_GT(s["frontier_voxels_left"].get<int>(), 0) << s.dump();  // the pillars' insides
+  // What was given up is the unknown inside the pillars: some, and at most their volume (each
+  // a cylinder 2 m high).
+  double inside_m3 = 0.0;
+  for (const SampledPillar& p : pillars) inside_m3 += M_PI * p.radius_m * p.radius_m * 2.0;
+  EXPECT_GT(s["given_up_volume_m3"].get<double>(), 0.0) << s.dump();
+  EXPECT_LE(s["given_up_volume_m3"].get<double>(), inside_m3) << s.dump();
   EXPECT_EQ(s["collisions"], 0);
   EXPECT_GE(s["explored_fraction"].get<double>(), 0.85);
 }

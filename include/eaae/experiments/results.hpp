@@ -99,6 +99,7 @@ struct RunSummary {
 
   ResultRow row;
   std::int64_t frontier_voxels_left{0};
+  double given_up_volume_m3{0.0};
   double real_time_factor{0.0};
   LocalPlans local_plans;
   MissionTimings timing_ms;
@@ -114,6 +115,7 @@ struct RunSummary {
   void Serialize(Archive* a) {
     row.Serialize(a);
     a->Visit(Field{"frontier_voxels_left", &frontier_voxels_left});
+    a->Visit(Field{"given_up_volume_m3", &given_up_volume_m3, 3});
     a->Visit(Field{"real_time_factor", &real_time_factor});
     a->Visit(Group{"local_plans", &local_plans});
     a->Visit(Group{"timing_ms", &timing_ms});

@@ -395,6 +395,11 @@ struct MissionResult {
   /// when complete; what was left when unreachable. Counted up to
   /// Mission::kCountedUnexplored_m3 (then at least that).
   double unexplored_volume_m3{0.0};
+  /// Unknown space the body could still enter beside the frontier voxels the mission gave up
+  /// on (dormant, or looked at from their viewpoint by two goals), m^3, counted the same way
+  /// (a region beside both kinds of frontier is in both volumes): what a `complete` mission
+  /// left because no goal it flew saw it.
+  double given_up_volume_m3{0.0};
   /// A tour policy's leg model: mean relative energy error against the full estimator over
   /// the candidates it priced before they were planned (-1 without a tour policy).
   double tour_surrogate_error{-1.0};
@@ -583,6 +588,8 @@ class Mission {
   // The unknown space the UAV could fly into: its body, with the clearance its planners keep.
   ExplorableSpace Explorable(const MissionState& st) const;
   const std::vector<std::int64_t>& AwakeFrontier(MissionState& st) const;
+  /// The rest of the frontier: the voxels given up on.
+  std::vector<std::int64_t> GivenUpFrontier(const MissionState& st) const;
   /// Frontier voxels whose surroundings changed are no longer dormant.
   void WakeAround(MissionState& st, std::span<const std::int64_t> changed) const;
   MissionResult Finish(MissionState& st, Termination end) const;
