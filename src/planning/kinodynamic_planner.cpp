@@ -94,11 +94,14 @@ bool SegmentFree(const CollisionChecker& map, const Vec3& a, const Vec3& b) {
 
 // A* over a lattice of map-resolution steps anchored at the start, 26-connected, through
 // likely-free points, preferring clearance as the kinodynamic search does. The dense path from
-// start to goal, or empty when none was found within max_expansions (added to *expansions).
+// start to goal, or empty when none was found within max_expansions (added to *expansions) or
+// `stopped` (asked every 128 expansions, as the kinodynamic search asks) ended it first (then
+// *was_stopped is set).
+template <typename Stopped>
 std::vector<Vec3> GridLatticeSearch(const CollisionChecker& map, const Vec3& start,
                                     const Vec3& goal, double step_m, double safe_distance_m,
                                     double risk_weight, double goal_tolerance_m, int max_expansions,
-                                    int* expansions) {
+                                    const Stopped& stopped, int* expansions, bool* was_stopped) {
   struct Cell {
     Index3 k;
     double g;
@@ -129,7 +132,10 @@ std::vector<Vec3> GridLatticeSearch(const CollisionChecker& map, const Vec3& sta
       break;
     }
     if (--budget < 0) break;
-    ++*expansions;
+    if ((++*expansions & 127) == 0 && stopped()) {
+      *was_stopped = true;
+      return {};
+    }
     for (int dz = -1; dz <= 1; ++dz) {
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dx = -1; dx <= 1; ++dx) {
@@ -845,6 +851,7 @@ PlanResult KinodynamicPlanner::Plan(const CollisionChecker& checker, const FlatS
   Attempt attempt(P, map, start, goal, goal_yaw, clock, control, &result);
   const int reached = attempt.Search(P.primitive_duration_s, P.closed_set_resolution_m);
   std::vector<Vec3> path;
+  bool lattice_stopped = false;
   if (reached >= 0) {
     path = attempt.PathTo(reached);
   } else if (reached == kSearchExhausted) {
@@ -852,14 +859,19 @@ PlanResult KinodynamicPlanner::Plan(const CollisionChecker& checker, const FlatS
     // two walls, left through a gap narrower than a primitive's spread). A geometric search
     // finds the way out, within what is left of the expansion budget; the smoothing makes it a
     // feasible trajectory or fails.
-    path = GridLatticeSearch(map, start.p_W, goal, P.lattice_step_m, P.safe_distance_m,
-                             P.risk_weight, P.goal_tolerance_m,
-                             P.max_expansions - result.expansions, &result.expansions);
+    const auto stopped = [&] {
+      return (control.wall_clock_guard && clock.ElapsedMs() > P.timeout_ms) || control.Stopped();
+    };
+    path =
+        GridLatticeSearch(map, start.p_W, goal, P.lattice_step_m, P.safe_distance_m, P.risk_weight,
+                          P.goal_tolerance_m, P.max_expansions - result.expansions, stopped,
+                          &result.expansions, &lattice_stopped);
     result.lattice_search = !path.empty();
   }
   result.search_ms = clock.ElapsedMs();
   if (path.empty()) {
-    result.status = reached == kSearchOverBudget ? PlanStatus::kTimedOut : PlanStatus::kNoPath;
+    result.status = reached == kSearchOverBudget || lattice_stopped ? PlanStatus::kTimedOut
+                                                                    : PlanStatus::kNoPath;
     return result;
   }
   // Planned from where the goal is: two equal waypoints, a turn in place to the goal's yaw.

@@ -248,6 +248,40 @@ TEST(KinodynamicPlanner, ClimbsOutOfAShaftThePrimitivesCannotLeave) {
   ExpectGoodTrajectory(planner, *m.checker, r.trajectory, start, goal, 0.0);
 }
 
+TEST(KinodynamicPlanner, AStopConditionEndsTheLatticeSearchToo) {
+  // The shaft again, and the goal in a sealed box elsewhere: the primitives' search runs out of
+  // free space within its first 128 expansions, and the lattice search that takes over would
+  // flood the whole room for a way in. It asks the same stop condition at the next multiple of
+  // 128 (a decision's spent budget reaches it too).
+  std::vector<Aabb> walls = {Aabb{Vec3(-0.65, -0.65, 0), Vec3(-0.45, 0.65, 1.6)},
+                             Aabb{Vec3(0.45, -0.65, 0), Vec3(0.65, 0.65, 1.6)},
+                             Aabb{Vec3(-0.65, -0.65, 0), Vec3(0.65, -0.45, 1.6)},
+                             Aabb{Vec3(-0.65, 0.45, 0), Vec3(0.65, 0.65, 1.6)}};
+  const Vec3 lo(6, -1, 0.5), hi(8, 1, 2.5);  // the sealed box, walls 0.2 m thick
+  for (int axis = 0; axis < 3; ++axis) {
+    Vec3 a = lo, b = hi;
+    b[axis] = lo[axis] + 0.2;
+    walls.push_back(Aabb{a, b});
+    a = lo, b = hi;
+    a[axis] = hi[axis] - 0.2;
+    walls.push_back(Aabb{a, b});
+  }
+  const KnownMap m(walls);
+  const Vec3 goal(7, 0, 1.5);
+  ASSERT_TRUE(m.checker->IsFree(goal));
+  const KinodynamicPlanner planner{TestParams()};
+  FlatState start;
+  start.p_W = Vec3(0, 0, 0.8);
+  const PlanResult unstopped = planner.Plan(*m.checker, start, goal, 0.0);
+  EXPECT_EQ(unstopped.status, PlanStatus::kNoPath) << ToString(unstopped.status);
+  EXPECT_GT(unstopped.expansions, 1000);
+  PlanControl stop;
+  stop.stop = [] { return true; };
+  const PlanResult r = planner.Plan(*m.checker, start, goal, 0.0, stop);
+  EXPECT_EQ(r.status, PlanStatus::kTimedOut) << ToString(r.status);
+  EXPECT_EQ(r.expansions, 128);
+}
+
 TEST(KinodynamicPlanner, StaysInKnownSpace) {
   // A block of unknown space in the straight line: the trajectory keeps out of it.
   const KnownMap m({}, {Aabb{Vec3(2, -1.5, 0), Vec3(4, 1.5, 3)}});
