@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cell_key.hpp"
+
 namespace eaae::bspline {
 
 void EndControlPoints(const Eigen::Vector4d& x, const Eigen::Vector4d& v, const Eigen::Vector4d& a,
@@ -44,15 +46,6 @@ Trajectory ToTrajectory(const ControlPoints& Q, double dt, double t0) {
 
 KnownFreeDepth::KnownFreeDepth(const CollisionChecker& map, double reach_m)
     : map_(map), reach_m_(reach_m), voxel_m_(map.voxel_m()) {}
-
-namespace {
-constexpr std::int64_t kCellOffset = 1 << 20;
-std::uint64_t PackCell(const Index3& c) {
-  return (static_cast<std::uint64_t>(c.x() + kCellOffset) << 42) |
-         (static_cast<std::uint64_t>(c.y() + kCellOffset) << 21) |
-         static_cast<std::uint64_t>(c.z() + kCellOffset);
-}
-}  // namespace
 
 // A point of a cell lies within sqrt(3) / 2 voxels of its centre, and a voxel's points within
 // as much of the voxel's: every voxel within the reach of the point has its centre within

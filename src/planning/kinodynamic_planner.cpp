@@ -9,6 +9,7 @@
 #include <unordered_set>
 
 #include "bspline_problem.hpp"
+#include "cell_key.hpp"
 #include "eaae/core/error.hpp"
 #include "eaae/core/timing.hpp"
 
@@ -65,14 +66,6 @@ struct Node {
   double g;
   int parent;
 };
-
-// A cell of integer coordinates within +-2^20 as one hash key.
-std::uint64_t PackCell(const Eigen::Vector3i& k) {
-  constexpr std::int64_t kOff = 1 << 20;
-  return (static_cast<std::uint64_t>(k.x() + kOff) << 42) |
-         (static_cast<std::uint64_t>(k.y() + kOff) << 21) |
-         static_cast<std::uint64_t>(k.z() + kOff);
-}
 
 std::uint64_t CellKey(const Vec3& p, double res) {
   return PackCell((p / res).array().floor().cast<int>());
@@ -230,10 +223,10 @@ class Attempt {
   /// until within the limits. Empty when it is not free.
   Trajectory FollowSearch(int reached, double tau) const;
   /// When FollowSearch fails too: a uniform cubic B-spline from the start's motion to rest at
-  /// the goal, started on the search's arcs and its straight approach
-  /// and optimised for clearance and depth in known free space, smoothness, feasibility and
-  /// fidelity to the arcs; its knot interval stretched while a limit is broken. Empty when the
-  /// result is not free.
+  /// the goal, started on the search's arcs and its straight approach and optimised for
+  /// clearance and depth in known free space, smoothness, feasibility and fidelity to the arcs;
+  /// its knot interval stretched while a limit is broken, its clearance and depth weighed more
+  /// while it is not free. Empty when the rounds run out or `control` stops it.
   Trajectory OptimiseSearch(int reached, double tau) const;
   /// The fallback for a path the smoothing cannot fly: straight legs between the points of the
   /// path a straight free line joins, each flown from rest to rest in the least time the limits
@@ -522,9 +515,9 @@ Trajectory Attempt::FollowSearch(int reached, double tau) const {
 }
 
 // The B-spline along the search's arcs: knots per primitive, the margins its clearance and
-// known-depth terms add to what IsFree asks, its L-BFGS
-// iterations per round, its rounds (each stretches the knot interval while a limit is broken,
-// or weighs the clearance and depth terms more while the curve is not free) and that weight.
+// known-depth terms add to what IsFree asks, its L-BFGS iterations per round, its rounds (each
+// stretches the knot interval while a limit is broken, or weighs the clearance and depth terms
+// more while the curve is not free) and that weight.
 constexpr int kKnotsPerPrimitive = 2;
 constexpr double kOptClearanceMargin_m = 0.1, kOptDepthMargin_m = 0.05;
 constexpr int kOptIterations = 100, kOptRounds = 4;

@@ -233,14 +233,30 @@ TEST(CliRun, PcdSceneCompletesWithItsHollowPillarsGivenUp) {
   const auto s = Summary(dir + "/out");
   ExpectEnding(s, dir + "/out", Ending{});
   EXPECT_GT(s["frontier_voxels_left"].get<int>(), 0) << s.dump();  // the pillars' insides
-  // What was given up is the unknown inside the pillars: some, and at most their volume (each
-  // a cylinder 2 m high).
-  double inside_m3 = 0.0;
-  for (const SampledPillar& p : pillars) inside_m3 += M_PI * p.radius_m * p.radius_m * 2.0;
-  EXPECT_GT(s["given_up_volume_m3"].get<double>(), 0.0) << s.dump();
-  EXPECT_LE(s["given_up_volume_m3"].get<double>(), inside_m3) << s.dump();
+  // The insides are pockets (no way in for the body through known free space), not space
+  // given up on.
+  EXPECT_EQ(s["given_up_volume_m3"].get<double>(), 0.0) << s.dump();
   EXPECT_EQ(s["collisions"], 0);
   EXPECT_GE(s["explored_fraction"].get<double>(), 0.85);
+}
+
+TEST(CliRun, ACompleteMissionSaysWhatItGaveUpOn) {
+  // make reproduce's office flight of eaae, seed 1: two goals looked at a room's frontier through
+  // its doorway without seeing in, and the mission ended complete at 90.5 % explored. The
+  // summary and the run line give the explorable volume beside that frontier; it is unknown
+  // space, so at most the unknown part of the bounds (16 x 12 x 2.5 m).
+  const std::string dir = TempDir("run_given_up");
+  const CliResult r =
+      RunCli("run --world office --policy eaae --seed 1 --no-picture --config " +
+             std::string(EAAE_SOURCE_DIR) + "/config/experiments.yaml --out " + dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto s = Summary(dir);
+  EXPECT_EQ(s["termination"], "complete");
+  EXPECT_EQ(s["unexplored_volume_m3"].get<double>(), 0.0);
+  const double given_up = s["given_up_volume_m3"].get<double>();
+  EXPECT_GT(given_up, 10.0) << s.dump();  // 39.2 m^3 at the commit that added it
+  EXPECT_LE(given_up, (1.0 - s["explored_fraction"].get<double>()) * 16.0 * 12.0 * 2.5);
+  EXPECT_NE(r.out.find(" m^3 given up"), std::string::npos) << r.out;
 }
 
 TEST(CliDecide, ARunReplayedToItsDecisionNIsDecisionsJsonsEntryN) {
