@@ -136,28 +136,39 @@ TEST(WayHome, FromAnywhereFreeInTheHallInMotion) {
   }
 }
 
-// With a single refinement the smoothing fails on most long paths: the search's own nodes at
-// its timing, or else the stop-and-go fallback, then fly them, from rest and from motion; the
-// stop-and-go legs stop at rest between them.
-TEST(WayHome, StopAndGoFliesWhatTheSmoothingCannot) {
+// With a single refinement the smoothing fails on most long paths. Without the B-spline along
+// the search: the search's own nodes at its timing, or else the stop-and-go fallback, fly them,
+// from rest and from motion, the stop-and-go legs stopping at rest between them. With it (the
+// default), from the same starts: it flies what the refinement and the search's own timing
+// cannot, so that the stop-and-go is not needed. (One test: the hall is built once.)
+TEST(WayHome, StopAndGoOrTheSplineAlongTheSearchFlyWhatTheSmoothingCannot) {
   const KnownHall& hall = Hall();
   PlannerParams p;
   p.max_refinements = 1;
   p.max_expansions *= DecisionMaker::kHomeSearchBudget;
   p.timeout_ms = 1e6;
   p.stop_and_go_fallback = true;
+  const KinodynamicPlanner with_spline(p);
   p.optimise_search = false;
   const KinodynamicPlanner planner(p);
   RandomStream rng(3, "way-home");
   int fallbacks = 0, followed = 0, with_stops = 0;  // one straight leg has no stop inside
+  int optimised = 0, stop_and_go_after_spline = 0;
   for (int i = 0; i < 12; ++i) {
     const FlatState from = FreeStart(hall, i % 2 == 0 ? 0.0 : 2.0, rng);
     const PlanResult r = planner.Plan(*hall.checker, from, hall.world.start_p_W(), 0.0);
     ASSERT_EQ(r.status, PlanStatus::kOk) << ToString(r.status) << " from " << from.p_W.transpose();
     ExpectFlyable(r.trajectory, from, hall.world.start_p_W(), hall, p);
     EXPECT_FALSE(r.stop_and_go && r.followed_search);
+    EXPECT_FALSE(r.optimised_search);
     followed += r.followed_search ? 1 : 0;
     fallbacks += r.followed_search || r.stop_and_go ? 1 : 0;
+    const PlanResult s = with_spline.Plan(*hall.checker, from, hall.world.start_p_W(), 0.0);
+    ASSERT_EQ(s.status, PlanStatus::kOk) << ToString(s.status) << " from " << from.p_W.transpose();
+    ExpectFlyable(s.trajectory, from, hall.world.start_p_W(), hall, with_spline.params());
+    EXPECT_FALSE(s.optimised_search && (s.stop_and_go || s.followed_search));
+    optimised += s.optimised_search ? 1 : 0;
+    stop_and_go_after_spline += s.stop_and_go ? 1 : 0;
     if (!r.stop_and_go) continue;
     // Between the legs the UAV stops: somewhere inside, speed and acceleration are zero.
     int stops = 0;
@@ -173,32 +184,8 @@ TEST(WayHome, StopAndGoFliesWhatTheSmoothingCannot) {
   EXPECT_GE(fallbacks, 6);
   EXPECT_GE(followed, 1);
   EXPECT_GE(with_stops, 3);
-}
-
-// The same starts with the B-spline optimised along the search (the default) before the
-// stop-and-go: it flies what the single refinement and the search's own timing cannot, from
-// rest and from motion, so that the stop-and-go is not needed.
-TEST(WayHome, TheSplineAlongTheSearchFliesWhatTheSmoothingCannot) {
-  const KnownHall& hall = Hall();
-  PlannerParams p;
-  p.max_refinements = 1;
-  p.max_expansions *= DecisionMaker::kHomeSearchBudget;
-  p.timeout_ms = 1e6;
-  p.stop_and_go_fallback = true;
-  const KinodynamicPlanner planner(p);
-  RandomStream rng(3, "way-home");
-  int optimised = 0, stop_and_go = 0;
-  for (int i = 0; i < 12; ++i) {
-    const FlatState from = FreeStart(hall, i % 2 == 0 ? 0.0 : 2.0, rng);
-    const PlanResult r = planner.Plan(*hall.checker, from, hall.world.start_p_W(), 0.0);
-    ASSERT_EQ(r.status, PlanStatus::kOk) << ToString(r.status) << " from " << from.p_W.transpose();
-    ExpectFlyable(r.trajectory, from, hall.world.start_p_W(), hall, p);
-    EXPECT_FALSE(r.optimised_search && (r.stop_and_go || r.followed_search));
-    optimised += r.optimised_search ? 1 : 0;
-    stop_and_go += r.stop_and_go ? 1 : 0;
-  }
   EXPECT_GE(optimised, 4);  // 5 of the 12 at the commit that added it
-  EXPECT_EQ(stop_and_go, 0);
+  EXPECT_EQ(stop_and_go_after_spline, 0);
 }
 
 }  // namespace
