@@ -60,13 +60,17 @@ const std::vector<KnownFreeDepth::Voxel>& KnownFreeDepth::Near(const Vec3& p) {
   const double radius = reach_m_ + std::sqrt(3.0) * voxel_m_;
   scratch_.clear();
   map_.NotKnownFreeNear(centre, radius, &scratch_);
+  keys_.clear();
   listed_.clear();
-  for (const Vec3& v : scratch_)
-    listed_.insert(PackCell((v / voxel_m_).array().floor().cast<int>()));
+  for (const Vec3& v : scratch_) {
+    keys_.push_back((v / voxel_m_).array().floor().cast<int>());
+    listed_.insert(PackCell(keys_.back()));
+  }
   static const Index3 kFaces[6] = {Index3(1, 0, 0),  Index3(-1, 0, 0), Index3(0, 1, 0),
                                    Index3(0, -1, 0), Index3(0, 0, 1),  Index3(0, 0, -1)};
-  for (const Vec3& v : scratch_) {
-    const Index3 k = (v / voxel_m_).array().floor().cast<int>();
+  for (size_t j = 0; j < scratch_.size(); ++j) {
+    const Vec3& v = scratch_[j];
+    const Index3& k = keys_[j];
     bool surface = false;
     for (const Index3& f : kFaces) {
       // A neighbour beyond the radius was not asked about: it may be free.

@@ -53,6 +53,7 @@ class KnownFreeDepth {
   double reach_m_, voxel_m_;
   std::unordered_map<std::uint64_t, std::vector<Voxel>> cells_;  // cell -> voxels near it
   std::vector<Vec3> scratch_;
+  std::vector<Index3> keys_;  // scratch_'s cells
   std::unordered_set<std::uint64_t> listed_;
 };
 

@@ -154,6 +154,17 @@ TEST_P(MissionEnds, AsExpectedWithoutCollisionAndMostOfTheVolumeExplored) {
     EXPECT_GE(k, known);
     known = k;
     EXPECT_GE(d["voxel_bytes"].get<std::int64_t>(), 4 * k);
+    // Each candidate's planner work: at least one plan asked, and the B-spline step flew at
+    // most as many of them as were asked.
+    for (const auto& c : d["candidates"]) {
+      const auto& w = c["planner"];
+      const int tries = w["tries"].get<int>();
+      EXPECT_GE(tries, 1);
+      EXPECT_GE(w["expansions"].get<int>(), 0);
+      EXPECT_GE(w["search_ms"].get<double>(), 0.0);
+      EXPECT_GE(w["optimisation_ms"].get<double>(), 0.0);
+      EXPECT_LE(w["optimised_search"].get<int>(), tries);
+    }
   }
   EXPECT_GT(static_cast<double>(known), 0.5 * grid);
   EXPECT_LE(static_cast<double>(known), s["explored_fraction"].get<double>() * grid + 0.5);
