@@ -926,10 +926,10 @@ TEST(CliRunBattery, PillarsOnASmallBatteryReturnsHomeAndLandsWithTheReserve) {
 TEST(CliRunBattery, AHallTooBigForOneBatteryIsExploredInSorties) {
   const std::string dir = TempDir("run_hall");
   std::string world =
-      "name: hall40\nbounds: {min: [-20, -20, 0], max: [20, 20, 4]}\n"
+      "name: hall30\nbounds: {min: [-15, -15, 0], max: [15, 15, 4]}\n"
       "enclosed: true\nstart: {position: [0, 0, 1], yaw: 0}\nobstacles:\n";
-  for (int i = -15; i <= 15; i += 6) {
-    for (int j = -15; j <= 15; j += 6) {
+  for (int i = -12; i <= 12; i += 6) {
+    for (int j = -12; j <= 12; j += 6) {
       if (std::abs(i) < 3 && std::abs(j) < 3) continue;
       const bool pillar = ((i + j) / 6) % 2 == 0;
       world += pillar ? fmt::format(
@@ -942,11 +942,11 @@ TEST(CliRunBattery, AHallTooBigForOneBatteryIsExploredInSorties) {
                             i + 1.5, j);
     }
   }
-  WriteFile(dir + "/hall40.yaml", world);
+  WriteFile(dir + "/hall30.yaml", world);
   WriteFile(dir + "/b.yaml",
             "mission: {decision_latency_s: 0.05, sorties: 6, max_time_s: 3000}\n"
-            "battery: {enabled: true, capacity_j: 50000}\n");
-  const CliResult r = RunCli("run --world " + dir + "/hall40.yaml --seed 1 --no-picture --config " +
+            "battery: {enabled: true, capacity_j: 30000}\n");
+  const CliResult r = RunCli("run --world " + dir + "/hall30.yaml --seed 1 --no-picture --config " +
                              dir + "/b.yaml --out " + dir + "/out");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto s = Summary(dir + "/out");
