@@ -375,13 +375,18 @@ void DecisionMaker::PlanCandidates(const CollisionChecker& free_space,
                                    const std::vector<Pick>& picks, const FlatState& reference,
                                    const PlanControl& control, Decision* d) const {
   d->candidates.resize(picks.size());
-  // The decision's anytime budget ends the searches once one candidate is planned.
+  // The decision's anytime budget ends the searches once one candidate is planned; its
+  // deadline ends them whatever is planned.
   std::atomic<bool> any_ok{false};
   PlanControl searches = control;
-  if (control.budget_spent) {
-    searches.stop = [&control, &any_ok] {
-      return control.Stopped() ||
-             (any_ok.load(std::memory_order_relaxed) && control.budget_spent());
+  const auto past_deadline = [&control] {
+    return control.deadline_passed && control.deadline_passed();
+  };
+  if (control.budget_spent || control.deadline_passed) {
+    searches.stop = [&control, &any_ok, &past_deadline] {
+      return control.Stopped() || past_deadline() ||
+             (control.budget_spent && any_ok.load(std::memory_order_relaxed) &&
+              control.budget_spent());
     };
   }
   ParallelFor(static_cast<int>(picks.size()), params_.threads, [&](int i) {
@@ -400,6 +405,7 @@ void DecisionMaker::PlanCandidates(const CollisionChecker& free_space,
           GlobalPlanRequest{reference, cand.viewpoint.p_W, cand.viewpoint.yaw_rad, searches});
       cand.status = r.status;
       cand.plan_work.Add(r);
+      cand.plan_work.ended_at_deadline = r.status == PlanStatus::kTimedOut && past_deadline();
       if (r.status != PlanStatus::kOk) continue;
       cand.trajectory = r.trajectory;
       for (const FlatState& f : r.trajectory.SampleUniform(0.01)) {

@@ -415,9 +415,12 @@ std::optional<Termination> Mission::Decide(MissionState& st) const {
   // Only what says something about the goal counts against its cluster: no way there through
   // known free space, or no free viewpoint. A start inside inflated obstacles (a false return
   // beside the UAV), a trajectory that could not be made feasible from the UAV's motion at that
-  // moment, or a search cut short say nothing about it.
+  // moment, or a search cut short for another candidate say nothing about it. A search the
+  // deadline ended with nothing planned is the effort limit a decision can afford, as
+  // max_expansions is for a no_path.
   for (const Candidate& c : d.candidates) {
-    if (c.status == PlanStatus::kNoPath || c.status == PlanStatus::kGoalInCollision) {
+    if (c.status == PlanStatus::kNoPath || c.status == PlanStatus::kGoalInCollision ||
+        (c.plan_work.ended_at_deadline && d.status == DecisionStatus::kNoPlan)) {
       CountVisit(st, c.voxels);
     }
   }
@@ -694,14 +697,21 @@ bool Mission::ExplorableLeft(MissionState& st) const {
 
 PlanControl Mission::DecisionControl(const MissionState& st) const {
   PlanControl c = Control(st);
-  const double budget_ms = config_.mission.decision_budget_ms;
-  if (!c.wall_clock_guard || !(budget_ms > 0.0)) return c;
+  if (!c.wall_clock_guard) return c;
+  const auto start = std::chrono::steady_clock::now();
+  const auto after = [start](double ms) {
+    const auto until = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                   std::chrono::duration<double, std::milli>(ms));
+    return [until] { return std::chrono::steady_clock::now() > until; };
+  };
   // Anytime: once the budget is spent and a candidate is planned, the searches still running
-  // end timed out and the decision chooses from what it has.
-  const auto until = std::chrono::steady_clock::now() +
-                     std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                         std::chrono::duration<double, std::milli>(budget_ms));
-  c.budget_spent = [until] { return std::chrono::steady_clock::now() > until; };
+  // end timed out and the decision chooses from what it has; at the deadline they all end.
+  if (config_.mission.decision_budget_ms > 0.0) {
+    c.budget_spent = after(config_.mission.decision_budget_ms);
+  }
+  if (config_.mission.decision_deadline_ms > 0.0) {
+    c.deadline_passed = after(config_.mission.decision_deadline_ms);
+  }
   return c;
 }
 

@@ -361,7 +361,8 @@ planner: {max_speed_mps: 3.0, max_acc_mps2: 3.0, max_yaw_rate_radps: 1.2, primit
           stop_and_go_fallback: true, optimise_search: false}
 mission: {max_time_s: 8, stuck_time_s: 50, stuck_min_gain: 2e-4, goal_tolerance_m: 0.35,
           goal_overrun_s: 1.5, cluster_seen_fraction: 0.75, seen_check_period_s: 0.4,
-          safety_check_period_s: 0.12, path_check_dt_s: 0.04, decision_latency_s: 0.04, decision_budget_ms: 120,
+          safety_check_period_s: 0.12, path_check_dt_s: 0.04, decision_latency_s: 0.04,
+          decision_budget_ms: 120, decision_deadline_ms: 230,
           latency_spike_probability: 0.1, latency_spike_s: 0.2, use_local_planner: false,
           local_replan_period_s: 0.3, max_replans_per_goal: 2, max_failed_decisions: 5,
           vehicle_free_radius_m: 0.9, timeline_dt_s: 0.2, global_planner: kinodynamic,

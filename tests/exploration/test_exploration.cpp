@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <memory>
 #include <optional>
 #include <set>
@@ -313,6 +314,44 @@ TEST(DecisionMaker, ASpentBudgetKeepsTheFirstPlannedCandidateAndTimesOutTheRest)
   ASSERT_TRUE(d.chosen.has_value());
   EXPECT_EQ(*d.chosen, first_ok);
   EXPECT_EQ(d.candidates[first_ok].energy.energy_j, all.candidates[first_ok].energy.energy_j);
+}
+
+// The decision's deadline ends every search still running, planned or not, and says so in the
+// candidates' planner work; a budget alone would have let them run.
+TEST(DecisionMaker, APassedDeadlineEndsEverySearchAndMarksThem) {
+  const SweptPillarsStart swept;
+  const auto& [world, map, frontiers, esdf, quad, uav, ref] = swept;
+  DecisionParams params;
+  params.threads = 1;  // the candidates in order
+  const DecisionMaker maker(params, quad);
+  const auto policy = MakePolicy("eaae");
+  RandomStream rng1(1, "clustering");
+  const Decision all = maker.Decide(*map, frontiers.voxels(), esdf, uav, ref, *policy, rng1);
+  ASSERT_GE(all.candidates.size(), 2u);
+  std::atomic<bool> passed{false};
+  PlanControl late;
+  late.deadline_passed = [&passed] { return passed.load(); };
+  RandomStream rng2(1, "clustering");
+  const Decision d = maker.Decide(*map, frontiers.voxels(), esdf, uav, ref, *policy, rng2, nullptr,
+                                  nullptr, {}, {}, late);
+  // Before it passes: every search as without one, none marked.
+  ASSERT_EQ(d.candidates.size(), all.candidates.size());
+  for (size_t i = 0; i < d.candidates.size(); ++i) {
+    EXPECT_EQ(d.candidates[i].status, all.candidates[i].status) << i;
+    EXPECT_FALSE(d.candidates[i].plan_work.ended_at_deadline) << i;
+  }
+  EXPECT_EQ(d.chosen, all.chosen);
+  passed = true;
+  RandomStream rng3(1, "clustering");
+  const Decision over = maker.Decide(*map, frontiers.voxels(), esdf, uav, ref, *policy, rng3,
+                                     nullptr, nullptr, {}, {}, late);
+  ASSERT_EQ(over.candidates.size(), all.candidates.size());
+  for (const Candidate& c : over.candidates) {
+    EXPECT_EQ(c.status, PlanStatus::kTimedOut);
+    EXPECT_TRUE(c.plan_work.ended_at_deadline);
+  }
+  EXPECT_EQ(over.status, DecisionStatus::kNoPlan);
+  EXPECT_FALSE(over.chosen.has_value());
 }
 
 // A tour policy's leg model: calibrated in the first decision's conditions, kept while the

@@ -48,6 +48,11 @@ struct MissionParams {
   /// long (those candidates end timed out; the rest are chosen from), ms; 0: no budget. Fixed
   /// latency ignores it, so that runs repeat whatever the machine's speed.
   double decision_budget_ms{80.0};
+  /// With measured latency: at this time every candidate search still running ends, whether or
+  /// not any candidate is planned, so a decision returns in bounded time, ms; 0: none. A search
+  /// it ends in a decision that planned nothing counts against its cluster as a search that
+  /// ran out of expansions does. Fixed latency ignores it.
+  double decision_deadline_ms{200.0};
   /// Fault injection, a slow decision: with this probability per decision (seeded stream
   /// "latency") the decision takes latency_spike_s longer, while the UAV flies on its old plan.
   double latency_spike_probability{0.0};
@@ -112,6 +117,9 @@ struct MissionParams {
     a->Visit(Param{"decision_budget_ms", &decision_budget_ms, Closed(0, 1e5),
                    "with measured latency, a decision's planner searches stop after this, ms "
                    "(0: none)"});
+    a->Visit(Param{"decision_deadline_ms", &decision_deadline_ms, Closed(0, 1e5),
+                   "with measured latency, every candidate search ends after this, planned or "
+                   "not, ms (0: none)"});
     a->Visit(Param{"latency_spike_probability", &latency_spike_probability, Closed(0, 1),
                    "fault injection: probability that a decision is slow"});
     a->Visit(Param{"latency_spike_s", &latency_spike_s, Closed(0, 10),

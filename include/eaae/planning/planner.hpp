@@ -55,6 +55,7 @@ struct PlanWork {
   double search_ms{0.0};
   double optimisation_ms{0.0};
   int optimised_search{0};
+  bool ended_at_deadline{false};  ///< the decision's deadline ended its last search
   void Add(const PlanResult& r) {
     ++tries;
     expansions += r.expansions;
@@ -70,6 +71,7 @@ struct PlanWork {
     a->Visit(Field{"search_ms", &search_ms});
     a->Visit(Field{"optimisation_ms", &optimisation_ms});
     a->Visit(Field{"optimised_search", &optimised_search});
+    a->Visit(Field{"ended_at_deadline", &ended_at_deadline});
   }
 };
 
@@ -86,6 +88,9 @@ struct PlanControl {
   /// planned, the decision's remaining candidate searches end (kTimedOut). The decision maker
   /// reads it; planners see only `stop`.
   std::function<bool()> budget_spent;
+  /// A decision's deadline (empty: none): once it returns true, every candidate search ends
+  /// (kTimedOut), planned or not. Read by the decision maker, as budget_spent is.
+  std::function<bool()> deadline_passed;
   bool Stopped() const { return stop && stop(); }
 };
 
