@@ -68,7 +68,7 @@ if(NOT EAAE_SANITIZE)
 endif()
 if(NOT EAAE_SANITIZE)
   eaae_test(test_mission SOURCES mission/test_mission.cpp mission/test_mission_state.cpp
-          mission/test_mission_estimation.cpp DEPS eaae_mission LABELS integration)
+          mission/test_mission_estimation.cpp mission/test_team.cpp DEPS eaae_mission LABELS integration)
 endif()
 # The optional scenes outside the repository (EAAE_SCENES_DIR): skipped, with the reason, when
 # it is unset. `.ci/run` runs them apart from the clone-alone `make test`.

@@ -19,6 +19,7 @@
 #include "eaae/io/yaml_reader.hpp"
 #include "eaae/mission/mission.hpp"
 #include "eaae/mission/mission_state.hpp"
+#include "eaae/mission/team.hpp"
 #include "parse_util.hpp"
 
 namespace eaae::cli {
@@ -26,6 +27,56 @@ namespace {
 
 std::atomic<bool> g_interrupted{false};
 extern "C" void OnSignal(int) { g_interrupted.store(true); }
+
+// A team's run: a folder per UAV (uav1, uav2, ...) as a lone run writes it, then the team's
+// summary.json.
+int RunTeam(const World& world, const MissionConfig& config, const std::filesystem::path& dir) {
+  const Team team(world, config);
+  TeamState st = team.NewState();
+  const bool tty = ::isatty(STDOUT_FILENO) != 0;
+  while (!Team::Done(st)) {
+    team.Step(st, st.t_s + 1.0, &g_interrupted);
+    if (tty) {
+      double explored = 0.0;
+      for (const MissionState& u : st.uavs) {
+        explored = std::max(explored, static_cast<double>(u.known_voxels) /
+                                          static_cast<double>(u.map->geometry().size()));
+      }
+      fmt::print("\r  t {:6.1f} s   explored {:5.1f} %   {} UAVs", st.t_s, 100.0 * explored,
+                 team.size());
+      std::fflush(stdout);
+    }
+  }
+  if (tty) fmt::print("\n");
+  const TeamResult r = team.Finish(st);
+  for (int k = 0; k < team.size(); ++k) {
+    const std::filesystem::path d = dir / fmt::format("uav{}", k + 1);
+    std::filesystem::create_directories(d);
+    MissionConfig ck = config;  // as given, with the UAV's own seed
+    ck.seed = team.uav(k).config().seed;
+    (void)WriteRunFiles(d, ck, *st.uavs[static_cast<size_t>(k)].map,
+                        r.uavs[static_cast<size_t>(k)]);
+    WriteFileAtomically(d / "summary.json",
+                        SummaryJson(world.name(), ck, r.uavs[static_cast<size_t>(k)]));
+  }
+  // The team's configuration as given (UAV k's differs in its seed alone).
+  WriteFileAtomically(dir / "config.yaml", io::ConfigToYaml(config));
+  const TeamSummary s = TeamSummaryOf(world.name(), config, team, r);
+  WriteFileAtomically(dir / "summary.json", TeamSummaryJson(s));
+  fmt::print(
+      "{} / {} / {} UAVs: team time {:.1f} s, explored {:.1f} %, energy {:.1f} J, min "
+      "separation {:.2f} m, {} collisions, link {:.1f} kB, {:.1f}x real time\n",
+      world.name(), config.policy, team.size(), s.team_time_s, 100.0 * s.explored_fraction,
+      s.energy_j, s.min_separation_m, s.collisions, 1e-3 * static_cast<double>(s.link.bytes_sent),
+      s.real_time_factor);
+  for (const TeamSummary::Uav& u : s.per_uav) {
+    fmt::print("  {}: {} after {:.1f} s, {:.1f} J, own share {:.1f} %, {} yields\n", u.folder,
+               ToString(u.termination), u.explore_time_s, u.energy_j,
+               100.0 * u.own_explored_fraction, u.yields);
+  }
+  fmt::print("files in {}: summary.json config.yaml, and a folder per UAV\n", dir.string());
+  return 0;
+}
 
 }  // namespace
 
@@ -80,6 +131,7 @@ Runner AddRunCommand(CLI::App& app) {
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
 
+    if (config.mission.uavs > 1) return RunTeam(world, config, dir);
     const Mission mission(world, config);
     MissionState st = mission.NewState();
     const bool tty = ::isatty(STDOUT_FILENO) != 0;

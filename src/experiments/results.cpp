@@ -293,6 +293,46 @@ std::string SummaryJson(const std::string& world_name, const MissionConfig& c,
   return json_fields::JsonWriter::Of(s).dump(2) + "\n";
 }
 
+TeamSummary TeamSummaryOf(const std::string& world_name, const MissionConfig& config,
+                          const Team& team, const TeamResult& r) {
+  TeamSummary s;
+  s.world = world_name;
+  s.policy = config.policy;
+  s.seed = config.seed;
+  s.uavs = team.size();
+  s.team_time_s = r.team_time_s;
+  s.energy_j = r.energy_j;
+  s.min_separation_m = r.min_separation_m;
+  s.link = {r.link_bytes_sent, r.link_bytes_delivered, r.messages_sent, r.messages_delivered};
+  s.wall_time_s = r.wall_time_s;
+  s.real_time_factor = r.wall_time_s > 0.0 ? r.team_time_s / r.wall_time_s : 0.0;
+  for (size_t k = 0; k < r.uavs.size(); ++k) {
+    const MissionResult& u = r.uavs[k];
+    TeamSummary::Uav row;
+    row.folder = fmt::format("uav{}", k + 1);
+    row.start_W = team.uav(static_cast<int>(k)).start().p_W;
+    row.termination = u.termination;
+    row.explore_time_s = u.explore_time_s;
+    row.energy_j = u.energy_j;
+    row.explored_fraction = u.explored_fraction;
+    row.own_explored_fraction = r.own_explored_fraction[k];
+    row.collisions = u.collisions;
+    row.decisions = u.decisions;
+    row.yields = r.yields[k];
+    s.explored_fraction = std::max(s.explored_fraction, u.explored_fraction);
+    s.collisions += u.collisions;
+    s.per_uav.push_back(row);
+  }
+  return s;
+}
+
+std::string TeamSummaryJson(const TeamSummary& summary) {
+  TeamSummary s = summary;
+  nlohmann::json j = json_fields::JsonWriter::Of(s);
+  if (!std::isfinite(summary.min_separation_m)) j["min_separation_m"] = nullptr;  // one UAV
+  return j.dump(2) + "\n";
+}
+
 std::string TimelineCsv(const MissionResult& r) {
   // With the battery its charge follows; with several sorties, the sortie.
   // With the plant's cells, the pack's voltage, current and charge left.

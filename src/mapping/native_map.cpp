@@ -264,6 +264,34 @@ void NativeMap::Integrate(const Vec3& origin_W, std::span<const Vec3> hits_W,
   }
 }
 
+void NativeMap::Apply(const VoxelUpdate& voxels, ScanUpdate* update) {
+  const std::int64_t n = geometry_.size();
+  const auto inside = [n](std::int64_t i) { return i >= 0 && i < n; };
+  const bool all_inside = std::all_of(voxels.miss.begin(), voxels.miss.end(), inside) &&
+                          std::all_of(voxels.hit.begin(), voxels.hit.end(), inside);
+  if (!all_inside) {
+    OccupancyMap::Apply(voxels, update);
+    return;
+  }
+  ApplyAll(voxels.miss, miss_log_, update);
+  ApplyAll(voxels.hit, hit_log_, update);
+  if (update == nullptr) return;
+  Index3 lo = geometry_.dims(), hi = Index3::Constant(-1);
+  for (const auto* list : {&voxels.miss, &voxels.hit}) {
+    for (std::int64_t i : *list) {
+      const Index3 c = geometry_.Coord(i);
+      lo = lo.cwiseMin(c);
+      hi = hi.cwiseMax(c);
+    }
+  }
+  if (update->Touched()) {
+    lo = lo.cwiseMin(update->touched_min);
+    hi = hi.cwiseMax(update->touched_max);
+  }
+  update->touched_min = lo;
+  update->touched_max = hi;
+}
+
 void NativeMap::ForEachKnown(const std::function<void(std::int64_t, float)>& f) const {
   log_odds_.ForEachPage([&](std::int64_t first, const float* values, int count) {
     for (int k = 0; k < count; ++k) {

@@ -28,6 +28,11 @@ class NativeMap final : public OccupancyMap {
                  std::span<const Vec3> free_ends_W, ScanUpdate* update) override;
   void ForEachKnown(const std::function<void(std::int64_t, float)>& f) const override;
   void SetLogOdds(std::int64_t index, float log_odds) override { log_odds_.Set(index, log_odds); }
+  void LastFrameUpdate(VoxelUpdate* out) const override {
+    out->hit = occupied_;
+    out->miss = free_;
+  }
+  void Apply(const VoxelUpdate& voxels, ScanUpdate* update) override;
   std::int64_t MemoryBytes() const override;
 
  private:
@@ -48,7 +53,7 @@ class NativeMap final : public OccupancyMap {
   // The frame's stamps, over its box: they cycle and are cleared once every 127 frames.
   BoxStamps stamp_;
   std::uint8_t frame_{0};
-  std::vector<std::int64_t> occupied_, free_;  // scratch, reused
+  std::vector<std::int64_t> occupied_, free_;  // the last frame's voxels (LastFrameUpdate)
   std::vector<std::uint32_t> free_box_;        // free_ as box indices
   // Per pool thread: its own stamps (same cycle as stamp_) and first-visit list.
   struct Walker {

@@ -1,4 +1,5 @@
 #include "eaae/mapping/occupancy_map.hpp"
+#include <algorithm>
 
 #include "eaae/core/parallel.hpp"
 
@@ -170,6 +171,29 @@ void OccupancyMap::MarkFree(const Vec3& center, double radius, ScanUpdate* updat
 
 void OccupancyMap::ClearOccupied(const Vec3& center, double radius, ScanUpdate* update) {
   SetInBall(center, radius, VoxelState::kOccupied, miss_log_, update);
+}
+
+void OccupancyMap::Apply(const VoxelUpdate& voxels, ScanUpdate* update) {
+  // Misses first, then hits, as Integrate applies a frame.
+  const auto apply = [&](std::span<const std::int64_t> list, float delta) {
+    for (std::int64_t i : list) {
+      if (i < 0 || i >= geometry_.size()) continue;
+      const float before = LogOdds(i);
+      const float after =
+          std::clamp((before != before ? 0.0f : before) + delta, clamp_min_log_, clamp_max_log_);
+      SetLogOdds(i, after);
+      if (update == nullptr) continue;
+      ++update->updated_voxels;
+      if (StateOf(after) != StateOf(before)) update->changed.push_back(i);
+      if (before != before) ++update->newly_known;
+      const Index3 c = geometry_.Coord(i);
+      const bool first = !update->Touched();
+      update->touched_min = first ? c : Index3(update->touched_min.cwiseMin(c));
+      update->touched_max = first ? c : Index3(update->touched_max.cwiseMax(c));
+    }
+  };
+  apply(voxels.miss, miss_log_);
+  apply(voxels.hit, hit_log_);
 }
 
 MapCounts OccupancyMap::Counts() const {

@@ -96,8 +96,16 @@ void OctomapMap::Integrate(const Vec3& origin_W, std::span<const Vec3> hits_W,
     update->touched_min = update->touched_min.cwiseMin(c);
     update->touched_max = update->touched_max.cwiseMax(c);
   };
-  for (const auto& k : free_cells) apply(k, false);
-  for (const auto& k : occupied_cells) apply(k, true);
+  last_.hit.clear();
+  last_.miss.clear();
+  for (const auto& k : free_cells) {
+    apply(k, false);
+    last_.miss.push_back(index);
+  }
+  for (const auto& k : occupied_cells) {
+    apply(k, true);
+    last_.hit.push_back(index);
+  }
 }
 
 void OctomapMap::ForEachKnown(const std::function<void(std::int64_t, float)>& f) const {

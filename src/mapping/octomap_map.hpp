@@ -19,6 +19,7 @@ class OctomapMap final : public OccupancyMap {
                  std::span<const Vec3> free_ends_W, ScanUpdate* update) override;
   void ForEachKnown(const std::function<void(std::int64_t, float)>& f) const override;
   void SetLogOdds(std::int64_t index, float log_odds) override;
+  void LastFrameUpdate(VoxelUpdate* out) const override { *out = last_; }
   std::int64_t MemoryBytes() const override {
     return static_cast<std::int64_t>(tree_.memoryUsage());
   }
@@ -30,6 +31,7 @@ class OctomapMap final : public OccupancyMap {
   bool IndexOfKey(const octomap::OcTreeKey& key, std::int64_t* index) const;
   octomap::OcTree tree_;
   octomap::KeyRay ray_;
+  VoxelUpdate last_;
 };
 
 }  // namespace eaae

@@ -13,6 +13,11 @@ constexpr double kFloorSearch_m = 100.0;  // how far below the start a floor is 
 
 BatteryBudgeter::BatteryBudgeter(const BatteryParams& battery, const MissionParams& mission,
                                  const QuadrotorParams& quad, const World& world)
+    : BatteryBudgeter(battery, mission, quad, world, world.start_p_W(), world.start_yaw_rad()) {}
+
+BatteryBudgeter::BatteryBudgeter(const BatteryParams& battery, const MissionParams& mission,
+                                 const QuadrotorParams& quad, const World& world,
+                                 const Vec3& home_W, double home_yaw_rad)
     : model_(battery),
       avionics_w_(battery.avionics_power_w),
       reserve_fraction_(battery.reserve_fraction),
@@ -20,8 +25,8 @@ BatteryBudgeter::BatteryBudgeter(const BatteryParams& battery, const MissionPara
       safety_margin_(battery.safety_margin),
       landing_speed_mps_(mission.landing_speed_mps),
       hover_w_(quad.power.TotalPower_W(Vec4::Constant(quad.HoverOmega()))),
-      home_W_(world.start_p_W()),
-      home_yaw_rad_(world.start_yaw_rad()) {
+      home_W_(home_W),
+      home_yaw_rad_(home_yaw_rad) {
   const auto down = world.Raycast(home_W_, -Vec3::UnitZ(), kFloorSearch_m);
   floor_z_m_ = down ? home_W_.z() - *down : world.bounds().min_W.z();
   touchdown_W_ = Vec3(home_W_.x(), home_W_.y(), floor_z_m_ + mission.touchdown_height_m);

@@ -12,6 +12,7 @@
 namespace eaae {
 
 void MissionParams::Validate() const { ValidateFields(*this, "mission"); }
+void LinkParams::Validate() const { ValidateFields(*this, "link"); }
 
 namespace {
 
@@ -80,13 +81,18 @@ void MissionConfig::Finalize() {
   mission.Validate();
   battery.Validate();
   plant.Validate();
+  link.Validate();
   (void)plant.Vehicle(quad);  // a payload that leaves a positive mass
   Require(mission.touchdown_height_m > quad.collision_radius_m, "mission.touchdown_height_m",
           mission.touchdown_height_m, "> quadrotor.collision_radius_m");
   (void)MakePolicy(policy);
 }
 
-Mission::Mission(const World& world, const MissionConfig& config) : world_(world), config_(config) {
+Mission::Mission(const World& world, const MissionConfig& config)
+    : Mission(world, config, StartPose{world.start_p_W(), world.start_yaw_rad()}) {}
+
+Mission::Mission(const World& world, const MissionConfig& config, const StartPose& start)
+    : world_(world), config_(config), start_(start) {
   config_.Finalize();
   const MissionConfig& C = config_;
   // One pool for the map's ray walks and the ESDF (and the camera when it has as many threads):
@@ -108,7 +114,7 @@ Mission::Mission(const World& world, const MissionConfig& config) : world_(world
   if ((C.battery.enabled || C.estimation.enabled) && !pack_) {
     plant_battery_ = std::make_unique<BatteryModel>(C.battery);
   }
-  home_W_ = world_.start_p_W();
+  home_W_ = start_.p_W;
   battery_ = MakeBattery(*this, config_, world_);
 }
 

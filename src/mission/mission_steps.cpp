@@ -100,13 +100,13 @@ DecisionRecord Record(const Decision& d, double t_s, const Vec3& p_W) {
 void Mission::Start(MissionState& st) const {
   const MissionParams& M = config_.mission;
   QuadState s0;
-  s0.p_WB = world_.start_p_W();
-  s0.q_WB = YawAttitude(world_.start_yaw_rad());
+  s0.p_WB = start_.p_W;
+  s0.q_WB = YawAttitude(start_.yaw_rad);
   s0.omega_radps.setConstant(config_.quad.HoverOmega());
   st.sim.Reset(s0, 0.0);
   st.estimate = st.estimate_error.Estimate(0.0, s0);
   if (st.model_sim) st.model_sim->Reset(s0, 0.0);
-  st.reference = Hold(s0.p_WB, world_.start_yaw_rad(), 0.0);
+  st.reference = Hold(s0.p_WB, start_.yaw_rad, 0.0);
   st.p_prev_W = s0.p_WB;
   st.latency_estimate_s =
       M.decision_latency_s >= 0.0 ? M.decision_latency_s : kFirstLatencyEstimate_s;
@@ -157,20 +157,12 @@ void Mission::SenseAndMap(MissionState& st) const {
   if (!f.dropped) {
     ScanUpdate u;
     st.map->Integrate(f.origin_W, f.hits_W, f.free_ends_W, &u);
-    st.decisions.NoteMapUpdate(st.map->geometry(), u);
-    const auto t_s = static_cast<float>(st.sim.time_s());
-    for (std::int64_t i : u.changed) {
-      if (st.map->State(i) == VoxelState::kOccupied &&
-          st.first_occupied_s.Get(i) == MissionState::kNeverOccupied) {
-        st.first_occupied_s.Ref(i) = t_s;
-      }
+    if (st.share_map) {
+      st.outbox.emplace_back();
+      st.map->LastFrameUpdate(&st.outbox.back());
     }
-    WakeAround(st, u.changed);
-    const Stopwatch fw;
-    st.frontiers->Update(*st.map, u.changed);
-    st.timing.frontiers.Add(fw.ElapsedMs());
-    st.esdf->MarkDirty(*st.map, u);  // recomputed when next read
-    st.known_voxels += u.newly_known;
+    AfterMapUpdate(st, u);
+    st.own_known_voxels += u.newly_known;
     // Whatever the frame marked occupied wholly inside the body is false: the vehicle is there
     // (a voxel merely touching the body sphere may be a real surface beside it).
     ScanUpdate body;
@@ -185,6 +177,29 @@ void Mission::SenseAndMap(MissionState& st) const {
     }
   }
   st.timing.mapping.Add(sw.ElapsedMs());
+}
+
+void Mission::AfterMapUpdate(MissionState& st, const ScanUpdate& u) const {
+  st.decisions.NoteMapUpdate(st.map->geometry(), u);
+  const auto t_s = static_cast<float>(st.sim.time_s());
+  for (std::int64_t i : u.changed) {
+    if (st.map->State(i) == VoxelState::kOccupied &&
+        st.first_occupied_s.Get(i) == MissionState::kNeverOccupied) {
+      st.first_occupied_s.Ref(i) = t_s;
+    }
+  }
+  WakeAround(st, u.changed);
+  const Stopwatch fw;
+  st.frontiers->Update(*st.map, u.changed);
+  st.timing.frontiers.Add(fw.ElapsedMs());
+  st.esdf->MarkDirty(*st.map, u);  // recomputed when next read
+  st.known_voxels += u.newly_known;
+}
+
+void Mission::Receive(MissionState& st, const VoxelUpdate& voxels) const {
+  ScanUpdate u;
+  st.map->Apply(voxels, &u);
+  AfterMapUpdate(st, u);
 }
 
 void Mission::SwitchToPendingPlan(MissionState& st) const {
@@ -329,8 +344,12 @@ Decision Mission::MakeDecision(MissionState& st, const FlatState& from) const {
   st.decisions.conditions = Conditions(st);
   if (st.tracking_margin) st.decisions.clearance_margin_m = st.margin_m();
   st.candidate_voxels.clear();
+  const auto claimed = [&st](std::int64_t i) {
+    return !st.claimed_voxels.empty() &&
+           std::binary_search(st.claimed_voxels.begin(), st.claimed_voxels.end(), i);
+  };
   for (std::int64_t i : st.frontiers->voxels()) {
-    if (st.visits.Get(i) < kIgnoreAfterVisits) st.candidate_voxels.push_back(i);
+    if (st.visits.Get(i) < kIgnoreAfterVisits && !claimed(i)) st.candidate_voxels.push_back(i);
   }
   const std::optional<EnergyBudget> budget = battery_->BudgetBeforeDecision(st);
   // Whether a cluster borders explorable space (dormant voxels left out). Those that do not are
@@ -397,6 +416,11 @@ std::optional<Termination> Mission::Decide(MissionState& st) const {
       d.status == DecisionStatus::kNoFrontier || d.status == DecisionStatus::kNoFeasibleCluster;
   const bool look_around = nothing && !st.start_scan_done &&
                            (!st.any_goal_chosen || st.yaw_sectors_seen != kAllYawSectors);
+  // A teammate's goal holds what is left: wait for it, looking round.
+  if (nothing && !look_around && !st.claimed_voxels.empty()) {
+    ScheduleScan(st, from, switch_t);
+    return std::nullopt;
+  }
   // Explorable space is left (the decision began by asking), yet nothing reaches it.
   if (nothing && !look_around) return battery_->OnEnding(st, Termination::kUnreachable);
   // No candidate fits in the battery: home.
@@ -656,6 +680,67 @@ void Mission::FlushEsdf(MissionState& st) const {
   const Stopwatch ew;
   st.esdf->Flush(*st.map);
   st.timing.esdf.Add(ew.ElapsedMs());
+}
+
+namespace {
+
+// From f to rest in T: p(t) = p0 + v0 t + a0 t^2 / 2 + c3 t^3 + c4 t^4 + c5 t^5 with velocity,
+// acceleration and jerk zero at T; then held for hold_s.
+Trajectory BrakeAndHold(const FlatState& f, double T, double hold_s) {
+  Eigen::Matrix3d A;
+  A << 3 * T * T, 4 * T * T * T, 5 * T * T * T * T, 6 * T, 12 * T * T, 20 * T * T * T, 6, 24 * T,
+      60 * T * T;
+  const auto solver = A.partialPivLu();
+  PolynomialSegment brake;
+  brake.duration_s = T;
+  for (int row = 0; row < 3; ++row) {
+    const double p0 = f.p_W[row], v0 = f.v_W[row], a0 = f.a_W[row];
+    const Eigen::Vector3d c = solver.solve(Eigen::Vector3d(-v0 - a0 * T, -a0, 0.0));
+    brake.coeffs.row(row).head<6>() << p0, v0, 0.5 * a0, c[0], c[1], c[2];
+  }
+  brake.coeffs(3, 0) = f.yaw_rad;
+  PolynomialSegment hold;
+  hold.duration_s = hold_s;
+  for (int row = 0; row < 3; ++row) hold.coeffs(row, 0) = brake.Evaluate(row, 0, T);
+  hold.coeffs(3, 0) = f.yaw_rad;
+  return Trajectory({brake, hold}, f.t_s);
+}
+
+}  // namespace
+
+bool Mission::Yield(MissionState& st) const {
+  if (Done(st) || !battery_->Exploring(st)) return false;
+  const double t = st.sim.time_s();
+  const bool holding = st.goal && st.goal->is_scan() && st.goal->record.yielded;
+  if (holding || (st.pending && st.pending->goal.record.yielded)) return false;
+  FlatState f = st.reference.Sample(t);
+  f.t_s = t;
+  // Braking at half the planner's acceleration (at least half a second, so that a slow UAV
+  // stops smoothly too), else at the whole: the first whose way to rest is free in the map.
+  // Neither: the UAV flies on, and its teammate is asked instead.
+  std::optional<Trajectory> stop;
+  for (double share : {0.5, 1.0}) {
+    const double T =
+        std::max(0.5, 2.0 * f.v_W.norm() / (share * config_.decision.planner.max_acc_mps2));
+    Trajectory candidate = BrakeAndHold(f, T, kYieldHold_s);
+    if (FreeFrom(st, candidate, t, st.estimate.p_WB)) {
+      stop = std::move(candidate);
+      break;
+    }
+  }
+  if (!stop) return false;
+  // The goal given up counts against its cluster, so that two UAVs whose ways cross do not
+  // take up the same goals again and again (the teammate may still fly to it).
+  if (st.goal && st.goal->kind == GoalKind::kViewpoint) CountVisit(st, st.goal->voxels);
+  ActiveGoal g;
+  g.kind = GoalKind::kScan;
+  g.record.t_start_s = t;
+  g.record.viewpoint_W = stop->Sample(stop->EndTime()).p_W;
+  g.record.yielded = true;
+  Schedule(st, *stop, t, g);
+  SwitchToPendingPlan(st);
+  ++st.yields;
+  return true;
 }
 
 void Mission::ScheduleScan(MissionState& st, const FlatState& from, double switch_t_s) const {

@@ -29,9 +29,10 @@ SortieBattery::SortieBattery(const Mission& mission, const MissionConfig& config
                              const World& world)
     : mission_(mission),
       config_(config),
-      budgeter_(config.battery, config.mission, config.quad, world),
-      home_W_(world.start_p_W()),
-      home_yaw_rad_(world.start_yaw_rad()) {
+      budgeter_(config.battery, config.mission, config.quad, world, mission.start().p_W,
+                mission.start().yaw_rad),
+      home_W_(mission.start().p_W),
+      home_yaw_rad_(mission.start().yaw_rad) {
   if (config.estimation.enabled && config.estimation.pack.enabled) {
     const BatteryParams& b = config.battery;
     const PackRating rating{b.cell_count,

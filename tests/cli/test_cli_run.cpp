@@ -368,7 +368,8 @@ mission: {max_time_s: 8, stuck_time_s: 50, stuck_min_gain: 2e-4, goal_tolerance_
           vehicle_free_radius_m: 0.9, timeline_dt_s: 0.2, global_planner: kinodynamic,
           local_planner: bspline, sorties: 2, battery_swap_s: 60, landing_speed_mps: 0.4,
           touchdown_height_m: 0.29, complete_tolerance_fraction: 1e-3,
-          retire_unexplorable_clusters: auto}
+          retire_unexplorable_clusters: auto, uavs: 2, uav_spacing_m: 1.5}
+link: {range_m: 40, bandwidth_Bps: 2e6, latency_s: 0.05, drop_probability: 0.01}
 battery: {enabled: true, capacity_j: 50000, reserve_fraction: 0.25, avionics_power_w: 12,
           cell_count: 6, cell_resistance_ohm: 0.008, safety_margin: 0.1, home_check_period_s: 1.5,
           meter: {rate_hz: 100, voltage_noise_v: 0.01, current_noise_a: 0.05}}
@@ -413,6 +414,8 @@ local_planner: {horizon_m: 6, knot_interval_s: 0.2, smoothness_weight: 2, collis
   const CliResult r = RunCli("run --world simple --no-picture --config " + dir +
                              "/every.yaml --out " + dir + "/out");
   ASSERT_EQ(r.status, 0) << r.err;
+  // A team of two (mission.uavs): the team's config.yaml, and its first UAV's the same.
+  EXPECT_EQ(ReadFile(dir + "/out/config.yaml"), ReadFile(dir + "/out/uav1/config.yaml"));
   const YAML::Node given = YAML::Load(every), written = YAML::LoadFile(dir + "/out/config.yaml"),
                    base = YAML::Load(defaults.out);
   auto same = [](const YAML::Node& a, const YAML::Node& b) {

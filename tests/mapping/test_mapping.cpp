@@ -233,6 +233,42 @@ TEST(OccupancyMap, ParallelRayWalksGiveTheSameUpdateInTheSameOrder) {
   EXPECT_THROW(three.Validate(), ParameterError);
 }
 
+// A teammate's map takes in a frame from its voxel update alone: the same log-odds at every
+// voxel, and the same changes reported, as walking the frame's rays (both backends).
+TEST(OccupancyMap, AFramesVoxelUpdateAppliedElsewhereGivesTheSameMap) {
+  const World w(io::LoadWorldSpec("pillars"));
+  const auto frames = PillarsFlight(w);
+  for (MapBackend backend : {MapBackend::kNative, MapBackend::kOctomap}) {
+    auto walked = Map(backend, w.bounds());
+    auto applied = Map(backend, w.bounds());
+    for (size_t k = 0; k < frames.size(); k += backend == MapBackend::kNative ? 1 : 10) {
+      const DepthFrame& f = frames[k];
+      ScanUpdate uw, ua;
+      walked->Integrate(f.origin_W, f.hits_W, f.free_ends_W, &uw);
+      VoxelUpdate v;
+      walked->LastFrameUpdate(&v);
+      ASSERT_FALSE(v.empty());
+      applied->Apply(v, &ua);
+      std::vector<std::int64_t> cw = uw.changed, ca = ua.changed;
+      std::sort(cw.begin(), cw.end());
+      std::sort(ca.begin(), ca.end());
+      ASSERT_EQ(cw, ca) << k;
+      ASSERT_EQ(uw.updated_voxels, ua.updated_voxels) << k;
+      ASSERT_EQ(uw.newly_known, ua.newly_known) << k;
+      // The box of what changed lies inside the box reported.
+      ASSERT_TRUE((ua.touched_min.array() >= uw.touched_min.array()).all()) << k;
+      ASSERT_TRUE((ua.touched_max.array() <= uw.touched_max.array()).all()) << k;
+    }
+    std::int64_t known = 0;
+    for (std::int64_t i = 0; i < walked->geometry().size(); ++i) {
+      const float a = walked->LogOdds(i), b = applied->LogOdds(i);
+      ASSERT_TRUE((a != a && b != b) || a == b) << i;
+      known += a == a ? 1 : 0;
+    }
+    EXPECT_GT(known, 20000) << walked->backend_name();
+  }
+}
+
 TEST(MapMetrics, ExploredFractionAndEntropy) {
   auto map = Map();
   EXPECT_EQ(ExploredFraction(*map), 0.0);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "eaae/mission/mission.hpp"
+#include "eaae/mission/team.hpp"
 
 namespace eaae {
 
@@ -130,6 +131,74 @@ struct RunSummary {
 /// The summary of a run of `config` in the world of that name.
 RunSummary SummaryOf(const std::string& world_name, const MissionConfig& config,
                      const MissionResult& result);
+
+/// A team's summary.json: the team's figures, then a line per UAV (its own run folder holds
+/// its summary.json in full).
+struct TeamSummary {
+  struct Uav {
+    std::string folder;
+    Vec3 start_W{Vec3::Zero()};
+    Termination termination{Termination::kTimeLimit};
+    double explore_time_s{0.0}, energy_j{0.0}, explored_fraction{0.0};
+    double own_explored_fraction{0.0};  ///< what its own camera made known first
+    int collisions{0}, decisions{0};
+    int yields{0};  ///< brakes for a teammate
+    template <typename Archive>
+    void Serialize(Archive* a) {
+      a->Visit(Field{"folder", &folder});
+      a->Visit(Field{"start", &start_W});
+      a->Visit(Field{"termination", &termination});
+      a->Visit(Field{"explore_time_s", &explore_time_s});
+      a->Visit(Field{"energy_j", &energy_j});
+      a->Visit(Field{"explored_fraction", &explored_fraction});
+      a->Visit(Field{"own_explored_fraction", &own_explored_fraction});
+      a->Visit(Field{"collisions", &collisions});
+      a->Visit(Field{"decisions", &decisions});
+      a->Visit(Field{"yields", &yields});
+    }
+  };
+  struct Link {
+    std::int64_t bytes_sent{0}, bytes_delivered{0}, messages_sent{0}, messages_delivered{0};
+    template <typename Archive>
+    void Serialize(Archive* a) {
+      a->Visit(Field{"bytes_sent", &bytes_sent});
+      a->Visit(Field{"bytes_delivered", &bytes_delivered});
+      a->Visit(Field{"messages_sent", &messages_sent});
+      a->Visit(Field{"messages_delivered", &messages_delivered});
+    }
+  };
+  std::string world, policy;
+  std::uint64_t seed{0};
+  int uavs{0};
+  double team_time_s{0.0};
+  double energy_j{0.0};           ///< all UAVs' rotor energy
+  double explored_fraction{0.0};  ///< the best-informed UAV's map
+  double min_separation_m{0.0};
+  int collisions{0};  ///< with obstacles, every UAV's
+  Link link;
+  double wall_time_s{0.0}, real_time_factor{0.0};
+  std::vector<Uav> per_uav;
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Field{"world", &world});
+    a->Visit(Field{"policy", &policy});
+    a->Visit(Field{"seed", &seed});
+    a->Visit(Field{"uavs", &uavs});
+    a->Visit(Field{"team_time_s", &team_time_s});
+    a->Visit(Field{"energy_j", &energy_j});
+    a->Visit(Field{"explored_fraction", &explored_fraction});
+    a->Visit(Field{"min_separation_m", &min_separation_m});
+    a->Visit(Field{"collisions", &collisions});
+    a->Visit(Group{"link", &link, true});
+    a->Visit(Field{"wall_time_s", &wall_time_s});
+    a->Visit(Field{"real_time_factor", &real_time_factor});
+    a->Visit(GroupList{"per_uav", &per_uav, true});
+  }
+};
+/// The summary of a team's run; UAV k's folder is uav<k+1>.
+TeamSummary TeamSummaryOf(const std::string& world_name, const MissionConfig& config,
+                          const Team& team, const TeamResult& result);
+std::string TeamSummaryJson(const TeamSummary& summary);
 
 /// Run outputs.
 /// summary.json's text: SummaryOf's fields as a JSON object.

@@ -63,6 +63,14 @@ struct ScanUpdate {
   bool Touched() const { return (touched_max.array() >= touched_min.array()).all(); }
 };
 
+/// A frame's voxel updates, in a form another map of the same grid applies without walking the
+/// rays: the voxels the frame hit and those its rays crossed (each once; a voxel hit is not in
+/// `miss`). What a team's UAV sends its teammates.
+struct VoxelUpdate {
+  std::vector<std::int64_t> hit, miss;
+  bool empty() const { return hit.empty() && miss.empty(); }
+};
+
 struct MapCounts {
   std::int64_t free{0};
   std::int64_t occupied{0};
@@ -128,6 +136,12 @@ class OccupancyMap {
   /// end voxel, to its centre, a voxel with any hit counting as hit.
   virtual void Integrate(const Vec3& origin_W, std::span<const Vec3> hits_W,
                          std::span<const Vec3> free_ends_W, ScanUpdate* update) = 0;
+  /// The voxel updates of the last Integrate (empty before the first).
+  virtual void LastFrameUpdate(VoxelUpdate* out) const = 0;
+  /// Applies another map's frame (its LastFrameUpdate): one hit on each voxel of `hit` and one
+  /// miss on each of `miss`, clamped, as Integrate updates the voxels its rays reach. Indices
+  /// outside the grid are skipped.
+  virtual void Apply(const VoxelUpdate& voxels, ScanUpdate* update);
   /// Calls f(index, log_odds) for every known voxel, in no particular order.
   virtual void ForEachKnown(const std::function<void(std::int64_t, float)>& f) const = 0;
   /// Sets a voxel's log-odds directly (NaN makes it unknown): for tests and map loading.

@@ -18,6 +18,10 @@ class BatteryBudgeter {
   /// it (the bounds' floor when there is none).
   BatteryBudgeter(const BatteryParams& battery, const MissionParams& mission,
                   const QuadrotorParams& quad, const World& world);
+  /// The same with home at home_W (a team's UAV: its own start).
+  BatteryBudgeter(const BatteryParams& battery, const MissionParams& mission,
+                  const QuadrotorParams& quad, const World& world, const Vec3& home_W,
+                  double home_yaw_rad);
   const BatteryModel& model() const { return model_; }
   const Vec3& home_W() const { return home_W_; }
   double home_yaw_rad() const { return home_yaw_rad_; }

@@ -31,6 +31,25 @@
 
 namespace eaae {
 
+/// A team's radio link between every two UAVs (eaae/mission/team.hpp); the defaults are a
+/// perfect one.
+struct LinkParams {
+  double range_m{0.0};           ///< beyond this no message arrives, m; 0: any range
+  double bandwidth_Bps{0.0};     ///< each sender's bytes per second; 0: unlimited
+  double latency_s{0.0};         ///< added to every message's transfer time
+  double drop_probability{0.0};  ///< per message and receiver (seeded stream "link")
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Param{"range_m", &range_m, Closed(0, 1e6), "range of the link, m (0: any)"});
+    a->Visit(Param{"bandwidth_Bps", &bandwidth_Bps, Closed(0, 1e12),
+                   "bytes per second each UAV can send (0: unlimited)"});
+    a->Visit(Param{"latency_s", &latency_s, Closed(0, 60), "latency of every message, s"});
+    a->Visit(Param{"drop_probability", &drop_probability, ClosedOpen(0, 1),
+                   "probability that a message is lost, per receiver"});
+  }
+  void Validate() const;
+};
+
 struct MissionParams {
   double max_time_s{900.0};
   double stuck_time_s{60.0};  ///< no gain in explored fraction for this long: stuck
@@ -80,6 +99,11 @@ struct MissionParams {
   }
   /// Around the start: free (it took off through it) though unseen.
   double vehicle_free_radius_m{1.0};
+  /// UAVs in the team (eaae/mission/team.hpp); 1: a lone UAV, as the paper's.
+  int uavs{1};
+  double uav_spacing_m{2.0};  ///< between the team's starts, across the start's heading
+  /// Teammates whose plans come nearer than this yield to each other (eaae/mission/team.hpp).
+  double uav_separation_m{1.0};
   double timeline_dt_s{0.1};
   /// The planners, by their registered names (eaae/planning/planner_registry.hpp).
   std::string global_planner{"kinodynamic"};
@@ -139,6 +163,11 @@ struct MissionParams {
         "retire_unexplorable_clusters", &retire_unexplorable_clusters, kRetire,
         "decisions leave out frontier clusters beside no space the body could enter; auto: only "
         "with the battery"});
+    a->Visit(Param{"uavs", &uavs, Closed(1, 64), "UAVs in the team"});
+    a->Visit(Param{"uav_spacing_m", &uav_spacing_m, Closed(0.5, 100),
+                   "distance between the team's starts, across the start's heading, m"});
+    a->Visit(Param{"uav_separation_m", &uav_separation_m, Closed(0, 100),
+                   "least distance kept between the team's UAVs, m"});
     a->Visit(Param{"vehicle_free_radius_m", &vehicle_free_radius_m, ClosedOpen(0, 3),
                    "ball round the start taken as free at take-off, m"});
     a->Visit(Param{"timeline_dt_s", &timeline_dt_s, Ge(0.001), "timeline.csv row period, s"});
@@ -170,6 +199,7 @@ struct MissionConfig {
   BatteryParams battery;
   PlantParams plant;            ///< what the UAV flies in; the planner predicts with `quad` alone
   EstimationParams estimation;  ///< what the UAV learns in flight of its model's errors
+  LinkParams link;              ///< between a team's UAVs
   std::string policy{"eaae"};
   std::uint64_t seed{1};
   /// The config file's field list: the top-level keys, then a section per part, in the order
@@ -192,6 +222,7 @@ struct MissionConfig {
     a->Visit(Section{"plant", &plant, "what the UAV flies in (the truth)"});
     a->Visit(Section{"estimation", &estimation,
                      "wind and mass estimated in flight from the IMU and the state estimate"});
+    a->Visit(Section{"link", &link, "the radio between a team's UAVs"});
   }
   /// Sets the parts that follow from others (the clustering cut-off and the viewpoint FoV from
   /// the camera), then validates everything.
@@ -299,6 +330,7 @@ struct GoalRecord {
   double metered_j{0.0};          ///< with the plant's cells: the pack's terminal energy over it
   bool reached{false};            ///< flown to its end
   bool home{false};               ///< a flight home (battery), not to a viewpoint
+  bool yielded{false};            ///< a brake and hold for a teammate (Mission::Yield)
   int battery_dropped{0};         ///< candidates of its decision that did not fit the battery
   // What the decision predicted from, to re-run the prediction over the part flown.
   QuadState start_state;
@@ -506,11 +538,19 @@ inline constexpr Choice<StepEvent> kStepEvents[] = {{StepEvent::kTime, "time"},
 /// battery, eaae/mission/battery_hooks.hpp) are const after construction; all that changes is in a
 /// MissionState (eaae/mission/mission_state.hpp) that the caller holds: NewState, Step until Done,
 /// Finish.
+/// Where a UAV takes off, hovering, and where its sorties land: home.
+struct StartPose {
+  Vec3 p_W{Vec3::Zero()};
+  double yaw_rad{0.0};
+};
+
 class Mission {
  public:
   /// Validates the configuration (ParameterError) and builds the parts. `world` must outlive it
-  /// and every state it makes.
+  /// and every state it makes. The UAV starts at the world's start.
   Mission(const World& world, const MissionConfig& config);
+  /// The same for a UAV starting (and landing) elsewhere: a team's UAV.
+  Mission(const World& world, const MissionConfig& config, const StartPose& start);
   ~Mission();
   /// Every second of simulated time: the time, the explored fraction, the rotor energy, and the
   /// explorable space left (MissionState::explorable_left_m3).
@@ -532,6 +572,15 @@ class Mission {
   /// per simulated second. Throws std::logic_error for a finished state.
   StepEvent Step(MissionState& st, const StepUntil& until,
                  const std::atomic<bool>* interrupt = nullptr, const Progress& progress = {}) const;
+  /// A teammate's frame (its map's VoxelUpdate) into the UAV's map, as its own frames go in
+  /// (frontier, distance field, records), not counted as its own camera's.
+  void Receive(MissionState& st, const VoxelUpdate& voxels) const;
+  /// A teammate is in the way: the UAV brakes from its reference now to rest (jerk, acceleration
+  /// and velocity zero at the end), holds kYieldHold_s, and decides again; the goal ends, not
+  /// reached. False (nothing done) when it is not exploring (the battery's goals fly on) or is
+  /// already at rest on such a hold.
+  bool Yield(MissionState& st) const;
+  static constexpr double kYieldHold_s = 1.0;
   /// The mission has ended (a termination is set).
   static bool Done(const MissionState& st);
   /// What predictions fly in now: the UAV's estimates with estimation on, else the model.
@@ -542,12 +591,15 @@ class Mission {
   /// NewState, Step to the end, Finish.
   MissionResult Run(const std::atomic<bool>* interrupt, const Progress& progress) const;
   const MissionConfig& config() const { return config_; }
+  const StartPose& start() const { return start_; }
 
  private:
   // The steps of Step, in loop order.
   std::optional<Termination> CheckLimits(MissionState& st,
                                          const std::atomic<bool>* interrupt) const;
   void SenseAndMap(MissionState& st) const;
+  /// A map update's consequences: the records, the frontier and the distance field.
+  void AfterMapUpdate(MissionState& st, const ScanUpdate& u) const;
   void SwitchToPendingPlan(MissionState& st) const;
   std::optional<Termination> CheckProgress(MissionState& st) const;
   bool MonitorGoal(MissionState& st) const;  ///< true: decide now
@@ -626,6 +678,7 @@ class Mission {
   /// Without the plant's cells but with the battery: the pack the UAV truly flies on is the
   /// budget's model (world-side; MissionState::plant_battery). Null otherwise.
   std::unique_ptr<BatteryModel> plant_battery_;
+  StartPose start_;            ///< the UAV's start
   Vec3 home_W_{Vec3::Zero()};  ///< the start: where every sortie ends
 };
 

@@ -221,6 +221,16 @@ struct MissionState : MissionMap {
   std::optional<Decision> last_decision;  ///< in full: candidates, trajectories, estimates
   double sortie_start_energy_j{0.0}, sortie_start_drawn_j{0.0}, sortie_start_explored{0.0};
   double drawn_before_j{0.0};  ///< by the batteries of the sorties before
+  // In a team (eaae/mission/team.hpp); unused by a UAV alone.
+  /// Each frame's voxel updates are kept in `outbox` for the teammates (the team empties it).
+  bool share_map{false};
+  std::vector<VoxelUpdate> outbox;
+  /// Voxels the UAV's own camera made known (known_voxels counts the teammates' too).
+  std::int64_t own_known_voxels{0};
+  /// Frontier voxels of the clusters the teammates are flying to, as the UAV last heard
+  /// (sorted): its decisions leave out the clusters that hold any of them.
+  std::vector<std::int64_t> claimed_voxels;
+  int yields{0};  ///< Mission::Yield's brakes for a teammate
 };
 
 /// The charge left as the battery's budget knows it: the pack filter's estimate, or the

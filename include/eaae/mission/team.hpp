@@ -1,0 +1,114 @@
+#pragma once
+// A team: several UAVs over one world, each a Mission (its own decision layer, map, battery and
+// home) and a MissionState, stepped in lockstep one camera frame at a time. Between the steps a
+// link model carries what each UAV sends: its frames' voxel updates (eaae/mapping/
+// occupancy_map.hpp VoxelUpdate, sized as changed 8^3 blocks of two bits a voxel) and its status
+// (pose, charge, and the frontier voxels of the cluster it is flying to). A UAV's decisions leave
+// out the clusters its teammates claim, as last heard. Teammates are not seen by the cameras, so
+// never written into a map.
+#include <atomic>
+#include <deque>
+#include <memory>
+#include <vector>
+
+#include "eaae/core/random.hpp"
+#include "eaae/mission/mission.hpp"
+#include "eaae/mission/mission_state.hpp"
+
+namespace eaae {
+
+/// The start of team member k (0-based): the world's start for k = 0, then spacing_m apart on
+/// alternate sides across the start's heading (+1, -1, +2, ...). Throws ParameterError naming
+/// mission.uav_spacing_m when one lies outside the bounds or behind an obstacle as seen from
+/// the start (with the body's radius).
+StartPose TeamStart(const World& world, const MissionConfig& config, int k);
+
+/// Bytes a frame's voxel update takes on the link: per 8 x 8 x 8 block touched, an 8-byte key
+/// and 2 bits a voxel (untouched, hit, missed).
+std::int64_t LinkBytes(const GridGeometry& geometry, const VoxelUpdate& update);
+
+struct TeamResult {
+  std::vector<MissionResult> uavs;
+  double team_time_s{0.0};  ///< until the last UAV's mission ended
+  double energy_j{0.0};     ///< every UAV's rotor energy
+  /// The least distance between two UAVs' true positions, sampled every frame, m (infinite
+  /// for one UAV).
+  double min_separation_m{0.0};
+  std::int64_t link_bytes_sent{0}, link_bytes_delivered{0};
+  std::int64_t messages_sent{0}, messages_delivered{0};
+  /// Per UAV: the fraction of the bounds its own camera made known first in its own map.
+  std::vector<double> own_explored_fraction;
+  double wall_time_s{0.0};
+  std::vector<int> yields;  ///< per UAV: its brakes for a teammate
+};
+
+/// A message on its way: sent at sent_s by `from`, due at arrive_s for each receiver that gets
+/// it (in range at the sending, not dropped).
+struct LinkMessage {
+  int from{0};
+  double arrive_s{0.0};
+  std::int64_t bytes{0};
+  bool has_map{false};
+  VoxelUpdate map;
+  bool has_claim{false};
+  std::vector<std::int64_t> claim;  ///< sorted; empty: the sender has no goal
+  std::vector<int> to;
+};
+
+struct TeamState {
+  std::vector<MissionState> uavs;
+  std::deque<LinkMessage> in_flight;  ///< in order of arrival per sender
+  /// Per UAV: when its radio is free to send again (bandwidth), s.
+  std::vector<double> link_free_s;
+  /// Per receiver, per sender: the claim last heard.
+  std::vector<std::vector<std::vector<std::int64_t>>> heard;
+  /// Per UAV: the goal it last sent a claim for (its start time; -1 none), and when.
+  std::vector<double> claim_sent_for, claim_sent_s;
+  RandomStream link_rng;
+  double t_s{0.0};
+  double min_separation_m{0.0};
+  std::int64_t bytes_sent{0}, bytes_delivered{0}, messages_sent{0}, messages_delivered{0};
+  double wall_s{0.0};
+  bool finished{false};
+  explicit TeamState(std::uint64_t seed) : link_rng(seed, "link") {}
+};
+
+class Team {
+ public:
+  /// config.mission.uavs UAVs; UAV k's random streams from seed + k (UAV 0's are a lone
+  /// mission's). Throws ParameterError for a bad configuration or start.
+  Team(const World& world, const MissionConfig& config);
+  int size() const { return static_cast<int>(missions_.size()); }
+  const Mission& uav(int k) const { return *missions_[static_cast<size_t>(k)]; }
+  TeamState NewState() const;
+  /// Flies every UAV until `t_s` or until all have ended; the link delivers between frames.
+  void Step(TeamState& st, double t_s, const std::atomic<bool>* interrupt = nullptr) const;
+  static bool Done(const TeamState& st);
+  /// Once, when done: each UAV's result and the team's.
+  TeamResult Finish(TeamState& st) const;
+
+  /// Status messages carry this much besides the claim: pose, velocity, charge, goal id.
+  static constexpr std::int64_t kStatusBytes = 64;
+  /// A claim is sent again at this period, so that a dropped one is made good, s.
+  static constexpr double kClaimResend_s = 1.0;
+
+ private:
+  void Exchange(TeamState& st) const;
+  /// Of two UAVs whose references over the next kConflictHorizon_s come within
+  /// mission.uav_separation_m + kSeparationMargin_m, and nearer than they are now, one yields
+  /// (Mission::Yield): the one not on a battery's goal, not holding already, the later in the team.
+  void Deconflict(TeamState& st) const;
+  static constexpr double kConflictHorizon_s = 3.0;
+  static constexpr double kConflictDt_s = 0.1;
+  static constexpr double kSeparationMargin_m = 0.5;
+  /// Plans that come no nearer than this below the distance now are parting, not a conflict.
+  static constexpr double kApproach_m = 0.05;
+  void Send(TeamState& st, int from, LinkMessage m) const;
+  void Deliver(TeamState& st) const;
+  double frame_s_{0.0};
+  double separation_m_{0.0};
+  LinkParams link_;
+  std::vector<std::unique_ptr<Mission>> missions_;
+};
+
+}  // namespace eaae

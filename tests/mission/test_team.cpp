@@ -1,0 +1,127 @@
+// A team: several missions over one world, sharing their maps over a link, each keeping out of
+// the others' goals and ways.
+#include <gtest/gtest.h>
+
+#include "eaae/core/error.hpp"
+#include "eaae/mission/mission.hpp"
+#include "eaae/mission/mission_state.hpp"
+#include "eaae/mission/team.hpp"
+
+namespace eaae {
+namespace {
+
+// A room of 12 x 8 m with three crates: a lone UAV explores it in about two minutes.
+World Room() {
+  WorldSpec s;
+  s.bounds = Aabb{Vec3(-6, -4, 0), Vec3(6, 4, 2.5)};
+  s.enclosed = true;
+  s.start_p_W = Vec3(-4.5, 0, 1);
+  s.boxes.push_back(Box{Vec3(-1, 1.5, 0.6), Vec3(1.2, 0.8, 1.2), 0.3});
+  s.boxes.push_back(Box{Vec3(2, -1.5, 1.0), Vec3(0.6, 0.6, 2.0), 0.0});
+  s.boxes.push_back(Box{Vec3(4, 2, 0.75), Vec3(1.5, 1.0, 1.5), -0.4});
+  return World(s);
+}
+
+MissionConfig Config(int uavs) {
+  MissionConfig c;
+  c.mission.decision_latency_s = 0.05;  // repeatable
+  c.mission.max_time_s = 300.0;
+  c.mission.uavs = uavs;
+  c.decision.threads = 1;
+  c.seed = 3;
+  return c;
+}
+
+TEST(Team, OneUavFliesTheLoneMission) {
+  const World w = Room();
+  MissionConfig c = Config(1);
+  c.mission.max_time_s = 20.0;
+  const Team team(w, c);
+  TeamState st = team.NewState();
+  while (!Team::Done(st)) team.Step(st, st.t_s + 2.5);
+  const TeamResult r = team.Finish(st);
+  const MissionResult lone = Mission(w, c).Run(nullptr, {});
+  ASSERT_EQ(r.uavs.size(), 1u);
+  ASSERT_EQ(r.uavs[0].timeline.size(), lone.timeline.size());
+  for (size_t i = 0; i < lone.timeline.size(); ++i) {
+    const TimelineRow &x = r.uavs[0].timeline[i], &y = lone.timeline[i];
+    ASSERT_TRUE(x.t_s == y.t_s && x.p_W == y.p_W && x.energy_j == y.energy_j) << "row " << i;
+  }
+  EXPECT_EQ(r.messages_sent, 0);
+  EXPECT_FALSE(std::isfinite(r.min_separation_m));
+}
+
+// Two UAVs on a perfect link: every message arrives, each explores a good share, both maps hold
+// the whole room, they finish before one UAV alone would, and their bodies never touch (the
+// configured 1 m is not always kept: 0.97 m here, docs/team.md).
+TEST(Team, TwoUavsShareTheirMapsSplitTheRoomAndKeepApart) {
+  const World w = Room();
+  const MissionResult lone = Mission(w, Config(1)).Run(nullptr, {});
+  ASSERT_EQ(lone.termination, Termination::kComplete);
+  const Team team(w, Config(2));
+  EXPECT_NEAR((team.uav(1).start().p_W - w.start_p_W()).norm(), 2.0, 1e-12);
+  TeamState st = team.NewState();
+  team.Step(st, 1e9);
+  const TeamResult r = team.Finish(st);
+  EXPECT_EQ(r.messages_delivered, r.messages_sent);
+  EXPECT_GT(r.link_bytes_sent, 0);
+  for (size_t k = 0; k < 2; ++k) {
+    const MissionResult& u = r.uavs[k];
+    EXPECT_EQ(u.termination, Termination::kComplete) << k;
+    EXPECT_EQ(u.collisions, 0) << k;
+    EXPECT_GE(u.explored_fraction, lone.explored_fraction - 0.02) << k;
+    EXPECT_GT(r.own_explored_fraction[k], 0.2) << k;
+    EXPECT_LT(r.own_explored_fraction[k], u.explored_fraction) << k;
+  }
+  EXPECT_LT(r.team_time_s, lone.explore_time_s);
+  EXPECT_GT(r.min_separation_m, 2.0 * Config(2).quad.collision_radius_m);
+}
+
+// Out of range nothing arrives: each map holds what its own camera saw, no more.
+TEST(Team, OutOfRangeEachMapHoldsOnlyItsOwnFrames) {
+  const World w = Room();
+  MissionConfig c = Config(2);
+  c.mission.max_time_s = 15.0;
+  c.link.range_m = 0.5;  // the starts are 2 m apart
+  c.mission.uav_separation_m = 0.0;
+  const Team team(w, c);
+  TeamState st = team.NewState();
+  team.Step(st, 1e9);
+  const TeamResult r = team.Finish(st);
+  EXPECT_GT(r.messages_sent, 0);
+  EXPECT_EQ(r.messages_delivered, 0);
+  for (size_t k = 0; k < 2; ++k) {
+    // The free sphere round the start is the one voxel set not counted as the camera's.
+    const double start_share = r.uavs[k].explored_fraction - r.own_explored_fraction[k];
+    EXPECT_GE(start_share, 0.0) << k;
+    EXPECT_LT(start_share, 0.02) << k;  // 4.2 m^3 of 240
+  }
+}
+
+TEST(Team, AStartOutsideTheBoundsNamesTheSpacing) {
+  const World w = Room();
+  MissionConfig c = Config(3);
+  c.mission.uav_spacing_m = 5.0;  // 5 m across a room 8 m wide
+  try {
+    const Team team(w, c);
+    FAIL() << "no error";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("mission.uav_spacing_m = 5"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("outside the bounds"), std::string::npos) << e.what();
+  }
+}
+
+// A frame's voxel update in 8^3 blocks: 8 bytes of key and 128 of bits each.
+TEST(Team, LinkBytesCountTheBlocksTouched) {
+  const GridGeometry g(Aabb{Vec3(0, 0, 0), Vec3(3.2, 3.2, 3.2)}, 0.1, 1e9);
+  VoxelUpdate v;
+  EXPECT_EQ(LinkBytes(g, v), 0);
+  v.hit = {g.Linear(Index3(0, 0, 0)), g.Linear(Index3(7, 7, 7))};  // one block
+  EXPECT_EQ(LinkBytes(g, v), 136);
+  v.miss = {g.Linear(Index3(8, 0, 0)), g.Linear(Index3(31, 31, 31))};  // two more
+  EXPECT_EQ(LinkBytes(g, v), 3 * 136);
+}
+
+}  // namespace
+}  // namespace eaae
