@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -66,9 +67,9 @@ int RunTeam(const World& world, const MissionConfig& config, const std::filesyst
   fmt::print(
       "{} / {} / {} UAVs: team time {:.1f} s, explored {:.1f} %, energy {:.1f} J, min "
       "separation {:.2f} m, {} collisions, link {:.1f} kB, {:.1f}x real time\n",
-      world.name(), config.policy, team.size(), s.team_time_s, 100.0 * s.explored_fraction,
-      s.energy_j, s.min_separation_m, s.collisions, 1e-3 * static_cast<double>(s.link.bytes_sent),
-      s.real_time_factor);
+      world.name(), config.policy, team.size(), s.team_time_s, 100.0 * s.row.explored_fraction,
+      s.row.energy_j, s.min_separation_m, s.row.collisions,
+      1e-3 * static_cast<double>(s.link.bytes_sent), s.real_time_factor);
   for (const TeamSummary::Uav& u : s.per_uav) {
     fmt::print("  {}: {} after {:.1f} s, {:.1f} J, own share {:.1f} %, {} yields\n", u.folder,
                ToString(u.termination), u.explore_time_s, u.energy_j,
@@ -84,6 +85,7 @@ Runner AddRunCommand(CLI::App& app) {
   struct Options {
     std::string world;
     std::string start;
+    std::string fail_uav;
     std::string policy;
     std::string config;
     std::string out{"out"};
@@ -99,6 +101,9 @@ Runner AddRunCommand(CLI::App& app) {
   cmd->add_option("--start", o->start,
                   "start X,Y,Z,YAW (m, m, m, rad) instead of the world's (an SDF world without "
                   "one starts at its most open point 1 m up)");
+  cmd->add_option("--fail-uav", o->fail_uav,
+                  "K@T: the team's UAV K (1-based) stops at mission time T, s "
+                  "(mission.fail_uav, mission.fail_at_s)");
   cmd->add_option("--policy", o->policy, "selection rule (default eaae): " + PolicyHelp())
       ->check(CLI::IsMember(PolicyNames()));
   cmd->add_option("--seed", o->seed, "seed of every random stream (sensor faults, clustering)");
@@ -118,6 +123,20 @@ Runner AddRunCommand(CLI::App& app) {
       if (!o->policy.empty()) c.policy = o->policy;
       if (cmd->count("--seed") > 0) c.seed = o->seed;
       if (o->max_time > 0.0) c.mission.max_time_s = o->max_time;
+      if (!o->fail_uav.empty()) {
+        const size_t at = o->fail_uav.find('@');
+        const std::vector<double> v =
+            at == std::string::npos
+                ? std::vector<double>{}
+                : ParseNumberList(o->fail_uav.substr(0, at) + "," + o->fail_uav.substr(at + 1), 2,
+                                  "--fail-uav");
+        if (v.size() != 2 || v[0] < 1.0 || v[0] != std::floor(v[0]) || v[1] < 0.0) {
+          throw InputError("--fail-uav", 0,
+                           fmt::format("'{}' is not K@T (a UAV from 1, a time in s)", o->fail_uav));
+        }
+        c.mission.fail_uav = static_cast<int>(v[0]);
+        c.mission.fail_at_s = v[1];
+      }
     });
     const World world(io::LoadWorldSpec(o->world, config.map.resolution_m, config.map.max_voxels,
                                         ParseStart(o->start)));

@@ -296,32 +296,46 @@ std::string SummaryJson(const std::string& world_name, const MissionConfig& c,
 TeamSummary TeamSummaryOf(const std::string& world_name, const MissionConfig& config,
                           const Team& team, const TeamResult& r) {
   TeamSummary s;
-  s.world = world_name;
-  s.policy = config.policy;
-  s.seed = config.seed;
+  ResultRow& row = s.row;
+  row.world = world_name;
+  row.policy = config.policy;
+  row.seed = config.seed;
   s.uavs = team.size();
   s.team_time_s = r.team_time_s;
-  s.energy_j = r.energy_j;
+  row.explore_time_s = r.team_time_s;
+  row.energy_j = r.energy_j;
+  row.mean_power_w = r.team_time_s > 0.0 ? r.energy_j / r.team_time_s : 0.0;
+  row.wall_time_s = r.wall_time_s;
   s.min_separation_m = r.min_separation_m;
   s.link = {r.link_bytes_sent, r.link_bytes_delivered, r.messages_sent, r.messages_delivered};
-  s.wall_time_s = r.wall_time_s;
   s.real_time_factor = r.wall_time_s > 0.0 ? r.team_time_s / r.wall_time_s : 0.0;
+  const MissionResult* best = nullptr;
+  bool complete = false;
   for (size_t k = 0; k < r.uavs.size(); ++k) {
     const MissionResult& u = r.uavs[k];
-    TeamSummary::Uav row;
-    row.folder = fmt::format("uav{}", k + 1);
-    row.start_W = team.uav(static_cast<int>(k)).start().p_W;
-    row.termination = u.termination;
-    row.explore_time_s = u.explore_time_s;
-    row.energy_j = u.energy_j;
-    row.explored_fraction = u.explored_fraction;
-    row.own_explored_fraction = r.own_explored_fraction[k];
-    row.collisions = u.collisions;
-    row.decisions = u.decisions;
-    row.yields = r.yields[k];
-    s.explored_fraction = std::max(s.explored_fraction, u.explored_fraction);
-    s.collisions += u.collisions;
-    s.per_uav.push_back(row);
+    TeamSummary::Uav line;
+    line.folder = fmt::format("uav{}", k + 1);
+    line.start_W = team.uav(static_cast<int>(k)).start().p_W;
+    line.termination = u.termination;
+    line.explore_time_s = u.explore_time_s;
+    line.energy_j = u.energy_j;
+    line.explored_fraction = u.explored_fraction;
+    line.own_explored_fraction = r.own_explored_fraction[k];
+    line.collisions = u.collisions;
+    line.decisions = u.decisions;
+    line.yields = r.yields[k];
+    row.distance_m += u.distance_m;
+    row.collisions += u.collisions;
+    row.decisions += u.decisions;
+    complete = complete || u.termination == Termination::kComplete;
+    if (best == nullptr || u.explored_fraction > best->explored_fraction) best = &u;
+    s.per_uav.push_back(line);
+  }
+  if (best != nullptr) {
+    row.termination = complete ? Termination::kComplete : r.uavs.front().termination;
+    row.explored_fraction = best->explored_fraction;
+    row.entropy_bits_per_cell = best->entropy_bits_per_cell;
+    row.unexplored_volume_m3 = best->unexplored_volume_m3;
   }
   return s;
 }

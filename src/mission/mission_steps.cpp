@@ -708,6 +708,10 @@ Trajectory BrakeAndHold(const FlatState& f, double T, double hold_s) {
 
 }  // namespace
 
+void Mission::Fail(MissionState& st) const {
+  if (!Done(st)) st.end = Termination::kFailed;
+}
+
 bool Mission::Yield(MissionState& st) const {
   if (Done(st) || !battery_->Exploring(st)) return false;
   const double t = st.sim.time_s();

@@ -27,6 +27,9 @@ std::pair<double, std::vector<std::int64_t>> ClaimOf(const MissionState& st) {
   return {g->record.t_start_s, std::move(v)};
 }
 
+// A failed UAV is out of the air (landed or fallen): no longer kept apart from.
+bool Failed(const MissionState& st) { return st.end == Termination::kFailed; }
+
 }  // namespace
 
 StartPose TeamStart(const World& world, const MissionConfig& config, int k) {
@@ -71,6 +74,12 @@ Team::Team(const World& world, const MissionConfig& config) : link_(config.link)
   c.Finalize();
   frame_s_ = 1.0 / c.sensor.rate_hz;
   separation_m_ = c.mission.uav_separation_m;
+  fail_uav_ = c.mission.fail_uav;
+  fail_at_s_ = c.mission.fail_at_s;
+  if (fail_uav_ > c.mission.uavs) {
+    throw ParameterError(fmt::format("mission.fail_uav = {} must be at most mission.uavs = {}",
+                                     fail_uav_, c.mission.uavs));
+  }
   for (int k = 0; k < c.mission.uavs; ++k) {
     MissionConfig ck = c;
     ck.seed = c.seed + static_cast<std::uint64_t>(k);
@@ -106,6 +115,7 @@ void Team::Step(TeamState& st, double t_s, const std::atomic<bool>* interrupt) c
     for (size_t k = 0; k < missions_.size(); ++k) {
       MissionState& u = st.uavs[k];
       if (!Mission::Done(u)) missions_[k]->Step(u, StepUntil{next}, interrupt);
+      if (static_cast<int>(k) + 1 == fail_uav_ && next + 1e-9 >= fail_at_s_) missions_[k]->Fail(u);
     }
     st.t_s = next;
     Deconflict(st);
@@ -124,6 +134,7 @@ void Team::Exchange(TeamState& st) const {
   const size_t n = missions_.size();
   for (size_t i = 0; i < n; ++i) {
     for (size_t j = i + 1; j < n; ++j) {
+      if (Failed(st.uavs[i]) || Failed(st.uavs[j])) continue;
       const double d = (st.uavs[i].sim.state().p_WB - st.uavs[j].sim.state().p_WB).norm();
       st.min_separation_m = std::min(st.min_separation_m, d);
     }
@@ -185,7 +196,7 @@ void Team::Deconflict(TeamState& st) const {
     for (size_t j = i + 1; j < n; ++j) {
       MissionState& a = st.uavs[i];
       MissionState& b = st.uavs[j];
-      if (Mission::Done(a) && Mission::Done(b)) continue;
+      if ((Mission::Done(a) && Mission::Done(b)) || Failed(a) || Failed(b)) continue;
       // Plans that come too near, nearer than the two are now: two UAVs already close may part.
       const double now_m = (a.reference.Sample(st.t_s).p_W - b.reference.Sample(st.t_s).p_W).norm();
       const double closest = closest_m(a, b);

@@ -98,6 +98,26 @@ TEST(Team, OutOfRangeEachMapHoldsOnlyItsOwnFrames) {
   }
 }
 
+// A UAV stopped mid-mission: it ends `failed` then and there, its claim is freed, and the other
+// explores the room.
+TEST(Team, TheOthersFinishTheRoomWhenOneFails) {
+  const World w = Room();
+  MissionConfig c = Config(2);
+  c.mission.fail_uav = 2;
+  c.mission.fail_at_s = 6.0;
+  const Team team(w, c);
+  TeamState st = team.NewState();
+  team.Step(st, 1e9);
+  const TeamResult r = team.Finish(st);
+  EXPECT_EQ(r.uavs[1].termination, Termination::kFailed);
+  EXPECT_NEAR(r.uavs[1].explore_time_s, 6.0, 0.05);
+  EXPECT_EQ(r.uavs[0].termination, Termination::kComplete);
+  EXPECT_GT(r.uavs[0].explored_fraction, 0.95);
+  EXPECT_GT(r.uavs[0].explore_time_s, 20.0);
+  c.mission.fail_uav = 3;
+  EXPECT_THROW(Team(w, c), ParameterError);
+}
+
 TEST(Team, AStartOutsideTheBoundsNamesTheSpacing) {
   const World w = Room();
   MissionConfig c = Config(3);

@@ -167,30 +167,24 @@ struct TeamSummary {
       a->Visit(Field{"messages_delivered", &messages_delivered});
     }
   };
-  std::string world, policy;
-  std::uint64_t seed{0};
+  /// The team as a results.csv row (batch and report read it): `complete` if a UAV ended so
+  /// (else UAV 1's ending), the team's time, every UAV's energy, distance, collisions and
+  /// decisions, the best-informed map's explored fraction, entropy and unexplored volume, and
+  /// mean_power_w the team's energy over its time.
+  ResultRow row;
   int uavs{0};
   double team_time_s{0.0};
-  double energy_j{0.0};           ///< all UAVs' rotor energy
-  double explored_fraction{0.0};  ///< the best-informed UAV's map
   double min_separation_m{0.0};
-  int collisions{0};  ///< with obstacles, every UAV's
   Link link;
-  double wall_time_s{0.0}, real_time_factor{0.0};
+  double real_time_factor{0.0};
   std::vector<Uav> per_uav;
   template <typename Archive>
   void Serialize(Archive* a) {
-    a->Visit(Field{"world", &world});
-    a->Visit(Field{"policy", &policy});
-    a->Visit(Field{"seed", &seed});
+    row.Serialize(a);
     a->Visit(Field{"uavs", &uavs});
     a->Visit(Field{"team_time_s", &team_time_s});
-    a->Visit(Field{"energy_j", &energy_j});
-    a->Visit(Field{"explored_fraction", &explored_fraction});
     a->Visit(Field{"min_separation_m", &min_separation_m});
-    a->Visit(Field{"collisions", &collisions});
     a->Visit(Group{"link", &link, true});
-    a->Visit(Field{"wall_time_s", &wall_time_s});
     a->Visit(Field{"real_time_factor", &real_time_factor});
     a->Visit(GroupList{"per_uav", &per_uav, true});
   }

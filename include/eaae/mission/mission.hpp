@@ -104,6 +104,10 @@ struct MissionParams {
   double uav_spacing_m{2.0};  ///< between the team's starts, across the start's heading
   /// Teammates whose plans come nearer than this yield to each other (eaae/mission/team.hpp).
   double uav_separation_m{1.0};
+  /// Fault injection in a team: UAV fail_uav (1-based; 0: none) stops at fail_at_s, its mission
+  /// ended `failed` where it is.
+  int fail_uav{0};
+  double fail_at_s{0.0};
   double timeline_dt_s{0.1};
   /// The planners, by their registered names (eaae/planning/planner_registry.hpp).
   std::string global_planner{"kinodynamic"};
@@ -168,6 +172,10 @@ struct MissionParams {
                    "distance between the team's starts, across the start's heading, m"});
     a->Visit(Param{"uav_separation_m", &uav_separation_m, Closed(0, 100),
                    "least distance kept between the team's UAVs, m"});
+    a->Visit(Param{"fail_uav", &fail_uav, Closed(0, 64),
+                   "fault injection: the team's UAV (1-based) that stops at fail_at_s (0: none)"});
+    a->Visit(
+        Param{"fail_at_s", &fail_at_s, Closed(0, 1e6), "fault injection: when fail_uav stops, s"});
     a->Visit(Param{"vehicle_free_radius_m", &vehicle_free_radius_m, ClosedOpen(0, 3),
                    "ball round the start taken as free at take-off, m"});
     a->Visit(Param{"timeline_dt_s", &timeline_dt_s, Ge(0.001), "timeline.csv row period, s"});
@@ -580,6 +588,9 @@ class Mission {
   /// reached. False (nothing done) when it is not exploring (the battery's goals fly on) or is
   /// already at rest on such a hold.
   bool Yield(MissionState& st) const;
+  /// Ends the mission `failed` now (a team's fault injection): the UAV is taken out of the air,
+  /// and its teammates no longer keep apart from it.
+  void Fail(MissionState& st) const;
   static constexpr double kYieldHold_s = 1.0;
   /// The mission has ended (a termination is set).
   static bool Done(const MissionState& st);

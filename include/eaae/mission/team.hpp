@@ -107,6 +107,8 @@ class Team {
   void Deliver(TeamState& st) const;
   double frame_s_{0.0};
   double separation_m_{0.0};
+  int fail_uav_{0};
+  double fail_at_s_{0.0};
   LinkParams link_;
   std::vector<std::unique_ptr<Mission>> missions_;
 };

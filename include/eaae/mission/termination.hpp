@@ -18,6 +18,7 @@ enum class Termination {
   kCollision,        ///< the body touched an obstacle (or the state diverged)
   kBatteryDepleted,  ///< the battery ran out in flight
   kInterrupted,      ///< SIGINT or SIGTERM (or the caller's interrupt flag)
+  kFailed,           ///< a team's UAV stopped by fault injection (mission.fail_uav)
 };
 
 /// Every termination with the SPEC's name, in declaration order: the one list of them.
@@ -29,7 +30,8 @@ inline constexpr Choice<Termination> kTerminations[] = {
     {Termination::kStuck, "stuck"},
     {Termination::kCollision, "collision"},
     {Termination::kBatteryDepleted, "battery_depleted"},
-    {Termination::kInterrupted, "interrupted"}};
+    {Termination::kInterrupted, "interrupted"},
+    {Termination::kFailed, "failed"}};
 
 /// The SPEC's name: "complete", "unreachable", "returned_home", ...
 inline const char* ToString(Termination t) { return NameIn(kTerminations, t); }
