@@ -10,7 +10,9 @@
 #include <signal.h>
 
 #include <atomic>
+#include <cmath>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -25,6 +27,7 @@
 #include "eaae/io/world_io.hpp"
 #include "eaae/io/yaml_reader.hpp"
 #include "eaae/mission/mission_state.hpp"
+#include "eaae/mission/team.hpp"
 
 namespace py = pybind11;
 using nlohmann::json;
@@ -502,6 +505,115 @@ class PyMission {
   std::shared_ptr<const MissionResult> result_;
 };
 
+// A team stepped from Python (eaae/mission/team.hpp).
+class PyTeam {
+ public:
+  PyTeam(const py::object& world_arg, const py::object& policy_arg, std::uint64_t seed,
+         const py::object& config_arg, const std::optional<int>& uavs)
+      : config_(TeamConfig(config_arg, PolicyArg(policy_arg), seed, uavs)),
+        world_(WorldArg(world_arg, config_)),
+        team_(std::make_shared<const Team>(*world_, config_)),
+        st_(std::make_shared<TeamState>(team_->NewState())) {}
+
+  // By dt_s of mission time (None: to the end); 'end' once every UAV's mission has ended, else
+  // 'time'. In slices of a second, so that Ctrl-C is seen.
+  std::string Step(const std::optional<double>& dt_s) {
+    if (dt_s && !(std::isfinite(*dt_s) && *dt_s > 0.0)) {
+      throw InputError("dt_s", 0, "must be a finite time > 0, s");
+    }
+    const double until = dt_s ? st_->t_s + *dt_s : std::numeric_limits<double>::infinity();
+    while (!Team::Done(*st_) && st_->t_s + 1e-9 < until) {
+      const double next = std::min(until, st_->t_s + kSlice_s);
+      RunContext ctx;
+      bool sigint = false;
+      {
+        const SigintToInterrupt to_flag(&ctx.interrupt);
+        RunContext* const outer = g_run;
+        g_run = &ctx;
+        const py::gil_scoped_release release;
+        try {
+          team_->Step(*st_, next, &ctx.interrupt);
+        } catch (...) {
+          g_run = outer;
+          throw;
+        }
+        g_run = outer;
+        sigint = to_flag.seen();
+      }
+      if (ctx.error) throw std::move(*ctx.error);
+      if (sigint || PyErr_CheckSignals() != 0) {
+        ctx.interrupt = true;
+        team_->Step(*st_, std::numeric_limits<double>::infinity(), &ctx.interrupt);
+        if (!PyErr_Occurred()) PyErr_SetNone(PyExc_KeyboardInterrupt);
+        throw py::error_already_set();
+      }
+    }
+    return Team::Done(*st_) ? "end" : "time";
+  }
+
+  // Per UAV: t, position, velocity, soc, explored_fraction, energy_j, decisions, termination.
+  py::list States() const {
+    py::list out;
+    for (const MissionState& st : st_->uavs) {
+      const QuadState& s = st.sim.state();
+      py::dict d;
+      d["t"] = st.sim.time_s();
+      d["position"] = Vec(s.p_WB);
+      d["velocity"] = Vec(s.v_WB_W);
+      d["soc"] = config_.battery.enabled ? py::object(py::float_(st.battery.soc)) : py::none();
+      d["explored_fraction"] =
+          static_cast<double>(st.known_voxels) / static_cast<double>(st.map->geometry().size());
+      d["energy_j"] = st.sim.energy_exact_j();
+      d["decisions"] = st.out.decisions;
+      d["termination"] = st.end ? py::object(py::str(ToString(*st.end))) : py::none();
+      out.append(d);
+    }
+    return out;
+  }
+
+  // The team's summary dict, with 'uav_results': each UAV's summary dict and 'timeline'.
+  py::dict Result() {
+    if (!result_) {
+      if (!Team::Done(*st_)) {
+        throw InputError("result", 0, "the team has not ended: step it to the end first");
+      }
+      result_ = std::make_shared<const TeamResult>(team_->Finish(*st_));
+    }
+    py::dict summary = ToPy(
+        json::parse(TeamSummaryJson(TeamSummaryOf(world_->name(), config_, *team_, *result_))));
+    py::list uavs;
+    for (int k = 0; k < team_->size(); ++k) {
+      const MissionResult& r = result_->uavs[static_cast<size_t>(k)];
+      py::dict u = ToPy(json::parse(SummaryJson(world_->name(), team_->uav(k).config(), r)));
+      u["timeline"] = TimelineArrays(r);
+      uavs.append(u);
+    }
+    summary["uav_results"] = uavs;
+    return summary;
+  }
+
+ private:
+  static constexpr double kSlice_s = 1.0;
+  static MissionConfig TeamConfig(const py::object& config, const std::string& policy,
+                                  std::uint64_t seed, const std::optional<int>& uavs) {
+    MissionConfig c = MakeConfig(config, policy, seed, false);
+    if (uavs) {
+      c.mission.uavs = *uavs;
+      try {
+        c.Finalize();
+      } catch (const ParameterError& e) {
+        throw InputError("uavs", 0, e.what());
+      }
+    }
+    return c;
+  }
+  MissionConfig config_;
+  std::shared_ptr<const World> world_;
+  std::shared_ptr<const Team> team_;
+  std::shared_ptr<TeamState> st_;
+  std::shared_ptr<const TeamResult> result_;
+};
+
 py::dict ColumnsOf(const std::filesystem::path& csv) {
   NumericCsv c = ReadNumericCsv(csv);
   py::dict d;
@@ -742,6 +854,25 @@ PYBIND11_MODULE(eaae, m) {
       .def("result", &PyMission::Result,
            "The summary dict with 'timeline', as run_mission returns it, once the mission "
            "ended.");
+
+  py::class_<PyTeam>(m, "Team",
+                     "A team of UAVs (mission.uavs) stepped from Python: each its own map, "
+                     "battery and home, sharing what they see over the link model.")
+      .def(py::init<const py::object&, const py::object&, std::uint64_t, const py::object&,
+                    const std::optional<int>&>(),
+           py::arg("world"), py::arg("policy") = "eaae", py::arg("seed") = 1,
+           py::arg("config") = py::none(), py::arg("uavs") = py::none(),
+           "As Mission's arguments; uavs overrides the config's mission.uavs.")
+      .def("step", &PyTeam::Step, py::arg("dt_s") = py::none(),
+           "Fly every UAV by dt_s of mission time (None: to the end); returns 'end' once every "
+           "UAV's mission has ended, else 'time'. The GIL is released; Ctrl-C ends the team "
+           "(KeyboardInterrupt).")
+      .def_property_readonly("states", &PyTeam::States,
+                             "Per UAV: t, position, velocity, soc, explored_fraction (its map's), "
+                             "energy_j, decisions, termination (None while it flies).")
+      .def("result", &PyTeam::Result,
+           "The team's summary dict (as summary.json) with 'uav_results' (each UAV's summary "
+           "with 'timeline'), once every UAV's mission ended.");
 
   m.def("register_policy", &RegisterPython, py::arg("name"), py::arg("policy"),
         "Register a callable f(candidates, state) -> index as a policy by name (for run_mission, "
