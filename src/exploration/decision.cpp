@@ -129,8 +129,9 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
     d.timings.total_ms = total.ElapsedMs();
     return d;
   }
-  const MapCollisionChecker free_space(map, esdf, quad_.collision_radius_m,
-                                       ctx.clearance_margin_m.value_or(params_.clearance_margin_m));
+  const MapCollisionChecker free_map(map, esdf, quad_.collision_radius_m,
+                                     ctx.clearance_margin_m.value_or(params_.clearance_margin_m));
+  const KeepOutChecker free_space(free_map, ctx.keep_out);
   TourPlan plan;
   if (objective != TourObjective::kNone) {
     sw.Reset();

@@ -125,6 +125,7 @@ MissionMap::MissionMap(std::unique_ptr<OccupancyMap> map_in, const EsdfParams& e
     : map(std::move(map_in)),
       frontiers(std::make_unique<FrontierSet>(map->geometry())),
       esdf(std::make_unique<Esdf>(map->geometry(), esdf_params, std::move(pool))),
+      keep_out(std::make_unique<std::vector<KeepOut>>()),
       radius_m_(radius_m),
       margin_m_(margin_m) {
   BindCheckers();
@@ -134,6 +135,7 @@ MissionMap::MissionMap(const MissionMap& other)
     : map(other.map->Clone()),
       frontiers(std::make_unique<FrontierSet>(*other.frontiers)),
       esdf(std::make_unique<Esdf>(*other.esdf)),
+      keep_out(std::make_unique<std::vector<KeepOut>>(*other.keep_out)),
       radius_m_(other.radius_m_),
       margin_m_(other.margin_m_) {
   BindCheckers();
@@ -146,9 +148,11 @@ void MissionMap::SetMargin(double margin_m) {
 }
 
 void MissionMap::BindCheckers() {
-  checker = std::make_unique<MapCollisionChecker>(*map, *esdf, radius_m_, margin_m_);
-  map_checker = std::make_unique<MapCollisionChecker>(*map, *esdf, radius_m_, margin_m_,
-                                                      ClearanceSource::kMap);
+  map_free_ = std::make_unique<MapCollisionChecker>(*map, *esdf, radius_m_, margin_m_);
+  map_free_by_map_ = std::make_unique<MapCollisionChecker>(*map, *esdf, radius_m_, margin_m_,
+                                                           ClearanceSource::kMap);
+  checker = std::make_unique<KeepOutChecker>(*map_free_, *keep_out);
+  map_checker = std::make_unique<KeepOutChecker>(*map_free_by_map_, *keep_out);
 }
 
 MissionState Mission::NewState() const {

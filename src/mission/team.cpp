@@ -96,6 +96,8 @@ TeamState Team::NewState() const {
   }
   st.link_free_s.assign(n, 0.0);
   st.heard.assign(n, std::vector<std::vector<std::int64_t>>(n));
+  st.heard_p_W.assign(n, std::vector<Vec3>(n, Vec3::Zero()));
+  st.heard_s.assign(n, std::vector<double>(n, -std::numeric_limits<double>::infinity()));
   st.claim_sent_for.assign(n, -1.0);
   st.claim_sent_s.assign(n, -std::numeric_limits<double>::infinity());
   st.min_separation_m = std::numeric_limits<double>::infinity();
@@ -142,6 +144,7 @@ void Team::Exchange(TeamState& st) const {
   if (n < 2) return;
   for (size_t k = 0; k < n; ++k) {
     MissionState& u = st.uavs[k];
+    if (Failed(u)) continue;  // its radio is silent
     const GridGeometry& g = u.map->geometry();
     for (VoxelUpdate& v : u.outbox) {
       LinkMessage m;
@@ -154,6 +157,8 @@ void Team::Exchange(TeamState& st) const {
     auto [id, voxels] = ClaimOf(u);
     LinkMessage status;
     status.bytes = kStatusBytes;
+    status.has_pose = true;
+    status.p_W = u.estimate.p_WB;
     // The claim's voxels when it changes and again every kClaimResend_s; its id every frame.
     if (id != st.claim_sent_for[k] || st.t_s - st.claim_sent_s[k] >= kClaimResend_s) {
       status.has_claim = true;
@@ -167,14 +172,23 @@ void Team::Exchange(TeamState& st) const {
     Send(st, static_cast<int>(k), std::move(status));
   }
   Deliver(st);
+  // What each UAV keeps out of now: the claims and positions of the teammates it hears from.
+  // A ball is never larger than 0.9 of the distance to it, so that a UAV already nearer than
+  // the separation is not inside one (it may part, not come nearer).
   for (size_t r = 0; r < n; ++r) {
-    std::vector<std::int64_t>& c = st.uavs[r].claimed_voxels;
+    MissionState& u = st.uavs[r];
+    std::vector<std::int64_t>& c = u.claimed_voxels;
     c.clear();
+    u.keep_out->clear();
     for (size_t s = 0; s < n; ++s) {
-      if (s != r) c.insert(c.end(), st.heard[r][s].begin(), st.heard[r][s].end());
+      if (s == r || st.t_s - st.heard_s[r][s] > kHeartbeat_s) continue;
+      c.insert(c.end(), st.heard[r][s].begin(), st.heard[r][s].end());
+      const double d_m = (st.heard_p_W[r][s] - u.estimate.p_WB).norm();
+      u.keep_out->push_back(KeepOut{st.heard_p_W[r][s], std::min(separation_m_, 0.9 * d_m)});
     }
     std::sort(c.begin(), c.end());
     c.erase(std::unique(c.begin(), c.end()), c.end());
+    u.decisions.keep_out = *u.keep_out;
   }
 }
 
@@ -253,7 +267,12 @@ void Team::Deliver(TeamState& st) const {
     for (int r : m.to) {
       MissionState& u = st.uavs[static_cast<size_t>(r)];
       if (m.has_map && !Mission::Done(u)) missions_[static_cast<size_t>(r)]->Receive(u, m.map);
-      if (m.has_claim) st.heard[static_cast<size_t>(r)][static_cast<size_t>(m.from)] = m.claim;
+      const auto ri = static_cast<size_t>(r), si = static_cast<size_t>(m.from);
+      if (m.has_claim) st.heard[ri][si] = m.claim;
+      if (m.has_pose) {
+        st.heard_p_W[ri][si] = m.p_W;
+        st.heard_s[ri][si] = st.t_s;
+      }
       ++st.messages_delivered;
       st.bytes_delivered += m.bytes;
     }

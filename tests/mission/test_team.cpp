@@ -52,8 +52,7 @@ TEST(Team, OneUavFliesTheLoneMission) {
 }
 
 // Two UAVs on a perfect link: every message arrives, each explores a good share, both maps hold
-// the whole room, they finish before one UAV alone would, and their bodies never touch (the
-// configured 1 m is not always kept: 0.97 m here, docs/team.md).
+// the whole room, they finish before one UAV alone would, and they keep the separation.
 TEST(Team, TwoUavsShareTheirMapsSplitTheRoomAndKeepApart) {
   const World w = Room();
   const MissionResult lone = Mission(w, Config(1)).Run(nullptr, {});
@@ -74,7 +73,7 @@ TEST(Team, TwoUavsShareTheirMapsSplitTheRoomAndKeepApart) {
     EXPECT_LT(r.own_explored_fraction[k], u.explored_fraction) << k;
   }
   EXPECT_LT(r.team_time_s, lone.explore_time_s);
-  EXPECT_GT(r.min_separation_m, 2.0 * Config(2).quad.collision_radius_m);
+  EXPECT_GE(r.min_separation_m, Config(2).mission.uav_separation_m);
 }
 
 // Out of range nothing arrives: each map holds what its own camera saw, no more.

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "eaae/core/random.hpp"
+#include "eaae/planning/keep_out_checker.hpp"
 #include "eaae/planning/kinodynamic_planner.hpp"
 #include "known_map.hpp"
 
@@ -341,6 +342,58 @@ TEST(KinodynamicPlanner, OptimisesAlongTheSearchWhereTheMinimumSnapLeavesKnownSp
   EXPECT_TRUE(r.optimised_search);
   ExpectGoodTrajectory(planner, *m.checker, r.trajectory, start, goal, 0.0);
   EXPECT_TRUE(planner.IsValid(*m.checker, r.trajectory));
+}
+
+}  // namespace
+}  // namespace eaae
+
+namespace eaae {
+namespace {
+
+// Free everywhere, 5 m from anything, asking 0.3 m: the map's side of KeepOutChecker.
+class OpenSpace final : public CollisionChecker {
+ public:
+  bool IsFree(const Vec3&) const override { return true; }
+  bool IsLikelyFree(const Vec3&) const override { return true; }
+  double Clearance(const Vec3&) const override { return 5.0; }
+  double ClearanceAndGradient(const Vec3&, Vec3* g) const override {
+    *g = Vec3::UnitY();
+    return 5.0;
+  }
+  double UnknownShare(const Vec3&) const override { return 0.0; }
+  const Aabb& bounds() const override { return bounds_; }
+  double radius_m() const override { return 0.25; }
+  double required_clearance_m() const override { return 0.3; }
+  double required_known_depth_m() const override { return 0.3; }
+  void NotKnownFreeNear(const Vec3&, double, std::vector<Vec3>*) const override {}
+  double voxel_m() const override { return 0.1; }
+
+ private:
+  Aabb bounds_{Vec3(-10, -10, -10), Vec3(10, 10, 10)};
+};
+
+TEST(KeepOutChecker, KeepsTheCentreOutOfEachBallAndTakesTheNearerClearance) {
+  const OpenSpace open;
+  std::vector<KeepOut> balls;
+  const KeepOutChecker c(open, balls);
+  EXPECT_TRUE(c.IsFree(Vec3::Zero()));  // no balls: the map's answers
+  EXPECT_EQ(c.Clearance(Vec3::Zero()), 5.0);
+  balls.push_back(KeepOut{Vec3::Zero(), 1.0});
+  EXPECT_FALSE(c.IsFree(Vec3(0.99, 0, 0)));
+  EXPECT_TRUE(c.IsFree(Vec3(0, 1.01, 0)));
+  EXPECT_FALSE(c.IsLikelyFree(Vec3(0, 0, -0.5)));
+  // As an obstacle ball of 1.0 - 0.3 m: clearance 2 - 0.7 at 2 m, pointing away.
+  Vec3 g = Vec3::Zero();
+  EXPECT_NEAR(c.ClearanceAndGradient(Vec3(2, 0, 0), &g), 1.3, 1e-12);
+  EXPECT_NEAR((g - Vec3::UnitX()).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(c.Clearance(Vec3(2, 0, 0)), 1.3, 1e-12);
+  // Far from the ball the map is nearer.
+  EXPECT_EQ(c.ClearanceAndGradient(Vec3(8, 0, 0), &g), 5.0);
+  EXPECT_EQ(g, Vec3::UnitY());
+  // A ball smaller than the clearance is a point: free from 0.3 m on.
+  balls.back().radius_m = 0.1;
+  EXPECT_FALSE(c.IsFree(Vec3(0.29, 0, 0)));
+  EXPECT_TRUE(c.IsFree(Vec3(0.31, 0, 0)));
 }
 
 }  // namespace

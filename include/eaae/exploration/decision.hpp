@@ -19,6 +19,7 @@
 #include "eaae/mapping/change_log.hpp"
 #include "eaae/mapping/esdf.hpp"
 #include "eaae/mapping/frontiers.hpp"
+#include "eaae/planning/keep_out_checker.hpp"
 #include "eaae/planning/kinodynamic_planner.hpp"
 
 namespace eaae {
@@ -236,6 +237,9 @@ struct DecisionContext {
   /// The clearance margin the candidates keep, m, instead of DecisionParams::clearance_margin_m
   /// (estimation.clearance: grown to the tracking error the UAV measures).
   std::optional<double> clearance_margin_m;
+  /// Balls the candidates' trajectories keep the centre out of besides the map (a team's other
+  /// UAVs, eaae/planning/keep_out_checker.hpp); empty alone.
+  std::vector<KeepOut> keep_out;
   TourContext tour;
   std::optional<IncrementalClusters> clusters;
   /// Where the map changed. A kept cluster's viewpoints are reused while nothing changed

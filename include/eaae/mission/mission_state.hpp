@@ -14,6 +14,7 @@
 #include "eaae/dynamics/energy_estimator.hpp"
 #include "eaae/estimation/tracking_margin.hpp"
 #include "eaae/mission/mission.hpp"
+#include "eaae/planning/keep_out_checker.hpp"
 
 namespace eaae {
 
@@ -83,7 +84,11 @@ struct MissionMap {
   std::unique_ptr<OccupancyMap> map;
   std::unique_ptr<FrontierSet> frontiers;
   std::unique_ptr<Esdf> esdf;
-  std::unique_ptr<MapCollisionChecker> checker, map_checker;
+  /// Both keep the UAV's centre out of `keep_out` too (a team's other UAVs; empty alone).
+  std::unique_ptr<CollisionChecker> checker, map_checker;
+  /// Balls the checkers keep the centre out of, besides the map: set by a team between steps.
+  /// On the heap, so that the checkers' reference to it survives a move.
+  std::unique_ptr<std::vector<KeepOut>> keep_out;
   /// The margin both checkers keep beyond the radius, m; SetMargin binds them again when it
   /// changes.
   double margin_m() const { return margin_m_; }
@@ -91,6 +96,7 @@ struct MissionMap {
 
  private:
   void BindCheckers();
+  std::unique_ptr<MapCollisionChecker> map_free_, map_free_by_map_;  // what checker wraps
   double radius_m_, margin_m_;
 };
 

@@ -52,6 +52,8 @@ struct LinkMessage {
   VoxelUpdate map;
   bool has_claim{false};
   std::vector<std::int64_t> claim;  ///< sorted; empty: the sender has no goal
+  bool has_pose{false};             ///< a status: the sender's estimated position
+  Vec3 p_W{Vec3::Zero()};
   std::vector<int> to;
 };
 
@@ -60,8 +62,11 @@ struct TeamState {
   std::deque<LinkMessage> in_flight;  ///< in order of arrival per sender
   /// Per UAV: when its radio is free to send again (bandwidth), s.
   std::vector<double> link_free_s;
-  /// Per receiver, per sender: the claim last heard.
+  /// Per receiver, per sender: the claim last heard, the position last heard, and when a status
+  /// last arrived (-infinity: never).
   std::vector<std::vector<std::vector<std::int64_t>>> heard;
+  std::vector<std::vector<Vec3>> heard_p_W;
+  std::vector<std::vector<double>> heard_s;
   /// Per UAV: the goal it last sent a claim for (its start time; -1 none), and when.
   std::vector<double> claim_sent_for, claim_sent_s;
   RandomStream link_rng;
@@ -91,6 +96,9 @@ class Team {
   static constexpr std::int64_t kStatusBytes = 64;
   /// A claim is sent again at this period, so that a dropped one is made good, s.
   static constexpr double kClaimResend_s = 1.0;
+  /// A teammate not heard from for this long (out of range, or failed: a failed UAV sends
+  /// nothing) is no longer kept out of, and its claim lapses, s.
+  static constexpr double kHeartbeat_s = 2.0;
 
  private:
   void Exchange(TeamState& st) const;
