@@ -417,6 +417,17 @@ local_planner: {horizon_m: 6, knot_interval_s: 0.2, smoothness_weight: 2, collis
   ASSERT_EQ(r.status, 0) << r.err;
   // A team of two (mission.uavs): the team's config.yaml, and its first UAV's the same.
   EXPECT_EQ(ReadFile(dir + "/out/config.yaml"), ReadFile(dir + "/out/uav1/config.yaml"));
+  // The team's summary: its results.csv row first, then a line per UAV (UAV 2 failed at 5 s).
+  const auto team = Summary(dir + "/out");
+  EXPECT_EQ(team["uavs"], 2);
+  ASSERT_EQ(team["per_uav"].size(), 2u);
+  EXPECT_EQ(team["per_uav"][1]["termination"], "failed");
+  EXPECT_NEAR(team["per_uav"][1]["explore_time_s"].get<double>(), 5.0, 0.06);
+  EXPECT_EQ(Summary(dir + "/out/uav2")["termination"], "failed");
+  for (const char* key : {"world", "policy", "seed", "termination", "explore_time_s", "energy_j",
+                          "mean_power_w", "explored_fraction", "collisions", "decisions"}) {
+    EXPECT_TRUE(team.contains(key)) << key;
+  }
   const YAML::Node given = YAML::Load(every), written = YAML::LoadFile(dir + "/out/config.yaml"),
                    base = YAML::Load(defaults.out);
   auto same = [](const YAML::Node& a, const YAML::Node& b) {
@@ -978,6 +989,23 @@ TEST(CliRunBattery, AHallTooBigForOneBatteryIsExploredInSorties) {
   EXPECT_EQ(ReadFile(dir + "/out/timeline.csv")
                 .rfind("t,x,y,z,yaw,vx,vy,vz,power_w,energy_j,explored_fraction,soc,sortie\n", 0),
             0u);
+}
+
+TEST(CliRun, ABadFailUavExits2NamingTheOption) {
+  const std::string dir = TempDir("run_bad_fail");
+  for (const char* bad : {"2x40", "0@10", "1.5@3", "2@-1"}) {
+    const CliResult r =
+        RunCli(std::string("run --world simple --fail-uav ") + bad + " --out " + dir + "/o");
+    EXPECT_EQ(r.status, 2) << bad;
+    EXPECT_NE(r.err.find("--fail-uav"), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+  // A UAV beyond the team.
+  WriteFile(dir + "/two.yaml", "mission: {uavs: 2}\n");
+  const CliResult r = RunCli("run --world simple --fail-uav 3@10 --config " + dir +
+                             "/two.yaml --out " + dir + "/o");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("mission.fail_uav = 3"), std::string::npos) << r.err;
 }
 
 TEST(CliRun, BadConfigExits2NamingKeyAndLine) {
