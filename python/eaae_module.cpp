@@ -327,12 +327,13 @@ class SigintToInterrupt {
   struct sigaction previous_ {};
 };
 
-// Mission::Step with the GIL released: a Python policy's error ends the mission and is raised
-// here; a Ctrl-C reaches the step at once (SigintToInterrupt) and is raised as
-// KeyboardInterrupt; off the main thread, a pending one is seen about once a simulated second.
-StepEvent StepFromPython(const Mission& mission, MissionState& st, const StepUntil& until) {
+// fly(ctx) with the GIL released: a Python policy's error (ctx.error, which also sets
+// ctx.interrupt so that the flight ends) is raised here; a Ctrl-C reaches the flight at once
+// through ctx.interrupt (SigintToInterrupt) and is raised as KeyboardInterrupt. Off the main
+// thread, fly must check for a pending signal itself (CheckSignals).
+template <typename Fly>
+void FlyFromPython(Fly&& fly) {
   RunContext ctx;
-  StepEvent event = StepEvent::kEnd;
   bool sigint = false;
   {
     const SigintToInterrupt to_flag(&ctx.interrupt);
@@ -340,13 +341,7 @@ StepEvent StepFromPython(const Mission& mission, MissionState& st, const StepUnt
     g_run = &ctx;
     const py::gil_scoped_release release;
     try {
-      event = mission.Step(st, until, &ctx.interrupt, [&](double, double, double, double) {
-        const py::gil_scoped_acquire gil;
-        if (PyErr_CheckSignals() != 0) {
-          ctx.error.emplace();  // holds the KeyboardInterrupt just raised
-          ctx.interrupt = true;
-        }
-      });
+      fly(ctx);
     } catch (...) {
       g_run = outer;
       throw;
@@ -359,6 +354,24 @@ StepEvent StepFromPython(const Mission& mission, MissionState& st, const StepUnt
     PyErr_SetNone(PyExc_KeyboardInterrupt);
     throw py::error_already_set();
   }
+}
+
+// With the GIL taken for a moment: a pending signal (KeyboardInterrupt) ends the flight.
+void CheckSignals(RunContext& ctx) {
+  const py::gil_scoped_acquire gil;
+  if (PyErr_CheckSignals() != 0) {
+    ctx.error.emplace();  // holds the KeyboardInterrupt just raised
+    ctx.interrupt = true;
+  }
+}
+
+// Mission::Step from Python, a pending signal seen about once a simulated second.
+StepEvent StepFromPython(const Mission& mission, MissionState& st, const StepUntil& until) {
+  StepEvent event = StepEvent::kEnd;
+  FlyFromPython([&](RunContext& ctx) {
+    event = mission.Step(st, until, &ctx.interrupt,
+                         [&](double, double, double, double) { CheckSignals(ctx); });
+  });
   return event;
 }
 
@@ -522,32 +535,16 @@ class PyTeam {
       throw InputError("dt_s", 0, "must be a finite time > 0, s");
     }
     const double until = dt_s ? st_->t_s + *dt_s : std::numeric_limits<double>::infinity();
-    while (!Team::Done(*st_) && st_->t_s + 1e-9 < until) {
-      const double next = std::min(until, st_->t_s + kSlice_s);
-      RunContext ctx;
-      bool sigint = false;
-      {
-        const SigintToInterrupt to_flag(&ctx.interrupt);
-        RunContext* const outer = g_run;
-        g_run = &ctx;
-        const py::gil_scoped_release release;
-        try {
-          team_->Step(*st_, next, &ctx.interrupt);
-        } catch (...) {
-          g_run = outer;
-          throw;
-        }
-        g_run = outer;
-        sigint = to_flag.seen();
+    FlyFromPython([&](RunContext& ctx) {
+      while (!Team::Done(*st_) && st_->t_s + 1e-9 < until) {
+        team_->Step(*st_, std::min(until, st_->t_s + kSlice_s), &ctx.interrupt);
+        if (Team::Done(*st_)) break;
+        CheckSignals(ctx);
+        // Stopped: every UAV's mission ends interrupted.
+        if (ctx.interrupt)
+          team_->Step(*st_, std::numeric_limits<double>::infinity(), &ctx.interrupt);
       }
-      if (ctx.error) throw std::move(*ctx.error);
-      if (sigint || PyErr_CheckSignals() != 0) {
-        ctx.interrupt = true;
-        team_->Step(*st_, std::numeric_limits<double>::infinity(), &ctx.interrupt);
-        if (!PyErr_Occurred()) PyErr_SetNone(PyExc_KeyboardInterrupt);
-        throw py::error_already_set();
-      }
-    }
+    });
     return Team::Done(*st_) ? "end" : "time";
   }
 

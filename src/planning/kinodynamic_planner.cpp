@@ -19,10 +19,10 @@ namespace {
 // A start inside the inflated obstacles (the body clear, the margin not; a false return beside
 // the UAV): within escape_m of the start, a point that keeps the body clear and comes no nearer
 // to obstacles than the start is taken as free, so the plan can lead out instead of failing.
-class EscapeChecker final : public CollisionChecker {
+class EscapeChecker final : public ForwardingChecker {
  public:
   EscapeChecker(const CollisionChecker& base, const Vec3& start_W, double escape_m)
-      : base_(base),
+      : ForwardingChecker(base),
         start_W_(start_W),
         escape_m_(escape_m),
         start_clearance_(base.Clearance(start_W)) {}
@@ -30,20 +30,6 @@ class EscapeChecker final : public CollisionChecker {
   bool IsLikelyFree(const Vec3& p_W) const override {
     return base_.IsLikelyFree(p_W) || Escapes(p_W);
   }
-  double Clearance(const Vec3& p_W) const override { return base_.Clearance(p_W); }
-  double ClearanceAndGradient(const Vec3& p_W, Vec3* gradient_W) const override {
-    return base_.ClearanceAndGradient(p_W, gradient_W);
-  }
-  double UnknownShare(const Vec3& p_W) const override { return base_.UnknownShare(p_W); }
-  const Aabb& bounds() const override { return base_.bounds(); }
-  double radius_m() const override { return base_.radius_m(); }
-  double required_clearance_m() const override { return base_.required_clearance_m(); }
-  double required_known_depth_m() const override { return base_.required_known_depth_m(); }
-  void NotKnownFreeNear(const Vec3& p_W, double radius_m,
-                        std::vector<Vec3>* centres_W) const override {
-    base_.NotKnownFreeNear(p_W, radius_m, centres_W);
-  }
-  double voxel_m() const override { return base_.voxel_m(); }
 
  private:
   bool Escapes(const Vec3& p_W) const {
@@ -55,7 +41,6 @@ class EscapeChecker final : public CollisionChecker {
     const double c = base_.Clearance(p_W);
     return c >= base_.radius_m() && c >= start_clearance_ - 1e-3;
   }
-  const CollisionChecker& base_;
   Vec3 start_W_;
   double escape_m_, start_clearance_;
 };

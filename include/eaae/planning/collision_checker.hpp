@@ -42,6 +42,32 @@ class CollisionChecker {
   virtual double voxel_m() const = 0;
 };
 
+/// A checker that answers as `base` does (which must outlive it): decorators derive from it and
+/// override what they change.
+class ForwardingChecker : public CollisionChecker {
+ public:
+  explicit ForwardingChecker(const CollisionChecker& base) : base_(base) {}
+  bool IsFree(const Vec3& p_W) const override { return base_.IsFree(p_W); }
+  bool IsLikelyFree(const Vec3& p_W) const override { return base_.IsLikelyFree(p_W); }
+  double Clearance(const Vec3& p_W) const override { return base_.Clearance(p_W); }
+  double ClearanceAndGradient(const Vec3& p_W, Vec3* gradient_W) const override {
+    return base_.ClearanceAndGradient(p_W, gradient_W);
+  }
+  double UnknownShare(const Vec3& p_W) const override { return base_.UnknownShare(p_W); }
+  const Aabb& bounds() const override { return base_.bounds(); }
+  double radius_m() const override { return base_.radius_m(); }
+  double required_clearance_m() const override { return base_.required_clearance_m(); }
+  double required_known_depth_m() const override { return base_.required_known_depth_m(); }
+  void NotKnownFreeNear(const Vec3& p_W, double radius_m,
+                        std::vector<Vec3>* centres_W) const override {
+    base_.NotKnownFreeNear(p_W, radius_m, centres_W);
+  }
+  double voxel_m() const override { return base_.voxel_m(); }
+
+ protected:
+  const CollisionChecker& base_;
+};
+
 /// IsFree away from where the body is now (body_W); within 0.5 m of it IsLikelyFree: the
 /// unknown voxels beside the body (a frontier next to a viewpoint) have been beside it all along.
 inline bool IsFreeBesideBody(const CollisionChecker& map, const Vec3& p_W, const Vec3& body_W) {

@@ -19,26 +19,16 @@ struct KeepOut {
 /// Clearance and its gradient take the nearer of the map and the balls; the rest is the base's.
 /// Both must outlive it; `keep_out` is read at every call (its owner updates it between plans,
 /// never while one runs).
-class KeepOutChecker final : public CollisionChecker {
+class KeepOutChecker final : public ForwardingChecker {
  public:
   KeepOutChecker(const CollisionChecker& base, const std::vector<KeepOut>& keep_out)
-      : base_(base), keep_out_(keep_out) {}
+      : ForwardingChecker(base), keep_out_(keep_out) {}
   bool IsFree(const Vec3& p_W) const override { return Clear(p_W) && base_.IsFree(p_W); }
   bool IsLikelyFree(const Vec3& p_W) const override {
     return Clear(p_W) && base_.IsLikelyFree(p_W);
   }
   double Clearance(const Vec3& p_W) const override;
   double ClearanceAndGradient(const Vec3& p_W, Vec3* gradient_W) const override;
-  double UnknownShare(const Vec3& p_W) const override { return base_.UnknownShare(p_W); }
-  const Aabb& bounds() const override { return base_.bounds(); }
-  double radius_m() const override { return base_.radius_m(); }
-  double required_clearance_m() const override { return base_.required_clearance_m(); }
-  double required_known_depth_m() const override { return base_.required_known_depth_m(); }
-  void NotKnownFreeNear(const Vec3& p_W, double radius_m,
-                        std::vector<Vec3>* centres_W) const override {
-    base_.NotKnownFreeNear(p_W, radius_m, centres_W);
-  }
-  double voxel_m() const override { return base_.voxel_m(); }
 
  private:
   /// Distance from p to the nearest ball as an obstacle surface, m (infinite without balls),
@@ -47,7 +37,6 @@ class KeepOutChecker final : public CollisionChecker {
   bool Clear(const Vec3& p_W) const {
     return keep_out_.empty() || BallDistance(p_W, nullptr) >= base_.required_clearance_m();
   }
-  const CollisionChecker& base_;
   const std::vector<KeepOut>& keep_out_;
 };
 
