@@ -50,7 +50,7 @@ target_link_libraries(eaae_test_rooms PUBLIC eaae_world eaae_mapping PRIVATE eaa
 target_include_directories(eaae_test_rooms PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 eaae_test(test_io SOURCES io/test_world_io.cpp io/test_config_yaml.cpp io/test_mesh_world.cpp io/test_sdf_world.cpp DEPS eaae_io eaae_sensing eaae_test_rooms fmt::fmt)
 eaae_test(test_planning SOURCES planning/test_planner.cpp planning/test_local_planner.cpp DEPS eaae_planning)
-eaae_test(test_exploration SOURCES exploration/test_exploration.cpp exploration/test_way_home.cpp exploration/test_tour.cpp exploration/test_incremental_clusters.cpp exploration/test_incremental_flight.cpp DEPS eaae_exploration eaae_io eaae_sensing)
+eaae_test(test_exploration SOURCES exploration/test_exploration.cpp exploration/test_way_home.cpp exploration/test_tour.cpp exploration/test_incremental_clusters.cpp exploration/test_incremental_flight.cpp exploration/test_team_assignment.cpp DEPS eaae_exploration eaae_io eaae_sensing)
 # Whole missions: minutes of simulated flight each, run in the Release build only.
 if(NOT EAAE_SANITIZE)
   eaae_test(test_missions SOURCES cli/test_cli_run.cpp cli/cli_runner.cpp DEPS eaae_core yaml-cpp fmt::fmt LABELS integration)

@@ -24,7 +24,11 @@ namespace eaae {
 namespace fs = std::filesystem;
 namespace {
 
-std::string Key(const ResultRow& r) { return fmt::format("{}\n{}\n{}", r.world, r.policy, r.seed); }
+// A team's run is another run than the lone UAV's of the same world, policy and seed.
+std::string Key(const ResultRow& r) {
+  const std::string key = fmt::format("{}\n{}\n{}", r.world, r.policy, r.seed);
+  return r.uavs > 1 ? fmt::format("{}\n{}", key, r.uavs) : key;
+}
 
 // The timeline every 0.5 s (every fifth row at the default 0.1 s). Read with every cell checked
 // (ReadNumericCsv): a damaged file is an InputError naming it and the line, which skips the run,
@@ -201,6 +205,9 @@ std::vector<RunRecord> CollectRuns(const std::vector<fs::path>& dirs, int* dupli
     }
     for (RunRecord& rec : here) {
       if (seen.insert(Key(rec.row)).second) {
+        // A team is reported as a policy of its own beside the lone UAV's: "eaae-2uavs".
+        if (rec.row.uavs > 1)
+          rec.row.policy = fmt::format("{}-{}uavs", rec.row.policy, rec.row.uavs);
         out.push_back(std::move(rec));
       } else {
         ++dups;

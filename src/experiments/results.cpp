@@ -117,8 +117,8 @@ class CsvWriter {
   }
 };
 
-// Reads a row's fields from a CSV line's fields; the last column may be missing (a file made
-// before it was added).
+// Reads a row's fields from a CSV line's fields; the trailing columns may be missing (a file
+// made before they were added).
 class CsvReader {
  public:
   CsvReader(const std::vector<std::string>& fields, const std::string& file, int line)
@@ -163,6 +163,8 @@ class SummaryReader {
   explicit SummaryReader(const json_fields::Object& o) : o_(o) {}
   template <typename T>
   void Visit(const Field<T>& c) {
+    // A trailing column a summary made before it lacks keeps its default.
+    if (next_++ >= first_trailing_ && !o_.Has(c.name)) return;
     Read(c.name, c.value);
   }
 
@@ -181,6 +183,8 @@ class SummaryReader {
   void Read(const char* key, double* v) const { *v = o_.Number(key); }
   void Read(const char* key, std::optional<double>* v) const { *v = o_.NullableNumber(key); }
   const json_fields::Object& o_;
+  const size_t first_trailing_ = ResultColumns().size() - ResultRow::kTrailingColumns;
+  size_t next_{0};
 };
 
 }  // namespace
@@ -203,10 +207,9 @@ std::string FormatResultRow(const ResultRow& r) {
 }
 
 std::vector<ResultRow> ParseResultsCsv(const std::string& text, const std::string& file) {
-  const std::string& header = ResultsHeader();
-  // A file made before the last column was added reads too (that column then absent).
-  const std::string older = header.substr(0, header.rfind(','));
-  const size_t all = ResultColumns().size();
+  // A file made before the trailing columns were added reads too (those then absent).
+  const std::vector<std::string> names = ResultColumns();
+  const size_t all = names.size();
   std::vector<ResultRow> rows;
   std::istringstream in(text);
   std::string line;
@@ -216,11 +219,12 @@ std::vector<ResultRow> ParseResultsCsv(const std::string& text, const std::strin
     ++n;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (n == 1) {
-      if (line == older) {
-        columns = all - 1;
-      } else if (line != header) {
-        throw InputError(file, 1, "not a results.csv header");
+      columns = 0;
+      for (size_t k = all - ResultRow::kTrailingColumns; k <= all && columns == 0; ++k) {
+        const std::span<const std::string> first(names.data(), k);
+        if (line == fmt::format("{}", fmt::join(first, ","))) columns = k;
       }
+      if (columns == 0) throw InputError(file, 1, "not a results.csv header");
       continue;
     }
     if (line.empty()) continue;
@@ -300,7 +304,7 @@ TeamSummary TeamSummaryOf(const std::string& world_name, const MissionConfig& co
   row.world = world_name;
   row.policy = config.policy;
   row.seed = config.seed;
-  s.uavs = team.size();
+  s.row.uavs = team.size();
   s.team_time_s = r.team_time_s;
   row.explore_time_s = r.team_time_s;
   row.energy_j = r.energy_j;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "eaae/core/timing.hpp"
+#include "eaae/exploration/team_assignment.hpp"
 #include "eaae/mission/mission.hpp"
 #include "eaae/mission/mission_state.hpp"
 
@@ -338,6 +339,38 @@ bool Mission::ReplanGlobally(MissionState& st, const FlatState& from, double sta
   return true;
 }
 
+// A team's frontier shared out by predicted energy, as this UAV knows it: candidate_voxels keeps
+// the cells given to it (true), or all when it is given none (it may still help where it can
+// reach).
+bool Mission::KeepAssignedFrontier(MissionState& st, const FlatState& from) const {
+  const double t = st.sim.time_s();
+  std::vector<AssignedUav> team;
+  const auto add = [&team](const UavStatus& s, const Vec3& free_at_W, double busy_s) {
+    team.push_back(AssignedUav{free_at_W, busy_s, s.home_W, s.available_j, s.power_w,
+                               std::max(s.speed_mps, 0.1)});
+  };
+  add(Status(st), from.p_W, 0.0);
+  for (const UavStatus& mate : st.teammates) {
+    // Landing, taking off, stopped or on its way home: it takes no frontier now.
+    if (mate.role == UavRole::kFixed || mate.role == UavRole::kReturning) continue;
+    add(mate, mate.goal_W, std::max(0.0, mate.goal_end_s - t));
+  }
+  if (team.size() < 2) return false;
+  std::vector<FrontierCell> cells = FrontierCells(
+      st.map->geometry(), st.candidate_voxels, AssignmentParams{config_.mission.assignment_cell_m});
+  AssignCells(team, cells);
+  std::vector<std::int64_t> mine;
+  for (const FrontierCell& c : cells) {
+    if (c.uav == 0) mine.insert(mine.end(), c.voxels.begin(), c.voxels.end());
+  }
+  if (mine.empty()) return false;
+  std::sort(mine.begin(), mine.end());
+  std::erase_if(st.candidate_voxels, [&mine](std::int64_t i) {
+    return !std::binary_search(mine.begin(), mine.end(), i);
+  });
+  return true;
+}
+
 // One decision cycle on the mission's map from `from`: the frontier not given up on, the
 // battery's budget, and the test of explorable space for retiring and for refused clusters.
 Decision Mission::MakeDecision(MissionState& st, const FlatState& from) const {
@@ -352,6 +385,12 @@ Decision Mission::MakeDecision(MissionState& st, const FlatState& from) const {
     if (st.visits.Get(i) < kIgnoreAfterVisits && !claimed(i)) st.candidate_voxels.push_back(i);
   }
   const std::optional<EnergyBudget> budget = battery_->BudgetBeforeDecision(st);
+  std::vector<std::int64_t> unassigned;
+  if (config_.mission.team_assignment == MissionParams::Assignment::kEnergy &&
+      !st.teammates.empty()) {
+    unassigned = st.candidate_voxels;
+    if (!KeepAssignedFrontier(st, from)) unassigned.clear();
+  }
   // Whether a cluster borders explorable space (dormant voxels left out). Those that do not are
   // retired for this decision when the mission retires clusters; a cluster the centroid filter
   // refused is looked at only if it does.
@@ -367,9 +406,20 @@ Decision Mission::MakeDecision(MissionState& st, const FlatState& from) const {
   };
   const ClusterFilter retire =
       config_.mission.RetiresClusters(battery_->limited()) ? borders_explorable : ClusterFilter{};
-  return maker_->Decide(*st.map, st.candidate_voxels, *st.esdf, st.estimate, from, *policy_,
-                        st.cluster_rng, budget ? &*budget : nullptr, &st.decisions, retire,
-                        borders_explorable, DecisionControl(st));
+  const auto decide = [&] {
+    return maker_->Decide(*st.map, st.candidate_voxels, *st.esdf, st.estimate, from, *policy_,
+                          st.cluster_rng, budget ? &*budget : nullptr, &st.decisions, retire,
+                          borders_explorable, DecisionControl(st));
+  };
+  Decision d = decide();
+  // Nothing to go to in the cells given: any of the frontier not claimed.
+  const bool nothing =
+      d.status == DecisionStatus::kNoFrontier || d.status == DecisionStatus::kNoFeasibleCluster;
+  if (nothing && !unassigned.empty()) {
+    st.candidate_voxels = std::move(unassigned);
+    d = decide();
+  }
+  return d;
 }
 
 // The decision into the records and timings; the latency charged to the UAV, s.
@@ -713,7 +763,7 @@ void Mission::Fail(MissionState& st) const {
 }
 
 bool Mission::Yield(MissionState& st) const {
-  if (Done(st) || !battery_->Exploring(st)) return false;
+  if (Done(st) || !battery_->MayHold(st)) return false;
   const double t = st.sim.time_s();
   const bool holding = st.goal && st.goal->is_scan() && st.goal->record.yielded;
   if (holding || (st.pending && st.pending->goal.record.yielded)) return false;
@@ -745,6 +795,97 @@ bool Mission::Yield(MissionState& st) const {
   SwitchToPendingPlan(st);
   ++st.yields;
   return true;
+}
+
+Vec3 UavStatus::PlanAt(double t_s) const {
+  if (plan_p_W.empty()) return p_W;
+  const double x = std::max(0.0, (t_s - sent_s) / kPlanDt_s);
+  const auto i = static_cast<size_t>(x);
+  if (i + 1 >= plan_p_W.size()) return plan_p_W.back();
+  const double f = x - static_cast<double>(i);
+  return (1.0 - f) * plan_p_W[i] + f * plan_p_W[i + 1];
+}
+
+UavStatus Mission::Status(const MissionState& st) const {
+  UavStatus s;
+  const double t = st.sim.time_s();
+  s.uav = st.team_index;
+  s.sent_s = t;
+  s.p_W = st.estimate.p_WB;
+  for (double tau = 0.0; tau <= UavStatus::kPlanHorizon_s + 1e-9; tau += UavStatus::kPlanDt_s) {
+    s.plan_p_W.push_back(st.reference.Sample(t + tau).p_W);
+  }
+  const bool holding =
+      st.goal && st.goal->is_scan() && st.goal->record.yielded && t < st.reference.EndTime();
+  s.role = Done(st) || !battery_->MayHold(st) ? UavRole::kFixed
+           : holding                          ? UavRole::kHolding
+           : battery_->Exploring(st)          ? UavRole::kExploring
+                                              : UavRole::kReturning;
+  s.refused_yield_s = st.refused_yield_s;
+  s.goal_end_s = std::max(t, st.reference.EndTime());
+  s.goal_W = st.reference.Sample(s.goal_end_s).p_W;
+  s.home_W = start_.p_W;
+  if (const std::optional<EnergyBudget> b = battery_->BudgetBeforeDecision(st)) {
+    s.available_j = b->available_j;
+  }
+  // Means of what the UAV measured: its metered power, and the straight way to each goal
+  // reached over the time it took. Before either, the model's hover power and half the
+  // planner's speed.
+  s.power_w = st.meter_energy_j > 0.0 && t > 0.0 ? st.meter_energy_j / t
+                                                 : config_.quad.HoverPower_W(config_.quad.mass_kg);
+  double way_m = 0.0, way_s = 0.0;
+  for (const GoalRecord& g : st.out.goals) {
+    if (g.home || g.yielded || g.t_end_s <= g.t_start_s) continue;
+    way_m += (g.viewpoint_W - g.start_state.p_WB).norm();
+    way_s += g.t_end_s - g.t_start_s;
+  }
+  s.speed_mps = way_m > 0.0 ? way_m / way_s : 0.5 * config_.decision.planner.max_speed_mps;
+  return s;
+}
+
+namespace {
+
+// How firmly a UAV keeps its way when two must keep apart: the lower gives way.
+int Rank(UavRole r) {
+  switch (r) {
+    case UavRole::kExploring:
+      return 0;
+    case UavRole::kReturning:
+      return 1;
+    case UavRole::kHolding:
+      return 2;
+    case UavRole::kFixed:
+      return 3;
+  }
+  return 0;
+}
+
+}  // namespace
+
+bool Mission::GiveWay(MissionState& st) const {
+  if (Done(st) || st.teammates.empty()) return false;
+  const double t = st.sim.time_s();
+  const double near_m = config_.mission.uav_separation_m + kSeparationMargin_m;
+  const UavStatus me = Status(st);
+  for (const UavStatus& mate : st.teammates) {
+    const double now_m = (st.reference.Sample(t).p_W - mate.PlanAt(t)).norm();
+    double closest_m = now_m;
+    for (double tau = kConflictDt_s; tau <= kConflictHorizon_s + 1e-9; tau += kConflictDt_s) {
+      closest_m =
+          std::min(closest_m, (st.reference.Sample(t + tau).p_W - mate.PlanAt(t + tau)).norm());
+    }
+    // Two UAVs already close may part; only plans coming nearer than now are a conflict.
+    if (closest_m >= near_m || closest_m >= now_m - kApproach_m) continue;
+    const int mine = Rank(me.role), theirs = Rank(mate.role);
+    // Either gives way when the one that should could not brake clear, as heard lately.
+    const bool they_refused = t - mate.refused_yield_s <= kYieldHold_s;
+    const bool mine_to_give =
+        mine < theirs || (mine == theirs && me.uav > mate.uav) || they_refused;
+    if (!mine_to_give) continue;
+    if (Yield(st)) return true;
+    st.refused_yield_s = t;
+  }
+  return false;
 }
 
 void Mission::ScheduleScan(MissionState& st, const FlatState& from, double switch_t_s) const {

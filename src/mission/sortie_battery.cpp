@@ -86,6 +86,10 @@ bool SortieBattery::Exploring(const MissionState& st) const {
   return st.phase == Phase::kExploring;
 }
 
+bool SortieBattery::MayHold(const MissionState& st) const {
+  return st.phase == Phase::kExploring || st.phase == Phase::kReturning;
+}
+
 std::optional<EnergyBudget> SortieBattery::BudgetBeforeDecision(const MissionState& st) const {
   if (!st.calibration) return budgeter_.Budget(st.battery.soc, st.prediction_error.Get());
   // Calibrated: each prediction at its calibrated value plus budget_sigmas of its spread; the

@@ -17,6 +17,7 @@ class NoBattery final : public BatteryHooks {
   void OnStart(MissionState&) const override {}
   void OnFlown(MissionState&, double) const override {}
   bool Exploring(const MissionState&) const override { return true; }
+  bool MayHold(const MissionState&) const override { return true; }
   std::optional<EnergyBudget> BudgetBeforeDecision(const MissionState&) const override {
     return std::nullopt;
   }
@@ -46,6 +47,7 @@ class SortieBattery final : public BatteryHooks {
   void OnStart(MissionState& st) const override;
   void OnFlown(MissionState& st, double dt_s) const override;
   bool Exploring(const MissionState& st) const override;
+  bool MayHold(const MissionState& st) const override;
   std::optional<EnergyBudget> BudgetBeforeDecision(const MissionState& st) const override;
   bool CheckInFlight(MissionState& st) const override;
   bool FlyGoalOut(const MissionState& st) const override;

@@ -96,7 +96,8 @@ TeamState Team::NewState() const {
   }
   st.link_free_s.assign(n, 0.0);
   st.heard.assign(n, std::vector<std::vector<std::int64_t>>(n));
-  st.heard_p_W.assign(n, std::vector<Vec3>(n, Vec3::Zero()));
+  st.heard_status.assign(n, std::vector<UavStatus>(n));
+  for (size_t k = 0; k < n; ++k) st.uavs[k].team_index = static_cast<int>(k);
   st.heard_s.assign(n, std::vector<double>(n, -std::numeric_limits<double>::infinity()));
   st.claim_sent_for.assign(n, -1.0);
   st.claim_sent_s.assign(n, -std::numeric_limits<double>::infinity());
@@ -120,7 +121,9 @@ void Team::Step(TeamState& st, double t_s, const std::atomic<bool>* interrupt) c
       if (static_cast<int>(k) + 1 == fail_uav_ && next + 1e-9 >= fail_at_s_) missions_[k]->Fail(u);
     }
     st.t_s = next;
-    Deconflict(st);
+    for (size_t k = 0; k < missions_.size(); ++k) {
+      if (!Failed(st.uavs[k])) (void)missions_[k]->GiveWay(st.uavs[k]);
+    }
     Exchange(st);
     if (interrupt != nullptr && interrupt->load()) {
       for (size_t k = 0; k < missions_.size(); ++k) {
@@ -156,9 +159,8 @@ void Team::Exchange(TeamState& st) const {
     u.outbox.clear();
     auto [id, voxels] = ClaimOf(u);
     LinkMessage status;
-    status.bytes = kStatusBytes;
-    status.has_pose = true;
-    status.p_W = u.estimate.p_WB;
+    status.status = missions_[k]->Status(u);
+    status.bytes = status.status->Bytes();
     // The claim's voxels when it changes and again every kClaimResend_s; its id every frame.
     if (id != st.claim_sent_for[k] || st.t_s - st.claim_sent_s[k] >= kClaimResend_s) {
       status.has_claim = true;
@@ -172,58 +174,28 @@ void Team::Exchange(TeamState& st) const {
     Send(st, static_cast<int>(k), std::move(status));
   }
   Deliver(st);
-  // What each UAV keeps out of now: the claims and positions of the teammates it hears from.
-  // A ball is never larger than 0.9 of the distance to it, so that a UAV already nearer than
-  // the separation is not inside one (it may part, not come nearer).
+  // What each UAV knows of its teammates now, from what it heard: their statuses, their claims,
+  // and balls where their plans put them now. A ball is never larger than 0.9 of the distance to
+  // it, so that a UAV already nearer than the separation is not inside one (it may part, not
+  // come nearer).
   for (size_t r = 0; r < n; ++r) {
     MissionState& u = st.uavs[r];
     std::vector<std::int64_t>& c = u.claimed_voxels;
     c.clear();
     u.keep_out->clear();
+    u.teammates.clear();
     for (size_t s = 0; s < n; ++s) {
       if (s == r || st.t_s - st.heard_s[r][s] > kHeartbeat_s) continue;
       c.insert(c.end(), st.heard[r][s].begin(), st.heard[r][s].end());
-      const double d_m = (st.heard_p_W[r][s] - u.estimate.p_WB).norm();
-      u.keep_out->push_back(KeepOut{st.heard_p_W[r][s], std::min(separation_m_, 0.9 * d_m)});
+      const UavStatus& mate = st.heard_status[r][s];
+      u.teammates.push_back(mate);
+      const Vec3 p_W = mate.PlanAt(st.t_s);
+      const double d_m = (p_W - u.estimate.p_WB).norm();
+      u.keep_out->push_back(KeepOut{p_W, std::min(separation_m_, 0.9 * d_m)});
     }
     std::sort(c.begin(), c.end());
     c.erase(std::unique(c.begin(), c.end()), c.end());
     u.decisions.keep_out = *u.keep_out;
-  }
-}
-
-void Team::Deconflict(TeamState& st) const {
-  const size_t n = missions_.size();
-  if (n < 2) return;
-  const auto closest_m = [&](const MissionState& a, const MissionState& b) {
-    double d = std::numeric_limits<double>::infinity();
-    for (double tau = 0.0; tau <= kConflictHorizon_s + 1e-9; tau += kConflictDt_s) {
-      const double t = st.t_s + tau;
-      d = std::min(d, (a.reference.Sample(t).p_W - b.reference.Sample(t).p_W).norm());
-    }
-    return d;
-  };
-  const auto holding = [](const MissionState& s) {
-    return s.goal && s.goal->record.yielded && s.sim.time_s() < s.reference.EndTime();
-  };
-  for (size_t i = 0; i < n; ++i) {
-    for (size_t j = i + 1; j < n; ++j) {
-      MissionState& a = st.uavs[i];
-      MissionState& b = st.uavs[j];
-      if ((Mission::Done(a) && Mission::Done(b)) || Failed(a) || Failed(b)) continue;
-      // Plans that come too near, nearer than the two are now: two UAVs already close may part.
-      const double now_m = (a.reference.Sample(st.t_s).p_W - b.reference.Sample(st.t_s).p_W).norm();
-      const double closest = closest_m(a, b);
-      if (closest >= separation_m_ + kSeparationMargin_m || closest >= now_m - kApproach_m) {
-        continue;
-      }
-      // The later yields, unless it is already holding (then the one moving into it does).
-      const bool b_first = !holding(b) && !Mission::Done(b);
-      MissionState& first = b_first ? b : a;
-      MissionState& second = b_first ? a : b;
-      const size_t fk = b_first ? j : i, sk = b_first ? i : j;
-      if (!missions_[fk]->Yield(first)) (void)missions_[sk]->Yield(second);
-    }
   }
 }
 
@@ -269,8 +241,8 @@ void Team::Deliver(TeamState& st) const {
       if (m.has_map && !Mission::Done(u)) missions_[static_cast<size_t>(r)]->Receive(u, m.map);
       const auto ri = static_cast<size_t>(r), si = static_cast<size_t>(m.from);
       if (m.has_claim) st.heard[ri][si] = m.claim;
-      if (m.has_pose) {
-        st.heard_p_W[ri][si] = m.p_W;
+      if (m.status) {
+        st.heard_status[ri][si] = *m.status;
         st.heard_s[ri][si] = st.t_s;
       }
       ++st.messages_delivered;

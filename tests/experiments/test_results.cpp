@@ -69,17 +69,26 @@ TEST(ResultsCsv, MalformedRowsNameFileAndLine) {
 
 // The SPEC's columns, in its order, from ResultRow's field list; a file of the older header
 // (no unexplored_volume_m3) reads with that column absent, and an empty cell is absent too.
-TEST(ResultsCsv, TheHeaderIsTheSpecsAndTheOlderOneStillReads) {
+TEST(ResultsCsv, TheHeaderIsTheSpecsAndTheOlderOnesStillRead) {
   EXPECT_EQ(ResultsHeader(),
             "world,policy,seed,termination,explore_time_s,energy_j,mean_power_w,distance_m,"
             "explored_fraction,entropy_bits_per_cell,collisions,decisions,wall_time_s,"
-            "unexplored_volume_m3");
+            "unexplored_volume_m3,uavs");
   ResultRow r = Row("simple", "eaae", 3, 1234.5678);
   r.unexplored_volume_m3 = 0.4567;
+  r.uavs = 4;
   EXPECT_EQ(FormatResultRow(r),
             "simple,eaae,3,complete,150.250,1234.568,130.5000,300.125,0.975000,0.500000,0,42,"
-            "12.500,0.457\n");
-  const std::string older = ResultsHeader().substr(0, ResultsHeader().rfind(','));
+            "12.500,0.457,4\n");
+  // Made before uavs: one UAV.
+  const std::string before_uavs = ResultsHeader().substr(0, ResultsHeader().rfind(','));
+  const std::vector<ResultRow> lone = ParseResultsCsv(
+      before_uavs + "\nsimple,eaae,3,stuck,1,2,3,4,0.5,0.25,1,2,9.5,0.25\n", "r.csv");
+  ASSERT_EQ(lone.size(), 1u);
+  EXPECT_EQ(lone[0].uavs, 1);
+  EXPECT_EQ(lone[0].unexplored_volume_m3, 0.25);
+  // Made before unexplored_volume_m3 too.
+  const std::string older = before_uavs.substr(0, before_uavs.rfind(','));
   const std::vector<ResultRow> rows =
       ParseResultsCsv(older + "\nsimple,eaae,3,stuck,1,2,3,4,0.5,0.25,1,2,9.5\n", "r.csv");
   ASSERT_EQ(rows.size(), 1u);
@@ -87,11 +96,19 @@ TEST(ResultsCsv, TheHeaderIsTheSpecsAndTheOlderOneStillReads) {
   EXPECT_EQ(rows[0].collisions, 1);
   EXPECT_EQ(rows[0].wall_time_s, 9.5);
   EXPECT_FALSE(rows[0].unexplored_volume_m3.has_value());
+  EXPECT_EQ(rows[0].uavs, 1);
+  // Older still, or a row short of its header's columns: refused, naming the line.
+  const std::string oldest = older.substr(0, older.rfind(','));
+  EXPECT_THROW(ParseResultsCsv(oldest + "\n", "r.csv"), InputError);
+  EXPECT_THROW(ParseResultsCsv(ResultsHeader() + "\nsimple,eaae,3,stuck,1,2,3,4,0.5,0.25,1,2,9.5\n",
+                               "r.csv"),
+               InputError);
   r.unexplored_volume_m3.reset();
   const std::vector<ResultRow> none =
       ParseResultsCsv(ResultsHeader() + "\n" + FormatResultRow(r), "r.csv");
   ASSERT_EQ(none.size(), 1u);
   EXPECT_FALSE(none[0].unexplored_volume_m3.has_value());
+  EXPECT_EQ(none[0].uavs, 4);
 }
 
 TEST(ResultsCsv, FieldsWithCommasAreRefused) {
@@ -173,9 +190,12 @@ TEST(Report, CollectsRunsOnceAcrossFolders) {
   namespace fs = std::filesystem;
   const fs::path root = fs::temp_directory_path() / ("eaae_collect_" + std::to_string(::getpid()));
   fs::remove_all(root);
-  Write(root / "a" / "results.csv", ResultsHeader() + "\n" +
-                                        FormatResultRow(Row("simple", "eaae", 1, 1.0)) +
-                                        FormatResultRow(Row("simple", "eaae", 2, 2.0)));
+  // A team of two on seed 1 is a run of its own, labelled apart.
+  ResultRow team = Row("simple", "eaae", 1, 5.0);
+  team.uavs = 2;
+  Write(root / "a" / "results.csv",
+        ResultsHeader() + "\n" + FormatResultRow(Row("simple", "eaae", 1, 1.0)) +
+            FormatResultRow(Row("simple", "eaae", 2, 2.0)) + FormatResultRow(team));
   Write(root / "b" / "results.csv", ResultsHeader() + "\n" +
                                         FormatResultRow(Row("simple", "eaae", 2, 9.0)) +
                                         FormatResultRow(Row("simple", "nearest", 1, 3.0)));
@@ -191,13 +211,19 @@ TEST(Report, CollectsRunsOnceAcrossFolders) {
   Write(root / "b" / "simple" / "classic" / "5" / "summary.json", SummaryJson("simple", c, r));
   int dups = -1;
   const std::vector<RunRecord> runs = CollectRuns({root / "a", root / "b"}, &dups);
-  EXPECT_EQ(runs.size(), 4u);
+  EXPECT_EQ(runs.size(), 5u);
   EXPECT_EQ(dups, 1);
+  int teams = 0;
   for (const RunRecord& rec : runs) {
     if (rec.row.policy == "eaae" && rec.row.seed == 2) {
       EXPECT_DOUBLE_EQ(rec.row.energy_j, 2.0);  // the first folder wins
     }
+    if (rec.row.policy == "eaae-2uavs") {
+      ++teams;
+      EXPECT_DOUBLE_EQ(rec.row.energy_j, 5.0);
+    }
   }
+  EXPECT_EQ(teams, 1);
   EXPECT_THROW(CollectRuns({root / "missing"}, nullptr), InputError);
   fs::remove_all(root);
 }

@@ -81,8 +81,9 @@ TEST(Team, OutOfRangeEachMapHoldsOnlyItsOwnFrames) {
   const World w = Room();
   MissionConfig c = Config(2);
   c.mission.max_time_s = 15.0;
-  c.link.range_m = 0.5;  // the starts are 2 m apart
-  c.mission.uav_separation_m = 0.0;
+  // Nearer than two bodies' radii: the UAVs, hearing nothing of each other, never come so near
+  // without colliding.
+  c.link.range_m = 0.1;
   const Team team(w, c);
   TeamState st = team.NewState();
   team.Step(st, 1e9);
@@ -90,6 +91,7 @@ TEST(Team, OutOfRangeEachMapHoldsOnlyItsOwnFrames) {
   EXPECT_GT(r.messages_sent, 0);
   EXPECT_EQ(r.messages_delivered, 0);
   for (size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(r.uavs[k].collisions, 0) << k;
     // The free sphere round the start is the one voxel set not counted as the camera's.
     const double start_share = r.uavs[k].explored_fraction - r.own_explored_fraction[k];
     EXPECT_GE(start_share, 0.0) << k;
@@ -140,6 +142,65 @@ TEST(Team, LinkBytesCountTheBlocksTouched) {
   EXPECT_EQ(LinkBytes(g, v), 136);
   v.miss = {g.Linear(Index3(8, 0, 0)), g.Linear(Index3(31, 31, 31))};  // two more
   EXPECT_EQ(LinkBytes(g, v), 3 * 136);
+}
+
+// A teammate's shared plan: its samples interpolated, held before and after them.
+TEST(Team, AStatusPlanGivesWhereTheTeammateWillBe) {
+  UavStatus s;
+  s.sent_s = 10.0;
+  s.p_W = Vec3(9, 9, 9);
+  EXPECT_EQ(s.PlanAt(11.0), Vec3(9, 9, 9));  // no plan: where it is
+  s.plan_p_W = {Vec3(0, 0, 1), Vec3(1, 0, 1), Vec3(1, 2, 1)};
+  EXPECT_NEAR((s.PlanAt(10.125) - Vec3(0.5, 0, 1)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((s.PlanAt(10.375) - Vec3(1, 1, 1)).norm(), 0.0, 1e-12);
+  EXPECT_EQ(s.PlanAt(9.0), Vec3(0, 0, 1));
+  EXPECT_EQ(s.PlanAt(20.0), Vec3(1, 2, 1));
+  EXPECT_EQ(s.Bytes(), 64 + 3 * 12);
+}
+
+// A UAV flying to a goal, and a teammate whose plan holds it on the UAV's way 1.5 s ahead: the
+// UAV gives way when the teammate ranks higher (landing, stopped), or is earlier in the team and
+// equal, or could not brake itself; not to a later equal, and not when the plans stay apart.
+TEST(Team, AUavGivesWayByRankAndOrderWhenAPlanComesTooNear) {
+  const World w = Room();
+  const Mission m(w, Config(1));
+  MissionState st = m.NewState();
+  // On to a viewpoint, moving.
+  while (!(st.goal && st.goal->kind == GoalKind::kViewpoint &&
+           st.reference.Sample(st.sim.time_s()).v_W.norm() > 0.5)) {
+    m.Step(st, StepUntil{st.sim.time_s() + 0.1});
+    ASSERT_LT(st.sim.time_s(), 60.0);
+  }
+  const double t = st.sim.time_s();
+  UavStatus mate;
+  mate.uav = 0;
+  mate.sent_s = t;
+  mate.plan_p_W = {st.reference.Sample(t + 1.5).p_W};
+  mate.p_W = mate.plan_p_W[0];
+  const auto gives_way = [&](const UavStatus& other, int me) {
+    MissionState s = st;
+    s.team_index = me;
+    s.teammates = {other};
+    const bool yielded = m.GiveWay(s);
+    EXPECT_EQ(s.yields, yielded ? 1 : 0);
+    EXPECT_TRUE(!yielded || (s.goal && s.goal->record.yielded));
+    return yielded;
+  };
+  EXPECT_TRUE(gives_way(mate, 1));  // equals: the later gives way
+  mate.uav = 2;
+  EXPECT_FALSE(gives_way(mate, 1));
+  UavStatus refused = mate;
+  refused.refused_yield_s = t - 0.2;
+  EXPECT_TRUE(gives_way(refused, 1));
+  for (UavRole r : {UavRole::kReturning, UavRole::kHolding, UavRole::kFixed}) {
+    UavStatus above = mate;
+    above.role = r;
+    EXPECT_TRUE(gives_way(above, 1)) << static_cast<int>(r);
+  }
+  UavStatus away = mate;
+  away.role = UavRole::kFixed;
+  away.plan_p_W = {mate.plan_p_W[0] + Vec3(0, 0, 10)};
+  EXPECT_FALSE(gives_way(away, 1));
 }
 
 }  // namespace

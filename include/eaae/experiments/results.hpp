@@ -23,6 +23,7 @@ struct ResultRow {
   double wall_time_s{0.0};
   /// Explorable unknown space left, m^3; none for a run whose summary predates the field.
   std::optional<double> unexplored_volume_m3;
+  int uavs{1};  ///< the team's size (1: a lone UAV, and a run that predates the field)
 
   /// The columns in file order: the header, the writer, the CSV reader and the reading of a
   /// run's summary.json all walk this list.
@@ -41,12 +42,17 @@ struct ResultRow {
     a->Visit(Field{"collisions", &collisions});
     a->Visit(Field{"decisions", &decisions});
     a->Visit(Field{"wall_time_s", &wall_time_s, 3});
-    a->Visit(Field{"unexplored_volume_m3", &unexplored_volume_m3, 3});  // the last: may be absent
+    // The trailing columns (kTrailingColumns) may be absent: files made before them.
+    a->Visit(Field{"unexplored_volume_m3", &unexplored_volume_m3, 3});
+    a->Visit(Field{"uavs", &uavs});
   }
+  /// The last columns, which a results.csv or summary.json made before they were added lacks
+  /// (from the last, so that a file lacks a suffix of them); they then keep their defaults.
+  static constexpr size_t kTrailingColumns = 2;
 };
 
 /// The SPEC's header line of results.csv, without the newline (its columns, then
-/// unexplored_volume_m3; a file without that column still reads).
+/// unexplored_volume_m3 and uavs; a file without those trailing columns still reads).
 const std::string& ResultsHeader();
 /// One CSV line (newline included). World and policy names never hold commas (checked).
 std::string FormatResultRow(const ResultRow& row);
@@ -172,7 +178,6 @@ struct TeamSummary {
   /// decisions, the best-informed map's explored fraction, entropy and unexplored volume, and
   /// mean_power_w the team's energy over its time.
   ResultRow row;
-  int uavs{0};
   double team_time_s{0.0};
   double min_separation_m{0.0};
   Link link;
@@ -181,7 +186,6 @@ struct TeamSummary {
   template <typename Archive>
   void Serialize(Archive* a) {
     row.Serialize(a);
-    a->Visit(Field{"uavs", &uavs});
     a->Visit(Field{"team_time_s", &team_time_s});
     a->Visit(Field{"min_separation_m", &min_separation_m});
     a->Visit(Group{"link", &link, true});

@@ -35,6 +35,9 @@ class BatteryHooks {
   /// The UAV explores (not on its way home, landing or taking off): only then is progress
   /// measured.
   virtual bool Exploring(const MissionState& st) const = 0;
+  /// The UAV may brake and hold for a teammate (Mission::Yield): exploring or on its way home,
+  /// not landing or taking off.
+  virtual bool MayHold(const MissionState& st) const = 0;
 
   /// Before a decision at st: the budget its candidates must fit; nullopt: unlimited.
   virtual std::optional<EnergyBudget> BudgetBeforeDecision(const MissionState& st) const = 0;

@@ -104,6 +104,15 @@ struct MissionParams {
   double uav_spacing_m{2.0};  ///< between the team's starts, across the start's heading
   /// Teammates whose plans come nearer than this yield to each other (eaae/mission/team.hpp).
   double uav_separation_m{1.0};
+  /// How a team shares the frontier out (eaae/exploration/team_assignment.hpp). kEnergy: each
+  /// decision takes only the cells of frontier the assignment by predicted energy gives the UAV
+  /// (all it may reach when it is given none), besides leaving out its teammates' goals;
+  /// kClaims: only the teammates' goals are left out.
+  enum class Assignment { kEnergy, kClaims };
+  Assignment team_assignment{Assignment::kEnergy};
+  static constexpr Choice<Assignment> kAssignment[] = {{Assignment::kEnergy, "energy"},
+                                                       {Assignment::kClaims, "claims"}};
+  double assignment_cell_m{6.0};  ///< the edge of the assignment's cells of frontier
   /// Fault injection in a team: UAV fail_uav (1-based; 0: none) stops at fail_at_s, its mission
   /// ended `failed` where it is.
   int fail_uav{0};
@@ -172,6 +181,12 @@ struct MissionParams {
                    "distance between the team's starts, across the start's heading, m"});
     a->Visit(Param{"uav_separation_m", &uav_separation_m, Closed(0, 100),
                    "least distance kept between the team's UAVs, m"});
+    a->Visit(ChoiceParam<Assignment>{
+        "team_assignment", &team_assignment, kAssignment,
+        "how a team shares the frontier: energy (cells by predicted energy and battery) or "
+        "claims (only the teammates' goals left out)"});
+    a->Visit(Param{"assignment_cell_m", &assignment_cell_m, Closed(1, 100),
+                   "edge of the cells a team's frontier is shared out in, m"});
     a->Visit(Param{"fail_uav", &fail_uav, Closed(0, 64),
                    "fault injection: the team's UAV (1-based) that stops at fail_at_s (0: none)"});
     a->Visit(
@@ -524,6 +539,7 @@ struct MissionResult {
 };
 
 struct MissionState;
+struct UavStatus;
 struct ActiveGoal;
 
 /// Where Mission::Step stops: at a mission time, or (to_event) at the first event before it.
@@ -588,6 +604,19 @@ class Mission {
   /// reached. False (nothing done) when it is not exploring (the battery's goals fly on) or is
   /// already at rest on such a hold.
   bool Yield(MissionState& st) const;
+  /// What the UAV tells its teammates of itself now (eaae/mission/team.hpp).
+  UavStatus Status(const MissionState& st) const;
+  /// A team's UAV, with its teammates as last heard (MissionState::teammates): when its
+  /// reference over the next kConflictHorizon_s comes within uav_separation_m +
+  /// kSeparationMargin_m of a teammate's shared plan, and nearer than the two are now, and it is
+  /// the one to give way (the lower UavRole; among equals the later in the team; or either, when
+  /// the other could not brake clear), it yields. True: it yielded.
+  bool GiveWay(MissionState& st) const;
+  static constexpr double kConflictHorizon_s = 3.0;
+  static constexpr double kConflictDt_s = 0.1;
+  static constexpr double kSeparationMargin_m = 0.5;
+  /// Plans that come no nearer than this below the distance now are parting, not a conflict.
+  static constexpr double kApproach_m = 0.05;
   /// Ends the mission `failed` now (a team's fault injection): the UAV is taken out of the air,
   /// and its teammates no longer keep apart from it.
   void Fail(MissionState& st) const;
@@ -632,7 +661,9 @@ class Mission {
   /// A frame captured at the true pose, moved rigidly onto the estimated one.
   static void AtEstimatedPose(const QuadState& truth, const QuadState& estimate, DepthFrame* f);
   bool GoalEnded(MissionState& st) const;
-  bool CheckTrajectoryAhead(MissionState& st) const;  ///< true: blocked beyond re-planning
+  bool CheckTrajectoryAhead(MissionState& st) const;
+  bool KeepAssignedFrontier(MissionState& st,
+                            const FlatState& from) const;  ///< true: blocked beyond re-planning
   bool ReplanLocally(MissionState& st, double from_t_s, double started_wall_s) const;
   bool ReplanGlobally(MissionState& st, const FlatState& from, double started_wall_s) const;
   void FinishGoal(MissionState& st, bool reached, double t_s) const;

@@ -6,6 +6,7 @@
 // by Mission::Step; the caller holds it. Read it freely; change it only through the Mission.
 #include <atomic>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -41,6 +42,40 @@ struct PendingPlan {
   Trajectory trajectory;
   double switch_t_s{0.0};
   ActiveGoal goal;  ///< the same record as the current goal's for a re-plan
+};
+
+/// What a team's UAV is doing, as its teammates rank it when two must keep apart: one landing,
+/// taking off or stopped does not give way; one holding for a teammate gives way to none but
+/// those; one on its way home to none but those and the holding.
+enum class UavRole { kExploring, kReturning, kHolding, kFixed };
+
+/// What a team's UAV tells its teammates of itself (its status message, eaae/mission/team.hpp):
+/// all of it from what the UAV measures and plans, none from the plant's truth.
+struct UavStatus {
+  int uav{0};              ///< its index in the team (0-based)
+  double sent_s{0.0};      ///< mission time of the message
+  Vec3 p_W{Vec3::Zero()};  ///< the estimated position
+  /// Its reference from sent_s on, every kPlanDt_s, over kPlanHorizon_s: where it will be.
+  std::vector<Vec3> plan_p_W;
+  static constexpr double kPlanDt_s = 0.25;
+  static constexpr double kPlanHorizon_s = 3.0;
+  UavRole role{UavRole::kExploring};
+  /// When it last had to give way and could not brake clear (-infinity: never), s.
+  double refused_yield_s{-std::numeric_limits<double>::infinity()};
+  /// Where its present goal ends, and when (mission time), W frame.
+  Vec3 goal_W{Vec3::Zero()};
+  double goal_end_s{0.0};
+  Vec3 home_W{Vec3::Zero()};
+  /// What it may still spend before its way home must begin (infinite: no battery), J.
+  double available_j{std::numeric_limits<double>::infinity()};
+  /// Its means so far: drawn power, W, and speed toward its goals, m/s (the assignment's
+  /// prediction of its legs).
+  double power_w{0.0}, speed_mps{1.0};
+  /// Where its plan puts it at t_s: the plan's samples interpolated, the first before and the
+  /// last after them (the position alone when no plan was sent).
+  Vec3 PlanAt(double t_s) const;
+  /// The link's size of the message besides a claim: 64 bytes and 12 a plan sample.
+  std::int64_t Bytes() const { return 64 + 12 * static_cast<std::int64_t>(plan_p_W.size()); }
 };
 
 /// The next time each periodic step is due, s of mission time.
@@ -236,7 +271,12 @@ struct MissionState : MissionMap {
   /// Frontier voxels of the clusters the teammates are flying to, as the UAV last heard
   /// (sorted): its decisions leave out the clusters that hold any of them.
   std::vector<std::int64_t> claimed_voxels;
-  int yields{0};  ///< Mission::Yield's brakes for a teammate
+  int yields{0};      ///< Mission::Yield's brakes for a teammate
+  int team_index{0};  ///< its index in the team (0 alone)
+  /// The teammates as last heard (each one's latest status, those heard within the team's
+  /// heartbeat): what the UAV gives way to and shares the frontier with.
+  std::vector<UavStatus> teammates;
+  double refused_yield_s{-std::numeric_limits<double>::infinity()};  ///< see UavStatus
 };
 
 /// The charge left as the battery's budget knows it: the pack filter's estimate, or the

@@ -3,12 +3,16 @@
 // home) and a MissionState, stepped in lockstep one camera frame at a time. Between the steps a
 // link model carries what each UAV sends: its frames' voxel updates (eaae/mapping/
 // occupancy_map.hpp VoxelUpdate, sized as changed 8^3 blocks of two bits a voxel) and its status
-// (pose, charge, and the frontier voxels of the cluster it is flying to). A UAV's decisions leave
-// out the clusters its teammates claim, as last heard. Teammates are not seen by the cameras, so
-// never written into a map.
+// (UavStatus: pose, plan over the next seconds, role, goal, home, energy left; and the frontier
+// voxels of the cluster it is flying to). Each UAV acts on what it heard alone: its decisions
+// leave out the clusters its teammates claim and take the frontier cells the assignment by
+// energy gives it; it keeps out of balls where its teammates' plans put them now, and gives way
+// (Mission::GiveWay) when its plan and a teammate's come too near. Teammates are not seen by the
+// cameras, so never written into a map.
 #include <atomic>
 #include <deque>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "eaae/core/random.hpp"
@@ -52,8 +56,7 @@ struct LinkMessage {
   VoxelUpdate map;
   bool has_claim{false};
   std::vector<std::int64_t> claim;  ///< sorted; empty: the sender has no goal
-  bool has_pose{false};             ///< a status: the sender's estimated position
-  Vec3 p_W{Vec3::Zero()};
+  std::optional<UavStatus> status;
   std::vector<int> to;
 };
 
@@ -62,10 +65,10 @@ struct TeamState {
   std::deque<LinkMessage> in_flight;  ///< in order of arrival per sender
   /// Per UAV: when its radio is free to send again (bandwidth), s.
   std::vector<double> link_free_s;
-  /// Per receiver, per sender: the claim last heard, the position last heard, and when a status
-  /// last arrived (-infinity: never).
+  /// Per receiver, per sender: the claim last heard, the status last heard, and when it
+  /// arrived (-infinity: never).
   std::vector<std::vector<std::vector<std::int64_t>>> heard;
-  std::vector<std::vector<Vec3>> heard_p_W;
+  std::vector<std::vector<UavStatus>> heard_status;
   std::vector<std::vector<double>> heard_s;
   /// Per UAV: the goal it last sent a claim for (its start time; -1 none), and when.
   std::vector<double> claim_sent_for, claim_sent_s;
@@ -92,8 +95,6 @@ class Team {
   /// Once, when done: each UAV's result and the team's.
   TeamResult Finish(TeamState& st) const;
 
-  /// Status messages carry this much besides the claim: pose, velocity, charge, goal id.
-  static constexpr std::int64_t kStatusBytes = 64;
   /// A claim is sent again at this period, so that a dropped one is made good, s.
   static constexpr double kClaimResend_s = 1.0;
   /// A teammate not heard from for this long (out of range, or failed: a failed UAV sends
@@ -102,15 +103,6 @@ class Team {
 
  private:
   void Exchange(TeamState& st) const;
-  /// Of two UAVs whose references over the next kConflictHorizon_s come within
-  /// mission.uav_separation_m + kSeparationMargin_m, and nearer than they are now, one yields
-  /// (Mission::Yield): the one not on a battery's goal, not holding already, the later in the team.
-  void Deconflict(TeamState& st) const;
-  static constexpr double kConflictHorizon_s = 3.0;
-  static constexpr double kConflictDt_s = 0.1;
-  static constexpr double kSeparationMargin_m = 0.5;
-  /// Plans that come no nearer than this below the distance now are parting, not a conflict.
-  static constexpr double kApproach_m = 0.05;
   void Send(TeamState& st, int from, LinkMessage m) const;
   void Deliver(TeamState& st) const;
   double frame_s_{0.0};
