@@ -123,10 +123,10 @@ struct PyWorld {
 
 PyWorld LoadWorld(const std::string& name_or_path, const std::optional<std::vector<double>>& start,
                   double resolution_m = 0.1, double max_voxels = 2e9) {
-  std::optional<io::StartPose> s;
+  std::optional<StartPose> s;
   if (start) {
     if (start->size() != 4) throw InputError("start", 0, "must be [x, y, z, yaw]");
-    s = io::StartPose{Vec3((*start)[0], (*start)[1], (*start)[2]), (*start)[3]};
+    s = StartPose{Vec3((*start)[0], (*start)[1], (*start)[2]), (*start)[3]};
   }
   return PyWorld{
       std::make_shared<const World>(io::LoadWorldSpec(name_or_path, resolution_m, max_voxels, s))};

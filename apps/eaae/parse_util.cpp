@@ -74,10 +74,10 @@ void CheckPose(const World& world, const Vec3& p_W, double radius_m, const std::
   }
 }
 
-std::optional<io::StartPose> ParseStart(const std::string& text) {
+std::optional<StartPose> ParseStart(const std::string& text) {
   if (text.empty()) return std::nullopt;
   const std::vector<double> v = ParseNumberList(text, 4, "--start");
-  return io::StartPose{Vec3(v[0], v[1], v[2]), v[3]};
+  return StartPose{Vec3(v[0], v[1], v[2]), v[3]};
 }
 
 MissionConfig LoadMissionConfig(const std::string& path,

@@ -58,7 +58,7 @@ inline constexpr const char* kWorldOptionHelp =
     "built-in world name, world YAML file, or Gazebo SDF world (.world, .sdf)";
 
 /// --start "X,Y,Z,YAW" (m, m, m, rad); none for an empty text. InputError naming --start.
-std::optional<io::StartPose> ParseStart(const std::string& text);
+std::optional<StartPose> ParseStart(const std::string& text);
 
 /// The configuration a command runs with: the defaults, the overrides of the YAML file at
 /// `path` (none when empty), then `adjust` (the command's own options), finalized. InputError

@@ -32,7 +32,10 @@ int LineForWorldError(const YamlMap& root, const std::vector<YAML::Node>& obstac
       return line;
     }
   }
-  if (message.rfind("world.start", 0) == 0) return root.LineOf("start");
+  if (root.Has("starts") && root.node()["starts"].IsSequence()) {
+    if (const int line = entry("world.starts[", root.Sequence("starts")); line >= 0) return line;
+  }
+  if (message.rfind("world.start.", 0) == 0) return root.LineOf("start");
   if (message.rfind("world.bounds", 0) == 0 || message.rfind("world bounds", 0) == 0) {
     return root.LineOf("bounds");
   }
@@ -261,8 +264,8 @@ WorldSpec ParseWorldYaml(const std::string& text, const std::string& file,
                          const std::string& base_dir, double map_resolution_m, double max_voxels) {
   const YAML::Node node = ParseYaml(text, file);
   const YamlMap root(node, file, "");
-  root.AllowOnly({"name", "bounds", "enclosed", "start", "obstacles", "pointcloud", "meshes", "sdf",
-                  "wind_zones"});
+  root.AllowOnly({"name", "bounds", "enclosed", "start", "starts", "obstacles", "pointcloud",
+                  "meshes", "sdf", "wind_zones"});
   WorldSpec spec;
   spec.name = root.String("name", std::filesystem::path(file).stem().string());
   const YamlMap bounds = root.Map("bounds");
@@ -274,6 +277,13 @@ WorldSpec ParseWorldYaml(const std::string& text, const std::string& file,
   start.AllowOnly({"position", "yaw"});
   spec.start_p_W = start.Vector3("position");
   spec.start_yaw_rad = start.Double("yaw", 0.0);
+  if (root.Has("starts")) {
+    for (const YAML::Node& n : root.Sequence("starts")) {
+      const YamlMap m(n, file, fmt::format("starts[{}]", spec.starts.size()));
+      m.AllowOnly({"position", "yaw"});
+      spec.starts.push_back(StartPose{m.Vector3("position"), m.Double("yaw", 0.0)});
+    }
+  }
 
   const std::vector<YAML::Node> ordered = ReadObstacles(root, &spec);
   spec.point_resolution_m = map_resolution_m;

@@ -33,6 +33,12 @@ bool Failed(const MissionState& st) { return st.end == Termination::kFailed; }
 }  // namespace
 
 StartPose TeamStart(const World& world, const MissionConfig& config, int k) {
+  const std::vector<StartPose>& listed = world.starts();
+  if (!listed.empty()) {
+    if (static_cast<size_t>(k) < listed.size()) return listed[static_cast<size_t>(k)];
+    throw ParameterError(fmt::format("mission.uavs = {} is more than the {} starts the world lists",
+                                     config.mission.uavs, listed.size()));
+  }
   const StartPose first{world.start_p_W(), world.start_yaw_rad()};
   if (k == 0) return first;
   const int side = k % 2 == 1 ? 1 : -1;

@@ -68,6 +68,16 @@ void WorldSpec::Validate() const {
     throw ParameterError(fmt::format("world.start.position ({}, {}, {}) is outside the bounds",
                                      start_p_W.x(), start_p_W.y(), start_p_W.z()));
   }
+  for (size_t i = 0; i < starts.size(); ++i) {
+    const StartPose& s = starts[i];
+    Require(s.p_W.allFinite() && std::isfinite(s.yaw_rad),
+            fmt::format("world.starts[{}].position", i), s.p_W.norm(), "finite");
+    if (!bounds.Contains(s.p_W)) {
+      throw ParameterError(
+          fmt::format("world.starts[{}].position ({}, {}, {}) is outside the bounds", i, s.p_W.x(),
+                      s.p_W.y(), s.p_W.z()));
+    }
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -309,11 +319,17 @@ World::World(WorldSpec spec) : spec_(std::move(spec)) {
   }
   cloud_ = VoxelSet(spec_.points_W, spec_.point_resolution_m);
   triangles_ = std::make_shared<const TriangleScene>(spec_.meshes);
-  const double d = Distance(spec_.start_p_W, spec_.start_clearance_m);
-  if (d < spec_.start_clearance_m) {
-    throw ParameterError(fmt::format(
-        "world.start.position ({}, {}, {}) is {:.3f} m from an obstacle, closer than {} m",
-        spec_.start_p_W.x(), spec_.start_p_W.y(), spec_.start_p_W.z(), d, spec_.start_clearance_m));
+  const auto check_clear = [this](const Vec3& p_W, const std::string& what) {
+    const double d = Distance(p_W, spec_.start_clearance_m);
+    if (d < spec_.start_clearance_m) {
+      throw ParameterError(
+          fmt::format("{} ({}, {}, {}) is {:.3f} m from an obstacle, closer than {} m", what,
+                      p_W.x(), p_W.y(), p_W.z(), d, spec_.start_clearance_m));
+    }
+  };
+  check_clear(spec_.start_p_W, "world.start.position");
+  for (size_t i = 0; i < spec_.starts.size(); ++i) {
+    check_clear(spec_.starts[i].p_W, fmt::format("world.starts[{}].position", i));
   }
 }
 

@@ -164,10 +164,10 @@ TEST(SdfWorld, DirectWorldTakesItsBoundsFromTheGeometryAndFindsAStart) {
   EXPECT_NEAR(*w.Raycast(Vec3(3, -2, 2.5), -Vec3::UnitZ(), 5.0), 0.75, 0.25 * sag + 1e-9);
   EXPECT_NEAR(*w.Raycast(Vec3(0, 0, 1), -Vec3::UnitZ(), 5.0), 1.0, 1e-9);
   // A given start replaces the found one, and is checked.
-  const io::StartPose s{Vec3(0, 2, 1.5), 0.3};
+  const StartPose s{Vec3(0, 2, 1.5), 0.3};
   EXPECT_EQ(io::LoadWorldSpec((dir / "room.world").string(), 0.1, 2e9, s).start_p_W, s.p_W);
   EXPECT_THROW(
-      io::LoadWorldSpec((dir / "room.world").string(), 0.1, 2e9, io::StartPose{Vec3(2, 1, 1), 0.0}),
+      io::LoadWorldSpec((dir / "room.world").string(), 0.1, 2e9, StartPose{Vec3(2, 1, 1), 0.0}),
       InputError);
 }
 

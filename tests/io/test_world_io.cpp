@@ -235,5 +235,32 @@ TEST(WorldYaml, WindZonesAreReadAndTheirDefectsNameTheLine) {
   }
 }
 
+// A team's starts, UAV 1 first: read with their yaws; one outside the bounds, beside an
+// obstacle, not a mapping or with an unknown key is an InputError naming the entry and its line.
+TEST(WorldYaml, StartsAreReadAndTheirDefectsNameTheLine) {
+  const std::string head =
+      "bounds: {min: [-5, -5, 0], max: [5, 5, 3]}\nstart: {position: [0, 0, 1]}\n"
+      "obstacles:\n  - {type: box, center: [3, 3, 1], size: [1, 1, 2]}\nstarts:\n"
+      "  - {position: [0, 0, 1]}\n";
+  const WorldSpec w = io::ParseWorldYaml(head + "  - {position: [-2, 1, 1.5], yaw: 1.5}\n",
+                                         "w.yaml", ".", 0.1, 2e9);
+  ASSERT_EQ(w.starts.size(), 2u);
+  EXPECT_EQ(w.starts[0].p_W, Vec3(0, 0, 1));
+  EXPECT_EQ(w.starts[1].p_W, Vec3(-2, 1, 1.5));
+  EXPECT_EQ(w.starts[1].yaw_rad, 1.5);
+  for (const std::string& entry :
+       {std::string("{position: [9, 0, 1]}"), std::string("{position: [3, 2.4, 1]}"),
+        std::string("[1, 2, 3]"), std::string("{position: [1, 0, 1], heading: 2}")}) {
+    SCOPED_TRACE(entry);
+    try {
+      io::ParseWorldYaml(head + "  - " + entry + "\n", "w.yaml", ".", 0.1, 2e9);
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.line(), 7) << e.what();
+      EXPECT_NE(e.message().find("starts[1]"), std::string::npos) << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace eaae

@@ -203,5 +203,25 @@ TEST(Team, AUavGivesWayByRankAndOrderWhenAPlanComesTooNear) {
   EXPECT_FALSE(gives_way(away, 1));
 }
 
+// The world's starts list puts each UAV; a team larger than the list is refused naming
+// mission.uavs.
+TEST(Team, AWorldsStartsPlaceTheTeam) {
+  WorldSpec s;
+  s.bounds = Aabb{Vec3(-6, -4, 0), Vec3(6, 4, 2.5)};
+  s.start_p_W = Vec3(-4.5, 0, 1);
+  s.starts = {StartPose{Vec3(-4.5, -3, 1), 0.0}, StartPose{Vec3(4.5, 3, 1.5), 3.0}};
+  const World w(s);
+  const Team team(w, Config(2));
+  EXPECT_EQ(team.uav(0).start().p_W, Vec3(-4.5, -3, 1));
+  EXPECT_EQ(team.uav(1).start().p_W, Vec3(4.5, 3, 1.5));
+  EXPECT_EQ(team.uav(1).start().yaw_rad, 3.0);
+  try {
+    const Team three(w, Config(3));
+    FAIL() << "no error";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("mission.uavs = 3"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace eaae

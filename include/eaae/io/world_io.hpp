@@ -26,12 +26,6 @@ struct BuiltinWorld {
 };
 const std::vector<BuiltinWorld>& BuiltinWorlds();
 
-/// Where a mission starts, when given instead of the world file's.
-struct StartPose {
-  Vec3 p_W{Vec3::Zero()};
-  double yaw_rad{0.0};
-};
-
 /// How a start is found for an SDF world that names none: the lattice point of most clearance
 /// (clearances past `enough_m` count as equal) at `height_m` above the bounds' floor, nearest
 /// their middle.

@@ -558,16 +558,6 @@ inline constexpr Choice<StepEvent> kStepEvents[] = {{StepEvent::kTime, "time"},
                                                     {StepEvent::kLanded, "landed"},
                                                     {StepEvent::kEnd, "end"}};
 
-/// A mission as a system: its parts (world model, camera, planners, decision maker, policy,
-/// battery, eaae/mission/battery_hooks.hpp) are const after construction; all that changes is in a
-/// MissionState (eaae/mission/mission_state.hpp) that the caller holds: NewState, Step until Done,
-/// Finish.
-/// Where a UAV takes off, hovering, and where its sorties land: home.
-struct StartPose {
-  Vec3 p_W{Vec3::Zero()};
-  double yaw_rad{0.0};
-};
-
 class Mission {
  public:
   /// Validates the configuration (ParameterError) and builds the parts. `world` must outlive it

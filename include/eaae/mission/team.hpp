@@ -21,10 +21,11 @@
 
 namespace eaae {
 
-/// The start of team member k (0-based): the world's start for k = 0, then spacing_m apart on
-/// alternate sides across the start's heading (+1, -1, +2, ...). Throws ParameterError naming
-/// mission.uav_spacing_m when one lies outside the bounds or behind an obstacle as seen from
-/// the start (with the body's radius).
+/// The start of team member k (0-based): the world's k-th listed start (World::starts; a
+/// ParameterError naming mission.uavs when it lists fewer), else the world's start for k = 0,
+/// then spacing_m apart on alternate sides across the start's heading (+1, -1, +2, ...). Throws
+/// ParameterError naming mission.uav_spacing_m when one lies outside the bounds or behind an
+/// obstacle as seen from the start (with the body's radius).
 StartPose TeamStart(const World& world, const MissionConfig& config, int k);
 
 /// Bytes a frame's voxel update takes on the link: per 8 x 8 x 8 block touched, an 8-byte key

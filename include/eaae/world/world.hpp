@@ -27,6 +27,12 @@ struct Cylinder {
   double height_m{1.0};
 };
 
+/// Where and facing which way a UAV starts (and, with the battery, its home), W frame.
+struct StartPose {
+  Vec3 p_W{Vec3::Zero()};
+  double yaw_rad{0.0};
+};
+
 /// Everything that defines a world, as read from a world file or built in.
 struct WorldSpec {
   std::string name{"world"};
@@ -34,6 +40,9 @@ struct WorldSpec {
   bool enclosed{false};  ///< walls, floor and ceiling on the bounds (outside them)
   Vec3 start_p_W{0.0, 0.0, 1.0};
   double start_yaw_rad{0.0};
+  /// A team's starts, UAV 1 first (empty: the team's starts are offsets from the start); a
+  /// lone UAV starts at start_p_W.
+  std::vector<StartPose> starts;
   std::vector<Box> boxes;
   std::vector<Cylinder> cylinders;
   std::vector<Vec3> points_W;        ///< each marks its voxel occupied
@@ -96,6 +105,7 @@ class World {
   const WorldSpec& spec() const { return spec_; }
   Vec3 start_p_W() const { return spec_.start_p_W; }
   double start_yaw_rad() const { return spec_.start_yaw_rad; }
+  const std::vector<StartPose>& starts() const { return spec_.starts; }
   const std::vector<WindZone>& wind_zones() const { return spec_.wind_zones; }
   size_t ObstacleCount() const;
   /// Triangles in all the meshes.
