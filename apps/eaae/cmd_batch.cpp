@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <memory>
@@ -48,14 +49,14 @@ std::string Duration(double s) {
 
 Runner AddBatchCommand(CLI::App& app) {
   struct Options {
-    std::string worlds, policies, out, config;
+    std::string worlds, policies, out, config, uavs{"1"};
     int runs{1}, jobs{1};
     double max_time{-1.0};
     bool list{false};
   };
   auto o = std::make_shared<Options>();
-  CLI::App* cmd =
-      app.add_subcommand("batch", "Run every (world, policy, seed 1..N) mission; resumable");
+  CLI::App* cmd = app.add_subcommand(
+      "batch", "Run every (world, policy, team size, seed 1..N) mission; resumable");
   cmd->add_option("--worlds", o->worlds, "comma-separated built-in names or world files")
       ->required();
   cmd->add_option("--policies", o->policies, "comma-separated policies: " + PolicyHelp())
@@ -63,6 +64,10 @@ Runner AddBatchCommand(CLI::App& app) {
   cmd->add_option("--runs", o->runs, "seeds 1..N per world and policy")
       ->required()
       ->check(CLI::Range(1, 100000));
+  cmd->add_option("--uavs", o->uavs,
+                  "comma-separated team sizes, each run for every world, policy and seed "
+                  "(default 1: as the config says); a team of N > 1 runs into "
+                  "DIR/<world>/<policy>-<N>uavs/<seed>/");
   cmd->add_option("--jobs", o->jobs, "missions at a time (default 1)")->check(CLI::Range(1, 256));
   cmd->add_option("--out", o->out, "batch folder: DIR/<world>/<policy>/<seed>/ and DIR/results.csv")
       ->required();
@@ -96,6 +101,14 @@ Runner AddBatchCommand(CLI::App& app) {
                                        [&](const io::BuiltinWorld& b) { return b.name == w; });
       p.worlds.push_back(builtin ? w : std::filesystem::absolute(w).string());
       p.world_names.push_back(spec.name);
+    }
+    p.uavs.clear();
+    for (const std::string& text : SplitList(o->uavs, "--uavs")) {
+      const std::optional<double> n = ParseFinite(text);
+      if (!n || *n < 1.0 || *n > 64.0 || *n != std::floor(*n)) {
+        throw InputError("--uavs", 0, fmt::format("'{}' is not a team size in [1, 64]", text));
+      }
+      p.uavs.push_back(static_cast<int>(*n));
     }
     p.runs = o->runs;
     p.jobs = o->jobs;
@@ -144,9 +157,10 @@ Runner AddBatchCommand(CLI::App& app) {
         fmt::print(
             "batch {}/{}: {}/{}/{} {} after {:.1f} s, {:.1f} kJ, explored {:.1f} %, wall {:.1f} s, "
             "ETA {}\n",
-            pr.finished, pr.total, r.world, r.policy, r.seed, ToString(r.termination),
-            r.explore_time_s, 1e-3 * r.energy_j, 100.0 * r.explored_fraction, r.wall_time_s,
-            Duration(pr.eta_s));
+            pr.finished, pr.total, r.world,
+            r.uavs > 1 ? fmt::format("{}-{}uavs", r.policy, r.uavs) : r.policy, r.seed,
+            ToString(r.termination), r.explore_time_s, 1e-3 * r.energy_j,
+            100.0 * r.explored_fraction, r.wall_time_s, Duration(pr.eta_s));
       } else if (!pr.last_failure.empty()) {
         fmt::print("batch: run failed: {}\n", pr.last_failure);
       } else if (pr.last == nullptr) {

@@ -46,6 +46,13 @@ void BatchParams::Validate() const {
     if (!SafeName(p)) throw ParameterError(fmt::format("policy '{}' cannot name a folder", p));
     if (!pols.insert(p).second) throw ParameterError(fmt::format("policy '{}' is named twice", p));
   }
+  Require(!uavs.empty(), "batch.uavs (count)", 0, "at least one team size");
+  std::set<int> sizes;
+  for (int n : uavs) {
+    Require(n >= 1 && n <= 64, "batch.uavs", n, "in [1, 64]");
+    if (!sizes.insert(n).second)
+      throw ParameterError(fmt::format("team size {} is named twice", n));
+  }
   if (out_dir.empty()) throw ParameterError("batch.out_dir is empty");
   if (executable.empty()) throw ParameterError("batch.executable is empty");
 }
@@ -54,16 +61,19 @@ Batch::Batch(BatchParams params) : params_(std::move(params)) {
   params_.Validate();
   for (size_t w = 0; w < params_.worlds.size(); ++w) {
     for (const std::string& p : params_.policies) {
-      for (int s = 1; s <= params_.runs; ++s) {
-        runs_.push_back(
-            {params_.worlds[w], params_.world_names[w], p, static_cast<std::uint64_t>(s)});
+      for (int n : params_.uavs) {
+        for (int s = 1; s <= params_.runs; ++s) {
+          runs_.push_back(
+              {params_.worlds[w], params_.world_names[w], p, static_cast<std::uint64_t>(s), n});
+        }
       }
     }
   }
 }
 
 std::filesystem::path Batch::RunDir(const RunSpec& r) const {
-  return params_.out_dir / r.world_name / r.policy / std::to_string(r.seed);
+  const std::string policy = r.uavs > 1 ? fmt::format("{}-{}uavs", r.policy, r.uavs) : r.policy;
+  return params_.out_dir / r.world_name / policy / std::to_string(r.seed);
 }
 
 std::optional<ResultRow> Batch::FinishedRow(const RunSpec& r) const {
@@ -77,8 +87,10 @@ std::optional<ResultRow> Batch::FinishedRow(const RunSpec& r) const {
     return std::nullopt;  // not a whole summary: run it again
   }
   if (row.termination == Termination::kInterrupted) return std::nullopt;
-  if (row.world != r.world_name || row.policy != r.policy || row.seed != r.seed)
+  if (row.world != r.world_name || row.policy != r.policy || row.seed != r.seed ||
+      (r.uavs > 1 && row.uavs != r.uavs)) {
     return std::nullopt;
+  }
   return row;
 }
 
@@ -109,12 +121,19 @@ std::vector<std::string> Batch::RunCommand(const RunSpec& r) const {
     argv.push_back("--max-time");
     argv.push_back(fmt::format("{}", params_.max_time_s));
   }
+  if (r.uavs > 1) {
+    argv.push_back("--uavs");
+    argv.push_back(std::to_string(r.uavs));
+  }
   return argv;
 }
 
 void Batch::RecordRow(const ResultRow& row) {
   for (const ResultRow& r : rows_) {
-    if (r.world == row.world && r.policy == row.policy && r.seed == row.seed) return;
+    if (r.world == row.world && r.policy == row.policy && r.seed == row.seed &&
+        r.uavs == row.uavs) {
+      return;
+    }
   }
   rows_.push_back(row);
   std::string text = ResultsHeader() + "\n";

@@ -178,6 +178,28 @@ TEST(Batch, PlansEveryWorldPolicySeedAndQuotesCommands) {
   BatchParams none = p;
   none.runs = 0;
   EXPECT_THROW(Batch{none}, ParameterError);
+
+  // Team sizes: each (world, policy) once per size, a team in a folder of its own.
+  BatchParams teams = p;
+  teams.worlds = {"simple"};
+  teams.world_names = {"simple"};
+  teams.policies = {"eaae"};
+  teams.uavs = {1, 2};
+  const Batch t(teams);
+  ASSERT_EQ(t.runs().size(), 6u);
+  EXPECT_EQ(t.runs()[2].uavs, 1);
+  EXPECT_EQ(t.runs()[3].uavs, 2);
+  EXPECT_EQ(t.RunDir(t.runs()[3]),
+            std::filesystem::path("/tmp/eaae_batch_plan/simple/eaae-2uavs/1"));
+  const std::vector<std::string> team_run = t.RunCommand(t.runs()[3]);
+  ASSERT_GE(team_run.size(), 2u);
+  EXPECT_EQ(team_run[team_run.size() - 2], "--uavs");
+  EXPECT_EQ(team_run.back(), "2");
+  for (const std::vector<int>& bad : {std::vector<int>{}, {0}, {2, 2}, {65}}) {
+    BatchParams b = teams;
+    b.uavs = bad;
+    EXPECT_THROW(Batch{b}, ParameterError);
+  }
 }
 
 // Writes a file, making its folders.

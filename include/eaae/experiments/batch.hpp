@@ -1,9 +1,10 @@
 #pragma once
-// Batches of missions: every (world, policy, seed 1..N) run as a child `eaae run` process, J at
-// a time, into OUT/<world>/<policy>/<seed>/. A run is finished once its summary.json exists with
-// a termination other than "interrupted"; results.csv is rewritten whole (temporary file, then
-// rename) after each finished run, so a batch killed at any moment, even by SIGKILL, leaves whole
-// rows only, and a rerun skips what is finished and adds no duplicate.
+// Batches of missions: every (world, policy, team size, seed 1..N) run as a child `eaae run`
+// process, J at a time, into OUT/<world>/<policy>/<seed>/ (a team of N: <policy>-<N>uavs). A run is
+// finished once its summary.json exists with a termination other than "interrupted"; results.csv is
+// rewritten whole (temporary file, then rename) after each finished run, so a batch killed at any
+// moment, even by SIGKILL, leaves whole rows only, and a rerun skips what is finished and adds no
+// duplicate.
 #include <atomic>
 #include <filesystem>
 #include <functional>
@@ -20,6 +21,7 @@ struct RunSpec {
   std::string world_name;  ///< the world's own name: the folder and the results.csv field
   std::string policy;
   std::uint64_t seed{1};
+  int uavs{1};  ///< the team's size (mission.uavs; 1: the config's own, a lone UAV by default)
 };
 
 struct BatchParams {
@@ -27,6 +29,9 @@ struct BatchParams {
   std::vector<std::string> world_names;  ///< their names, one per entry of `worlds`
   std::vector<std::string> policies;
   int runs{1};  ///< seeds 1..runs
+  /// Team sizes, each run for every world, policy and seed (1: as the config says); a team of
+  /// N > 1 runs into OUT/<world>/<policy>-<N>uavs/<seed>/.
+  std::vector<int> uavs{1};
   int jobs{1};
   std::filesystem::path out_dir;
   std::filesystem::path config_file;  ///< empty: defaults; else passed to every run (absolute)
