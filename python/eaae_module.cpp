@@ -22,6 +22,7 @@
 #include "eaae/experiments/api.hpp"
 #include "eaae/experiments/replay.hpp"
 #include "eaae/experiments/results.hpp"
+#include "eaae/experiments/run_mcap.hpp"
 #include "eaae/io/config_yaml.hpp"
 #include "eaae/io/quadrotor_yaml.hpp"
 #include "eaae/io/world_io.hpp"
@@ -645,6 +646,31 @@ py::dict ReadRun(const std::string& dir_text) {
       run["decisions"] = ToPy(json::parse(io::ReadTextFile(decisions.string())));
     } catch (const json::parse_error& e) {
       throw InputError(decisions.string(), 0, fmt::format("not JSON: {}", e.what()));
+    }
+  }
+  // A run.mcap (the folder's, or a team's with this UAV's namespace) stands in for the
+  // timeline, decisions and voxels the folder does not have.
+  const bool no_timeline = run["timeline"].is_none(), no_decisions = run["decisions"].is_none(),
+             no_voxels = run["voxels"].is_none();
+  if (no_timeline || no_decisions || no_voxels) {
+    if (const auto found = FindRunMcap(dir)) {
+      McapRun m = ParseRunMcap(io::ReadTextFile(found->first.string(), std::size_t{1} << 30),
+                               found->first.string(), found->second);
+      if (no_timeline) {
+        py::dict d;
+        for (size_t k = 0; k < m.timeline.names.size(); ++k) {
+          d[py::str(m.timeline.names[k])] = ToNumpy(std::move(m.timeline.columns[k]));
+        }
+        run["timeline"] = d;
+      }
+      if (no_decisions) run["decisions"] = ToPy(m.decisions);
+      if (no_voxels) {
+        py::dict d;
+        for (size_t k = 0; k < m.voxels.names.size(); ++k) {
+          d[py::str(m.voxels.names[k])] = ToNumpy(std::move(m.voxels.columns[k]));
+        }
+        run["voxels"] = d;
+      }
     }
   }
   const std::filesystem::path config = dir / "config.yaml";

@@ -14,6 +14,7 @@
 #include "eaae/experiments/plots.hpp"
 #include "eaae/experiments/replay.hpp"
 #include "eaae/experiments/results.hpp"
+#include "eaae/experiments/run_mcap.hpp"
 #include "eaae/io/config_yaml.hpp"
 #include "eaae/io/map_io.hpp"
 #include "eaae/io/world_io.hpp"
@@ -31,7 +32,8 @@ extern "C" void OnSignal(int) { g_interrupted.store(true); }
 
 // A team's run: a folder per UAV (uav1, uav2, ...) as a lone run writes it, then the team's
 // summary.json.
-int RunTeam(const World& world, const MissionConfig& config, const std::filesystem::path& dir) {
+int RunTeam(const World& world, const MissionConfig& config, const std::filesystem::path& dir,
+            bool mcap) {
   const Team team(world, config);
   TeamState st = team.NewState();
   const bool tty = ::isatty(STDOUT_FILENO) != 0;
@@ -75,7 +77,10 @@ int RunTeam(const World& world, const MissionConfig& config, const std::filesyst
                ToString(u.termination), u.explore_time_s, u.energy_j,
                100.0 * u.own_explored_fraction, u.yields);
   }
-  fmt::print("files in {}: summary.json config.yaml, and a folder per UAV\n", dir.string());
+  // One MCAP log for the team, a namespace per UAV, from the files just written.
+  if (mcap) (void)ExportRunMcap(dir, {}, io::mcap::DefaultCompression());
+  fmt::print("files in {}: summary.json config.yaml{}, and a folder per UAV\n", dir.string(),
+             mcap ? " run.mcap" : "");
   return 0;
 }
 
@@ -94,6 +99,7 @@ Runner AddRunCommand(CLI::App& app) {
     double tour_at{-1.0};
     bool picture{true};
     bool view{false};
+    bool mcap{false};
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("run", "Fly one full exploration mission in closed loop");
@@ -111,6 +117,7 @@ Runner AddRunCommand(CLI::App& app) {
                   "YAML overrides by module; DIR/config.yaml is accepted back");
   cmd->add_option("--out", o->out, "output folder (created; the run replaces its own files there)");
   cmd->add_flag("--view", o->view, "write DIR/replay.html too (as eaae view DIR)");
+  cmd->add_flag("--mcap", o->mcap, "write DIR/run.mcap too (as eaae export DIR --mcap)");
   cmd->add_flag("!--no-picture", o->picture,
                 "do not draw DIR/map.png (it takes matplotlib about a second)");
   cmd->add_option("--tour-at", o->tour_at,
@@ -150,7 +157,7 @@ Runner AddRunCommand(CLI::App& app) {
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
 
-    if (config.mission.uavs > 1) return RunTeam(world, config, dir);
+    if (config.mission.uavs > 1) return RunTeam(world, config, dir, o->mcap);
     const Mission mission(world, config);
     MissionState st = mission.NewState();
     const bool tty = ::isatty(STDOUT_FILENO) != 0;
@@ -194,6 +201,10 @@ Runner AddRunCommand(CLI::App& app) {
     if (o->view) {
       WriteReplayPage(dir);
       files += " replay.html";
+    }
+    if (o->mcap) {
+      (void)ExportRunMcap(dir, {}, io::mcap::DefaultCompression());
+      files += " run.mcap";
     }
     // The unexplored volume is named only when some is left (an unreachable room), and so is
     // the volume beside the frontier given up on.

@@ -17,5 +17,6 @@ Runner AddReportCommand(CLI::App& app);
 Runner AddConfigCommand(CLI::App& app);
 Runner AddViewCommand(CLI::App& app);
 Runner AddPlantCommand(CLI::App& app);
+Runner AddExportCommand(CLI::App& app);
 
 }  // namespace eaae::cli

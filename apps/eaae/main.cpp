@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   add(&eaae::cli::AddConfigCommand);
   add(&eaae::cli::AddViewCommand);
   add(&eaae::cli::AddPlantCommand);
+  add(&eaae::cli::AddExportCommand);
 
   try {
     app.parse(argc, argv);

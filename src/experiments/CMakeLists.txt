@@ -4,7 +4,8 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_
 configure_file(plot_script.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/plot_script.cpp @ONLY)
 
 eaae_module(experiments
-  SOURCES results.cpp process.cpp plots.cpp batch.cpp report.cpp paper_results.cpp
+  SOURCES results.cpp process.cpp plots.cpp batch.cpp report.cpp paper_results.cpp run_mcap.cpp
+          foxglove_schemas.cpp
           api.cpp ${CMAKE_CURRENT_BINARY_DIR}/plot_script.cpp
   DEPS eaae_mission eaae_io nlohmann_json::nlohmann_json fmt::fmt)
 

@@ -9,6 +9,7 @@
 
 #include "eaae/core/error.hpp"
 #include "eaae/experiments/results.hpp"
+#include "eaae/experiments/run_mcap.hpp"
 #include "eaae/io/config_yaml.hpp"
 #include "eaae/io/world_io.hpp"
 #include "eaae/io/yaml_reader.hpp"
@@ -179,16 +180,20 @@ ReplayOutcome WriteReplayPage(const fs::path& dir) {
   const fs::path config_file = dir / "config.yaml";
   if (!fs::is_regular_file(config_file)) throw InputError(config_file.string(), 0, "missing");
   io::ApplyConfigYaml(io::ReadTextFile(config_file.string()), config_file.string(), &config);
-  const NumericCsv tl = ReadNumericCsv(dir / "timeline.csv",
-                                       {"t", "x", "y", "z", "yaw", "power_w", "explored_fraction"});
-  const NumericCsv vox = ReadNumericCsv(dir / "voxels.csv", {"x", "y", "z", "t"});
+  // timeline.csv, voxels.csv and decisions.json, or the run.mcap that stands in for them.
+  const NumericCsv tl =
+      ReadRunTimeline(dir, {"t", "x", "y", "z", "yaw", "power_w", "explored_fraction"});
+  const NumericCsv vox = ReadRunVoxels(dir, {"x", "y", "z", "t"});
+  const fs::path tl_file = RunTimelineFile(dir);
+  const fs::path vox_file = fs::exists(dir / "voxels.csv") ? dir / "voxels.csv" : tl_file;
   for (const char* c : {"x", "y", "z"}) {
-    CheckRange(vox, dir / "voxels.csv", c, -kMaxCoord_m, kMaxCoord_m);
-    CheckRange(tl, dir / "timeline.csv", c, -kMaxCoord_m, kMaxCoord_m);
+    CheckRange(vox, vox_file, c, -kMaxCoord_m, kMaxCoord_m);
+    CheckRange(tl, tl_file, c, -kMaxCoord_m, kMaxCoord_m);
   }
-  CheckRange(vox, dir / "voxels.csv", "t", 0.0, kMaxVoxelTime_s);
-  const json decisions = ReadJson(dir / "decisions.json");
-  CheckDecisions(decisions, (dir / "decisions.json").string());
+  CheckRange(vox, vox_file, "t", 0.0, kMaxVoxelTime_s);
+  const json decisions = ReadRunDecisions(dir);
+  CheckDecisions(decisions,
+                 (fs::exists(dir / "decisions.json") ? dir / "decisions.json" : tl_file).string());
 
   const std::string world = s.String("world", "world");
   const std::string policy = s.String("policy", "?");

@@ -18,6 +18,7 @@
 #include "eaae/experiments/paper_results.hpp"
 #include "eaae/experiments/plots.hpp"
 #include "eaae/experiments/replay.hpp"
+#include "eaae/experiments/run_mcap.hpp"
 #include "json_fields.hpp"
 
 namespace eaae {
@@ -29,9 +30,10 @@ std::string Key(const ResultRow& r) { return fmt::format("{}\n{}\n{}", r.world, 
 // The timeline every 0.5 s (every fifth row at the default 0.1 s). Read with every cell checked
 // (ReadNumericCsv): a damaged file is an InputError naming it and the line, which skips the run,
 // rather than a curve of zeros. A run folder without one has no curves (as results.csv rows).
-void ReadTimeline(const fs::path& file, RunRecord* rec) {
-  if (!fs::exists(file)) return;
-  const NumericCsv tl = ReadNumericCsv(file, {"t", "power_w", "explored_fraction"});
+void ReadTimeline(const fs::path& dir, RunRecord* rec) {
+  // timeline.csv, or the run.mcap that stands in for it.
+  if (!fs::exists(dir / "timeline.csv") && !FindRunMcap(dir)) return;
+  const NumericCsv tl = ReadRunTimeline(dir, {"t", "power_w", "explored_fraction"});
   const std::vector<double>&t = *tl.Find("t"), &power = *tl.Find("power_w"),
         &explored = *tl.Find("explored_fraction");
   double next_t = 0.0;
@@ -173,7 +175,7 @@ std::vector<RunRecord> CollectRuns(const std::vector<fs::path>& dirs, int* dupli
           continue;
         }
         ReadSummaryDetails(*text, s.string(), &rec);
-        ReadTimeline(rec.dir / "timeline.csv", &rec);
+        ReadTimeline(rec.dir, &rec);
       } catch (const InputError& e) {
         skips.push_back({rec.dir, e.what()});
         continue;

@@ -14,7 +14,7 @@ configure_file(builtin_worlds.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_worlds.
 
 eaae_module(io
   SOURCES yaml_reader.cpp quadrotor_yaml.cpp world_io.cpp pcd.cpp map_io.cpp config_yaml.cpp mesh_io.cpp mesh_formats.cpp
-          mesh_assimp.cpp sdf_world.cpp
+          mesh_assimp.cpp sdf_world.cpp mcap.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/builtin_worlds.cpp
   DEPS eaae_core eaae_dynamics eaae_world eaae_mapping eaae_mission yaml-cpp
   PRIVATE_DEPS assimp::assimp sdformat12::sdformat12)
@@ -22,3 +22,13 @@ eaae_module(io
 # -Wmaybe-uninitialized in sanitizer builds; clang has no such flag (and -Werror refuses it).
 set_source_files_properties(sdf_world.cpp PROPERTIES COMPILE_OPTIONS
                             $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+# MCAP chunks are zstd-compressed when Debian's libzstd-dev is there, uncompressed otherwise.
+find_path(EAAE_ZSTD_INCLUDE zstd.h)
+find_library(EAAE_ZSTD_LIBRARY zstd)
+if(EAAE_ZSTD_INCLUDE AND EAAE_ZSTD_LIBRARY)
+  target_link_libraries(eaae_io PRIVATE ${EAAE_ZSTD_LIBRARY})
+  set_source_files_properties(mcap.cpp PROPERTIES COMPILE_DEFINITIONS EAAE_HAVE_ZSTD=1
+                              INCLUDE_DIRECTORIES ${EAAE_ZSTD_INCLUDE})
+else()
+  message(STATUS "eaae: libzstd not found; MCAP files are written uncompressed")
+endif()
