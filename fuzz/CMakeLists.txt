@@ -7,7 +7,7 @@ target_include_directories(eaae_fuzz_entries PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 if(EAAE_FUZZ)
   foreach(pair world_yaml:WorldYaml pcd:Pcd trajectory_csv:TrajectoryCsv config_yaml:ConfigYaml
                quadrotor_yaml:QuadrotorYaml results_csv:ResultsCsv mesh_stl:MeshStl
-               mesh_obj:MeshObj mesh_ply:MeshPly mesh_dae:MeshDae sdf_world:SdfWorld)
+               mesh_obj:MeshObj mesh_ply:MeshPly mesh_dae:MeshDae sdf_world:SdfWorld mcap:Mcap)
     string(REPLACE ":" ";" parts ${pair})
     list(GET parts 0 name)
     list(GET parts 1 entry)

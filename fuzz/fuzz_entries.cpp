@@ -7,6 +7,7 @@
 #include "eaae/core/error.hpp"
 #include "eaae/core/trajectory_csv.hpp"
 #include "eaae/experiments/results.hpp"
+#include "eaae/experiments/run_mcap.hpp"
 #include "eaae/io/config_yaml.hpp"
 #include "eaae/io/mesh_io.hpp"
 #include "eaae/io/quadrotor_yaml.hpp"
@@ -128,6 +129,12 @@ int ResultsCsv(const std::uint8_t* data, std::size_t size) {
   return Expect([&] { (void)ParseResultsCsv(Text(data, size), "results.csv"); });
 }
 
+// A run's MCAP log as view, report and read_run read it: the file checked record by record, then
+// the run's channels read back.
+int Mcap(const std::uint8_t* data, std::size_t size) {
+  return Expect([&] { (void)ParseRunMcap(Text(data, size), "fuzz.mcap", ""); });
+}
+
 const std::vector<NamedEntry>& Entries() {
   static const std::vector<NamedEntry> kEntries{
       {"world_yaml", &WorldYaml},
@@ -141,6 +148,7 @@ const std::vector<NamedEntry>& Entries() {
       {"mesh_ply", &MeshPly},
       {"mesh_dae", &MeshDae},
       {"sdf_world", &SdfWorld},
+      {"mcap", &Mcap},
   };
   return kEntries;
 }

@@ -24,6 +24,8 @@ int MeshObj(const std::uint8_t* data, std::size_t size);
 int MeshPly(const std::uint8_t* data, std::size_t size);
 int MeshDae(const std::uint8_t* data, std::size_t size);
 int SdfWorld(const std::uint8_t* data, std::size_t size);
+// A run's MCAP log (run.mcap).
+int Mcap(const std::uint8_t* data, std::size_t size);
 
 struct NamedEntry {
   const char* name;  ///< also the folder of its corpus, fuzz/corpus/<name>/

@@ -12,6 +12,7 @@ packages=(
   chromium libjs-three
   linux-perf
   pybind11-dev python3-dev python3-numpy python3-pytest python3-setuptools
+  nodejs
 )
 
 missing=()
@@ -21,20 +22,37 @@ for p in "${packages[@]}"; do
   fi
 done
 
-if ((${#missing[@]} == 0)); then
-  exit 0
+# npm for the MCAP reader test; a Node.js that brings its own (NodeSource's) needs no package.
+if ! command -v npm >/dev/null 2>&1; then
+  missing+=(npm)
 fi
 
-echo "eaae: installing missing Debian packages: ${missing[*]}"
-sudo_cmd=()
-if [ "$(id -u)" -ne 0 ]; then
-  if command -v sudo >/dev/null 2>&1; then
-    sudo_cmd=(sudo)
-  else
-    echo "eaae: not root and no sudo; install these packages by hand: ${missing[*]}" >&2
-    exit 1
+install_debian() {
+  echo "eaae: installing missing Debian packages: ${missing[*]}"
+  sudo_cmd=()
+  if [ "$(id -u)" -ne 0 ]; then
+    if command -v sudo >/dev/null 2>&1; then
+      sudo_cmd=(sudo)
+    else
+      echo "eaae: not root and no sudo; install these packages by hand: ${missing[*]}" >&2
+      exit 1
+    fi
   fi
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo_cmd[@]}" apt-get update -qq
+  "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+if ((${#missing[@]} > 0)); then
+  install_debian
 fi
-export DEBIAN_FRONTEND=noninteractive
-"${sudo_cmd[@]}" apt-get update -qq
-"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+
+# The MCAP reader test's npm packages (@mcap/core and what it needs, pinned by package-lock.json)
+# into the source tree's tests/mcap_reader/node_modules (ignored by git): installed when missing
+# and again whenever the lock file changes.
+reader="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/tests/mcap_reader"
+if [ -f "$reader/package-lock.json" ] &&
+  ! cmp -s "$reader/package-lock.json" "$reader/node_modules/.eaae-installed-lock"; then
+  echo "eaae: npm ci in $reader"
+  (cd "$reader" && npm ci --no-audit --no-fund --loglevel=error)
+  cp "$reader/package-lock.json" "$reader/node_modules/.eaae-installed-lock"
+fi

@@ -37,8 +37,8 @@ eaae_test(test_dynamics SOURCES dynamics/test_models.cpp dynamics/test_energy.cp
           DEPS eaae_dynamics eaae_io)
 # The CLI and mission tests run the Release binary; the sanitizer build runs the unit tests only.
 if(NOT EAAE_SANITIZE)
-  eaae_test(test_cli SOURCES cli/test_cli.cpp cli/test_cli_world.cpp cli/test_cli_hostile.cpp cli/test_cli_mesh_bounds.cpp cli/cli_runner.cpp
-            DEPS eaae_core eaae_mapping LABELS cli)
+  eaae_test(test_cli SOURCES cli/test_cli.cpp cli/test_cli_world.cpp cli/test_cli_hostile.cpp cli/test_cli_mesh_bounds.cpp cli/test_cli_mcap.cpp cli/cli_runner.cpp
+            DEPS eaae_core eaae_mapping eaae_experiments LABELS cli)
   add_dependencies(test_cli eaae)
 endif()
 eaae_test(test_estimation SOURCES estimation/test_wind_mass_filter.cpp estimation/test_energy_calibration.cpp estimation/test_pack_estimator.cpp estimation/test_wind_map.cpp
@@ -48,7 +48,7 @@ eaae_test(test_mapping SOURCES mapping/test_mapping.cpp mapping/test_voxel_pages
 add_library(eaae_test_rooms STATIC support/room_scenes.cpp)
 target_link_libraries(eaae_test_rooms PUBLIC eaae_world eaae_mapping PRIVATE eaae_io eaae_sensing fmt::fmt)
 target_include_directories(eaae_test_rooms PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-eaae_test(test_io SOURCES io/test_world_io.cpp io/test_config_yaml.cpp io/test_mesh_world.cpp io/test_sdf_world.cpp DEPS eaae_io eaae_sensing eaae_test_rooms fmt::fmt)
+eaae_test(test_io SOURCES io/test_world_io.cpp io/test_config_yaml.cpp io/test_mesh_world.cpp io/test_sdf_world.cpp io/test_mcap.cpp DEPS eaae_io eaae_sensing eaae_test_rooms fmt::fmt)
 eaae_test(test_planning SOURCES planning/test_planner.cpp planning/test_local_planner.cpp DEPS eaae_planning)
 eaae_test(test_exploration SOURCES exploration/test_exploration.cpp exploration/test_way_home.cpp exploration/test_tour.cpp exploration/test_incremental_clusters.cpp exploration/test_incremental_flight.cpp DEPS eaae_exploration eaae_io eaae_sensing)
 # Whole missions: minutes of simulated flight each, run in the Release build only.
@@ -56,7 +56,7 @@ if(NOT EAAE_SANITIZE)
   eaae_test(test_missions SOURCES cli/test_cli_run.cpp cli/cli_runner.cpp DEPS eaae_core yaml-cpp fmt::fmt LABELS integration)
   add_dependencies(test_missions eaae)
 endif()
-eaae_test(test_experiments SOURCES experiments/test_results.cpp experiments/test_plots.cpp DEPS eaae_experiments)
+eaae_test(test_experiments SOURCES experiments/test_results.cpp experiments/test_plots.cpp experiments/test_run_mcap.cpp DEPS eaae_experiments)
 if(NOT EAAE_SANITIZE)
   eaae_test(test_batch SOURCES cli/test_cli_batch.cpp cli/cli_runner.cpp DEPS eaae_experiments LABELS integration)
   add_dependencies(test_batch eaae)
@@ -83,6 +83,22 @@ if(NOT EAAE_SANITIZE)
   add_test(NAME replay_page_in_chromium
            COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/viewer)
   set_tests_properties(replay_page_in_chromium PROPERTIES LABELS browser TIMEOUT 900 COST 90
+                       ENVIRONMENT "EAAE_CLI=$<TARGET_FILE:eaae>")
+endif()
+
+# run.mcap read by an independent reader: @mcap/core from npm, pinned by tests/mcap_reader's
+# package-lock.json and installed there by scripts/install-deps.sh. Without node or the package
+# it fails, never skips (Release build only: it runs the CLI).
+if(NOT EAAE_SANITIZE)
+  find_program(EAAE_NODE node)
+  if(EAAE_NODE)
+    add_test(NAME mcap_npm_reader
+             COMMAND ${EAAE_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/mcap_reader/test_run_mcap.mjs)
+  else()
+    add_test(NAME mcap_npm_reader COMMAND sh -c
+             "echo 'node not found: scripts/install-deps.sh installs nodejs' >&2; exit 1")
+  endif()
+  set_tests_properties(mcap_npm_reader PROPERTIES LABELS npm TIMEOUT 300 COST 20
                        ENVIRONMENT "EAAE_CLI=$<TARGET_FILE:eaae>")
 endif()
 

@@ -476,7 +476,9 @@ double NumberAt(const json& j, std::initializer_list<const char*> keys, const st
 }  // namespace
 
 std::string RunMcapBytes(const fs::path& dir, Compression compression) {
-  io::mcap::Writer w({.compression = compression});
+  io::mcap::WriterOptions options;
+  options.compression = compression;
+  io::mcap::Writer w(options);
   Schemas schemas{};
   schemas.pose = w.AddSchema("foxglove.PoseInFrame", "jsonschema", foxglove::PoseInFrameSchema());
   schemas.tf =
@@ -538,7 +540,9 @@ McapExport ExportRunMcap(const fs::path& dir, const fs::path& file, Compression 
   return out;
 }
 
-McapRun ParseRunMcap(const std::string& bytes, const std::string& file, const std::string& ns) {
+namespace {
+McapRun ParseRunMcapChecked(const std::string& bytes, const std::string& file,
+                            const std::string& ns) {
   const io::mcap::File f = io::mcap::Read(bytes, file);
   std::uint64_t epoch = 0;
   bool have_epoch = false;
@@ -659,8 +663,8 @@ McapRun ParseRunMcap(const std::string& bytes, const std::string& file, const st
       std::optional<json> record;
       if (e.contains("metadata") && e["metadata"].is_array()) {
         for (const json& kv : e["metadata"]) {
-          if (kv.is_object() && kv.value("key", "") == "decision" && kv.contains("value") &&
-              kv["value"].is_string()) {
+          if (kv.is_object() && kv.contains("key") && kv["key"] == "decision" &&
+              kv.contains("value") && kv["value"].is_string()) {
             try {
               record = json::parse(kv["value"].get<std::string>());
             } catch (const json::parse_error& err) {
@@ -715,11 +719,17 @@ McapRun ParseRunMcap(const std::string& bytes, const std::string& file, const st
       int offset[3] = {-1, -1, -1};
       for (const json& fj : j["fields"]) {
         if (!fj.is_object()) continue;
-        const std::string name = fj.value("name", "");
+        const std::string name =
+            fj.contains("name") && fj["name"].is_string() ? fj["name"].get<std::string>() : "";
         const int a = name == "x" ? 0 : name == "y" ? 1 : name == "z" ? 2 : -1;
         if (a < 0) continue;
-        if (fj.value("type", 0) != 7) Bad(file, cloud_topic, i, name + " is not FLOAT32");
-        offset[a] = static_cast<int>(NumberAt(fj, {"offset"}, file, cloud_topic, i));
+        if (!fj.contains("type") || fj["type"] != 7) {
+          Bad(file, cloud_topic, i, name + " is not FLOAT32 (type 7)");
+        }
+        const double off = NumberAt(fj, {"offset"}, file, cloud_topic, i);
+        if (!(off >= 0.0 && off <= 1024.0))
+          Bad(file, cloud_topic, i, name + " offset out of range");
+        offset[a] = static_cast<int>(off);
       }
       if (offset[0] < 0 || offset[1] < 0 || offset[2] < 0 || stride < 12 || stride > 1024 ||
           std::max({offset[0], offset[1], offset[2]}) + 4 > stride) {
@@ -745,6 +755,16 @@ McapRun ParseRunMcap(const std::string& bytes, const std::string& file, const st
   }
   run.voxels.lines.assign(run.voxels.rows, 0);
   return run;
+}
+}  // namespace
+
+McapRun ParseRunMcap(const std::string& bytes, const std::string& file, const std::string& ns) {
+  try {
+    return ParseRunMcapChecked(bytes, file, ns);
+  } catch (const nlohmann::json::exception& e) {
+    // A message whose JSON is of other types than its schema's where no check above names it.
+    throw InputError(file, 0, fmt::format("a message not of its schema: {}", e.what()));
+  }
 }
 
 std::optional<std::pair<fs::path, std::string>> FindRunMcap(const fs::path& dir) {

@@ -27,8 +27,8 @@ find_path(EAAE_ZSTD_INCLUDE zstd.h)
 find_library(EAAE_ZSTD_LIBRARY zstd)
 if(EAAE_ZSTD_INCLUDE AND EAAE_ZSTD_LIBRARY)
   target_link_libraries(eaae_io PRIVATE ${EAAE_ZSTD_LIBRARY})
-  set_source_files_properties(mcap.cpp PROPERTIES COMPILE_DEFINITIONS EAAE_HAVE_ZSTD=1
-                              INCLUDE_DIRECTORIES ${EAAE_ZSTD_INCLUDE})
+  # zstd.h is in a system include directory (naming it again would break #include_next).
+  set_source_files_properties(mcap.cpp PROPERTIES COMPILE_DEFINITIONS EAAE_HAVE_ZSTD=1)
 else()
   message(STATUS "eaae: libzstd not found; MCAP files are written uncompressed")
 endif()

@@ -113,11 +113,13 @@ async function check(file, compression) {
   }
   const want = expectedCounts(run);
   assert.deepEqual(counts, want.counts, "messages per channel");
-  // Poses at 10 Hz: 100 ms apart in log time (mission time, ns).
-  for (let i = 1; i < poseTimes.length; ++i) {
+  // Each pose at its timeline row's mission time (ns from the epoch, 0), at 10 Hz: 100 ms apart
+  // after the first sample (taken 1 ms in).
+  poseTimes.forEach((t, i) =>
+    assert.equal(t, BigInt(Math.round(want.timeline[i].t * 1000)) * 1000000n, `pose ${i}`));
+  for (let i = 2; i < poseTimes.length; ++i) {
     assert.equal(poseTimes[i] - poseTimes[i - 1], 100000000n, `pose ${i} 100 ms after the last`);
   }
-  assert.equal(poseTimes[0], BigInt(Math.round(want.timeline[0].t * 1e9)));
   const schemaOf = (topic) =>
     schemas.get([...channels.values()].find((c) => c.topic === topic).schemaId).name;
   assert.equal(schemaOf("/uav/pose"), "foxglove.PoseInFrame");
