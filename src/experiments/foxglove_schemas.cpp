@@ -84,7 +84,7 @@ std::string Schema(const char* title, const std::string& description, ordered_js
                       {"description", description},
                       {"type", "object"},
                       {"properties", std::move(properties)}}
-      .dump(2);
+      .dump();
 }
 
 ordered_json Colors(const std::string& what) {
@@ -319,7 +319,7 @@ std::string NumbersSchema(const std::string& title, const std::string& descripti
                       {"description", description},
                       {"type", "object"},
                       {"properties", std::move(properties)}}
-      .dump(2);
+      .dump();
 }
 
 }  // namespace eaae::foxglove

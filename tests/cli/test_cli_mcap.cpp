@@ -32,6 +32,7 @@ class CliMcap : public ::testing::Test {
     fs::copy(run_, d, fs::copy_options::recursive);
     fs::remove(d + "/timeline.csv");
     fs::remove(d + "/decisions.json");
+    fs::remove(d + "/replay.html");  // another test's page of the run
     if (!keep_voxels) fs::remove(d + "/voxels.csv");
     return d;
   }
@@ -86,12 +87,13 @@ TEST_F(CliMcap, ViewAndReportReadTheMcap) {
   const CliResult rep = RunCli("report " + batch);
   EXPECT_EQ(rep.status, 0) << rep.err;
   EXPECT_EQ(rep.err.find("run.mcap"), std::string::npos) << rep.err;
-  // Its timeline is read from run.mcap: cut short, the run is skipped naming it.
+  // Its timeline is read from run.mcap: cut short, the run is skipped naming it (and with no
+  // other run, the report is refused).
   const std::string mcap = batch + "/pillars/eaae/1/run.mcap";
   const std::string bytes = ReadFile(mcap);
   std::ofstream(mcap, std::ios::binary | std::ios::trunc) << bytes.substr(0, bytes.size() - 100);
   const CliResult cut = RunCli("report " + batch);
-  EXPECT_EQ(cut.status, 0) << cut.err;
+  EXPECT_EQ(cut.status, 2) << cut.err;
   EXPECT_NE(cut.err.find(mcap + ": byte "), std::string::npos) << cut.err;
 }
 

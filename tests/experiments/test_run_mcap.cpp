@@ -185,5 +185,27 @@ TEST(RunMcap, AMessageNotOfItsSchemaIsNamedByTopic) {
   EXPECT_TRUE(r.decisions.empty());
 }
 
+// The fuzzer's seeds are whole runs (a lone UAV's, uncompressed and zstd; a team's), so that
+// its mutations start from files that read through every channel.
+TEST(RunMcap, TheFuzzCorpusReadsWhole) {
+  const fs::path dir = fs::path(EAAE_SOURCE_DIR) / "fuzz" / "corpus" / "mcap";
+  int files = 0;
+  for (const auto& f : fs::directory_iterator(dir)) {
+    const std::string bytes = ReadAll(f.path());
+    const bool team = f.path().filename().string().rfind("team", 0) == 0;
+    const McapRun r = ParseRunMcap(bytes, f.path().string(), team ? "/uav2" : "");
+    EXPECT_GT(r.timeline.rows, 5u) << f.path();
+    EXPECT_EQ(r.decisions.size(), 1u) << f.path();
+    EXPECT_EQ(r.voxels.rows, 3u) << f.path();
+    ++files;
+  }
+  EXPECT_EQ(files, 3);
+  // The regression: cut inside its first chunk.
+  EXPECT_THROW((void)ParseRunMcap(ReadAll(fs::path(EAAE_SOURCE_DIR) / "fuzz" / "regressions" /
+                                          "mcap" / "truncated_in_chunk.mcap"),
+                                  "cut.mcap", ""),
+               InputError);
+}
+
 }  // namespace
 }  // namespace eaae
