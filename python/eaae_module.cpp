@@ -903,7 +903,8 @@ PYBIND11_MODULE(eaae, m) {
   m.def("policies", &PolicyNames, "Every policy's name, built-in ones first.");
   m.def("read_run", &ReadRun, py::arg("dir"),
         "A run folder: summary (dict), timeline, goals and voxels (dicts of numpy arrays), "
-        "decisions (list), config_yaml (text).");
+        "decisions (list), config_yaml (text). Without timeline.csv, decisions.json or "
+        "voxels.csv, the folder's run.mcap (or its team's) stands in for them.");
   m.def(
       "write_replay", [](const std::string& dir) { return WriteReplayPage(dir).page.string(); },
       py::arg("dir"), "Write DIR/replay.html (as `eaae view DIR`); returns its path.");
