@@ -15,7 +15,7 @@ namespace {
 namespace fs = std::filesystem;
 
 class CliMcap : public ::testing::Test {
- protected:
+ public:
   static void SetUpTestSuite() {
     dir_ = new std::string(TempDir("cli_mcap"));
     run_ = *dir_ + "/run";
@@ -42,10 +42,11 @@ class CliMcap : public ::testing::Test {
 std::string* CliMcap::dir_ = nullptr;
 std::string CliMcap::run_;
 
-TEST_F(CliMcap, ExportListsEveryChannelWithTheRunsCounts) {
-  const CliResult r = RunCli("export " + run_ + " --mcap " + *dir_ + "/export.mcap");
+void ExportListsEveryChannelWithTheRunsCounts() {
+  const CliResult r =
+      RunCli("export " + CliMcap::run_ + " --mcap " + *CliMcap::dir_ + "/export.mcap");
   ASSERT_EQ(r.status, 0) << r.err;
-  const NumericCsv tl = ReadNumericCsv(run_ + "/timeline.csv");
+  const NumericCsv tl = ReadNumericCsv(CliMcap::run_ + "/timeline.csv");
   const std::string rows = std::to_string(tl.rows);
   for (const char* topic : {"/uav/pose", "/tf", "/power", "/uav/state"}) {
     EXPECT_NE(r.out.find(std::string("  ") + topic + " " + rows + "\n"), std::string::npos)
@@ -56,31 +57,31 @@ TEST_F(CliMcap, ExportListsEveryChannelWithTheRunsCounts) {
     EXPECT_NE(r.out.find(std::string("  ") + topic + " "), std::string::npos) << topic;
   }
   // The same bytes as run --mcap wrote: the export is a function of the run's files.
-  EXPECT_EQ(ReadFile(*dir_ + "/export.mcap"), ReadFile(run_ + "/run.mcap"));
+  EXPECT_EQ(ReadFile(*CliMcap::dir_ + "/export.mcap"), ReadFile(CliMcap::run_ + "/run.mcap"));
 }
 
-TEST_F(CliMcap, ReadBackGivesTheTimelineAndDecisions) {
-  const std::string d = McapOnly("readback");
+void ReadBackGivesTheTimelineAndDecisions() {
+  const std::string d = CliMcap::McapOnly("readback");
   ASSERT_FALSE(fs::exists(d + "/timeline.csv"));
-  const NumericCsv csv = ReadNumericCsv(run_ + "/timeline.csv");
+  const NumericCsv csv = ReadNumericCsv(CliMcap::run_ + "/timeline.csv");
   const NumericCsv back = ReadRunTimeline(d);
   ASSERT_EQ(back.names, csv.names);
   ASSERT_EQ(back.rows, csv.rows);
   for (size_t k = 0; k < csv.names.size(); ++k)
     EXPECT_EQ(back.columns[k], csv.columns[k]) << csv.names[k];
-  EXPECT_EQ(ReadRunDecisions(d), ReadRunDecisions(run_));
+  EXPECT_EQ(ReadRunDecisions(d), ReadRunDecisions(CliMcap::run_));
 }
 
-TEST_F(CliMcap, ViewAndReportReadTheMcap) {
-  const std::string d = McapOnly("view");
+void ViewAndReportReadTheMcap() {
+  const std::string d = CliMcap::McapOnly("view");
   const CliResult v = RunCli("view " + d);
   ASSERT_EQ(v.status, 0) << v.err;
-  const CliResult ref = RunCli("view " + run_);
+  const CliResult ref = RunCli("view " + CliMcap::run_);
   ASSERT_EQ(ref.status, 0) << ref.err;
   // The same voxels, decisions and samples as from the CSV and JSON files.
   EXPECT_EQ(v.out.substr(v.out.find(": ")), ref.out.substr(ref.out.find(": "))) << v.out << ref.out;
   // The report reads a batch's layout (world/policy/seed) of run folders.
-  const std::string batch = *dir_ + "/batch";
+  const std::string batch = *CliMcap::dir_ + "/batch";
   fs::create_directories(batch + "/pillars/eaae");
   fs::remove_all(batch + "/pillars/eaae/1");
   fs::copy(d, batch + "/pillars/eaae/1", fs::copy_options::recursive);
@@ -97,8 +98,8 @@ TEST_F(CliMcap, ViewAndReportReadTheMcap) {
   EXPECT_NE(cut.err.find(mcap + ": byte "), std::string::npos) << cut.err;
 }
 
-TEST_F(CliMcap, ATruncatedMcapIsExit2NamingFileAndOffset) {
-  const std::string d = McapOnly("truncated", true);
+void ATruncatedMcapIsExit2NamingFileAndOffset() {
+  const std::string d = CliMcap::McapOnly("truncated", true);
   const std::string bytes = ReadFile(d + "/run.mcap");
   std::ofstream(d + "/run.mcap", std::ios::binary | std::ios::trunc)
       << bytes.substr(0, bytes.size() / 2);
@@ -110,12 +111,37 @@ TEST_F(CliMcap, ATruncatedMcapIsExit2NamingFileAndOffset) {
   EXPECT_FALSE(fs::exists(d + "/replay.html"));
 }
 
-TEST_F(CliMcap, BadExportsExit2) {
-  const CliResult none = RunCli("export " + *dir_ + "/no_such_run --mcap");
+void BadExportsExit2() {
+  const CliResult none = RunCli("export " + *CliMcap::dir_ + "/no_such_run --mcap");
   EXPECT_EQ(none.status, 2);
   EXPECT_NE(none.err.find("timeline.csv: missing"), std::string::npos) << none.err;
-  const CliResult flag = RunCli("export " + run_);
+  const CliResult flag = RunCli("export " + CliMcap::run_);
   EXPECT_EQ(flag.status, 2) << "--mcap is required";
+}
+
+// One test, so that the one pillars run behind them all is flown once (ctest runs each test
+// in a process of its own).
+TEST_F(CliMcap, ExportViewReportReadBackAndATruncatedFile) {
+  {
+    SCOPED_TRACE("ExportListsEveryChannelWithTheRunsCounts");
+    ExportListsEveryChannelWithTheRunsCounts();
+  }
+  {
+    SCOPED_TRACE("ReadBackGivesTheTimelineAndDecisions");
+    ReadBackGivesTheTimelineAndDecisions();
+  }
+  {
+    SCOPED_TRACE("ViewAndReportReadTheMcap");
+    ViewAndReportReadTheMcap();
+  }
+  {
+    SCOPED_TRACE("ATruncatedMcapIsExit2NamingFileAndOffset");
+    ATruncatedMcapIsExit2NamingFileAndOffset();
+  }
+  {
+    SCOPED_TRACE("BadExportsExit2");
+    BadExportsExit2();
+  }
 }
 
 }  // namespace
