@@ -76,10 +76,8 @@ soak: build
 fuzz: deps
 	@cmake -S . -B $(FUZZ_DIR) -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEAAE_FUZZ=ON \
 	  -DEAAE_BUILD_TESTS=OFF -DEAAE_BUILD_BENCHMARKS=OFF > /dev/null
-	@cmake --build $(FUZZ_DIR) -j $(JOBS) --target fuzz_world_yaml fuzz_pcd fuzz_trajectory_csv fuzz_config_yaml \
-	  fuzz_quadrotor_yaml fuzz_results_csv fuzz_mesh_stl fuzz_mesh_obj fuzz_mesh_ply fuzz_mesh_dae \
-	  fuzz_sdf_world
-	@bash scripts/fuzz.sh $(FUZZ_DIR) $(FUZZ_SECONDS)
+	@cmake --build $(FUZZ_DIR) -j $(JOBS) --target fuzz_targets
+	@bash scripts/fuzz.sh $(FUZZ_DIR) $(FUZZ_SECONDS) $(JOBS)
 
 bench: build
 	@$(BUILD_DIR)/bin/eaae_bench --benchmark_min_time=0.2

@@ -5,6 +5,8 @@ target_link_libraries(eaae_fuzz_entries PUBLIC eaae_io eaae_experiments)
 target_include_directories(eaae_fuzz_entries PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 if(EAAE_FUZZ)
+  # `fuzz_targets` builds every one (the Makefile's `make fuzz` asks for it).
+  add_custom_target(fuzz_targets)
   foreach(pair world_yaml:WorldYaml pcd:Pcd trajectory_csv:TrajectoryCsv config_yaml:ConfigYaml
                quadrotor_yaml:QuadrotorYaml results_csv:ResultsCsv mesh_stl:MeshStl
                mesh_obj:MeshObj mesh_ply:MeshPly mesh_dae:MeshDae sdf_world:SdfWorld mcap:Mcap)
@@ -15,5 +17,6 @@ if(EAAE_FUZZ)
     target_compile_definitions(fuzz_${name} PRIVATE EAAE_FUZZ_ENTRY=${entry})
     target_link_libraries(fuzz_${name} PRIVATE eaae_fuzz_entries)
     target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+    add_dependencies(fuzz_targets fuzz_${name})
   endforeach()
 endif()

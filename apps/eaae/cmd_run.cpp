@@ -33,7 +33,7 @@ extern "C" void OnSignal(int) { g_interrupted.store(true); }
 // A team's run: a folder per UAV (uav1, uav2, ...) as a lone run writes it, then the team's
 // summary.json.
 int RunTeam(const World& world, const MissionConfig& config, const std::filesystem::path& dir,
-            bool mcap) {
+            bool mcap, bool view) {
   const Team team(world, config);
   TeamState st = team.NewState();
   const bool tty = ::isatty(STDOUT_FILENO) != 0;
@@ -79,8 +79,9 @@ int RunTeam(const World& world, const MissionConfig& config, const std::filesyst
   }
   // One MCAP log for the team, a namespace per UAV, from the files just written.
   if (mcap) (void)ExportRunMcap(dir, {}, io::mcap::DefaultCompression());
-  fmt::print("files in {}: summary.json config.yaml{}, and a folder per UAV\n", dir.string(),
-             mcap ? " run.mcap" : "");
+  if (view) (void)WriteReplayPage(dir);  // every UAV on one page
+  fmt::print("files in {}: summary.json config.yaml{}{}, and a folder per UAV\n", dir.string(),
+             mcap ? " run.mcap" : "", view ? " replay.html" : "");
   return 0;
 }
 
@@ -160,7 +161,7 @@ Runner AddRunCommand(CLI::App& app) {
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
 
-    if (config.mission.uavs > 1) return RunTeam(world, config, dir, o->mcap);
+    if (config.mission.uavs > 1) return RunTeam(world, config, dir, o->mcap, o->view);
     const Mission mission(world, config);
     MissionState st = mission.NewState();
     const bool tty = ::isatty(STDOUT_FILENO) != 0;

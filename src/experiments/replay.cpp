@@ -2,8 +2,10 @@
 
 #include <fmt/format.h>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 
@@ -170,6 +172,82 @@ std::string FillPage(const json& data, const std::string& world, const std::stri
   return page;
 }
 
+// One UAV's run folder as the page draws it: timeline.csv, voxels.csv and decisions.json, or
+// the run.mcap that stands in for them, each value checked.
+struct Track {
+  NumericCsv tl, vox;
+  json decisions;
+};
+
+Track ReadTrack(const fs::path& dir) {
+  Track k;
+  k.tl = ReadRunTimeline(dir, {"t", "x", "y", "z", "yaw", "power_w", "explored_fraction"});
+  k.vox = ReadRunVoxels(dir, {"x", "y", "z", "t"});
+  const fs::path tl_file = RunTimelineFile(dir);
+  const fs::path vox_file = fs::exists(dir / "voxels.csv") ? dir / "voxels.csv" : tl_file;
+  for (const char* c : {"x", "y", "z"}) {
+    CheckRange(k.vox, vox_file, c, -kMaxCoord_m, kMaxCoord_m);
+    CheckRange(k.tl, tl_file, c, -kMaxCoord_m, kMaxCoord_m);
+  }
+  CheckRange(k.vox, vox_file, "t", 0.0, kMaxVoxelTime_s);
+  k.decisions = ReadRunDecisions(dir);
+  CheckDecisions(k.decisions,
+                 (fs::exists(dir / "decisions.json") ? dir / "decisions.json" : tl_file).string());
+  return k;
+}
+
+// Every UAV's occupied voxels, each once, at the earliest time a UAV had it.
+NumericCsv UnionOfVoxels(const std::vector<Track>& tracks) {
+  std::map<std::array<std::int64_t, 3>, double> first_s;
+  for (const Track& k : tracks) {
+    const std::vector<double>&x = *k.vox.Find("x"), &y = *k.vox.Find("y"), &z = *k.vox.Find("z"),
+          &t = *k.vox.Find("t");
+    for (size_t i = 0; i < k.vox.rows; ++i) {
+      // Voxel centres: the same voxel's coordinates agree to far below a millimetre.
+      const std::array<std::int64_t, 3> key{std::llround(1e3 * x[i]), std::llround(1e3 * y[i]),
+                                            std::llround(1e3 * z[i])};
+      const auto [it, fresh] = first_s.try_emplace(key, t[i]);
+      if (!fresh) it->second = std::min(it->second, t[i]);
+    }
+  }
+  NumericCsv out;
+  out.names = {"x", "y", "z", "t"};
+  out.columns.assign(4, {});
+  for (const auto& [key, t] : first_s) {
+    for (int a = 0; a < 3; ++a) out.columns[static_cast<size_t>(a)].push_back(1e-3 * key[a]);
+    out.columns[3].push_back(t);
+  }
+  out.rows = first_s.size();
+  return out;
+}
+
+// The teammates beside UAV 1: each one's path over time and the goals it chose (where it
+// decided, and the viewpoint).
+json TeammatesJson(const std::vector<Track>& tracks, const std::vector<fs::path>& dirs) {
+  json team = json::array();
+  for (size_t k = 1; k < tracks.size(); ++k) {
+    const NumericCsv& tl = tracks[k].tl;
+    json goals = json::array();
+    for (const json& d : tracks[k].decisions) {
+      if (!d.contains("chosen") || !d["chosen"].is_number_integer()) continue;
+      const auto c = d["chosen"].get<std::int64_t>();
+      if (c < 0 || static_cast<size_t>(c) >= d["candidates"].size()) continue;
+      goals.push_back({{"t", d["t"]},
+                       {"position", d["position"]},
+                       {"viewpoint", d["candidates"][static_cast<size_t>(c)]["viewpoint"]}});
+    }
+    team.push_back({{"name", dirs[k].filename().string()},
+                    {"timeline",
+                     {{"t", Rounded(*tl.Find("t"), 1e3)},
+                      {"x", Rounded(*tl.Find("x"), 1e3)},
+                      {"y", Rounded(*tl.Find("y"), 1e3)},
+                      {"z", Rounded(*tl.Find("z"), 1e3)},
+                      {"yaw", Rounded(*tl.Find("yaw"), 1e3)}}},
+                    {"goals", goals}});
+  }
+  return team;
+}
+
 }  // namespace
 
 ReplayOutcome WriteReplayPage(const fs::path& dir) {
@@ -180,20 +258,28 @@ ReplayOutcome WriteReplayPage(const fs::path& dir) {
   const fs::path config_file = dir / "config.yaml";
   if (!fs::is_regular_file(config_file)) throw InputError(config_file.string(), 0, "missing");
   io::ApplyConfigYaml(io::ReadTextFile(config_file.string()), config_file.string(), &config);
-  // timeline.csv, voxels.csv and decisions.json, or the run.mcap that stands in for them.
-  const NumericCsv tl =
-      ReadRunTimeline(dir, {"t", "x", "y", "z", "yaw", "power_w", "explored_fraction"});
-  const NumericCsv vox = ReadRunVoxels(dir, {"x", "y", "z", "t"});
-  const fs::path tl_file = RunTimelineFile(dir);
-  const fs::path vox_file = fs::exists(dir / "voxels.csv") ? dir / "voxels.csv" : tl_file;
-  for (const char* c : {"x", "y", "z"}) {
-    CheckRange(vox, vox_file, c, -kMaxCoord_m, kMaxCoord_m);
-    CheckRange(tl, tl_file, c, -kMaxCoord_m, kMaxCoord_m);
+  // A team's folder: UAV 1's track leads (its decisions can be opened), the others' paths and
+  // goals beside it, the map the union of every UAV's.
+  std::vector<fs::path> uav_dirs{dir};
+  if (s.Has("per_uav")) {
+    uav_dirs.clear();
+    const json& per_uav = s.Array("per_uav");
+    for (size_t k = 0; k < per_uav.size(); ++k) {
+      const json_fields::Object u(per_uav[k], (dir / "summary.json").string(),
+                                  fmt::format("per_uav[{}]", k));
+      const std::string folder = u.String("folder");
+      if (folder.empty() || folder.find_first_of("/\\") != std::string::npos || folder == "..") {
+        u.Fail("folder", fmt::format("'{}' is not a folder's name", folder.substr(0, 40)));
+      }
+      uav_dirs.push_back(dir / folder);
+    }
+    if (uav_dirs.empty()) s.Fail("per_uav", "no UAV");
   }
-  CheckRange(vox, vox_file, "t", 0.0, kMaxVoxelTime_s);
-  const json decisions = ReadRunDecisions(dir);
-  CheckDecisions(decisions,
-                 (fs::exists(dir / "decisions.json") ? dir / "decisions.json" : tl_file).string());
+  std::vector<Track> tracks;
+  for (const fs::path& d : uav_dirs) tracks.push_back(ReadTrack(d));
+  const NumericCsv& tl = tracks.front().tl;
+  const NumericCsv vox = tracks.size() == 1 ? std::move(tracks.front().vox) : UnionOfVoxels(tracks);
+  const json& decisions = tracks.front().decisions;
 
   const std::string world = s.String("world", "world");
   const std::string policy = s.String("policy", "?");
@@ -215,10 +301,12 @@ ReplayOutcome WriteReplayPage(const fs::path& dir) {
   }
   timeline["voltage"] = tl.Find("voltage") ? Rounded(*tl.Find("voltage"), 1e3) : json();
   const std::string seed = s.Has("seed") ? std::to_string(s.Unsigned("seed")) : "?";
-  const std::string subtitle =
-      fmt::format("{} / {} / seed {}: {}, explored {:.1f} %, {:.1f} kJ in {:.0f} s", world, policy,
-                  seed, s.String("termination", "?"), 100.0 * s.Number("explored_fraction", 0.0),
-                  1e-3 * s.Number("energy_j", 0.0), s.Number("explore_time_s", 0.0));
+  const std::string team =
+      tracks.size() > 1 ? fmt::format(" / {} UAVs (UAV 1 in magenta)", tracks.size()) : "";
+  const std::string subtitle = fmt::format(
+      "{} / {} / seed {}{}: {}, explored {:.1f} %, {:.1f} kJ in {:.0f} s", world, policy, seed,
+      team, s.String("termination", "?"), 100.0 * s.Number("explored_fraction", 0.0),
+      1e-3 * s.Number("energy_j", 0.0), s.Number("explore_time_s", 0.0));
   const json data = {
       {"subtitle", subtitle},
       {"bounds",
@@ -228,13 +316,15 @@ ReplayOutcome WriteReplayPage(const fs::path& dir) {
       {"voxels", voxels},
       {"timeline", timeline},
       {"decisions", decisions},
-      {"camera", {{"hfov_rad", config.sensor.hfov_rad}, {"vfov_rad", config.sensor.VfovRad()}}}};
+      {"camera", {{"hfov_rad", config.sensor.hfov_rad}, {"vfov_rad", config.sensor.VfovRad()}}},
+      {"team", TeammatesJson(tracks, uav_dirs)}};
   const std::string page = FillPage(data, world, policy);
   ReplayOutcome out;
   out.page = dir / "replay.html";
   WriteFileAtomically(out.page, page);
   out.bytes = fs::file_size(out.page);
   out.voxels = vox.rows;
+  out.uavs = tracks.size();
   out.decisions = decisions.size();
   out.samples = tl.rows;
   return out;

@@ -120,3 +120,26 @@ def test_a_windy_run_on_cells_shows_the_wind_and_the_voltage():
     assert "wind 3.0 m/s" in dom
     volts = float(re.search(r"voltage (\d+\.\d+) V", dom).group(1))
     assert 13.0 < volts < 16.9  # a 4S pack under a hover's load
+
+
+def test_a_teams_page_draws_every_uav_and_its_goals():
+    d = tempfile.mkdtemp(prefix="eaae_replay_team_")
+    with open(os.path.join(d, "t.yaml"), "w") as f:
+        f.write("mission: {decision_latency_s: 0.05, uavs: 2}\n")
+    r = subprocess.run([CLI, "run", "--world", "simple", "--seed", "1", "--max-time", "15",
+                        "--no-picture", "--view", "--config", os.path.join(d, "t.yaml"),
+                        "--out", os.path.join(d, "run")], capture_output=True, text=True,
+                       timeout=600)
+    assert r.returncode == 0, r.stderr
+    assert "replay.html" in r.stdout
+    dom, log = dom_at(os.path.join(d, "run"), 12)
+    assert 'data-rendered="1"' in dom
+    assert "data-errors" not in dom, re.findall(r'data-errors="[^"]*"', dom)
+    console = [line for line in log.splitlines() if "CONSOLE" in line]
+    assert not [line for line in console if "rror" in line or "Uncaught" in line], console
+    assert "2 UAVs" in dom and "uav1 (magenta), uav2 (#ffd000)" in dom
+    # The teammate in its own colour, #ffd000: full red, which the power ramp (HSL, saturation
+    # 0.9, lightness 0.5) never reaches.
+    img = shot_at(os.path.join(d, "run"), 12)[VIEW]
+    yellow = (img[..., 0] > 0.98) & (np.abs(img[..., 1] - 0.816) < 0.06) & (img[..., 2] < 0.1)
+    assert yellow.sum() > 20
