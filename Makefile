@@ -73,9 +73,12 @@ soak: build
 	@bash scripts/soak.sh $(BUILD_DIR)/bin/eaae
 
 # libFuzzer on every parser, FUZZ_SECONDS each (clang, ASan, UBSan).
+# At -O1 with line tables only, as the sanitizer build: libFuzzer's findings still name file and
+# line, and the build takes about half the time of -O2 -g.
 fuzz: deps
 	@cmake -S . -B $(FUZZ_DIR) -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEAAE_FUZZ=ON \
-	  -DEAAE_BUILD_TESTS=OFF -DEAAE_BUILD_BENCHMARKS=OFF > /dev/null
+	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DEAAE_BUILD_TESTS=OFF \
+	  -DEAAE_BUILD_BENCHMARKS=OFF -DEAAE_BUILD_PYTHON=OFF > /dev/null
 	@cmake --build $(FUZZ_DIR) -j $(JOBS) --target fuzz_targets
 	@bash scripts/fuzz.sh $(FUZZ_DIR) $(FUZZ_SECONDS) $(JOBS)
 

@@ -5,7 +5,7 @@ import pytest
 
 import eaae
 
-SHORT = {"mission": {"decision_latency_s": 0.05, "max_time_s": 40}}
+SHORT = {"mission": {"decision_latency_s": 0.05, "max_time_s": 25}}
 
 
 def same_timeline(a, b):
