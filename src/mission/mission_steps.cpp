@@ -343,11 +343,14 @@ bool Mission::ReplanGlobally(MissionState& st, const FlatState& from, double sta
 // the cells given to it (true), or all when it is given none (it may still help where it can
 // reach).
 bool Mission::KeepAssignedFrontier(MissionState& st, const FlatState& from) const {
+  // A UAV whose goals so far were all but in place is taken at this speed: its legs' times stay
+  // finite and comparable.
+  static constexpr double kSlowest_mps = 0.1;
   const double t = st.sim.time_s();
   std::vector<AssignedUav> team;
   const auto add = [&team](const UavStatus& s, const Vec3& free_at_W, double busy_s) {
     team.push_back(AssignedUav{free_at_W, busy_s, s.home_W, s.available_j, s.power_w,
-                               std::max(s.speed_mps, 0.1)});
+                               std::max(s.speed_mps, kSlowest_mps)});
   };
   add(Status(st), from.p_W, 0.0);
   for (const UavStatus& mate : st.teammates) {
@@ -762,6 +765,15 @@ void Mission::Fail(MissionState& st) const {
   if (!Done(st)) st.end = Termination::kFailed;
 }
 
+double Mission::BrakeDuration_s(double speed_mps, double acc_mps2) {
+  return std::max(kMinBrake_s, 2.0 * speed_mps / acc_mps2);
+}
+
+double Mission::LongestYield_s() const {
+  const PlannerParams& p = config_.decision.planner;
+  return BrakeDuration_s(p.max_speed_mps, 0.5 * p.max_acc_mps2) + kYieldHold_s;
+}
+
 bool Mission::Yield(MissionState& st) const {
   if (Done(st) || !battery_->MayHold(st)) return false;
   const double t = st.sim.time_s();
@@ -774,8 +786,7 @@ bool Mission::Yield(MissionState& st) const {
   // Neither: the UAV flies on, and its teammate is asked instead.
   std::optional<Trajectory> stop;
   for (double share : {0.5, 1.0}) {
-    const double T =
-        std::max(0.5, 2.0 * f.v_W.norm() / (share * config_.decision.planner.max_acc_mps2));
+    const double T = BrakeDuration_s(f.v_W.norm(), share * config_.decision.planner.max_acc_mps2);
     Trajectory candidate = BrakeAndHold(f, T, kYieldHold_s);
     if (FreeFrom(st, candidate, t, st.estimate.p_WB)) {
       stop = std::move(candidate);

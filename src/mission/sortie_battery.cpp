@@ -91,7 +91,11 @@ bool SortieBattery::MayHold(const MissionState& st) const {
 }
 
 std::optional<EnergyBudget> SortieBattery::BudgetBeforeDecision(const MissionState& st) const {
-  if (!st.calibration) return budgeter_.Budget(st.battery.soc, st.prediction_error.Get());
+  if (!st.calibration) {
+    EnergyBudget b = budgeter_.Budget(st.battery.soc, st.prediction_error.Get());
+    b.available_j -= TeamHoldsJ(st);
+    return b;
+  }
   // Calibrated: each prediction at its calibrated value plus budget_sigmas of its spread; the
   // safety factor keeps its fixed margin only.
   EnergyBudget b = budgeter_.Budget(st.battery.soc, 0.0);
@@ -148,8 +152,16 @@ double SortieBattery::CellsEnergy(const MissionState& st, double rotor_j, double
 }
 
 double SortieBattery::AvailableJ(const MissionState& st) const {
-  if (st.pack_estimate) return PackAvailableJ(*st.pack_estimate);
-  return budgeter_.AvailableJ(st.battery.soc);
+  const double held_back_j = TeamHoldsJ(st);
+  if (st.pack_estimate) return PackAvailableJ(*st.pack_estimate) - held_back_j;
+  return budgeter_.AvailableJ(st.battery.soc) - held_back_j;
+}
+
+double SortieBattery::TeamHoldsJ(const MissionState& st) const {
+  if (st.teammates.empty()) return 0.0;
+  const double hold_s = mission_.LongestYield_s();
+  const double hover_w = config_.quad.HoverPower_W(config_.quad.mass_kg);
+  return static_cast<double>(st.teammates.size()) * CellsEnergy(st, hover_w * hold_s, hold_s);
 }
 
 double SortieBattery::SafetyFactor(const MissionState& st) const {

@@ -223,5 +223,33 @@ TEST(Team, AWorldsStartsPlaceTheTeam) {
   }
 }
 
+// With the battery, a team's UAV keeps back one longest yield's energy for each teammate it
+// hears (what they may cost it on its way home): twice for two, at least the rotors' energy at
+// the hover each; nothing alone.
+TEST(Team, TheBudgetKeepsBackAYieldPerTeammateHeard) {
+  const World w = Room();
+  MissionConfig c = Config(1);
+  c.battery.enabled = true;
+  const Mission m(w, c);
+  MissionState st = m.NewState();
+  const double alone_j = m.Status(st).available_j;
+  ASSERT_TRUE(std::isfinite(alone_j));
+  UavStatus mate;
+  mate.uav = 1;
+  st.teammates = {mate};
+  const double one_j = alone_j - m.Status(st).available_j;
+  st.teammates = {mate, mate};
+  const double two_j = alone_j - m.Status(st).available_j;
+  const double T = m.LongestYield_s();
+  EXPECT_NEAR(T,
+              Mission::BrakeDuration_s(c.decision.planner.max_speed_mps,
+                                       0.5 * c.decision.planner.max_acc_mps2) +
+                  Mission::kYieldHold_s,
+              1e-12);
+  EXPECT_GE(one_j, c.quad.HoverPower_W(c.quad.mass_kg) * T);
+  EXPECT_LT(one_j, 2.0 * c.quad.HoverPower_W(c.quad.mass_kg) * T);
+  EXPECT_NEAR(two_j, 2.0 * one_j, 1e-6 * one_j);
+}
+
 }  // namespace
 }  // namespace eaae

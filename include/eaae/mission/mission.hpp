@@ -590,9 +590,10 @@ class Mission {
   /// (frontier, distance field, records), not counted as its own camera's.
   void Receive(MissionState& st, const VoxelUpdate& voxels) const;
   /// A teammate is in the way: the UAV brakes from its reference now to rest (jerk, acceleration
-  /// and velocity zero at the end), holds kYieldHold_s, and decides again; the goal ends, not
-  /// reached. False (nothing done) when it is not exploring (the battery's goals fly on) or is
-  /// already at rest on such a hold.
+  /// and velocity zero at the end, its way to rest free in the map), holds kYieldHold_s, and
+  /// decides again (on its way home: plans home again); the goal ends, not reached. False
+  /// (nothing done) when it lands, takes off or has ended (BatteryHooks::MayHold), is already at
+  /// rest on such a hold, or cannot brake clear.
   bool Yield(MissionState& st) const;
   /// What the UAV tells its teammates of itself now (eaae/mission/team.hpp).
   UavStatus Status(const MissionState& st) const;
@@ -611,6 +612,13 @@ class Mission {
   /// and its teammates no longer keep apart from it.
   void Fail(MissionState& st) const;
   static constexpr double kYieldHold_s = 1.0;
+  /// A yield's minimum-jerk brake from speed_mps at a mean deceleration of acc_mps2 / 2 (at
+  /// least kMinBrake_s, so that a slow UAV stops smoothly too), s.
+  static double BrakeDuration_s(double speed_mps, double acc_mps2);
+  static constexpr double kMinBrake_s = 0.5;
+  /// The longest a yield holds the UAV up: a brake from the planner's top speed at half its
+  /// acceleration, and the hold, s.
+  double LongestYield_s() const;
   /// The mission has ended (a termination is set).
   static bool Done(const MissionState& st);
   /// What predictions fly in now: the UAV's estimates with estimation on, else the model.
