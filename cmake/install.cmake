@@ -68,7 +68,7 @@ set(CPACK_DEBIAN_PACKAGE_MAINTAINER "the eaae authors")
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS
-    "libeigen3-dev, liboctomap-dev, libyaml-cpp-dev, nlohmann-json3-dev, libfmt-dev, liblbfgs-dev, libassimp-dev, libsdformat-dev, libembree-dev, libzstd-dev")
+    "libeigen3-dev, liboctomap-dev, libyaml-cpp-dev, nlohmann-json3-dev, libfmt-dev, liblbfgs-dev, libassimp-dev, libsdformat-dev, libembree-dev, libzstd-dev, zlib1g-dev")
 if(TARGET eaae_python)
   # The module is built for one python3 minor version and imports numpy.
   find_package(Python3 REQUIRED COMPONENTS Interpreter)

@@ -8,7 +8,7 @@ packages=(
   libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev liblbfgs-dev
   python3 python3-matplotlib
   clang libclang-rt-14-dev clang-format
-  libassimp-dev libsdformat-dev libembree-dev libzstd-dev
+  libassimp-dev libsdformat-dev libembree-dev libzstd-dev zlib1g-dev
   chromium libjs-three
   linux-perf
   pybind11-dev python3-dev python3-numpy python3-pytest python3-setuptools

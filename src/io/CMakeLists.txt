@@ -22,6 +22,9 @@ eaae_module(io
 # -Wmaybe-uninitialized in sanitizer builds; clang has no such flag (and -Werror refuses it).
 set_source_files_properties(sdf_world.cpp PROPERTIES COMPILE_OPTIONS
                             $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+# MCAP's CRC-32 is zlib's (Debian's zlib1g-dev, which assimp needs too).
+find_package(ZLIB REQUIRED)
+target_link_libraries(eaae_io PRIVATE ZLIB::ZLIB)
 # MCAP chunks are zstd-compressed when Debian's libzstd-dev is there, uncompressed otherwise.
 find_path(EAAE_ZSTD_INCLUDE zstd.h)
 find_library(EAAE_ZSTD_LIBRARY zstd)

@@ -1,5 +1,7 @@
 #include "eaae/io/mcap.hpp"
 
+#include <zlib.h>
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -46,19 +48,6 @@ enum Op : std::uint8_t {
 // A decompressed chunk larger than this is refused rather than allocated (a writer's chunks are
 // about a megabyte; a damaged size field must not cost the reader gigabytes).
 constexpr std::uint64_t kMaxChunkBytes = 256ull << 20;
-
-const std::array<std::uint32_t, 256>& CrcTable() {
-  static const std::array<std::uint32_t, 256> table = [] {
-    std::array<std::uint32_t, 256> t{};
-    for (std::uint32_t i = 0; i < 256; ++i) {
-      std::uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      t[i] = c;
-    }
-    return t;
-  }();
-  return table;
-}
 
 // Little-endian fields, as MCAP stores every integer.
 void PutU8(std::string* s, std::uint8_t v) { s->push_back(static_cast<char>(v)); }
@@ -571,11 +560,8 @@ class Reader {
 }  // namespace
 
 std::uint32_t Crc32(const void* data, std::size_t size, std::uint32_t crc) {
-  const auto& t = CrcTable();
-  const auto* p = static_cast<const unsigned char*>(data);
-  crc = ~crc;
-  for (std::size_t i = 0; i < size; ++i) crc = t[(crc ^ p[i]) & 0xffu] ^ (crc >> 8);
-  return ~crc;
+  return static_cast<std::uint32_t>(
+      crc32_z(crc, static_cast<const Bytef*>(data), static_cast<z_size_t>(size)));
 }
 
 bool ZstdAvailable() {
