@@ -876,9 +876,14 @@ int Rank(UavRole r) {
 bool Mission::GiveWay(MissionState& st) const {
   if (Done(st) || st.teammates.empty()) return false;
   const double t = st.sim.time_s();
-  const double near_m = config_.mission.uav_separation_m + kSeparationMargin_m;
   const UavStatus me = Status(st);
   for (const UavStatus& mate : st.teammates) {
+    // A teammate that stays where it is (landed, landing, ended) is kept out of by its ball,
+    // which the plans keep the separation from: only a plan nearer than that gives way to it.
+    // With the margin as well, a way home planned round the ball would give way to a UAV landed
+    // beside it again and again.
+    const double near_m = config_.mission.uav_separation_m +
+                          (mate.role == UavRole::kFixed ? 0.0 : kSeparationMargin_m);
     const double now_m = (st.reference.Sample(t).p_W - mate.PlanAt(t)).norm();
     double closest_m = now_m;
     for (double tau = kConflictDt_s; tau <= kConflictHorizon_s + 1e-9; tau += kConflictDt_s) {

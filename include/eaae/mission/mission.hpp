@@ -599,7 +599,8 @@ class Mission {
   UavStatus Status(const MissionState& st) const;
   /// A team's UAV, with its teammates as last heard (MissionState::teammates): when its
   /// reference over the next kConflictHorizon_s comes within uav_separation_m +
-  /// kSeparationMargin_m of a teammate's shared plan, and nearer than the two are now, and it is
+  /// kSeparationMargin_m of a teammate's shared plan (within uav_separation_m of one that stays
+  /// where it is: UavRole::kFixed), and nearer than the two are now, and it is
   /// the one to give way (the lower UavRole; among equals the later in the team; or either, when
   /// the other could not brake clear), it yields. True: it yielded.
   bool GiveWay(MissionState& st) const;
