@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <regex>
 
 #include "eaae/core/error.hpp"
 #include "eaae/io/yaml_reader.hpp"
@@ -776,8 +775,12 @@ std::optional<std::pair<fs::path, std::string>> FindRunMcap(const fs::path& dir)
     leaf = parent.filename();
     parent = parent.parent_path();
   }
-  static const std::regex kUav("uav[1-9][0-9]*");
-  if (std::regex_match(leaf.string(), kUav) && fs::is_regular_file(parent / "run.mcap")) {
+  // A team's UAV folder: "uav" and a number from 1, no leading zero.
+  const std::string name = leaf.string();
+  const bool uav_folder =
+      name.size() > 3 && name.compare(0, 3, "uav") == 0 && name[3] != '0' &&
+      std::all_of(name.begin() + 3, name.end(), [](char c) { return c >= '0' && c <= '9'; });
+  if (uav_folder && fs::is_regular_file(parent / "run.mcap")) {
     return std::make_pair(parent / "run.mcap", "/" + leaf.string());
   }
   return std::nullopt;
