@@ -808,6 +808,20 @@ bool Mission::Yield(MissionState& st) const {
   return true;
 }
 
+namespace {
+
+// What the UAV is doing, as its teammates rank it (UavRole).
+UavRole RoleOf(const MissionState& st, const BatteryHooks& battery) {
+  const bool holding = st.goal && st.goal->is_scan() && st.goal->record.yielded &&
+                       st.sim.time_s() < st.reference.EndTime();
+  return Mission::Done(st) || !battery.MayHold(st) ? UavRole::kFixed
+         : holding                                 ? UavRole::kHolding
+         : battery.Exploring(st)                   ? UavRole::kExploring
+                                                   : UavRole::kReturning;
+}
+
+}  // namespace
+
 Vec3 UavStatus::PlanAt(double t_s) const {
   if (plan_p_W.empty()) return p_W;
   const double x = std::max(0.0, (t_s - sent_s) / kPlanDt_s);
@@ -826,12 +840,7 @@ UavStatus Mission::Status(const MissionState& st) const {
   for (double tau = 0.0; tau <= UavStatus::kPlanHorizon_s + 1e-9; tau += UavStatus::kPlanDt_s) {
     s.plan_p_W.push_back(st.reference.Sample(t + tau).p_W);
   }
-  const bool holding =
-      st.goal && st.goal->is_scan() && st.goal->record.yielded && t < st.reference.EndTime();
-  s.role = Done(st) || !battery_->MayHold(st) ? UavRole::kFixed
-           : holding                          ? UavRole::kHolding
-           : battery_->Exploring(st)          ? UavRole::kExploring
-                                              : UavRole::kReturning;
+  s.role = RoleOf(st, *battery_);
   s.refused_yield_s = st.refused_yield_s;
   s.goal_end_s = std::max(t, st.reference.EndTime());
   s.goal_W = st.reference.Sample(s.goal_end_s).p_W;
@@ -876,7 +885,8 @@ int Rank(UavRole r) {
 bool Mission::GiveWay(MissionState& st) const {
   if (Done(st) || st.teammates.empty()) return false;
   const double t = st.sim.time_s();
-  const UavStatus me = Status(st);
+  // Only its own rank: the whole status (plan, budget, means) is the link's, made once a frame.
+  const int mine = Rank(RoleOf(st, *battery_));
   for (const UavStatus& mate : st.teammates) {
     // A teammate that stays where it is (landed, landing, ended) is kept out of by its ball,
     // which the plans keep the separation from: only a plan nearer than that gives way to it.
@@ -892,11 +902,11 @@ bool Mission::GiveWay(MissionState& st) const {
     }
     // Two UAVs already close may part; only plans coming nearer than now are a conflict.
     if (closest_m >= near_m || closest_m >= now_m - kApproach_m) continue;
-    const int mine = Rank(me.role), theirs = Rank(mate.role);
+    const int theirs = Rank(mate.role);
     // Either gives way when the one that should could not brake clear, as heard lately.
     const bool they_refused = t - mate.refused_yield_s <= kYieldHold_s;
     const bool mine_to_give =
-        mine < theirs || (mine == theirs && me.uav > mate.uav) || they_refused;
+        mine < theirs || (mine == theirs && st.team_index > mate.uav) || they_refused;
     if (!mine_to_give) continue;
     if (Yield(st)) return true;
     st.refused_yield_s = t;

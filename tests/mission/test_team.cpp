@@ -201,6 +201,15 @@ TEST(Team, AUavGivesWayByRankAndOrderWhenAPlanComesTooNear) {
   away.role = UavRole::kFixed;
   away.plan_p_W = {mate.plan_p_W[0] + Vec3(0, 0, 10)};
   EXPECT_FALSE(gives_way(away, 1));
+  // 1.2 m above the way: within the separation and its margin (1.5 m), beyond the separation
+  // (1 m). A moving teammate is given way to; one that stays where it is (its ball keeps the
+  // plans 1 m off) is not.
+  UavStatus above_way = mate;
+  above_way.uav = 0;
+  above_way.plan_p_W = {mate.plan_p_W[0] + Vec3(0, 0, 1.2)};
+  EXPECT_TRUE(gives_way(above_way, 1));
+  above_way.role = UavRole::kFixed;
+  EXPECT_FALSE(gives_way(above_way, 1));
 }
 
 // The world's starts list puts each UAV; a team larger than the list is refused naming

@@ -102,16 +102,22 @@ def test_view_of_a_folder_that_is_no_run_exits_2_naming_the_file():
     assert not os.path.exists(os.path.join(d, "replay.html"))
 
 
-def test_a_windy_run_on_cells_shows_the_wind_and_the_voltage():
-    d = tempfile.mkdtemp(prefix="eaae_replay_wind_")
-    with open(os.path.join(d, "w.yaml"), "w") as f:
-        f.write("mission: {decision_latency_s: 0.05}\n"
-                "plant: {wind_W_mps: [3, 0, 0], cells: {enabled: true}}\n")
+def fly_simple(prefix, config_text):
+    """15 s of `simple`, seed 1, with its replay page, into a new DIR/run: (DIR, the run)."""
+    d = tempfile.mkdtemp(prefix=prefix)
+    with open(os.path.join(d, "c.yaml"), "w") as f:
+        f.write(config_text)
     r = subprocess.run([CLI, "run", "--world", "simple", "--seed", "1", "--max-time", "15",
-                        "--no-picture", "--view", "--config", os.path.join(d, "w.yaml"),
+                        "--no-picture", "--view", "--config", os.path.join(d, "c.yaml"),
                         "--out", os.path.join(d, "run")], capture_output=True, text=True,
                        timeout=600)
     assert r.returncode == 0, r.stderr
+    return d, r
+
+
+def test_a_windy_run_on_cells_shows_the_wind_and_the_voltage():
+    d, _ = fly_simple("eaae_replay_wind_", "mission: {decision_latency_s: 0.05}\n"
+                      "plant: {wind_W_mps: [3, 0, 0], cells: {enabled: true}}\n")
     dom, log = dom_at(os.path.join(d, "run"), 10)
     assert 'data-rendered="1"' in dom
     assert "data-errors" not in dom, re.findall(r'data-errors="[^"]*"', dom)
@@ -123,14 +129,7 @@ def test_a_windy_run_on_cells_shows_the_wind_and_the_voltage():
 
 
 def test_a_teams_page_draws_every_uav_and_its_goals():
-    d = tempfile.mkdtemp(prefix="eaae_replay_team_")
-    with open(os.path.join(d, "t.yaml"), "w") as f:
-        f.write("mission: {decision_latency_s: 0.05, uavs: 2}\n")
-    r = subprocess.run([CLI, "run", "--world", "simple", "--seed", "1", "--max-time", "15",
-                        "--no-picture", "--view", "--config", os.path.join(d, "t.yaml"),
-                        "--out", os.path.join(d, "run")], capture_output=True, text=True,
-                       timeout=600)
-    assert r.returncode == 0, r.stderr
+    d, r = fly_simple("eaae_replay_team_", "mission: {decision_latency_s: 0.05, uavs: 2}\n")
     assert "replay.html" in r.stdout
     dom, log = dom_at(os.path.join(d, "run"), 12)
     assert 'data-rendered="1"' in dom
