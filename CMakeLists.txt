@@ -39,7 +39,6 @@ if(EAAE_FUZZ)
     message(FATAL_ERROR "EAAE_FUZZ needs clang++ (libFuzzer)")
   endif()
   set(EAAE_SANITIZE ON)
-  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 if(EAAE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -96,6 +95,16 @@ endif()
 # The fuzz entries library is also what the tests replay the corpora through.
 if(EAAE_BUILD_TESTS OR EAAE_FUZZ)
   add_subdirectory(fuzz)
+endif()
+# libFuzzer's coverage (edges and comparisons) on the parsers alone: the fuzz targets are guided
+# through them, and the unit tests built in the same tree run the planners and maps uninstrumented
+# (the comparisons' tracing makes them about three times slower).
+if(EAAE_FUZZ)
+  foreach(t eaae_io eaae_experiments eaae_fuzz_entries)
+    target_compile_options(${t} PRIVATE -fsanitize=fuzzer-no-link)
+  endforeach()
+  set_property(SOURCE src/core/trajectory_csv.cpp TARGET_DIRECTORY eaae_core APPEND
+               PROPERTY COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
 endif()
 if(EAAE_BUILD_TESTS)
   enable_testing()

@@ -2,7 +2,6 @@
 # first on a fresh Debian 12 machine.
 BUILD_DIR ?= build
 SAN_DIR ?= build-asan
-FUZZ_DIR ?= build-fuzz
 FUZZ_SECONDS ?= 60
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
@@ -30,11 +29,16 @@ package: build
 test-release: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 
-# The unit tests alone, at -O1 with line tables only: half the compile time of -O2 -g, and the
-# sanitizers' reports still name file and line.
+# One clang build for the sanitizers and the fuzzers (ASan, UBSan, libFuzzer's coverage): the
+# unit tests and the fuzz targets link the same library, built once. At -O1 with line tables
+# only: half the compile time of -O2 -g, and the sanitizers' reports still name file and line.
+SAN_CONFIGURE = cmake -S . -B $(SAN_DIR) -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DEAAE_FUZZ=ON -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DEAAE_BUILD_BENCHMARKS=OFF \
+  -DEAAE_BUILD_PYTHON=OFF > /dev/null
+
+# The unit tests alone in that build.
 test-sanitizers: deps
-	@cmake -S . -B $(SAN_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEAAE_SANITIZE=ON \
-	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DEAAE_BUILD_BENCHMARKS=OFF > /dev/null
+	@$(SAN_CONFIGURE)
 	@cmake --build $(SAN_DIR) -j $(JOBS) --target eaae_unit_tests
 	@cd $(SAN_DIR) && ctest --output-on-failure -j $(JOBS) -L unit
 
@@ -72,15 +76,12 @@ wind-study: build
 soak: build
 	@bash scripts/soak.sh $(BUILD_DIR)/bin/eaae
 
-# libFuzzer on every parser, FUZZ_SECONDS each (clang, ASan, UBSan).
-# At -O1 with line tables only, as the sanitizer build: libFuzzer's findings still name file and
-# line, and the build takes about half the time of -O2 -g.
+# libFuzzer on every parser, FUZZ_SECONDS each, in the sanitizer build (after `make test` only the
+# fuzz targets' own mains are left to build).
 fuzz: deps
-	@cmake -S . -B $(FUZZ_DIR) -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEAAE_FUZZ=ON \
-	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DEAAE_BUILD_TESTS=OFF \
-	  -DEAAE_BUILD_BENCHMARKS=OFF -DEAAE_BUILD_PYTHON=OFF > /dev/null
-	@cmake --build $(FUZZ_DIR) -j $(JOBS) --target fuzz_targets
-	@bash scripts/fuzz.sh $(FUZZ_DIR) $(FUZZ_SECONDS) $(JOBS)
+	@$(SAN_CONFIGURE)
+	@cmake --build $(SAN_DIR) -j $(JOBS) --target fuzz_targets
+	@bash scripts/fuzz.sh $(SAN_DIR) $(FUZZ_SECONDS) $(JOBS)
 
 bench: build
 	@$(BUILD_DIR)/bin/eaae_bench --benchmark_min_time=0.2
@@ -96,4 +97,4 @@ check-format: deps
 	@bash scripts/check-format.sh
 
 clean:
-	@rm -rf $(BUILD_DIR) $(SAN_DIR) $(FUZZ_DIR)
+	@rm -rf $(BUILD_DIR) $(SAN_DIR)

@@ -1,5 +1,5 @@
 # libFuzzer targets, one per parser (clang only: configure with -DEAAE_FUZZ=ON and clang++).
-# `make fuzz` builds them in build-fuzz/ and runs each for a bounded time on a copy of its corpus.
+# `make fuzz` builds them in the sanitizer build (build-asan/) and runs each for a bounded time on a copy of its corpus.
 add_library(eaae_fuzz_entries STATIC fuzz_entries.cpp)
 target_link_libraries(eaae_fuzz_entries PUBLIC eaae_io eaae_experiments)
 target_include_directories(eaae_fuzz_entries PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
-# Runs every libFuzzer target of BUILD (default build-fuzz) for SECONDS each (default 60) on a
+# Runs every libFuzzer target of BUILD (default build-asan) for SECONDS each (default 60) on a
 # working copy of its corpus (fuzz/corpus/<target>/ + fuzz/regressions/<target>/), JOBS targets
 # at a time (default 1). Findings go to BUILD/findings/<target>/; copy each into
 # fuzz/regressions/<target>/ with a test of its own. Exits non-zero when any target reports a
 # finding (or leaves a new file in its findings), or is not built.
 set -uo pipefail
-build=${1:-build-fuzz}
+build=${1:-build-asan}
 seconds=${2:-60}
 jobs=${3:-1}
 

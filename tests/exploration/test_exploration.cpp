@@ -223,7 +223,14 @@ TEST(DecisionMaker, RetiredClustersAreLeftOutBeforeThePicking) {
   // The cluster filter (mission.retire_unexplorable_clusters): clusters it refuses never
   // become candidates; one that keeps every cluster decides as no filter does.
   const SweptPillarsStart swept;
-  const auto& [world, map, frontiers, esdf, quad, uav, ref] = swept;
+  // Named references, not a structured binding: clang 14 cannot capture bindings in lambdas.
+  [[maybe_unused]] const auto& world = swept.world;
+  [[maybe_unused]] const auto& map = swept.map;
+  [[maybe_unused]] const auto& frontiers = swept.frontiers;
+  [[maybe_unused]] const auto& esdf = swept.esdf;
+  [[maybe_unused]] const auto& quad = swept.quad;
+  [[maybe_unused]] const auto& uav = swept.uav;
+  [[maybe_unused]] const auto& ref = swept.ref;
   const DecisionMaker maker(DecisionParams{}, quad);
   const auto policy = MakePolicy("eaae");
   auto decide = [&](const ClusterFilter& filter) {
@@ -251,7 +258,14 @@ TEST(DecisionMaker, RetiredClustersAreLeftOutBeforeThePicking) {
 
 TEST(DecisionMaker, PillarsStartGivesPlannedCandidatesAndEachPolicyItsOwnChoice) {
   const SweptPillarsStart swept;
-  const auto& [world, map, frontiers, esdf, quad, uav, ref] = swept;
+  // Named references, not a structured binding: clang 14 cannot capture bindings in lambdas.
+  [[maybe_unused]] const auto& world = swept.world;
+  [[maybe_unused]] const auto& map = swept.map;
+  [[maybe_unused]] const auto& frontiers = swept.frontiers;
+  [[maybe_unused]] const auto& esdf = swept.esdf;
+  [[maybe_unused]] const auto& quad = swept.quad;
+  [[maybe_unused]] const auto& uav = swept.uav;
+  [[maybe_unused]] const auto& ref = swept.ref;
   const DecisionMaker maker(DecisionParams{}, quad);
   for (const std::string name : {"eaae", "nearest", "classic"}) {
     RandomStream rng(1, "clustering");
@@ -282,7 +296,14 @@ TEST(DecisionMaker, PillarsStartGivesPlannedCandidatesAndEachPolicyItsOwnChoice)
 // a spent budget stops nothing.
 TEST(DecisionMaker, ASpentBudgetKeepsTheFirstPlannedCandidateAndTimesOutTheRest) {
   const SweptPillarsStart swept;
-  const auto& [world, map, frontiers, esdf, quad, uav, ref] = swept;
+  // Named references, not a structured binding: clang 14 cannot capture bindings in lambdas.
+  [[maybe_unused]] const auto& world = swept.world;
+  [[maybe_unused]] const auto& map = swept.map;
+  [[maybe_unused]] const auto& frontiers = swept.frontiers;
+  [[maybe_unused]] const auto& esdf = swept.esdf;
+  [[maybe_unused]] const auto& quad = swept.quad;
+  [[maybe_unused]] const auto& uav = swept.uav;
+  [[maybe_unused]] const auto& ref = swept.ref;
   DecisionParams params;
   params.threads = 1;  // the candidates in order
   const DecisionMaker maker(params, quad);
@@ -320,7 +341,14 @@ TEST(DecisionMaker, ASpentBudgetKeepsTheFirstPlannedCandidateAndTimesOutTheRest)
 // candidates' planner work; a budget alone would have let them run.
 TEST(DecisionMaker, APassedDeadlineEndsEverySearchAndMarksThem) {
   const SweptPillarsStart swept;
-  const auto& [world, map, frontiers, esdf, quad, uav, ref] = swept;
+  // Named references, not a structured binding: clang 14 cannot capture bindings in lambdas.
+  [[maybe_unused]] const auto& world = swept.world;
+  [[maybe_unused]] const auto& map = swept.map;
+  [[maybe_unused]] const auto& frontiers = swept.frontiers;
+  [[maybe_unused]] const auto& esdf = swept.esdf;
+  [[maybe_unused]] const auto& quad = swept.quad;
+  [[maybe_unused]] const auto& uav = swept.uav;
+  [[maybe_unused]] const auto& ref = swept.ref;
   DecisionParams params;
   params.threads = 1;  // the candidates in order
   const DecisionMaker maker(params, quad);
@@ -359,7 +387,14 @@ TEST(DecisionMaker, APassedDeadlineEndsEverySearchAndMarksThem) {
 // the wind its legs upwind cost more than downwind.
 TEST(DecisionMaker, TheTourRefitsItsLegModelOnceTheEstimatesMove) {
   const SweptPillarsStart swept;
-  const auto& [world, map, frontiers, esdf, quad, uav, ref] = swept;
+  // Named references, not a structured binding: clang 14 cannot capture bindings in lambdas.
+  [[maybe_unused]] const auto& world = swept.world;
+  [[maybe_unused]] const auto& map = swept.map;
+  [[maybe_unused]] const auto& frontiers = swept.frontiers;
+  [[maybe_unused]] const auto& esdf = swept.esdf;
+  [[maybe_unused]] const auto& quad = swept.quad;
+  [[maybe_unused]] const auto& uav = swept.uav;
+  [[maybe_unused]] const auto& ref = swept.ref;
   const DecisionMaker maker(DecisionParams{}, quad);
   const auto policy = MakePolicy("eaae-tour");
   DecisionContext ctx;
@@ -398,7 +433,14 @@ TEST(DecisionMaker, TheTourRefitsItsLegModelOnceTheEstimatesMove) {
 // the same leg costs more energy, and the least-energy rule keeps the planner's own speed.
 TEST(DecisionMaker, SpeedVariantsArePlannedUnderTheirLimitsAndSlowerCostsMoreInStillAir) {
   const SweptPillarsStart swept;
-  const auto& [world, map, frontiers, esdf, quad, uav, ref] = swept;
+  // Named references, not a structured binding: clang 14 cannot capture bindings in lambdas.
+  [[maybe_unused]] const auto& world = swept.world;
+  [[maybe_unused]] const auto& map = swept.map;
+  [[maybe_unused]] const auto& frontiers = swept.frontiers;
+  [[maybe_unused]] const auto& esdf = swept.esdf;
+  [[maybe_unused]] const auto& quad = swept.quad;
+  [[maybe_unused]] const auto& uav = swept.uav;
+  [[maybe_unused]] const auto& ref = swept.ref;
   DecisionParams with;
   with.speed_variants_mps = Vec3(2.0, 3.5, 0.0);
   const DecisionMaker base_maker(DecisionParams{}, quad), variant_maker(with, quad);
@@ -446,7 +488,14 @@ TEST(DecisionMaker, SpeedVariantsArePlannedUnderTheirLimitsAndSlowerCostsMoreInS
 // less does not, and with none fitting the decision is kBatteryLow.
 TEST(DecisionMaker, BatteryBudgetNeedsTheTripPlusTheWayHome) {
   const SweptPillarsStart swept;
-  const auto& [world, map, frontiers, esdf, quad, uav, ref] = swept;
+  // Named references, not a structured binding: clang 14 cannot capture bindings in lambdas.
+  [[maybe_unused]] const auto& world = swept.world;
+  [[maybe_unused]] const auto& map = swept.map;
+  [[maybe_unused]] const auto& frontiers = swept.frontiers;
+  [[maybe_unused]] const auto& esdf = swept.esdf;
+  [[maybe_unused]] const auto& quad = swept.quad;
+  [[maybe_unused]] const auto& uav = swept.uav;
+  [[maybe_unused]] const auto& ref = swept.ref;
   const DecisionMaker maker(DecisionParams{}, quad);
   EnergyBudget budget;
   budget.home_W = world.start_p_W();
@@ -543,7 +592,14 @@ class HomeOnlyFrom : public GlobalPlanner {
 
 TEST(DecisionMaker, WithoutAWayHomeFromTheViewpointItRetracesTheTrip) {
   const SweptPillarsStart swept;
-  const auto& [world, map, frontiers, esdf, quad, uav, ref] = swept;
+  // Named references, not a structured binding: clang 14 cannot capture bindings in lambdas.
+  [[maybe_unused]] const auto& world = swept.world;
+  [[maybe_unused]] const auto& map = swept.map;
+  [[maybe_unused]] const auto& frontiers = swept.frontiers;
+  [[maybe_unused]] const auto& esdf = swept.esdf;
+  [[maybe_unused]] const auto& quad = swept.quad;
+  [[maybe_unused]] const auto& uav = swept.uav;
+  [[maybe_unused]] const auto& ref = swept.ref;
   const DecisionParams params;
   EnergyBudget budget;
   budget.home_W = world.start_p_W() + Vec3(-1.0, 0.0, 0.0);

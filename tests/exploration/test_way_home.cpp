@@ -95,7 +95,13 @@ FlatState FreeStart(const KnownHall& hall, double speed_mps, RandomStream& rng) 
 
 // Under AddressSanitizer (ten times slower) the first of every kSanitizedShare starts only: the
 // same code paths for the sanitizers, and the Release build flies every start.
-#if defined(__SANITIZE_ADDRESS__)
+// GCC defines __SANITIZE_ADDRESS__; clang 14 only answers __has_feature.
+#if defined(__has_feature)
+#define EAAE_TEST_ASAN __has_feature(address_sanitizer)
+#else
+#define EAAE_TEST_ASAN defined(__SANITIZE_ADDRESS__)
+#endif
+#if EAAE_TEST_ASAN || defined(__SANITIZE_ADDRESS__)
 constexpr int kSanitizedShare = 4;
 #else
 constexpr int kSanitizedShare = 1;
