@@ -33,23 +33,49 @@ std::int64_t Esdf::Update(const OccupancyMap& map, const ScanUpdate& update) {
 }
 
 void Esdf::MarkDirty(const OccupancyMap& map, const ScanUpdate& update) {
+  DirtyBox box{Index3::Constant(1 << 30), Index3::Constant(-1)};
   for (std::int64_t i : update.changed) {
     const std::uint8_t now = IsObstacle(map.State(i)) ? 1 : 0;
     if (now == obstacle_.Get(i)) continue;
     const Index3 c = geometry_.Coord(i);
-    dirty_lo_ = dirty_lo_.cwiseMin(c);
-    dirty_hi_ = dirty_hi_.cwiseMax(c);
+    box.lo = box.lo.cwiseMin(c);
+    box.hi = box.hi.cwiseMax(c);
   }
+  if ((box.hi.array() < box.lo.array()).any()) return;
+  // Joined with any box it overlaps when one transform of both costs no more than two.
+  for (bool joined = true; joined;) {
+    joined = false;
+    for (size_t k = 0; k < dirty_.size(); ++k) {
+      const DirtyBox both{box.lo.cwiseMin(dirty_[k].lo), box.hi.cwiseMax(dirty_[k].hi)};
+      if (WorkOf(both) > WorkOf(box) + WorkOf(dirty_[k])) continue;
+      box = both;
+      dirty_.erase(dirty_.begin() + static_cast<std::ptrdiff_t>(k));
+      joined = true;
+      break;
+    }
+  }
+  dirty_.push_back(box);
+}
+
+std::int64_t Esdf::WorkOf(const DirtyBox& b) const {
+  const int margin =
+      2 * static_cast<int>(std::ceil(params_.max_distance_m / geometry_.resolution_m()));
+  const Index3 lo = (b.lo.array() - margin).max(0).matrix();
+  const Index3 hi = (b.hi.array() + margin).min(geometry_.dims().array() - 1).matrix();
+  return static_cast<std::int64_t>(hi.x() - lo.x() + 1) * (hi.y() - lo.y() + 1) *
+         (hi.z() - lo.z() + 1);
 }
 
 std::int64_t Esdf::Flush(const OccupancyMap& map) {
-  if (!dirty()) return 0;
   const int margin = static_cast<int>(std::ceil(params_.max_distance_m / geometry_.resolution_m()));
-  const Index3 lo = (dirty_lo_.array() - margin).max(0).matrix();
-  const Index3 hi = (dirty_hi_.array() + margin).min(geometry_.dims().array() - 1).matrix();
-  dirty_lo_ = Index3::Constant(1 << 30);
-  dirty_hi_ = Index3::Constant(-1);
-  return ComputeBox(map, lo, hi);
+  std::int64_t recomputed = 0;
+  for (const DirtyBox& b : dirty_) {
+    const Index3 lo = (b.lo.array() - margin).max(0).matrix();
+    const Index3 hi = (b.hi.array() + margin).min(geometry_.dims().array() - 1).matrix();
+    recomputed += ComputeBox(map, lo, hi);
+  }
+  dirty_.clear();
+  return recomputed;
 }
 
 void Esdf::Recompute(const OccupancyMap& map) {

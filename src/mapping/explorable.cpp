@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "eaae/core/error.hpp"
 
@@ -55,24 +56,54 @@ ExplorableSpace::ExplorableSpace(const OccupancyMap& map, const Esdf& esdf,
     margin_lo_[a] = lo;
     margin_hi_[a] = hi;
   }
-  const double res = g.resolution_m();
-  const int reach = static_cast<int>(std::floor(radius_m_ / res));
-  for (int z = -reach; z <= reach; ++z)
-    for (int y = -reach; y <= reach; ++y)
-      for (int x = -reach; x <= reach; ++x)
-        if (res * std::sqrt(static_cast<double>(x * x + y * y + z * z)) <= radius_m_)
-          ball_.emplace_back(x, y, z);
+  ball_ = BallOffsets(g.resolution_m(), radius_m_);
+  // shells_[k]: the offsets b of the ball with b + o_k outside it, o_k the k-th neighbour offset.
+  for (const Index3& o : Neighbours26()) {
+    std::vector<Index3>& shell = shells_.emplace_back();
+    for (const Index3& b : ball_) {
+      if (std::find(ball_.begin(), ball_.end(), Index3(b + o)) == ball_.end()) shell.push_back(b);
+    }
+  }
 }
 
 ExplorableSpace::ExplorableSpace(const OccupancyMap& map, const Esdf& esdf,
                                  const ExplorableParams& params,
-                                 const VoxelPages<float>* occupied_since_s)
+                                 const OccupiedReach* once_occupied)
     : ExplorableSpace(map, esdf, params) {
-  Require(occupied_since_s != nullptr && occupied_since_s->size() == map.geometry().size(),
-          "occupied_since_s.size()",
-          occupied_since_s != nullptr ? static_cast<double>(occupied_since_s->size()) : 0.0,
+  Require(once_occupied != nullptr && once_occupied->size() == map.geometry().size(),
+          "once_occupied.size()",
+          once_occupied != nullptr ? static_cast<double>(once_occupied->size()) : 0.0,
           "one value per voxel of the map");
-  occupied_since_s_ = occupied_since_s;
+  Require(once_occupied->radius_m() == radius_m_, "once_occupied.radius_m()",
+          once_occupied->radius_m(), "the body's radius");
+  once_occupied_ = once_occupied;
+}
+
+std::vector<Index3> BallOffsets(double resolution_m, double radius_m) {
+  std::vector<Index3> ball;
+  const int reach = static_cast<int>(std::floor(radius_m / resolution_m));
+  for (int z = -reach; z <= reach; ++z)
+    for (int y = -reach; y <= reach; ++y)
+      for (int x = -reach; x <= reach; ++x)
+        if (resolution_m * std::sqrt(static_cast<double>(x * x + y * y + z * z)) <= radius_m)
+          ball.emplace_back(x, y, z);
+  return ball;
+}
+
+OccupiedReach::OccupiedReach(const GridGeometry& geometry, double radius_m)
+    : geometry_(geometry), radius_m_(radius_m) {
+  Require(radius_m > 0.0, "radius_m", radius_m, "> 0");
+  ball_ = BallOffsets(geometry.resolution_m(), radius_m);
+  reached_ = VoxelPages<std::uint8_t>(geometry.size(), 0);
+}
+
+void OccupiedReach::Add(std::int64_t index) {
+  // The ball is symmetric: the voxels whose balls hold `index` are those of its own ball.
+  const Index3 c = geometry_.Coord(index);
+  for (const Index3& b : ball_) {
+    const Index3 v = c + b;
+    if (geometry_.InGrid(v)) reached_.Ref(geometry_.Linear(v)) = 1;
+  }
 }
 
 bool ExplorableSpace::BodyFits(std::int64_t index) const {
@@ -82,12 +113,7 @@ bool ExplorableSpace::BodyFits(std::int64_t index) const {
   if (!(c.array() >= margin_lo_.array()).all() || !(c.array() <= margin_hi_.array()).all()) {
     return false;
   }
-  if (occupied_since_s_ == nullptr) return true;
-  for (const Index3& b : ball_) {
-    const Index3 v = c + b;
-    if (g.InGrid(v) && occupied_since_s_->Get(g.Linear(v)) >= 0.0f) return false;
-  }
-  return true;
+  return once_occupied_ == nullptr || !once_occupied_->Reached(index);
 }
 
 bool ExplorableSpace::IsPlace(std::int64_t index) const {
@@ -115,7 +141,7 @@ std::vector<UnknownRegion> ExplorableSpace::Search(std::span<const std::int64_t>
   const double flood_cap_m3 = pockets ? std::max(volume_cap_m3, kMaxPocket_m3) : volume_cap_m3;
   if (mark_.size() != g.size()) mark_ = VoxelPages<std::uint8_t>(g.size(), 0);
   VoxelPages<std::uint8_t>& mark = mark_;
-  std::vector<std::int64_t> open;
+  std::vector<std::pair<std::int64_t, int>> open;  // a place, and the neighbour it came from
   std::vector<std::int64_t>& covered = covered_;
   std::vector<UnknownRegion> out;
   reached_.clear();
@@ -146,17 +172,18 @@ std::vector<UnknownRegion> ExplorableSpace::Search(std::span<const std::int64_t>
       r.max_W = -r.min_W;
       Index3 lo = g.Coord(seed), hi = lo;
       reach(seed);
-      open.assign(1, seed);
+      open.assign(1, {seed, -1});
       covered.clear();
       covered_listed_ = true;
       while (!open.empty() && r.volume_m3 < flood_cap_m3) {
-        const std::int64_t i = open.back();
+        const auto [i, via] = open.back();
         open.pop_back();
         ++r.places;
         const Index3 c = g.Coord(i);
         lo = lo.cwiseMin(c);
         hi = hi.cwiseMax(c);
-        for (const Index3& b : ball_) {
+        // Reached from a neighbour: the part of its ball shared with this one is covered.
+        for (const Index3& b : via < 0 ? ball_ : shells_[static_cast<size_t>(via)]) {
           const Index3 v = c + b;
           if (!g.InGrid(v)) continue;
           const std::int64_t j = g.Linear(v);
@@ -172,13 +199,14 @@ std::vector<UnknownRegion> ExplorableSpace::Search(std::span<const std::int64_t>
           }
           r.volume_m3 += voxel_m3;
         }
-        for (const Index3& o2 : Neighbours26()) {
-          const Index3 v = c + o2;
+        const std::vector<Index3>& around = Neighbours26();
+        for (size_t k = 0; k < around.size(); ++k) {
+          const Index3 v = c + around[k];
           if (!g.InGrid(v)) continue;
           const std::int64_t j = g.Linear(v);
           if ((mark.Get(j) & kReached) != 0 || !IsPlace(j)) continue;
           reach(j);
-          open.push_back(j);
+          open.emplace_back(j, static_cast<int>(k));
         }
       }
       r.min_W = g.Center(lo);

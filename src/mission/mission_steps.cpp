@@ -187,6 +187,7 @@ void Mission::AfterMapUpdate(MissionState& st, const ScanUpdate& u) const {
     if (st.map->State(i) == VoxelState::kOccupied &&
         st.first_occupied_s.Get(i) == MissionState::kNeverOccupied) {
       st.first_occupied_s.Ref(i) = t_s;
+      st.once_occupied.Add(i);
     }
   }
   WakeAround(st, u.changed);
@@ -983,7 +984,7 @@ PlanControl Mission::Control(const MissionState& st) const {
 ExplorableSpace Mission::Explorable(const MissionState& st) const {
   const double r = config_.quad.collision_radius_m;
   const ExplorableParams p{r, r + config_.decision.clearance_margin_m};
-  return ExplorableSpace(*st.map, *st.esdf, p, &st.first_occupied_s);
+  return ExplorableSpace(*st.map, *st.esdf, p, &st.once_occupied);
 }
 
 const std::vector<std::int64_t>& Mission::AwakeFrontier(MissionState& st) const {

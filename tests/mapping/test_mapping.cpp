@@ -498,6 +498,56 @@ TEST(Esdf, MatchesBruteForceAndIncrementalMatchesFull) {
   EXPECT_EQ(u.Distance(0), 0.0f);
 }
 
+TEST(Esdf, UpdatesFarApartAreRecomputedApartAndGiveTheWholeField) {
+  // Two corners of a 12 m room change between flushes (two UAVs' frames): each is recomputed in
+  // its own box, not the box round both, and the field is the full recomputation's, exactly.
+  const Aabb box{Vec3(0, 0, 0), Vec3(12, 12, 1)};
+  auto map = Map(MapBackend::kNative, box);
+  const GridGeometry& g = map->geometry();
+  EsdfParams params;
+  params.max_distance_m = 0.5;
+  Esdf inc(g, params);
+  ScanUpdate near_origin, far_corner;
+  for (const Vec3& p : {Vec3(1.0, 1.0, 0.5), Vec3(1.2, 1.0, 0.5)}) {
+    const std::int64_t i = *g.IndexOf(p);
+    map->SetLogOdds(i, 2.0f);
+    near_origin.changed.push_back(i);
+  }
+  for (const Vec3& p : {Vec3(11.0, 11.0, 0.5), Vec3(11.0, 10.6, 0.5)}) {
+    const std::int64_t i = *g.IndexOf(p);
+    map->SetLogOdds(i, 2.0f);
+    far_corner.changed.push_back(i);
+  }
+  inc.MarkDirty(*map, near_origin);
+  inc.MarkDirty(*map, far_corner);
+  ASSERT_TRUE(inc.dirty());
+  // Each box: its flipped voxels' box grown by 5 voxels (0.5 m) on every side, clipped to the
+  // 10 voxels of height: 13 x 11 x 10 and 11 x 15 x 10; the box round both would be 120 x 120 x 10.
+  EXPECT_EQ(inc.Flush(*map), 13 * 11 * 10 + 11 * 15 * 10);
+  EXPECT_FALSE(inc.dirty());
+  Esdf full(g, params);
+  full.Recompute(*map);
+  for (std::int64_t i = 0; i < g.size(); ++i) ASSERT_EQ(inc.Distance(i), full.Distance(i)) << i;
+  EXPECT_NEAR(inc.DistanceAt(Vec3(1.05, 1.45, 0.55)), 0.4, 1e-6);  // 4 voxels from (1.05, 1.05)
+}
+
+TEST(OccupiedReach, ReachesTheVoxelsWithinTheRadiusOfOnesAdded) {
+  const Aabb box{Vec3(0, 0, 0), Vec3(2, 2, 1)};
+  const GridGeometry g(box, 0.1);
+  OccupiedReach reach(g, 0.25);
+  const std::vector<Index3> ball = BallOffsets(0.1, 0.25);
+  EXPECT_EQ(ball.size(), 81u);  // the offsets of squared length at most 6 (2.5 voxels)
+  const std::int64_t a = *g.IndexOf(Vec3(1.05, 1.05, 0.55));
+  const std::int64_t b = *g.IndexOf(Vec3(0.05, 0.05, 0.05));  // a corner: its ball is clipped
+  reach.Add(a);
+  reach.Add(b);
+  for (std::int64_t i = 0; i < g.size(); ++i) {
+    const double da = (g.Center(i) - g.Center(a)).norm(), db = (g.Center(i) - g.Center(b)).norm();
+    ASSERT_EQ(reach.Reached(i), da <= 0.25 + 1e-9 || db <= 0.25 + 1e-9) << i;
+  }
+  EXPECT_THROW(OccupiedReach(g, 0.0), ParameterError);
+}
+
 TEST(Esdf, InterpolatesWithAGradientPointingAway) {
   const Aabb box{Vec3(0, 0, 0), Vec3(3, 3, 1)};
   auto map = Map(MapBackend::kNative, box);

@@ -50,7 +50,7 @@ class Esdf {
   /// each frame, Flush before the field is read. Returns what Flush recomputed.
   void MarkDirty(const OccupancyMap& map, const ScanUpdate& update);
   std::int64_t Flush(const OccupancyMap& map);
-  bool dirty() const { return (dirty_hi_.array() >= dirty_lo_.array()).all(); }
+  bool dirty() const { return !dirty_.empty(); }
   /// Recomputes every voxel.
   void Recompute(const OccupancyMap& map);
   /// Distance at a voxel, m.
@@ -88,7 +88,16 @@ class Esdf {
   // take no memory.
   VoxelPages<float> dist_;
   VoxelPages<std::uint8_t> obstacle_;  // obstacle status the field was last computed for
-  Index3 dirty_lo_{Index3::Constant(1 << 30)}, dirty_hi_{Index3::Constant(-1)};
+  // The boxes of flipped voxels not yet recomputed, each an update's (or several overlapping
+  // ones'): updates far apart (a team's UAVs across a hall) are recomputed apart, not as the box
+  // round all of them. The field is the same either way: a voxel between them is within
+  // max_distance of no flip.
+  struct DirtyBox {
+    Index3 lo, hi;
+  };
+  std::vector<DirtyBox> dirty_;
+  // Voxels ComputeBox would transform for `b` (grown by the margin twice, clipped to the grid).
+  std::int64_t WorkOf(const DirtyBox& b) const;
   // Scratch buffers reused between updates.
   std::vector<float> work_;
   std::vector<EsdfScratch> scratch_;  // one per thread

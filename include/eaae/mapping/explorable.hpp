@@ -38,18 +38,43 @@ struct ExplorableParams {
   double clearance_m{0.25};
 };
 
+/// The offsets of the voxels whose centres lie within `radius_m` of a voxel's centre, on a grid
+/// of `resolution_m`.
+std::vector<Index3> BallOffsets(double resolution_m, double radius_m);
+
+/// The voxels within a body's radius of a voxel the map has ever held occupied, kept as the map
+/// learns, so that ExplorableSpace asks one voxel instead of the body's ball. Rays that graze a
+/// surface can clear its voxels again, which would open a way into the obstacle behind it.
+class OccupiedReach {
+ public:
+  OccupiedReach() = default;
+  /// Throws ParameterError unless radius_m > 0.
+  OccupiedReach(const GridGeometry& geometry, double radius_m);
+  /// Voxel `index` is (or was) occupied: every voxel within the radius of it is reached, for good.
+  void Add(std::int64_t index);
+  /// Some voxel once occupied lies within the radius of voxel `index`.
+  bool Reached(std::int64_t index) const { return reached_.Get(index) != 0; }
+  double radius_m() const { return radius_m_; }
+  std::int64_t size() const { return reached_.size(); }
+  std::int64_t bytes() const { return reached_.bytes(); }
+
+ private:
+  GridGeometry geometry_;
+  double radius_m_{0.0};
+  std::vector<Index3> ball_;
+  VoxelPages<std::uint8_t> reached_;
+};
+
 /// Not for concurrent calls: the queries share scratch memory.
 class ExplorableSpace {
  public:
   /// `esdf` must measure the distance to occupied voxels only (unknown not counted) and be
   /// current; both must outlive this. Throws ParameterError on parameters out of range.
   ExplorableSpace(const OccupancyMap& map, const Esdf& esdf, const ExplorableParams& params);
-  /// Also keeps the body clear of every voxel the map once held occupied: `occupied_since_s`
-  /// gives, by grid index, the time each voxel first became occupied (negative: never). Rays
-  /// that graze a surface can clear its voxels again, which would open a way into the obstacle
-  /// behind it. It must outlive this and hold a value per voxel of the map.
+  /// Also keeps the body clear of every voxel the map once held occupied (`once_occupied`, of
+  /// the body's radius over the map's grid; it must outlive this).
   ExplorableSpace(const OccupancyMap& map, const Esdf& esdf, const ExplorableParams& params,
-                  const VoxelPages<float>* occupied_since_s);
+                  const OccupiedReach* once_occupied);
 
   /// The body fits round the voxel's centre: inside the bounds by its radius, no occupied voxel
   /// centre within the clearance, and none once occupied within its radius.
@@ -97,7 +122,10 @@ class ExplorableSpace {
   // The grid coordinates a place's centre may take: radius_m from the bounds (they are walls).
   Index3 margin_lo_{Index3::Zero()}, margin_hi_{Index3::Zero()};
   std::vector<Index3> ball_;  ///< offsets of the voxels the body overlaps round a place
-  const VoxelPages<float>* occupied_since_s_{nullptr};
+  /// By neighbour (Neighbours26's order), the ball's offsets outside the ball round that
+  /// neighbour, in the ball's order: what a place reached from it can newly cover.
+  std::vector<std::vector<Index3>> shells_;
+  const OccupiedReach* once_occupied_{nullptr};
   // Scratch of Regions, a byte a voxel in pages, cleared after each call (so one caller at a
   // time): through the lists of the voxels marked while they are short, else page by page.
   mutable VoxelPages<std::uint8_t> mark_;

@@ -14,6 +14,7 @@
 #include "eaae/core/random.hpp"
 #include "eaae/dynamics/energy_estimator.hpp"
 #include "eaae/estimation/tracking_margin.hpp"
+#include "eaae/mapping/explorable.hpp"
 #include "eaae/mission/mission.hpp"
 #include "eaae/planning/keep_out_checker.hpp"
 
@@ -153,11 +154,13 @@ struct MissionState : MissionMap {
     dormant = VoxelPages<std::uint8_t>(n, 0);
     looked_at = VoxelPages<std::uint8_t>(n, 0);
     first_occupied_s = VoxelPages<float>(n, kNeverOccupied);
+    once_occupied = OccupiedReach(this->map->geometry(), quad.collision_radius_m);
   }
   /// Bytes the per-voxel structures hold: map, distance field, frontier, and the records here.
   std::int64_t VoxelBytes() const {
     return map->MemoryBytes() + esdf->MemoryBytes() + frontiers->MemoryBytes() + visits.bytes() +
-           dormant.bytes() + looked_at.bytes() + first_occupied_s.bytes();
+           dormant.bytes() + looked_at.bytes() + first_occupied_s.bytes() +
+           once_occupied.bytes();
   }
   /// first_occupied_s of a voxel never seen occupied.
   static constexpr float kNeverOccupied = -1.0f;
@@ -231,6 +234,9 @@ struct MissionState : MissionMap {
   /// Per voxel: the mission time it first became occupied, for the replay's growing map (and
   /// the ending's test, which keeps the body clear of every voxel once occupied).
   VoxelPages<float> first_occupied_s;
+  /// The voxels within the collision radius of one in first_occupied_s (the explorable-space
+  /// test's).
+  OccupiedReach once_occupied;
   TimingMeans timing;
   MissionResult out;
   // The battery (enabled only).
