@@ -67,8 +67,7 @@ ExplorableSpace::ExplorableSpace(const OccupancyMap& map, const Esdf& esdf,
 }
 
 ExplorableSpace::ExplorableSpace(const OccupancyMap& map, const Esdf& esdf,
-                                 const ExplorableParams& params,
-                                 const OccupiedReach* once_occupied)
+                                 const ExplorableParams& params, const OccupiedReach* once_occupied)
     : ExplorableSpace(map, esdf, params) {
   Require(once_occupied != nullptr && once_occupied->size() == map.geometry().size(),
           "once_occupied.size()",

@@ -159,8 +159,7 @@ struct MissionState : MissionMap {
   /// Bytes the per-voxel structures hold: map, distance field, frontier, and the records here.
   std::int64_t VoxelBytes() const {
     return map->MemoryBytes() + esdf->MemoryBytes() + frontiers->MemoryBytes() + visits.bytes() +
-           dormant.bytes() + looked_at.bytes() + first_occupied_s.bytes() +
-           once_occupied.bytes();
+           dormant.bytes() + looked_at.bytes() + first_occupied_s.bytes() + once_occupied.bytes();
   }
   /// first_occupied_s of a voxel never seen occupied.
   static constexpr float kNeverOccupied = -1.0f;
