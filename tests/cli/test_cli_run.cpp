@@ -1009,6 +1009,34 @@ TEST(CliRun, ABadFailUavExits2NamingTheOption) {
   EXPECT_NE(r.err.find("mission.fail_uav = 3"), std::string::npos) << r.err;
 }
 
+TEST(CliRun, UavsOnTheCommandLineFlyATeamIntoAFolderPerUav) {
+  // `--uavs 2` is mission.uavs: UAV 2 starts uav_spacing_m (2 m) across the start's heading,
+  // each UAV writes a lone run's files in its own folder, the team's summary.json names both.
+  const std::string dir = TempDir("run_uavs");
+  WriteFile(dir + "/fl.yaml", "mission: {decision_latency_s: 0.03}\n");
+  const CliResult r = RunCli("run --world simple --seed 1 --uavs 2 --max-time 6 --config " + dir +
+                             "/fl.yaml --out " + dir + "/team");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json team = Summary(dir + "/team");
+  EXPECT_EQ(team["uavs"], 2);
+  ASSERT_EQ(team["per_uav"].size(), 2u);
+  const nlohmann::json &s1 = team["per_uav"][0]["start"], &s2 = team["per_uav"][1]["start"];
+  EXPECT_NEAR(std::hypot(s2[0].get<double>() - s1[0].get<double>(),
+                         s2[1].get<double>() - s1[1].get<double>()),
+              2.0, 1e-9);
+  EXPECT_GE(team["min_separation_m"].get<double>(), 1.0);
+  EXPECT_EQ(team["collisions"], 0);
+  for (const char* uav : {"uav1", "uav2"}) {
+    const std::string folder = dir + "/team/" + uav;
+    EXPECT_EQ(ReadFile(folder + "/timeline.csv").rfind("t,x,y,z,", 0), 0u) << uav;
+    EXPECT_NEAR(Summary(folder)["explore_time_s"].get<double>(), 6.0, 0.2) << uav;
+  }
+  const CliResult bad = RunCli("run --world simple --uavs 0 --out " + dir + "/bad");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("uavs"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/bad/summary.json"));
+}
+
 TEST(CliRun, BadConfigExits2NamingKeyAndLine) {
   const std::string dir = TempDir("run_bad");
   WriteFile(dir + "/unknown.yaml", "mission:\n  max_time_s: 10\n  colour: red\n");
