@@ -7,6 +7,7 @@
 
 #include "eaae/exploration/decision.hpp"
 #include "eaae/io/world_io.hpp"
+#include "eaae/mapping/explorable.hpp"
 #include "eaae/sensing/depth_camera.hpp"
 
 namespace eaae {
@@ -130,6 +131,31 @@ void BM_DecisionCycle(benchmark::State& state) {
   state.counters["paths_joined"] = benchmark::Counter(static_cast<double>(joined));
   state.counters["total_ms"] = benchmark::Counter(median(total));
 }
+// The explorable-space test a mission makes at each decision (ExplorableLeft floods the space
+// left up to its tolerance) and for each cluster: here the whole flood of the unknown space
+// beside the frontier of the half-explored pillars, as a mission asks it (the once-occupied
+// voxels' reach kept, the planners' clearance).
+void BM_ExplorableVolume(benchmark::State& state) {
+  static const Scene half = MakeScene(true);
+  const QuadrotorParams quad;
+  const double r = quad.collision_radius_m;
+  OccupiedReach reach(half.map->geometry(), r);
+  half.map->ForEachKnown([&](std::int64_t i, float) {
+    if (half.map->State(i) == VoxelState::kOccupied) reach.Add(i);
+  });
+  const ExplorableSpace space(*half.map, *half.esdf,
+                              ExplorableParams{r, r + DecisionParams{}.clearance_margin_m}, &reach);
+  double volume_m3 = 0.0;
+  for (auto _ : state) {
+    volume_m3 = space.UnexploredVolumeM3(half.frontiers->voxels());
+    benchmark::DoNotOptimize(volume_m3);
+  }
+  state.counters["unexplored_m3"] = benchmark::Counter(volume_m3);
+  state.counters["frontier_voxels"] =
+      benchmark::Counter(static_cast<double>(half.frontiers->voxels().size()));
+}
+BENCHMARK(BM_ExplorableVolume)->Unit(benchmark::kMillisecond);
+
 // Args: {0 = start, 1 = half explored}, {threads}, {0 = eaae, 1 = eaae-tour},
 // {a tour policy's paths kept from the decision before: 0 no, 1 yes},
 // {a tour policy's long pairs joined through other tour points: 0 no (all searched), 1 yes}
