@@ -282,4 +282,66 @@ Trajectory MinimumSnapThrough(std::span<const Vec3> waypoints_W, std::span<const
   return Trajectory(std::move(segments), 0.0);
 }
 
+Trajectory HoldAt(const Vec3& p_W, double yaw_rad, double t0_s) {
+  constexpr double kHoldPiece_s = 0.1;
+  PolynomialSegment s;
+  s.duration_s = kHoldPiece_s;
+  s.coeffs.col(0) << p_W, yaw_rad;
+  return Trajectory({s}, t0_s);
+}
+
+namespace {
+
+PolynomialSegment BrakeSegment(const FlatState& f, double T) {
+  Require(std::isfinite(T) && T > 0.0, "brake_s", T, "> 0");
+  // Velocity, acceleration and jerk zero at T: the last three coefficients.
+  Eigen::Matrix3d A;
+  A << 3 * T * T, 4 * T * T * T, 5 * T * T * T * T, 6 * T, 12 * T * T, 20 * T * T * T, 6, 24 * T,
+      60 * T * T;
+  const auto solver = A.partialPivLu();
+  PolynomialSegment brake;
+  brake.duration_s = T;
+  for (int row = 0; row < 3; ++row) {
+    const double p0 = f.p_W[row], v0 = f.v_W[row], a0 = f.a_W[row];
+    const Eigen::Vector3d c = solver.solve(Eigen::Vector3d(-v0 - a0 * T, -a0, 0.0));
+    brake.coeffs.row(row).head<6>() << p0, v0, 0.5 * a0, c[0], c[1], c[2];
+  }
+  brake.coeffs(3, 0) = f.yaw_rad;
+  return brake;
+}
+
+}  // namespace
+
+Trajectory BrakeAndHold(const FlatState& f, double brake_s, double hold_s) {
+  const PolynomialSegment brake = BrakeSegment(f, brake_s);
+  PolynomialSegment hold;
+  hold.duration_s = hold_s;
+  for (int row = 0; row < 3; ++row) hold.coeffs(row, 0) = brake.Evaluate(row, 0, brake_s);
+  hold.coeffs(3, 0) = f.yaw_rad;
+  return Trajectory({brake, hold}, f.t_s);
+}
+
+Trajectory YawScan(const FlatState& from, double max_yaw_rate_radps) {
+  Require(std::isfinite(max_yaw_rate_radps) && max_yaw_rate_radps > 0.0, "max_yaw_rate_radps",
+          max_yaw_rate_radps, "> 0");
+  // Quarter turns: waypoint yaws are unwrapped to the nearest equivalent, so a single 2 pi step
+  // would be no turn at all.
+  constexpr int kQuarters = 4;
+  constexpr double kPeakToMeanRate = 2.3;  // rest-to-rest degree-7 profiles peak at about 2.2x
+  const std::vector<Vec3> wp(kQuarters + 1, from.p_W);
+  std::vector<double> yaw;
+  for (int k = 0; k <= kQuarters; ++k) yaw.push_back(from.yaw_rad + 0.5 * M_PI * k);
+  const std::vector<double> T(kQuarters, kPeakToMeanRate * 0.5 * M_PI / max_yaw_rate_radps);
+  return MinimumSnapThrough(wp, yaw, T).Retimed(from.t_s);
+}
+
+Trajectory BrakeThenScan(const FlatState& f, double brake_s, double max_yaw_rate_radps) {
+  if (brake_s <= 0.0) return YawScan(f, max_yaw_rate_radps);
+  const PolynomialSegment brake = BrakeSegment(f, brake_s);
+  FlatState rest;
+  for (int row = 0; row < 3; ++row) rest.p_W[row] = brake.Evaluate(row, 0, brake_s);
+  rest.yaw_rad = f.yaw_rad;
+  return Trajectory({brake}, f.t_s).FollowedBy(YawScan(rest, max_yaw_rate_radps));
+}
+
 }  // namespace eaae

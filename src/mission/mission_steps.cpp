@@ -25,6 +25,8 @@ constexpr double kLatencyMargin = 1.25;
 constexpr double kLatencyPad_s = 0.005;
 constexpr double kProgressPeriod_s = 1.0;
 constexpr double kTimeEpsilon_s = 1e-9;  // "due now" despite rounding of summed periods
+// A reference slower than this is taken as at rest: a scan starts from it with no brake.
+constexpr double kStill_mps = 0.05, kStill_mps2 = 0.05;
 // A landing is down within this of touchdown height; one not yet down when its overrun runs
 // out (gusts push the vehicle about) goes on for up to this many overruns more.
 constexpr double kLandingOverruns = 3.0;
@@ -40,28 +42,6 @@ int YawSector(const Quat& q_WB) {
   const double yaw = std::atan2(R(1, 0), R(0, 0));  // in [-pi, pi]
   const int k = static_cast<int>(std::floor((yaw + M_PI) / (2.0 * M_PI) * kYawSectors));
   return std::clamp(k, 0, kYawSectors - 1);
-}
-
-// At rest at p with the yaw; held for ever (a trajectory holds its end).
-Trajectory Hold(const Vec3& p, double yaw, double t0) {
-  constexpr double kHoldPiece_s = 0.1;
-  PolynomialSegment s;
-  s.duration_s = kHoldPiece_s;
-  s.coeffs.col(0) << p, yaw;
-  return Trajectory({s}, t0);
-}
-
-// A full turn in place from the reference state, at the planner's yaw-rate limit.
-Trajectory YawScan(const FlatState& from, double max_yaw_rate) {
-  // A full turn in quarter turns: waypoint yaws are unwrapped to the nearest equivalent, so a
-  // single 2*pi step would be no turn at all.
-  constexpr int kQuarters = 4;
-  constexpr double kPeakToMeanRate = 2.3;  // rest-to-rest degree-7 profiles peak at about 2.2x
-  const std::vector<Vec3> wp(kQuarters + 1, from.p_W);
-  std::vector<double> yaw;
-  for (int k = 0; k <= kQuarters; ++k) yaw.push_back(from.yaw_rad + 0.5 * M_PI * k);
-  const std::vector<double> T(kQuarters, kPeakToMeanRate * 0.5 * M_PI / max_yaw_rate);
-  return MinimumSnapThrough(wp, yaw, T).Retimed(from.t_s);
 }
 
 // What a replay shows of a decision.
@@ -107,7 +87,7 @@ void Mission::Start(MissionState& st) const {
   st.sim.Reset(s0, 0.0);
   st.estimate = st.estimate_error.Estimate(0.0, s0);
   if (st.model_sim) st.model_sim->Reset(s0, 0.0);
-  st.reference = Hold(s0.p_WB, start_.yaw_rad, 0.0);
+  st.reference = HoldAt(s0.p_WB, start_.yaw_rad, 0.0);
   st.p_prev_W = s0.p_WB;
   st.latency_estimate_s =
       M.decision_latency_s >= 0.0 ? M.decision_latency_s : kFirstLatencyEstimate_s;
@@ -722,8 +702,13 @@ double Mission::ReadyAt(const MissionState& st, double from_t_s, double compute_
 // The trajectory from from_t_s on is free (beside p_body only obstacles count).
 bool Mission::FreeFrom(const MissionState& st, const Trajectory& traj, double from_t_s,
                        const Vec3& p_body_W) const {
+  return FreeFrom(traj, from_t_s, p_body_W, *st.map_checker);
+}
+
+bool Mission::FreeFrom(const Trajectory& traj, double from_t_s, const Vec3& p_body_W,
+                       const CollisionChecker& checker) const {
   for (double x = from_t_s; x <= traj.EndTime(); x += config_.mission.path_check_dt_s) {
-    if (!IsFreeBesideBody(*st.map_checker, traj.Sample(x).p_W, p_body_W)) return false;
+    if (!IsFreeBesideBody(checker, traj.Sample(x).p_W, p_body_W)) return false;
   }
   return true;
 }
@@ -736,31 +721,36 @@ void Mission::FlushEsdf(MissionState& st) const {
   st.timing.esdf.Add(ew.ElapsedMs());
 }
 
-namespace {
-
-// From f to rest in T: p(t) = p0 + v0 t + a0 t^2 / 2 + c3 t^3 + c4 t^4 + c5 t^5 with velocity,
-// acceleration and jerk zero at T; then held for hold_s.
-Trajectory BrakeAndHold(const FlatState& f, double T, double hold_s) {
-  Eigen::Matrix3d A;
-  A << 3 * T * T, 4 * T * T * T, 5 * T * T * T * T, 6 * T, 12 * T * T, 20 * T * T * T, 6, 24 * T,
-      60 * T * T;
-  const auto solver = A.partialPivLu();
-  PolynomialSegment brake;
-  brake.duration_s = T;
-  for (int row = 0; row < 3; ++row) {
-    const double p0 = f.p_W[row], v0 = f.v_W[row], a0 = f.a_W[row];
-    const Eigen::Vector3d c = solver.solve(Eigen::Vector3d(-v0 - a0 * T, -a0, 0.0));
-    brake.coeffs.row(row).head<6>() << p0, v0, 0.5 * a0, c[0], c[1], c[2];
+// Braking at half the planner's acceleration (at least kMinBrake_s, so that a slow UAV stops
+// smoothly too), else at the whole: the first whose way to rest is free in the map and keeps
+// apart from the teammates where their plans put them at the same times. The teammates' balls
+// of the checkers stand where each is now, which a brake's seconds would outrun: two UAVs braking
+// at once must not stop in each other's way.
+std::optional<double> Mission::ClearBrake_s(const MissionState& st, const FlatState& f) const {
+  for (double share : {0.5, 1.0}) {
+    const double T = BrakeDuration_s(f.v_W.norm(), share * config_.decision.planner.max_acc_mps2);
+    const Trajectory stop = BrakeAndHold(f, T, kYieldHold_s);
+    if (FreeFrom(stop, f.t_s, st.estimate.p_WB, st.map_only_checker()) &&
+        ApartFromTeammates(st, stop, f.t_s)) {
+      return T;
+    }
   }
-  brake.coeffs(3, 0) = f.yaw_rad;
-  PolynomialSegment hold;
-  hold.duration_s = hold_s;
-  for (int row = 0; row < 3; ++row) hold.coeffs(row, 0) = brake.Evaluate(row, 0, T);
-  hold.coeffs(3, 0) = f.yaw_rad;
-  return Trajectory({brake, hold}, f.t_s);
+  return std::nullopt;
 }
 
-}  // namespace
+bool Mission::ApartFromTeammates(const MissionState& st, const Trajectory& traj,
+                                 double from_t_s) const {
+  const double separation_m = config_.mission.uav_separation_m;
+  for (const UavStatus& mate : st.teammates) {
+    // From one nearer already: no nearer than now (the two may part).
+    const double now_m = (traj.Sample(from_t_s).p_W - mate.PlanAt(from_t_s)).norm();
+    const double keep_m = std::min(separation_m, now_m - kApproach_m);
+    for (double x = from_t_s; x <= traj.EndTime() + kTimeEpsilon_s; x += kConflictDt_s) {
+      if ((traj.Sample(x).p_W - mate.PlanAt(x)).norm() < keep_m) return false;
+    }
+  }
+  return true;
+}
 
 void Mission::Fail(MissionState& st) const {
   if (!Done(st)) st.end = Termination::kFailed;
@@ -782,28 +772,19 @@ bool Mission::Yield(MissionState& st) const {
   if (holding || (st.pending && st.pending->goal.record.yielded)) return false;
   FlatState f = st.reference.Sample(t);
   f.t_s = t;
-  // Braking at half the planner's acceleration (at least half a second, so that a slow UAV
-  // stops smoothly too), else at the whole: the first whose way to rest is free in the map.
-  // Neither: the UAV flies on, and its teammate is asked instead.
-  std::optional<Trajectory> stop;
-  for (double share : {0.5, 1.0}) {
-    const double T = BrakeDuration_s(f.v_W.norm(), share * config_.decision.planner.max_acc_mps2);
-    Trajectory candidate = BrakeAndHold(f, T, kYieldHold_s);
-    if (FreeFrom(st, candidate, t, st.estimate.p_WB)) {
-      stop = std::move(candidate);
-      break;
-    }
-  }
-  if (!stop) return false;
+  // Cannot brake clear: the UAV flies on, and its teammate is asked instead.
+  const std::optional<double> brake_s = ClearBrake_s(st, f);
+  if (!brake_s) return false;
+  const Trajectory stop = BrakeAndHold(f, *brake_s, kYieldHold_s);
   // The goal given up counts against its cluster, so that two UAVs whose ways cross do not
   // take up the same goals again and again (the teammate may still fly to it).
   if (st.goal && st.goal->kind == GoalKind::kViewpoint) CountVisit(st, st.goal->voxels);
   ActiveGoal g;
   g.kind = GoalKind::kScan;
   g.record.t_start_s = t;
-  g.record.viewpoint_W = stop->Sample(stop->EndTime()).p_W;
+  g.record.viewpoint_W = stop.Sample(stop.EndTime()).p_W;
   g.record.yielded = true;
-  Schedule(st, *stop, t, g);
+  Schedule(st, stop, t, g);
   SwitchToPendingPlan(st);
   ++st.yields;
   return true;
@@ -916,13 +897,22 @@ bool Mission::GiveWay(MissionState& st) const {
 }
 
 void Mission::ScheduleScan(MissionState& st, const FlatState& from, double switch_t_s) const {
-  ActiveGoal scan;
-  scan.kind = GoalKind::kScan;
-  scan.record.t_start_s = switch_t_s;
-  scan.record.viewpoint_W = from.p_W;
-  FlatState scan_from = from;
-  scan_from.t_s = switch_t_s;
-  Schedule(st, YawScan(scan_from, config_.decision.planner.max_yaw_rate_radps), switch_t_s, scan);
+  // Until switch_t_s the UAV flies its old reference; where that has it moving, it brakes to
+  // rest first (on the first clear brake, else at the whole acceleration: the shortest stop) and
+  // turns there, as a turn in place from speed would ask a step the controller overshoots.
+  FlatState f = switch_t_s > from.t_s + kTimeEpsilon_s ? st.reference.Sample(switch_t_s) : from;
+  f.t_s = switch_t_s;
+  double brake_s = 0.0;
+  if (f.v_W.norm() > kStill_mps || f.a_W.norm() > kStill_mps2) {
+    brake_s = ClearBrake_s(st, f).value_or(
+        BrakeDuration_s(f.v_W.norm(), config_.decision.planner.max_acc_mps2));
+  }
+  const Trajectory scan = BrakeThenScan(f, brake_s, config_.decision.planner.max_yaw_rate_radps);
+  ActiveGoal g;
+  g.kind = GoalKind::kScan;
+  g.record.t_start_s = switch_t_s;
+  g.record.viewpoint_W = scan.Sample(scan.EndTime()).p_W;
+  Schedule(st, scan, switch_t_s, g);
 }
 
 void Mission::ScheduleCandidate(MissionState& st, const Candidate& c, const FlatState& from,

@@ -158,10 +158,13 @@ double SortieBattery::AvailableJ(const MissionState& st) const {
 }
 
 double SortieBattery::TeamHoldsJ(const MissionState& st) const {
-  if (st.teammates.empty()) return 0.0;
+  // Every teammate of the team, heard or not: one out of range now may be met on the way home.
+  const size_t mates =
+      std::max(st.teammates.size(), static_cast<size_t>(std::max(0, config_.mission.uavs - 1)));
+  if (mates == 0) return 0.0;
   const double hold_s = mission_.LongestYield_s();
   const double hover_w = config_.quad.HoverPower_W(config_.quad.mass_kg);
-  return static_cast<double>(st.teammates.size()) * CellsEnergy(st, hover_w * hold_s, hold_s);
+  return static_cast<double>(mates) * CellsEnergy(st, hover_w * hold_s, hold_s);
 }
 
 double SortieBattery::SafetyFactor(const MissionState& st) const {

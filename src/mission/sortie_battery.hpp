@@ -69,8 +69,9 @@ class SortieBattery final : public BatteryHooks {
   // The budgeter's answers at the state's charge and prediction error.
   double CellsEnergy(const MissionState& st, double rotor_j, double duration_s) const;
   double AvailableJ(const MissionState& st) const;
-  /// In a team: what the teammates heard from may cost the UAV on its way home, each one yield
-  /// (Mission::LongestYield_s at the hover's draw), J; the budget keeps it back. 0 alone.
+  /// In a team: what the teammates (mission.uavs - 1 of them, or more heard) may cost the UAV
+  /// on its way home, each one yield (Mission::LongestYield_s at the hover's draw), J; the
+  /// budget keeps it back. 0 alone.
   double TeamHoldsJ(const MissionState& st) const;
   double SafetyFactor(const MissionState& st) const;
   /// The landing from home's height, its cells' (or, read from the pack, terminals') energy, J.

@@ -156,6 +156,71 @@ TEST(Trajectory, SliceIsExactAndFollowedByJoinsInTime) {
   }
 }
 
+// From 3 m/s along x with no acceleration, the minimum-jerk brake covers 0.4 v0 T (the velocity
+// is v0 (1 - s)^3 (1 + 3 s) in s = t / T) and rests there for the hold.
+TEST(BrakeAndHold, StopsAtFourTenthsOfTheSpeedTimesTheBrake) {
+  FlatState f;
+  f.t_s = 10.0;
+  f.p_W = Vec3(1, 2, 3);
+  f.v_W = Vec3(3, 0, -1);
+  f.yaw_rad = 0.7;
+  const double T = 2.0;
+  const Trajectory b = BrakeAndHold(f, T, 1.0);
+  EXPECT_DOUBLE_EQ(b.StartTime(), 10.0);
+  EXPECT_NEAR(b.EndTime(), 13.0, 1e-12);
+  const FlatState s0 = b.Sample(10.0);
+  EXPECT_LT((s0.v_W - f.v_W).norm(), 1e-12);
+  EXPECT_LT(s0.a_W.norm(), 1e-12);
+  const Vec3 rest = f.p_W + 0.4 * f.v_W * T;
+  for (double t : {12.0, 12.5, 13.0}) {
+    const FlatState s = b.Sample(t);
+    EXPECT_LT((s.p_W - rest).norm(), 1e-9) << t;
+    EXPECT_LT(s.v_W.norm(), 1e-9) << t;
+    EXPECT_LT(s.a_W.norm(), 1e-9) << t;
+    EXPECT_DOUBLE_EQ(s.yaw_rad, 0.7);
+  }
+  // Halfway the velocity is v0 (1/2)^3 (5/2) = 5/16 v0.
+  EXPECT_LT((b.Sample(11.0).v_W - 5.0 / 16.0 * f.v_W).norm(), 1e-9);
+  EXPECT_THROW(BrakeAndHold(f, 0.0, 1.0), ParameterError);
+}
+
+// A scan from a moving state continues its velocity and acceleration, rests where the brake ends
+// and turns a whole turn there; from rest, the turn alone where it is.
+TEST(BrakeThenScan, BrakesFromTheMotionThenTurnsAtRest) {
+  FlatState f;
+  f.t_s = 5.0;
+  f.p_W = Vec3(0, 0, 1.5);
+  f.v_W = Vec3(-3.2, 1.2, 1.0);
+  f.a_W = Vec3(0.5, 0, -0.2);
+  f.yaw_rad = -1.0;
+  const double max_rate = 1.0, T = 3.0;
+  const Trajectory scan = BrakeThenScan(f, T, max_rate);
+  const FlatState s0 = scan.Sample(5.0);
+  EXPECT_LT((s0.p_W - f.p_W).norm(), 1e-12);
+  EXPECT_LT((s0.v_W - f.v_W).norm(), 1e-12);
+  EXPECT_LT((s0.a_W - f.a_W).norm(), 1e-12);
+  const Trajectory brake = BrakeAndHold(f, T, 1.0);
+  const Vec3 rest = brake.Sample(brake.EndTime()).p_W;
+  const FlatState at_rest = scan.Sample(5.0 + T);
+  EXPECT_LT((at_rest.p_W - rest).norm(), 1e-9);
+  EXPECT_LT(at_rest.v_W.norm(), 1e-9);
+  const FlatState end = scan.Sample(scan.EndTime());
+  EXPECT_LT((end.p_W - rest).norm(), 1e-9);
+  EXPECT_NEAR(end.yaw_rad, f.yaw_rad + 2.0 * std::numbers::pi, 1e-9);
+  // The turn keeps to the yaw-rate limit and to the place.
+  const Trajectory turn = YawScan(at_rest, max_rate);
+  EXPECT_NEAR(scan.EndTime() - (5.0 + T), turn.Duration(), 1e-9);
+  for (double t = 5.0 + T; t <= scan.EndTime(); t += 0.01) {
+    const FlatState s = scan.Sample(t);
+    EXPECT_LE(std::abs(s.yaw_rate_radps), max_rate * 1.01) << t;
+    EXPECT_LT((s.p_W - rest).norm(), 1e-9) << t;
+  }
+  // No brake: the turn from where it is.
+  const Trajectory in_place = BrakeThenScan(f, 0.0, max_rate);
+  EXPECT_LT((in_place.Sample(6.0).p_W - f.p_W).norm(), 1e-12);
+  EXPECT_LT(in_place.Sample(5.0).v_W.norm(), 1e-12);
+}
+
 TEST(RandomStream, SeededAndIndependentByName) {
   RandomStream a(7, "sensor"), b(7, "sensor"), c(7, "clustering"), d(8, "sensor");
   const double va = a.Uniform(0, 1);

@@ -212,6 +212,57 @@ TEST(Team, AUavGivesWayByRankAndOrderWhenAPlanComesTooNear) {
   EXPECT_FALSE(gives_way(above_way, 1));
 }
 
+// A yield's stop keeps apart from where a teammate's plan puts it at the same times, not only
+// from where it is now: one standing just beyond the rest point of the gentle brake makes the UAV
+// brake at its whole acceleration, and one on its way makes it refuse.
+TEST(Team, AYieldStopsApartFromWhereATeammateWillBe) {
+  const World w = Room();
+  const MissionConfig c = Config(1);
+  const Mission m(w, c);
+  MissionState st = m.NewState();
+  while (!(st.goal && st.goal->kind == GoalKind::kViewpoint &&
+           st.reference.Sample(st.sim.time_s()).v_W.norm() > 1.5)) {
+    m.Step(st, StepUntil{st.sim.time_s() + 0.05});
+    ASSERT_LT(st.sim.time_s(), 120.0);
+  }
+  const double t = st.sim.time_s();
+  FlatState f = st.reference.Sample(t);
+  f.t_s = t;
+  const double acc = c.decision.planner.max_acc_mps2;
+  const auto rest_after = [&](double share) {
+    const double T = Mission::BrakeDuration_s(f.v_W.norm(), share * acc);
+    return BrakeAndHold(f, T, Mission::kYieldHold_s).Sample(t + T).p_W;
+  };
+  const Vec3 gentle = rest_after(0.5), whole = rest_after(1.0);
+  const Vec3 on = (gentle - whole).normalized();
+  const double sep = c.mission.uav_separation_m;
+  UavStatus mate;
+  mate.uav = 0;
+  mate.sent_s = t;
+  mate.p_W = gentle + (sep - 0.2) * on;
+  ASSERT_GT((mate.p_W - whole).norm(), sep + 0.1);  // the whole brake stops clear of it
+  const auto yields = [&](const UavStatus& other, Vec3* rest_W) {
+    MissionState s = st;
+    s.team_index = 1;
+    s.teammates = {other};
+    const bool yielded = m.Yield(s);
+    if (yielded) *rest_W = s.reference.Sample(s.reference.EndTime()).p_W;
+    return yielded;
+  };
+  Vec3 rest;
+  ASSERT_TRUE(yields(mate, &rest));
+  EXPECT_LT((rest - whole).norm(), 1e-6);
+  // Alone, the gentle brake.
+  UavStatus far = mate;
+  far.p_W = mate.p_W + Vec3(0, 0, 20);
+  ASSERT_TRUE(yields(far, &rest));
+  EXPECT_LT((rest - gentle).norm(), 1e-6);
+  // Now 0.5 m ahead of the UAV on its way, so that any stop comes nearer to it.
+  UavStatus ahead = mate;
+  ahead.p_W = f.p_W + 0.5 * f.v_W.normalized();
+  EXPECT_FALSE(yields(ahead, &rest));
+}
+
 // The world's starts list puts each UAV; a team larger than the list is refused naming
 // mission.uavs.
 TEST(Team, AWorldsStartsPlaceTheTeam) {
@@ -235,7 +286,7 @@ TEST(Team, AWorldsStartsPlaceTheTeam) {
 // With the battery, a team's UAV keeps back one longest yield's energy for each teammate it
 // hears (what they may cost it on its way home): twice for two, at least the rotors' energy at
 // the hover each; nothing alone.
-TEST(Team, TheBudgetKeepsBackAYieldPerTeammateHeard) {
+TEST(Team, TheBudgetKeepsBackAYieldPerTeammate) {
   const World w = Room();
   MissionConfig c = Config(1);
   c.battery.enabled = true;
@@ -258,6 +309,11 @@ TEST(Team, TheBudgetKeepsBackAYieldPerTeammateHeard) {
   EXPECT_GE(one_j, c.quad.HoverPower_W(c.quad.mass_kg) * T);
   EXPECT_LT(one_j, 2.0 * c.quad.HoverPower_W(c.quad.mass_kg) * T);
   EXPECT_NEAR(two_j, 2.0 * one_j, 1e-6 * one_j);
+  // A UAV of a team of three keeps back two while it hears none (out of range).
+  c.mission.uavs = 3;
+  const Mission of_three(w, c);
+  const MissionState lone = of_three.NewState();
+  EXPECT_NEAR(alone_j - of_three.Status(lone).available_j, two_j, 1e-6 * two_j);
 }
 
 }  // namespace

@@ -100,4 +100,22 @@ Trajectory MinimumSnapThrough(std::span<const Vec3> waypoints_W, std::span<const
                               std::span<const double> durations_s,
                               const StartDerivatives& start = StartDerivatives{});
 
+/// At rest at p_W with the yaw from t0_s on (a trajectory holds its end).
+Trajectory HoldAt(const Vec3& p_W, double yaw_rad, double t0_s);
+
+/// From the flat state f (at its time f.t_s) to rest in brake_s > 0: per axis the quintic
+/// p0 + v0 t + a0 t^2/2 + c3 t^3 + c4 t^4 + c5 t^5 with velocity, acceleration and jerk zero at
+/// brake_s (from f.a_W = 0 it covers 0.4 f.v_W brake_s); the yaw held. Then held at rest for
+/// hold_s > 0. Throws ParameterError on a non-positive duration.
+Trajectory BrakeAndHold(const FlatState& f, double brake_s, double hold_s);
+
+/// A full turn in place, in four quarter turns at rest to rest, from p and yaw of `from` at
+/// from.t_s, the mean rate such that the peak is about max_yaw_rate_radps.
+Trajectory YawScan(const FlatState& from, double max_yaw_rate_radps);
+
+/// Brakes from f to rest in brake_s (as BrakeAndHold), then turns there as YawScan: position,
+/// velocity and acceleration continue f's, and the turn starts at rest. brake_s <= 0: the turn
+/// alone, from f's position and yaw.
+Trajectory BrakeThenScan(const FlatState& f, double brake_s, double max_yaw_rate_radps);
+
 }  // namespace eaae

@@ -590,7 +590,8 @@ class Mission {
   /// (frontier, distance field, records), not counted as its own camera's.
   void Receive(MissionState& st, const VoxelUpdate& voxels) const;
   /// A teammate is in the way: the UAV brakes from its reference now to rest (jerk, acceleration
-  /// and velocity zero at the end, its way to rest free in the map), holds kYieldHold_s, and
+  /// and velocity zero at the end, its way to rest free in the map and apart from the teammates'
+  /// plans: ClearBrake_s), holds kYieldHold_s, and
   /// decides again (on its way home: plans home again); the goal ends, not reached. False
   /// (nothing done) when it lands, takes off or has ended (BatteryHooks::MayHold), is already at
   /// rest on such a hold, or cannot brake clear.
@@ -674,8 +675,18 @@ class Mission {
   double ReadyAt(const MissionState& st, double from_t_s, double started_wall_s) const;
   bool FreeFrom(const MissionState& st, const Trajectory& traj, double from_t_s,
                 const Vec3& p_body_W) const;
+  bool FreeFrom(const Trajectory& traj, double from_t_s, const Vec3& p_body_W,
+                const CollisionChecker& checker) const;
+  /// traj from from_t_s on keeps uav_separation_m from each teammate's shared plan at the same
+  /// times (from one nearer already: comes no nearer than now, less kApproach_m).
+  bool ApartFromTeammates(const MissionState& st, const Trajectory& traj, double from_t_s) const;
   void FlushEsdf(MissionState& st) const;
+  /// A yaw scan from the reference at switch_t_s: where that moves, after a brake to rest.
   void ScheduleScan(MissionState& st, const FlatState& from, double switch_t_s) const;
+  /// The duration of a brake from f (its time f.t_s) to rest at the first of half and the
+  /// whole of the planner's acceleration whose way (and a yield's hold) is free in the map and
+  /// apart from the teammates (ApartFromTeammates), s; nullopt when neither is.
+  std::optional<double> ClearBrake_s(const MissionState& st, const FlatState& f) const;
   void ScheduleCandidate(MissionState& st, const Candidate& c, const FlatState& from,
                          double switch_t_s) const;
   /// The frontier, dormant voxels left out, borders unknown space the body could enter

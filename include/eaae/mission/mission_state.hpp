@@ -129,6 +129,8 @@ struct MissionMap {
   /// changes.
   double margin_m() const { return margin_m_; }
   void SetMargin(double margin_m);
+  /// map_checker without the keep-out balls: the map alone.
+  const CollisionChecker& map_only_checker() const { return *map_free_by_map_; }
 
  private:
   void BindCheckers();
