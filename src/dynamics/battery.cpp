@@ -3,12 +3,21 @@
 #include <algorithm>
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "eaae/core/error.hpp"
 #include "eaae/dynamics/models.hpp"
 
 namespace eaae {
 
-void BatteryParams::Validate() const { ValidateFields(*this, "battery"); }
+void BatteryParams::Validate() const {
+  ValidateFields(*this, "battery");
+  if (critical_fraction > 0.0 && critical_fraction >= reserve_fraction) {
+    throw ParameterError(fmt::format(
+        "battery.critical_fraction = {} must be below battery.reserve_fraction = {} (or 0)",
+        critical_fraction, reserve_fraction));
+  }
+}
 
 BatteryModel::BatteryModel(const BatteryParams& params)
     : BatteryModel(params, std::vector<double>(kLipoCellOcv_V.begin(), kLipoCellOcv_V.end())) {}

@@ -108,6 +108,7 @@ std::optional<EnergyBudget> SortieBattery::BudgetBeforeDecision(const MissionSta
 }
 
 bool SortieBattery::CheckInFlight(MissionState& st) const {
+  if (CheckCritical(st)) return true;
   if (st.phase != Phase::kExploring || st.sim.time_s() < st.home_check_s) return false;
   CheckForHome(st);
   return st.phase != Phase::kExploring;  // the way home is scheduled
@@ -374,8 +375,12 @@ AfterGoal SortieBattery::OnGoalEnded(MissionState& st) const {
         return {};
       }
       // Not there (the way home was blocked past re-planning, or no way was found): again,
-      // and reported as stuck away from home when it keeps failing.
-      if (st.home_retries >= kMaxHomeRetries) return {false, Termination::kStuck};
+      // and, when it keeps failing, down where it is or reported as stuck away from home.
+      if (st.home_retries >= kMaxHomeRetries) {
+        if (config_.battery.critical_fraction <= 0.0) return {false, Termination::kStuck};
+        ScheduleLandingHere(st);
+        return {};
+      }
       st.phase = Phase::kExploring;
       BeginReturn(st);
       return {};
@@ -385,9 +390,60 @@ AfterGoal SortieBattery::OnGoalEnded(MissionState& st) const {
   return {};
 }
 
+bool SortieBattery::CheckCritical(MissionState& st) const {
+  if (config_.battery.critical_fraction <= 0.0 || !MayHold(st) ||
+      BudgetSoc(st) > config_.battery.critical_fraction) {
+    return false;
+  }
+  ScheduleLandingHere(st);
+  return true;
+}
+
+void SortieBattery::ScheduleLandingHere(MissionState& st) const {
+  const double t = st.sim.time_s();
+  FlatState f = st.reference.Sample(t);
+  f.t_s = t;
+  const double acc = config_.decision.planner.max_acc_mps2;
+  const double brake_s =
+      mission_.ClearBrake_s(st, f).value_or(Mission::BrakeDuration_s(f.v_W.norm(), acc));
+  constexpr double kSettle_s = 0.5;  // at rest before the descent
+  const Trajectory stop = BrakeAndHold(f, brake_s, kSettle_s);
+  const Vec3 rest = stop.Sample(stop.EndTime()).p_W;
+  // The surface below as the UAV's map knows it: the top of the first occupied voxel down the
+  // column (above the true surface by up to a voxel, never below it).
+  const OccupancyMap& map = *st.map;
+  const GridGeometry& grid = map.geometry();
+  double surface_z = grid.bounds().min_W.z();
+  for (Index3 c = grid.CoordOf(rest); grid.InGrid(c) && c.z() >= 0; --c.z()) {
+    const std::int64_t i = grid.Linear(c);
+    if (map.State(i) == VoxelState::kOccupied) {
+      surface_z = grid.Center(i).z() + 0.5 * grid.resolution_m();
+      break;
+    }
+  }
+  const Vec3 touchdown(rest.x(), rest.y(),
+                       std::min(rest.z(), surface_z + config_.mission.touchdown_height_m));
+  const double duration_s =
+      std::max(BatteryBudgeter::kMinLanding_s,
+               (rest.z() - touchdown.z()) / config_.mission.landing_speed_mps);
+  const std::vector<Vec3> points = {rest, touchdown};
+  const std::vector<double> yaws = {f.yaw_rad, f.yaw_rad}, durations = {duration_s};
+  const Trajectory descent = stop.FollowedBy(MinimumSnapThrough(points, yaws, durations));
+  st.phase = Phase::kLanding;
+  st.return_after_goal = false;
+  st.touchdown_away_W = touchdown;
+  st.end_after_landing = Termination::kLandedAway;
+  ActiveGoal g;
+  g.kind = GoalKind::kLanding;
+  g.record.t_start_s = t;
+  g.record.viewpoint_W = touchdown;
+  mission_.Schedule(st, descent, t, g);
+  mission_.SwitchToPendingPlan(st);
+}
+
 std::optional<Vec3> SortieBattery::TouchdownAt(const MissionState& st) const {
   if (st.phase != Phase::kLanding && st.phase != Phase::kTakingOff) return std::nullopt;
-  return budgeter_.touchdown_W();
+  return st.touchdown_away_W.value_or(budgeter_.touchdown_W());
 }
 
 bool SortieBattery::LandedHome(const MissionState& st) const {

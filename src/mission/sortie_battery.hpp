@@ -89,6 +89,12 @@ class SortieBattery final : public BatteryHooks {
   void ScheduleHome(MissionState& st, const DecisionMaker::HomeLeg& leg, const FlatState& from,
                     const Vec3& target_W) const;
   void ScheduleLanding(MissionState& st) const;
+  /// battery.critical_fraction reached away from home: true when the landing there is
+  /// scheduled now.
+  bool CheckCritical(MissionState& st) const;
+  /// Brakes to rest and descends to touchdown over the first occupied voxel of the UAV's map
+  /// below (the bounds' floor when none): the mission ends `landed_away` at touchdown.
+  void ScheduleLandingHere(MissionState& st) const;
   std::optional<Termination> OnLanded(MissionState& st) const;
   void StartSortie(MissionState& st) const;  ///< and its take-off
   void CloseSortie(MissionState& st) const;

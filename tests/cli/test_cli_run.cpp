@@ -374,6 +374,7 @@ mission: {max_time_s: 8, stuck_time_s: 50, stuck_min_gain: 2e-4, goal_tolerance_
 link: {range_m: 40, bandwidth_Bps: 2e6, latency_s: 0.05, drop_probability: 0.01}
 battery: {enabled: true, capacity_j: 50000, reserve_fraction: 0.25, avionics_power_w: 12,
           cell_count: 6, cell_resistance_ohm: 0.008, safety_margin: 0.1, home_check_period_s: 1.5,
+          critical_fraction: 0.05,
           meter: {rate_hz: 100, voltage_noise_v: 0.01, current_noise_a: 0.05}}
 plant: {wind_W_mps: [0.5, -0.3, 0], payload_kg: 0.05, turbulence: light, thrust_map_scale: 1.05,
         motor_efficiency_factor: 0.95,

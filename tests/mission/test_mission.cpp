@@ -2,7 +2,9 @@
 // explore, a start beside an obstacle, frontiers seen through a gap too narrow to fly.
 #include <gtest/gtest.h>
 
+#include "eaae/core/error.hpp"
 #include "eaae/mission/mission.hpp"
+#include "eaae/mission/mission_state.hpp"
 
 namespace eaae {
 namespace {
@@ -136,6 +138,56 @@ TEST(MissionFailures, FrontiersBehindATooNarrowGapEndUnreachable) {
   EXPECT_LT(r.decisions, 300);
   for (const TimelineRow& row : r.timeline)
     ASSERT_LT(row.p_W.x(), -0.1) << "through the window at " << row.t_s;
+}
+
+// battery.critical_fraction: once the budget's charge falls to it away from home (set here in
+// the state, as a surprise the budget did not foresee), the UAV brakes, descends onto the floor
+// its map shows below and the mission ends `landed_away`, without touching anything.
+TEST(MissionBattery, AtTheCriticalChargeItLandsWhereItIs) {
+  WorldSpec s;
+  s.bounds = Aabb{Vec3(-6, -4, 0), Vec3(6, 4, 2.5)};
+  s.enclosed = true;
+  s.start_p_W = Vec3(-4.5, 0, 1);
+  s.boxes.push_back(Box{Vec3(2, -1.5, 1.0), Vec3(0.6, 0.6, 2.0), 0.0});
+  const World w(s);
+  MissionConfig c = Config(300.0);
+  c.battery.enabled = true;
+  c.battery.critical_fraction = 0.1;
+  const Mission m(w, c);
+  MissionState st = m.NewState();
+  while (!(st.goal && st.goal->kind == GoalKind::kViewpoint &&
+           st.reference.Sample(st.sim.time_s()).v_W.norm() > 1.0)) {
+    m.Step(st, StepUntil{st.sim.time_s() + 0.05});
+    ASSERT_LT(st.sim.time_s(), 120.0);
+  }
+  const Vec3 p_then = st.sim.state().p_WB;
+  const double v_then = st.sim.state().v_WB_W.norm();
+  st.battery.soc = 0.09;
+  m.Step(st, StepUntil{st.sim.time_s() + 60.0});
+  ASSERT_TRUE(Mission::Done(st));
+  const MissionResult r = m.Finish(st);
+  EXPECT_EQ(r.termination, Termination::kLandedAway) << ToString(r.termination);
+  EXPECT_EQ(r.collisions, 0);
+  const Vec3 p_end = r.timeline.back().p_W;
+  // Down on the floor (touchdown height above it, up to a voxel more), within a brake at half
+  // the planner's acceleration of where it was.
+  EXPECT_GE(p_end.z(), c.mission.touchdown_height_m - 0.02);
+  EXPECT_LE(p_end.z(), c.mission.touchdown_height_m + 0.12);
+  const double brake_m = 0.4 * v_then * Mission::BrakeDuration_s(v_then, 0.5 * 4.0) + 0.3;
+  EXPECT_LT((p_end - p_then).head<2>().norm(), brake_m);
+  ASSERT_EQ(r.sorties.size(), 1u);
+  EXPECT_FALSE(r.sorties.back().landed_home);
+  EXPECT_FALSE(r.battery.landed_home);
+  // Not below the reserve: refused, naming the field.
+  MissionConfig bad = c;
+  bad.battery.critical_fraction = c.battery.reserve_fraction;
+  try {
+    bad.battery.Validate();
+    FAIL() << "critical_fraction at the reserve was taken";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("battery.critical_fraction"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

@@ -34,6 +34,10 @@ struct BatteryParams {
   double safety_margin{0.05};
   /// How often, in flight, the plan home is re-made and checked against the battery, s.
   double home_check_period_s{1.0};
+  /// A UAV away from home whose state of charge (as its budget knows it) falls to this, or
+  /// whose way home keeps failing, brakes and lands where it is (termination `landed_away`).
+  /// 0: never (it flies on until home, stuck or out of charge). Below reserve_fraction.
+  double critical_fraction{0.0};
   /// What the budget knows of the energy drawn: the power module's readings.
   PowerMeterParams meter{};
 
@@ -53,6 +57,9 @@ struct BatteryParams {
                    "margin on predicted energies beyond the measured prediction error"});
     a->Visit(Param{"home_check_period_s", &home_check_period_s, Closed(0.1, 10),
                    "period of the in-flight check that the battery pays the way home, s"});
+    a->Visit(Param{"critical_fraction", &critical_fraction, ClosedOpen(0, 1),
+                   "state of charge at which a UAV away from home lands where it is (0: never); "
+                   "below reserve_fraction"});
     a->Visit(Section{"meter", &meter,
                      "the power module: the pack's voltage and current as the budget reads them"});
   }

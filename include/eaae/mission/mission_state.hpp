@@ -243,6 +243,8 @@ struct MissionState : MissionMap {
   // The battery (enabled only).
   Phase phase{Phase::kExploring};
   std::optional<Termination> end_after_landing;  ///< the termination the landing completes
+  /// Where a landing away from home touches down (battery.critical_fraction), W frame.
+  std::optional<Vec3> touchdown_away_W;
   BatteryState battery;  ///< the budget's: counted from the meter's readings (UAV-side)
   /// The energy the power module's readings add up to, J, and its value when the current goal
   /// began (read with the battery or with estimation on).

@@ -19,6 +19,7 @@ enum class Termination {
   kBatteryDepleted,  ///< the battery ran out in flight
   kInterrupted,      ///< SIGINT or SIGTERM (or the caller's interrupt flag)
   kFailed,           ///< a team's UAV stopped by fault injection (mission.fail_uav)
+  kLandedAway,       ///< at battery.critical_fraction, or with no way home: landed where it was
 };
 
 /// Every termination with the SPEC's name, in declaration order: the one list of them.
@@ -31,7 +32,8 @@ inline constexpr Choice<Termination> kTerminations[] = {
     {Termination::kCollision, "collision"},
     {Termination::kBatteryDepleted, "battery_depleted"},
     {Termination::kInterrupted, "interrupted"},
-    {Termination::kFailed, "failed"}};
+    {Termination::kFailed, "failed"},
+    {Termination::kLandedAway, "landed_away"}};
 
 /// The SPEC's name: "complete", "unreachable", "returned_home", ...
 inline const char* ToString(Termination t) { return NameIn(kTerminations, t); }
