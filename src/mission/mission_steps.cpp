@@ -738,6 +738,11 @@ std::optional<double> Mission::ClearBrake_s(const MissionState& st, const FlatSt
   return std::nullopt;
 }
 
+double Mission::StopBrake_s(const MissionState& st, const FlatState& f) const {
+  return ClearBrake_s(st, f).value_or(
+      BrakeDuration_s(f.v_W.norm(), config_.decision.planner.max_acc_mps2));
+}
+
 bool Mission::ApartFromTeammates(const MissionState& st, const Trajectory& traj,
                                  double from_t_s) const {
   const double separation_m = config_.mission.uav_separation_m;
@@ -904,8 +909,7 @@ void Mission::ScheduleScan(MissionState& st, const FlatState& from, double switc
   f.t_s = switch_t_s;
   double brake_s = 0.0;
   if (f.v_W.norm() > kStill_mps || f.a_W.norm() > kStill_mps2) {
-    brake_s = ClearBrake_s(st, f).value_or(
-        BrakeDuration_s(f.v_W.norm(), config_.decision.planner.max_acc_mps2));
+    brake_s = StopBrake_s(st, f);
   }
   const Trajectory scan = BrakeThenScan(f, brake_s, config_.decision.planner.max_yaw_rate_radps);
   ActiveGoal g;

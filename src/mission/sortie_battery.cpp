@@ -403,9 +403,7 @@ void SortieBattery::ScheduleLandingHere(MissionState& st) const {
   const double t = st.sim.time_s();
   FlatState f = st.reference.Sample(t);
   f.t_s = t;
-  const double acc = config_.decision.planner.max_acc_mps2;
-  const double brake_s =
-      mission_.ClearBrake_s(st, f).value_or(Mission::BrakeDuration_s(f.v_W.norm(), acc));
+  const double brake_s = mission_.StopBrake_s(st, f);
   constexpr double kSettle_s = 0.5;  // at rest before the descent
   const Trajectory stop = BrakeAndHold(f, brake_s, kSettle_s);
   const Vec3 rest = stop.Sample(stop.EndTime()).p_W;

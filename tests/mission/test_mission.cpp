@@ -5,6 +5,7 @@
 #include "eaae/core/error.hpp"
 #include "eaae/mission/mission.hpp"
 #include "eaae/mission/mission_state.hpp"
+#include "until_moving.hpp"
 
 namespace eaae {
 namespace {
@@ -155,11 +156,7 @@ TEST(MissionBattery, AtTheCriticalChargeItLandsWhereItIs) {
   c.battery.critical_fraction = 0.1;
   const Mission m(w, c);
   MissionState st = m.NewState();
-  while (!(st.goal && st.goal->kind == GoalKind::kViewpoint &&
-           st.reference.Sample(st.sim.time_s()).v_W.norm() > 1.0)) {
-    m.Step(st, StepUntil{st.sim.time_s() + 0.05});
-    ASSERT_LT(st.sim.time_s(), 120.0);
-  }
+  ASSERT_TRUE(testing::StepUntilMovingToAViewpoint(m, st, 1.0, 0.05, 120.0));
   const Vec3 p_then = st.sim.state().p_WB;
   const double v_then = st.sim.state().v_WB_W.norm();
   st.battery.soc = 0.09;
@@ -173,7 +170,8 @@ TEST(MissionBattery, AtTheCriticalChargeItLandsWhereItIs) {
   // the planner's acceleration of where it was.
   EXPECT_GE(p_end.z(), c.mission.touchdown_height_m - 0.02);
   EXPECT_LE(p_end.z(), c.mission.touchdown_height_m + 0.12);
-  const double brake_m = 0.4 * v_then * Mission::BrakeDuration_s(v_then, 0.5 * 4.0) + 0.3;
+  const double brake_m =
+      0.4 * v_then * Mission::BrakeDuration_s(v_then, 0.5 * c.decision.planner.max_acc_mps2) + 0.3;
   EXPECT_LT((p_end - p_then).head<2>().norm(), brake_m);
   ASSERT_EQ(r.sorties.size(), 1u);
   EXPECT_FALSE(r.sorties.back().landed_home);

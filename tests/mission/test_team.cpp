@@ -6,6 +6,7 @@
 #include "eaae/mission/mission.hpp"
 #include "eaae/mission/mission_state.hpp"
 #include "eaae/mission/team.hpp"
+#include "until_moving.hpp"
 
 namespace eaae {
 namespace {
@@ -166,11 +167,7 @@ TEST(Team, AUavGivesWayByRankAndOrderWhenAPlanComesTooNear) {
   const Mission m(w, Config(1));
   MissionState st = m.NewState();
   // On to a viewpoint, moving.
-  while (!(st.goal && st.goal->kind == GoalKind::kViewpoint &&
-           st.reference.Sample(st.sim.time_s()).v_W.norm() > 0.5)) {
-    m.Step(st, StepUntil{st.sim.time_s() + 0.1});
-    ASSERT_LT(st.sim.time_s(), 60.0);
-  }
+  ASSERT_TRUE(testing::StepUntilMovingToAViewpoint(m, st, 0.5, 0.1, 60.0));
   const double t = st.sim.time_s();
   UavStatus mate;
   mate.uav = 0;
@@ -220,11 +217,7 @@ TEST(Team, AYieldStopsApartFromWhereATeammateWillBe) {
   const MissionConfig c = Config(1);
   const Mission m(w, c);
   MissionState st = m.NewState();
-  while (!(st.goal && st.goal->kind == GoalKind::kViewpoint &&
-           st.reference.Sample(st.sim.time_s()).v_W.norm() > 1.5)) {
-    m.Step(st, StepUntil{st.sim.time_s() + 0.05});
-    ASSERT_LT(st.sim.time_s(), 120.0);
-  }
+  ASSERT_TRUE(testing::StepUntilMovingToAViewpoint(m, st, 1.5, 0.05, 120.0));
   const double t = st.sim.time_s();
   FlatState f = st.reference.Sample(t);
   f.t_s = t;

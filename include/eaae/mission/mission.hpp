@@ -687,6 +687,9 @@ class Mission {
   /// whole of the planner's acceleration whose way (and a yield's hold) is free in the map and
   /// apart from the teammates (ApartFromTeammates), s; nullopt when neither is.
   std::optional<double> ClearBrake_s(const MissionState& st, const FlatState& f) const;
+  /// ClearBrake_s, else the whole acceleration's brake (the shortest stop), s: a stop that must
+  /// be made (a scan, a landing away) whether or not its way is clear.
+  double StopBrake_s(const MissionState& st, const FlatState& f) const;
   void ScheduleCandidate(MissionState& st, const Candidate& c, const FlatState& from,
                          double switch_t_s) const;
   /// The frontier, dormant voxels left out, borders unknown space the body could enter
