@@ -1,5 +1,7 @@
 #include "native_map.hpp"
 
+#include <emmintrin.h>
+
 #include <algorithm>
 #include <limits>
 
@@ -67,90 +69,171 @@ void NativeMap::ApplyAll(std::span<const std::int64_t> voxels, float delta, Scan
 
 namespace {
 
-// OctoMap's computeRayKeys over the indices of the frame's box: the origin's voxel included,
-// the end's excluded, stopping where the ray leaves the box (which holds the origin's and the
-// end's voxels, so within the grid the ray never leaves it before its end). Written for the
-// optimiser: register state, selects, values rather than std::min references (measured 2.1 ms
-// -> 1.25 ms per frame; integer masks were slower).
-struct RayWalker {
-  double tx, ty, tz, dx, dy, dz, length;
-  std::int64_t index, sx, sy, sz;             // box index and its steps
-  int cx, cy, cz, ex, ey, ez, stx, sty, stz;  // box coordinates
+// OctoMap's computeRayKeys over the indices of the frame's box, two rays at a time: the origin's
+// voxel included, the end's excluded, stopping where a ray leaves the box (which holds the
+// origin's and the end's voxels, so within the grid a ray never leaves it before its end).
+// A step waits on the one before it (compare, select, add); one ray alone leaves the core idle,
+// and a branch on the axis to step is mispredicted at random. So the two rays' border
+// distances share SSE2 registers (lane 0 and 1), the axis is chosen by masks, and the integer
+// part follows from the masks. The arithmetic is that of one ray walked alone: t + (b ? d : 0)
+// and the same comparisons, so the voxels are the same.
+struct RayPair {
+  // A lane's voxel as its progress along each axis from the box's face it moves away from, in
+  // 21-bit fields of one word (x low): a step adds one to a field, and a field reaches bit 20
+  // when adding (2^20 - the box's size) to it carries, which is where the ray leaves the box.
+  static constexpr int kFieldBits = 21;
+  static constexpr std::uint64_t kOne[3] = {1, std::uint64_t{1} << kFieldBits,
+                                            std::uint64_t{1} << (2 * kFieldBits)};
+  static constexpr std::uint64_t kCarry = (kOne[0] | kOne[1] | kOne[2]) << (kFieldBits - 1);
+  static constexpr std::uint64_t kNever = ~std::uint64_t{0};  // an end outside the box
 
-  // False when the ray has no voxel to visit; else the origin's voxel is the first.
-  [[gnu::always_inline]] bool Start(const GridGeometry& g, const BoxStamps& box,
-                                    const Vec3& origin_W, const Vec3& end_W) {
-    const Index3 key0 = g.KeyOf(origin_W), key_end = g.KeyOf(end_W);
-    if (key0 == key_end) return false;
-    const Index3 c = key0 - g.key_lo(), ce = key_end - g.key_lo();
-    const double res = g.resolution_m();
-    Vec3 dir = end_W - origin_W;
-    length = dir.norm();
-    dir /= length;
-    const std::int64_t stride[3] = {1, box.stride_y(), box.stride_z()};
-    int step[3];
-    double t_max[3], t_delta[3];
-    InitDda(origin_W, dir, key0, res, step, t_max, t_delta);
-    tx = t_max[0], ty = t_max[1], tz = t_max[2];
-    dx = t_delta[0], dy = t_delta[1], dz = t_delta[2];
-    stx = step[0], sty = step[1], stz = step[2];
-    sx = step[0] * stride[0], sy = step[1] * stride[1], sz = step[2] * stride[2];
-    const Index3 b = c - box.lo(), be = ce - box.lo();
-    cx = b.x(), cy = b.y(), cz = b.z();
-    ex = be.x(), ey = be.y(), ez = be.z();
-    index = box.Index(c);
-    return true;
+  __m128d tx, ty, tz, dx, dy, dz, length;
+  std::int64_t index[2];
+  std::int64_t stride[2][3];  // the box index's step along each axis
+  std::uint64_t progress[2], end[2];
+  std::uint64_t leave{0};  // per field 2^20 - the box's size on that axis
+  int alive{0};            // bit r: lane r has a voxel to visit
+
+  explicit RayPair(const int* dims) {
+    for (int i = 0; i < 3; ++i)
+      leave += ((std::uint64_t{1} << (kFieldBits - 1)) - dims[i]) * kOne[i];
   }
 
-  // Advances one voxel; false (and stops) at the end.
-  bool Step(const int* dims) {
-    const bool bx = tx < ty && tx < tz;
-    const bool by = !bx && ty < tz;
-    const bool bz = !bx && !by;
-    cx += bx ? stx : 0;
-    cy += by ? sty : 0;
-    cz += bz ? stz : 0;
-    tx += bx ? dx : 0.0;
-    ty += by ? dy : 0.0;
-    tz += bz ? dz : 0.0;
-    index += bx ? sx : (by ? sy : sz);
-    const bool outside = static_cast<unsigned>(cx) >= static_cast<unsigned>(dims[0]) ||
-                         static_cast<unsigned>(cy) >= static_cast<unsigned>(dims[1]) ||
-                         static_cast<unsigned>(cz) >= static_cast<unsigned>(dims[2]);
-    const bool at_end = cx == ex && cy == ey && cz == ez;
-    // By value: std::min returns a reference, which made the compiler spill t to the stack.
-    const double txy = tx < ty ? tx : ty;
-    const double t_next = txy < tz ? txy : tz;
-    return !(outside || at_end || t_next > length);
+  // Sets lane r to the ray; false (the lane dead) when the ray has no voxel to visit.
+  bool Start(int r, const GridGeometry& g, const BoxStamps& box, const int* dims,
+             const Vec3& origin_W, const Vec3& end_W, double lane[7][2]) {
+    const Index3 key0 = g.KeyOf(origin_W), key_end = g.KeyOf(end_W);
+    if (key0 == key_end) return false;
+    const Index3 c0 = key0 - g.key_lo(), ce = key_end - g.key_lo();
+    Vec3 dir = end_W - origin_W;
+    const double len = dir.norm();
+    dir /= len;
+    const std::int64_t strides[3] = {1, box.stride_y(), box.stride_z()};
+    int step[3];
+    double t_max[3], t_delta[3];
+    InitDda(origin_W, dir, key0, g.resolution_m(), step, t_max, t_delta);
+    const Index3 b = c0 - box.lo(), be = ce - box.lo();
+    progress[r] = 0;
+    end[r] = 0;
+    for (int i = 0; i < 3; ++i) {
+      lane[i][r] = t_max[i];
+      lane[3 + i][r] = t_delta[i];
+      stride[r][i] = step[i] * strides[i];
+      const auto along = [&](int c) { return step[i] < 0 ? dims[i] - 1 - c : c; };
+      progress[r] += static_cast<std::uint64_t>(along(b[i])) * kOne[i];
+      // An end outside the box is never reached: the ray leaves the box first.
+      if (be[i] < 0 || be[i] >= dims[i]) end[r] = kNever;
+      if (end[r] != kNever) end[r] += static_cast<std::uint64_t>(along(be[i])) * kOne[i];
+    }
+    lane[6][r] = len;
+    index[r] = box.Index(c0);
+    alive |= 1 << r;
+    return true;
+  }
+  void Load(const double lane[7][2]) {
+    __m128d* v[7] = {&tx, &ty, &tz, &dx, &dy, &dz, &length};
+    for (int i = 0; i < 7; ++i) *v[i] = _mm_loadu_pd(lane[i]);
+  }
+
+  // Advances both lanes one voxel; clears the bit of a lane that reached its end.
+  [[gnu::always_inline]] void Step() {
+    const __m128d bx = _mm_and_pd(_mm_cmplt_pd(tx, ty), _mm_cmplt_pd(tx, tz));
+    const __m128d by = _mm_andnot_pd(bx, _mm_cmplt_pd(ty, tz));
+    const __m128d bz = _mm_andnot_pd(_mm_or_pd(bx, by), _mm_castsi128_pd(_mm_set1_epi32(-1)));
+    tx = _mm_add_pd(tx, _mm_and_pd(bx, dx));
+    ty = _mm_add_pd(ty, _mm_and_pd(by, dy));
+    tz = _mm_add_pd(tz, _mm_and_pd(bz, dz));
+    const __m128d t_next = _mm_min_pd(_mm_min_pd(tx, ty), tz);
+    int stop = _mm_movemask_pd(_mm_cmpgt_pd(t_next, length));
+    const int kx = _mm_movemask_pd(bx), ky = _mm_movemask_pd(by);
+    for (int r = 0; r < 2; ++r) {
+      const int axis = 2 - 2 * ((kx >> r) & 1) - ((ky >> r) & 1);
+      index[r] += stride[r][axis];
+      progress[r] += kOne[axis];
+      const bool outside = ((progress[r] + leave) & kCarry) != 0;
+      stop |= (outside || progress[r] == end[r]) << r;
+    }
+    alive &= ~stop;
   }
 };
 
 }  // namespace
 
-template <typename F>
-void NativeMap::TraverseAll(const Vec3& origin_W, std::span<const Vec3> ends_W, F&& visit) const {
+void NativeMap::FirstVisits::Append(const std::uint32_t* voxels, size_t n) const {
+  // Branch-free: whether a voxel was seen already is close to random along a ray.
+  std::uint32_t* const first = out->Grow(n);
+  std::uint32_t* o = first;
+  for (size_t k = 0; k < n; ++k) {
+    const std::uint32_t v = voxels[k];
+    const std::uint8_t s = stamps[v];
+    stamps[v] = s == occupied ? occupied : mark;
+    *o = v;
+    o += static_cast<size_t>((s != occupied) & (s != mark));
+  }
+  out->size += static_cast<size_t>(o - first);
+}
+
+void NativeMap::TraverseAll(const Vec3& origin_W, std::span<const Vec3> ends_W, Lanes* lanes,
+                            const FirstVisits& visits) const {
   const GridGeometry& g = geometry_;
   const BoxStamps& box = stamp_;  // every walker's stamps cover the same box
-  if (!g.InGrid(g.CoordOf(origin_W))) {
-    // Origin outside the grid (not the case for a UAV inside its bounds): the generic walk.
+  const bool fits = (box.dims().array() < (1 << (RayPair::kFieldBits - 1))).all();
+  if (!g.InGrid(g.CoordOf(origin_W)) || !fits) {
+    // Origin outside the grid (not the case for a UAV inside its bounds), or a box longer than
+    // the pair's fields (100 km at 0.1 m): the generic walk.
     for (const Vec3& end : ends_W) {
       TraverseRay(origin_W, end, g.resolution_m(), [&](const Index3& key) {
         const Index3 c = key - g.key_lo();
-        if (g.InGrid(c) && box.Contains(c)) visit(box.Index(c));
+        if (!g.InGrid(c) || !box.Contains(c)) return;
+        const auto v = static_cast<std::uint32_t>(box.Index(c));
+        visits.Append(&v, 1);
       });
     }
     return;
   }
   const int dims[3] = {box.dims().x(), box.dims().y(), box.dims().z()};
-  RayWalker start;
-  for (const Vec3& end : ends_W) {
-    if (!start.Start(g, box, origin_W, end)) continue;
-    // A copy whose address never escapes (Start may not be inlined) stays in registers: the
-    // visit's byte stores could alias a walker in memory, forcing its reload at every step.
-    RayWalker w = start;
-    do {
-      visit(w.index);
-    } while (w.Step(dims));
+  // Each axis moves one way and stays in the box, so a ray visits at most this many voxels.
+  const size_t most = static_cast<size_t>(dims[0]) + dims[1] + dims[2];
+  // Each lane's voxels go to its own buffer and are visited ray after ray, in the order one
+  // walk of every ray would visit them.
+  std::uint32_t* buffer[2];
+  buffer[0] = lanes->Reserve(2 * most);
+  buffer[1] = buffer[0] + most;
+  size_t i = 0;
+  while (i < ends_W.size()) {
+    // Lanes of a dead ray hold a copy of the other's values: they step harmlessly, unrecorded.
+    RayPair pair(dims);
+    double lane[7][2] = {};
+    for (int r = 0; r < 2; ++r) {
+      while (i < ends_W.size() && !pair.Start(r, g, box, dims, origin_W, ends_W[i++], lane)) {
+      }
+    }
+    if (pair.alive == 0) break;
+    const int one = pair.alive == 1 ? 0 : (pair.alive == 2 ? 1 : -1);
+    if (one >= 0) {
+      const int other = 1 - one;
+      for (int k = 0; k < 7; ++k) lane[k][other] = lane[k][one];
+      for (int k = 0; k < 3; ++k) pair.stride[other][k] = pair.stride[one][k];
+      pair.index[other] = pair.index[one];
+      pair.progress[other] = pair.progress[one];
+      pair.end[other] = pair.end[one];
+    }
+    pair.Load(lane);
+    size_t n[2] = {0, 0};
+    std::uint32_t* a = buffer[0];
+    std::uint32_t* b = buffer[1];
+    // A copy whose address never escapes stays in registers: the buffers' stores could alias a
+    // pair in memory, forcing its reload at every step.
+    RayPair w = pair;
+    while (w.alive != 0) {
+      a[n[0]] = static_cast<std::uint32_t>(w.index[0]);
+      b[n[1]] = static_cast<std::uint32_t>(w.index[1]);
+      n[0] += static_cast<size_t>(w.alive & 1);
+      n[1] += static_cast<size_t>(w.alive >> 1);
+      w.Step();
+    }
+    visits.Append(a, n[0]);
+    visits.Append(b, n[1]);
   }
 }
 
@@ -166,14 +249,10 @@ void NativeMap::WalkInBlocks(const Vec3& origin_W, std::uint8_t free_mark, size_
     for (size_t b = static_cast<size_t>(k); b < blocks; b += walkers_.size()) {
       const size_t begin = std::min(ends_.size(), b * per);
       const size_t end = std::min(ends_.size(), begin + per);
-      TraverseAll(origin_W, std::span<const Vec3>(ends_.data() + begin, end - begin),
-                  [&, stamps = w.stamp.view()](std::int64_t v) {
-                    auto& st = stamps.stamps[v];
-                    if (st == free_mark) return;
-                    st = free_mark;
-                    w.visited.push_back(static_cast<std::uint32_t>(v));
-                  });
-      w.block_end.push_back(w.visited.size());
+      // The walker's stamps hold free marks only.
+      TraverseAll(origin_W, std::span<const Vec3>(ends_.data() + begin, end - begin), &w.lanes,
+                  FirstVisits{w.stamp.view().stamps, free_mark, free_mark, &w.visited});
+      w.block_end.push_back(w.visited.size);
     }
   });
 }
@@ -226,15 +305,10 @@ void NativeMap::Integrate(const Vec3& origin_W, std::span<const Vec3> hits_W,
   }
   // First visits as box indices (4 bytes each), turned into grid indices after the walk.
   free_box_.clear();
-  auto visit = [&](std::int64_t v) {
-    auto& s = stamps.stamps[v];
-    if (s == occ_mark || s == free_mark) return;
-    s = free_mark;
-    free_box_.push_back(static_cast<std::uint32_t>(v));
-  };
+  const FirstVisits visits{stamps.stamps, occ_mark, free_mark, &free_box_};
   if (walkers_.size() <= 1) {
-    TraverseAll(origin_W, hit_centers_, visit);
-    TraverseAll(origin_W, free_centers_, visit);
+    TraverseAll(origin_W, hit_centers_, &lanes_, visits);
+    TraverseAll(origin_W, free_centers_, &lanes_, visits);
   } else {
     // The rays in blocks dealt round the walkers (hits are short, free rays long: contiguous
     // halves would leave one walker idle), each walker with its own stamps. Merging the blocks'
@@ -248,12 +322,12 @@ void NativeMap::Integrate(const Vec3& origin_W, std::span<const Vec3> hits_W,
       const Walker& w = walkers_[b % walkers_.size()];
       const size_t j = b / walkers_.size();
       const size_t begin = j == 0 ? 0 : w.block_end[j - 1];
-      for (size_t x = begin; x < w.block_end[j]; ++x) visit(w.visited[x]);
+      visits.Append(w.visited.data() + begin, w.block_end[j] - begin);
     }
   }
-  free_.resize(free_box_.size());
-  for (size_t k = 0; k < free_box_.size(); ++k)
-    free_[k] = geometry_.Linear(stamp_.Coord(free_box_[k]));
+  free_.resize(free_box_.size);
+  for (size_t k = 0; k < free_box_.size; ++k)
+    free_[k] = geometry_.Linear(stamp_.Coord(free_box_.data()[k]));
   ApplyAll(free_, miss_log_, update);
   ApplyAll(occupied_, hit_log_, update);
   if (update != nullptr) {

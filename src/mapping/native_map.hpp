@@ -2,6 +2,7 @@
 // Native backend: a float of log-odds per voxel (NaN unknown; the state follows from it) in
 // pages allocated as space becomes known (VoxelPages), and, per frame, a stamp byte for each
 // voxel of the frame's box so that each voxel is updated once per frame.
+#include <algorithm>
 #include <memory>
 #include <vector>
 
@@ -41,8 +42,38 @@ class NativeMap final : public OccupancyMap {
   void ApplyRun(std::span<const std::int64_t> voxels, float delta, ScanUpdate* update);
   /// Apply to each of distinct voxels, in parallel shares when there are many.
   void ApplyAll(std::span<const std::int64_t> voxels, float delta, ScanUpdate* update);
-  template <typename F>
-  void TraverseAll(const Vec3& origin_W, std::span<const Vec3> ends_W, F&& visit) const;
+  /// Scratch of a ray walk: the voxels of the rays walked side by side.
+  struct Lanes {
+    std::vector<std::uint32_t> voxels;
+    std::uint32_t* Reserve(size_t n) {
+      if (voxels.size() < n) voxels.resize(n);
+      return voxels.data();
+    }
+  };
+  /// Box indices, grown without clearing what is past its size.
+  struct VoxelList {
+    std::vector<std::uint32_t> storage;
+    size_t size{0};
+    void clear() { size = 0; }
+    const std::uint32_t* data() const { return storage.data(); }
+    /// Room for n more after `size`.
+    std::uint32_t* Grow(size_t n) {
+      if (storage.size() < size + n) storage.resize(std::max(2 * storage.size(), size + n));
+      return storage.data() + size;
+    }
+  };
+  /// Keeps the voxels (box indices) not seen yet this frame: a voxel is seen when its stamp
+  /// holds `occupied` or `mark`; a kept one is stamped `mark` and appended to `out`.
+  struct FirstVisits {
+    std::uint8_t* stamps;
+    std::uint8_t occupied, mark;
+    VoxelList* out;
+    void Append(const std::uint32_t* voxels, size_t n) const;
+  };
+  /// Takes, ray after ray, each voxel a ray from origin_W to an end crosses (OctoMap's
+  /// computeRayKeys: the origin's voxel included, the end's excluded) into `visits`.
+  void TraverseAll(const Vec3& origin_W, std::span<const Vec3> ends_W, Lanes* lanes,
+                   const FirstVisits& visits) const;
   /// Walks every ray in blocks dealt round the walkers; each walker's first visits (by its own
   /// stamps, `free_mark` this frame) per block in its visited and block_end lists.
   void WalkInBlocks(const Vec3& origin_W, std::uint8_t free_mark, size_t blocks);
@@ -54,14 +85,16 @@ class NativeMap final : public OccupancyMap {
   BoxStamps stamp_;
   std::uint8_t frame_{0};
   std::vector<std::int64_t> occupied_, free_;  // the last frame's voxels (LastFrameUpdate)
-  std::vector<std::uint32_t> free_box_;        // free_ as box indices
+  VoxelList free_box_;                         // free_ as box indices
   // Per pool thread: its own stamps (same cycle as stamp_) and first-visit list.
-  struct Walker {
+  struct alignas(64) Walker {
     BoxStamps stamp;
-    std::vector<std::uint32_t> visited;  // box indices
-    std::vector<size_t> block_end;       // where each of its blocks' visits end in `visited`
-    ScanUpdate update;                   // its share's changes in ApplyAll
+    VoxelList visited;
+    std::vector<size_t> block_end;  // where each of its blocks' visits end in `visited`
+    ScanUpdate update;              // its share's changes in ApplyAll
+    Lanes lanes;
   };
+  Lanes lanes_;  // the walk's scratch with one thread
   std::vector<Walker> walkers_;
   std::vector<Vec3> ends_;  // scratch: hit centres then free ends
   std::shared_ptr<ThreadPool> pool_;

@@ -86,15 +86,22 @@ void OccupancyMap::Discretize(std::span<const Vec3> hits_W, std::span<const Vec3
   auto code = [&](size_t share, size_t begin, size_t end) {
     int x0 = std::numeric_limits<int>::max(), y0 = x0, z0 = x0;
     int x1 = std::numeric_limits<int>::min(), y1 = x1, z1 = x1;
+    const int dx = geometry_.dims().x(), dy = geometry_.dims().y(), dz = geometry_.dims().z();
+    const int lx = lo.x(), ly = lo.y(), lz = lo.z();
+    // Plain ints: Index3 temporaries went through the stack, a 32-bit store read back 64 bits
+    // wide, which the store buffer cannot forward.
     for (size_t i = begin; i < end; ++i) {
       const Vec3& p = i < n_hits ? hits_W[i] : free_ends_W[i - n_hits];
       // floor(x / res) as OctoMap computes it: a multiply by the inverse resolution.
-      const Index3 k(static_cast<int>(std::floor(p.x() * inv)),
-                     static_cast<int>(std::floor(p.y() * inv)),
-                     static_cast<int>(std::floor(p.z() * inv)));
-      end_codes_[i] = EndKey{k, geometry_.InGrid(k - lo)};
-      x0 = std::min(x0, k.x()), y0 = std::min(y0, k.y()), z0 = std::min(z0, k.z());
-      x1 = std::max(x1, k.x()), y1 = std::max(y1, k.y()), z1 = std::max(z1, k.z());
+      const int kx = FloorToInt(p.x() * inv), ky = FloorToInt(p.y() * inv),
+                kz = FloorToInt(p.z() * inv);
+      EndKey& e = end_codes_[i];
+      e.key.x() = kx, e.key.y() = ky, e.key.z() = kz;
+      e.in_grid = static_cast<unsigned>(kx - lx) < static_cast<unsigned>(dx) &&
+                  static_cast<unsigned>(ky - ly) < static_cast<unsigned>(dy) &&
+                  static_cast<unsigned>(kz - lz) < static_cast<unsigned>(dz);
+      x0 = std::min(x0, kx), y0 = std::min(y0, ky), z0 = std::min(z0, kz);
+      x1 = std::max(x1, kx), y1 = std::max(y1, ky), z1 = std::max(z1, kz);
     }
     share_box_[2 * share] = Index3(x0, y0, z0);
     share_box_[2 * share + 1] = Index3(x1, y1, z1);

@@ -158,14 +158,8 @@ VoxelSet::VoxelSet(const std::vector<Vec3>& points_W, double resolution_m) : res
 }
 
 Eigen::Vector3i VoxelSet::KeyOf(const Vec3& p_W) const {
-  // A truncation corrected below zero: floor() in fewer instructions than GCC's inline floor
-  // without SSE4.1.
   Eigen::Vector3i k;
-  for (int i = 0; i < 3; ++i) {
-    const double x = p_W[i] / res_;
-    k[i] = static_cast<int>(x);
-    k[i] -= x < k[i] ? 1 : 0;
-  }
+  for (int i = 0; i < 3; ++i) k[i] = FloorToInt(p_W[i] / res_);
   return k;
 }
 

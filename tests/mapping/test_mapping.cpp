@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <octomap/OcTree.h>
+#include <array>
 #include <cmath>
+#include <set>
 
 #include "eaae/core/error.hpp"
 #include "eaae/core/random.hpp"
@@ -231,6 +233,50 @@ TEST(OccupancyMap, ParallelRayWalksGiveTheSameUpdateInTheSameOrder) {
   EXPECT_GT(known, 50000);
   three.threads = 0;
   EXPECT_THROW(three.Validate(), ParameterError);
+}
+
+// The native walk (rays two at a time, in blocks over walkers) against its definition: each
+// frame's end points merged by voxel in order of first occurrence, hits first, and each merged
+// ray from the camera to its voxel's centre walked alone by TraverseRay; a frame's misses are
+// the voxels those walks cross inside the grid, not hit in the frame, in order of first visit.
+TEST(OccupancyMap, TheFramesMissesAreThoseOfEveryRayWalkedAloneInOrder) {
+  const World w(io::LoadWorldSpec("pillars"));
+  const auto frames = PillarsFlight(w);
+  for (int threads : {1, 2}) {
+    MapParams params;
+    params.threads = threads;
+    auto map = MakeOccupancyMap(params, w.bounds());
+    const GridGeometry& g = map->geometry();
+    for (size_t k = 0; k < frames.size(); k += 7) {
+      const DepthFrame& f = frames[k];
+      map->Integrate(f.origin_W, f.hits_W, f.free_ends_W, nullptr);
+      VoxelUpdate update;
+      map->LastFrameUpdate(&update);
+      std::set<std::array<int, 3>> ends;
+      std::vector<Vec3> rays;
+      std::set<std::int64_t> hit;
+      for (const auto* list : {&f.hits_W, &f.free_ends_W}) {
+        for (const Vec3& p : *list) {
+          const Index3 key = g.KeyOf(p);
+          if (!ends.insert({key.x(), key.y(), key.z()}).second) continue;
+          rays.push_back((key.cast<double>().array() + 0.5) * g.resolution_m());
+          if (list == &f.hits_W && g.InGrid(key - g.key_lo()))
+            hit.insert(g.Linear(key - g.key_lo()));
+        }
+      }
+      std::vector<std::int64_t> expected;
+      std::set<std::int64_t> seen = hit;
+      for (const Vec3& end : rays) {
+        TraverseRay(f.origin_W, end, g.resolution_m(), [&](const Index3& key) {
+          const Index3 c = key - g.key_lo();
+          if (g.InGrid(c) && seen.insert(g.Linear(c)).second) expected.push_back(g.Linear(c));
+        });
+      }
+      ASSERT_GT(expected.size(), 1000u) << k;
+      ASSERT_EQ(update.miss, expected) << "threads " << threads << ", frame " << k;
+      ASSERT_EQ(std::set<std::int64_t>(update.hit.begin(), update.hit.end()), hit);
+    }
+  }
 }
 
 // A teammate's map takes in a frame from its voxel update alone: the same log-odds at every

@@ -12,6 +12,14 @@ using Quat = Eigen::Quaterniond;
 
 inline constexpr double kGravity_mps2 = 9.81;
 
+/// floor(x) as an int, for x within int's range: a truncation corrected below zero, the same
+/// value as static_cast<int>(std::floor(x)) in fewer instructions than GCC's floor without
+/// SSE4.1.
+inline int FloorToInt(double x) {
+  const int t = static_cast<int>(x);
+  return t - (x < t ? 1 : 0);
+}
+
 /// Wraps an angle to (-pi, pi].
 double WrapAngle(double angle_rad);
 

@@ -24,7 +24,10 @@ class GridGeometry {
   std::int64_t size() const { return size_; }
 
   /// Global lattice key of a point.
-  Index3 KeyOf(const Vec3& p_W) const { return (p_W * inv_res_).array().floor().cast<int>(); }
+  Index3 KeyOf(const Vec3& p_W) const {
+    const Vec3 x = p_W * inv_res_;
+    return Index3(FloorToInt(x.x()), FloorToInt(x.y()), FloorToInt(x.z()));
+  }
   /// Grid coordinate (0-based) of a point; may lie outside the grid.
   Index3 CoordOf(const Vec3& p_W) const { return KeyOf(p_W) - key_lo_; }
   bool InGrid(const Index3& c) const {
