@@ -160,15 +160,19 @@ struct RayPair {
 }  // namespace
 
 void NativeMap::FirstVisits::Append(const std::uint32_t* voxels, size_t n) const {
-  // Branch-free: whether a voxel was seen already is close to random along a ray.
+  // Branch-free: whether a voxel was seen already is close to random along a ray. The fields
+  // are copied: a byte store may alias them, so the compiler would reload them every voxel.
+  std::uint8_t* const st = stamps;
+  const std::uint8_t occ = occupied, fresh_mark = mark;
   std::uint32_t* const first = out->Grow(n);
   std::uint32_t* o = first;
   for (size_t k = 0; k < n; ++k) {
     const std::uint32_t v = voxels[k];
-    const std::uint8_t s = stamps[v];
-    stamps[v] = s == occupied ? occupied : mark;
+    const std::uint8_t s = st[v];
+    const auto is_occ = static_cast<std::uint8_t>(-static_cast<int>(s == occ));
+    st[v] = static_cast<std::uint8_t>(fresh_mark ^ ((fresh_mark ^ s) & is_occ));  // occ stays
     *o = v;
-    o += static_cast<size_t>((s != occupied) & (s != mark));
+    o += static_cast<size_t>((s != occ) & (s != fresh_mark));
   }
   out->size += static_cast<size_t>(o - first);
 }
