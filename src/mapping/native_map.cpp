@@ -3,6 +3,7 @@
 #include <emmintrin.h>
 
 #include <algorithm>
+#include <atomic>
 #include <limits>
 
 #include "eaae/core/parallel.hpp"
@@ -246,17 +247,22 @@ void NativeMap::WalkInBlocks(const Vec3& origin_W, std::uint8_t free_mark, size_
   ends_.insert(ends_.end(), free_centers_.begin(), free_centers_.end());
   const auto shares = static_cast<int>(walkers_.size());
   const size_t per = (ends_.size() + blocks - 1) / blocks;
+  blocks_.resize(blocks);
+  // Blocks taken as walkers come free: the cores need not be equally fast (on a shared host one
+  // was measured a quarter slower than the other). Each walker takes its blocks in increasing
+  // order, which the merge needs.
+  std::atomic<size_t> next{0};
   pool_->ParallelFor(shares, [&](int k) {
     Walker& w = walkers_[static_cast<size_t>(k)];
     w.visited.clear();
-    w.block_end.clear();
-    for (size_t b = static_cast<size_t>(k); b < blocks; b += walkers_.size()) {
+    for (size_t b = next++; b < blocks; b = next++) {
       const size_t begin = std::min(ends_.size(), b * per);
       const size_t end = std::min(ends_.size(), begin + per);
+      const size_t first = w.visited.size;
       // The walker's stamps hold free marks only.
       TraverseAll(origin_W, std::span<const Vec3>(ends_.data() + begin, end - begin), &w.lanes,
                   FirstVisits{w.stamp.view().stamps, free_mark, free_mark, &w.visited});
-      w.block_end.push_back(w.visited.size);
+      blocks_[b] = Block{k, first, w.visited.size};
     }
   });
 }
@@ -314,19 +320,16 @@ void NativeMap::Integrate(const Vec3& origin_W, std::span<const Vec3> hits_W,
     TraverseAll(origin_W, hit_centers_, &lanes_, visits);
     TraverseAll(origin_W, free_centers_, &lanes_, visits);
   } else {
-    // The rays in blocks dealt round the walkers (hits are short, free rays long: contiguous
-    // halves would leave one walker idle), each walker with its own stamps. Merging the blocks'
-    // first-visit lists in block order gives the voxels in the order one walk of every ray
-    // would: a voxel's first visit overall lies in the earliest block that has it, and that
-    // block's walker had not seen it in an earlier block of its own.
-    constexpr size_t kBlocksPerWalker = 8;
-    const size_t blocks = kBlocksPerWalker * walkers_.size();
-    WalkInBlocks(origin_W, free_mark, blocks);
-    for (size_t b = 0; b < blocks; ++b) {
-      const Walker& w = walkers_[b % walkers_.size()];
-      const size_t j = b / walkers_.size();
-      const size_t begin = j == 0 ? 0 : w.block_end[j - 1];
-      visits.Append(w.visited.data() + begin, w.block_end[j] - begin);
+    // The rays in blocks taken by the walkers as they come free (hits are short, free rays long:
+    // contiguous halves would leave one walker idle), each walker with its own stamps. Merging
+    // the blocks' first-visit lists in block order gives the voxels in the order one walk of
+    // every ray would: a voxel's first visit overall lies in the earliest block that has it, and
+    // that block's walker had not seen it in an earlier block of its own.
+    constexpr size_t kBlocksPerWalker = 16;
+    WalkInBlocks(origin_W, free_mark, kBlocksPerWalker * walkers_.size());
+    for (const Block& b : blocks_) {
+      visits.Append(walkers_[static_cast<size_t>(b.walker)].visited.data() + b.begin,
+                    b.end - b.begin);
     }
   }
   free_.resize(free_box_.size);

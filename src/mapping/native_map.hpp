@@ -74,8 +74,9 @@ class NativeMap final : public OccupancyMap {
   /// computeRayKeys: the origin's voxel included, the end's excluded) into `visits`.
   void TraverseAll(const Vec3& origin_W, std::span<const Vec3> ends_W, Lanes* lanes,
                    const FirstVisits& visits) const;
-  /// Walks every ray in blocks dealt round the walkers; each walker's first visits (by its own
-  /// stamps, `free_mark` this frame) per block in its visited and block_end lists.
+  /// Walks every ray in blocks taken by the walkers as they come free; each walker's first
+  /// visits (by its own stamps, `free_mark` this frame) in its `visited`, each block's part of
+  /// them in `blocks_`.
   void WalkInBlocks(const Vec3& origin_W, std::uint8_t free_mark, size_t blocks);
   /// The grid-coordinate box of the origin and the ray ends (every voxel the frame can update),
   /// clipped to the grid; empty (max below min) without ray ends.
@@ -89,12 +90,18 @@ class NativeMap final : public OccupancyMap {
   // Per pool thread: its own stamps (same cycle as stamp_) and first-visit list.
   struct alignas(64) Walker {
     BoxStamps stamp;
-    VoxelList visited;
-    std::vector<size_t> block_end;  // where each of its blocks' visits end in `visited`
-    ScanUpdate update;              // its share's changes in ApplyAll
+    VoxelList visited;  // its blocks' first visits, block after block
+    ScanUpdate update;  // its share's changes in ApplyAll
     Lanes lanes;
   };
   Lanes lanes_;  // the walk's scratch with one thread
+  // Per block of rays: the walker that took it and where its first visits lie in the walker's
+  // `visited`.
+  struct Block {
+    int walker;
+    size_t begin, end;
+  };
+  std::vector<Block> blocks_;
   std::vector<Walker> walkers_;
   std::vector<Vec3> ends_;  // scratch: hit centres then free ends
   std::shared_ptr<ThreadPool> pool_;
