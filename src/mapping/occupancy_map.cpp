@@ -129,22 +129,35 @@ void OccupancyMap::Discretize(std::span<const Vec3> hits_W, std::span<const Vec3
   size_t outside = 0;
   const BoxStamps::View stamps = end_stamp_->view();
   const std::uint8_t mark = end_frame_;
+  // Written through local pointers: a stamp's byte store may alias the vectors' own pointers,
+  // which the compiler would otherwise reload at every end.
+  hit_centers_.resize(n_hits);
+  free_centers_.resize(n - n_hits);
+  Vec3* hit_out = hit_centers_.data();
+  Vec3* free_out = free_centers_.data();
+  std::uint8_t* const st = stamps.stamps;
+  const int sx = stamps.lo.x() + lo.x(), sy = stamps.lo.y() + lo.y(), sz = stamps.lo.z() + lo.z();
+  const int bits_x = stamps.bits_x, bits_xy = stamps.bits_xy;
   for (size_t i = 0; i < n; ++i) {
     const EndKey& e = end_codes_[i];
+    const int kx = e.key.x(), ky = e.key.y(), kz = e.key.z();
     bool fresh;
     if (e.in_grid) {
-      std::uint8_t& s = stamps.stamps[stamps.Index(e.key - lo)];
-      fresh = s != mark;
-      s = mark;
+      std::uint8_t& b = st[(static_cast<std::int64_t>(kz - sz) << bits_xy) |
+                           (static_cast<std::int64_t>(ky - sy) << bits_x) | (kx - sx)];
+      fresh = b != mark;
+      b = mark;
     } else {
       if (++outside > 128) end_keys_->Reserve(2 * outside);
-      fresh = end_keys_->Insert(PackKey(e.key.x(), e.key.y(), e.key.z()));
+      fresh = end_keys_->Insert(PackKey(kx, ky, kz));
     }
     if (fresh) {
-      (i < n_hits ? hit_centers_ : free_centers_)
-          .push_back((e.key.cast<double>().array() + 0.5) * res);
+      const Vec3 centre((kx + 0.5) * res, (ky + 0.5) * res, (kz + 0.5) * res);
+      *(i < n_hits ? hit_out++ : free_out++) = centre;
     }
   }
+  hit_centers_.resize(static_cast<size_t>(hit_out - hit_centers_.data()));
+  free_centers_.resize(static_cast<size_t>(free_out - free_centers_.data()));
 }
 
 void OccupancyMap::SetInBall(const Vec3& center, double radius, VoxelState from, float log_odds,
