@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <memory>
 #include <sstream>
+#include <thread>
 
 #include "commands.hpp"
 #include "eaae/core/error.hpp"
@@ -51,6 +52,7 @@ Runner AddBatchCommand(CLI::App& app) {
   struct Options {
     std::string worlds, policies, out, config, uavs{"1"};
     int runs{1}, jobs{1};
+    int threads_per_run{-1};  // -1: not given
     double max_time{-1.0};
     bool list{false};
   };
@@ -69,6 +71,10 @@ Runner AddBatchCommand(CLI::App& app) {
                   "(default 1: as the config says); a team of N > 1 runs into "
                   "DIR/<world>/<policy>-<N>uavs/<seed>/");
   cmd->add_option("--jobs", o->jobs, "missions at a time (default 1)")->check(CLI::Range(1, 256));
+  cmd->add_option("--threads-per-run", o->threads_per_run,
+                  "each run's --threads (default: with --jobs above 1, this machine's cores "
+                  "shared out, at least 1; 0: as the config says)")
+      ->check(CLI::Range(0, 64));
   cmd->add_option("--out", o->out, "batch folder: DIR/<world>/<policy>/<seed>/ and DIR/results.csv")
       ->required();
   cmd->add_option("--config", o->config, "YAML overrides passed to every run");
@@ -112,6 +118,10 @@ Runner AddBatchCommand(CLI::App& app) {
     }
     p.runs = o->runs;
     p.jobs = o->jobs;
+    const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    p.threads_per_run = o->threads_per_run >= 0 ? o->threads_per_run
+                        : o->jobs > 1           ? std::max(1, std::min(64, cores / o->jobs))
+                                                : 0;
     p.out_dir = std::filesystem::absolute(o->out);
     p.max_time_s = o->max_time;
     p.executable = SelfExecutable();

@@ -98,6 +98,7 @@ Runner AddRunCommand(CLI::App& app) {
     std::uint64_t seed{1};
     double max_time{-1.0};
     int uavs{0};
+    int threads{0};
     double tour_at{-1.0};
     bool picture{true};
     bool view{false};
@@ -128,12 +129,17 @@ Runner AddRunCommand(CLI::App& app) {
       ->check(FiniteRange(0.0, 1e9));
   AddFieldOption(cmd, "--max-time", &o->max_time, MissionParams{}, "mission.max_time_s");
   AddFieldOption(cmd, "--uavs", &o->uavs, MissionParams{}, "mission.uavs");
+  cmd->add_option("--threads", o->threads,
+                  "threads of every parallel stage (sensor.threads, map.threads, "
+                  "exploration.threads); the flight is the same for any count")
+      ->check(CLI::Range(1, 64));
   return [o, cmd]() {
     const MissionConfig config = LoadMissionConfig(o->config, [&](MissionConfig& c) {
       if (!o->policy.empty()) c.policy = o->policy;
       if (cmd->count("--seed") > 0) c.seed = o->seed;
       if (o->max_time > 0.0) c.mission.max_time_s = o->max_time;
       if (o->uavs > 0) c.mission.uavs = o->uavs;
+      if (o->threads > 0) c.sensor.threads = c.map.threads = c.decision.threads = o->threads;
       if (!o->fail_uav.empty()) {
         const size_t at = o->fail_uav.find('@');
         const std::vector<double> v =

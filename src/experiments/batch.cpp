@@ -35,6 +35,8 @@ void BatchParams::Validate() const {
   Require(!policies.empty(), "batch.policies (count)", 0, "at least one policy");
   Require(runs >= 1, "batch.runs", runs, ">= 1");
   Require(jobs >= 1 && jobs <= 256, "batch.jobs", jobs, "in [1, 256]");
+  Require(threads_per_run >= 0 && threads_per_run <= 64, "batch.threads_per_run", threads_per_run,
+          "in [0, 64]");
   std::set<std::string> names;
   for (const std::string& n : world_names) {
     if (!SafeName(n))
@@ -124,6 +126,10 @@ std::vector<std::string> Batch::RunCommand(const RunSpec& r) const {
   if (r.uavs > 1) {
     argv.push_back("--uavs");
     argv.push_back(std::to_string(r.uavs));
+  }
+  if (params_.threads_per_run > 0) {
+    argv.push_back("--threads");
+    argv.push_back(std::to_string(params_.threads_per_run));
   }
   return argv;
 }

@@ -335,6 +335,30 @@ TEST(CliRun, FixedLatencyIsRepeatableAndConfigRoundTrips) {
   EXPECT_EQ(ReadFile(dir + "/a/config.yaml"), ReadFile(dir + "/c/config.yaml"));
 }
 
+// --threads sets every parallel stage's threads, and the flight is the same for any count.
+TEST(CliRun, AnyThreadCountFliesTheSameMission) {
+  const std::string dir = TempDir("run_threads");
+  WriteFile(dir + "/fixed.yaml", "mission: {decision_latency_s: 0.05, max_time_s: 30}\n");
+  const std::string base =
+      "run --world pillars --seed 2 --no-picture --config " + dir + "/fixed.yaml";
+  const CliResult one = RunCli(base + " --threads 1 --out " + dir + "/one");
+  const CliResult three = RunCli(base + " --threads 3 --out " + dir + "/three");
+  ASSERT_EQ(one.status, 0) << one.err;
+  ASSERT_EQ(three.status, 0) << three.err;
+  EXPECT_EQ(ReadFile(dir + "/one/timeline.csv"), ReadFile(dir + "/three/timeline.csv"));
+  const std::string config = ReadFile(dir + "/one/config.yaml");
+  for (const char* section : {"sensor:", "map:", "exploration:"}) {
+    const size_t at = config.find(std::string("\n") + section);
+    ASSERT_NE(at, std::string::npos) << section;
+    const size_t threads = config.find("threads: ", at);
+    ASSERT_NE(threads, std::string::npos) << section;
+    EXPECT_EQ(config.substr(threads, 10), "threads: 1") << section;
+  }
+  const CliResult bad = RunCli(base + " --threads 0 --out " + dir + "/bad");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--threads"), std::string::npos) << bad.err;
+}
+
 // Every field of every section at a value other than its default: the run uses each, and its
 // DIR/config.yaml gives each back, with no field missing and none added.
 TEST(CliRun, EveryParameterRoundTripsThroughConfigYaml) {

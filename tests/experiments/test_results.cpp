@@ -200,6 +200,20 @@ TEST(Batch, PlansEveryWorldPolicySeedAndQuotesCommands) {
     b.uavs = bad;
     EXPECT_THROW(Batch{b}, ParameterError);
   }
+
+  // Threads per run: passed last when set, absent at 0 (the config's own).
+  BatchParams threads = p;
+  threads.threads_per_run = 1;
+  const std::vector<std::string> one = Batch(threads).RunCommand(Batch(threads).runs()[0]);
+  ASSERT_GE(one.size(), 2u);
+  EXPECT_EQ(one[one.size() - 2], "--threads");
+  EXPECT_EQ(one.back(), "1");
+  const std::vector<std::string> plain = b.RunCommand(b.runs()[0]);
+  EXPECT_EQ(std::count(plain.begin(), plain.end(), "--threads"), 0);
+  for (int bad : {-1, 65}) {
+    threads.threads_per_run = bad;
+    EXPECT_THROW(Batch{threads}, ParameterError);
+  }
 }
 
 // Writes a file, making its folders.

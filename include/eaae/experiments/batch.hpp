@@ -33,6 +33,10 @@ struct BatchParams {
   /// N > 1 runs into OUT/<world>/<policy>-<N>uavs/<seed>/.
   std::vector<int> uavs{1};
   int jobs{1};
+  /// > 0: passed to every run as --threads (its parallel stages' threads; the flights are the
+  /// same for any count). Two-thread missions two at a time on two cores lose about a quarter
+  /// of their throughput to each other's waiting threads.
+  int threads_per_run{0};
   std::filesystem::path out_dir;
   std::filesystem::path config_file;  ///< empty: defaults; else passed to every run (absolute)
   double max_time_s{-1.0};            ///< > 0: passed to every run as --max-time
