@@ -76,18 +76,21 @@ std::vector<FrontierCluster> DivisiveKMeans(const std::vector<Vec3>& pts,
       bool changed = it == 0;
       Vec3 s1 = Vec3::Zero(), s2 = Vec3::Zero();
       size_t n2 = 0;
-      // Branch-free: each point adds itself to its side's sum and +0 to the other's, which
-      // leaves that sum as it was (a sum of points that starts at +0 is never -0), so the sums
-      // are those of adding each point to its side alone, in the same order.
+      // The sides first, then the sums: apart, neither loop waits on the other's branch (one
+      // loop doing both took half as long again).
       for (size_t k = 0; k < set.size(); ++k) {
         const Vec3& p = pts[static_cast<size_t>(set[k])];
         const char s = (p - c2).squaredNorm() < (p - c1).squaredNorm() ? 1 : 0;
         changed |= s != side[k];
         side[k] = s;
-        const double w2 = s, w1 = 1.0 - w2;
-        s1 += p * w1;
-        s2 += p * w2;
-        n2 += static_cast<size_t>(s);
+      }
+      for (size_t k = 0; k < set.size(); ++k) {
+        const Vec3& p = pts[static_cast<size_t>(set[k])];
+        if (side[k] != 0) {
+          s2 += p, ++n2;
+        } else {
+          s1 += p;
+        }
       }
       const size_t n1 = set.size() - n2;
       if (n1 == 0 || n2 == 0) break;
