@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "eaae/core/error.hpp"
@@ -227,6 +228,20 @@ TEST(RandomStream, SeededAndIndependentByName) {
   EXPECT_EQ(va, b.Uniform(0, 1));
   EXPECT_NE(va, c.Uniform(0, 1));
   EXPECT_NE(va, d.Uniform(0, 1));
+}
+
+TEST(FloorToInt, IsTheFloorAndStaysAtIntMinOutsideTheRange) {
+  for (double x : {0.0, -0.0, 0.5, -0.5, 1.0, -1.0, 2.999999, -2.000001, 12345.67, -12345.67,
+                   1e-300, -1e-300, 2147483646.5, -2147483647.5}) {
+    EXPECT_EQ(FloorToInt(x), static_cast<int>(std::floor(x))) << x;
+  }
+  // A ray end a voxel key from a walk: -0.3 / 0.1 is -2.9999999999999996, floor -3.
+  EXPECT_EQ(FloorToInt(-0.3 * 10.0), -3);
+  const int lowest = std::numeric_limits<int>::min();
+  for (double x : {-1e12, -std::numeric_limits<double>::infinity(),
+                   std::numeric_limits<double>::quiet_NaN()}) {
+    EXPECT_EQ(FloorToInt(x), lowest) << x;
+  }
 }
 
 TEST(WrapAngle, IntoHalfOpenInterval) {

@@ -2,6 +2,7 @@
 // Basic geometric types. Frames: W is the world (z up), B the body (x forward, y left, z up).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <limits>
 
 namespace eaae {
 
@@ -12,10 +13,12 @@ using Quat = Eigen::Quaterniond;
 
 inline constexpr double kGravity_mps2 = 9.81;
 
-/// floor(x) as an int, for x within int's range: a truncation corrected below zero, the same
-/// value as static_cast<int>(std::floor(x)) in fewer instructions than GCC's floor without
-/// SSE4.1.
+/// floor(x) as an int: a truncation corrected below zero, the same value as
+/// static_cast<int>(std::floor(x)) in fewer instructions than GCC's floor without SSE4.1.
+/// Outside int's range, and for NaN, INT_MIN (what that cast gives on x86), without the cast's
+/// undefined behaviour.
 inline int FloorToInt(double x) {
+  if (!(x >= -2147483648.0 && x < 2147483648.0)) return std::numeric_limits<int>::min();
   const int t = static_cast<int>(x);
   return t - (x < t ? 1 : 0);
 }
