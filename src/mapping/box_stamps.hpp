@@ -49,9 +49,11 @@ class BoxStamps {
     std::uint8_t* stamps;
     Index3 lo;
     int bits_x, bits_xy;
-    std::int64_t Index(const Index3& c) const {
-      return (static_cast<std::int64_t>(c.z() - lo.z()) << bits_xy) |
-             (static_cast<std::int64_t>(c.y() - lo.y()) << bits_x) | (c.x() - lo.x());
+    std::int64_t Index(const Index3& c) const { return Index(c.x(), c.y(), c.z()); }
+    /// The same from plain ints, for loops where an Index3 temporary would go through memory.
+    std::int64_t Index(int x, int y, int z) const {
+      return (static_cast<std::int64_t>(z - lo.z()) << bits_xy) |
+             (static_cast<std::int64_t>(y - lo.y()) << bits_x) | (x - lo.x());
     }
   };
   View view() { return View{stamp_.data(), lo_, bits_x_, bits_xy_}; }

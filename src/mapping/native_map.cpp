@@ -178,7 +178,7 @@ void NativeMap::FirstVisits::Append(const std::uint32_t* voxels, size_t n) const
   out->size += static_cast<size_t>(o - first);
 }
 
-void NativeMap::TraverseAll(const Vec3& origin_W, std::span<const Vec3> ends_W, Lanes* lanes,
+void NativeMap::TraverseAll(const Vec3& origin_W, std::span<const Vec3> ends_W, VoxelList* lanes,
                             const FirstVisits& visits) const {
   const GridGeometry& g = geometry_;
   const BoxStamps& box = stamp_;  // every walker's stamps cover the same box
@@ -201,12 +201,11 @@ void NativeMap::TraverseAll(const Vec3& origin_W, std::span<const Vec3> ends_W, 
   const size_t most = static_cast<size_t>(dims[0]) + dims[1] + dims[2];
   // Each lane's voxels go to its own buffer and are visited ray after ray, in the order one
   // walk of every ray would visit them.
-  std::uint32_t* buffer[2];
-  buffer[0] = lanes->Reserve(2 * most);
-  buffer[1] = buffer[0] + most;
+  lanes->clear();
+  std::uint32_t* const a = lanes->Grow(2 * most);
+  std::uint32_t* const b = a + most;
   size_t i = 0;
   while (i < ends_W.size()) {
-    // Lanes of a dead ray hold a copy of the other's values: they step harmlessly, unrecorded.
     RayPair pair(dims);
     double lane[7][2] = {};
     for (int r = 0; r < 2; ++r) {
@@ -214,19 +213,16 @@ void NativeMap::TraverseAll(const Vec3& origin_W, std::span<const Vec3> ends_W, 
       }
     }
     if (pair.alive == 0) break;
-    const int one = pair.alive == 1 ? 0 : (pair.alive == 2 ? 1 : -1);
-    if (one >= 0) {
-      const int other = 1 - one;
-      for (int k = 0; k < 7; ++k) lane[k][other] = lane[k][one];
-      for (int k = 0; k < 3; ++k) pair.stride[other][k] = pair.stride[one][k];
-      pair.index[other] = pair.index[one];
-      pair.progress[other] = pair.progress[one];
-      pair.end[other] = pair.end[one];
+    if (pair.alive == 1) {
+      // Lane 1 found no ray: it holds a copy of lane 0 and steps harmlessly, unrecorded.
+      for (int k = 0; k < 7; ++k) lane[k][1] = lane[k][0];
+      for (int k = 0; k < 3; ++k) pair.stride[1][k] = pair.stride[0][k];
+      pair.index[1] = pair.index[0];
+      pair.progress[1] = pair.progress[0];
+      pair.end[1] = pair.end[0];
     }
     pair.Load(lane);
     size_t n[2] = {0, 0};
-    std::uint32_t* a = buffer[0];
-    std::uint32_t* b = buffer[1];
     // A copy whose address never escapes stays in registers: the buffers' stores could alias a
     // pair in memory, forcing its reload at every step.
     RayPair w = pair;

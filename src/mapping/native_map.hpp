@@ -42,14 +42,6 @@ class NativeMap final : public OccupancyMap {
   void ApplyRun(std::span<const std::int64_t> voxels, float delta, ScanUpdate* update);
   /// Apply to each of distinct voxels, in parallel shares when there are many.
   void ApplyAll(std::span<const std::int64_t> voxels, float delta, ScanUpdate* update);
-  /// Scratch of a ray walk: the voxels of the rays walked side by side.
-  struct Lanes {
-    std::vector<std::uint32_t> voxels;
-    std::uint32_t* Reserve(size_t n) {
-      if (voxels.size() < n) voxels.resize(n);
-      return voxels.data();
-    }
-  };
   /// Box indices, grown without clearing what is past its size.
   struct VoxelList {
     std::vector<std::uint32_t> storage;
@@ -71,8 +63,9 @@ class NativeMap final : public OccupancyMap {
     void Append(const std::uint32_t* voxels, size_t n) const;
   };
   /// Takes, ray after ray, each voxel a ray from origin_W to an end crosses (OctoMap's
-  /// computeRayKeys: the origin's voxel included, the end's excluded) into `visits`.
-  void TraverseAll(const Vec3& origin_W, std::span<const Vec3> ends_W, Lanes* lanes,
+  /// computeRayKeys: the origin's voxel included, the end's excluded) into `visits`; `lanes`:
+  /// scratch for the voxels of the two rays walked side by side.
+  void TraverseAll(const Vec3& origin_W, std::span<const Vec3> ends_W, VoxelList* lanes,
                    const FirstVisits& visits) const;
   /// Walks every ray in blocks taken by the walkers as they come free; each walker's first
   /// visits (by its own stamps, `free_mark` this frame) in its `visited`, each block's part of
@@ -92,9 +85,9 @@ class NativeMap final : public OccupancyMap {
     BoxStamps stamp;
     VoxelList visited;  // its blocks' first visits, block after block
     ScanUpdate update;  // its share's changes in ApplyAll
-    Lanes lanes;
+    VoxelList lanes;
   };
-  Lanes lanes_;  // the walk's scratch with one thread
+  VoxelList lanes_;  // the walk's scratch with one thread
   // Per block of rays: the walker that took it and where its first visits lie in the walker's
   // `visited`.
   struct Block {

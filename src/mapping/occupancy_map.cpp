@@ -135,16 +135,13 @@ void OccupancyMap::Discretize(std::span<const Vec3> hits_W, std::span<const Vec3
   free_centers_.resize(n - n_hits);
   Vec3* hit_out = hit_centers_.data();
   Vec3* free_out = free_centers_.data();
-  std::uint8_t* const st = stamps.stamps;
-  const int sx = stamps.lo.x() + lo.x(), sy = stamps.lo.y() + lo.y(), sz = stamps.lo.z() + lo.z();
-  const int bits_x = stamps.bits_x, bits_xy = stamps.bits_xy;
+  const int lx = lo.x(), ly = lo.y(), lz = lo.z();
   for (size_t i = 0; i < n; ++i) {
     const EndKey& e = end_codes_[i];
     const int kx = e.key.x(), ky = e.key.y(), kz = e.key.z();
     bool fresh;
     if (e.in_grid) {
-      std::uint8_t& b = st[(static_cast<std::int64_t>(kz - sz) << bits_xy) |
-                           (static_cast<std::int64_t>(ky - sy) << bits_x) | (kx - sx)];
+      std::uint8_t& b = stamps.stamps[stamps.Index(kx - lx, ky - ly, kz - lz)];
       fresh = b != mark;
       b = mark;
     } else {

@@ -34,8 +34,8 @@ struct BatchParams {
   std::vector<int> uavs{1};
   int jobs{1};
   /// > 0: passed to every run as --threads (its parallel stages' threads; the flights are the
-  /// same for any count). Two-thread missions two at a time on two cores lose about a quarter
-  /// of their throughput to each other's waiting threads.
+  /// same for any count). Missions side by side, each with more threads than its share of the
+  /// cores, wait on each other's spinning workers.
   int threads_per_run{0};
   std::filesystem::path out_dir;
   std::filesystem::path config_file;  ///< empty: defaults; else passed to every run (absolute)
