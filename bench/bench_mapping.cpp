@@ -5,10 +5,13 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <unordered_map>
 
+#include "eaae/core/random.hpp"
 #include "eaae/io/world_io.hpp"
 #include "eaae/mapping/esdf.hpp"
 #include "eaae/mapping/frontiers.hpp"
+#include "eaae/mapping/voxel_slots.hpp"
 #include "eaae/sensing/depth_camera.hpp"
 
 namespace eaae {
@@ -114,6 +117,49 @@ void BM_EsdfRecompute(benchmark::State& state) {
   state.counters["voxels"] = benchmark::Counter(static_cast<double>(map->geometry().size()));
 }
 BENCHMARK(BM_EsdfRecompute)->Unit(benchmark::kMillisecond);
+
+// The frontier's slot lookups in the pattern of a frontier update: 10 000 voxels changed a
+// "frame" on a front that moves through a 2000 x 2000 x 200 grid, each asked with its six
+// neighbours, a third of them added and a third dropped. VoxelSlots against std::unordered_map.
+template <typename Slots>
+void FrontierSlotOps(benchmark::State& state) {
+  constexpr std::int64_t kNx = 2000, kNy = 2000;
+  const std::int64_t strides[7] = {0, 1, -1, kNx, -kNx, kNx * kNy, -kNx * kNy};
+  Slots slots;
+  RandomStream rng(4, "slots");
+  std::int64_t frame = 0, found = 0;
+  for (auto _ : state) {
+    const std::int64_t front = 1000 + 5 * (frame++ % 300);  // x of the front, 0.5 m a frame
+    for (int k = 0; k < 10'000; ++k) {
+      const std::int64_t x = front + rng.UniformInt(-20, 20), y = rng.UniformInt(10, 1989),
+                         z = rng.UniformInt(10, 189);
+      const std::int64_t i = x + kNx * (y + kNy * z);
+      for (std::int64_t d : strides) {
+        if constexpr (std::is_same_v<Slots, VoxelSlots>) {
+          found += slots.Find(i + d) >= 0 ? 1 : 0;
+        } else {
+          found += slots.count(i + d);
+        }
+      }
+      const int op = rng.UniformInt(0, 2);
+      if constexpr (std::is_same_v<Slots, VoxelSlots>) {
+        if (op == 0) slots.Set(i, k);
+        if (op == 1) slots.Erase(i);
+      } else {
+        if (op == 0) slots[i] = k;
+        if (op == 1) slots.erase(i);
+      }
+    }
+  }
+  benchmark::DoNotOptimize(found);
+  state.counters["held"] = benchmark::Counter(static_cast<double>(slots.size()));
+}
+void BM_FrontierSlots_VoxelSlots(benchmark::State& state) { FrontierSlotOps<VoxelSlots>(state); }
+void BM_FrontierSlots_UnorderedMap(benchmark::State& state) {
+  FrontierSlotOps<std::unordered_map<std::int64_t, std::int32_t>>(state);
+}
+BENCHMARK(BM_FrontierSlots_VoxelSlots)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FrontierSlots_UnorderedMap)->Unit(benchmark::kMillisecond);
 
 // One frame at each pose of the flight in turn (a fixed pose would time one view only).
 void BM_DepthFrameCapture(benchmark::State& state) {

@@ -6,8 +6,7 @@ const Index3 kNeighbours[6] = {Index3(1, 0, 0),  Index3(-1, 0, 0), Index3(0, 1, 
                                Index3(0, -1, 0), Index3(0, 0, 1),  Index3(0, 0, -1)};
 }
 
-FrontierSet::FrontierSet(const GridGeometry& geometry)
-    : geometry_(geometry), slot_(geometry.size(), -1) {}
+FrontierSet::FrontierSet(const GridGeometry& geometry) : geometry_(geometry) {}
 
 bool FrontierSet::IsFrontier(const OccupancyMap& map, std::int64_t index) {
   if (map.State(index) != VoxelState::kFree) return false;
@@ -21,17 +20,17 @@ bool FrontierSet::IsFrontier(const OccupancyMap& map, std::int64_t index) {
 }
 
 void FrontierSet::Set(std::int64_t index, bool frontier) {
-  if (frontier == (slot_.Get(index) >= 0)) return;
-  std::int32_t& s = slot_.Ref(index);
+  const std::int32_t s = slot_.Find(index);
+  if (frontier == (s >= 0)) return;
   if (frontier) {
-    s = static_cast<std::int32_t>(voxels_.size());
+    slot_.Set(index, static_cast<std::int32_t>(voxels_.size()));
     voxels_.push_back(index);
   } else {
     const std::int64_t last = voxels_.back();
     voxels_[static_cast<size_t>(s)] = last;
-    slot_.Ref(last) = s;
+    slot_.Set(last, s);
     voxels_.pop_back();
-    s = -1;
+    slot_.Erase(index);
   }
 }
 
@@ -50,7 +49,7 @@ void FrontierSet::Update(const OccupancyMap& map, std::span<const std::int64_t> 
 }
 
 void FrontierSet::Recompute(const OccupancyMap& map) {
-  for (std::int64_t i : voxels_) slot_.Ref(i) = -1;
+  slot_.Clear();
   voxels_.clear();
   map.ForEachKnown([&](std::int64_t i, float) {
     if (IsFrontier(map, i)) Set(i, true);

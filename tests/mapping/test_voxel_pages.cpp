@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 #include <thread>
+#include <unordered_map>
 
 #include "eaae/core/random.hpp"
 #include "eaae/io/map_io.hpp"
@@ -13,6 +14,7 @@
 #include "eaae/mapping/explorable.hpp"
 #include "eaae/mapping/frontiers.hpp"
 #include "eaae/mapping/voxel_pages.hpp"
+#include "eaae/mapping/voxel_slots.hpp"
 #include "eaae/sensing/depth_camera.hpp"
 
 namespace eaae {
@@ -33,8 +35,9 @@ TEST(VoxelPages, UnwrittenVoxelsReadTheFillAndTakeNoPage) {
   EXPECT_EQ(p.Get(12345 + Pages::kPageSize), -1);
   p.Ref(999'999'999) = 3;
   EXPECT_EQ(p.pages(), 2);
-  // The directory for a billion voxels is a few kB; two pages of 64 and two chunks.
-  EXPECT_LT(p.bytes(), 100'000);
+  // Two pages of 64 voxels, two chunks of 2 kB, and the directory's top: a pointer per 16 384
+  // voxels, 61 036 for a billion (488 288 bytes).
+  EXPECT_EQ(p.bytes(), 2 * 64 * 4 + 2 * 2048 + 61'036 * 8);
   VoxelPages<float> f(100, std::numeric_limits<float>::quiet_NaN());
   f.Set(5, std::numeric_limits<float>::quiet_NaN());  // a NaN fill is the fill too
   EXPECT_EQ(f.pages(), 0);
@@ -93,6 +96,47 @@ std::vector<DepthFrame> Flight(const World& w) {
     frames.push_back(cam.Capture(w, p, YawAttitude(a + M_PI / 2), rng));
   }
   return frames;
+}
+
+// Random inserts, reassignments, erases and lookups over a narrow key range (so that probe runs
+// are long and wrap around the table), checked at every step against std::unordered_map.
+TEST(VoxelSlots, HoldsWhatAnUnorderedMapHoldsThroughInsertsAndErases) {
+  VoxelSlots slots;
+  std::unordered_map<std::int64_t, std::int32_t> reference;
+  RandomStream rng(3, "slots");
+  std::int64_t mismatches = 0;
+  for (int step = 0; step < 200'000; ++step) {
+    // Keys in runs of neighbours, as a frontier's voxels are, and a drift so the set moves.
+    const std::int64_t key = step / 50 + rng.UniformInt(0, 2000);
+    const int op = rng.UniformInt(0, 2);
+    if (op == 0) {
+      slots.Set(key, step);
+      reference[key] = step;
+    } else if (op == 1) {
+      slots.Erase(key);
+      reference.erase(key);
+    }
+    const auto it = reference.find(key);
+    mismatches += slots.Find(key) != (it == reference.end() ? -1 : it->second) ? 1 : 0;
+    mismatches += slots.size() != reference.size() ? 1 : 0;
+  }
+  EXPECT_EQ(mismatches, 0);
+  for (const auto& [key, slot] : reference) mismatches += slots.Find(key) != slot ? 1 : 0;
+  EXPECT_EQ(mismatches, 0);
+}
+
+TEST(VoxelSlots, MemoryFollowsTheVoxelsHeldNow) {
+  VoxelSlots slots;
+  EXPECT_EQ(slots.Find(5), -1);
+  EXPECT_EQ(slots.bytes(), 0);
+  for (std::int32_t i = 0; i < 100'000; ++i) slots.Set(7 * std::int64_t{i}, i);
+  // At most half full: 262 144 entries of 12 bytes for 100 000 voxels.
+  EXPECT_EQ(slots.bytes(), 262'144 * 12);
+  for (std::int32_t i = 0; i < 99'990; ++i) slots.Erase(7 * std::int64_t{i});
+  EXPECT_EQ(slots.size(), 10u);
+  for (std::int32_t i = 99'990; i < 100'000; ++i) EXPECT_EQ(slots.Find(7 * std::int64_t{i}), i);
+  // Halved whenever under an eighth full as it emptied: ten voxels in 64 entries.
+  EXPECT_EQ(slots.bytes(), 64 * 12);
 }
 
 TEST(SparseMap, ASiteSizedMapHoldsWhatItSawInLittleMemoryAndAgreesWithASmallOne) {

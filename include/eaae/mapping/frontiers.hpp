@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "eaae/mapping/occupancy_map.hpp"
+#include "eaae/mapping/voxel_slots.hpp"
 
 namespace eaae {
 
@@ -15,7 +16,7 @@ class FrontierSet {
   void Update(const OccupancyMap& map, std::span<const std::int64_t> changed);
   /// Full recomputation over the grid.
   void Recompute(const OccupancyMap& map);
-  bool Contains(std::int64_t index) const { return slot_.Get(index) >= 0; }
+  bool Contains(std::int64_t index) const { return slot_.Find(index) >= 0; }
   size_t size() const { return voxels_.size(); }
   std::int64_t MemoryBytes() const {
     return slot_.bytes() + static_cast<std::int64_t>(voxels_.capacity() * sizeof(std::int64_t));
@@ -28,7 +29,7 @@ class FrontierSet {
  private:
   void Set(std::int64_t index, bool frontier);
   GridGeometry geometry_;
-  VoxelPages<std::int32_t> slot_;  // position in voxels_, or -1
+  VoxelSlots slot_;  // each frontier voxel's position in voxels_
   std::vector<std::int64_t> voxels_;
 };
 
