@@ -82,6 +82,7 @@ Team::Team(const World& world, const MissionConfig& config) : link_(config.link)
   separation_m_ = c.mission.uav_separation_m;
   fail_uav_ = c.mission.fail_uav;
   fail_at_s_ = c.mission.fail_at_s;
+  announce_failure_ = c.mission.fail_announced;
   if (fail_uav_ > c.mission.uavs) {
     throw ParameterError(fmt::format("mission.fail_uav = {} must be at most mission.uavs = {}",
                                      fail_uav_, c.mission.uavs));
@@ -107,6 +108,7 @@ TeamState Team::NewState() const {
   st.heard_s.assign(n, std::vector<double>(n, -std::numeric_limits<double>::infinity()));
   st.claim_sent_for.assign(n, -1.0);
   st.claim_sent_s.assign(n, -std::numeric_limits<double>::infinity());
+  st.failure_sent.assign(n, 0);
   st.min_separation_m = std::numeric_limits<double>::infinity();
   return st;
 }
@@ -153,7 +155,19 @@ void Team::Exchange(TeamState& st) const {
   if (n < 2) return;
   for (size_t k = 0; k < n; ++k) {
     MissionState& u = st.uavs[k];
-    if (Failed(u)) continue;  // its radio is silent
+    if (Failed(u)) {
+      // One last message, when the failure is announced; then its radio is silent.
+      if (announce_failure_ && st.failure_sent[k] == 0) {
+        LinkMessage last;
+        last.status = missions_[k]->Status(u);
+        last.status->failed = true;
+        last.bytes = last.status->Bytes();
+        last.has_claim = true;  // nothing claimed
+        Send(st, static_cast<int>(k), std::move(last));
+        st.failure_sent[k] = 1;
+      }
+      continue;
+    }
     const GridGeometry& g = u.map->geometry();
     for (VoxelUpdate& v : u.outbox) {
       LinkMessage m;
@@ -191,7 +205,9 @@ void Team::Exchange(TeamState& st) const {
     u.keep_out->clear();
     u.teammates.clear();
     for (size_t s = 0; s < n; ++s) {
-      if (s == r || st.t_s - st.heard_s[r][s] > kHeartbeat_s) continue;
+      if (s == r || st.t_s - st.heard_s[r][s] > kHeartbeat_s || st.heard_status[r][s].failed) {
+        continue;
+      }
       c.insert(c.end(), st.heard[r][s].begin(), st.heard[r][s].end());
       const UavStatus& mate = st.heard_status[r][s];
       u.teammates.push_back(mate);

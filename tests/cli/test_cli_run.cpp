@@ -394,7 +394,7 @@ mission: {max_time_s: 8, stuck_time_s: 50, stuck_min_gain: 2e-4, goal_tolerance_
           touchdown_height_m: 0.29, complete_tolerance_fraction: 1e-3,
           retire_unexplorable_clusters: auto, uavs: 2, uav_spacing_m: 1.5,
           uav_separation_m: 1.2, team_assignment: claims, assignment_cell_m: 4,
-          fail_uav: 2, fail_at_s: 5}
+          fail_uav: 2, fail_at_s: 5, fail_announced: false}
 link: {range_m: 40, bandwidth_Bps: 2e6, latency_s: 0.05, drop_probability: 0.01}
 battery: {enabled: true, capacity_j: 50000, reserve_fraction: 0.25, avionics_power_w: 12,
           cell_count: 6, cell_resistance_ohm: 0.008, safety_margin: 0.1, home_check_period_s: 1.5,

@@ -120,6 +120,32 @@ TEST(Team, TheOthersFinishTheRoomWhenOneFails) {
   EXPECT_THROW(Team(w, c), ParameterError);
 }
 
+// Word of a failure frees the failed UAV's claim the frame it arrives; a silent failure's claim
+// lapses only when the teammate has not been heard for Team::kHeartbeat_s.
+TEST(Team, AnAnnouncedFailureFreesItsClaimAtOnceASilentOneAfterTheHeartbeat) {
+  const World w = Room();
+  for (const bool announced : {true, false}) {
+    MissionConfig c = Config(2);
+    c.mission.fail_uav = 2;
+    c.mission.fail_at_s = 10.0;
+    c.mission.fail_announced = announced;
+    const Team team(w, c);
+    TeamState st = team.NewState();
+    team.Step(st, 9.95);
+    ASSERT_FALSE(st.uavs[0].claimed_voxels.empty()) << "UAV 2 holds a goal as it fails";
+    ASSERT_EQ(st.uavs[0].teammates.size(), 1u);
+    team.Step(st, 10.1);
+    EXPECT_EQ(st.uavs[1].end, Termination::kFailed);
+    EXPECT_EQ(st.uavs[0].claimed_voxels.empty(), announced) << announced;
+    EXPECT_EQ(st.uavs[0].teammates.empty(), announced) << announced;
+    team.Step(st, 10.0 + Team::kHeartbeat_s - 0.1);
+    EXPECT_EQ(st.uavs[0].claimed_voxels.empty(), announced) << announced;
+    team.Step(st, 10.0 + Team::kHeartbeat_s + 0.2);
+    EXPECT_TRUE(st.uavs[0].claimed_voxels.empty()) << announced;
+    EXPECT_TRUE(st.uavs[0].teammates.empty()) << announced;
+  }
+}
+
 TEST(Team, AStartOutsideTheBoundsNamesTheSpacing) {
   const World w = Room();
   MissionConfig c = Config(3);

@@ -114,9 +114,12 @@ struct MissionParams {
                                                        {Assignment::kClaims, "claims"}};
   double assignment_cell_m{6.0};  ///< the edge of the assignment's cells of frontier
   /// Fault injection in a team: UAV fail_uav (1-based; 0: none) stops at fail_at_s, its mission
-  /// ended `failed` where it is.
+  /// ended `failed` where it is. fail_announced: it sends one last status saying so (a fault
+  /// it detects), and those who hear it free its clusters at once; else its radio falls silent
+  /// and its claims lapse after Team::kHeartbeat_s.
   int fail_uav{0};
   double fail_at_s{0.0};
+  bool fail_announced{true};
   double timeline_dt_s{0.1};
   /// The planners, by their registered names (eaae/planning/planner_registry.hpp).
   std::string global_planner{"kinodynamic"};
@@ -191,6 +194,9 @@ struct MissionParams {
                    "fault injection: the team's UAV (1-based) that stops at fail_at_s (0: none)"});
     a->Visit(
         Param{"fail_at_s", &fail_at_s, Closed(0, 1e6), "fault injection: when fail_uav stops, s"});
+    a->Visit(Param{"fail_announced", &fail_announced, Finite(),
+                   "fault injection: fail_uav says it has failed in a last message (false: "
+                   "silent, its claims lapse)"});
     a->Visit(Param{"vehicle_free_radius_m", &vehicle_free_radius_m, ClosedOpen(0, 3),
                    "ball round the start taken as free at take-off, m"});
     a->Visit(Param{"timeline_dt_s", &timeline_dt_s, Ge(0.001), "timeline.csv row period, s"});

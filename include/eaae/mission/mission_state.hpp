@@ -67,6 +67,8 @@ struct UavStatus {
   Vec3 goal_W{Vec3::Zero()};
   double goal_end_s{0.0};
   Vec3 home_W{Vec3::Zero()};
+  /// Its last message: it has failed and is out of the air; it claims nothing from now on.
+  bool failed{false};
   /// What it may still spend before its way home must begin (infinite: no battery), J.
   double available_j{std::numeric_limits<double>::infinity()};
   /// Its means so far: drawn power, W, and speed toward its goals, m/s (the assignment's

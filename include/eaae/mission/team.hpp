@@ -73,6 +73,8 @@ struct TeamState {
   std::vector<std::vector<double>> heard_s;
   /// Per UAV: the goal it last sent a claim for (its start time; -1 none), and when.
   std::vector<double> claim_sent_for, claim_sent_s;
+  /// Per UAV: it has sent word of its failure (mission.fail_announced).
+  std::vector<char> failure_sent;
   RandomStream link_rng;
   double t_s{0.0};
   double min_separation_m{0.0};
@@ -98,8 +100,8 @@ class Team {
 
   /// A claim is sent again at this period, so that a dropped one is made good, s.
   static constexpr double kClaimResend_s = 1.0;
-  /// A teammate not heard from for this long (out of range, or failed: a failed UAV sends
-  /// nothing) is no longer kept out of, and its claim lapses, s.
+  /// A teammate not heard from for this long (out of range, or failed silently) is no longer
+  /// kept out of, and its claim lapses, s.
   static constexpr double kHeartbeat_s = 2.0;
 
  private:
@@ -107,6 +109,7 @@ class Team {
   void Send(TeamState& st, int from, LinkMessage m) const;
   void Deliver(TeamState& st) const;
   double frame_s_{0.0};
+  bool announce_failure_{true};
   double separation_m_{0.0};
   int fail_uav_{0};
   double fail_at_s_{0.0};
