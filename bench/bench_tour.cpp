@@ -4,10 +4,12 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "eaae/exploration/clustering.hpp"
+#include "eaae/exploration/team_assignment.hpp"
 #include "eaae/exploration/tour.hpp"
 #include "eaae/io/world_io.hpp"
 #include "eaae/mapping/frontiers.hpp"
@@ -157,5 +159,32 @@ void BM_DivisiveKMeans_BigFrontier(benchmark::State& state) {
   state.counters["clusters"] = benchmark::Counter(static_cast<double>(clusters));
 }
 BENCHMARK(BM_DivisiveKMeans_BigFrontier)->Unit(benchmark::kMillisecond);
+
+// A team's frontier cells shared out at a decision: UAVs (first argument) and cells (second)
+// spread over a 40 x 40 m hall, no battery limit; third argument 0: the greedy pass alone, 1:
+// with the search (exact up to 10 cells, local search beyond).
+void BM_AssignCells(benchmark::State& state) {
+  RandomStream rng(5, "bench_assign");
+  std::vector<AssignedUav> team;
+  for (int u = 0; u < state.range(0); ++u) {
+    const Vec3 p(rng.Uniform(-20, 20), rng.Uniform(-20, 20), 1.0);
+    team.push_back(
+        AssignedUav{p, rng.Uniform(0, 8), p, std::numeric_limits<double>::infinity(), 120.0, 1.0});
+  }
+  std::vector<FrontierCell> cells(static_cast<size_t>(state.range(1)));
+  for (FrontierCell& c : cells) c.c_W = Vec3(rng.Uniform(-20, 20), rng.Uniform(-20, 20), 1.0);
+  AssignmentParams params;
+  params.local_search = state.range(2) != 0;
+  double completion_s = 0.0;
+  for (auto _ : state) completion_s = AssignCells(team, cells, params);
+  state.counters["completion_s"] = completion_s;
+}
+BENCHMARK(BM_AssignCells)
+    ->Args({4, 10, 0})
+    ->Args({4, 10, 1})
+    ->Args({2, 10, 1})
+    ->Args({4, 40, 0})
+    ->Args({4, 40, 1})
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace eaae

@@ -340,9 +340,11 @@ bool Mission::KeepAssignedFrontier(MissionState& st, const FlatState& from) cons
     add(mate, mate.goal_W, std::max(0.0, mate.goal_end_s - t));
   }
   if (team.size() < 2) return false;
-  std::vector<FrontierCell> cells = FrontierCells(
-      st.map->geometry(), st.candidate_voxels, AssignmentParams{config_.mission.assignment_cell_m});
-  AssignCells(team, cells);
+  AssignmentParams params;
+  params.cell_m = config_.mission.assignment_cell_m;
+  params.local_search = config_.mission.team_assignment == MissionParams::Assignment::kEnergySearch;
+  std::vector<FrontierCell> cells = FrontierCells(st.map->geometry(), st.candidate_voxels, params);
+  AssignCells(team, cells, params);
   std::vector<std::int64_t> mine;
   for (const FrontierCell& c : cells) {
     if (c.uav == 0) mine.insert(mine.end(), c.voxels.begin(), c.voxels.end());
@@ -370,7 +372,7 @@ Decision Mission::MakeDecision(MissionState& st, const FlatState& from) const {
   }
   const std::optional<EnergyBudget> budget = battery_->BudgetBeforeDecision(st);
   std::vector<std::int64_t> unassigned;
-  if (config_.mission.team_assignment == MissionParams::Assignment::kEnergy &&
+  if (config_.mission.team_assignment != MissionParams::Assignment::kClaims &&
       !st.teammates.empty()) {
     unassigned = st.candidate_voxels;
     if (!KeepAssignedFrontier(st, from)) unassigned.clear();

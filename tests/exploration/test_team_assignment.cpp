@@ -2,8 +2,13 @@
 // finishing it soonest that can afford it and its way home.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
+#include <vector>
+
+#include "eaae/core/random.hpp"
 
 #include "eaae/exploration/team_assignment.hpp"
 
@@ -77,6 +82,147 @@ TEST(TeamAssignment, ACellNoBatteryAffordsGoesToNobody) {
   AssignCells(team, cells);
   EXPECT_EQ(cells[0].uav, 1);
   EXPECT_EQ(cells[1].uav, 0);
+}
+
+// The routes as AssignCells left them (each cell's uav and order): their completion time,
+// whether every route fits its battery, and how many cells are placed.
+struct Plan {
+  double worst_s{0.0};
+  bool affordable{true};
+  int placed{0};
+};
+Plan Evaluate(std::span<const AssignedUav> team, const std::vector<FrontierCell>& cells,
+              const std::vector<std::vector<size_t>>& routes) {
+  Plan p;
+  for (size_t u = 0; u < team.size(); ++u) {
+    Vec3 at = team[u].free_at_W;
+    double legs = 0.0;
+    for (size_t c : routes[u]) {
+      legs += (cells[c].c_W - at).norm() / team[u].speed_mps;
+      at = cells[c].c_W;
+    }
+    p.worst_s = std::max(p.worst_s, team[u].busy_s + legs);
+    p.placed += static_cast<int>(routes[u].size());
+    if (!routes[u].empty()) {
+      const double home = (team[u].home_W - at).norm() / team[u].speed_mps;
+      p.affordable = p.affordable && team[u].power_w * (legs + home) <= team[u].available_j;
+    }
+  }
+  return p;
+}
+Plan Evaluate(std::span<const AssignedUav> team, const std::vector<FrontierCell>& cells) {
+  std::vector<std::vector<size_t>> routes(team.size());
+  for (size_t c = 0; c < cells.size(); ++c) {
+    if (cells[c].uav < 0) continue;
+    auto& r = routes[static_cast<size_t>(cells[c].uav)];
+    r.resize(std::max(r.size(), static_cast<size_t>(cells[c].order) + 1), cells.size());
+    r[static_cast<size_t>(cells[c].order)] = c;
+  }
+  for (const auto& r : routes) {
+    for (size_t c : r) EXPECT_LT(c, cells.size()) << "a route's places are not 0..n-1";
+  }
+  return Evaluate(team, cells, routes);
+}
+
+// The best plan over every split of the cells between two UAVs and every order of each UAV's
+// cells: the most cells placed, then the least completion time.
+Plan BruteForce(std::span<const AssignedUav> team, const std::vector<FrontierCell>& cells) {
+  Plan best{kInf, true, -1};
+  const size_t n = cells.size();
+  // Each cell to UAV 0, UAV 1 or nobody; each UAV's cells in every order.
+  std::vector<int> owner(n, 0);
+  while (true) {
+    std::vector<size_t> a, b;
+    for (size_t c = 0; c < n; ++c) {
+      if (owner[c] == 0) a.push_back(c);
+      if (owner[c] == 1) b.push_back(c);
+    }
+    do {
+      std::vector<size_t> bb = b;
+      std::sort(bb.begin(), bb.end());
+      do {
+        const Plan p = Evaluate(team, cells, {a, bb});
+        if (p.affordable &&
+            (p.placed > best.placed || (p.placed == best.placed && p.worst_s < best.worst_s))) {
+          best = p;
+        }
+      } while (std::next_permutation(bb.begin(), bb.end()));
+    } while (std::next_permutation(a.begin(), a.end()));
+    size_t k = 0;
+    while (k < n && owner[k] == 2) owner[k++] = 0;
+    if (k == n) break;
+    ++owner[k];
+  }
+  return best;
+}
+
+std::vector<AssignedUav> RandomTeam(RandomStream& rng, int uavs, bool battery) {
+  std::vector<AssignedUav> team;
+  for (int u = 0; u < uavs; ++u) {
+    const Vec3 p(rng.Uniform(0, 20), rng.Uniform(0, 20), 1);
+    team.push_back(At(p, battery ? rng.Uniform(1500, 5000) : kInf));
+    team.back().busy_s = rng.Uniform(0, 8);
+  }
+  return team;
+}
+std::vector<FrontierCell> RandomCells(RandomStream& rng, int n) {
+  std::vector<FrontierCell> cells;
+  for (int c = 0; c < n; ++c)
+    cells.push_back(Cell(Vec3(rng.Uniform(0, 20), rng.Uniform(0, 20), 1)));
+  return cells;
+}
+
+// Few cells: the search finds the brute-force best (the most cells placed, then the least
+// completion time) on 200 random teams of two with five cells, a third of them with batteries
+// too small for some routes; the greedy pass alone finds it on fewer than half.
+TEST(TeamAssignment, FewCellsAreSharedOutAtTheLeastCompletionTime) {
+  RandomStream rng(11, "assignment");
+  int optimal = 0, greedy_optimal = 0, unaffordable = 0, wrong_time = 0;
+  constexpr int kTeams = 200;
+  for (int trial = 0; trial < kTeams; ++trial) {
+    const std::vector<AssignedUav> team = RandomTeam(rng, 2, trial % 3 == 2);
+    const std::vector<FrontierCell> cells = RandomCells(rng, 5);
+    std::vector<FrontierCell> greedy = cells, searched = cells;
+    AssignCells(team, greedy);
+    const double searched_s = AssignCells(team, searched, AssignmentParams{6.0, true});
+    const Plan best = BruteForce(team, cells), g = Evaluate(team, greedy),
+               s = Evaluate(team, searched);
+    unaffordable += s.affordable ? 0 : 1;
+    wrong_time += std::abs(s.worst_s - searched_s) < 1e-9 ? 0 : 1;
+    optimal += s.placed == best.placed && std::abs(s.worst_s - best.worst_s) < 1e-9 ? 1 : 0;
+    greedy_optimal += g.placed == best.placed && std::abs(g.worst_s - best.worst_s) < 1e-9 ? 1 : 0;
+  }
+  EXPECT_EQ(unaffordable, 0);
+  EXPECT_EQ(wrong_time, 0);
+  EXPECT_EQ(optimal, kTeams);
+  EXPECT_LT(greedy_optimal, kTeams / 2);
+}
+
+// Many cells (the local search alone, from the greedy routes): over 100 random teams of two to
+// four UAVs with 24 cells, every route fits its battery, no fewer cells are placed than by the
+// greedy pass, none later with as many, and the completion time falls on most.
+TEST(TeamAssignment, TheLocalSearchNeverDoesWorseThanGreedy) {
+  RandomStream rng(12, "assignment");
+  int worse = 0, unaffordable = 0, improved = 0;
+  constexpr int kTeams = 100;
+  AssignmentParams search{6.0, true};
+  search.exact_max_cells = 0;
+  double greedy_sum_s = 0.0, searched_sum_s = 0.0;
+  for (int trial = 0; trial < kTeams; ++trial) {
+    const std::vector<AssignedUav> team = RandomTeam(rng, 2 + trial % 3, trial % 4 == 3);
+    const std::vector<FrontierCell> cells = RandomCells(rng, 24);
+    std::vector<FrontierCell> greedy = cells, searched = cells;
+    AssignCells(team, greedy);
+    AssignCells(team, searched, search);
+    const Plan g = Evaluate(team, greedy), s = Evaluate(team, searched);
+    unaffordable += s.affordable ? 0 : 1;
+    worse += s.placed < g.placed || (s.placed == g.placed && s.worst_s > g.worst_s + 1e-9) ? 1 : 0;
+    improved += s.placed > g.placed || s.worst_s < g.worst_s - 1e-9 ? 1 : 0;
+    greedy_sum_s += g.worst_s, searched_sum_s += s.worst_s;
+  }
+  EXPECT_EQ(unaffordable, 0);
+  EXPECT_EQ(worse, 0);
+  EXPECT_GT(improved, kTeams / 2) << "greedy " << greedy_sum_s << " s, searched " << searched_sum_s;
 }
 
 }  // namespace

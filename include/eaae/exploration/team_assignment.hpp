@@ -31,12 +31,21 @@ struct AssignedUav {
 
 struct AssignmentParams {
   double cell_m{6.0};  ///< the grid's cell edge, m
+  /// After the greedy pass, moves of one cell to another place (any UAV's route, any position)
+  /// and exchanges of two cells while they lower the team's completion time (then the sum of
+  /// the UAVs' finishing times) within every battery: a local search, not a proof of optimum.
+  bool local_search{false};
+  /// With local_search: up to this many cells the least completion time is found exactly
+  /// (dynamic programming over the sets of cells; time and memory grow as 3^n and 2^n n^2), and
+  /// the local search starts from it.
+  int exact_max_cells{10};
 };
 
 struct FrontierCell {
   Vec3 c_W{Vec3::Zero()};  ///< the centroid of its frontier voxels
   std::vector<std::int64_t> voxels;
-  int uav{-1};  ///< the index in the team given to AssignCells; -1: none can afford it
+  int uav{-1};    ///< the index in the team given to AssignCells; -1: none can afford it
+  int order{-1};  ///< its place on that UAV's route (0: flown to first); -1 with uav = -1
 };
 
 /// The voxels of `frontier` (indices of `grid`) in cells of params.cell_m, in the order of
@@ -48,7 +57,11 @@ std::vector<FrontierCell> FrontierCells(const GridGeometry& grid,
 /// Gives each cell a UAV of `team` (cell.uav), greedily: of every pair of a UAV and a cell left,
 /// the one finishing earliest (the UAV's busy time, its cells so far and the flight from its
 /// last) whose energy, that of its cells before and the way home from the cell fit its
-/// available_j. Cells no UAV can afford keep uav = -1. Ties go to the lower index.
-void AssignCells(std::span<const AssignedUav> team, std::vector<FrontierCell>& cells);
+/// available_j. Cells no UAV can afford keep uav = -1. Ties go to the lower index. Then, with
+/// params.local_search, the routes are searched further (AssignmentParams): they place at least
+/// as many cells as the greedy pass, and with as many finish no later. Returns the team's
+/// completion time on the routes: the latest of the UAVs' busy times plus their legs, s.
+double AssignCells(std::span<const AssignedUav> team, std::vector<FrontierCell>& cells,
+                   const AssignmentParams& params = {});
 
 }  // namespace eaae

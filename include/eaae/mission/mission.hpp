@@ -107,11 +107,14 @@ struct MissionParams {
   /// How a team shares the frontier out (eaae/exploration/team_assignment.hpp). kEnergy: each
   /// decision takes only the cells of frontier the assignment by predicted energy gives the UAV
   /// (all it may reach when it is given none), besides leaving out its teammates' goals;
-  /// kClaims: only the teammates' goals are left out.
-  enum class Assignment { kEnergy, kClaims };
+  /// kClaims: only the teammates' goals are left out. kEnergySearch: as kEnergy, the greedy
+  /// routes then searched for an earlier completion (AssignmentParams::local_search).
+  enum class Assignment { kEnergy, kClaims, kEnergySearch };
   Assignment team_assignment{Assignment::kEnergy};
-  static constexpr Choice<Assignment> kAssignment[] = {{Assignment::kEnergy, "energy"},
-                                                       {Assignment::kClaims, "claims"}};
+  static constexpr Choice<Assignment> kAssignment[] = {
+      {Assignment::kEnergy, "energy"},
+      {Assignment::kClaims, "claims"},
+      {Assignment::kEnergySearch, "energy-search"}};
   double assignment_cell_m{6.0};  ///< the edge of the assignment's cells of frontier
   /// Fault injection in a team: UAV fail_uav (1-based; 0: none) stops at fail_at_s, its mission
   /// ended `failed` where it is. fail_announced: it sends one last status saying so (a fault
@@ -186,8 +189,9 @@ struct MissionParams {
                    "least distance kept between the team's UAVs, m"});
     a->Visit(ChoiceParam<Assignment>{
         "team_assignment", &team_assignment, kAssignment,
-        "how a team shares the frontier: energy (cells by predicted energy and battery) or "
-        "claims (only the teammates' goals left out)"});
+        "how a team shares the frontier: energy (cells by predicted energy and battery, "
+        "greedily), energy-search (the same, then searched: exact up to 10 cells, local search "
+        "beyond) or claims (only the teammates' goals left out)"});
     a->Visit(Param{"assignment_cell_m", &assignment_cell_m, Closed(1, 100),
                    "edge of the cells a team's frontier is shared out in, m"});
     a->Visit(Param{"fail_uav", &fail_uav, Closed(0, 64),
