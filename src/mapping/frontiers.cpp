@@ -1,5 +1,7 @@
 #include "eaae/mapping/frontiers.hpp"
 
+#include "key_set.hpp"
+
 namespace eaae {
 namespace {
 const Index3 kNeighbours[6] = {Index3(1, 0, 0),  Index3(-1, 0, 0), Index3(0, 1, 0),
@@ -35,15 +37,19 @@ void FrontierSet::Set(std::int64_t index, bool frontier) {
 }
 
 void FrontierSet::Update(const OccupancyMap& map, std::span<const std::int64_t> changed) {
-  // A voxel's frontier status depends only on itself and its 6 neighbours.
+  // A voxel's frontier status depends only on itself and its 6 neighbours. The map does not
+  // change during the update, so a voxel asked again would get the same answer and its Set would
+  // change nothing: each is evaluated once, at its first asking (the list's order is kept).
+  thread_local KeySet64 asked;
+  asked.Reset(7 * changed.size());
   for (std::int64_t i : changed) {
-    Set(i, IsFrontier(map, i));
+    if (asked.Insert(static_cast<std::uint64_t>(i))) Set(i, IsFrontier(map, i));
     const Index3 c = geometry_.Coord(i);
     for (const Index3& d : kNeighbours) {
       const Index3 n = c + d;
       if (!geometry_.InGrid(n)) continue;
       const std::int64_t j = geometry_.Linear(n);
-      Set(j, IsFrontier(map, j));
+      if (asked.Insert(static_cast<std::uint64_t>(j))) Set(j, IsFrontier(map, j));
     }
   }
 }
