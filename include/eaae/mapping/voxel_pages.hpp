@@ -22,8 +22,8 @@ class VoxelPages {
  public:
   static constexpr int kPageBits = 6;  ///< 64 voxels a page: 6.4 m of a row at 0.1 m
   /// Pages per directory chunk (log2): a chunk of 2^8 page pointers (2 kB) spans 16 384 voxels,
-  /// eight rows of a 200 m grid at 0.1 m; chunks 16 times longer held, on the 200 m site, a
-  /// quarter of the map's bytes in mostly empty pointers.
+  /// eight rows of a 200 m grid at 0.1 m, so that a chunk allocated for a few pages of a sparse
+  /// outdoor map holds few empty pointers.
   static constexpr int kChunkBits = 8;
   static constexpr std::int64_t kPageSize = std::int64_t{1} << kPageBits;
 
