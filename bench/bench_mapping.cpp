@@ -158,8 +158,9 @@ void BM_FrontierSlots_VoxelSlots(benchmark::State& state) { FrontierSlotOps<Voxe
 void BM_FrontierSlots_UnorderedMap(benchmark::State& state) {
   FrontierSlotOps<std::unordered_map<std::int64_t, std::int32_t>>(state);
 }
-BENCHMARK(BM_FrontierSlots_VoxelSlots)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_FrontierSlots_UnorderedMap)->Unit(benchmark::kMillisecond);
+// The same number of frames for both, so that both hold the same voxels.
+BENCHMARK(BM_FrontierSlots_VoxelSlots)->Iterations(300)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FrontierSlots_UnorderedMap)->Iterations(300)->Unit(benchmark::kMillisecond);
 
 // One frame at each pose of the flight in turn (a fixed pose would time one view only).
 void BM_DepthFrameCapture(benchmark::State& state) {
