@@ -293,8 +293,9 @@ bool Mission::CheckTrajectoryAhead(MissionState& st) const {
 bool Mission::ReplanLocally(MissionState& st, double from_t_s, double started_wall_s) const {
   const Stopwatch lw;
   st.due.local_replan_s = st.sim.time_s() + config_.mission.local_replan_period_s;
+  const std::vector<MovingSphere> movers = Movers(st);
   const LocalPlanResult lr =
-      local_planner_->Plan(*st.checker, LocalPlanRequest{&st.reference, from_t_s});
+      local_planner_->Plan(*st.checker, LocalPlanRequest{&st.reference, from_t_s, movers});
   ++st.out.local_plans;
   if (lr.status != LocalPlanStatus::kOk ||
       !FreeFrom(st, lr.trajectory, from_t_s, st.reference.Sample(from_t_s).p_W)) {
@@ -812,12 +813,22 @@ UavRole RoleOf(const MissionState& st, const BatteryHooks& battery) {
 }  // namespace
 
 Vec3 UavStatus::PlanAt(double t_s) const {
-  if (plan_p_W.empty()) return p_W;
-  const double x = std::max(0.0, (t_s - sent_s) / kPlanDt_s);
-  const auto i = static_cast<size_t>(x);
-  if (i + 1 >= plan_p_W.size()) return plan_p_W.back();
-  const double f = x - static_cast<double>(i);
-  return (1.0 - f) * plan_p_W[i] + f * plan_p_W[i + 1];
+  return plan_p_W.empty() ? p_W : AlongSamples(plan_p_W, sent_s, kPlanDt_s, t_s);
+}
+
+std::vector<MovingSphere> Mission::Movers(const MissionState& st) const {
+  std::vector<MovingSphere> movers;
+  for (const UavStatus& mate : st.teammates) {
+    MovingSphere m;
+    m.t0_s = mate.sent_s;
+    m.dt_s = UavStatus::kPlanDt_s;
+    m.p_W = mate.plan_p_W.empty() ? std::vector<Vec3>{mate.p_W} : mate.plan_p_W;
+    m.radius_m = config_.mission.uav_separation_m;
+    // As GiveWay: one staying where it is is kept to the separation alone.
+    m.margin_m = mate.role == UavRole::kFixed ? 0.0 : kSeparationMargin_m;
+    movers.push_back(std::move(m));
+  }
+  return movers;
 }
 
 UavStatus Mission::Status(const MissionState& st) const {

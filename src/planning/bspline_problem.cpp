@@ -168,6 +168,43 @@ double Problem::Evaluate(const double* x, double* g) {
     G.col(k + 1) += 4.0 * d;
     G.col(k + 2) += d;
   }
+  // Apart from the movers: the curve at each knot against where each mover is then. The
+  // distance counts its part along the two's relative motion (reference against mover) shrunk
+  // so that the cost reaches kDodge_s of that motion ahead and behind: pushed in plain distance,
+  // a mover passing the other way at speed acts on a few knots only and drives them along the
+  // way (braking, then speeding), which the limits resist; shrunk, the push starts early enough
+  // for a dodge within the limits, and mostly sideways.
+  if (!movers.empty()) {
+    constexpr double kDodge_s = 1.0;
+    const auto last = static_cast<Eigen::Index>(reference.size()) - 1;
+    for (Eigen::Index k = 0; k + 2 < n && k <= last; ++k) {
+      const Vec3 p = (q(k) + 4.0 * q(k + 1) + q(k + 2)) / 6.0;
+      const double t = t0_s + static_cast<double>(k) * dt;
+      const Eigen::Index k0 = std::max<Eigen::Index>(0, k - 1), k1 = std::min(last, k + 1);
+      const Vec3 v_ref = (reference[static_cast<size_t>(k1)] - reference[static_cast<size_t>(k0)]) /
+                         (static_cast<double>(k1 - k0) * dt);
+      for (const MovingSphere& m : movers) {
+        const double keep_m = m.radius_m + m.margin_m;
+        const Vec3 v_m = (m.At(t + 0.5 * m.dt_s) - m.At(t - 0.5 * m.dt_s)) / m.dt_s;
+        const Vec3 w = v_ref - v_m;
+        const double reach_m = keep_m + w.norm() * kDodge_s;
+        const double along = keep_m / reach_m;  // 1 for two at rest to each other
+        const Vec3 u = w.norm() > 1e-9 ? Vec3(w.normalized()) : Vec3::Zero();
+        const Eigen::Matrix3d S =
+            Eigen::Matrix3d::Identity() - (1.0 - along * along) * u * u.transpose();
+        const Vec3 away = p - m.At(t);
+        const Vec3 Sa = S * away;
+        const double d = std::sqrt(away.dot(Sa));
+        if (d >= keep_m || d <= 0.0) continue;
+        const double e = keep_m - d;
+        cost += C.collision_weight * e * e;
+        const Vec3 push = -2.0 * C.collision_weight * e * Sa / d / 6.0;
+        G.col(k) += push;
+        G.col(k + 1) += 4.0 * push;
+        G.col(k + 2) += push;
+      }
+    }
+  }
   // Depth in known free space (and clearance once more) on the curve itself, at each knot and
   // half-way between: the curve cuts inside its control polygon at turns.
   if (known != nullptr) {

@@ -85,6 +85,10 @@ struct Problem {
   int iterations{0};
   /// Iterations stop early (the best point so far kept) once this returns true.
   const PlanControl* control{nullptr};
+  /// Bodies the curve keeps apart from at the same times: at knot k (time t0_s + k dt) on
+  /// (radius + margin - distance)^2 below radius + margin, at the collision weight.
+  std::span<const MovingSphere> movers{};
+  double t0_s{0.0};
 
   /// Cost and gradient at the current Q, its free points set from x first.
   double Evaluate(const double* x, double* g);

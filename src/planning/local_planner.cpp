@@ -66,7 +66,32 @@ bool HorizonFree(const Trajectory& horizon, const CollisionChecker& map, const V
   return true;
 }
 
+// The horizon keeps apart from each mover at the same times; from one nearer than its radius at
+// the start, it comes no nearer than then.
+bool HorizonApart(const Trajectory& horizon, std::span<const MovingSphere> movers,
+                  double check_dt_s) {
+  constexpr double kParting_m = 0.05;  // how much nearer a parting plan may still come
+  for (const MovingSphere& m : movers) {
+    const double t0 = horizon.StartTime();
+    const double keep_m =
+        std::min(m.radius_m, (horizon.Sample(t0).p_W - m.At(t0)).norm() - kParting_m);
+    for (double t = t0; t <= horizon.EndTime() + 1e-9; t += check_dt_s) {
+      const double x = std::min(t, horizon.EndTime());
+      if ((horizon.Sample(x).p_W - m.At(x)).norm() < keep_m) return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace
+
+Vec3 AlongSamples(std::span<const Vec3> p_W, double t0_s, double dt_s, double t_s) {
+  const double x = std::max(0.0, (t_s - t0_s) / dt_s);
+  const auto i = static_cast<size_t>(x);
+  if (i + 1 >= p_W.size()) return p_W.back();
+  const double f = x - static_cast<double>(i);
+  return (1.0 - f) * p_W[i] + f * p_W[i + 1];
+}
 
 void LocalPlannerParams::Validate() const {
   ValidateFields(*this, "local_planner");
@@ -81,7 +106,8 @@ BsplineLocalPlanner::BsplineLocalPlanner(const LocalPlannerParams& params) : par
 }
 
 LocalPlanResult BsplineLocalPlanner::Plan(const CollisionChecker& map, const Trajectory& reference,
-                                          double start_t) const {
+                                          double start_t,
+                                          std::span<const MovingSphere> movers) const {
   const Stopwatch clock;
   const LocalPlannerParams& P = params_;
   LocalPlanResult result;
@@ -101,6 +127,8 @@ LocalPlanResult BsplineLocalPlanner::Plan(const CollisionChecker& map, const Tra
   // there to second order (x - a dt^2 / 6 at control point k + 1).
   ControlPoints Q(4, m + 3);
   bspline::Problem problem{CostsOf(P), &map, &Q, {}, dt, 3, m - 3};
+  problem.movers = movers;
+  problem.t0_s = start_t;
   for (Eigen::Index k = 0; k <= m; ++k) {
     const FlatState f = reference.Sample(start_t + static_cast<double>(k) * dt);
     problem.reference.push_back(f.p_W);
@@ -136,7 +164,8 @@ LocalPlanResult BsplineLocalPlanner::Plan(const CollisionChecker& map, const Tra
       EndControlPoints(Pose(s1), Rate(s1), Acc(s1), dt, &Q, m);
       continue;
     }
-    if (!HorizonFree(horizon, map, s0.p_W, P.check_dt_s)) {
+    if (!HorizonFree(horizon, map, s0.p_W, P.check_dt_s) ||
+        !HorizonApart(horizon, movers, P.check_dt_s)) {
       result.status = LocalPlanStatus::kInCollision;
       break;
     }

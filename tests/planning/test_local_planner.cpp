@@ -139,5 +139,61 @@ TEST(LocalPlanner, RefusesWhatItCannotMakeFreeAndWhatIsTooShort) {
   EXPECT_THROW(BsplineLocalPlanner(LocalPlannerParams{.horizon_m = -1.0}), ParameterError);
 }
 
+// A teammate coming the other way 0.4 m to the side is passed at least its radius apart, all
+// along; one standing by the way now but gone before the UAV gets there leaves the plan on its
+// reference (apart at the same times, not from where it is now).
+TEST(LocalPlanner, KeepsApartFromAMoverWhereItWillBeNotWhereItIsNow) {
+  const KnownMap m({});
+  const Trajectory ref = Reference({Vec3(0, 0, 1.5), Vec3(8, 0, 1.5)}, {6.0});
+  const BsplineLocalPlanner planner{LocalPlannerParams{}};
+  const double t0 = 0.5, t_meet = 3.0;
+  const Vec3 p_meet = ref.Sample(t_meet).p_W;
+  const auto along = [&](const auto& p_at) {
+    MovingSphere mover;
+    mover.t0_s = t0;
+    mover.dt_s = 0.25;
+    for (double t = t0; t <= t0 + 4.0 + 1e-9; t += mover.dt_s) mover.p_W.push_back(p_at(t));
+    return mover;
+  };
+  const auto least_m = [&](const Trajectory& traj, const MovingSphere& mover) {
+    double d = 1e9;
+    for (double t = t0; t <= traj.EndTime(); t += 0.01) {
+      d = std::min(d, (traj.Sample(t).p_W - mover.At(t)).norm());
+    }
+    return d;
+  };
+  const std::vector<MovingSphere> head_on{
+      along([&](double t) { return Vec3(p_meet + Vec3(-2.0 * (t - t_meet), 0.4, 0)); })};
+  const LocalPlanResult alone = planner.Plan(*m.checker, ref, t0);
+  ASSERT_EQ(alone.status, LocalPlanStatus::kOk);
+  EXPECT_LT(least_m(alone.trajectory, head_on[0]), 0.45);
+  const LocalPlanResult apart = planner.Plan(*m.checker, ref, t0, head_on);
+  ASSERT_EQ(apart.status, LocalPlanStatus::kOk) << ToString(apart.status);
+  EXPECT_GE(least_m(apart.trajectory, head_on[0]), head_on[0].radius_m);
+  ExpectSameState(apart.trajectory.Sample(t0), ref.Sample(t0), 1e-9);
+  EXPECT_NEAR((apart.trajectory.Sample(apart.trajectory.EndTime()).p_W - Vec3(8, 0, 1.5)).norm(),
+              0.0, 1e-9);
+  // By the way at the meeting point now, 3 m off it 1 s later.
+  const std::vector<MovingSphere> leaving{along([&](double t) {
+    return Vec3(p_meet + Vec3(0, 0.4 + 2.6 * std::clamp(t - t0, 0.0, 1.0), 0));
+  })};
+  const LocalPlanResult passed = planner.Plan(*m.checker, ref, t0, leaving);
+  ASSERT_EQ(passed.status, LocalPlanStatus::kOk);
+  EXPECT_LT(Measure(passed.horizon, *m.checker, &ref).max_deviation, 0.02);
+  EXPECT_LT((leaving[0].At(t0) - p_meet).norm(), 0.5);  // a ball where it is now blocks the way
+  // One standing 0.5 m ahead on the way, nearer than its radius: the plan parts from it or
+  // passes it no nearer than now.
+  MovingSphere in_way;
+  in_way.p_W = {ref.Sample(t0).p_W + Vec3(0.5, 0, 0)};
+  const std::vector<MovingSphere> near{in_way};
+  const LocalPlanResult round = planner.Plan(*m.checker, ref, t0, near);
+  if (round.status == LocalPlanStatus::kOk) {
+    EXPECT_GE(least_m(round.trajectory, in_way), 0.5 - 0.05 - 1e-9);
+  } else {
+    EXPECT_EQ(round.status, LocalPlanStatus::kInCollision) << ToString(round.status);
+  }
+  EXPECT_LT(least_m(ref, in_way), 0.1);  // the reference itself runs through it
+}
+
 }  // namespace
 }  // namespace eaae

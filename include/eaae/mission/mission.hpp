@@ -608,6 +608,10 @@ class Mission {
   bool Yield(MissionState& st) const;
   /// What the UAV tells its teammates of itself now (eaae/mission/team.hpp).
   UavStatus Status(const MissionState& st) const;
+  /// The teammates as last heard, as moving spheres along their shared plans (radius
+  /// uav_separation_m, margin kSeparationMargin_m; none for one that stays where it is): what
+  /// the local planner keeps apart from. Empty alone.
+  std::vector<MovingSphere> Movers(const MissionState& st) const;
   /// A team's UAV, with its teammates as last heard (MissionState::teammates): when its
   /// reference over the next kConflictHorizon_s comes within uav_separation_m +
   /// kSeparationMargin_m of a teammate's shared plan (within uav_separation_m of one that stays

@@ -58,12 +58,13 @@ class BsplineLocalPlanner final : public LocalPlanner {
   std::string name() const override { return "bspline"; }
   LocalPlanResult Plan(const CollisionChecker& map,
                        const LocalPlanRequest& request) const override {
-    return Plan(map, *request.reference, request.start_t_s);
+    return Plan(map, *request.reference, request.start_t_s, request.movers);
   }
-  /// Re-plans `reference` from its state at start_t_s over the next horizon_m of path.
+  /// Re-plans `reference` from its state at start_t_s over the next horizon_m of path, kept
+  /// apart from `movers` at the same times (LocalPlanRequest; kInCollision when it is not).
   /// Thread-safe: const, all state local.
-  LocalPlanResult Plan(const CollisionChecker& map, const Trajectory& reference,
-                       double start_t_s) const;
+  LocalPlanResult Plan(const CollisionChecker& map, const Trajectory& reference, double start_t_s,
+                       std::span<const MovingSphere> movers = {}) const;
 
  private:
   LocalPlannerParams params_;

@@ -4,7 +4,9 @@
 // path, a blocked horizon) is a status, never an exception. Implementations register in
 // eaae/planning/planner_registry.hpp.
 #include <functional>
+#include <span>
 #include <string>
+#include <vector>
 
 #include "eaae/core/params.hpp"
 #include "eaae/core/trajectory.hpp"
@@ -136,11 +138,29 @@ struct LocalPlanResult {
   double ms{0.0};
 };
 
+/// The point along samples p_W taken every dt_s from t0_s at t_s: linear between samples, the
+/// first before them and the last after them. p_W must not be empty.
+Vec3 AlongSamples(std::span<const Vec3> p_W, double t0_s, double dt_s, double t_s);
+
+/// Another body moving along a sampled path (a teammate along its shared plan), W frame: its
+/// centre at t0_s + k dt_s is p_W[k], linear between samples, the first before them and the
+/// last after them (it stays where its plan ends).
+struct MovingSphere {
+  double t0_s{0.0};
+  double dt_s{0.25};
+  std::vector<Vec3> p_W;
+  double radius_m{1.0};  ///< centre to centre, m, that a plan may not come within
+  double margin_m{0.5};  ///< beyond radius_m the local planner's optimiser still pushes away, m
+  Vec3 At(double t_s) const { return AlongSamples(p_W, t0_s, dt_s, t_s); }
+};
+
 /// A re-plan of the trajectory being flown from its state at start_t_s. `reference` must
-/// outlive the call.
+/// outlive the call. `movers`: bodies the re-plan keeps apart from at the same times (a plan
+/// starting nearer than one's radius may part from it, not come nearer).
 struct LocalPlanRequest {
   const Trajectory* reference{nullptr};
   double start_t_s{0.0};
+  std::span<const MovingSphere> movers{};
 };
 
 class LocalPlanner {
