@@ -146,9 +146,9 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
   sw.Reset();
   EstimateCandidates(uav, ctx.conditions, &d);
   if (budget != nullptr) {
-    CheckBudget(free_space, *budget, reference, control, ctx.conditions, &d);
+    CheckBudget(free_map, *budget, reference, control, ctx.conditions, &d);
     if (objective == TourObjective::kNone && OnlyBatteryDropped(d)) {
-      TryNearer(map, esdf, clusters, picks, free_space, *budget, uav, reference, rng, control,
+      TryNearer(map, esdf, clusters, picks, free_space, free_map, *budget, uav, reference, rng, control,
                 ctx.conditions, &d);
     }
   }
@@ -497,7 +497,7 @@ DecisionMaker::HomeLeg DecisionMaker::PlanHome(const CollisionChecker& free_spac
 // not yet joined to the known free space round home by a path the planner finds), the way home
 // is back along the candidate's own trajectory, known to be free, and home from the decision's
 // start, as the mission retraces its goals when the way home fails in flight.
-void DecisionMaker::CheckBudget(const CollisionChecker& free_space, const EnergyBudget& budget,
+void DecisionMaker::CheckBudget(const CollisionChecker& home_space, const EnergyBudget& budget,
                                 const FlatState& reference, const PlanControl& control,
                                 const FlightConditions& conditions, Decision* d) const {
   std::vector<char> without_way(d->candidates.size(), 0);
@@ -509,7 +509,7 @@ void DecisionMaker::CheckBudget(const CollisionChecker& free_space, const Energy
     at_viewpoint.yaw_rad = cand.viewpoint.yaw_rad;
     at_viewpoint.t_s = cand.trajectory.EndTime();
     const QuadState hover = HoverState(quad_, cand.viewpoint.p_W, cand.viewpoint.yaw_rad);
-    const HomeLeg home = PlanHome(free_space, at_viewpoint, hover, budget.home_W,
+    const HomeLeg home = PlanHome(home_space, at_viewpoint, hover, budget.home_W,
                                   budget.home_yaw_rad, control, conditions);
     if (home.status != PlanStatus::kOk) {
       without_way[static_cast<size_t>(i)] = 1;
@@ -525,7 +525,7 @@ void DecisionMaker::CheckBudget(const CollisionChecker& free_space, const Energy
   start.a_W.setZero();
   start.yaw_rate_radps = 0.0;
   const HomeLeg from_start =
-      PlanHome(free_space, start, HoverState(quad_, start.p_W, start.yaw_rad), budget.home_W,
+      PlanHome(home_space, start, HoverState(quad_, start.p_W, start.yaw_rad), budget.home_W,
                budget.home_yaw_rad, control, conditions);
   for (size_t i = 0; i < d->candidates.size(); ++i) {
     if (!without_way[i]) continue;
@@ -558,7 +558,7 @@ void DecisionMaker::Fit(const EnergyBudget& budget, Candidate* cand) {
 void DecisionMaker::TryNearer(const OccupancyMap& map, const Esdf& esdf,
                               const std::vector<FrontierCluster>& clusters,
                               const std::vector<Pick>& tried, const CollisionChecker& free_space,
-                              const EnergyBudget& budget, const QuadState& uav,
+                              const CollisionChecker& home_space, const EnergyBudget& budget, const QuadState& uav,
                               const FlatState& reference, RandomStream& rng,
                               const PlanControl& control, const FlightConditions& conditions,
                               Decision* d) const {
@@ -581,7 +581,7 @@ void DecisionMaker::TryNearer(const OccupancyMap& map, const Esdf& esdf,
   PlanCandidates(free_space, picks, reference, control, &nearer);
   PlanSpeedVariants(free_space, reference, control, &nearer);
   EstimateCandidates(uav, conditions, &nearer);
-  CheckBudget(free_space, budget, reference, control, conditions, &nearer);
+  CheckBudget(home_space, budget, reference, control, conditions, &nearer);
   d->feasible_clusters += nearer.feasible_clusters;
   for (Candidate& c : nearer.candidates) d->candidates.push_back(std::move(c));
 }

@@ -824,8 +824,8 @@ std::vector<MovingSphere> Mission::Movers(const MissionState& st) const {
     m.dt_s = UavStatus::kPlanDt_s;
     m.p_W = mate.plan_p_W.empty() ? std::vector<Vec3>{mate.p_W} : mate.plan_p_W;
     m.radius_m = config_.mission.uav_separation_m;
-    // As GiveWay: one staying where it is is kept to the separation alone.
-    m.margin_m = mate.role == UavRole::kFixed ? 0.0 : kSeparationMargin_m;
+    // As its ball: one staying where it is is kept to the separation and the tracking error.
+    m.margin_m = mate.role == UavRole::kFixed ? kTrackingAllowance_m : kSeparationMargin_m;
     movers.push_back(std::move(m));
   }
   return movers;

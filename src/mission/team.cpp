@@ -195,9 +195,9 @@ void Team::Exchange(TeamState& st) const {
   }
   Deliver(st);
   // What each UAV knows of its teammates now, from what it heard: their statuses, their claims,
-  // and balls where their plans put them now. A ball is never larger than 0.9 of the distance to
-  // it, so that a UAV already nearer than the separation is not inside one (it may part, not
-  // come nearer).
+  // and balls where their plans put them now, of the separation and the tracking error. A ball
+  // is never larger than 0.9 of the distance to it, so that a UAV already nearer than that is
+  // not inside one (it may part, not come nearer).
   for (size_t r = 0; r < n; ++r) {
     MissionState& u = st.uavs[r];
     std::vector<std::int64_t>& c = u.claimed_voxels;
@@ -213,7 +213,8 @@ void Team::Exchange(TeamState& st) const {
       u.teammates.push_back(mate);
       const Vec3 p_W = mate.PlanAt(st.t_s);
       const double d_m = (p_W - u.estimate.p_WB).norm();
-      u.keep_out->push_back(KeepOut{p_W, std::min(separation_m_, 0.9 * d_m)});
+      u.keep_out->push_back(
+          KeepOut{p_W, std::min(separation_m_ + Mission::kTrackingAllowance_m, 0.9 * d_m)});
     }
     std::sort(c.begin(), c.end());
     c.erase(std::unique(c.begin(), c.end()), c.end());

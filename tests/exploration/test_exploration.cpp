@@ -573,6 +573,56 @@ TEST(DecisionMaker, BatteryBudgetNeedsTheTripPlusTheWayHome) {
   }
 }
 
+// A teammate hovering over this UAV's home: the candidates' trajectories keep out of its ball,
+// their ways home do not (flown later, when it is elsewhere), so they are planned through the
+// map alone and every candidate keeps its way; in the map with the ball there is none.
+TEST(DecisionMaker, WaysHomeAreNotKeptOutOfWhereATeammateIsNow) {
+  const SweptPillarsStart swept;
+  [[maybe_unused]] const auto& world = swept.world;
+  [[maybe_unused]] const auto& map = swept.map;
+  [[maybe_unused]] const auto& frontiers = swept.frontiers;
+  [[maybe_unused]] const auto& esdf = swept.esdf;
+  [[maybe_unused]] const auto& quad = swept.quad;
+  [[maybe_unused]] const auto& uav = swept.uav;
+  [[maybe_unused]] const auto& ref = swept.ref;
+  const DecisionParams params;
+  const DecisionMaker maker(params, quad);
+  EnergyBudget budget;
+  budget.home_W = world.start_p_W() + Vec3(-1.0, 0.0, 0.0);
+  budget.available_j = 1e9;
+  budget.cells_j = [](double rotor_j, double) { return rotor_j; };
+  DecisionContext ctx;
+  ctx.keep_out = {KeepOut{budget.home_W, 0.8}};
+  RandomStream rng(1, "clustering");
+  const Decision d = maker.Decide(*map, frontiers.voxels(), esdf, uav, ref, *MakePolicy("eaae"),
+                                  rng, &budget, &ctx);
+  ASSERT_EQ(d.status, DecisionStatus::kOk) << ToString(d.status);
+  const MapCollisionChecker free_space(*map, esdf, quad.collision_radius_m,
+                                       params.clearance_margin_m);
+  const KeepOutChecker with_ball(free_space, ctx.keep_out);
+  int planned = 0;
+  for (const Candidate& c : d.candidates) {
+    if (c.status != PlanStatus::kOk) continue;
+    ++planned;
+    EXPECT_TRUE(c.fits_battery) << c.dropped_for;
+    EXPECT_FALSE(c.home_retraced);
+    FlatState at;
+    at.p_W = c.viewpoint.p_W;
+    at.yaw_rad = c.viewpoint.yaw_rad;
+    at.t_s = c.trajectory.EndTime();
+    const QuadState hover = HoverState(quad, c.viewpoint.p_W, c.viewpoint.yaw_rad);
+    const auto home = maker.PlanHome(free_space, at, hover, budget.home_W, 0.0);
+    ASSERT_EQ(home.status, PlanStatus::kOk);
+    EXPECT_DOUBLE_EQ(c.home_energy_j, home.energy_j);
+    EXPECT_NE(maker.PlanHome(with_ball, at, hover, budget.home_W, 0.0).status, PlanStatus::kOk);
+    // The trip itself keeps out of the ball (checked at the planner's samples: a few cm between).
+    for (double t = c.trajectory.StartTime(); t <= c.trajectory.EndTime(); t += 0.01) {
+      EXPECT_GE((c.trajectory.Sample(t).p_W - budget.home_W).norm(), 0.8 - 0.05) << t;
+    }
+  }
+  EXPECT_GT(planned, 0);
+}
+
 // The way home planned from the decision's start only (as where a viewpoint's own search runs
 // out): each candidate's way home is back along its trajectory, then that plan.
 class HomeOnlyFrom : public GlobalPlanner {

@@ -302,6 +302,41 @@ TEST(Team, AWorldsStartsPlaceTheTeam) {
   }
 }
 
+// Each UAV keeps out of a ball round each teammate of the separation and the tracking error, and
+// hands its local planner the teammates as spheres along their shared plans: pushed away to the
+// separation margin from a moving one, to the tracking error from one that stays where it is.
+TEST(Team, TeammatesAreBallsOfTheSeparationAndSpheresAlongTheirPlans) {
+  const World w = Room();
+  const MissionConfig c = Config(2);
+  const Team team(w, c);
+  TeamState st = team.NewState();
+  team.Step(st, 0.5);
+  for (size_t k = 0; k < 2; ++k) {
+    const MissionState& u = st.uavs[k];
+    ASSERT_EQ(u.keep_out->size(), 1u) << k;
+    ASSERT_EQ(u.teammates.size(), 1u) << k;
+    const KeepOut& ball = u.keep_out->front();
+    EXPECT_NEAR(ball.radius_m, c.mission.uav_separation_m + Mission::kTrackingAllowance_m, 1e-12);
+    EXPECT_NEAR((ball.c_W - u.teammates[0].PlanAt(st.t_s)).norm(), 0.0, 1e-12);
+    EXPECT_EQ(u.decisions.keep_out.size(), 1u);
+  }
+  MissionState& u = st.uavs[0];
+  u.teammates[0].role = UavRole::kExploring;
+  std::vector<MovingSphere> movers = team.uav(0).Movers(u);
+  ASSERT_EQ(movers.size(), 1u);
+  EXPECT_EQ(movers[0].radius_m, c.mission.uav_separation_m);
+  EXPECT_EQ(movers[0].margin_m, Mission::kSeparationMargin_m);
+  for (double dt_s : {0.0, 0.3, 1.7, 2.9}) {
+    const double t_s = st.t_s + dt_s;
+    EXPECT_NEAR((movers[0].At(t_s) - u.teammates[0].PlanAt(t_s)).norm(), 0.0, 1e-12) << dt_s;
+  }
+  u.teammates[0].role = UavRole::kFixed;
+  movers = team.uav(0).Movers(u);
+  EXPECT_EQ(movers[0].margin_m, Mission::kTrackingAllowance_m);
+  u.teammates.clear();
+  EXPECT_TRUE(team.uav(0).Movers(u).empty());
+}
+
 // With the battery, a team's UAV keeps back one longest yield's energy for each teammate it
 // hears (what they may cost it on its way home): twice for two, at least the rotors' energy at
 // the hover each; nothing alone.

@@ -238,7 +238,8 @@ struct DecisionContext {
   /// (estimation.clearance: grown to the tracking error the UAV measures).
   std::optional<double> clearance_margin_m;
   /// Balls the candidates' trajectories keep the centre out of besides the map (a team's other
-  /// UAVs, eaae/planning/keep_out_checker.hpp); empty alone.
+  /// UAVs where they are now, eaae/planning/keep_out_checker.hpp); not their ways home, which
+  /// are flown later. Empty alone.
   std::vector<KeepOut> keep_out;
   TourContext tour;
   std::optional<IncrementalClusters> clusters;
@@ -377,14 +378,18 @@ class DecisionMaker {
                          const PlanControl& control, Decision* d) const;
   void EstimateCandidates(const QuadState& uav, const FlightConditions& conditions,
                           Decision* d) const;
-  void CheckBudget(const CollisionChecker& free_space, const EnergyBudget& budget,
+  // `home_space`: the map alone, without a team's keep-out balls. A way home is flown after the
+  // candidate, when the teammates are elsewhere (the mission holds back a yield per teammate
+  // from available_j for giving way to them then); their balls where they are now would refuse
+  // every candidate while one hovers by this UAV's home.
+  void CheckBudget(const CollisionChecker& home_space, const EnergyBudget& budget,
                    const FlatState& reference, const PlanControl& control,
                    const FlightConditions& conditions, Decision* d) const;
   static void Fit(const EnergyBudget& budget, Candidate* cand);
   void TryNearer(const OccupancyMap& map, const Esdf& esdf,
                  const std::vector<FrontierCluster>& clusters, const std::vector<Pick>& tried,
-                 const CollisionChecker& free_space, const EnergyBudget& budget,
-                 const QuadState& uav, const FlatState& reference, RandomStream& rng,
+                 const CollisionChecker& free_space, const CollisionChecker& home_space,
+                 const EnergyBudget& budget, const QuadState& uav, const FlatState& reference, RandomStream& rng,
                  const PlanControl& control, const FlightConditions& conditions, Decision* d) const;
   DecisionParams params_;
   QuadrotorParams quad_;

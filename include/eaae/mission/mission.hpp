@@ -609,8 +609,8 @@ class Mission {
   /// What the UAV tells its teammates of itself now (eaae/mission/team.hpp).
   UavStatus Status(const MissionState& st) const;
   /// The teammates as last heard, as moving spheres along their shared plans (radius
-  /// uav_separation_m, margin kSeparationMargin_m; none for one that stays where it is): what
-  /// the local planner keeps apart from. Empty alone.
+  /// uav_separation_m, margin kSeparationMargin_m; kTrackingAllowance_m for one that stays
+  /// where it is): what the local planner keeps apart from. Empty alone.
   std::vector<MovingSphere> Movers(const MissionState& st) const;
   /// A team's UAV, with its teammates as last heard (MissionState::teammates): when its
   /// reference over the next kConflictHorizon_s comes within uav_separation_m +
@@ -622,6 +622,9 @@ class Mission {
   static constexpr double kConflictHorizon_s = 3.0;
   static constexpr double kConflictDt_s = 0.1;
   static constexpr double kSeparationMargin_m = 0.5;
+  /// Plans keep this much beyond uav_separation_m from a teammate's keep-out ball: the
+  /// controller's tracking error, as the separation is kept between true positions.
+  static constexpr double kTrackingAllowance_m = 0.1;
   /// Plans that come no nearer than this below the distance now are parting, not a conflict.
   static constexpr double kApproach_m = 0.05;
   /// Ends the mission `failed` now (a team's fault injection): the UAV is taken out of the air,
