@@ -148,8 +148,8 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
   if (budget != nullptr) {
     CheckBudget(free_map, *budget, reference, control, ctx.conditions, &d);
     if (objective == TourObjective::kNone && OnlyBatteryDropped(d)) {
-      TryNearer(map, esdf, clusters, picks, free_space, free_map, *budget, uav, reference, rng, control,
-                ctx.conditions, &d);
+      TryNearer(map, esdf, clusters, picks, free_space, free_map, *budget, uav, reference, rng,
+                control, ctx.conditions, &d);
     }
   }
   d.timings.energy_estimation_ms = sw.ElapsedMs();
@@ -558,8 +558,8 @@ void DecisionMaker::Fit(const EnergyBudget& budget, Candidate* cand) {
 void DecisionMaker::TryNearer(const OccupancyMap& map, const Esdf& esdf,
                               const std::vector<FrontierCluster>& clusters,
                               const std::vector<Pick>& tried, const CollisionChecker& free_space,
-                              const CollisionChecker& home_space, const EnergyBudget& budget, const QuadState& uav,
-                              const FlatState& reference, RandomStream& rng,
+                              const CollisionChecker& home_space, const EnergyBudget& budget,
+                              const QuadState& uav, const FlatState& reference, RandomStream& rng,
                               const PlanControl& control, const FlightConditions& conditions,
                               Decision* d) const {
   std::vector<FrontierCluster> rest;

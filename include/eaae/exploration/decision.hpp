@@ -389,8 +389,9 @@ class DecisionMaker {
   void TryNearer(const OccupancyMap& map, const Esdf& esdf,
                  const std::vector<FrontierCluster>& clusters, const std::vector<Pick>& tried,
                  const CollisionChecker& free_space, const CollisionChecker& home_space,
-                 const EnergyBudget& budget, const QuadState& uav, const FlatState& reference, RandomStream& rng,
-                 const PlanControl& control, const FlightConditions& conditions, Decision* d) const;
+                 const EnergyBudget& budget, const QuadState& uav, const FlatState& reference,
+                 RandomStream& rng, const PlanControl& control, const FlightConditions& conditions,
+                 Decision* d) const;
   DecisionParams params_;
   QuadrotorParams quad_;
   std::shared_ptr<const GlobalPlanner> planner_;
