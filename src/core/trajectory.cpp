@@ -312,8 +312,15 @@ PolynomialSegment BrakeSegment(const FlatState& f, double T) {
 
 }  // namespace
 
-Trajectory BrakeAndHold(const FlatState& f, double brake_s, double hold_s) {
-  const PolynomialSegment brake = BrakeSegment(f, brake_s);
+Trajectory BrakeAndHold(const FlatState& f, double brake_s, double hold_s, const Vec3& shift_W) {
+  PolynomialSegment brake = BrakeSegment(f, brake_s);
+  if (!shift_W.isZero(0.0)) {
+    static constexpr double kProfile[4] = {35.0, -84.0, 70.0, -20.0};  // of s^4 .. s^7
+    for (int k = 0; k < 4; ++k) {
+      const double scale = kProfile[k] / std::pow(brake_s, 4 + k);
+      for (int row = 0; row < 3; ++row) brake.coeffs(row, 4 + k) += shift_W[row] * scale;
+    }
+  }
   PolynomialSegment hold;
   hold.duration_s = hold_s;
   for (int row = 0; row < 3; ++row) hold.coeffs(row, 0) = brake.Evaluate(row, 0, brake_s);

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "eaae/core/timing.hpp"
 #include "eaae/exploration/team_assignment.hpp"
@@ -734,8 +735,58 @@ std::optional<double> Mission::ClearBrake_s(const MissionState& st, const FlatSt
     const double T = BrakeDuration_s(f.v_W.norm(), share * config_.decision.planner.max_acc_mps2);
     const Trajectory stop = BrakeAndHold(f, T, kYieldHold_s);
     if (FreeFrom(stop, f.t_s, st.estimate.p_WB, st.map_only_checker()) &&
-        ApartFromTeammates(st, stop, f.t_s)) {
+        ApartFromTeammates(st, stop, f.t_s, config_.mission.uav_separation_m)) {
       return T;
+    }
+  }
+  return std::nullopt;
+}
+
+std::optional<Vec3> Mission::AwayFromNearest(const MissionState& st, const Trajectory& traj,
+                                             double from_t_s) const {
+  double least_m = std::numeric_limits<double>::infinity();
+  Vec3 apart = Vec3::Zero();
+  for (const UavStatus& mate : st.teammates) {
+    for (double x = from_t_s; x <= traj.EndTime() + kTimeEpsilon_s; x += kConflictDt_s) {
+      const Vec3 d = traj.Sample(x).p_W - mate.PlanAt(x);
+      if (d.norm() < least_m) least_m = d.norm(), apart = d;
+    }
+  }
+  if (!std::isfinite(least_m)) return std::nullopt;
+  apart.z() = 0.0;  // aside, not onto the floor or the ceiling
+  if (apart.norm() < 1e-3) {
+    const Vec3 v = traj.Sample(from_t_s).v_W;
+    apart = v.head<2>().norm() > 1e-3 ? Vec3(-v.y(), v.x(), 0.0) : Vec3::UnitX();
+  }
+  return apart.normalized();
+}
+
+std::optional<Trajectory> Mission::YieldStop(const MissionState& st, const FlatState& f,
+                                             bool holding) const {
+  if (!holding) {
+    if (const std::optional<double> T = ClearBrake_s(st, f)) {
+      return BrakeAndHold(f, *T, kYieldHold_s);
+    }
+  }
+  const double keep_m = config_.mission.uav_separation_m + kTrackingAllowance_m + kApproach_m;
+  const double acc_mps2 = config_.decision.planner.max_acc_mps2;
+  for (double share : {0.5, 1.0}) {
+    const double brake_s = BrakeDuration_s(f.v_W.norm(), share * acc_mps2);
+    const std::optional<Vec3> away =
+        AwayFromNearest(st, BrakeAndHold(f, brake_s, kYieldHold_s), f.t_s);
+    if (!away) return std::nullopt;
+    for (double step_m : kStepAside_m) {
+      // Long enough that the step adds at most half the acceleration limit.
+      const double T = std::max(brake_s, std::sqrt(kShiftPeakAcc * step_m / (0.5 * acc_mps2)));
+      // Straight away first, then turned either way, in case a wall is there.
+      for (double turn_rad : {0.0, 0.25 * M_PI, -0.25 * M_PI, 0.5 * M_PI, -0.5 * M_PI}) {
+        const Vec3 dir = Eigen::AngleAxisd(turn_rad, Vec3::UnitZ()) * *away;
+        Trajectory stop = BrakeAndHold(f, T, kYieldHold_s, step_m * dir);
+        if (FreeFrom(stop, f.t_s, st.estimate.p_WB, st.map_only_checker()) &&
+            ApartFromTeammates(st, stop, f.t_s, keep_m)) {
+          return stop;
+        }
+      }
     }
   }
   return std::nullopt;
@@ -746,13 +797,12 @@ double Mission::StopBrake_s(const MissionState& st, const FlatState& f) const {
       BrakeDuration_s(f.v_W.norm(), config_.decision.planner.max_acc_mps2));
 }
 
-bool Mission::ApartFromTeammates(const MissionState& st, const Trajectory& traj,
-                                 double from_t_s) const {
-  const double separation_m = config_.mission.uav_separation_m;
+bool Mission::ApartFromTeammates(const MissionState& st, const Trajectory& traj, double from_t_s,
+                                 double apart_m) const {
   for (const UavStatus& mate : st.teammates) {
     // From one nearer already: no nearer than now (the two may part).
     const double now_m = (traj.Sample(from_t_s).p_W - mate.PlanAt(from_t_s)).norm();
-    const double keep_m = std::min(separation_m, now_m - kApproach_m);
+    const double keep_m = std::min(apart_m, now_m - kApproach_m);
     for (double x = from_t_s; x <= traj.EndTime() + kTimeEpsilon_s; x += kConflictDt_s) {
       if ((traj.Sample(x).p_W - mate.PlanAt(x)).norm() < keep_m) return false;
     }
@@ -776,23 +826,22 @@ double Mission::LongestYield_s() const {
 bool Mission::Yield(MissionState& st) const {
   if (Done(st) || !battery_->MayHold(st)) return false;
   const double t = st.sim.time_s();
+  if (st.pending && st.pending->goal.record.yielded) return false;
   const bool holding = st.goal && st.goal->is_scan() && st.goal->record.yielded;
-  if (holding || (st.pending && st.pending->goal.record.yielded)) return false;
   FlatState f = st.reference.Sample(t);
   f.t_s = t;
-  // Cannot brake clear: the UAV flies on, and its teammate is asked instead.
-  const std::optional<double> brake_s = ClearBrake_s(st, f);
-  if (!brake_s) return false;
-  const Trajectory stop = BrakeAndHold(f, *brake_s, kYieldHold_s);
+  // Cannot stop clear: the UAV flies on (or holds on), and its teammate is asked instead.
+  const std::optional<Trajectory> stop = YieldStop(st, f, holding);
+  if (!stop) return false;
   // The goal given up counts against its cluster, so that two UAVs whose ways cross do not
   // take up the same goals again and again (the teammate may still fly to it).
   if (st.goal && st.goal->kind == GoalKind::kViewpoint) CountVisit(st, st.goal->voxels);
   ActiveGoal g;
   g.kind = GoalKind::kScan;
   g.record.t_start_s = t;
-  g.record.viewpoint_W = stop.Sample(stop.EndTime()).p_W;
+  g.record.viewpoint_W = stop->Sample(stop->EndTime()).p_W;
   g.record.yielded = true;
-  Schedule(st, stop, t, g);
+  Schedule(st, *stop, t, g);
   SwitchToPendingPlan(st);
   ++st.yields;
   return true;
@@ -892,8 +941,12 @@ bool Mission::GiveWay(MissionState& st) const {
     // which the plans keep the separation from: only a plan nearer than that gives way to it.
     // With the margin as well, a way home planned round the ball would give way to a UAV landed
     // beside it again and again.
-    const double near_m = config_.mission.uav_separation_m +
-                          (mate.role == UavRole::kFixed ? 0.0 : kSeparationMargin_m);
+    // A UAV holding already has its stop: it stops again only where a plan heard since would
+    // come within the separation and the tracking error.
+    const double near_m = config_.mission.uav_separation_m + (mate.role == UavRole::kFixed ? 0.0
+                                                              : mine == Rank(UavRole::kHolding)
+                                                                  ? kTrackingAllowance_m
+                                                                  : kSeparationMargin_m);
     const double now_m = (st.reference.Sample(t).p_W - mate.PlanAt(t)).norm();
     double closest_m = now_m;
     for (double tau = kConflictDt_s; tau <= kConflictHorizon_s + 1e-9; tau += kConflictDt_s) {

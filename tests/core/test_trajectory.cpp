@@ -185,6 +185,44 @@ TEST(BrakeAndHold, StopsAtFourTenthsOfTheSpeedTimesTheBrake) {
   EXPECT_THROW(BrakeAndHold(f, 0.0, 1.0), ParameterError);
 }
 
+// A shifted brake starts as the plain one, rests shift_W beyond the plain one's rest point, and
+// differs from it by the rest-to-rest profile: half the shift at half time, at most
+// kShiftPeakAcc |shift| / T^2 in acceleration, that peak at s = 0.2764 or 0.7236.
+TEST(BrakeAndHold, AShiftMovesTheRestPointByARestToRestProfile) {
+  FlatState f;
+  f.t_s = 2.0;
+  f.p_W = Vec3(1, 2, 3);
+  f.v_W = Vec3(2, -1, 0);
+  f.a_W = Vec3(0.3, 0.4, 0);
+  const double T = 1.5;
+  const Vec3 shift(0.2, 0.6, 0.0);
+  const Trajectory plain = BrakeAndHold(f, T, 1.0);
+  const Trajectory moved = BrakeAndHold(f, T, 1.0, shift);
+  const FlatState s0 = moved.Sample(2.0);
+  EXPECT_LT((s0.p_W - f.p_W).norm(), 1e-12);
+  EXPECT_LT((s0.v_W - f.v_W).norm(), 1e-12);
+  EXPECT_LT((s0.a_W - f.a_W).norm(), 1e-12);
+  const FlatState rest = moved.Sample(2.0 + T);
+  EXPECT_LT((rest.p_W - (plain.Sample(2.0 + T).p_W + shift)).norm(), 1e-9);
+  EXPECT_LT(rest.v_W.norm(), 1e-9);
+  EXPECT_LT(rest.a_W.norm(), 1e-9);
+  EXPECT_LT((moved.Sample(3.0 + T).p_W - rest.p_W).norm(), 1e-12);  // held there
+  EXPECT_LT(
+      (moved.Sample(2.0 + 0.5 * T).p_W - plain.Sample(2.0 + 0.5 * T).p_W - 0.5 * shift).norm(),
+      1e-9);
+  double peak = 0.0, peak_t = 0.0;
+  for (double t = 2.0; t <= 2.0 + T; t += 1e-4) {
+    const double a = (moved.Sample(t).a_W - plain.Sample(t).a_W).norm();
+    if (a > peak) peak = a, peak_t = t;
+  }
+  EXPECT_NEAR(peak, kShiftPeakAcc * shift.norm() / (T * T), 1e-6);
+  const double s_peak = (peak_t - 2.0) / T;
+  EXPECT_NEAR(std::min(std::abs(s_peak - 0.2764), std::abs(s_peak - 0.7236)), 0.0, 1e-3);
+  // No shift: the plain brake, to the bit.
+  const Trajectory none = BrakeAndHold(f, T, 1.0, Vec3::Zero());
+  for (double t = 2.0; t <= 4.0; t += 0.1) EXPECT_EQ(none.Sample(t).p_W, plain.Sample(t).p_W);
+}
+
 // A scan from a moving state continues its velocity and acceleration, rests where the brake ends
 // and turns a whole turn there; from rest, the turn alone where it is.
 TEST(BrakeThenScan, BrakesFromTheMotionThenTurnsAtRest) {

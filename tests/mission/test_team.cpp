@@ -282,6 +282,60 @@ TEST(Team, AYieldStopsApartFromWhereATeammateWillBe) {
   EXPECT_FALSE(yields(ahead, &rest));
 }
 
+// Two UAVs that yield at once each brake clear of the other's plan as it was; the brakes may end
+// near each other. The later one, holding, hears the earlier one's stop and stops again: from
+// its brake's present state, stepped aside, away from the teammate, to the separation, the
+// tracking error and the approach step. Holding there it gives way to nothing more.
+TEST(Team, AHoldingUavStepsAsideFromATeammatesStopThatCameTooNear) {
+  const World w = Room();
+  const MissionConfig c = Config(1);
+  const Mission m(w, c);
+  MissionState st = m.NewState();
+  ASSERT_TRUE(testing::StepUntilMovingToAViewpoint(m, st, 1.5, 0.05, 120.0));
+  const double t = st.sim.time_s();
+  UavStatus far;
+  far.uav = 0;
+  far.sent_s = t;
+  far.p_W = st.reference.Sample(t).p_W + Vec3(0, 0, 20);
+  st.team_index = 1;
+  st.teammates = {far};
+  ASSERT_TRUE(m.Yield(st));
+  const Trajectory brake = st.reference;
+  const Vec3 rest = brake.Sample(brake.EndTime()).p_W;
+  const Vec3 v = brake.Sample(t).v_W;
+  const Vec3 across = Vec3(-v.y(), v.x(), 0.0).normalized();
+  // The teammate's own brake: from 1.9 m beside this UAV now to 0.6 m beside its rest point.
+  UavStatus mate;
+  mate.uav = 0;
+  mate.sent_s = t;
+  mate.role = UavRole::kHolding;
+  const Vec3 from_W = brake.Sample(t).p_W + 1.9 * across, to_W = rest + 0.6 * across;
+  const double brake_s = brake.EndTime() - Mission::kYieldHold_s - t;
+  for (double tau = 0.0; tau <= UavStatus::kPlanHorizon_s + 1e-9; tau += UavStatus::kPlanDt_s) {
+    mate.plan_p_W.push_back(from_W + std::min(1.0, tau / brake_s) * (to_W - from_W));
+  }
+  mate.p_W = from_W;
+  st.teammates = {mate};
+  ASSERT_TRUE(m.GiveWay(st));
+  EXPECT_EQ(st.yields, 2);
+  ASSERT_TRUE(st.goal && st.goal->record.yielded);
+  const Trajectory& aside = st.reference;
+  EXPECT_LT((aside.Sample(t).p_W - brake.Sample(t).p_W).norm(), 1e-9);
+  EXPECT_LT((aside.Sample(t).v_W - brake.Sample(t).v_W).norm(), 1e-9);
+  EXPECT_LT((aside.Sample(t).a_W - brake.Sample(t).a_W).norm(), 1e-9);
+  const double keep_m =
+      c.mission.uav_separation_m + Mission::kTrackingAllowance_m + Mission::kApproach_m;
+  for (double x = t; x <= aside.EndTime(); x += 0.01) {
+    EXPECT_GE((aside.Sample(x).p_W - mate.PlanAt(x)).norm(), keep_m - 0.02) << x;
+  }
+  EXPECT_LT((brake.Sample(brake.EndTime()).p_W - mate.PlanAt(brake.EndTime())).norm(), 0.61);
+  const Vec3 aside_rest = aside.Sample(aside.EndTime()).p_W;
+  EXPECT_LT((aside_rest - rest).dot(across), -0.4);  // away from the teammate
+  EXPECT_LT(aside.Sample(aside.EndTime()).v_W.norm(), 1e-9);
+  EXPECT_FALSE(m.GiveWay(st));
+  EXPECT_EQ(st.yields, 2);
+}
+
 // The world's starts list puts each UAV; a team larger than the list is refused naming
 // mission.uavs.
 TEST(Team, AWorldsStartsPlaceTheTeam) {

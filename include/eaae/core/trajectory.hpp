@@ -106,8 +106,14 @@ Trajectory HoldAt(const Vec3& p_W, double yaw_rad, double t0_s);
 /// From the flat state f (at its time f.t_s) to rest in brake_s > 0: per axis the quintic
 /// p0 + v0 t + a0 t^2/2 + c3 t^3 + c4 t^4 + c5 t^5 with velocity, acceleration and jerk zero at
 /// brake_s (from f.a_W = 0 it covers 0.4 f.v_W brake_s); the yaw held. Then held at rest for
-/// hold_s > 0. Throws ParameterError on a non-positive duration.
-Trajectory BrakeAndHold(const FlatState& f, double brake_s, double hold_s);
+/// hold_s > 0. `shift_W` moves the rest point by that much: the rest-to-rest profile
+/// shift_W (35 s^4 - 84 s^5 + 70 s^6 - 20 s^7), s = t / brake_s, is added (its velocity,
+/// acceleration and jerk zero at both ends; its peak acceleration kShiftPeakAcc |shift_W| /
+/// brake_s^2). Throws ParameterError on a non-positive duration.
+Trajectory BrakeAndHold(const FlatState& f, double brake_s, double hold_s,
+                        const Vec3& shift_W = Vec3::Zero());
+/// The peak of |d^2/ds^2 (35 s^4 - 84 s^5 + 70 s^6 - 20 s^7)| on [0, 1] (at s = 0.2764 and 0.7236).
+inline constexpr double kShiftPeakAcc = 7.5131884;
 
 /// A full turn in place, in four quarter turns at rest to rest, from p and yaw of `from` at
 /// from.t_s, the mean rate such that the peak is about max_yaw_rate_radps.

@@ -601,10 +601,10 @@ class Mission {
   void Receive(MissionState& st, const VoxelUpdate& voxels) const;
   /// A teammate is in the way: the UAV brakes from its reference now to rest (jerk, acceleration
   /// and velocity zero at the end, its way to rest free in the map and apart from the teammates'
-  /// plans: ClearBrake_s), holds kYieldHold_s, and
-  /// decides again (on its way home: plans home again); the goal ends, not reached. False
-  /// (nothing done) when it lands, takes off or has ended (BatteryHooks::MayHold), is already at
-  /// rest on such a hold, or cannot brake clear.
+  /// plans, stepping aside where the plain brake is not: YieldStop), holds kYieldHold_s, and
+  /// decides again (on its way home: plans home again); the goal ends, not reached. Holding
+  /// already, it stops again, aside. False (nothing done) when it lands, takes off or has ended
+  /// (BatteryHooks::MayHold), has a yield pending, or cannot stop clear.
   bool Yield(MissionState& st) const;
   /// What the UAV tells its teammates of itself now (eaae/mission/team.hpp).
   UavStatus Status(const MissionState& st) const;
@@ -615,7 +615,8 @@ class Mission {
   /// A team's UAV, with its teammates as last heard (MissionState::teammates): when its
   /// reference over the next kConflictHorizon_s comes within uav_separation_m +
   /// kSeparationMargin_m of a teammate's shared plan (within uav_separation_m of one that stays
-  /// where it is: UavRole::kFixed), and nearer than the two are now, and it is
+  /// where it is: UavRole::kFixed; within uav_separation_m + kTrackingAllowance_m while it holds
+  /// on a yield already), and nearer than the two are now, and it is
   /// the one to give way (the lower UavRole; among equals the later in the team; or either, when
   /// the other could not brake clear), it yields. True: it yielded.
   bool GiveWay(MissionState& st) const;
@@ -625,6 +626,8 @@ class Mission {
   /// Plans keep this much beyond uav_separation_m from a teammate's keep-out ball: the
   /// controller's tracking error, as the separation is kept between true positions.
   static constexpr double kTrackingAllowance_m = 0.1;
+  /// How far a yield's stop may step aside from its brake's rest point, m, nearest first.
+  static constexpr double kStepAside_m[3] = {0.5, 1.0, 1.5};
   /// Plans that come no nearer than this below the distance now are parting, not a conflict.
   static constexpr double kApproach_m = 0.05;
   /// Ends the mission `failed` now (a team's fault injection): the UAV is taken out of the air,
@@ -694,9 +697,24 @@ class Mission {
                 const Vec3& p_body_W) const;
   bool FreeFrom(const Trajectory& traj, double from_t_s, const Vec3& p_body_W,
                 const CollisionChecker& checker) const;
-  /// traj from from_t_s on keeps uav_separation_m from each teammate's shared plan at the same
-  /// times (from one nearer already: comes no nearer than now, less kApproach_m).
-  bool ApartFromTeammates(const MissionState& st, const Trajectory& traj, double from_t_s) const;
+  /// traj from from_t_s on keeps apart_m from each teammate's shared plan at the same times
+  /// (from one nearer already: comes no nearer than now, less kApproach_m).
+  bool ApartFromTeammates(const MissionState& st, const Trajectory& traj, double from_t_s,
+                          double apart_m) const;
+  /// The horizontal unit vector away from the teammate whose shared plan traj comes nearest
+  /// (from from_t_s on, every kConflictDt_s), at that nearest point; across traj's motion where
+  /// the two meet. nullopt without teammates.
+  std::optional<Vec3> AwayFromNearest(const MissionState& st, const Trajectory& traj,
+                                      double from_t_s) const;
+  /// A yield's stop from f: while not holding yet, the first clear brake (ClearBrake_s); else,
+  /// and for a UAV holding whose stop a plan heard since comes too near (two UAVs that braked
+  /// at once), the brake at half, then the whole acceleration with its rest point stepped aside
+  /// by each of kStepAside_m, away from the nearest teammate (AwayFromNearest; then turned 45
+  /// and 90 degrees either way, where a wall is): the first free
+  /// in the map and kept uav_separation_m + kTrackingAllowance_m + kApproach_m from every
+  /// teammate's plan, so that holding there gives way to nothing more. nullopt when none is.
+  std::optional<Trajectory> YieldStop(const MissionState& st, const FlatState& f,
+                                      bool holding) const;
   void FlushEsdf(MissionState& st) const;
   /// A yaw scan from the reference at switch_t_s: where that moves, after a brake to rest.
   void ScheduleScan(MissionState& st, const FlatState& from, double switch_t_s) const;
