@@ -799,15 +799,9 @@ double Mission::StopBrake_s(const MissionState& st, const FlatState& f) const {
 
 bool Mission::ApartFromTeammates(const MissionState& st, const Trajectory& traj, double from_t_s,
                                  double apart_m) const {
-  for (const UavStatus& mate : st.teammates) {
-    // From one nearer already: no nearer than now (the two may part).
-    const double now_m = (traj.Sample(from_t_s).p_W - mate.PlanAt(from_t_s)).norm();
-    const double keep_m = std::min(apart_m, now_m - kApproach_m);
-    for (double x = from_t_s; x <= traj.EndTime() + kTimeEpsilon_s; x += kConflictDt_s) {
-      if ((traj.Sample(x).p_W - mate.PlanAt(x)).norm() < keep_m) return false;
-    }
-  }
-  return true;
+  std::vector<MovingSphere> movers = Movers(st);
+  for (MovingSphere& m : movers) m.radius_m = apart_m;
+  return KeepsApart(traj, from_t_s, movers, kConflictDt_s, kApproach_m);
 }
 
 void Mission::Fail(MissionState& st) const {

@@ -66,24 +66,22 @@ bool HorizonFree(const Trajectory& horizon, const CollisionChecker& map, const V
   return true;
 }
 
-// The horizon keeps apart from each mover at the same times; from one nearer than its radius at
-// the start, it comes no nearer than then.
-bool HorizonApart(const Trajectory& horizon, std::span<const MovingSphere> movers,
-                  double check_dt_s) {
-  constexpr double kParting_m = 0.05;  // how much nearer a parting plan may still come
+// How much nearer than at its start a plan parting from a mover may still come, m.
+constexpr double kParting_m = 0.05;
+
+}  // namespace
+
+bool KeepsApart(const Trajectory& traj, double from_t_s, std::span<const MovingSphere> movers,
+                double dt_s, double parting_m) {
   for (const MovingSphere& m : movers) {
-    const double t0 = horizon.StartTime();
     const double keep_m =
-        std::min(m.radius_m, (horizon.Sample(t0).p_W - m.At(t0)).norm() - kParting_m);
-    for (double t = t0; t <= horizon.EndTime() + 1e-9; t += check_dt_s) {
-      const double x = std::min(t, horizon.EndTime());
-      if ((horizon.Sample(x).p_W - m.At(x)).norm() < keep_m) return false;
+        std::min(m.radius_m, (traj.Sample(from_t_s).p_W - m.At(from_t_s)).norm() - parting_m);
+    for (double t = from_t_s; t <= traj.EndTime() + 1e-9; t += dt_s) {
+      if ((traj.Sample(t).p_W - m.At(t)).norm() < keep_m) return false;
     }
   }
   return true;
 }
-
-}  // namespace
 
 Vec3 AlongSamples(std::span<const Vec3> p_W, double t0_s, double dt_s, double t_s) {
   const double x = std::max(0.0, (t_s - t0_s) / dt_s);
@@ -165,7 +163,7 @@ LocalPlanResult BsplineLocalPlanner::Plan(const CollisionChecker& map, const Tra
       continue;
     }
     if (!HorizonFree(horizon, map, s0.p_W, P.check_dt_s) ||
-        !HorizonApart(horizon, movers, P.check_dt_s)) {
+        !KeepsApart(horizon, horizon.StartTime(), movers, P.check_dt_s, kParting_m)) {
       result.status = LocalPlanStatus::kInCollision;
       break;
     }

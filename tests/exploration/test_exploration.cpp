@@ -578,13 +578,7 @@ TEST(DecisionMaker, BatteryBudgetNeedsTheTripPlusTheWayHome) {
 // map alone and every candidate keeps its way; in the map with the ball there is none.
 TEST(DecisionMaker, WaysHomeAreNotKeptOutOfWhereATeammateIsNow) {
   const SweptPillarsStart swept;
-  [[maybe_unused]] const auto& world = swept.world;
-  [[maybe_unused]] const auto& map = swept.map;
-  [[maybe_unused]] const auto& frontiers = swept.frontiers;
-  [[maybe_unused]] const auto& esdf = swept.esdf;
-  [[maybe_unused]] const auto& quad = swept.quad;
-  [[maybe_unused]] const auto& uav = swept.uav;
-  [[maybe_unused]] const auto& ref = swept.ref;
+  const auto& [world, map, frontiers, esdf, quad, uav, ref] = swept;
   const DecisionParams params;
   const DecisionMaker maker(params, quad);
   EnergyBudget budget;

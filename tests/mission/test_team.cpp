@@ -237,7 +237,8 @@ TEST(Team, AUavGivesWayByRankAndOrderWhenAPlanComesTooNear) {
 
 // A yield's stop keeps apart from where a teammate's plan puts it at the same times, not only
 // from where it is now: one standing just beyond the rest point of the gentle brake makes the UAV
-// brake at its whole acceleration, and one on its way makes it refuse.
+// brake at its whole acceleration, one on its way makes it refuse, and one coming to where both
+// brakes end makes it step aside.
 TEST(Team, AYieldStopsApartFromWhereATeammateWillBe) {
   const World w = Room();
   const MissionConfig c = Config(1);
@@ -280,6 +281,21 @@ TEST(Team, AYieldStopsApartFromWhereATeammateWillBe) {
   UavStatus ahead = mate;
   ahead.p_W = f.p_W + 0.5 * f.v_W.normalized();
   EXPECT_FALSE(yields(ahead, &rest));
+  // Coming in from the side, 3 m off now, to 0.3 m beside where the whole brake ends in 1.5 s:
+  // neither brake is clear, so the stop steps aside, away from it, and keeps the separation and
+  // the tracking error from its plan.
+  const Vec3 across = Vec3(-on.y(), on.x(), 0.0).normalized();
+  UavStatus coming = mate;
+  coming.plan_p_W.clear();
+  const Vec3 from_W = whole + 3.0 * across, to_W = whole + 0.3 * across;
+  for (double tau = 0.0; tau <= UavStatus::kPlanHorizon_s + 1e-9; tau += UavStatus::kPlanDt_s) {
+    coming.plan_p_W.push_back(from_W + std::min(1.0, tau / 1.5) * (to_W - from_W));
+  }
+  coming.p_W = from_W;
+  ASSERT_TRUE(yields(coming, &rest));
+  EXPECT_GT((rest - whole).norm(), 0.4);
+  EXPECT_GT((rest - gentle).norm(), 0.4);
+  EXPECT_GE((rest - to_W).norm(), sep + Mission::kTrackingAllowance_m);
 }
 
 // Two UAVs that yield at once each brake clear of the other's plan as it was; the brakes may end

@@ -698,7 +698,8 @@ class Mission {
   bool FreeFrom(const Trajectory& traj, double from_t_s, const Vec3& p_body_W,
                 const CollisionChecker& checker) const;
   /// traj from from_t_s on keeps apart_m from each teammate's shared plan at the same times
-  /// (from one nearer already: comes no nearer than now, less kApproach_m).
+  /// (from one nearer already: comes no nearer than now, less kApproach_m): KeepsApart with the
+  /// teammates as Movers, every kConflictDt_s.
   bool ApartFromTeammates(const MissionState& st, const Trajectory& traj, double from_t_s,
                           double apart_m) const;
   /// The horizontal unit vector away from the teammate whose shared plan traj comes nearest

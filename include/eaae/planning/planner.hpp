@@ -154,6 +154,12 @@ struct MovingSphere {
   Vec3 At(double t_s) const { return AlongSamples(p_W, t0_s, dt_s, t_s); }
 };
 
+/// Whether traj, sampled every dt_s from from_t_s to its end, keeps each mover's radius_m from
+/// the mover at the same times; from one nearer than that at from_t_s, it may come no nearer
+/// than then, less parting_m (the two may part).
+bool KeepsApart(const Trajectory& traj, double from_t_s, std::span<const MovingSphere> movers,
+                double dt_s, double parting_m);
+
 /// A re-plan of the trajectory being flown from its state at start_t_s. `reference` must
 /// outlive the call. `movers`: bodies the re-plan keeps apart from at the same times (a plan
 /// starting nearer than one's radius may part from it, not come nearer).
