@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "eaae/core/error.hpp"
 
@@ -19,11 +20,20 @@ void EsdfParams::Validate() const {
 Esdf::Esdf(const GridGeometry& geometry, const EsdfParams& params, std::shared_ptr<ThreadPool> pool)
     : geometry_(geometry), params_(params), pool_(std::move(pool)) {
   params_.Validate();
+  const double cap_voxels = params_.max_distance_m / geometry_.resolution_m();
+  Require(cap_voxels <= kMostCapVoxels, "esdf.max_distance_m", params_.max_distance_m,
+          "at most " + std::to_string(kMostCapVoxels) + " voxels of the map");
   if (!pool_) pool_ = std::make_shared<ThreadPool>(params_.threads);
   scratch_.resize(static_cast<size_t>(pool_->threads()));
-  const float init =
-      params_.unknown_is_occupied ? 0.0f : static_cast<float>(params_.max_distance_m);
-  dist_ = VoxelPages<float>(geometry.size(), init);
+  const float res = static_cast<float>(geometry_.resolution_m());
+  const float cap = static_cast<float>(params_.max_distance_m);
+  metres_.assign(size_t{kCapped} + 1, cap);
+  capped_from_ = kCapped;
+  for (int sq = kCapped - 1; sq >= 0; --sq) {
+    metres_[static_cast<size_t>(sq)] = std::min(cap, std::sqrt(static_cast<float>(sq)) * res);
+    if (metres_[static_cast<size_t>(sq)] == cap) capped_from_ = sq;
+  }
+  dist_ = VoxelPages<std::uint16_t>(geometry.size(), params_.unknown_is_occupied ? 0 : kCapped);
   obstacle_ = VoxelPages<std::uint8_t>(geometry.size(), params_.unknown_is_occupied ? 1 : 0);
 }
 
@@ -178,18 +188,18 @@ void Esdf::RowSquaredDistances(const OccupancyMap& map, std::int64_t row, int le
 
 void Esdf::WriteDistances(const Index3& lo, const Index3& hi, const Index3& glo, std::ptrdiff_t sy,
                           std::ptrdiff_t sz) {
-  const float res = static_cast<float>(geometry_.resolution_m());
-  const float cap = static_cast<float>(params_.max_distance_m);
   const float* work = work_.data();
+  const auto capped_from = static_cast<float>(capped_from_);
   Split(hi.z() - lo.z() + 1, [&](EsdfScratch& sc, int k0, int k1) {
     const int len = hi.x() - lo.x() + 1;
-    float* out = sc.out.data();
+    std::uint16_t* out = sc.out.data();
     for (int z = lo.z() + k0; z < lo.z() + k1; ++z) {
       for (int y = lo.y(); y <= hi.y(); ++y) {
         const float* in = work + (z - glo.z()) * sz + (y - glo.y()) * sy + (lo.x() - glo.x());
+        // The squared distances are integers below `drop` (or far), so below 2^16.
         for (int x = 0; x < len; ++x) {
           const float sq = in[x];
-          out[x] = sq >= kFar ? cap : std::min(cap, std::sqrt(sq) * res);
+          out[x] = sq >= capped_from ? kCapped : static_cast<std::uint16_t>(sq);
         }
         dist_.Write(geometry_.Linear(Index3(lo.x(), y, z)), len, out);
       }
@@ -256,7 +266,7 @@ double Esdf::Interpolate(const Vec3& p_W, Vec3* gradient_W) const {
         const Index3 c = (c0 + Index3(dx, dy, dz))
                              .cwiseMax(Index3::Zero())
                              .cwiseMin(geometry_.dims() - Index3::Ones());
-        v[dz][dy][dx] = dist_.Get(geometry_.Linear(c));
+        v[dz][dy][dx] = Distance(geometry_.Linear(c));
       }
     }
   }

@@ -13,40 +13,39 @@ namespace eaae {
 NativeMap::NativeMap(const GridGeometry& geometry, const SensorModel& model, int threads,
                      std::shared_ptr<ThreadPool> pool)
     : OccupancyMap(geometry, model),
-      log_odds_(geometry.size(), std::numeric_limits<float>::quiet_NaN()),
+      book_(occupied_log_, hit_log_, miss_log_, clamp_min_log_, clamp_max_log_),
+      codes_(geometry.size(), LogOddsCodes::kUnknown),
       pool_(pool ? std::move(pool) : std::make_shared<ThreadPool>(threads)) {
   walkers_.resize(static_cast<size_t>(pool_->threads() > 1 ? pool_->threads() : 0));
-  log_odds_pages_ = &log_odds_;
+  log_odds_codes_ = &codes_;
 }
 
-void NativeMap::ApplyRun(std::span<const std::int64_t> voxels, float delta, ScanUpdate* update) {
+void NativeMap::ApplyRun(std::span<const std::int64_t> voxels, bool hit, ScanUpdate* update) {
   // Consecutive voxels of a ray mostly share a page: one lookup per page change.
-  constexpr int kBits = VoxelPages<float>::kPageBits;
-  constexpr std::int64_t kMask = VoxelPages<float>::kPageSize - 1;
+  constexpr int kBits = VoxelPages<std::uint16_t>::kPageBits;
+  constexpr std::int64_t kMask = VoxelPages<std::uint16_t>::kPageSize - 1;
   std::int64_t page = -1;
-  float* l = nullptr;
+  std::uint16_t* l = nullptr;
   for (std::int64_t i : voxels) {
     if ((i >> kBits) != page) {
       page = i >> kBits;
-      l = log_odds_.Page(i);
+      l = codes_.Page(i);
     }
-    float& log_odds = l[i & kMask];
-    const VoxelState before = StateOf(log_odds);
-    const float base = log_odds != log_odds ? 0.0f : log_odds;
-    log_odds = std::clamp(base + delta, clamp_min_log_, clamp_max_log_);
-    const VoxelState after = StateOf(log_odds);
+    std::uint16_t& code = l[i & kMask];
+    const std::uint16_t before = code;
+    code = hit ? book_.AfterHit(before) : book_.AfterMiss(before);
     if (update != nullptr) {
       ++update->updated_voxels;
-      if (after != before) update->changed.push_back(i);
-      if (before == VoxelState::kUnknown) ++update->newly_known;
+      if (StateOfCode(code) != StateOfCode(before)) update->changed.push_back(i);
+      if (before == LogOddsCodes::kUnknown) ++update->newly_known;
     }
   }
 }
 
-void NativeMap::ApplyAll(std::span<const std::int64_t> voxels, float delta, ScanUpdate* update) {
+void NativeMap::ApplyAll(std::span<const std::int64_t> voxels, bool hit, ScanUpdate* update) {
   constexpr size_t kMinPerShare = 4096;  // below this the hand-off costs more than it saves
   if (walkers_.empty() || update == nullptr || voxels.size() < 2 * kMinPerShare) {
-    ApplyRun(voxels, delta, update);
+    ApplyRun(voxels, hit, update);
     return;
   }
   // The voxels are distinct: contiguous shares update in parallel, and their changes appended in
@@ -59,7 +58,7 @@ void NativeMap::ApplyAll(std::span<const std::int64_t> voxels, float delta, Scan
     w.update.newly_known = 0;
     const size_t begin = std::min(voxels.size(), static_cast<size_t>(k) * per);
     const size_t end = std::min(voxels.size(), begin + per);
-    ApplyRun(voxels.subspan(begin, end - begin), delta, &w.update);
+    ApplyRun(voxels.subspan(begin, end - begin), hit, &w.update);
   });
   for (const Walker& w : walkers_) {
     update->changed.insert(update->changed.end(), w.update.changed.begin(), w.update.changed.end());
@@ -331,8 +330,8 @@ void NativeMap::Integrate(const Vec3& origin_W, std::span<const Vec3> hits_W,
   free_.resize(free_box_.size);
   for (size_t k = 0; k < free_box_.size; ++k)
     free_[k] = geometry_.Linear(stamp_.Coord(free_box_.data()[k]));
-  ApplyAll(free_, miss_log_, update);
-  ApplyAll(occupied_, hit_log_, update);
+  ApplyAll(free_, false, update);
+  ApplyAll(occupied_, true, update);
   if (update != nullptr) {
     // Every updated voxel lies in the frame's box.
     const bool any = !free_.empty() || !occupied_.empty();
@@ -350,8 +349,8 @@ void NativeMap::Apply(const VoxelUpdate& voxels, ScanUpdate* update) {
     OccupancyMap::Apply(voxels, update);
     return;
   }
-  ApplyAll(voxels.miss, miss_log_, update);
-  ApplyAll(voxels.hit, hit_log_, update);
+  ApplyAll(voxels.miss, false, update);
+  ApplyAll(voxels.hit, true, update);
   if (update == nullptr) return;
   Index3 lo = geometry_.dims(), hi = Index3::Constant(-1);
   for (const auto* list : {&voxels.miss, &voxels.hit}) {
@@ -370,15 +369,15 @@ void NativeMap::Apply(const VoxelUpdate& voxels, ScanUpdate* update) {
 }
 
 void NativeMap::ForEachKnown(const std::function<void(std::int64_t, float)>& f) const {
-  log_odds_.ForEachPage([&](std::int64_t first, const float* values, int count) {
+  codes_.ForEachPage([&](std::int64_t first, const std::uint16_t* codes, int count) {
     for (int k = 0; k < count; ++k) {
-      if (values[k] == values[k]) f(first + k, values[k]);
+      if (codes[k] != LogOddsCodes::kUnknown) f(first + k, book_.Value(codes[k]));
     }
   });
 }
 
 std::int64_t NativeMap::MemoryBytes() const {
-  std::int64_t bytes = log_odds_.bytes() + static_cast<std::int64_t>(stamp_.bytes());
+  std::int64_t bytes = codes_.bytes() + book_.bytes() + static_cast<std::int64_t>(stamp_.bytes());
   for (const Walker& w : walkers_) bytes += static_cast<std::int64_t>(w.stamp.bytes());
   return bytes;
 }

@@ -1,7 +1,8 @@
 #pragma once
-// Native backend: a float of log-odds per voxel (NaN unknown; the state follows from it) in
-// pages allocated as space becomes known (VoxelPages), and, per frame, a stamp byte for each
-// voxel of the frame's box so that each voxel is updated once per frame.
+// Native backend: a 16-bit code of each voxel's log-odds (LogOddsCodes: the float to the bit;
+// 0 unknown, the top bit occupied) in pages allocated as space becomes known (VoxelPages), and,
+// per frame, a stamp byte for each voxel of the frame's box so that each voxel is updated once
+// per frame.
 #include <algorithm>
 #include <memory>
 #include <vector>
@@ -9,6 +10,7 @@
 #include "eaae/core/parallel.hpp"
 
 #include "box_stamps.hpp"
+#include "eaae/mapping/log_odds_codes.hpp"
 #include "eaae/mapping/occupancy_map.hpp"
 
 namespace eaae {
@@ -21,14 +23,16 @@ class NativeMap final : public OccupancyMap {
   std::string backend_name() const override { return "native"; }
   std::unique_ptr<OccupancyMap> Clone() const override {
     std::unique_ptr<NativeMap> copy(new NativeMap(*this));
-    copy->log_odds_pages_ = &copy->log_odds_;
+    copy->log_odds_codes_ = &copy->codes_;
     return copy;
   }
-  float LogOdds(std::int64_t index) const override { return log_odds_.Get(index); }
+  float LogOdds(std::int64_t index) const override { return book_.Value(codes_.Get(index)); }
   void Integrate(const Vec3& origin_W, std::span<const Vec3> hits_W,
                  std::span<const Vec3> free_ends_W, ScanUpdate* update) override;
   void ForEachKnown(const std::function<void(std::int64_t, float)>& f) const override;
-  void SetLogOdds(std::int64_t index, float log_odds) override { log_odds_.Set(index, log_odds); }
+  void SetLogOdds(std::int64_t index, float log_odds) override {
+    codes_.Set(index, book_.Code(log_odds));
+  }
   void LastFrameUpdate(VoxelUpdate* out) const override {
     out->hit = occupied_;
     out->miss = free_;
@@ -37,11 +41,11 @@ class NativeMap final : public OccupancyMap {
   std::int64_t MemoryBytes() const override;
 
  private:
-  NativeMap(const NativeMap&) = default;  // Clone's, which points log_odds_pages_ at the copy
-  /// Updates each of the voxels in turn by delta (log-odds, clamped).
-  void ApplyRun(std::span<const std::int64_t> voxels, float delta, ScanUpdate* update);
+  NativeMap(const NativeMap&) = default;  // Clone's, which points log_odds_codes_ at the copy
+  /// Updates each of the voxels in turn by one hit (hit) or one miss (log-odds, clamped).
+  void ApplyRun(std::span<const std::int64_t> voxels, bool hit, ScanUpdate* update);
   /// Apply to each of distinct voxels, in parallel shares when there are many.
-  void ApplyAll(std::span<const std::int64_t> voxels, float delta, ScanUpdate* update);
+  void ApplyAll(std::span<const std::int64_t> voxels, bool hit, ScanUpdate* update);
   /// Box indices, grown without clearing what is past its size.
   struct VoxelList {
     std::vector<std::uint32_t> storage;
@@ -74,7 +78,8 @@ class NativeMap final : public OccupancyMap {
   /// The grid-coordinate box of the origin and the ray ends (every voxel the frame can update),
   /// clipped to the grid; empty (max below min) without ray ends.
   void FrameBox(const Vec3& origin_W, Index3* lo, Index3* hi) const;
-  VoxelPages<float> log_odds_;
+  LogOddsCodes book_;
+  VoxelPages<std::uint16_t> codes_;
   // The frame's stamps, over its box: they cycle and are cleared once every 127 frames.
   BoxStamps stamp_;
   std::uint8_t frame_{0};

@@ -85,6 +85,9 @@ void MissionConfig::Finalize() {
   (void)plant.Vehicle(quad);  // a payload that leaves a positive mass
   Require(mission.touchdown_height_m > quad.collision_radius_m, "mission.touchdown_height_m",
           mission.touchdown_height_m, "> quadrotor.collision_radius_m");
+  Require(esdf.max_distance_m / map.resolution_m <= Esdf::kMostCapVoxels, "esdf.max_distance_m",
+          esdf.max_distance_m,
+          "at most " + std::to_string(Esdf::kMostCapVoxels) + " x map.resolution_m");
   (void)MakePolicy(policy);
 }
 

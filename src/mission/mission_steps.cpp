@@ -16,6 +16,7 @@ namespace {
 // clusters that twice could not be planned to, are not observable or not reachable (occlusions,
 // blind spots, gaps too narrow): they are left out of later decisions.
 constexpr std::uint8_t kIgnoreAfterVisits = 2;
+static_assert(kIgnoreAfterVisits <= GoalMarks::kMostVisits);
 constexpr double kNearViewpoint_m = 1.0;    // a goal ended this near its viewpoint was visited
 constexpr double kTouchdownOffset_m = 0.5;  // a landing this near touchdown, sideways, is over it
 constexpr double kUnseenShare = 0.9;      // flown to its end with this share unseen: visited twice
@@ -46,10 +47,10 @@ int YawSector(const Quat& q_WB) {
 }
 
 // What a replay shows of a decision.
-// Left out of the ending's test of explorable space (MissionState::dormant, looked_at).
+// Left out of the ending's test of explorable space (GoalMarks).
 bool Asleep(const MissionState& st, std::int64_t i) {
-  return st.dormant.Get(i) != 0 ||
-         (st.looked_at.Get(i) != 0 && st.visits.Get(i) >= kIgnoreAfterVisits);
+  return st.goal_marks.dormant(i) ||
+         (st.goal_marks.looked_at(i) && st.goal_marks.visits(i) >= kIgnoreAfterVisits);
 }
 
 DecisionRecord Record(const Decision& d, double t_s, const Vec3& p_W) {
@@ -370,7 +371,9 @@ Decision Mission::MakeDecision(MissionState& st, const FlatState& from) const {
            std::binary_search(st.claimed_voxels.begin(), st.claimed_voxels.end(), i);
   };
   for (std::int64_t i : st.frontiers->voxels()) {
-    if (st.visits.Get(i) < kIgnoreAfterVisits && !claimed(i)) st.candidate_voxels.push_back(i);
+    if (st.goal_marks.visits(i) < kIgnoreAfterVisits && !claimed(i)) {
+      st.candidate_voxels.push_back(i);
+    }
   }
   const std::optional<EnergyBudget> budget = battery_->BudgetBeforeDecision(st);
   std::vector<std::int64_t> unassigned;
@@ -642,10 +645,7 @@ void Mission::FinishGoal(MissionState& st, bool reached, double t_s) const {
       CountVisit(st, g.voxels);
     }
     // What is left of the cluster was in view from its viewpoint and stayed a frontier.
-    for (std::int64_t i : g.voxels) {
-      st.dormant.Ref(i) = 1;
-      st.looked_at.Ref(i) = 1;
-    }
+    for (std::int64_t i : g.voxels) st.goal_marks.LookedAt(i);
   }
   g.record.t_end_s = t_s;
   g.record.executed_j = st.sim.energy_exact_j() - st.goal_start_energy_j;
@@ -676,7 +676,9 @@ void Mission::FinishGoal(MissionState& st, bool reached, double t_s) const {
 
 void Mission::CountVisit(MissionState& st, const std::vector<std::int64_t>& voxels) const {
   for (std::int64_t i : voxels) {
-    if (st.frontiers->Contains(i) && st.visits.Get(i) < kIgnoreAfterVisits) ++st.visits.Ref(i);
+    if (st.frontiers->Contains(i) && st.goal_marks.visits(i) < kIgnoreAfterVisits) {
+      st.goal_marks.AddVisit(i);
+    }
   }
 }
 
@@ -1063,7 +1065,7 @@ void Mission::WakeAround(MissionState& st, std::span<const std::int64_t> changed
   for (std::int64_t i : changed) {
     for (std::int64_t step : {std::int64_t{0}, sx, -sx, sy, -sy, sz, -sz}) {
       const std::int64_t j = i + step;  // a step off the grid's edge wraps: waking more is safe
-      if (j >= 0 && j < g.size()) st.dormant.Set(j, 0);
+      if (j >= 0 && j < g.size()) st.goal_marks.Wake(j);
     }
   }
 }

@@ -188,6 +188,8 @@ TEST(Hostile, ConfigFilesForRunAndBatch) {
   cases.push_back({"absurd_camera", "sensor: {width: 1000000000, height: 1000000000}\n"});
   cases.push_back({"past_max_voxels", "map: {max_voxels: 10}\n"});
   cases.push_back({"backend", "map: {backend: quadtree}\n"});
+  // Each field alone in range, together past what the distance field holds.
+  cases.push_back({"esdf_cap_voxels", "esdf: {max_distance_m: 20}\nmap: {resolution_m: 0.05}\n"});
   for (const Hostile& c : cases) {
     SCOPED_TRACE(c.name);
     const std::string file = dir + "/" + c.name + ".yaml";

@@ -544,6 +544,37 @@ TEST(Esdf, MatchesBruteForceAndIncrementalMatchesFull) {
   EXPECT_EQ(u.Distance(0), 0.0f);
 }
 
+TEST(Esdf, ADistanceIsTheFloatOfItsWholeSquaredVoxelDistance) {
+  // Each voxel holds its squared distance in voxels: the distance read is exactly
+  // min(cap, sqrt(sq) * res) in float, sq the brute-force squared voxel distance.
+  const Aabb box{Vec3(0, 0, 0), Vec3(3, 3, 1)};
+  auto map = Map(MapBackend::kNative, box);
+  const GridGeometry& g = map->geometry();
+  RandomStream rng(9, "esdf codes");
+  std::vector<Index3> obstacles;
+  for (int k = 0; k < 12; ++k) {
+    const std::int64_t i = rng.UniformInt(0, static_cast<int>(g.size() - 1));
+    map->SetLogOdds(i, 2.0f);
+    obstacles.push_back(g.Coord(i));
+  }
+  EsdfParams params;
+  params.max_distance_m = 0.7;
+  Esdf field(g, params);
+  field.Recompute(*map);
+  const float res = static_cast<float>(g.resolution_m()), cap = 0.7f;
+  for (std::int64_t i = 0; i < g.size(); ++i) {
+    int sq = 1 << 30;
+    for (const Index3& o : obstacles) sq = std::min(sq, (o - g.Coord(i)).squaredNorm());
+    const float expected = std::min(cap, std::sqrt(static_cast<float>(sq)) * res);
+    ASSERT_EQ(field.Distance(i), expected) << i;
+  }
+  // 25.5 m is 255 voxels of 0.1 m: the most 16 bits of squared distance hold.
+  params.max_distance_m = 20.0;
+  EXPECT_NO_THROW(Esdf{g, params});
+  const GridGeometry fine(box, 0.05);
+  EXPECT_THROW(Esdf{fine, params}, ParameterError);
+}
+
 TEST(Esdf, UpdatesFarApartAreRecomputedApartAndGiveTheWholeField) {
   // Two corners of a 12 m room change between flushes (two UAVs' frames): each is recomputed in
   // its own box, not the box round both, and the field is the full recomputation's, exactly.

@@ -1,8 +1,13 @@
 #include <gtest/gtest.h>
 
 #include <octomap/OcTree.h>
+#include <algorithm>
+#include <bit>
 #include <cmath>
 #include <fstream>
+#include <limits>
+#include <random>
+#include <set>
 #include <sstream>
 #include <thread>
 #include <unordered_map>
@@ -13,6 +18,7 @@
 #include "eaae/mapping/esdf.hpp"
 #include "eaae/mapping/explorable.hpp"
 #include "eaae/mapping/frontiers.hpp"
+#include "eaae/mapping/log_odds_codes.hpp"
 #include "eaae/mapping/voxel_pages.hpp"
 #include "eaae/mapping/voxel_slots.hpp"
 #include "eaae/sensing/depth_camera.hpp"
@@ -137,6 +143,65 @@ TEST(VoxelSlots, MemoryFollowsTheVoxelsHeldNow) {
   for (std::int32_t i = 99'990; i < 100'000; ++i) EXPECT_EQ(slots.Find(7 * std::int64_t{i}), i);
   // Halved whenever under an eighth full as it emptied: ten voxels in 64 entries.
   EXPECT_EQ(slots.bytes(), 64 * 12);
+}
+
+// The codes of OctoMap's default model, as a map derives them.
+LogOddsCodes DefaultCodes() {
+  const auto l = [](double p) { return static_cast<float>(std::log(p / (1.0 - p))); };
+  return LogOddsCodes(l(0.5), l(0.7), l(0.4), l(0.1192), l(0.971));
+}
+
+TEST(LogOddsCodes, HitsAndMissesGiveTheFloatsOfTheSumsToTheBit) {
+  LogOddsCodes book = DefaultCodes();
+  const auto l = [](double p) { return static_cast<float>(std::log(p / (1.0 - p))); };
+  const float hit = l(0.7), miss = l(0.4), lo = l(0.1192), hi = l(0.971);
+  RandomStream rng(7, "updates");
+  std::set<std::uint32_t> seen;
+  for (int voxel = 0; voxel < 2000; ++voxel) {
+    std::uint16_t code = LogOddsCodes::kUnknown;
+    float value = std::numeric_limits<float>::quiet_NaN();
+    for (int frame = 0; frame < 60; ++frame) {
+      const bool is_hit = rng.UniformInt(0, 2) == 0;
+      code = is_hit ? book.AfterHit(code) : book.AfterMiss(code);
+      value = std::clamp((value != value ? 0.0f : value) + (is_hit ? hit : miss), lo, hi);
+      ASSERT_EQ(std::bit_cast<std::uint32_t>(book.Value(code)), std::bit_cast<std::uint32_t>(value))
+          << "voxel " << voxel << " frame " << frame;
+      ASSERT_EQ(LogOddsCodes::Occupied(code), value >= 0.0f);
+      seen.insert(std::bit_cast<std::uint32_t>(value));
+    }
+  }
+  EXPECT_EQ(book.size(), static_cast<int>(seen.size()));
+  EXPECT_EQ(book.rounded(), 0);
+  EXPECT_TRUE(std::isnan(book.Value(LogOddsCodes::kUnknown)));
+  EXPECT_EQ(book.Code(std::numeric_limits<float>::quiet_NaN()), LogOddsCodes::kUnknown);
+}
+
+TEST(LogOddsCodes, BeyondAStatesCodesANewValueIsTheNearestHeld) {
+  LogOddsCodes book = DefaultCodes();
+  // 32 767 free values, 5e-5 apart from -1.9 up; then one more free value between two of them.
+  std::vector<std::uint16_t> codes;
+  for (int k = 0; k < 32767; ++k) codes.push_back(book.Code(-1.9f + 5e-5f * static_cast<float>(k)));
+  EXPECT_EQ(book.rounded(), 0);
+  const std::uint16_t near = book.Code(-1.9f + 5e-5f * 1000.3f);
+  EXPECT_EQ(book.rounded(), 1);
+  EXPECT_EQ(near, codes[1000]);
+  EXPECT_FALSE(LogOddsCodes::Occupied(near));
+  // The occupied codes are a state's own: a new occupied value still gets one, to the bit.
+  const std::uint16_t occupied = book.Code(1.2345f);
+  EXPECT_TRUE(LogOddsCodes::Occupied(occupied));
+  EXPECT_EQ(book.Value(occupied), 1.2345f);
+  EXPECT_EQ(book.rounded(), 1);
+}
+
+TEST(LogOddsCodes, ACopyLearnsApartFromItsOriginal) {
+  LogOddsCodes book = DefaultCodes();
+  const std::uint16_t a = book.AfterHit(LogOddsCodes::kUnknown);
+  LogOddsCodes copy(book);
+  EXPECT_EQ(copy.Value(a), book.Value(a));
+  const std::uint16_t b = copy.AfterHit(a);
+  EXPECT_EQ(copy.size(), 2);
+  EXPECT_EQ(book.size(), 1);
+  EXPECT_EQ(book.AfterHit(a), b);  // the same value learnt apart takes the same next code
 }
 
 TEST(SparseMap, ASiteSizedMapHoldsWhatItSawInLittleMemoryAndAgreesWithASmallOne) {

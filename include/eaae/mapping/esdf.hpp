@@ -2,6 +2,8 @@
 // Euclidean distance field: distance from each voxel centre to the nearest occupied voxel centre
 // (optionally counting unknown as occupied), capped at max_distance_m. Updated per frame in the
 // region the frame touched, by exact separable distance transforms (Felzenszwalb & Huttenlocher).
+// A voxel holds its squared distance in voxels, an integer, in 16 bits: the distance in m is a
+// table's entry for it, so each voxel takes two bytes and reads the float it would have held.
 #include <memory>
 #include <vector>
 
@@ -32,13 +34,16 @@ struct EsdfParams {
 struct EsdfScratch {
   std::vector<float> f, d, z;
   std::vector<int> v;
-  std::vector<std::uint8_t> row;  // a row's states, then its obstacle flags
-  std::vector<float> out;         // a row's distances
+  std::vector<std::uint8_t> row;   // a row's states, then its obstacle flags
+  std::vector<std::uint16_t> out;  // a row's squared distances, as the field holds them
 };
 
 class Esdf {
  public:
+  /// The cap, in voxels, that squared voxel distances in 16 bits allow.
+  static constexpr int kMostCapVoxels = 255;
   /// `pool`: the threads of the transforms (one of its own of params.threads when null).
+  /// Throws ParameterError when max_distance_m is more than kMostCapVoxels voxels.
   Esdf(const GridGeometry& geometry, const EsdfParams& params,
        std::shared_ptr<ThreadPool> pool = nullptr);
   const EsdfParams& params() const { return params_; }
@@ -54,7 +59,7 @@ class Esdf {
   /// Recomputes every voxel.
   void Recompute(const OccupancyMap& map);
   /// Distance at a voxel, m.
-  float Distance(std::int64_t index) const { return dist_.Get(index); }
+  float Distance(std::int64_t index) const { return metres_[dist_.Get(index)]; }
   /// Distance at the voxel holding p; 0 outside the grid (the outside is not free space).
   /// What the field measures distance to: occupied voxels, and unknown ones when they count.
   bool IsObstacle(VoxelState s) const {
@@ -62,7 +67,7 @@ class Esdf {
   }
   double DistanceAt(const Vec3& p_W) const {
     const auto i = geometry_.IndexOf(p_W);
-    return i ? static_cast<double>(dist_.Get(*i)) : 0.0;
+    return i ? static_cast<double>(Distance(*i)) : 0.0;
   }
   /// Trilinear interpolation of the distance and its gradient (for optimisers).
   double Interpolate(const Vec3& p_W, Vec3* gradient_W) const;
@@ -84,9 +89,14 @@ class Esdf {
   void Split(int len, F&& body);
   GridGeometry geometry_;
   EsdfParams params_;
-  // Voxels far from every obstacle hold the fill (the cap, or 0 with unknown as obstacle) and
-  // take no memory.
-  VoxelPages<float> dist_;
+  // Per voxel its squared distance in voxels, kCapped at and past the cap. Voxels far from every
+  // obstacle hold the fill (kCapped, or 0 with unknown as obstacle) and take no memory.
+  static constexpr std::uint16_t kCapped = 0xFFFF;
+  VoxelPages<std::uint16_t> dist_;
+  // Per squared voxel distance (kCapped the last), the distance in m: min(cap, sqrt(sq) * res)
+  // in float; and the least squared distance that reads as the cap.
+  std::vector<float> metres_;
+  int capped_from_{0};
   VoxelPages<std::uint8_t> obstacle_;  // obstacle status the field was last computed for
   // The boxes of flipped voxels not yet recomputed, each an update's (or several overlapping
   // ones'): updates far apart (a team's UAVs across a hall) are recomputed apart, not as the box

@@ -95,30 +95,34 @@ class OccupancyMap {
   /// Log-odds of a voxel, NaN when unknown.
   virtual float LogOdds(std::int64_t index) const = 0;
   VoxelState State(std::int64_t index) const {
-    if (log_odds_pages_ != nullptr) return StateOf(log_odds_pages_->Get(index));
+    if (log_odds_codes_ != nullptr) return StateOfCode(log_odds_codes_->Get(index));
     return StateOf(LogOdds(index));
   }
   /// States of voxels first..first + count - 1 (VoxelState values) into out.
   void ReadStates(std::int64_t first, std::int64_t count, std::uint8_t* out) const {
-    if (log_odds_pages_ == nullptr) {
+    if (log_odds_codes_ == nullptr) {
       for (std::int64_t k = 0; k < count; ++k) out[k] = static_cast<std::uint8_t>(State(first + k));
       return;
     }
-    constexpr std::int64_t kPage = VoxelPages<float>::kPageSize;
+    constexpr std::int64_t kPage = VoxelPages<std::uint16_t>::kPageSize;
     while (count > 0) {
       const std::int64_t offset = first & (kPage - 1), run = std::min(count, kPage - offset);
-      const float* p = log_odds_pages_->FindPage(first);
+      const std::uint16_t* p = log_odds_codes_->FindPage(first);
       if (p == nullptr) {
         std::fill(out, out + run, static_cast<std::uint8_t>(VoxelState::kUnknown));
       } else {
         // Branch-free, so that the loop vectorises: unknown 0, free 1, occupied 2.
         for (std::int64_t k = 0; k < run; ++k) {
-          const float l = p[offset + k];
-          out[k] = static_cast<std::uint8_t>((l == l ? 1 : 0) + (l >= occupied_log_ ? 1 : 0));
+          const std::uint16_t c = p[offset + k];
+          out[k] = static_cast<std::uint8_t>((c != 0 ? 1 : 0) + (c >> 15));
         }
       }
       first += run, count -= run, out += run;
     }
+  }
+  /// The state of a voxel's code in log_odds_codes_: 0 unknown, top bit set occupied.
+  static VoxelState StateOfCode(std::uint16_t code) {
+    return static_cast<VoxelState>((code != 0 ? 1 : 0) + (code >> 15));
   }
   /// The state a log-odds value stands for.
   VoxelState StateOf(float log_odds) const {
@@ -171,8 +175,8 @@ class OccupancyMap {
   float clamp_max_log() const { return clamp_max_log_; }
 
  protected:
-  /// For Clone: the scratch is fresh, and a backend with log-odds pages points
-  /// log_odds_pages_ at its copy.
+  /// For Clone: the scratch is fresh, and a backend with log-odds codes points
+  /// log_odds_codes_ at its copy.
   OccupancyMap(const OccupancyMap& other);
   OccupancyMap& operator=(const OccupancyMap&) = delete;
   GridGeometry geometry_;
@@ -188,10 +192,10 @@ class OccupancyMap {
 
   float hit_log_, miss_log_, clamp_min_log_, clamp_max_log_, occupied_log_;
   std::vector<Vec3> hit_centers_, free_centers_;
-  /// A backend that keeps every voxel's log-odds in pages (NaN unknown) points here to them, so
-  /// that State, the hottest query of frontiers, the ESDF and collision checks, skips the
-  /// virtual call.
-  const VoxelPages<float>* log_odds_pages_{nullptr};
+  /// A backend that keeps every voxel's log-odds as a code in pages (0 unknown, the top bit set
+  /// for occupied: StateOfCode) points here to them, so that State, the hottest query of
+  /// frontiers, the ESDF and collision checks, skips the virtual call.
+  const VoxelPages<std::uint16_t>* log_odds_codes_{nullptr};
 
  private:
   std::unique_ptr<class KeySet64> end_keys_;

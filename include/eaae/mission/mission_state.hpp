@@ -140,6 +140,39 @@ struct MissionMap {
   double radius_m_, margin_m_;
 };
 
+/// Per voxel, in one byte, what goals left on it:
+/// - visits: how often a goal aimed at it ended near its viewpoint with it unseen, or its cluster
+///   could not be planned to; at the mission's limit it is left out of decisions;
+/// - dormant: a goal ended at its cluster's viewpoint and left it a frontier voxel (what FUEL
+///   calls a dormant frontier); cleared when the voxel or a 6-neighbour changes state. The
+///   ending's test of explorable space leaves dormant voxels out (decisions do not read it);
+/// - looked at: the same, never cleared. Once decisions leave it out too (visits), the ending's
+///   test does as well: looked at and given up, it is dormant for good; given up unplanned only,
+///   it is unreachable.
+class GoalMarks {
+ public:
+  static constexpr int kMostVisits = 63;  ///< visits are counted up to here
+  explicit GoalMarks(std::int64_t voxels = 0) : marks_(voxels, 0) {}
+  int visits(std::int64_t i) const { return marks_.Get(i) & kVisits; }
+  bool dormant(std::int64_t i) const { return (marks_.Get(i) & kDormant) != 0; }
+  bool looked_at(std::int64_t i) const { return (marks_.Get(i) & kLookedAt) != 0; }
+  void AddVisit(std::int64_t i) {
+    std::uint8_t& m = marks_.Ref(i);
+    if ((m & kVisits) < kMostVisits) ++m;
+  }
+  /// Dormant and looked at.
+  void LookedAt(std::int64_t i) { marks_.Ref(i) |= kDormant | kLookedAt; }
+  /// No longer dormant (a voxel never marked takes no memory).
+  void Wake(std::int64_t i) {
+    if (marks_.Allocated(i)) marks_.Ref(i) &= static_cast<std::uint8_t>(~kDormant);
+  }
+  std::int64_t bytes() const { return marks_.bytes(); }
+
+ private:
+  static constexpr std::uint8_t kVisits = 0x3F, kDormant = 0x40, kLookedAt = 0x80;
+  VoxelPages<std::uint8_t> marks_;
+};
+
 /// Copyable: a copy flies on as an independent mission of the same Mission.
 struct MissionState : MissionMap {
   MissionState(const QuadrotorParams& quad, const SimulationParams& sim, const PlantParams& plant,
@@ -154,16 +187,14 @@ struct MissionState : MissionMap {
         latency_rng(seed, "latency"),
         meter(meter_params, seed) {
     const std::int64_t n = this->map->geometry().size();
-    visits = VoxelPages<std::uint8_t>(n, 0);
-    dormant = VoxelPages<std::uint8_t>(n, 0);
-    looked_at = VoxelPages<std::uint8_t>(n, 0);
+    goal_marks = GoalMarks(n);
     first_occupied_s = VoxelPages<float>(n, kNeverOccupied);
     once_occupied = OccupiedReach(this->map->geometry(), quad.collision_radius_m);
   }
   /// Bytes the per-voxel structures hold: map, distance field, frontier, and the records here.
   std::int64_t VoxelBytes() const {
-    return map->MemoryBytes() + esdf->MemoryBytes() + frontiers->MemoryBytes() + visits.bytes() +
-           dormant.bytes() + looked_at.bytes() + first_occupied_s.bytes() + once_occupied.bytes();
+    return map->MemoryBytes() + esdf->MemoryBytes() + frontiers->MemoryBytes() +
+           goal_marks.bytes() + first_occupied_s.bytes() + once_occupied.bytes();
   }
   /// first_occupied_s of a voxel never seen occupied.
   static constexpr float kNeverOccupied = -1.0f;
@@ -221,17 +252,8 @@ struct MissionState : MissionMap {
   double explorable_left_m3{-1.0};
   Vec3 p_prev_W{Vec3::Zero()};
   RandomStream sensor_rng, cluster_rng, latency_rng;
-  /// Per voxel: how often a goal aimed at it ended near its viewpoint with it unseen, or its
-  /// cluster could not be planned to; at kIgnoreAfterVisits it is left out of decisions.
-  VoxelPages<std::uint8_t> visits;
-  /// Per voxel, 1: a goal ended at its cluster's viewpoint and left it a frontier voxel (what
-  /// FUEL calls a dormant frontier); cleared when the voxel or a 6-neighbour changes state. The
-  /// ending's test of explorable space leaves dormant voxels out (decisions do not read it).
-  VoxelPages<std::uint8_t> dormant;
-  /// Per voxel, 1: a goal once ended at its cluster's viewpoint and left it a frontier voxel
-  /// (never cleared). Once decisions leave it out too (visits), the ending's test does as well:
-  /// looked at and given up, it is dormant for good; given up unplanned only, it is unreachable.
-  VoxelPages<std::uint8_t> looked_at;
+  /// Per voxel, what goals left on it (GoalMarks): visits, dormant, looked at.
+  GoalMarks goal_marks;
   std::vector<std::int64_t> awake_frontier;    // scratch of ExplorableLeft
   std::vector<std::int64_t> candidate_voxels;  // scratch of Decide
   /// Per voxel: the mission time it first became occupied, for the replay's growing map (and
