@@ -570,9 +570,9 @@ TEST(Esdf, ADistanceIsTheFloatOfItsWholeSquaredVoxelDistance) {
   }
   // 25.5 m is 255 voxels of 0.1 m: the most 16 bits of squared distance hold.
   params.max_distance_m = 20.0;
-  EXPECT_NO_THROW(Esdf{g, params});
+  EXPECT_NO_THROW((Esdf{g, params}));
   const GridGeometry fine(box, 0.05);
-  EXPECT_THROW(Esdf{fine, params}, ParameterError);
+  EXPECT_THROW((Esdf{fine, params}), ParameterError);
 }
 
 TEST(Esdf, UpdatesFarApartAreRecomputedApartAndGiveTheWholeField) {

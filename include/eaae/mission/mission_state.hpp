@@ -4,6 +4,7 @@
 // the plan waiting to replace it, the timers of the periodic steps, the record of clusters
 // visited, the random streams, the battery and the records. Made by Mission::NewState, stepped
 // by Mission::Step; the caller holds it. Read it freely; change it only through the Mission.
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <limits>
@@ -15,6 +16,7 @@
 #include "eaae/dynamics/energy_estimator.hpp"
 #include "eaae/estimation/tracking_margin.hpp"
 #include "eaae/mapping/explorable.hpp"
+#include "eaae/mapping/voxel_slots.hpp"
 #include "eaae/mission/mission.hpp"
 #include "eaae/planning/keep_out_checker.hpp"
 
@@ -152,25 +154,33 @@ struct MissionMap {
 class GoalMarks {
  public:
   static constexpr int kMostVisits = 63;  ///< visits are counted up to here
-  explicit GoalMarks(std::int64_t voxels = 0) : marks_(voxels, 0) {}
-  int visits(std::int64_t i) const { return marks_.Get(i) & kVisits; }
-  bool dormant(std::int64_t i) const { return (marks_.Get(i) & kDormant) != 0; }
-  bool looked_at(std::int64_t i) const { return (marks_.Get(i) & kLookedAt) != 0; }
+  int visits(std::int64_t i) const { return Get(i) & kVisits; }
+  bool dormant(std::int64_t i) const { return (Get(i) & kDormant) != 0; }
+  bool looked_at(std::int64_t i) const { return (Get(i) & kLookedAt) != 0; }
   void AddVisit(std::int64_t i) {
-    std::uint8_t& m = marks_.Ref(i);
-    if ((m & kVisits) < kMostVisits) ++m;
+    const int m = Get(i);
+    if ((m & kVisits) < kMostVisits) marks_.Set(i, m + 1);
   }
   /// Dormant and looked at.
-  void LookedAt(std::int64_t i) { marks_.Ref(i) |= kDormant | kLookedAt; }
-  /// No longer dormant (a voxel never marked takes no memory).
+  void LookedAt(std::int64_t i) { marks_.Set(i, Get(i) | kDormant | kLookedAt); }
+  /// No longer dormant.
   void Wake(std::int64_t i) {
-    if (marks_.Allocated(i)) marks_.Ref(i) &= static_cast<std::uint8_t>(~kDormant);
+    const int m = Get(i);
+    if ((m & kDormant) == 0) return;
+    if (m == kDormant) {
+      marks_.Erase(i);
+    } else {
+      marks_.Set(i, m & ~kDormant);
+    }
   }
   std::int64_t bytes() const { return marks_.bytes(); }
 
  private:
-  static constexpr std::uint8_t kVisits = 0x3F, kDormant = 0x40, kLookedAt = 0x80;
-  VoxelPages<std::uint8_t> marks_;
+  static constexpr int kVisits = 0x3F, kDormant = 0x40, kLookedAt = 0x80;
+  int Get(std::int64_t i) const { return std::max(0, marks_.Find(i)); }
+  // Marked voxels are a few of the frontier's (a goal's cluster), scattered over the space
+  // seen: a table of them, not pages, whose directory alone would outweigh them.
+  VoxelSlots marks_;
 };
 
 /// Copyable: a copy flies on as an independent mission of the same Mission.
@@ -187,7 +197,6 @@ struct MissionState : MissionMap {
         latency_rng(seed, "latency"),
         meter(meter_params, seed) {
     const std::int64_t n = this->map->geometry().size();
-    goal_marks = GoalMarks(n);
     first_occupied_s = VoxelPages<float>(n, kNeverOccupied);
     once_occupied = OccupiedReach(this->map->geometry(), quad.collision_radius_m);
   }
