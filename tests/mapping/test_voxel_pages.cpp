@@ -41,9 +41,9 @@ TEST(VoxelPages, UnwrittenVoxelsReadTheFillAndTakeNoPage) {
   EXPECT_EQ(p.Get(12345 + Pages::kPageSize), -1);
   p.Ref(999'999'999) = 3;
   EXPECT_EQ(p.pages(), 2);
-  // Two pages of 64 voxels, two chunks of 2 kB, and the directory's top: a pointer per 16 384
-  // voxels, 61 036 for a billion (488 288 bytes).
-  EXPECT_EQ(p.bytes(), 2 * 64 * 4 + 2 * 2048 + 61'036 * 8);
+  // Two pages of 64 voxels, two leaves of 16 page pointers, two chunks of 64 leaf pointers, and
+  // the directory's top: a pointer per 65 536 voxels, 15 259 for a billion (122 072 bytes).
+  EXPECT_EQ(p.bytes(), 2 * 64 * 4 + 2 * 16 * 8 + 2 * 64 * 8 + 15'259 * 8);
   VoxelPages<float> f(100, std::numeric_limits<float>::quiet_NaN());
   f.Set(5, std::numeric_limits<float>::quiet_NaN());  // a NaN fill is the fill too
   EXPECT_EQ(f.pages(), 0);

@@ -1,7 +1,8 @@
 #pragma once
 // Per-voxel values over a grid's linear index, stored sparsely: pages of kPageSize consecutive
 // indices (a run along one x row) allocated on the first write of a value other than the fill,
-// under directory chunks allocated the same way. Memory grows with the space written, not the
+// under a directory of leaves (a few pages' pointers) and chunks (leaves' pointers) allocated
+// the same way. Memory grows with the space written, not the
 // bounds; an unwritten voxel reads as the fill. Keyed by the grid's own index, so code that walks
 // the grid in index order, or steps indices by strides, sees the same voxels in the same order as
 // over a dense array.
@@ -21,10 +22,12 @@ template <typename T>
 class VoxelPages {
  public:
   static constexpr int kPageBits = 6;  ///< 64 voxels a page: 6.4 m of a row at 0.1 m
-  /// Pages per directory chunk (log2): a chunk of 2^8 page pointers (2 kB) spans 16 384 voxels,
-  /// eight rows of a 200 m grid at 0.1 m, so that a chunk allocated for a few pages of a sparse
-  /// outdoor map holds few empty pointers.
-  static constexpr int kChunkBits = 8;
+  /// Pages per directory leaf (log2): a leaf of 16 page pointers (128 B) spans 1024 voxels,
+  /// half a row of a 200 m grid at 0.1 m. A row's known voxels are a few runs, so a leaf per few
+  /// pages: a level of 256 page pointers (8 rows) was a ninth full on the site.
+  static constexpr int kLeafBits = 4;
+  /// Leaves per chunk (log2): 64 leaf pointers (512 B), 65 536 voxels.
+  static constexpr int kChunkBits = 6;
   static constexpr std::int64_t kPageSize = std::int64_t{1} << kPageBits;
 
   VoxelPages() = default;
@@ -57,10 +60,7 @@ class VoxelPages {
 
   /// The value of voxel i (the fill when its page was never written).
   T Get(std::int64_t i) const {
-    const Chunk* c = top_[static_cast<size_t>(i >> kChunkShift)].load(std::memory_order_acquire);
-    if (c == nullptr) return fill_;
-    const T* p = c->pages[static_cast<size_t>((i >> kPageBits) & kChunkMask)].load(
-        std::memory_order_acquire);
+    const T* p = FindPage(i);
     return p == nullptr ? fill_ : p[i & kPageMask];
   }
   /// A reference to voxel i's value, allocating its page.
@@ -72,7 +72,10 @@ class VoxelPages {
   const T* FindPage(std::int64_t i) const {
     const Chunk* c = top_[static_cast<size_t>(i >> kChunkShift)].load(std::memory_order_acquire);
     if (c == nullptr) return nullptr;
-    return c->pages[static_cast<size_t>((i >> kPageBits) & kChunkMask)].load(
+    const Leaf* l = c->leaves[static_cast<size_t>((i >> kLeafShift) & kChunkMask)].load(
+        std::memory_order_acquire);
+    if (l == nullptr) return nullptr;
+    return l->pages[static_cast<size_t>((i >> kPageBits) & kLeafMask)].load(
         std::memory_order_acquire);
   }
   /// Copies voxels first..first + count - 1 into out.
@@ -118,12 +121,17 @@ class VoxelPages {
     for (size_t c = 0; c < chunks_; ++c) {
       const Chunk* chunk = top_[c].load(std::memory_order_acquire);
       if (chunk == nullptr) continue;
-      for (size_t k = 0; k < kChunkPages; ++k) {
-        const T* p = chunk->pages[k].load(std::memory_order_acquire);
-        if (p == nullptr) continue;
-        const std::int64_t first =
-            static_cast<std::int64_t>(c) * kChunkVoxels + static_cast<std::int64_t>(k) * kPageSize;
-        f(first, p, static_cast<int>(std::min(kPageSize, size_ - first)));
+      for (size_t j = 0; j < kChunkLeaves; ++j) {
+        const Leaf* leaf = chunk->leaves[j].load(std::memory_order_acquire);
+        if (leaf == nullptr) continue;
+        for (size_t k = 0; k < kLeafPages; ++k) {
+          const T* p = leaf->pages[k].load(std::memory_order_acquire);
+          if (p == nullptr) continue;
+          const std::int64_t first = static_cast<std::int64_t>(c) * kChunkVoxels +
+                                     static_cast<std::int64_t>(j) * kLeafVoxels +
+                                     static_cast<std::int64_t>(k) * kPageSize;
+          f(first, p, static_cast<int>(std::min(kPageSize, size_ - first)));
+        }
       }
     }
   }
@@ -134,27 +142,50 @@ class VoxelPages {
       f(first, const_cast<T*>(values), count);
     });
   }
-  /// Pages allocated, and the bytes the store holds in all (pages, chunks and directory).
+  /// Pages allocated, and the bytes the store holds in all (pages, leaves, chunks and the top).
   std::int64_t pages() const { return pages_.load(std::memory_order_relaxed); }
   std::int64_t bytes() const {
     return pages() * kPageSize * static_cast<std::int64_t>(sizeof(T)) +
+           leaf_count_.load(std::memory_order_relaxed) * static_cast<std::int64_t>(sizeof(Leaf)) +
            chunk_count_.load(std::memory_order_relaxed) * static_cast<std::int64_t>(sizeof(Chunk)) +
            static_cast<std::int64_t>(chunks_ * sizeof(std::atomic<Chunk*>));
   }
 
  private:
-  static constexpr int kChunkShift = kPageBits + kChunkBits;
+  static constexpr int kLeafShift = kPageBits + kLeafBits;
+  static constexpr int kChunkShift = kLeafShift + kChunkBits;
+  static constexpr std::int64_t kLeafVoxels = std::int64_t{1} << kLeafShift;
   static constexpr std::int64_t kChunkVoxels = std::int64_t{1} << kChunkShift;
-  static constexpr size_t kChunkPages = size_t{1} << kChunkBits;
+  static constexpr size_t kLeafPages = size_t{1} << kLeafBits;
+  static constexpr size_t kChunkLeaves = size_t{1} << kChunkBits;
   static constexpr std::int64_t kPageMask = kPageSize - 1;
-  static constexpr std::int64_t kChunkMask = static_cast<std::int64_t>(kChunkPages) - 1;
-  struct Chunk {
-    Chunk() {
+  static constexpr std::int64_t kLeafMask = static_cast<std::int64_t>(kLeafPages) - 1;
+  static constexpr std::int64_t kChunkMask = static_cast<std::int64_t>(kChunkLeaves) - 1;
+  struct Leaf {
+    Leaf() {
       for (auto& p : pages) p.store(nullptr, std::memory_order_relaxed);
     }
-    std::atomic<T*> pages[kChunkPages];
+    std::atomic<T*> pages[kLeafPages];
   };
-
+  struct Chunk {
+    Chunk() {
+      for (auto& l : leaves) l.store(nullptr, std::memory_order_relaxed);
+    }
+    std::atomic<Leaf*> leaves[kChunkLeaves];
+  };
+  // The pointer in `slot`, allocating (and counting) a fresh N when it is null: another thread
+  // may publish one first, which is then taken.
+  template <typename N>
+  static N* Publish(std::atomic<N*>& slot, std::atomic<std::int64_t>& count) {
+    N* n = slot.load(std::memory_order_acquire);
+    if (n != nullptr) return n;
+    auto fresh = std::make_unique<N>();
+    if (slot.compare_exchange_strong(n, fresh.get(), std::memory_order_acq_rel)) {
+      n = fresh.release();
+      count.fetch_add(1, std::memory_order_relaxed);
+    }
+    return n;
+  }
   static bool Same(const T& a, const T& b) {
     if constexpr (std::is_floating_point_v<T>) return a == b || (a != a && b != b);  // NaN fills
     return a == b;
@@ -165,16 +196,9 @@ class VoxelPages {
     return all;
   }
   T* PageOf(std::int64_t i) {
-    std::atomic<Chunk*>& slot = top_[static_cast<size_t>(i >> kChunkShift)];
-    Chunk* c = slot.load(std::memory_order_acquire);
-    if (c == nullptr) {
-      auto fresh = std::make_unique<Chunk>();
-      if (slot.compare_exchange_strong(c, fresh.get(), std::memory_order_acq_rel)) {
-        c = fresh.release();
-        chunk_count_.fetch_add(1, std::memory_order_relaxed);
-      }
-    }
-    std::atomic<T*>& page = c->pages[static_cast<size_t>((i >> kPageBits) & kChunkMask)];
+    Chunk* c = Publish(top_[static_cast<size_t>(i >> kChunkShift)], chunk_count_);
+    Leaf* l = Publish(c->leaves[static_cast<size_t>((i >> kLeafShift) & kChunkMask)], leaf_count_);
+    std::atomic<T*>& page = l->pages[static_cast<size_t>((i >> kPageBits) & kLeafMask)];
     T* p = page.load(std::memory_order_acquire);
     if (p == nullptr) {
       std::unique_ptr<T[]> fresh(new T[kPageSize]);
@@ -195,10 +219,16 @@ class VoxelPages {
     for (size_t c = 0; c < chunks_; ++c) {
       Chunk* chunk = top_[c].load(std::memory_order_relaxed);
       if (chunk == nullptr) continue;
-      for (auto& p : chunk->pages) delete[] p.load(std::memory_order_relaxed);
+      for (auto& l : chunk->leaves) {
+        Leaf* leaf = l.load(std::memory_order_relaxed);
+        if (leaf == nullptr) continue;
+        for (auto& p : leaf->pages) delete[] p.load(std::memory_order_relaxed);
+        delete leaf;
+      }
       delete chunk;
     }
     pages_.store(0, std::memory_order_relaxed);
+    leaf_count_.store(0, std::memory_order_relaxed);
     chunk_count_.store(0, std::memory_order_relaxed);
   }
   void Swap(VoxelPages& other) noexcept {
@@ -212,6 +242,9 @@ class VoxelPages {
     const std::int64_t c = chunk_count_.load(), d = other.chunk_count_.load();
     chunk_count_.store(d);
     other.chunk_count_.store(c);
+    const std::int64_t l = leaf_count_.load(), m = other.leaf_count_.load();
+    leaf_count_.store(m);
+    other.leaf_count_.store(l);
   }
 
   std::int64_t size_{0};
@@ -219,6 +252,7 @@ class VoxelPages {
   size_t chunks_{0};
   std::unique_ptr<std::atomic<Chunk*>[]> top_;
   std::atomic<std::int64_t> pages_{0};
+  std::atomic<std::int64_t> leaf_count_{0};
   std::atomic<std::int64_t> chunk_count_{0};
 };
 
