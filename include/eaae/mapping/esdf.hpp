@@ -25,7 +25,7 @@ struct EsdfParams {
   template <typename Archive>
   void Serialize(Archive* a) {
     a->Visit(Param{"max_distance_m", &max_distance_m, OpenClosed(0, 20),
-                   "distances from obstacles are capped here, m"});
+                   "distances from obstacles are capped here, m (at most 255 voxels)"});
   }
   void Validate() const;
 };
