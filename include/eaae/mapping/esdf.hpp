@@ -71,8 +71,12 @@ class Esdf {
   }
   /// Trilinear interpolation of the distance and its gradient (for optimisers).
   double Interpolate(const Vec3& p_W, Vec3* gradient_W) const;
-  /// Bytes the field takes: pages only where a distance is below the cap, or an obstacle.
-  std::int64_t MemoryBytes() const { return dist_.bytes() + obstacle_.bytes(); }
+  /// Bytes the field takes: pages only where a distance is below the cap, or an obstacle, and
+  /// the table of distances.
+  std::int64_t MemoryBytes() const {
+    return dist_.bytes() + obstacle_.bytes() +
+           static_cast<std::int64_t>(metres_.capacity() * sizeof(float));
+  }
 
  private:
   std::int64_t ComputeBox(const OccupancyMap& map, const Index3& lo, const Index3& hi);
