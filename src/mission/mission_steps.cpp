@@ -939,10 +939,13 @@ bool Mission::GiveWay(MissionState& st) const {
     // beside it again and again.
     // A UAV holding already has its stop: it stops again only where a plan heard since would
     // come within the separation and the tracking error.
-    const double near_m = config_.mission.uav_separation_m + (mate.role == UavRole::kFixed ? 0.0
-                                                              : mine == Rank(UavRole::kHolding)
-                                                                  ? kTrackingAllowance_m
-                                                                  : kSeparationMargin_m);
+    double beyond_m = kSeparationMargin_m;
+    if (mate.role == UavRole::kFixed) {
+      beyond_m = 0.0;
+    } else if (mine == Rank(UavRole::kHolding)) {
+      beyond_m = kTrackingAllowance_m;
+    }
+    const double near_m = config_.mission.uav_separation_m + beyond_m;
     const double now_m = (st.reference.Sample(t).p_W - mate.PlanAt(t)).norm();
     double closest_m = now_m;
     for (double tau = kConflictDt_s; tau <= kConflictHorizon_s + 1e-9; tau += kConflictDt_s) {

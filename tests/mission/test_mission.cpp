@@ -40,6 +40,28 @@ void ExpectSafeEnd(const MissionResult& r, double max_time_s) {
   }
 }
 
+TEST(GoalMarks, VisitsDormantAndLookedAtAreKeptApartInOneMark) {
+  GoalMarks marks;
+  const std::int64_t i = 123'456'789, j = 42;
+  EXPECT_EQ(marks.visits(i), 0);
+  EXPECT_FALSE(marks.dormant(i));
+  EXPECT_FALSE(marks.looked_at(i));
+  for (int k = 0; k < GoalMarks::kMostVisits + 5; ++k) marks.AddVisit(i);
+  EXPECT_EQ(marks.visits(i), GoalMarks::kMostVisits);  // counted up to the most, no further
+  marks.LookedAt(i);
+  EXPECT_TRUE(marks.dormant(i));
+  EXPECT_TRUE(marks.looked_at(i));
+  EXPECT_EQ(marks.visits(i), GoalMarks::kMostVisits);
+  marks.Wake(i);  // dormant no more; looked at for good, and the visits stay
+  EXPECT_FALSE(marks.dormant(i));
+  EXPECT_TRUE(marks.looked_at(i));
+  EXPECT_EQ(marks.visits(i), GoalMarks::kMostVisits);
+  // A voxel never marked stays unmarked when woken, and its neighbour's marks are its own.
+  marks.Wake(j);
+  EXPECT_FALSE(marks.dormant(j) || marks.looked_at(j) || marks.visits(j) != 0);
+  EXPECT_EQ(marks.visits(i + 1), 0);
+}
+
 TEST(MissionFailures, NothingToExploreEndsAtOnce) {
   // A closed box barely larger than the start's free sphere, too small for any viewpoint: the
   // corners by the floor and ceiling the camera never faces are left unknown, room enough for
