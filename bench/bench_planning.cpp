@@ -1,12 +1,14 @@
 // The planners on a known 12 x 8 x 3 m box with a row of pillars: the global kinodynamic planner
 // across it, and one re-plan of the local B-spline planner's 7 m horizon along the result; and
-// the global planner along a zigzag of known free space in the unknown.
+// the global planner along a zigzag of known free space in the unknown; and across the built-in
+// office from room to room through its doorways, the map known as the world is.
 #include <benchmark/benchmark.h>
 
 #include <limits>
 #include <memory>
 #include <utility>
 
+#include "eaae/io/world_io.hpp"
 #include "eaae/planning/kinodynamic_planner.hpp"
 #include "eaae/planning/local_planner.hpp"
 
@@ -113,6 +115,47 @@ void BM_GlobalPlan_ZigzagTube(benchmark::State& state) {
   state.counters["ok"] = benchmark::Counter(ok, benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_GlobalPlan_ZigzagTube)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The office known as it is (a voxel occupied when an obstacle's surface is within half a voxel
+// of its centre), checked as a decision checks its candidates' trajectories; from the start's
+// room to a far one (the argument picks the goal). Long searches: the search's cost an
+// expansion is what this measures.
+void BM_GlobalPlan_OfficeRooms(benchmark::State& state) {
+  static const auto scene = [] {
+    const World world(io::LoadWorldSpec("office"));
+    auto m = MakeOccupancyMap(MapParams{}, world.bounds());
+    const GridGeometry& g = m->geometry();
+    const double half = 0.5 * g.resolution_m();
+    for (std::int64_t i = 0; i < g.size(); ++i) {
+      m->SetLogOdds(i, world.Distance(g.Center(i), half) < half ? 3.5f : -2.0f);
+    }
+    auto esdf = std::make_shared<Esdf>(g, EsdfParams{});
+    esdf->Recompute(*m);
+    std::shared_ptr<const OccupancyMap> map = std::move(m);
+    return std::make_pair(map, esdf);
+  }();
+  constexpr double kRadius_m = 0.25, kMargin_m = 0.15;
+  const MapCollisionChecker checker(
+      *scene.first, *scene.second, kRadius_m, kMargin_m, ClearanceSource::kEsdf,
+      MapCollisionChecker::UnseenObstacleGrowth(scene.first->geometry(), kMargin_m), true);
+  const KinodynamicPlanner planner{PlannerParams{}};
+  FlatState start;
+  start.p_W = Vec3(-2.8, -4.9, 1.3);
+  const Vec3 goals[] = {Vec3(4.9, 3.2, 1.1), Vec3(-6.5, 4.0, 1.2), Vec3(6.5, -3.2, 1.5)};
+  const Vec3 goal = goals[state.range(0)];
+  int ok = 0;
+  long expansions = 0;
+  for (auto _ : state) {
+    const PlanResult r = planner.Plan(checker, start, goal, 0.0);
+    ok += r.status == PlanStatus::kOk ? 1 : 0;
+    expansions += r.expansions;
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["ok"] = benchmark::Counter(ok, benchmark::Counter::kAvgIterations);
+  state.counters["expansions"] =
+      benchmark::Counter(static_cast<double>(expansions), benchmark::Counter::kAvgIterations);
+}
+BENCHMARK(BM_GlobalPlan_OfficeRooms)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace eaae

@@ -76,26 +76,76 @@ bool MapCollisionChecker::ClearOfObstacles(const Vec3& p) const {
   return true;
 }
 
-bool MapCollisionChecker::IsLikelyFree(const Vec3& p) const {
+bool MapCollisionChecker::InsideBounds(const Vec3& p) const {
   const Aabb& b = map_.geometry().bounds();
   // The bounds may be walls the map cannot hold (an enclosure lies just outside them).
   for (int i = 0; i < 3; ++i) {
     if (p[i] < b.min_W[i] + clearance_ || p[i] > b.max_W[i] - clearance_) return false;
   }
-  if (!ClearOfObstacles(p)) return false;
-  // Known free at the centre and at 14 points on the known-free sphere (axes and diagonals).
-  if (map_.StateAt(p) != VoxelState::kFree) return false;
-  const double r = known_radius_;
-  const double d = r / std::sqrt(3.0);
-  static const double kDirs[14][3] = {
-      {1, 0, 0},  {-1, 0, 0}, {0, 1, 0},   {0, -1, 0}, {0, 0, 1},   {0, 0, -1},  {1, 1, 1},
-      {1, 1, -1}, {1, -1, 1}, {1, -1, -1}, {-1, 1, 1}, {-1, 1, -1}, {-1, -1, 1}, {-1, -1, -1}};
-  for (int k = 0; k < 14; ++k) {
-    const double s = k < 6 ? r : d;
-    const Vec3 q = p + s * Vec3(kDirs[k][0], kDirs[k][1], kDirs[k][2]);
-    if (map_.StateAt(q) != VoxelState::kFree) return false;
+  return true;
+}
+
+namespace {
+
+// Grid coordinates along each axis of a point's coordinate, and of it plus and minus an offset,
+// as CoordOf gives them for the point moved along that axis.
+struct AxisKeys {
+  Index3 at, plus, minus;
+  AxisKeys(const GridGeometry& g, const Vec3& p, double offset_m) {
+    for (int a = 0; a < 3; ++a) {
+      at[a] = g.AxisKey(p[a], a);
+      plus[a] = g.AxisKey(p[a] + offset_m, a);
+      minus[a] = g.AxisKey(p[a] - offset_m, a);
+    }
+  }
+};
+
+// The voxel at grid coordinate c, unknown outside the grid.
+[[gnu::always_inline]] inline VoxelState StateOf(const GridGeometry& g, const Index3& c,
+                                                OccupancyMap::StateCursor* at) {
+  return g.InGrid(c) ? (*at)(g.Linear(c)) : VoxelState::kUnknown;
+}
+
+// The six probes of a point along the axes: plus then minus x (the point's row), y, z.
+template <typename Visit>
+bool AllAxisProbes(const AxisKeys& k, Visit&& visit) {
+  const Index3& c = k.at;
+  return visit(Index3(k.plus.x(), c.y(), c.z())) && visit(Index3(k.minus.x(), c.y(), c.z())) &&
+         visit(Index3(c.x(), k.plus.y(), c.z())) && visit(Index3(c.x(), k.minus.y(), c.z())) &&
+         visit(Index3(c.x(), c.y(), k.plus.z())) && visit(Index3(c.x(), c.y(), k.minus.z()));
+}
+
+}  // namespace
+
+bool MapCollisionChecker::KnownFreeAround(const Vec3& p, OccupancyMap::StateCursor* at) const {
+  // The centre, then 14 points on the known-free sphere: the axes and the diagonals, these
+  // taken row by row (the two x of a row share a page).
+  const GridGeometry& g = map_.geometry();
+  const AxisKeys axes(g, p, known_radius_);
+  const auto free = [&](const Index3& c) { return StateOf(g, c, at) == VoxelState::kFree; };
+  if (!free(axes.at) || !AllAxisProbes(axes, free)) return false;
+  const AxisKeys diag(g, p, known_radius_ / std::sqrt(3.0));
+  for (int y : {diag.plus.y(), diag.minus.y()}) {
+    for (int z : {diag.plus.z(), diag.minus.z()}) {
+      if (!free(Index3(diag.plus.x(), y, z)) || !free(Index3(diag.minus.x(), y, z))) return false;
+    }
   }
   return true;
+}
+
+double MapCollisionChecker::UnknownShare(const Vec3& p, OccupancyMap::StateCursor* at) const {
+  const GridGeometry& g = map_.geometry();
+  int unknown = 0;
+  AllAxisProbes(AxisKeys(g, p, 2.0 * radius_), [&](const Index3& c) {
+    unknown += StateOf(g, c, at) == VoxelState::kUnknown ? 1 : 0;
+    return true;
+  });
+  return static_cast<double>(unknown) / 6;
+}
+
+bool MapCollisionChecker::IsLikelyFree(const Vec3& p) const {
+  OccupancyMap::StateCursor at(map_);
+  return InsideBounds(p) && ClearOfObstacles(p) && KnownFreeAround(p, &at);
 }
 
 bool MapCollisionChecker::IsFree(const Vec3& p) const {
@@ -151,17 +201,23 @@ void MapCollisionChecker::NotKnownFreeNear(const Vec3& p, double radius_m,
 }
 
 double MapCollisionChecker::UnknownShare(const Vec3& p) const {
-  const double r = 2.0 * radius_;
-  int unknown = 0, n = 0;
-  for (int i = 0; i < 3; ++i) {
-    for (double s : {-r, r}) {
-      Vec3 q = p;
-      q[i] += s;
-      unknown += map_.StateAt(q) == VoxelState::kUnknown ? 1 : 0;
-      ++n;
-    }
-  }
-  return static_cast<double>(unknown) / n;
+  OccupancyMap::StateCursor at(map_);
+  return UnknownShare(p, &at);
+}
+
+SearchSample MapCollisionChecker::Sample(const Vec3& p) const {
+  SearchSample s;
+  if (!InsideBounds(p)) return s;
+  // With the ESDF as the source, the clearance test reads the value Clearance returns.
+  const bool from_esdf = source_ == ClearanceSource::kEsdf;
+  const double d = from_esdf ? esdf_.DistanceAt(p) : 0.0;
+  if (from_esdf ? !(d >= clearance_) : !ClearOfObstacles(p)) return s;
+  OccupancyMap::StateCursor at(map_);
+  if (!KnownFreeAround(p, &at)) return s;
+  s.likely_free = true;
+  s.clearance_m = from_esdf ? d : esdf_.DistanceAt(p);
+  s.unknown_share = UnknownShare(p, &at);
+  return s;
 }
 
 }  // namespace eaae

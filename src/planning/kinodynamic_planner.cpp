@@ -315,13 +315,13 @@ void Attempt::Expand(int idx, double tau, double cell_m, Open* open,
     for (int s = 1; s <= samples && free; ++s) {
       const double t = tau * s / samples;
       const Vec3 q = cur.p + cur.v * t + 0.5 * u * t * t;
-      if (!map_.IsLikelyFree(q)) {
+      const SearchSample at = map_.Sample(q);
+      if (!at.likely_free) {
         free = false;
         break;
       }
-      const double c = map_.Clearance(q);
-      const double near = std::max(0.0, (P_.safe_distance_m - c) / P_.safe_distance_m);
-      risk += (near * near + map_.UnknownShare(q)) * (tau / samples);
+      const double near = std::max(0.0, (P_.safe_distance_m - at.clearance_m) / P_.safe_distance_m);
+      risk += (near * near + at.unknown_share) * (tau / samples);
     }
     if (!free) continue;
     const double g = g_floor + P_.risk_weight * P_.time_weight * risk;

@@ -147,6 +147,66 @@ TEST(MapCollisionChecker, MapClearanceAnswersAsACurrentEsdf) {
   EXPECT_GT(decisive, 500);  // points where the clearance, not the known-free sphere, decides
 }
 
+TEST(MapCollisionChecker, ASearchSampleIsTheProbesAroundThePoint) {
+  // Scattered occupied and unknown voxels, and points up to and past the grid's faces: a
+  // sample answers as the rule the header states, read voxel by voxel with StateAt (the centre
+  // and 14 points on the known-free sphere free, the clearance met; the share of unknown among
+  // six probes two radii out), and as IsLikelyFree, Clearance and UnknownShare do.
+  auto map = MakeOccupancyMap(MapParams{}, Aabb{Vec3(0, 0, 0), Vec3(4, 3, 2)});
+  const GridGeometry& g = map->geometry();
+  RandomStream rng(11, "test");
+  for (std::int64_t i = 0; i < g.size(); ++i) {
+    const double u = rng.Uniform(0.0, 1.0);
+    map->SetLogOdds(
+        i, u < 0.002 ? 3.5f : (u < 0.012 ? std::numeric_limits<float>::quiet_NaN() : -2.0f));
+  }
+  Esdf esdf(g, EsdfParams{});
+  esdf.Recompute(*map);
+  constexpr double kRadius = 0.25, kMargin = 0.15, kGrowth = 0.18;
+  int likely_free = 0, with_unknown = 0;
+  for (const ClearanceSource source : {ClearanceSource::kEsdf, ClearanceSource::kMap}) {
+    const MapCollisionChecker checker(*map, esdf, kRadius, kMargin, source, kGrowth);
+    const double clearance = kRadius + kMargin, r = kRadius + kGrowth, d = r / std::sqrt(3.0);
+    for (int k = 0; k < 20000; ++k) {
+      const Vec3 p(rng.Uniform(-0.2, 4.2), rng.Uniform(-0.2, 3.2), rng.Uniform(-0.2, 2.2));
+      const auto free_at = [&](const Vec3& q) { return map->StateAt(q) == VoxelState::kFree; };
+      bool expected = true;
+      for (int a = 0; a < 3; ++a) {
+        expected = expected && p[a] >= checker.bounds().min_W[a] + clearance &&
+                   p[a] <= checker.bounds().max_W[a] - clearance;
+      }
+      expected = expected && esdf.DistanceAt(p) >= clearance && free_at(p);
+      int unknown = 0;
+      for (int a = 0; a < 3; ++a) {
+        for (const double s : {r, -r, 2 * kRadius, -2 * kRadius}) {
+          Vec3 q = p;
+          q[a] += s;
+          if (std::abs(s) == r) expected = expected && free_at(q);
+          if (std::abs(s) == 2 * kRadius) {
+            unknown += map->StateAt(q) == VoxelState::kUnknown ? 1 : 0;
+          }
+        }
+      }
+      for (const double x : {d, -d})
+        for (const double y : {d, -d})
+          for (const double z : {d, -d}) expected = expected && free_at(p + Vec3(x, y, z));
+      const SearchSample sample = checker.Sample(p);
+      ASSERT_EQ(sample.likely_free, expected) << p.transpose();
+      ASSERT_EQ(checker.IsLikelyFree(p), expected) << p.transpose();
+      ASSERT_EQ(checker.UnknownShare(p), unknown / 6.0) << p.transpose();
+      if (!expected) continue;
+      ++likely_free;
+      with_unknown += unknown > 0 ? 1 : 0;
+      ASSERT_EQ(sample.clearance_m, checker.Clearance(p)) << p.transpose();
+      ASSERT_EQ(sample.unknown_share, unknown / 6.0) << p.transpose();
+    }
+  }
+  // Both answers are common among the points.
+  EXPECT_GT(likely_free, 3000);
+  EXPECT_LT(likely_free, 36000);
+  EXPECT_GT(with_unknown, 500);
+}
+
 TEST(KinodynamicPlanner, GoesAroundAWallWithinTheLimits) {
   const KnownMap m({Aabb{Vec3(3, -4, 0), Vec3(3.4, 2.5, 3)}});
   const KinodynamicPlanner planner{TestParams()};

@@ -28,6 +28,9 @@ class GridGeometry {
     const Vec3 x = p_W * inv_res_;
     return Index3(FloorToInt(x.x()), FloorToInt(x.y()), FloorToInt(x.z()));
   }
+  /// Grid coordinate along one axis (0 x, 1 y, 2 z) of a point whose coordinate on that axis is
+  /// x_m: the axis's entry of CoordOf.
+  int AxisKey(double x_m, int axis) const { return FloorToInt(x_m * inv_res_) - key_lo_[axis]; }
   /// Grid coordinate (0-based) of a point; may lie outside the grid.
   Index3 CoordOf(const Vec3& p_W) const { return KeyOf(p_W) - key_lo_; }
   bool InGrid(const Index3& c) const {

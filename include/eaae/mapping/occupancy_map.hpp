@@ -120,6 +120,29 @@ class OccupancyMap {
       first += run, count -= run, out += run;
     }
   }
+  /// Reads the states of voxels near one another, as State does, looking a page of voxels up
+  /// once for consecutive reads in it (probes around a point: a row's voxels share pages).
+  /// Valid while the map is unchanged; one per thread.
+  class StateCursor {
+   public:
+    explicit StateCursor(const OccupancyMap& map) : map_(map) {}
+    VoxelState operator()(std::int64_t index) {
+      const VoxelPages<std::uint16_t>* codes = map_.log_odds_codes_;
+      if (codes == nullptr) return map_.State(index);
+      constexpr std::int64_t kPage = VoxelPages<std::uint16_t>::kPageSize;
+      const std::int64_t page = index >> VoxelPages<std::uint16_t>::kPageBits;
+      if (page != page_) {
+        page_ = page;
+        data_ = codes->FindPage(index);
+      }
+      return StateOfCode(data_ == nullptr ? codes->fill() : data_[index & (kPage - 1)]);
+    }
+
+   private:
+    const OccupancyMap& map_;
+    std::int64_t page_{-1};
+    const std::uint16_t* data_{nullptr};
+  };
   /// The state of a voxel's code in log_odds_codes_: 0 unknown, top bit set occupied.
   static VoxelState StateOfCode(std::uint16_t code) {
     return static_cast<VoxelState>((code != 0 ? 1 : 0) + (code >> 15));

@@ -11,6 +11,14 @@
 
 namespace eaae {
 
+/// What a search reads of one point along a motion: IsLikelyFree, and where it holds, the
+/// Clearance and the UnknownShare there.
+struct SearchSample {
+  bool likely_free{false};
+  double clearance_m{0.0};    ///< only set when likely_free
+  double unknown_share{1.0};  ///< only set when likely_free
+};
+
 class CollisionChecker {
  public:
   virtual ~CollisionChecker() = default;
@@ -26,6 +34,16 @@ class CollisionChecker {
   virtual double ClearanceAndGradient(const Vec3& p_W, Vec3* gradient_W) const = 0;
   /// Share (0..1) of unknown voxels among a few probes around p: the risk of unseen obstacles.
   virtual double UnknownShare(const Vec3& p_W) const = 0;
+  /// The three answers a search asks of each point, as IsLikelyFree, Clearance and UnknownShare
+  /// give them (checkers may answer them together, in fewer map reads).
+  virtual SearchSample Sample(const Vec3& p_W) const {
+    SearchSample s;
+    s.likely_free = IsLikelyFree(p_W);
+    if (!s.likely_free) return s;
+    s.clearance_m = Clearance(p_W);
+    s.unknown_share = UnknownShare(p_W);
+    return s;
+  }
   virtual const Aabb& bounds() const = 0;
   virtual double radius_m() const = 0;
   /// The least Clearance IsFree accepts, m.
@@ -109,6 +127,7 @@ class MapCollisionChecker final : public CollisionChecker {
     return esdf_.Interpolate(p_W, gradient_W);
   }
   double UnknownShare(const Vec3& p_W) const override;
+  SearchSample Sample(const Vec3& p_W) const override;
   const Aabb& bounds() const override { return map_.geometry().bounds(); }
   double radius_m() const override { return radius_; }
   double required_clearance_m() const override { return clearance_; }
@@ -123,6 +142,11 @@ class MapCollisionChecker final : public CollisionChecker {
  private:
   // True when the ESDF, were it current, would read at least the clearance at p.
   bool ClearOfObstacles(const Vec3& p_W) const;
+  // Within the bounds less the clearance.
+  bool InsideBounds(const Vec3& p_W) const;
+  // IsLikelyFree's tests of the map's states: p known free, and the 14 probes around it.
+  bool KnownFreeAround(const Vec3& p_W, OccupancyMap::StateCursor* at) const;
+  double UnknownShare(const Vec3& p_W, OccupancyMap::StateCursor* at) const;
   bool KnownFree(std::int64_t index) const {
     return ray_confirmed_only_ ? map_.RayConfirmedFree(index)
                                : map_.State(index) == VoxelState::kFree;
