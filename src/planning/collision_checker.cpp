@@ -102,7 +102,7 @@ struct AxisKeys {
 
 // The voxel at grid coordinate c, unknown outside the grid.
 [[gnu::always_inline]] inline VoxelState StateOf(const GridGeometry& g, const Index3& c,
-                                                OccupancyMap::StateCursor* at) {
+                                                 OccupancyMap::StateCursor* at) {
   return g.InGrid(c) ? (*at)(g.Linear(c)) : VoxelState::kUnknown;
 }
 
