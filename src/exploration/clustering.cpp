@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <unordered_map>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "eaae/core/error.hpp"
 
@@ -20,13 +23,59 @@ double ClusteringParams::CutoffFor(double hfov_rad, double range_max_m) {
 
 namespace {
 
-void Describe(const std::vector<Vec3>& pts, const std::vector<int>& idx, Vec3* centroid,
-              double* radius) {
+// The points being split, by axis, kept so that each set is a contiguous range in the order its
+// points had in the input: its loops read memory in order, and its sums add in the same order.
+struct Points {
+  std::vector<double> x, y, z;
+  std::vector<int> id;  // index in the input
+  Vec3 At(size_t k) const { return Vec3(x[k], y[k], z[k]); }
+  double SquaredDistance(size_t k, const Vec3& c) const {
+    const double dx = x[k] - c.x(), dy = y[k] - c.y(), dz = z[k] - c.z();
+    return dx * dx + dy * dy + dz * dz;  // as Vec3::squaredNorm sums them
+  }
+};
+
+// Sets side[k] to 1 where point k is nearer c2 than c1, else 0; true when a side changed. The
+// squared distances are summed as Vec3::squaredNorm sums them, two points at a time where SSE2
+// is there (GCC vectorises the loop only from SSE4.1 on).
+bool Assign(const double* __restrict x, const double* __restrict y, const double* __restrict z,
+            size_t count, const Vec3& c1, const Vec3& c2, char* __restrict side) {
+  const double x1 = c1.x(), y1 = c1.y(), z1 = c1.z(), x2 = c2.x(), y2 = c2.y(), z2 = c2.z();
+  int changed = 0;
+  size_t k = 0;
+#if defined(__SSE2__)
+  const __m128d vx1 = _mm_set1_pd(x1), vy1 = _mm_set1_pd(y1), vz1 = _mm_set1_pd(z1);
+  const __m128d vx2 = _mm_set1_pd(x2), vy2 = _mm_set1_pd(y2), vz2 = _mm_set1_pd(z2);
+  const auto squared = [](__m128d dx, __m128d dy, __m128d dz) {
+    return _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)), _mm_mul_pd(dz, dz));
+  };
+  for (; k + 2 <= count; k += 2) {
+    const __m128d px = _mm_loadu_pd(x + k), py = _mm_loadu_pd(y + k), pz = _mm_loadu_pd(z + k);
+    const __m128d to1 = squared(_mm_sub_pd(px, vx1), _mm_sub_pd(py, vy1), _mm_sub_pd(pz, vz1));
+    const __m128d to2 = squared(_mm_sub_pd(px, vx2), _mm_sub_pd(py, vy2), _mm_sub_pd(pz, vz2));
+    const int nearer2 = _mm_movemask_pd(_mm_cmplt_pd(to2, to1));
+    const char s0 = static_cast<char>(nearer2 & 1), s1 = static_cast<char>(nearer2 >> 1);
+    changed |= (s0 ^ side[k]) | (s1 ^ side[k + 1]);
+    side[k] = s0, side[k + 1] = s1;
+  }
+#endif
+  for (; k < count; ++k) {
+    const double ax = x[k] - x1, ay = y[k] - y1, az = z[k] - z1;
+    const double bx = x[k] - x2, by = y[k] - y2, bz = z[k] - z2;
+    const char to = bx * bx + by * by + bz * bz < ax * ax + ay * ay + az * az ? 1 : 0;
+    changed |= to ^ side[k];
+    side[k] = to;
+  }
+  return changed != 0;
+}
+
+// Centroid and radius (the farthest point's distance from it) of points [b, e).
+void Describe(const Points& p, size_t b, size_t e, Vec3* centroid, double* radius) {
   Vec3 c = Vec3::Zero();
-  for (int i : idx) c += pts[static_cast<size_t>(i)];
-  c /= static_cast<double>(idx.size());
+  for (size_t k = b; k < e; ++k) c += p.At(k);
+  c /= static_cast<double>(e - b);
   double r2 = 0.0;
-  for (int i : idx) r2 = std::max(r2, (pts[static_cast<size_t>(i)] - c).squaredNorm());
+  for (size_t k = b; k < e; ++k) r2 = std::max(r2, p.SquaredDistance(k, c));
   *centroid = c;
   *radius = std::sqrt(r2);
 }
@@ -41,72 +90,89 @@ std::vector<FrontierCluster> DivisiveKMeans(const std::vector<Vec3>& pts,
     throw ParameterError("clustering: points and voxels differ in number");
   std::vector<FrontierCluster> out;
   if (pts.empty()) return out;
-  std::vector<std::vector<int>> stack(1);
-  stack[0].resize(pts.size());
-  for (size_t i = 0; i < pts.size(); ++i) stack[0][i] = static_cast<int>(i);
-  std::vector<char> side;
+  const size_t n = pts.size();
+  Points p;
+  p.x.resize(n), p.y.resize(n), p.z.resize(n), p.id.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    p.x[i] = pts[i].x(), p.y[i] = pts[i].y(), p.z[i] = pts[i].z();
+    p.id[i] = static_cast<int>(i);
+  }
+  Points moved;  // the partition's scratch
+  moved.x.resize(n), moved.y.resize(n), moved.z.resize(n), moved.id.resize(n);
+  std::vector<std::pair<size_t, size_t>> stack{{0, n}};
+  std::vector<char> side(n);
   while (!stack.empty()) {
-    std::vector<int> set = std::move(stack.back());
+    const auto [b, e] = stack.back();
     stack.pop_back();
+    const size_t count = e - b;
     Vec3 centroid;
     double radius;
-    Describe(pts, set, &centroid, &radius);
-    if (radius <= params.max_radius_m || set.size() < 2) {
+    Describe(p, b, e, &centroid, &radius);
+    if (radius <= params.max_radius_m || count < 2) {
       FrontierCluster c;
       c.centroid_W = centroid;
       c.radius_m = radius;
-      for (int i : set) {
-        c.voxels.push_back(voxels[static_cast<size_t>(i)]);
-        c.points_W.push_back(pts[static_cast<size_t>(i)]);
+      c.voxels.reserve(count);
+      c.points_W.reserve(count);
+      for (size_t k = b; k < e; ++k) {
+        c.voxels.push_back(voxels[static_cast<size_t>(p.id[k])]);
+        c.points_W.push_back(pts[static_cast<size_t>(p.id[k])]);
       }
       out.push_back(std::move(c));
       continue;
     }
     // 2-means seeded with a random point and the point farthest from it.
-    const Vec3 a0 = pts[static_cast<size_t>(
-        set[static_cast<size_t>(rng.UniformInt(0, static_cast<int>(set.size()) - 1))])];
+    const Vec3 a0 = p.At(b + static_cast<size_t>(rng.UniformInt(0, static_cast<int>(count) - 1)));
     Vec3 c1 = a0, c2 = a0;
     double far = -1.0;
-    for (int i : set) {
-      const double d = (pts[static_cast<size_t>(i)] - a0).squaredNorm();
-      if (d > far) far = d, c2 = pts[static_cast<size_t>(i)];
+    for (size_t k = b; k < e; ++k) {
+      const double d = p.SquaredDistance(k, a0);
+      if (d > far) far = d, c2 = p.At(k);
     }
-    side.assign(set.size(), 0);
+    char* s = side.data() + b;
+    std::fill(s, s + count, 0);
     for (int it = 0; it < params.lloyd_iterations; ++it) {
       bool changed = it == 0;
       Vec3 s1 = Vec3::Zero(), s2 = Vec3::Zero();
       size_t n2 = 0;
-      // The sides first, then the sums: apart, neither loop waits on the other's branch (one
-      // loop doing both took half as long again).
-      for (size_t k = 0; k < set.size(); ++k) {
-        const Vec3& p = pts[static_cast<size_t>(set[k])];
-        const char s = (p - c2).squaredNorm() < (p - c1).squaredNorm() ? 1 : 0;
-        changed |= s != side[k];
-        side[k] = s;
-      }
-      for (size_t k = 0; k < set.size(); ++k) {
-        const Vec3& p = pts[static_cast<size_t>(set[k])];
-        if (side[k] != 0) {
-          s2 += p, ++n2;
+      // The sides first, then the sums: apart, neither loop waits on the other's branch.
+      changed |= Assign(p.x.data() + b, p.y.data() + b, p.z.data() + b, count, c1, c2, s);
+      for (size_t k = b; k < e; ++k) {
+        if (s[k - b] != 0) {
+          s2 += p.At(k), ++n2;
         } else {
-          s1 += p;
+          s1 += p.At(k);
         }
       }
-      const size_t n1 = set.size() - n2;
+      const size_t n1 = count - n2;
       if (n1 == 0 || n2 == 0) break;
       c1 = s1 / static_cast<double>(n1);
       c2 = s2 / static_cast<double>(n2);
       if (!changed) break;
     }
-    std::vector<int> a, b;
-    for (size_t k = 0; k < set.size(); ++k) (side[k] == 0 ? a : b).push_back(set[k]);
-    if (a.empty() || b.empty()) {
+    // The two sides, each in its points' order: side 0 first.
+    size_t na = 0;
+    for (size_t k = 0; k < count; ++k) na += s[k] == 0 ? 1 : 0;
+    if (na == 0 || na == count) {
       // Degenerate split (cannot happen for points farther apart than the cut-off): halve.
-      a.assign(set.begin(), set.begin() + static_cast<long>(set.size() / 2));
-      b.assign(set.begin() + static_cast<long>(set.size() / 2), set.end());
+      na = count / 2;
+    } else {
+      size_t ia = b, ib = b + na;
+      for (size_t k = b; k < e; ++k) {
+        const size_t to = s[k - b] == 0 ? ia++ : ib++;
+        moved.x[to] = p.x[k], moved.y[to] = p.y[k], moved.z[to] = p.z[k], moved.id[to] = p.id[k];
+      }
+      std::copy(moved.x.begin() + static_cast<long>(b), moved.x.begin() + static_cast<long>(e),
+                p.x.begin() + static_cast<long>(b));
+      std::copy(moved.y.begin() + static_cast<long>(b), moved.y.begin() + static_cast<long>(e),
+                p.y.begin() + static_cast<long>(b));
+      std::copy(moved.z.begin() + static_cast<long>(b), moved.z.begin() + static_cast<long>(e),
+                p.z.begin() + static_cast<long>(b));
+      std::copy(moved.id.begin() + static_cast<long>(b), moved.id.begin() + static_cast<long>(e),
+                p.id.begin() + static_cast<long>(b));
     }
-    stack.push_back(std::move(a));
-    stack.push_back(std::move(b));
+    stack.emplace_back(b, b + na);
+    stack.emplace_back(b + na, e);
   }
   std::sort(out.begin(), out.end(), [](const FrontierCluster& x, const FrontierCluster& y) {
     if (x.size() != y.size()) return x.size() > y.size();
