@@ -23,17 +23,13 @@ double ClusteringParams::CutoffFor(double hfov_rad, double range_max_m) {
 
 namespace {
 
-// The points being split, by axis, kept so that each set is a contiguous range in the order its
-// points had in the input: its loops read memory in order, and its sums add in the same order.
-struct Points {
-  std::vector<double> x, y, z;
-  std::vector<int> id;  // index in the input
-  Vec3 At(size_t k) const { return Vec3(x[k], y[k], z[k]); }
-  double SquaredDistance(size_t k, const Vec3& c) const {
-    const double dx = x[k] - c.x(), dy = y[k] - c.y(), dz = z[k] - c.z();
-    return dx * dx + dy * dy + dz * dz;  // as Vec3::squaredNorm sums them
-  }
-};
+using Axes = ClusteringScratch::Axes;
+
+Vec3 At(const Axes& p, size_t k) { return Vec3(p.x[k], p.y[k], p.z[k]); }
+double SquaredDistance(const Axes& p, size_t k, const Vec3& c) {
+  const double dx = p.x[k] - c.x(), dy = p.y[k] - c.y(), dz = p.z[k] - c.z();
+  return dx * dx + dy * dy + dz * dz;  // as Vec3::squaredNorm sums them
+}
 
 // Sets side[k] to 1 where point k is nearer c2 than c1, else 0; true when a side changed. The
 // squared distances are summed as Vec3::squaredNorm sums them, two points at a time where SSE2
@@ -70,37 +66,41 @@ bool Assign(const double* __restrict x, const double* __restrict y, const double
 }
 
 // Centroid and radius (the farthest point's distance from it) of points [b, e).
-void Describe(const Points& p, size_t b, size_t e, Vec3* centroid, double* radius) {
+void Describe(const Axes& p, size_t b, size_t e, Vec3* centroid, double* radius) {
   Vec3 c = Vec3::Zero();
-  for (size_t k = b; k < e; ++k) c += p.At(k);
+  for (size_t k = b; k < e; ++k) c += At(p, k);
   c /= static_cast<double>(e - b);
   double r2 = 0.0;
-  for (size_t k = b; k < e; ++k) r2 = std::max(r2, p.SquaredDistance(k, c));
+  for (size_t k = b; k < e; ++k) r2 = std::max(r2, SquaredDistance(p, k, c));
   *centroid = c;
   *radius = std::sqrt(r2);
 }
 
 }  // namespace
 
-std::vector<FrontierCluster> DivisiveKMeans(const std::vector<Vec3>& pts,
-                                            const std::vector<std::int64_t>& voxels,
-                                            const ClusteringParams& params, RandomStream& rng) {
+std::vector<FrontierCluster> DivisiveKMeans(std::span<const Vec3> pts,
+                                            std::span<const std::int64_t> voxels,
+                                            const ClusteringParams& params, RandomStream& rng,
+                                            ClusteringScratch* scratch) {
   params.Validate();
   if (pts.size() != voxels.size())
     throw ParameterError("clustering: points and voxels differ in number");
   std::vector<FrontierCluster> out;
   if (pts.empty()) return out;
   const size_t n = pts.size();
-  Points p;
-  p.x.resize(n), p.y.resize(n), p.z.resize(n), p.id.resize(n);
+  ClusteringScratch own;
+  ClusteringScratch& work = scratch != nullptr ? *scratch : own;
+  Axes& p = work.points;
+  Axes& moved = work.moved;  // the partition's scratch
+  p.Resize(n);
+  moved.Resize(n);
   for (size_t i = 0; i < n; ++i) {
     p.x[i] = pts[i].x(), p.y[i] = pts[i].y(), p.z[i] = pts[i].z();
     p.id[i] = static_cast<int>(i);
   }
-  Points moved;  // the partition's scratch
-  moved.x.resize(n), moved.y.resize(n), moved.z.resize(n), moved.id.resize(n);
   std::vector<std::pair<size_t, size_t>> stack{{0, n}};
-  std::vector<char> side(n);
+  std::vector<char>& side = work.side;
+  side.resize(n);
   while (!stack.empty()) {
     const auto [b, e] = stack.back();
     stack.pop_back();
@@ -122,12 +122,12 @@ std::vector<FrontierCluster> DivisiveKMeans(const std::vector<Vec3>& pts,
       continue;
     }
     // 2-means seeded with a random point and the point farthest from it.
-    const Vec3 a0 = p.At(b + static_cast<size_t>(rng.UniformInt(0, static_cast<int>(count) - 1)));
+    const Vec3 a0 = At(p, b + static_cast<size_t>(rng.UniformInt(0, static_cast<int>(count) - 1)));
     Vec3 c1 = a0, c2 = a0;
     double far = -1.0;
     for (size_t k = b; k < e; ++k) {
-      const double d = p.SquaredDistance(k, a0);
-      if (d > far) far = d, c2 = p.At(k);
+      const double d = SquaredDistance(p, k, a0);
+      if (d > far) far = d, c2 = At(p, k);
     }
     char* s = side.data() + b;
     std::fill(s, s + count, 0);
@@ -139,9 +139,9 @@ std::vector<FrontierCluster> DivisiveKMeans(const std::vector<Vec3>& pts,
       changed |= Assign(p.x.data() + b, p.y.data() + b, p.z.data() + b, count, c1, c2, s);
       for (size_t k = b; k < e; ++k) {
         if (s[k - b] != 0) {
-          s2 += p.At(k), ++n2;
+          s2 += At(p, k), ++n2;
         } else {
-          s1 += p.At(k);
+          s1 += At(p, k);
         }
       }
       const size_t n1 = count - n2;

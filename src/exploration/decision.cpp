@@ -99,7 +99,7 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
   const Stopwatch total;
   // Frontier voxels (kept incrementally by the map's consumer).
   Stopwatch sw;
-  const std::vector<std::int64_t> voxels(frontier_voxels.begin(), frontier_voxels.end());
+  const std::span<const std::int64_t> voxels = frontier_voxels;
   d.frontier_voxels = voxels.size();
   d.timings.frontiers_ms = sw.ElapsedMs();
   if (voxels.empty()) {
@@ -168,14 +168,13 @@ Decision DecisionMaker::Decide(const OccupancyMap& map,
 // The frontier's clusters: kept ones updated where the frontier changed (`keep`, with their
 // cached viewpoints pruned to the clusters still kept), or clustered afresh (the paper's).
 std::vector<FrontierCluster> DecisionMaker::Cluster(const OccupancyMap& map,
-                                                    const std::vector<std::int64_t>& voxels,
-                                                    bool keep, RandomStream& rng,
-                                                    DecisionContext& ctx) const {
+                                                    std::span<const std::int64_t> voxels, bool keep,
+                                                    RandomStream& rng, DecisionContext& ctx) const {
   if (!keep) {
-    std::vector<Vec3> points;
-    points.reserve(voxels.size());
+    std::vector<Vec3>& points = ctx.clustering_scratch.input_W;
+    points.clear();
     for (std::int64_t i : voxels) points.push_back(map.geometry().Center(i));
-    return DivisiveKMeans(points, voxels, params_.clustering, rng);
+    return DivisiveKMeans(points, voxels, params_.clustering, rng, &ctx.clustering_scratch);
   }
   if (!ctx.clusters) {
     ctx.clusters.emplace([g = map.geometry()](std::int64_t i) { return g.Center(i); });

@@ -37,11 +37,27 @@ struct ClusteringParams {
   static double CutoffFor(double hfov_rad, double range_max_m);
 };
 
+/// Arrays DivisiveKMeans reuses from one call to the next, so that a big frontier's are not
+/// allocated, and their pages faulted in, afresh at each decision. One per thread.
+struct ClusteringScratch {
+  /// The points by axis, each set being split a contiguous range.
+  struct Axes {
+    std::vector<double> x, y, z;
+    std::vector<int> id;  ///< index in the input
+    void Resize(size_t n) { x.resize(n), y.resize(n), z.resize(n), id.resize(n); }
+  };
+  Axes points, moved;
+  std::vector<char> side;
+  std::vector<Vec3> input_W;  ///< for the caller: the points it clusters
+};
+
 /// Clusters the points (with their voxel indices); deterministic for the stream's state.
-/// Every point lands in exactly one cluster; clusters come largest first.
-std::vector<FrontierCluster> DivisiveKMeans(const std::vector<Vec3>& points_W,
-                                            const std::vector<std::int64_t>& voxels,
-                                            const ClusteringParams& params, RandomStream& rng);
+/// Every point lands in exactly one cluster; clusters come largest first. `scratch`: arrays to
+/// reuse (none: fresh ones).
+std::vector<FrontierCluster> DivisiveKMeans(std::span<const Vec3> points_W,
+                                            std::span<const std::int64_t> voxels,
+                                            const ClusteringParams& params, RandomStream& rng,
+                                            ClusteringScratch* scratch = nullptr);
 
 /// Clusters kept between decisions (in the manner of FUEL's incremental frontier clusters):
 /// each update keeps every cluster whose voxels are all still frontier and that no new

@@ -243,6 +243,7 @@ struct DecisionContext {
   std::vector<KeepOut> keep_out;
   TourContext tour;
   std::optional<IncrementalClusters> clusters;
+  ClusteringScratch clustering_scratch;  ///< reused by each decision's clustering
   /// Where the map changed. A kept cluster's viewpoints are reused while nothing changed
   /// within its ViewpointReach, so the caller must note every update of the map between
   /// decisions (NoteMapUpdate) once it notes one; a context never told reuses none.
@@ -336,7 +337,7 @@ class DecisionMaker {
                                  const ClusterFilter* worth_a_look = nullptr,
                                  std::optional<double> margin_m = std::nullopt) const;
   std::vector<FrontierCluster> Cluster(const OccupancyMap& map,
-                                       const std::vector<std::int64_t>& voxels, bool keep,
+                                       std::span<const std::int64_t> voxels, bool keep,
                                        RandomStream& rng, DecisionContext& ctx) const;
   static std::optional<size_t> Choose(const SelectionPolicy& policy,
                                       const std::vector<Candidate>& candidates,
