@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <numeric>
 #include <string_view>
 #include <thread>
 
@@ -389,7 +390,22 @@ void DecisionMaker::PlanCandidates(const CollisionChecker& free_space,
               control.budget_spent());
     };
   }
-  ParallelFor(static_cast<int>(picks.size()), params_.threads, [&](int i) {
+  // With a budget, the nearest viewpoints are searched first: their searches are the short
+  // ones, so a candidate is planned early and the budget can end the long searches. (Without
+  // one, in the order given; each candidate's result is its own either way.)
+  std::vector<int> order(picks.size());
+  std::iota(order.begin(), order.end(), 0);
+  if (control.budget_spent) {
+    std::vector<double> away_m(picks.size(), std::numeric_limits<double>::infinity());
+    for (size_t i = 0; i < picks.size(); ++i) {
+      if (!picks[i].second.empty()) away_m[i] = (picks[i].second[0].p_W - reference.p_W).norm();
+    }
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+      return away_m[static_cast<size_t>(a)] < away_m[static_cast<size_t>(b)];
+    });
+  }
+  ParallelFor(static_cast<int>(picks.size()), params_.threads, [&](int n) {
+    const int i = order[static_cast<size_t>(n)];
     Candidate& cand = d->candidates[static_cast<size_t>(i)];
     const FrontierCluster& c = *picks[static_cast<size_t>(i)].first;
     const auto& vps = picks[static_cast<size_t>(i)].second;

@@ -1,9 +1,12 @@
 #include <gtest/gtest.h>
 
 #include <octomap/OcTree.h>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <set>
+#include <span>
+#include <vector>
 
 #include "eaae/core/error.hpp"
 #include "eaae/core/random.hpp"
@@ -422,6 +425,44 @@ class ExplorableMaps : public ::testing::Test {
   std::unique_ptr<OccupancyMap> map_;
   double clearance_m_{kBody_m};
 };
+
+TEST_F(ExplorableMaps, AnyExplorableAnswersAsAFreshSpaceWhateverWasAskedBefore) {
+  // Unknown boxes of many sizes, some behind occupied ones: the frontier's parts (runs of its
+  // voxels, as clusters are) asked one after another of one space, forwards and backwards, get
+  // the answers a fresh space gives each alone (the space remembers what it flooded).
+  RandomStream rng(3, "test");
+  for (int k = 0; k < 40; ++k) {
+    const Index3 lo(rng.UniformInt(0, 35), rng.UniformInt(0, 35), rng.UniformInt(0, 35));
+    const Index3 size(rng.UniformInt(1, 9), rng.UniformInt(1, 9), rng.UniformInt(1, 9));
+    Fill(lo, (lo + size).cwiseMin(Index3::Constant(39)), k % 4 == 0 ? kOccupied : kUnknown);
+  }
+  FrontierSet f(g());
+  f.Recompute(*map_);
+  Esdf esdf(g(), EsdfParams{});
+  esdf.Recompute(*map_);
+  const ExplorableParams params{kBody_m, clearance_m_};
+  std::vector<std::int64_t> voxels(f.voxels().begin(), f.voxels().end());
+  std::sort(voxels.begin(), voxels.end());
+  constexpr size_t kPart = 9;
+  std::vector<std::span<const std::int64_t>> parts;
+  for (size_t b = 0; b < voxels.size(); b += kPart) {
+    parts.emplace_back(voxels.data() + b, std::min(kPart, voxels.size() - b));
+  }
+  std::vector<bool> alone;
+  for (const auto& part : parts) {
+    alone.push_back(ExplorableSpace(*map_, esdf, params).AnyExplorable(part));
+  }
+  const ExplorableSpace forwards(*map_, esdf, params), backwards(*map_, esdf, params);
+  for (size_t k = 0; k < parts.size(); ++k) {
+    ASSERT_EQ(forwards.AnyExplorable(parts[k]), alone[k]) << k;
+  }
+  for (size_t k = parts.size(); k-- > 0;) {
+    ASSERT_EQ(backwards.AnyExplorable(parts[k]), alone[k]) << k;
+  }
+  const auto yes = std::count(alone.begin(), alone.end(), true);
+  EXPECT_GT(yes, 20);
+  EXPECT_GT(static_cast<long>(alone.size()) - yes, 20);
+}
 
 TEST_F(ExplorableMaps, AnUnknownCubeInFreeSpaceIsExploredWhole) {
   Fill(Index3(15, 15, 15), Index3(24, 24, 24), kUnknown);  // 1 m on a side, 1.5 m from the faces

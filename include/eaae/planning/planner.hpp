@@ -87,8 +87,9 @@ struct PlanControl {
   /// same however loaded the machine is.
   bool wall_clock_guard{true};
   /// A decision's anytime budget (empty: none): once it returns true and some candidate is
-  /// planned, the decision's remaining candidate searches end (kTimedOut). The decision maker
-  /// reads it; planners see only `stop`.
+  /// planned, the decision's remaining candidate searches end (kTimedOut). With one, the
+  /// decision maker searches its candidates nearest viewpoint first, so that one is planned
+  /// early. The decision maker reads it; planners see only `stop`.
   std::function<bool()> budget_spent;
   /// A decision's deadline (empty: none): once it returns true, every candidate search ends
   /// (kTimedOut), planned or not. Read by the decision maker, as budget_spent is.
