@@ -106,17 +106,23 @@ void OccupiedReach::Add(std::int64_t index) {
 }
 
 bool ExplorableSpace::BodyFits(std::int64_t index) const {
-  if (esdf_.Distance(index) < clearance_m_) return false;
-  const GridGeometry& g = map_.geometry();
-  const Index3 c = g.Coord(index);
+  return BodyFits(index, map_.geometry().Coord(index));
+}
+
+bool ExplorableSpace::BodyFits(std::int64_t index, const Index3& c) const {
   if (!(c.array() >= margin_lo_.array()).all() || !(c.array() <= margin_hi_.array()).all()) {
     return false;
   }
+  if (esdf_.Distance(index) < clearance_m_) return false;
   return once_occupied_ == nullptr || !once_occupied_->Reached(index);
 }
 
 bool ExplorableSpace::IsPlace(std::int64_t index) const {
-  return map_.State(index) == VoxelState::kUnknown && BodyFits(index);
+  return IsPlace(index, map_.geometry().Coord(index));
+}
+
+bool ExplorableSpace::IsPlace(std::int64_t index, const Index3& c) const {
+  return map_.State(index) == VoxelState::kUnknown && BodyFits(index, c);
 }
 
 std::vector<UnknownRegion> ExplorableSpace::Regions(std::span<const std::int64_t> frontier,
@@ -138,47 +144,56 @@ std::vector<UnknownRegion> ExplorableSpace::Search(std::span<const std::int64_t>
   const double voxel_m3 = std::pow(g.resolution_m(), 3);
   // A region small enough to be a pocket is flooded whole before it is judged.
   const double flood_cap_m3 = pockets ? std::max(volume_cap_m3, kMaxPocket_m3) : volume_cap_m3;
-  if (mark_.size() != g.size()) mark_ = VoxelPages<std::uint8_t>(g.size(), 0);
-  VoxelPages<std::uint8_t>& mark = mark_;
-  std::vector<std::pair<std::int64_t, int>> open;  // a place, and the neighbour it came from
-  std::vector<std::int64_t>& covered = covered_;
+  ExplorableScratch& work = scratch();
+  if (work.mark.size() != g.size()) work.mark = VoxelPages<std::uint8_t>(g.size(), 0);
+  VoxelPages<std::uint8_t>& mark = work.mark;
+  std::vector<std::int64_t>& reached = work.reached;
+  // A place, its coordinate, and the neighbour it came from.
+  struct Open {
+    std::int64_t index;
+    Index3 c;
+    int via;
+  };
+  std::vector<Open> open;
+  std::vector<std::int64_t>& covered = work.covered;
   std::vector<UnknownRegion> out;
-  reached_.clear();
+  reached.clear();
   reached_listed_ = true;
   auto reach = [&](std::int64_t j) {
     mark.Ref(j) |= kReached;
     if (!reached_listed_) return;
-    if (reached_.size() < kMaxListed) {
-      reached_.push_back(j);
+    if (reached.size() < kMaxListed) {
+      reached.push_back(j);
     } else {
       reached_listed_ = false;
-      reached_.clear();
+      reached.clear();
     }
   };
   bool done = false;
   for (std::int64_t f : frontier) {
     if (done) break;
-    if (!BodyFits(f)) continue;  // not a way in: the body cannot be there
     const Index3 cf = g.Coord(f);
+    if (!BodyFits(f, cf)) continue;  // not a way in: the body cannot be there
     for (const Index3& o : Neighbours26()) {
       const Index3 q = cf + o;
       if (!g.InGrid(q)) continue;
       const std::int64_t seed = g.Linear(q);
-      if ((mark.Get(seed) & kReached) != 0 || !IsPlace(seed)) continue;
+      if ((mark.Get(seed) & kReached) != 0 || !IsPlace(seed, q)) continue;
       // A new region: flood its places, counting the unknown voxels the body overlaps.
       UnknownRegion r;
       r.min_W = Vec3::Constant(std::numeric_limits<double>::infinity());
       r.max_W = -r.min_W;
-      Index3 lo = g.Coord(seed), hi = lo;
+      Index3 lo = q, hi = lo;
       reach(seed);
-      open.assign(1, {seed, -1});
+      open.assign(1, Open{seed, q, -1});
       covered.clear();
       covered_listed_ = true;
       while (!open.empty() && r.volume_m3 < flood_cap_m3) {
-        const auto [i, via] = open.back();
+        const Open place = open.back();
         open.pop_back();
         ++r.places;
-        const Index3 c = g.Coord(i);
+        const Index3& c = place.c;
+        const int via = place.via;
         lo = lo.cwiseMin(c);
         hi = hi.cwiseMax(c);
         // Reached from a neighbour: the part of its ball shared with this one is covered.
@@ -203,9 +218,9 @@ std::vector<UnknownRegion> ExplorableSpace::Search(std::span<const std::int64_t>
           const Index3 v = c + around[k];
           if (!g.InGrid(v)) continue;
           const std::int64_t j = g.Linear(v);
-          if ((mark.Get(j) & kReached) != 0 || !IsPlace(j)) continue;
+          if ((mark.Get(j) & kReached) != 0 || !IsPlace(j, v)) continue;
           reach(j);
-          open.emplace_back(j, static_cast<int>(k));
+          open.push_back(Open{j, v, static_cast<int>(k)});
         }
       }
       r.min_W = g.Center(lo);
@@ -230,7 +245,7 @@ std::vector<UnknownRegion> ExplorableSpace::Search(std::span<const std::int64_t>
     }
   }
   if (reached_listed_) {
-    for (std::int64_t j : reached_) mark.Ref(j) = 0;
+    for (std::int64_t j : reached) mark.Ref(j) = 0;
   } else {
     mark.Clear();
   }
@@ -240,25 +255,25 @@ std::vector<UnknownRegion> ExplorableSpace::Search(std::span<const std::int64_t>
 template <typename F>
 void ExplorableSpace::ForEachCovered(F&& f) const {
   if (covered_listed_) {
-    for (std::int64_t i : covered_) f(i);
+    for (std::int64_t i : scratch().covered) f(i);
     return;
   }
-  mark_.ForEachPage([&](std::int64_t first, const std::uint8_t* m, int count) {
+  scratch().mark.ForEachPage([&](std::int64_t first, const std::uint8_t* m, int count) {
     for (int k = 0; k < count; ++k) {
       if ((m[k] & kCovered) != 0) f(first + k);
     }
   });
 }
 
-// The region just flooded (its unknown voxels in covered_, marked kCovered; its places' grid
-// box lo-hi) is a pocket when at least kMinKnownShare of the faces round its unknown voxels are
-// voxels the map knows (the rest: unknown voxels the body does not reach, and the bounds), and
-// no known free voxel beside them where the body fits joins, through known free voxels where
-// it fits, the space outside its box grown by the body's radius and a voxel (beyond which the
+// The region just flooded (its unknown voxels in the scratch's covered, marked kCovered; its
+// places' grid box lo-hi) is a pocket when at least kMinKnownShare of the faces round its unknown
+// voxels are voxels the map knows (the rest: unknown voxels the body does not reach, and the
+// bounds), and no known free voxel beside them where the body fits joins, through known free voxels
+// where it fits, the space outside its box grown by the body's radius and a voxel (beyond which the
 // body is clear of the region).
 bool ExplorableSpace::IsPocket(const Index3& lo, const Index3& hi) const {
   const GridGeometry& g = map_.geometry();
-  VoxelPages<std::uint8_t>& mark = mark_;
+  VoxelPages<std::uint8_t>& mark = scratch().mark;
   double known = 0.0, faces = 0.0;
   std::vector<std::int64_t> way, open;
   ForEachCovered([&](std::int64_t i) {
@@ -275,7 +290,7 @@ bool ExplorableSpace::IsPocket(const Index3& lo, const Index3& hi) const {
       faces += 1.0;
       if (map_.State(j) == VoxelState::kUnknown) continue;
       known += 1.0;
-      if ((m & kOnWay) == 0 && map_.State(j) == VoxelState::kFree && BodyFits(j)) {
+      if ((m & kOnWay) == 0 && map_.State(j) == VoxelState::kFree && BodyFits(j, v)) {
         mark.Ref(j) |= kOnWay;
         way.push_back(j);
       }
@@ -292,7 +307,7 @@ bool ExplorableSpace::IsPocket(const Index3& lo, const Index3& hi) const {
       const Index3 v = c + o;
       if (!g.InGrid(v)) continue;
       const std::int64_t j = g.Linear(v);
-      if ((mark.Get(j) & kOnWay) != 0 || map_.State(j) != VoxelState::kFree || !BodyFits(j)) {
+      if ((mark.Get(j) & kOnWay) != 0 || map_.State(j) != VoxelState::kFree || !BodyFits(j, v)) {
         continue;
       }
       if ((v.array() <= way_lo.array()).any() || (v.array() >= way_hi.array()).any()) {

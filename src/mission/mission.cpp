@@ -321,7 +321,8 @@ MissionResult Mission::Finish(MissionState& st, Termination end) const {
                                  m.esdf.Get(),
                                  m.viewpoints.Get(),
                                  m.tour.Get(),
-                                 MedianDecisionMs(out.decision_log)};
+                                 MedianDecisionMs(out.decision_log),
+                                 m.ending_test.Get()};
   ComparePredictions(out);
   out.wind = !st.sim.wind_still();
   out.payload_events = !config_.plant.payload_events.empty();

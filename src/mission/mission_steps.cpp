@@ -1001,6 +1001,7 @@ void Mission::ScheduleCandidate(MissionState& st, const Candidate& c, const Flat
 
 bool Mission::ExplorableLeft(MissionState& st) const {
   FlushEsdf(st);
+  const Stopwatch sw;
   const ExplorableSpace space = Explorable(st);
   const Aabb& b = st.map->geometry().bounds();
   const double tolerance_m3 =
@@ -1008,6 +1009,7 @@ bool Mission::ExplorableLeft(MissionState& st) const {
   const double left_m3 =
       space.ExplorableVolumeM3(AwakeFrontier(st), std::max(tolerance_m3, kCountedExplorable_m3));
   st.explorable_left_m3 = left_m3;
+  st.timing.ending_test.Add(sw.ElapsedMs());
   return left_m3 > 0.0 && left_m3 >= tolerance_m3;
 }
 
@@ -1043,7 +1045,9 @@ PlanControl Mission::Control(const MissionState& st) const {
 ExplorableSpace Mission::Explorable(const MissionState& st) const {
   const double r = config_.quad.collision_radius_m;
   const ExplorableParams p{r, r + config_.decision.clearance_margin_m};
-  return ExplorableSpace(*st.map, *st.esdf, p, &st.once_occupied);
+  ExplorableSpace space(*st.map, *st.esdf, p, &st.once_occupied);
+  space.LendScratch(&st.explorable_scratch);
+  return space;
 }
 
 const std::vector<std::int64_t>& Mission::AwakeFrontier(MissionState& st) const {

@@ -135,6 +135,7 @@ TEST_P(MissionEnds, AsExpectedWithoutCollisionAndMostOfTheVolumeExplored) {
   // decisions.json, their median in the summary.
   const auto& timing = s["timing_ms"];
   EXPECT_GT(timing["viewpoints"].get<double>(), 0.0);
+  EXPECT_GT(timing["ending_test"].get<double>(), 0.0);  // before every decision
   EXPECT_EQ(timing["tour"].get<double>() > 0.0, policy == "eaae-tour" || policy == "tour");
   const auto decisions = nlohmann::json::parse(ReadFile(dir + "/decisions.json"));
   ASSERT_EQ(decisions.size(), s["decisions"].get<size_t>());

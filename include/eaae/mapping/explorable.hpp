@@ -65,6 +65,14 @@ class OccupiedReach {
   VoxelPages<std::uint8_t> reached_;
 };
 
+/// The scratch memory of ExplorableSpace's floods: a byte a voxel in pages, and lists of the
+/// voxels marked; each flood leaves it clean. Kept by a caller and lent to each space over the
+/// same grid, its pages are not faulted in afresh for each space. One space at a time.
+struct ExplorableScratch {
+  VoxelPages<std::uint8_t> mark;
+  std::vector<std::int64_t> reached, covered;
+};
+
 /// Not for concurrent calls: the queries share scratch memory.
 class ExplorableSpace {
  public:
@@ -99,6 +107,8 @@ class ExplorableSpace {
   /// The volume of the explorable regions beside `frontier`, m^3. Costs a pass over their
   /// places (all of an unexplored world's unknown space).
   double UnexploredVolumeM3(std::span<const std::int64_t> frontier) const;
+  /// Floods in `scratch` (which must outlive this), not in memory of the space's own.
+  void LendScratch(ExplorableScratch* scratch) { lent_ = scratch; }
   /// The least volume of an explorable region: the body's, m^3.
   double min_volume_m3() const { return min_volume_m3_; }
 
@@ -128,12 +138,16 @@ class ExplorableSpace {
   const OccupiedReach* once_occupied_{nullptr};
   // Scratch of Regions, a byte a voxel in pages, cleared after each call (so one caller at a
   // time): through the lists of the voxels marked while they are short, else page by page.
-  mutable VoxelPages<std::uint8_t> mark_;
-  mutable std::vector<std::int64_t> reached_;
-  mutable std::vector<std::int64_t> covered_;  ///< the unknown voxels of the region flooded
+  // covered: the unknown voxels of the region flooded.
+  mutable ExplorableScratch own_;
+  ExplorableScratch* lent_{nullptr};
+  ExplorableScratch& scratch() const { return lent_ != nullptr ? *lent_ : own_; }
   mutable bool reached_listed_{true}, covered_listed_{true};  ///< the lists hold every voxel
   /// Longest a list of marked voxels grows: past it marks are cleared by a pass over the pages.
   static constexpr size_t kMaxListed = size_t{1} << 18;
+  // BodyFits and IsPlace of the voxel at grid coordinate c (index's).
+  bool BodyFits(std::int64_t index, const Index3& c) const;
+  bool IsPlace(std::int64_t index, const Index3& c) const;
   // Regions, with pockets left out when `pockets` (each region of at most kMaxPocket_m3 is
   // then flooded whole).
   std::vector<UnknownRegion> Search(std::span<const std::int64_t> frontier, double volume_cap_m3,

@@ -385,6 +385,9 @@ struct MissionTimings {  ///< mean per call, ms
   double viewpoints{0.0};       ///< feasibility and viewpoints of the clusters tried
   double tour{0.0};             ///< a tour policy's leg costs and tours (0 otherwise)
   double decision_median{0.0};  ///< the median decision cycle, ms
+  /// Before each decision, the test of whether explorable space is left (outside the decision
+  /// cycle's own time; with measured latency, charged with it)
+  double ending_test{0.0};
   /// summary.json's `timing_ms`, in order.
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -399,6 +402,7 @@ struct MissionTimings {  ///< mean per call, ms
     a->Visit(Field{"viewpoints", &viewpoints});
     a->Visit(Field{"tour", &tour});
     a->Visit(Field{"decision_median", &decision_median});
+    a->Visit(Field{"ending_test", &ending_test});
   }
 };
 

@@ -102,7 +102,7 @@ struct Mean {
 };
 struct TimingMeans {
   Mean mapping, frontiers, clustering, trajectories, energy, local_planning, decision, esdf;
-  Mean viewpoints, tour;
+  Mean viewpoints, tour, ending_test;
 };
 
 /// Headings the camera is tracked in: the exploration does not end before it faced each.
@@ -271,6 +271,8 @@ struct MissionState : MissionMap {
   /// The voxels within the collision radius of one in first_occupied_s (the explorable-space
   /// test's).
   OccupiedReach once_occupied;
+  /// Lent to each test of explorable space in turn (scratch, not state: each leaves it clean).
+  mutable ExplorableScratch explorable_scratch;
   TimingMeans timing;
   MissionResult out;
   // The battery (enabled only).
