@@ -162,14 +162,12 @@ std::vector<FrontierCluster> DivisiveKMeans(std::span<const Vec3> pts,
         const size_t to = s[k - b] == 0 ? ia++ : ib++;
         moved.x[to] = p.x[k], moved.y[to] = p.y[k], moved.z[to] = p.z[k], moved.id[to] = p.id[k];
       }
-      std::copy(moved.x.begin() + static_cast<long>(b), moved.x.begin() + static_cast<long>(e),
-                p.x.begin() + static_cast<long>(b));
-      std::copy(moved.y.begin() + static_cast<long>(b), moved.y.begin() + static_cast<long>(e),
-                p.y.begin() + static_cast<long>(b));
-      std::copy(moved.z.begin() + static_cast<long>(b), moved.z.begin() + static_cast<long>(e),
-                p.z.begin() + static_cast<long>(b));
-      std::copy(moved.id.begin() + static_cast<long>(b), moved.id.begin() + static_cast<long>(e),
-                p.id.begin() + static_cast<long>(b));
+      // (Init-captures: clang 14 cannot capture structured bindings.)
+      const auto back = [lo = static_cast<long>(b), hi = static_cast<long>(e)](const auto& from,
+                                                                               auto& to) {
+        std::copy(from.begin() + lo, from.begin() + hi, to.begin() + lo);
+      };
+      back(moved.x, p.x), back(moved.y, p.y), back(moved.z, p.z), back(moved.id, p.id);
     }
     stack.emplace_back(b, b + na);
     stack.emplace_back(b + na, e);

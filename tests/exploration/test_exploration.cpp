@@ -294,7 +294,7 @@ TEST(DecisionMaker, PillarsStartGivesPlannedCandidatesAndEachPolicyItsOwnChoice)
 // The decision's anytime budget: once it is spent, the first candidate planned is kept and the
 // searches after it end timed out; the decision chooses from what it has. Without one planned,
 // a spent budget stops nothing.
-TEST(DecisionMaker, ASpentBudgetKeepsTheFirstPlannedCandidateAndTimesOutTheRest) {
+TEST(DecisionMaker, ASpentBudgetKeepsTheNearestPlannedCandidateAndTimesOutTheRest) {
   const SweptPillarsStart swept;
   // Named references, not a structured binding: clang 14 cannot capture bindings in lambdas.
   [[maybe_unused]] const auto& world = swept.world;
@@ -303,11 +303,19 @@ TEST(DecisionMaker, ASpentBudgetKeepsTheFirstPlannedCandidateAndTimesOutTheRest)
   [[maybe_unused]] const auto& esdf = swept.esdf;
   [[maybe_unused]] const auto& quad = swept.quad;
   [[maybe_unused]] const auto& uav = swept.uav;
-  [[maybe_unused]] const auto& ref = swept.ref;
   DecisionParams params;
-  params.threads = 1;  // the candidates in order
+  params.threads = 1;  // one search at a time
   const DecisionMaker maker(params, quad);
   const auto policy = MakePolicy("eaae");
+  // Planned from 0.8 m toward the last candidate's viewpoint, so that the nearest viewpoint is
+  // not the first candidate's: with a budget the candidates are searched nearest first.
+  FlatState ref = swept.ref;
+  {
+    RandomStream rng(1, "clustering");
+    const Decision first = maker.Decide(*map, frontiers.voxels(), esdf, uav, ref, *policy, rng);
+    ASSERT_GE(first.candidates.size(), 3u);
+    ref.p_W += 0.8 * (first.candidates.back().viewpoint.p_W - ref.p_W).normalized();
+  }
   RandomStream rng1(1, "clustering"), rng2(1, "clustering");
   const Decision all = maker.Decide(*map, frontiers.voxels(), esdf, uav, ref, *policy, rng1);
   PlanControl spent;
@@ -315,26 +323,25 @@ TEST(DecisionMaker, ASpentBudgetKeepsTheFirstPlannedCandidateAndTimesOutTheRest)
   const Decision d = maker.Decide(*map, frontiers.voxels(), esdf, uav, ref, *policy, rng2, nullptr,
                                   nullptr, {}, {}, spent);
   ASSERT_EQ(d.candidates.size(), all.candidates.size());
-  size_t first_ok = all.candidates.size();
-  for (size_t i = 0; i < all.candidates.size(); ++i) {
-    if (all.candidates[i].status == PlanStatus::kOk) {
-      first_ok = i;
-      break;
-    }
+  // Each candidate planned at its first viewpoint without the budget, so `viewpoint` is the one
+  // the order reads.
+  std::vector<size_t> order(all.candidates.size());
+  for (size_t i = 0; i < order.size(); ++i) {
+    ASSERT_EQ(all.candidates[i].status, PlanStatus::kOk) << i;
+    ASSERT_EQ(all.candidates[i].plan_work.tries, 1) << i;
+    order[i] = i;
   }
-  ASSERT_LT(first_ok, all.candidates.size());
-  ASSERT_GE(all.candidates.size(), first_ok + 2);
+  const auto away = [&](size_t i) { return (all.candidates[i].viewpoint.p_W - ref.p_W).norm(); };
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return away(a) < away(b); });
+  ASSERT_NE(order.front(), 0u);  // else the order would not be what this tests
+  const size_t nearest = order.front();
   for (size_t i = 0; i < d.candidates.size(); ++i) {
-    if (i <= first_ok) {
-      // Before and at the first planned one: as without a budget.
-      EXPECT_EQ(d.candidates[i].status, all.candidates[i].status) << i;
-    } else {
-      EXPECT_EQ(d.candidates[i].status, PlanStatus::kTimedOut) << i;
-    }
+    EXPECT_EQ(d.candidates[i].status, i == nearest ? PlanStatus::kOk : PlanStatus::kTimedOut) << i;
   }
   ASSERT_TRUE(d.chosen.has_value());
-  EXPECT_EQ(*d.chosen, first_ok);
-  EXPECT_EQ(d.candidates[first_ok].energy.energy_j, all.candidates[first_ok].energy.energy_j);
+  EXPECT_EQ(*d.chosen, nearest);
+  EXPECT_EQ(d.candidates[nearest].energy.energy_j, all.candidates[nearest].energy.energy_j);
 }
 
 // The decision's deadline ends every search still running, planned or not, and says so in the

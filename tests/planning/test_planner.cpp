@@ -42,6 +42,20 @@ void ExpectGoodTrajectory(const KinodynamicPlanner& planner, const CollisionChec
   }
 }
 
+// A 4 x 3 x 2 m map, free but for voxels drawn occupied and unknown with these shares.
+std::unique_ptr<OccupancyMap> ScatteredMap(double occupied_share, double unknown_share,
+                                           RandomStream* rng) {
+  auto map = MakeOccupancyMap(MapParams{}, Aabb{Vec3(0, 0, 0), Vec3(4, 3, 2)});
+  for (std::int64_t i = 0; i < map->geometry().size(); ++i) {
+    const double u = rng->Uniform(0.0, 1.0);
+    map->SetLogOdds(i, u < occupied_share ? 3.5f
+                       : u < occupied_share + unknown_share
+                           ? std::numeric_limits<float>::quiet_NaN()
+                           : -2.0f);
+  }
+  return map;
+}
+
 TEST(MapCollisionChecker, RejectsAnUnknownVoxelTheProbesMiss) {
   // One unknown voxel touching the known-free sphere (radius 0.25 m) at a place none of the 14
   // probes falls in: a thin unseen obstacle beside the body.
@@ -113,14 +127,9 @@ TEST(MapCollisionChecker, MapClearanceAnswersAsACurrentEsdf) {
   // Scattered occupied and unknown voxels in free space; the checker reading the map must agree
   // with the one reading a recomputed ESDF at every point, for both obstacle rules, a cap under
   // the clearance, and near the grid's faces.
-  auto map = MakeOccupancyMap(MapParams{}, Aabb{Vec3(0, 0, 0), Vec3(4, 3, 2)});
-  const GridGeometry& g = map->geometry();
   RandomStream rng(7, "test");
-  for (std::int64_t i = 0; i < g.size(); ++i) {
-    const double u = rng.Uniform(0.0, 1.0);
-    map->SetLogOdds(
-        i, u < 0.004 ? 3.5f : (u < 0.006 ? std::numeric_limits<float>::quiet_NaN() : -2.0f));
-  }
+  const auto map = ScatteredMap(0.004, 0.002, &rng);
+  const GridGeometry& g = map->geometry();
   int decisive = 0, checked = 0;
   for (const bool unknown_is_occupied : {false, true}) {
     for (const double cap : {1.0, 0.3, 0.45}) {
@@ -152,14 +161,9 @@ TEST(MapCollisionChecker, ASearchSampleIsTheProbesAroundThePoint) {
   // sample answers as the rule the header states, read voxel by voxel with StateAt (the centre
   // and 14 points on the known-free sphere free, the clearance met; the share of unknown among
   // six probes two radii out), and as IsLikelyFree, Clearance and UnknownShare do.
-  auto map = MakeOccupancyMap(MapParams{}, Aabb{Vec3(0, 0, 0), Vec3(4, 3, 2)});
-  const GridGeometry& g = map->geometry();
   RandomStream rng(11, "test");
-  for (std::int64_t i = 0; i < g.size(); ++i) {
-    const double u = rng.Uniform(0.0, 1.0);
-    map->SetLogOdds(
-        i, u < 0.002 ? 3.5f : (u < 0.012 ? std::numeric_limits<float>::quiet_NaN() : -2.0f));
-  }
+  const auto map = ScatteredMap(0.002, 0.01, &rng);
+  const GridGeometry& g = map->geometry();
   Esdf esdf(g, EsdfParams{});
   esdf.Recompute(*map);
   constexpr double kRadius = 0.25, kMargin = 0.15, kGrowth = 0.18;
