@@ -113,7 +113,11 @@ json Stamp(std::uint64_t t_ns) {
   return {{"sec", t_ns / 1000000000ull}, {"nsec", t_ns % 1000000000ull}};
 }
 json Vec(double x, double y, double z) { return {{"x", x}, {"y", y}, {"z", z}}; }
+// A yaw as timeline.csv prints it, wrapped and then rounded, so that +-3.1416 lies just past
+// +-pi: clamped to [-pi, pi] first, the quaternion's yaw reads back with the printed sign (the
+// angle moves by less than the printed precision).
 json YawQuaternion(double yaw) {
+  yaw = std::clamp(yaw, -M_PI, M_PI);
   return {{"x", 0.0}, {"y", 0.0}, {"z", std::sin(0.5 * yaw)}, {"w", std::cos(0.5 * yaw)}};
 }
 json Rgba(double r, double g, double b, double a) {

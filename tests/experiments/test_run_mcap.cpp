@@ -27,8 +27,9 @@ fs::path Fresh(const std::string& name) {
   return d;
 }
 
-// A small run folder in the files' own formats: 25 rows at 10 Hz with a battery and wind, two
-// decisions (one with no usable candidate), voxels first seen at three times.
+// A small run folder in the files' own formats: 25 rows at 10 Hz with a battery and wind, yaw
+// at both ends at +-3.1416 (+-pi rounded, just past it), two decisions (one with no usable
+// candidate), voxels first seen at three times.
 void MakeRun(const fs::path& d, double x0) {
   std::string tl =
       "t,x,y,z,yaw,vx,vy,vz,power_w,energy_j,explored_fraction,soc,wind_x,wind_y,wind_z,"
@@ -39,7 +40,8 @@ void MakeRun(const fs::path& d, double x0) {
     std::snprintf(line, sizeof line,
                   "%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,0.0000,-0.0100,%.3f,%.3f,%.6f,%.6f,1.2500,"
                   "-0.5000,0.0000,%.4f\n",
-                  t, x0 + 0.3 * t, -1.0 + 0.01 * i, 1.5, -3.1 + 0.25 * i, 0.3, 180.0 + 3.0 * i,
+                  t, x0 + 0.3 * t, -1.0 + 0.01 * i, 1.5,
+                  i == 0 ? -3.1416 : (i == 24 ? 3.1416 : -3.1 + 0.25 * i), 0.3, 180.0 + 3.0 * i,
                   180.0 * t + 0.123, 0.001234 * i, 1.0 - 0.0003 * i, 1.3 + 0.01 * i);
     tl += line;
   }
